@@ -1,0 +1,142 @@
+/* render.h - regolith's offscreen renderer: snapshot frames to PNG, and charts.
+ *
+ * What it is: an OSMesa (software GL 4.5 core, llvmpipe) renderer that draws a snap_frame
+ * (see snap.h: the only thing shared with the physics core) as one or two world panels side
+ * by side at the same scale, with force chains, rotation colouring, walls, labels, a legend,
+ * a colour bar and a live plot panel, and writes it as an RGB PNG, atomically. The same
+ * context draws charts (chart.h). Shaders are GLSL files loaded at run time from shader_dir.
+ *
+ * Threads: a render_ctx belongs to the thread that created it (a GL context is current on
+ * one thread). render_pipe runs its own render_ctx on its own thread, plus one encoder
+ * thread, so the simulation only copies a frame and goes on.
+ *
+ * Errors: every function that can fail for a reason a user can cause (missing font or shader,
+ * broken shader, no GL context, unwritable folder, bad [render] key) returns non-zero (or
+ * NULL) and writes a one-line message into err (errlen bytes; err may be NULL).
+ *
+ * ---- Functions ----------------------------------------------------------------------------
+ * render_config_defaults(cfg)          fill cfg with defaults (1280x720, all layers, plain)
+ * render_config_set(cfg, key, value, err, errlen)
+ *                                      apply one `key = value` of a scene's [render] section;
+ *                                      0 ok, -1 unknown key or bad value (err names both; the
+ *                                      caller prefixes file:line)
+ * render_layers_parse(text, &mask, err, errlen)  "disks chains walls" -> RENDER_LAYER_* mask
+ * render_create(cfg, err, errlen)      GL context + shaders + font; NULL on failure
+ * render_destroy(ctx)                  frees everything (NULL is fine)
+ * render_frame(ctx, frame, err, errlen)  draw one frame (cfg->width x cfg->height); 0 or -1
+ * render_pixels(ctx, &stride)          the last drawn image: top-down RGB rows, stride bytes
+ *                                      apart, valid until the next draw; width/height from
+ *                                      render_size()
+ * render_write_png(ctx, path, err, errlen)  render_pixels -> PNG (atomic, cfg->png_level)
+ * render_pipe_create(cfg, err, errlen) a render thread (own render_ctx) + an encoder thread
+ * render_pipe_acquire(pipe)            a free snap_frame to fill (blocks only while the
+ *                                      renderer is a full frame behind); NULL after an error
+ *                                      or abort
+ * render_pipe_submit(pipe, frame, path)  queue the filled frame to be drawn and written
+ *                                      to path; 0 ok, -1 if the pipe has failed (the frame is
+ *                                      taken back either way)
+ * render_pipe_abort(pipe)              drop queued frames; the frame being encoded is
+ *                                      finished (or its temp file removed), never half-written
+ * render_pipe_finish(pipe, err, errlen)  drain (unless aborted), join, free; returns the
+ *                                      first error (0 if none) with its message
+ * render_pipe_stats(pipe, &stats)      ms per frame (mean, median) for draw, read-back, encode
+ *
+ * ---- Usage --------------------------------------------------------------------------------
+ *   render_config cfg;
+ *   render_config_defaults(&cfg);
+ *   if (render_config_set(&cfg, "layers", "disks chains walls labels plot", err, sizeof err))
+ *       fprintf(stderr, "%s:%d: %s\n", file, line, err);
+ *   render_pipe *rp = render_pipe_create(&cfg, err, sizeof err);
+ *   if (!rp) { fprintf(stderr, "regolith: %s\n", err); return 1; }
+ *   for (each frame while running && !interrupted) {
+ *       snap_frame *f = render_pipe_acquire(rp);      // NULL: the pipe failed, stop
+ *       if (!f) break;
+ *       fill f (snap_panel_reserve, copy disks, chains, walls, curves, labels);
+ *       snprintf(path, sizeof path, "frames/x/frame_%05ld.png", k);
+ *       if (render_pipe_submit(rp, f, path)) break;
+ *   }
+ *   if (interrupted) render_pipe_abort(rp);   // from the main loop, not the signal handler
+ *   render_pipe_stats(rp, &st);               // before finish
+ *   int rc = render_pipe_finish(rp, err, sizeof err);
+ *
+ * Environment: REGOLITH_SHADERS overrides the default shader folder ("shaders");
+ * LP_NUM_THREADS sets llvmpipe's worker threads (cfg.gl_threads sets it if it is unset).
+ */
+#ifndef RENDER_H
+#define RENDER_H
+
+#include <stddef.h>
+
+#include "snap.h"
+
+/* Layers (cfg.layers bitmask); names as in a scene's `layers = ...`. */
+enum {
+    RENDER_LAYER_DISKS = 1 << 0,    /* "disks": the grains */
+    RENDER_LAYER_CHAINS = 1 << 1,   /* "chains": force chains */
+    RENDER_LAYER_ROTATION = 1 << 2, /* "rotation": orientation marks on the disks */
+    RENDER_LAYER_WALLS = 1 << 3,    /* "walls": walls, platens, periodic cell outline */
+    RENDER_LAYER_LABELS = 1 << 4,   /* "labels": title and per-panel environment/state */
+    RENDER_LAYER_PLOT = 1 << 5,     /* "plot": live q and volumetric strain curves */
+    RENDER_LAYER_COLORBAR = 1 << 6, /* "colorbar" (or "colourbar") */
+    RENDER_LAYER_LEGEND = 1 << 7,   /* "legend": what chains and colours mean */
+    RENDER_LAYER_ALL = (1 << 8) - 1 /* "all" */
+};
+
+typedef enum {
+    RENDER_COLOUR_PLAIN = 0,          /* "plain": sand-coloured grains */
+    RENDER_COLOUR_ROTATION,           /* "rotation": accumulated theta, +-rotation_range */
+    RENDER_COLOUR_ROTATION_INCREMENT  /* "rotation_increment": dtheta, +-increment_range */
+} render_colouring;
+
+#define RENDER_PATH_MAX 1024
+
+typedef struct {
+    int width, height;          /* pixels (16..8192) */
+    unsigned layers;            /* RENDER_LAYER_* */
+    render_colouring colouring;
+    double rotation_range;      /* rad: the colour scale is [-range, +range] (default 0.5) */
+    double increment_range;     /* rad per frame interval (default 0.02) */
+    int png_level;              /* zlib level 0..9 (default 2; FACTS.md: 1-3 is fastest) */
+    char font_path[RENDER_PATH_MAX];
+    char shader_dir[RENDER_PATH_MAX];
+    int gl_threads;             /* >0: LP_NUM_THREADS if unset; 0: leave llvmpipe's default */
+    double chain_scale;         /* force-chain width multiplier (default 1) */
+    /* Frame intervals, stored for the caller (the renderer does not use them):
+     * strain_interval = axial strain between frames (biaxial), time_interval = seconds (free
+     * scenes). 0 = not set. */
+    double strain_interval;
+    double time_interval;
+} render_config;
+
+void render_config_defaults(render_config *cfg);
+int render_config_set(render_config *cfg, const char *key, const char *value, char *err,
+                      size_t errlen);
+int render_layers_parse(const char *text, unsigned *mask, char *err, size_t errlen);
+
+typedef struct render_ctx render_ctx;
+
+render_ctx *render_create(const render_config *cfg, char *err, size_t errlen);
+void render_destroy(render_ctx *ctx);
+int render_frame(render_ctx *ctx, const snap_frame *frame, char *err, size_t errlen);
+const unsigned char *render_pixels(render_ctx *ctx, int *stride);
+void render_size(const render_ctx *ctx, int *width, int *height);
+int render_write_png(render_ctx *ctx, const char *path, char *err, size_t errlen);
+
+/* Per-stage timings, milliseconds per frame. */
+typedef struct {
+    long frames;
+    double draw_mean_ms, draw_median_ms;
+    double readback_mean_ms, readback_median_ms;
+    double encode_mean_ms, encode_median_ms;
+} render_stats;
+
+typedef struct render_pipe render_pipe;
+
+render_pipe *render_pipe_create(const render_config *cfg, char *err, size_t errlen);
+snap_frame *render_pipe_acquire(render_pipe *rp);
+int render_pipe_submit(render_pipe *rp, snap_frame *frame, const char *path);
+void render_pipe_abort(render_pipe *rp);
+void render_pipe_stats(render_pipe *rp, render_stats *st);
+int render_pipe_finish(render_pipe *rp, char *err, size_t errlen);
+
+#endif
