@@ -1,0 +1,550 @@
+/* render_frame.c - one simulation frame: the layout and everything drawn in it.
+ *
+ *   +----------------------------------------------------------------------+
+ *   |                              title                                   |
+ *   |  Earth  g = 9.81 m/s², vdW off   Moon  g = 1.62 m/s², vdW on  | q(εa) |
+ *   |  σ3 = 100 kPa  εa = 3.2 %  ...  σ3 = 100 kPa  ...             |       |
+ *   |  +-------------+                 +-------------+              | εv(εa)|
+ *   |  |   grains,   |                 |             |              |       |
+ *   |  |   chains,   |                 |             |              |legend |
+ *   |  |   walls     |                 |             |              |c. bar |
+ *   |  +-------------+                 +-------------+              |       |
+ *   +----------------------------------------------------------------------+
+ *
+ * Panels side by side share one world scale (the smallest that fits every panel's view box)
+ * and the same colour scales; the side column holds the live plot (drawn by the chart code),
+ * the legend and the colour bar. All sizes derive from one text size fp (16 px at 720 rows),
+ * so a 400 x 240 snapshot and a 1920 x 1080 frame have the same proportions.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "chart_draw.h"
+#include "render_internal.h"
+
+#define SAND 0xD9C7A3u
+#define PANEL_BG 0xF7F5F0u
+#define INK 0x222222u
+#define SOFT_INK 0x4A4A4Au
+#define WALL 0x2F3A45u
+#define CHAIN_STRONG 0x151515u
+#define CHAIN_WEAK 0x555555u
+#define CHAIN_TENSION 0x009E73u /* Okabe-Ito bluish green: apart from the red-blue map */
+
+typedef struct {
+    double x0, y0, x1, y1; /* world window */
+    float ox, oy;          /* pixel position of (x0, y1), the top-left corner */
+    float pw, ph;          /* pixel size */
+    double s;              /* pixels per metre */
+    float r_mean;          /* mean disk radius in pixels */
+    render_rgba colour;    /* the panel's colour (its curves, its name) */
+} panel_view;
+
+static int has_word(const char *s, const char *w) {
+    size_t n = strlen(w);
+    for (; *s; s++) {
+        size_t i = 0;
+        while (i < n && s[i] && (s[i] | 32) == w[i]) i++;
+        if (i == n) return 1;
+    }
+    return 0;
+}
+
+/* Earth blue, Moon vermillion (Okabe-Ito), others from the palette. */
+static render_rgba panel_colour(const snap_panel *p, int i) {
+    if (has_word(p->env_name, "moon") || has_word(p->env_name, "lunar"))
+        return render_hex(0xD55E00, 1);
+    if (has_word(p->env_name, "earth")) return render_hex(0x0072B2, 1);
+    return render_palette(i == 0 ? 0 : i + 1);
+}
+
+/* The world window: the panel's view box, or (free scenes without one) its content's extent
+ * with a margin. */
+static void world_window(const snap_panel *p, double *x0, double *y0, double *x1, double *y1) {
+    if (p->view_xmax > p->view_xmin && p->view_ymax > p->view_ymin) {
+        *x0 = p->view_xmin, *y0 = p->view_ymin, *x1 = p->view_xmax, *y1 = p->view_ymax;
+        return;
+    }
+    double a = INFINITY, b = INFINITY, c = -INFINITY, d = -INFINITY;
+    for (int i = 0; i < p->n_disks; i++) {
+        const snap_disk *k = &p->disks[i];
+        a = fmin(a, k->x - k->r), b = fmin(b, k->y - k->r);
+        c = fmax(c, k->x + k->r), d = fmax(d, k->y + k->r);
+    }
+    for (int i = 0; i < p->n_walls; i++) {
+        const snap_wall *w = &p->walls[i];
+        a = fmin(a, fmin(w->x1, w->x2)), b = fmin(b, fmin(w->y1, w->y2));
+        c = fmax(c, fmax(w->x1, w->x2)), d = fmax(d, fmax(w->y1, w->y2));
+    }
+    if (p->periodic) {
+        a = fmin(a, p->cell_xmin), b = fmin(b, p->cell_ymin);
+        c = fmax(c, p->cell_xmax), d = fmax(d, p->cell_ymax);
+    }
+    if (!(c > a)) a = -1, c = 1;
+    if (!(d > b)) b = -1, d = 1;
+    double m = 0.05 * fmax(c - a, d - b);
+    *x0 = a - m, *y0 = b - m, *x1 = c + m, *y1 = d + m;
+}
+
+static float fmt_px(float px, float min_px, float avail, render_ctx *ctx, const char *s) {
+    float w = render_text_width(ctx, px, s);
+    if (w > avail && w > 0) px *= avail / w;
+    return px < min_px ? min_px : px;
+}
+
+static void fmt_stress(char *b, size_t n, double pa) {
+    double k = pa / 1000.0;
+    if (fabs(k) >= 100) snprintf(b, n, "%.0f kPa", k);
+    else if (fabs(k) >= 10) snprintf(b, n, "%.1f kPa", k);
+    else snprintf(b, n, "%.2f kPa", k);
+}
+
+static int is_biaxial(const snap_frame *f, const snap_panel *p) {
+    return f->has_plot || p->sigma3 > 0;
+}
+
+/* ---- world panel ---- */
+
+static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p,
+                       const panel_view *v) {
+    const render_config *cfg = &ctx->cfg;
+    unsigned L = cfg->layers;
+    float X0 = v->ox, Y0 = v->oy, X1 = v->ox + v->pw, Y1 = v->oy + v->ph;
+    render_rect_fill(ctx, X0, Y0, X1, Y1, render_hex(PANEL_BG, 1));
+    render_clip(ctx, X0, Y0, X1, Y1);
+    const double s = v->s;
+#define WX(x) ((float)(v->ox + ((x) - v->x0) * s))
+#define WY(y) ((float)(v->oy + (v->y1 - (y)) * s))
+    if (L & RENDER_LAYER_DISKS) {
+        int mark = (L & RENDER_LAYER_ROTATION) != 0;
+        render_rgba sand = render_hex(SAND, 1);
+        for (int i = 0; i < p->n_disks; i++) {
+            const snap_disk *k = &p->disks[i];
+            render_rgba c = sand;
+            if (cfg->colouring == RENDER_COLOUR_ROTATION)
+                c = render_diverging(k->theta / cfg->rotation_range);
+            else if (cfg->colouring == RENDER_COLOUR_ROTATION_INCREMENT)
+                c = render_diverging(k->dtheta / cfg->increment_range);
+            render_disk(ctx, WX(k->x), WY(k->y), (float)(k->r * s), k->theta, c, mark);
+        }
+    }
+    if ((L & RENDER_LAYER_CHAINS) && p->n_chains) {
+        double mean = p->mean_fn;
+        if (!(mean > 0)) {
+            double sum = 0;
+            int n = 0;
+            for (int i = 0; i < p->n_chains; i++)
+                if (p->chains[i].fn > 0) sum += p->chains[i].fn, n++;
+            mean = n ? sum / n : 1;
+        }
+        /* Width proportional to fn / mean: 0.32 disk radii at the mean (half-width 0.16),
+         * capped at one radius, so chains stay thinner than the grains they join.
+         * Weak (below the mean) first and faint, the strong network on top, tension last. */
+        float base = 0.16f * v->r_mean * (float)cfg->chain_scale;
+        float cap = 0.5f * v->r_mean * (float)cfg->chain_scale;
+        if (base < 0.3f) base = 0.3f;
+        if (cap < 1.0f) cap = 1.0f;
+        render_rgba weak = render_hex(CHAIN_WEAK, 0.45f), strong = render_hex(CHAIN_STRONG, 0.9f);
+        render_rgba tens = render_hex(CHAIN_TENSION, 1);
+        for (int pass = 0; pass < 3; pass++) {
+            for (int i = 0; i < p->n_chains; i++) {
+                const snap_chain *c = &p->chains[i];
+                int kind = c->fn < 0 ? 2 : c->fn > mean ? 1 : 0;
+                if (kind != pass) continue;
+                float hw = base * (float)(fabs(c->fn) / mean);
+                if (kind == 2 && hw < 0.22f * v->r_mean) hw = 0.22f * v->r_mean; /* rare: keep visible */
+                if (kind == 2 && hw < 0.6f) hw = 0.6f;
+                if (hw > cap) hw = cap;
+                if (hw < 0.15f) hw = 0.15f;
+                render_seg(ctx, WX(c->x1), WY(c->y1), WX(c->x2), WY(c->y2), hw,
+                           kind == 2 ? tens : kind == 1 ? strong : weak, RENDER_CAP_ROUND, 0, 0);
+            }
+        }
+    }
+    if (L & RENDER_LAYER_WALLS) {
+        if (p->periodic) {
+            float dash = 2.2f * (float)ctx->h / 180.0f + 2;
+            render_rgba c = render_hex(0x666666, 0.9f);
+            float hw = 0.6f + 0.002f * ctx->h;
+            float a = WX(p->cell_xmin), b = WY(p->cell_ymax), cx = WX(p->cell_xmax),
+                  d = WY(p->cell_ymin);
+            render_seg(ctx, a, b, cx, b, hw, c, RENDER_CAP_BUTT, 0, dash);
+            render_seg(ctx, a, d, cx, d, hw, c, RENDER_CAP_BUTT, 0, dash);
+            render_seg(ctx, a, b, a, d, hw, c, RENDER_CAP_BUTT, 0, dash);
+            render_seg(ctx, cx, b, cx, d, hw, c, RENDER_CAP_BUTT, 0, dash);
+        }
+        float hw = 0.8f + 0.0025f * ctx->h;
+        for (int i = 0; i < p->n_walls; i++) {
+            const snap_wall *w = &p->walls[i];
+            render_seg(ctx, WX(w->x1), WY(w->y1), WX(w->x2), WY(w->y2), hw, render_hex(WALL, 1),
+                       RENDER_CAP_ROUND, 0, 0);
+        }
+    }
+#undef WX
+#undef WY
+    render_noclip(ctx);
+    float bw = 0.8f + 0.002f * ctx->h;
+    render_rect_stroke(ctx, X0, Y0, X1, Y1, bw, f->n_panels > 1 ? v->colour : render_hex(0x999999, 1));
+}
+
+/* Two label lines above a panel; returns nothing, fits the text into width w. */
+static void draw_panel_labels(render_ctx *ctx, const snap_frame *f, const snap_panel *p,
+                              const panel_view *v, float x, float y, float w, float fp) {
+    char l1[256], l2[256], s3[32];
+    const char *name = p->env_name[0] ? p->env_name : "world";
+    snprintf(l1, sizeof l1, "g = %.2f m/s\xc2\xb2  \xc2\xb7  van der Waals %s", p->gravity,
+             p->vdw_on ? "on" : "off");
+    if (is_biaxial(f, p)) {
+        fmt_stress(s3, sizeof s3, p->sigma3);
+        snprintf(l2, sizeof l2,
+                 "\xcf\x83_{3} = %s   \xce\xb5_{a} = %.2f %%   \xcf\x86_{mob} = %.1f\xc2\xb0", s3,
+                 100.0 * p->axial_strain, p->phi_mobilized_deg);
+    } else {
+        snprintf(l2, sizeof l2, "t = %.4g s   step %ld   %d grains", p->time, p->step,
+                 p->n_disks);
+    }
+    float np = 1.1f * fp;
+    float nw = render_text_width(ctx, np, name);
+    float gap = 0.6f * fp;
+    float l1w = render_text_width(ctx, fp, l1);
+    float scale = 1;
+    if (nw + gap + l1w > w) scale = w / (nw + gap + l1w);
+    if (scale < 0.6f) scale = 0.6f;
+    float asc, desc;
+    render_text_metrics(ctx, fp, &asc, &desc);
+    float line = (asc + desc) * 1.05f;
+    float tx = x;
+    float total = (nw + gap + l1w) * scale;
+    if (total < w) tx = x + 0.5f * (w - total);
+    render_rgba name_c = render_mix(v->colour, render_hex(0, 1), 0.15f);
+    render_text(ctx, tx, y + asc, np * scale, 0, 0, 0, name_c, name);
+    render_text(ctx, tx + (nw + gap) * scale, y + asc, fp * scale, 0, 0, 0, render_hex(SOFT_INK, 1),
+                l1);
+    float p2 = fmt_px(fp, 0.6f * fp, w, ctx, l2);
+    render_text(ctx, x + 0.5f * w, y + line + asc, p2, 1, 0, 0, render_hex(INK, 1), l2);
+}
+
+/* ---- legend and colour bar ---- */
+
+typedef struct {
+    int chains, tension, walls, periodic, marks;
+} legend_items;
+
+static int legend_rows(const legend_items *it) {
+    return it->chains * 2 + it->tension + it->walls + it->periodic + it->marks;
+}
+
+static float legend_width(render_ctx *ctx, const legend_items *it, float sp) {
+    const char *texts[] = {"contact force above the mean", "contact force below the mean",
+                           "tension (van der Waals)", "wall / platen", "periodic cell",
+                           "grain (the line turns with it)"};
+    float w = 0;
+    for (int i = 0; i < 6; i++) {
+        float t = render_text_width(ctx, sp, texts[i]);
+        if (t > w) w = t;
+    }
+    (void)it;
+    return w + 3.2f * sp;
+}
+
+static float draw_legend(render_ctx *ctx, const legend_items *it, float x, float y, float w,
+                         float sp, float r_demo) {
+    float asc, desc;
+    render_text_metrics(ctx, sp, &asc, &desc);
+    float row = 1.45f * (asc + desc);
+    float sx = x, sl = 2.2f * sp, tx = x + sl + 0.6f * sp;
+    float cy = y + 0.5f * row;
+    render_rgba ink = render_hex(INK, 1);
+    float hw_mean = 0.12f * sp;
+    if (it->chains) {
+        render_seg(ctx, sx, cy, sx + sl, cy, 1.4f * hw_mean, render_hex(CHAIN_STRONG, 0.9f),
+                   RENDER_CAP_ROUND, 0, 0);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "contact force above the mean");
+        cy += row;
+        render_seg(ctx, sx, cy, sx + sl, cy, 0.5f * hw_mean, render_hex(CHAIN_WEAK, 0.6f),
+                   RENDER_CAP_ROUND, 0, 0);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "contact force below the mean");
+        cy += row;
+    }
+    if (it->tension) {
+        render_seg(ctx, sx, cy, sx + sl, cy, 1.0f * hw_mean, render_hex(CHAIN_TENSION, 1),
+                   RENDER_CAP_ROUND, 0, 0);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "tension (van der Waals)");
+        cy += row;
+    }
+    if (it->walls) {
+        render_seg(ctx, sx, cy - 0.25f * sp, sx + sl, cy - 0.25f * sp, 0.12f * sp + 0.6f,
+                   render_hex(WALL, 1), RENDER_CAP_ROUND, 0, 0);
+        render_disk(ctx, sx + 0.3f * sl, cy + 0.05f * sp, 0.3f * sp, 0, render_hex(SAND, 1), 0);
+        render_disk(ctx, sx + 0.7f * sl, cy + 0.05f * sp, 0.3f * sp, 0, render_hex(SAND, 1), 0);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "wall / platen");
+        cy += row;
+    }
+    if (it->periodic) {
+        render_seg(ctx, sx, cy, sx + sl, cy, 0.1f * sp + 0.5f, render_hex(0x666666, 0.9f),
+                   RENDER_CAP_BUTT, 0, 0.45f * sp + 2);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "periodic cell");
+        cy += row;
+    }
+    if (it->marks) {
+        float r = r_demo;
+        render_disk(ctx, sx + 0.5f * sl, cy, r, 0.6f, render_hex(SAND, 1), 1);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "grain (the line turns with it)");
+        cy += row;
+    }
+    (void)w;
+    return cy - 0.5f * row - y;
+}
+
+static float colourbar_height(render_ctx *ctx, float sp) {
+    float asc, desc;
+    render_text_metrics(ctx, sp, &asc, &desc);
+    return 3.0f * (asc + desc) + 0.9f * sp + 0.4f * sp;
+}
+
+static void draw_colourbar(render_ctx *ctx, float x, float y, float w, float sp) {
+    const render_config *cfg = &ctx->cfg;
+    int incr = cfg->colouring == RENDER_COLOUR_ROTATION_INCREMENT;
+    double R = incr ? cfg->increment_range : cfg->rotation_range;
+    float asc, desc;
+    render_text_metrics(ctx, sp, &asc, &desc);
+    float lh = asc + desc;
+    const char *title = incr ? "rotation over the last interval \xce\x94\xce\xb8 (rad)"
+                             : "accumulated rotation \xce\xb8 (rad)";
+    float tp = fmt_px(sp, 0.6f * sp, w, ctx, title);
+    render_text(ctx, x + 0.5f * w, y, tp, 1, 1, 0, render_hex(INK, 1), title);
+    float by = y + 1.2f * lh, bh = 0.9f * sp;
+    int K = 96;
+    for (int i = 0; i < K; i++) {
+        float a = x + w * i / K, b = x + w * (i + 1) / K;
+        double t = -1.0 + 2.0 * (i + 0.5) / K;
+        render_rect_fill(ctx, a, by, b + 0.6f, by + bh, render_diverging(t));
+    }
+    render_rect_stroke(ctx, x, by, x + w, by + bh, 1.0f, render_hex(0x777777, 1));
+    for (int i = 0; i <= 4; i++) {
+        double v = -R + R * i / 2.0;
+        float tx = x + w * i / 4.0f;
+        render_seg(ctx, tx, by + bh, tx, by + bh + 0.3f * sp, 0.5f, render_hex(0x555555, 1),
+                   RENDER_CAP_BUTT, 0, 0);
+        char lab[32];
+        if (fabs(v) < 1e-12 * R) snprintf(lab, sizeof lab, "0");
+        else snprintf(lab, sizeof lab, "%s%.3g", v < 0 ? "\xe2\x88\x92" : "+", fabs(v));
+        int al = i == 0 ? 0 : i == 4 ? 2 : 1;
+        float ax = i == 0 ? x : i == 4 ? x + w : tx;
+        render_text(ctx, ax, by + bh + 0.35f * sp, sp, al, 1, 0, render_hex(INK, 1), lab);
+    }
+    float cy = by + bh + 0.35f * sp + lh;
+    render_text(ctx, x, cy, 0.9f * sp, 0, 1, 0, render_hex(0x2166AC, 1), "clockwise");
+    render_text(ctx, x + w, cy, 0.9f * sp, 2, 1, 0, render_hex(0xB2182B, 1), "counter-clockwise");
+}
+
+/* ---- live plot ---- */
+
+static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x,
+                     float y, float w, float h, float fp) {
+    size_t need = 0;
+    for (int i = 0; i < f->n_panels; i++) need += 3 * (size_t)(f->curve[i].n > 0 ? f->curve[i].n : 0);
+    if (need > ctx->scratch_cap) {
+        double *nb = realloc(ctx->scratch, need * sizeof(double));
+        if (!nb) return -1;
+        ctx->scratch = nb;
+        ctx->scratch_cap = need;
+    }
+    chart_desc q, ev;
+    chart_desc_init(&q);
+    chart_desc_init(&ev);
+    q.y.label = "deviator stress q (kPa)";
+    q.y.from_zero = 1;
+    ev.y.label = "volumetric strain \xce\xb5_{v} (%)";
+    ev.y.from_zero = 1;
+    ev.x.label = q.x.label = "axial strain \xce\xb5_{a} (%)";
+    ev.note = NULL;
+    if (f->plot_strain_max > 0) {
+        q.x.fixed = ev.x.fixed = 1;
+        q.x.min = ev.x.min = 0;
+        q.x.max = ev.x.max = 100.0 * f->plot_strain_max;
+    }
+    double *sp = ctx->scratch;
+    for (int i = 0; i < f->n_panels; i++) {
+        const snap_curve *c = &f->curve[i];
+        int n = c->n > 0 ? c->n : 0;
+        double *xs = sp, *qs = sp + n, *es = sp + 2 * n;
+        sp += 3 * n;
+        for (int k = 0; k < n; k++) {
+            xs[k] = 100.0 * c->axial_strain[k];
+            qs[k] = c->q[k] / 1000.0;
+            es[k] = 100.0 * c->volumetric_strain[k];
+        }
+        unsigned col = ((unsigned)lroundf(views[i].colour.r * 255) << 16) |
+                       ((unsigned)lroundf(views[i].colour.g * 255) << 8) |
+                       (unsigned)lroundf(views[i].colour.b * 255);
+        chart_series *a = &q.series[q.n_series++], *b = &ev.series[ev.n_series++];
+        a->label = c->label[0] ? c->label : f->panel[i].env_name;
+        b->label = a->label;
+        a->colour = b->colour = col;
+        a->x = b->x = xs;
+        a->y = qs;
+        b->y = es;
+        a->n = b->n = n;
+        a->mark_last = b->mark_last = 1;
+        a->line_width = b->line_width = 2.2f;
+    }
+    ev.refs[0] = (chart_ref){0, 0.0, "\xe2\x86\x91 compaction   \xe2\x86\x93 dilation", 0x888888, 1};
+    ev.n_refs = 1;
+    float gap = 0.3f * fp;
+    float h1 = 0.5f * (h - gap);
+    if (chart_draw(ctx, &q, x, y, w, h1, fp)) return -1;
+    if (chart_draw(ctx, &ev, x, y + h1 + gap, w, h1, fp)) return -1;
+    return 0;
+}
+
+/* ---- the frame ---- */
+
+static float base_font(int w, int h) {
+    float fp = (float)h / 45.0f;
+    if ((float)w / 80.0f < fp) fp = (float)w / 80.0f;
+    if (fp < 7) fp = 7;
+    if (fp > 40) fp = 40;
+    return roundf(fp);
+}
+
+int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen) {
+    double t0 = render_now_ms();
+    const render_config *cfg = &ctx->cfg;
+    unsigned L = cfg->layers;
+    int W = cfg->width, H = cfg->height;
+    if (f->n_panels < 1 || f->n_panels > SNAP_MAX_PANELS) {
+        if (err && errlen) snprintf(err, errlen, "render: frame has %d panels (1..%d)",
+                                    f->n_panels, SNAP_MAX_PANELS);
+        return -1;
+    }
+    if (render_begin(ctx, W, H, render_hex(0xFFFFFF, 1), err, errlen)) return -1;
+    float fp = base_font(W, H);
+    float sp = roundf(0.85f * fp);
+    float m = 0.6f * fp;
+    float asc, desc;
+    render_text_metrics(ctx, fp, &asc, &desc);
+    float line = (asc + desc) * 1.05f;
+
+    /* Title band. */
+    float top = m;
+    if ((L & RENDER_LAYER_LABELS) && f->title[0]) {
+        float tp = fmt_px(1.3f * fp, 0.7f * fp, W - 2 * m, ctx, f->title);
+        float ta, td;
+        render_text_metrics(ctx, tp, &ta, &td);
+        render_text(ctx, 0.5f * W, top + ta, tp, 1, 0, 0, render_hex(0x111111, 1), f->title);
+        top += (ta + td) * 1.15f;
+    }
+
+    /* What the legend needs. */
+    legend_items it = {0};
+    if (L & RENDER_LAYER_LEGEND) {
+        for (int i = 0; i < f->n_panels; i++) {
+            const snap_panel *p = &f->panel[i];
+            if ((L & RENDER_LAYER_CHAINS) && p->n_chains) it.chains = 1;
+            if (L & RENDER_LAYER_CHAINS) {
+                if (p->vdw_on) it.tension = 1;
+                for (int k = 0; k < p->n_chains && !it.tension; k++)
+                    if (p->chains[k].fn < 0) it.tension = 1;
+            }
+            if ((L & RENDER_LAYER_WALLS) && p->n_walls) it.walls = 1;
+            if ((L & RENDER_LAYER_WALLS) && p->periodic) it.periodic = 1;
+            if ((L & RENDER_LAYER_ROTATION) && (L & RENDER_LAYER_DISKS) && p->n_disks) it.marks = 1;
+        }
+    }
+    int want_plot = (L & RENDER_LAYER_PLOT) && f->has_plot;
+    int want_bar = (L & RENDER_LAYER_COLORBAR) && cfg->colouring != RENDER_COLOUR_PLAIN &&
+                   (L & RENDER_LAYER_DISKS);
+    int n_leg = legend_rows(&it);
+    float side_w = 0;
+    if (want_plot) side_w = 0.34f * W;
+    if (n_leg) side_w = fmaxf(side_w, legend_width(ctx, &it, sp) + 2 * m);
+    if (want_bar) side_w = fmaxf(side_w, 14.0f * sp);
+    if (side_w > 0.5f * W) side_w = 0.5f * W;
+
+    /* World panels: one scale for all, the largest that fits every panel's window. */
+    float label_h = (L & RENDER_LAYER_LABELS) ? 2.0f * line + 0.3f * fp : 0;
+    float wx0 = m, wx1 = W - m - (side_w > 0 ? side_w + m : 0);
+    float wy0 = top + label_h, wy1 = H - m;
+    int n = f->n_panels;
+    float gap = 1.2f * fp;
+    float cw = (wx1 - wx0 - gap * (n - 1)) / n, chh = wy1 - wy0;
+    panel_view views[SNAP_MAX_PANELS];
+    double s = INFINITY;
+    for (int i = 0; i < n; i++) {
+        panel_view *v = &views[i];
+        world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
+        double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
+        if (si < s) s = si;
+        v->colour = panel_colour(&f->panel[i], i);
+    }
+    if (!(s > 0) || cw < 4 || chh < 4) {
+        if (err && errlen) snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
+        return -1;
+    }
+    float maxph = 0, totw = 0;
+    for (int i = 0; i < n; i++) {
+        views[i].pw = (float)((views[i].x1 - views[i].x0) * s);
+        views[i].ph = (float)((views[i].y1 - views[i].y0) * s);
+        maxph = fmaxf(maxph, views[i].ph);
+        totw += views[i].pw;
+    }
+    /* Centre the group of panels in the world area, spreading spare width into the gaps. */
+    float spare = (wx1 - wx0) - totw - gap * (n - 1);
+    float g2 = gap + (n > 1 ? fminf(spare / (n + 1), 3 * fp) : 0);
+    float start = wx0 + 0.5f * ((wx1 - wx0) - totw - g2 * (n - 1));
+    float cx = start;
+    float oy = wy0 + 0.5f * (chh - maxph);
+    for (int i = 0; i < n; i++) {
+        panel_view *v = &views[i];
+        v->s = s;
+        v->ox = cx;
+        v->oy = oy + (maxph - v->ph);
+        cx += v->pw + g2;
+        double rs = 0;
+        const snap_panel *p = &f->panel[i];
+        for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
+        v->r_mean = p->n_disks ? (float)(rs / p->n_disks * s) : 3.0f;
+    }
+    for (int i = 0; i < n; i++) {
+        draw_panel(ctx, f, &f->panel[i], &views[i]);
+        if (L & RENDER_LAYER_LABELS) {
+            /* Labels may use the panel's share of the width, not only its drawn width. */
+            float lw = fmaxf(views[i].pw, fminf(cw, views[i].pw + g2 - 0.5f * fp));
+            float lx = views[i].ox + 0.5f * views[i].pw - 0.5f * lw;
+            draw_panel_labels(ctx, f, &f->panel[i], &views[i], lx, views[i].oy - label_h, lw, fp);
+        }
+    }
+
+    /* Side column: plot, legend, colour bar. */
+    if (side_w > 0) {
+        float sx = W - m - side_w, sy = top, sh = H - m - top;
+        float leg_h = 0, bar_h = 0;
+        float sa, sd;
+        render_text_metrics(ctx, sp, &sa, &sd);
+        if (n_leg) leg_h = n_leg * 1.45f * (sa + sd) + 0.5f * fp;
+        if (want_bar) bar_h = colourbar_height(ctx, sp) + 0.5f * fp;
+        float plot_h = sh - leg_h - bar_h;
+        if (want_plot && plot_h > 6 * fp) {
+            if (draw_plot(ctx, f, views, sx, sy, side_w, plot_h, fp)) {
+                if (err && errlen) snprintf(err, errlen, "render: plot panel does not fit (%dx%d)", W, H);
+                return -1;
+            }
+            sy += plot_h;
+        } else if (!want_plot) {
+            /* No plot: legend and colour bar sit at the top of the column. */
+        }
+        if (n_leg) {
+            float lx = sx + m;
+            float r_demo = 0.55f * sp;
+            draw_legend(ctx, &it, lx + 0.2f * fp, sy + 0.5f * fp, side_w - 2 * m, sp, r_demo);
+            sy += leg_h;
+        }
+        if (want_bar) draw_colourbar(ctx, sx + 1.2f * m, sy + 0.3f * fp, side_w - 2.4f * m, sp);
+    }
+    if (render_end(ctx, err, errlen)) return -1;
+    ctx->last_draw_ms = render_now_ms() - t0;
+    return 0;
+}
