@@ -23,6 +23,8 @@
  * render_layers_parse(text, &mask, err, errlen)  "disks chains walls" -> RENDER_LAYER_* mask
  * render_create(cfg, err, errlen)      GL context + shaders + font; NULL on failure
  * render_destroy(ctx)                  frees everything (NULL is fine)
+ * render_reconfigure(ctx, cfg, err, errlen)  new size, layers, colouring, ranges, PNG level
+ *                                      for the next frames (font and shaders stay)
  * render_frame(ctx, frame, err, errlen)  draw one frame (cfg->width x cfg->height); 0 or -1
  * render_pixels(ctx, &stride)          the last drawn image: top-down RGB rows, stride bytes
  *                                      apart, valid until the next draw; width/height from
@@ -37,9 +39,11 @@
  *                                      taken back either way)
  * render_pipe_abort(pipe)              drop queued frames; the frame being encoded is
  *                                      finished (or its temp file removed), never half-written
- * render_pipe_finish(pipe, err, errlen)  drain (unless aborted), join, free; returns the
- *                                      first error (0 if none) with its message
- * render_pipe_stats(pipe, &stats)      ms per frame (mean, median) for draw, read-back, encode
+ * render_pipe_finish(pipe, &stats, err, errlen)  drain (unless aborted), join, free; fills
+ *                                      stats (may be NULL) over all frames; returns the first
+ *                                      error (0 if none) with its message
+ * render_pipe_stats(pipe, &stats)      ms per frame so far (mean, median) for draw, read-back
+ *                                      (RGBA -> RGB packing) and encode
  *
  * ---- Usage --------------------------------------------------------------------------------
  *   render_config cfg;
@@ -56,8 +60,10 @@
  *       if (render_pipe_submit(rp, f, path)) break;
  *   }
  *   if (interrupted) render_pipe_abort(rp);   // from the main loop, not the signal handler
- *   render_pipe_stats(rp, &st);               // before finish
- *   int rc = render_pipe_finish(rp, err, sizeof err);
+ *   render_stats st;
+ *   int rc = render_pipe_finish(rp, &st, err, sizeof err);
+ *   printf("draw %.1f ms, read-back %.1f ms, encode %.1f ms per frame (median)\n",
+ *          st.draw_median_ms, st.readback_median_ms, st.encode_median_ms);
  *
  * Environment: REGOLITH_SHADERS overrides the default shader folder ("shaders");
  * LP_NUM_THREADS sets llvmpipe's worker threads (cfg.gl_threads sets it if it is unset).
@@ -117,6 +123,7 @@ typedef struct render_ctx render_ctx;
 
 render_ctx *render_create(const render_config *cfg, char *err, size_t errlen);
 void render_destroy(render_ctx *ctx);
+int render_reconfigure(render_ctx *ctx, const render_config *cfg, char *err, size_t errlen);
 int render_frame(render_ctx *ctx, const snap_frame *frame, char *err, size_t errlen);
 const unsigned char *render_pixels(render_ctx *ctx, int *stride);
 void render_size(const render_ctx *ctx, int *width, int *height);
@@ -137,6 +144,6 @@ snap_frame *render_pipe_acquire(render_pipe *rp);
 int render_pipe_submit(render_pipe *rp, snap_frame *frame, const char *path);
 void render_pipe_abort(render_pipe *rp);
 void render_pipe_stats(render_pipe *rp, render_stats *st);
-int render_pipe_finish(render_pipe *rp, char *err, size_t errlen);
+int render_pipe_finish(render_pipe *rp, render_stats *st, char *err, size_t errlen);
 
 #endif

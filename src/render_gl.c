@@ -256,6 +256,18 @@ int render_end(render_ctx *ctx, char *err, size_t errlen) {
     return 0;
 }
 
+void render_pack_rgb(const render_ctx *ctx, unsigned char *dst) {
+    const unsigned char *s = ctx->buf;
+    size_t n = (size_t)ctx->w * (size_t)ctx->h;
+    for (size_t i = 0; i < n; i++) {
+        dst[0] = s[0];
+        dst[1] = s[1];
+        dst[2] = s[2];
+        dst += 3;
+        s += 4;
+    }
+}
+
 void render_readback(render_ctx *ctx) {
     if (ctx->rgb_valid) return;
     size_t need = (size_t)ctx->w * (size_t)ctx->h * 3;
@@ -265,16 +277,7 @@ void render_readback(render_ctx *ctx) {
         ctx->rgb = nb;
         ctx->rgb_cap = need;
     }
-    const unsigned char *s = ctx->buf;
-    unsigned char *d = ctx->rgb;
-    size_t n = (size_t)ctx->w * (size_t)ctx->h;
-    for (size_t i = 0; i < n; i++) {
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-        d += 3;
-        s += 4;
-    }
+    render_pack_rgb(ctx, ctx->rgb);
     ctx->rgb_valid = 1;
 }
 
@@ -282,6 +285,23 @@ const unsigned char *render_pixels(render_ctx *ctx, int *stride) {
     render_readback(ctx);
     if (stride) *stride = ctx->w * 3;
     return ctx->rgb_valid ? ctx->rgb : NULL;
+}
+
+int render_reconfigure(render_ctx *ctx, const render_config *cfg, char *err, size_t errlen) {
+    if (strcmp(cfg->font_path, ctx->cfg.font_path) || strcmp(cfg->shader_dir, ctx->cfg.shader_dir)) {
+        if (err && errlen)
+            snprintf(err, errlen, "render: font and shader folder need a new context "
+                                  "(render_destroy + render_create)");
+        return -1;
+    }
+    if (cfg->width < 16 || cfg->height < 16 || cfg->width > 8192 || cfg->height > 8192) {
+        if (err && errlen)
+            snprintf(err, errlen, "render: image size %dx%d outside 16..8192 pixels", cfg->width,
+                     cfg->height);
+        return -1;
+    }
+    ctx->cfg = *cfg;
+    return 0;
 }
 
 void render_size(const render_ctx *ctx, int *width, int *height) {

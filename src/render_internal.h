@@ -78,6 +78,8 @@ int render_begin(render_ctx *ctx, int w, int h, render_rgba bg, char *err, size_
 int render_end(render_ctx *ctx, char *err, size_t errlen);
 /* Read back into ctx->rgb (top-down RGB); render_pixels calls it. */
 void render_readback(render_ctx *ctx);
+/* Packs the current picture as top-down RGB into dst (w * h * 3 bytes). */
+void render_pack_rgb(const render_ctx *ctx, unsigned char *dst);
 
 render_rgba render_hex(unsigned rgb, float a);
 render_rgba render_mix(render_rgba a, render_rgba b, float t);
