@@ -122,9 +122,10 @@ static int fill_free(snap_panel *p) {
     p->walls[1] = (snap_wall){0.35f, 0, 0.6f, 0};
     p->n_walls = 2;
     double r = 0.02, s = 0.12;
-    p->disks[0] = (snap_disk){(float)(s * cos(a) + r * sin(a)),
-                              (float)((0.35 - s * cos(a)) * tan(a) + r * cos(a)), (float)r, -2.1f,
-                              -0.2f};
+    /* On the slope: s metres down from its top, lifted by r along the slope's normal. */
+    double top_y = 0.35 * tan(a);
+    double cx = s * cos(a) + r * sin(a), cy = top_y - s * sin(a) + r * cos(a);
+    p->disks[0] = (snap_disk){(float)cx, (float)cy, (float)r, -2.1f, -0.2f};
     p->disks[1] = (snap_disk){0.44f, 0.05f, 0.025f, 0.3f, 0.05f};
     p->disks[2] = (snap_disk){0.4885f, 0.058f, 0.025f, -0.4f, -0.05f};
     p->n_disks = 3;

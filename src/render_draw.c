@@ -18,22 +18,28 @@ static float *push(render_ctx *ctx, int kind) {
         a->data = nd;
         a->cap = nc;
     }
-    /* Extend the last command if it is the same kind with the same clip, else start one. */
-    render_cmd *last = ctx->n_cmds ? &ctx->cmds[ctx->n_cmds - 1] : NULL;
+    /* Extend the last command if it is the same kind with the same clip, else start one.
+     * Text has its own command list, replayed after all shapes: text is always on top, and
+     * a frame costs a few draw calls instead of one per label (llvmpipe's per-draw cost is
+     * a good part of a millisecond). */
+    int tl = kind == RENDER_KIND_TEXT;
+    render_cmd **cmds = tl ? &ctx->tcmds : &ctx->cmds;
+    int *ncmd = tl ? &ctx->n_tcmds : &ctx->n_cmds, *capc = tl ? &ctx->cap_tcmds : &ctx->cap_cmds;
+    render_cmd *last = *ncmd ? &(*cmds)[*ncmd - 1] : NULL;
     if (!last || last->kind != kind || last->clip != ctx->clip ||
         (ctx->clip && (last->cx != ctx->cx || last->cy != ctx->cy || last->cw != ctx->cw ||
                        last->ch != ctx->ch))) {
-        if (ctx->n_cmds == ctx->cap_cmds) {
-            int nc = ctx->cap_cmds ? 2 * ctx->cap_cmds : 64;
-            render_cmd *nb = realloc(ctx->cmds, (size_t)nc * sizeof *nb);
+        if (*ncmd == *capc) {
+            int nc = *capc ? 2 * *capc : 64;
+            render_cmd *nb = realloc(*cmds, (size_t)nc * sizeof *nb);
             if (!nb) {
                 ctx->oom = 1;
                 return NULL;
             }
-            ctx->cmds = nb;
-            ctx->cap_cmds = nc;
+            *cmds = nb;
+            *capc = nc;
         }
-        last = &ctx->cmds[ctx->n_cmds++];
+        last = &(*cmds)[(*ncmd)++];
         last->kind = kind;
         last->first = a->n;
         last->count = 0;

@@ -154,7 +154,7 @@ static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p
                 int kind = c->fn < 0 ? 2 : c->fn > mean ? 1 : 0;
                 if (kind != pass) continue;
                 float hw = base * (float)(fabs(c->fn) / mean);
-                if (kind == 2 && hw < 0.22f * v->r_mean) hw = 0.22f * v->r_mean; /* rare: keep visible */
+                if (kind == 2 && hw < 0.12f * v->r_mean) hw = 0.12f * v->r_mean; /* rare: keep visible */
                 if (kind == 2 && hw < 0.6f) hw = 0.6f;
                 if (hw > cap) hw = cap;
                 if (hw < 0.15f) hw = 0.15f;
@@ -391,6 +391,7 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
         a->mark_last = b->mark_last = 1;
         a->line_width = b->line_width = 2.2f;
     }
+    ev.legend = CHART_LEGEND_NONE; /* one legend (in the q chart) is enough */
     ev.refs[0] = (chart_ref){0, 0.0, "\xe2\x86\x91 compaction   \xe2\x86\x93 dilation", 0x888888, 1};
     ev.n_refs = 1;
     float gap = 0.3f * fp;

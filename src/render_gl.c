@@ -50,20 +50,11 @@ static int make_current(render_ctx *ctx, int w, int h, char *err, size_t errlen)
     return 0;
 }
 
-static void setup_vao(render_prog *p, int kind) {
+/* Instance data goes to a storage buffer the vertex shader reads by gl_VertexID / 6 (see
+ * shaders/seg.vert); a core profile still needs a vertex array object bound to draw. */
+static void setup_vao(render_prog *p) {
     glGenVertexArrays(1, &p->vao);
     glGenBuffers(1, &p->vbo);
-    glBindVertexArray(p->vao);
-    glBindBuffer(GL_ARRAY_BUFFER, p->vbo);
-    int nattr = prog_floats[kind] / 4;
-    GLsizei stride = (GLsizei)(prog_floats[kind] * sizeof(float));
-    for (int a = 0; a < nattr; a++) {
-        glEnableVertexAttribArray((GLuint)a);
-        glVertexAttribPointer((GLuint)a, 4, GL_FLOAT, GL_FALSE, stride,
-                              (const void *)(size_t)(a * 4 * sizeof(float)));
-        glVertexAttribDivisor((GLuint)a, 1);
-    }
-    glBindVertexArray(0);
 }
 
 render_ctx *render_create(const render_config *cfg, char *err, size_t errlen) {
@@ -122,7 +113,7 @@ render_ctx *render_create(const render_config *cfg, char *err, size_t errlen) {
         p->prog = render_shader_load(cfg->shader_dir, prog_names[k], err, errlen);
         if (!p->prog) goto fail;
         p->u_viewport = glGetUniformLocation(p->prog, "u_viewport");
-        setup_vao(p, k);
+        setup_vao(p);
     }
     int asz, y0, y1;
     const unsigned char *atlas = text_font_atlas(ctx->font, &asz, &y0, &y1);
@@ -165,6 +156,7 @@ void render_destroy(render_ctx *ctx) {
     text_font_close(ctx->font);
     for (int k = 0; k < RENDER_KIND_N; k++) free(ctx->arr[k].data);
     free(ctx->cmds);
+    free(ctx->tcmds);
     free(ctx->buf);
     free(ctx->rgb);
     free(ctx->scratch);
@@ -181,7 +173,7 @@ int render_begin(render_ctx *ctx, int w, int h, render_rgba bg, char *err, size_
     ctx->h = h;
     ctx->rgb_valid = 0;
     for (int k = 0; k < RENDER_KIND_N; k++) ctx->arr[k].n = 0;
-    ctx->n_cmds = 0;
+    ctx->n_cmds = ctx->n_tcmds = 0;
     ctx->clip = 0;
     ctx->oom = 0;
     glViewport(0, 0, w, h);
@@ -218,23 +210,23 @@ int render_end(render_ctx *ctx, char *err, size_t errlen) {
         glUniform2f(p->u_viewport, (float)ctx->w, (float)ctx->h);
         if (!a->n) continue;
         size_t bytes = (size_t)a->n * (size_t)a->floats * sizeof(float);
-        glBindBuffer(GL_ARRAY_BUFFER, p->vbo);
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, p->vbo);
         if (bytes > p->vbo_bytes) {
-            glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)bytes, a->data, GL_STREAM_DRAW);
+            glBufferData(GL_SHADER_STORAGE_BUFFER, (GLsizeiptr)bytes, a->data, GL_STREAM_DRAW);
             p->vbo_bytes = bytes;
         } else {
-            glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)p->vbo_bytes, NULL, GL_STREAM_DRAW);
-            glBufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)bytes, a->data);
+            glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, (GLsizeiptr)bytes, a->data);
         }
     }
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, ctx->atlas_tex);
     int cur = -1;
-    for (int i = 0; i < ctx->n_cmds; i++) {
-        const render_cmd *c = &ctx->cmds[i];
+    for (int i = 0; i < ctx->n_cmds + ctx->n_tcmds; i++) {
+        const render_cmd *c = i < ctx->n_cmds ? &ctx->cmds[i] : &ctx->tcmds[i - ctx->n_cmds];
         if (c->kind != cur) {
             glUseProgram(ctx->prog[c->kind].prog);
             glBindVertexArray(ctx->prog[c->kind].vao);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ctx->prog[c->kind].vbo);
             cur = c->kind;
         }
         if (c->clip) {
@@ -243,7 +235,7 @@ int render_end(render_ctx *ctx, char *err, size_t errlen) {
         } else {
             glDisable(GL_SCISSOR_TEST);
         }
-        glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, c->count, (GLuint)c->first);
+        glDrawArrays(GL_TRIANGLES, 6 * c->first, 6 * c->count);
     }
     glBindVertexArray(0);
     glDisable(GL_SCISSOR_TEST);

@@ -62,8 +62,8 @@ struct render_ctx {
     GLuint atlas_tex;
     text_font *font;
     render_array arr[RENDER_KIND_N];
-    render_cmd *cmds;
-    int n_cmds, cap_cmds;
+    render_cmd *cmds, *tcmds; /* shapes, then text (always on top) */
+    int n_cmds, cap_cmds, n_tcmds, cap_tcmds;
     int clip, cx, cy, cw, ch;
     int oom;
     /* scratch for the frame's plot and stats */

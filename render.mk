@@ -1,0 +1,46 @@
+# render.mk - the renderer's own targets, included at the end of the Makefile.
+#
+#   make snapshots              regenerate tests/golden/*.png after an intended change to the
+#                               pictures, and print per image what changed (max channel
+#                               difference, share of pixels that differ); review with git diff
+#   make movie FRAMES=DIR       DIR/frame_%05d.png -> DIR.mp4 (H.264, crf 20, veryfast);
+#                               installs ffmpeg from Debian first if it is missing
+#                               (FPS=30 frames per second, MOVIE=path.mp4 to choose the output)
+#   make bench-render           ms per frame (draw, read-back, encode) at 1280x720 for
+#                               4,000 and 40,000 disks (BENCH_DISKS="4000 40000")
+#   make test-render            the renderer's tests only
+
+RENDER_BENCH := $(BUILD)/tests/bench_render
+GOLDEN_TESTS := $(BUILD)/tests/test_render_snapshot
+
+.PHONY: bench-render test-render
+
+$(RENDER_BENCH): tests/bench_render.c $(LIBRENDER) $(LIBCORE) | $(BUILD)/tests
+	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(RENDER_CFLAGS) -Isrc -Itests $< -o $@ $(LDFLAGS) \
+	  $(LIBRENDER) $(LIBCORE) $(RENDER_LIBS) $(CORE_LIBS)
+
+BENCH_DISKS ?= 4000 40000
+bench-render: $(RENDER_BENCH)
+	@$(RENDER_BENCH) $(BENCH_DISKS)
+
+test-render: $(TEST_RENDER_BIN)
+	@tools/run_tests.sh $(TEST_RENDER_BIN)
+
+# The snapshot test compares with the golden images; with REGOLITH_UPDATE_GOLDEN=1 it
+# rewrites those that changed and reports the difference instead of failing.
+snapshots: $(GOLDEN_TESTS)
+	@mkdir -p tests/golden
+	@REGOLITH_UPDATE_GOLDEN=1 $(GOLDEN_TESTS)
+
+FPS ?= 30
+movie:
+	@test -n "$(FRAMES)" || { echo "usage: make movie FRAMES=frames/earth_vs_moon" >&2; exit 2; }
+	@test -d "$(FRAMES)" || { echo "movie: no folder '$(FRAMES)' (run the scene first)" >&2; exit 1; }
+	@tools/deps.sh movie
+	@first=$$(ls "$(FRAMES)" | sed -n 's/^frame_\([0-9]\{5\}\)\.png$$/\1/p' | sort | head -n 1); \
+	test -n "$$first" || { echo "movie: no frame_NNNNN.png in '$(FRAMES)'" >&2; exit 1; }; \
+	out="$(if $(MOVIE),$(MOVIE),$(patsubst %/,%,$(FRAMES)).mp4)"; \
+	ffmpeg -y -loglevel error -framerate $(FPS) -start_number $$(expr $$first + 0) \
+	  -i "$(FRAMES)/frame_%05d.png" -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p \
+	  -vf "pad=ceil(iw/2)*2:ceil(ih/2)*2" -movflags +faststart "$$out" && \
+	echo "movie: wrote $$out ($$(ls "$(FRAMES)" | grep -c '^frame_[0-9]*\.png$$') frames at $(FPS) fps)"
