@@ -189,41 +189,87 @@ static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p
     render_rect_stroke(ctx, X0, Y0, X1, Y1, bw, f->n_panels > 1 ? v->colour : render_hex(0x999999, 1));
 }
 
-/* Two label lines above a panel; returns nothing, fits the text into width w. */
-static void draw_panel_labels(render_ctx *ctx, const snap_frame *f, const snap_panel *p,
-                              const panel_view *v, float x, float y, float w, float fp) {
-    char l1[256], l2[256], s3[32];
-    const char *name = p->env_name[0] ? p->env_name : "world";
-    snprintf(l1, sizeof l1, "g = %.2f m/s\xc2\xb2  \xc2\xb7  van der Waals %s", p->gravity,
+/* The label block above a panel: the environment's name, gravity and van der Waals, and the
+ * state (confining stress, axial strain, mobilised friction angle; time and step for free
+ * scenes). Three forms, the first that fits at >= 85 % of the text size: long on two lines,
+ * short on two lines, short on three lines (which always fits, scaled if need be). */
+typedef struct {
+    const char *name;
+    char env[2][128];   /* long, short */
+    char state[2][192]; /* long, short */
+} label_text;
+
+static void label_texts(const snap_frame *f, const snap_panel *p, label_text *t) {
+    char s3[32];
+    t->name = p->env_name[0] ? p->env_name : "world";
+    snprintf(t->env[0], sizeof t->env[0], "g = %.2f m/s\xc2\xb2  \xc2\xb7  van der Waals %s",
+             p->gravity, p->vdw_on ? "on" : "off");
+    snprintf(t->env[1], sizeof t->env[1], "g = %.2f m/s\xc2\xb2, vdW %s", p->gravity,
              p->vdw_on ? "on" : "off");
     if (is_biaxial(f, p)) {
         fmt_stress(s3, sizeof s3, p->sigma3);
-        snprintf(l2, sizeof l2,
+        snprintf(t->state[0], sizeof t->state[0],
                  "\xcf\x83_{3} = %s   \xce\xb5_{a} = %.2f %%   \xcf\x86_{mob} = %.1f\xc2\xb0", s3,
                  100.0 * p->axial_strain, p->phi_mobilized_deg);
+        snprintf(t->state[1], sizeof t->state[1],
+                 "\xcf\x83_{3} %s  \xce\xb5_{a} %.2f %%  \xcf\x86 %.1f\xc2\xb0", s3,
+                 100.0 * p->axial_strain, p->phi_mobilized_deg);
     } else {
-        snprintf(l2, sizeof l2, "t = %.4g s   step %ld   %d grains", p->time, p->step,
-                 p->n_disks);
+        snprintf(t->state[0], sizeof t->state[0], "t = %.4g s   step %ld   %d grains", p->time,
+                 p->step, p->n_disks);
+        snprintf(t->state[1], sizeof t->state[1], "t = %.3g s  %d grains", p->time, p->n_disks);
     }
-    float np = 1.1f * fp;
-    float nw = render_text_width(ctx, np, name);
-    float gap = 0.6f * fp;
-    float l1w = render_text_width(ctx, fp, l1);
-    float scale = 1;
-    if (nw + gap + l1w > w) scale = w / (nw + gap + l1w);
-    if (scale < 0.6f) scale = 0.6f;
+}
+
+/* Widest line of a form at text size px. */
+static float label_width(render_ctx *ctx, const label_text *t, int form, float px) {
+    int sh = form > 0;
+    float nw = render_text_width(ctx, 1.1f * px, t->name), gap = 0.6f * px;
+    float ew = render_text_width(ctx, px, t->env[sh]), sw = render_text_width(ctx, px, t->state[sh]);
+    float l1 = form == 2 ? fmaxf(nw, ew) : nw + gap + ew;
+    return fmaxf(l1, sw);
+}
+
+/* Scale (<= 1) at which every line of a form fits width w. Glyph advances are whole pixels
+ * at each size, so the width is measured again at the integer size actually used. */
+static float label_scale(render_ctx *ctx, const label_text *t, int form, float w, float fp) {
+    float full = label_width(ctx, t, form, fp);
+    if (full <= w) return 1;
+    float px = floorf(fp * w / full);
+    while (px > 5 && label_width(ctx, t, form, px) > w) px -= 1;
+    return px / fp;
+}
+
+static int label_form(render_ctx *ctx, const label_text *t, float w, float fp, int max_form) {
+    for (int form = 0; form < max_form; form++)
+        if (label_scale(ctx, t, form, w, fp) >= 0.85f) return form;
+    return max_form;
+}
+
+static void draw_panel_labels(render_ctx *ctx, const label_text *t, int form, const panel_view *v,
+                              float x, float y, float w, float fp) {
+    float sc = label_scale(ctx, t, form, w, fp);
+    float px = fp * sc;
+    if (px < 5) px = 5;
+    int sh = form > 0;
     float asc, desc;
-    render_text_metrics(ctx, fp, &asc, &desc);
+    render_text_metrics(ctx, px, &asc, &desc);
     float line = (asc + desc) * 1.05f;
-    float tx = x;
-    float total = (nw + gap + l1w) * scale;
-    if (total < w) tx = x + 0.5f * (w - total);
     render_rgba name_c = render_mix(v->colour, render_hex(0, 1), 0.15f);
-    render_text(ctx, tx, y + asc, np * scale, 0, 0, 0, name_c, name);
-    render_text(ctx, tx + (nw + gap) * scale, y + asc, fp * scale, 0, 0, 0, render_hex(SOFT_INK, 1),
-                l1);
-    float p2 = fmt_px(fp, 0.6f * fp, w, ctx, l2);
-    render_text(ctx, x + 0.5f * w, y + line + asc, p2, 1, 0, 0, render_hex(INK, 1), l2);
+    render_rgba soft = render_hex(SOFT_INK, 1), ink = render_hex(INK, 1);
+    float cx = x + 0.5f * w;
+    if (form < 2) {
+        float nw = render_text_width(ctx, 1.1f * px, t->name), gap = 0.6f * px;
+        float ew = render_text_width(ctx, px, t->env[sh]);
+        float tx = cx - 0.5f * (nw + gap + ew);
+        render_text(ctx, tx, y + asc, 1.1f * px, 0, 0, 0, name_c, t->name);
+        render_text(ctx, tx + nw + gap, y + asc, px, 0, 0, 0, soft, t->env[sh]);
+        render_text(ctx, cx, y + line + asc, px, 1, 0, 0, ink, t->state[sh]);
+    } else {
+        render_text(ctx, cx, y + asc, 1.1f * px, 1, 0, 0, name_c, t->name);
+        render_text(ctx, cx, y + line + asc, px, 1, 0, 0, soft, t->env[1]);
+        render_text(ctx, cx, y + 2 * line + asc, px, 1, 0, 0, ink, t->state[1]);
+    }
 }
 
 /* ---- legend and colour bar ---- */
@@ -357,6 +403,8 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     chart_desc_init(&ev);
     q.y.label = "deviator stress q (kPa)";
     q.y.from_zero = 1;
+    /* q rises to a plateau in the upper half: the lower right stays free all test long. */
+    q.legend = CHART_LEGEND_LOWER_RIGHT;
     ev.y.label = "volumetric strain \xce\xb5_{v} (%)";
     ev.y.from_zero = 1;
     ev.x.label = q.x.label = "axial strain \xce\xb5_{a} (%)";
@@ -465,58 +513,82 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
     if (want_bar) side_w = fmaxf(side_w, 14.0f * sp);
     if (side_w > 0.5f * W) side_w = 0.5f * W;
 
-    /* World panels: one scale for all, the largest that fits every panel's window. */
-    float label_h = (L & RENDER_LAYER_LABELS) ? 2.0f * line + 0.3f * fp : 0;
-    float wx0 = m, wx1 = W - m - (side_w > 0 ? side_w + m : 0);
-    float wy0 = top + label_h, wy1 = H - m;
+    /* World panels: one scale for all, the largest that fits every panel's window. The
+     * label block above them takes two lines, or three if a label does not fit (second pass). */
     int n = f->n_panels;
+    float wx0 = m, wx1 = W - m - (side_w > 0 ? side_w + m : 0);
     float gap = 1.2f * fp;
-    float cw = (wx1 - wx0 - gap * (n - 1)) / n, chh = wy1 - wy0;
+    float cw = (wx1 - wx0 - gap * (n - 1)) / n;
     panel_view views[SNAP_MAX_PANELS];
-    double s = INFINITY;
-    for (int i = 0; i < n; i++) {
-        panel_view *v = &views[i];
-        world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
-        double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
-        if (si < s) s = si;
-        v->colour = panel_colour(&f->panel[i], i);
-    }
-    if (!(s > 0) || cw < 4 || chh < 4) {
-        if (err && errlen) snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
-        return -1;
-    }
-    float maxph = 0, totw = 0;
-    for (int i = 0; i < n; i++) {
-        views[i].pw = (float)((views[i].x1 - views[i].x0) * s);
-        views[i].ph = (float)((views[i].y1 - views[i].y0) * s);
-        maxph = fmaxf(maxph, views[i].ph);
-        totw += views[i].pw;
-    }
-    /* Centre the group of panels in the world area, spreading spare width into the gaps. */
-    float spare = (wx1 - wx0) - totw - gap * (n - 1);
-    float g2 = gap + (n > 1 ? fminf(spare / (n + 1), 3 * fp) : 0);
-    float start = wx0 + 0.5f * ((wx1 - wx0) - totw - g2 * (n - 1));
-    float cx = start;
-    float oy = wy0 + 0.5f * (chh - maxph);
-    for (int i = 0; i < n; i++) {
-        panel_view *v = &views[i];
-        v->s = s;
-        v->ox = cx;
-        v->oy = oy + (maxph - v->ph);
-        cx += v->pw + g2;
-        double rs = 0;
-        const snap_panel *p = &f->panel[i];
-        for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
-        v->r_mean = p->n_disks ? (float)(rs / p->n_disks * s) : 3.0f;
+    label_text lt[SNAP_MAX_PANELS];
+    int form[SNAP_MAX_PANELS] = {0};
+    float lx[SNAP_MAX_PANELS], lw[SNAP_MAX_PANELS];
+    float label_h = 0;
+    for (int i = 0; i < n; i++) label_texts(f, &f->panel[i], &lt[i]);
+    for (int pass = 0; pass < 2; pass++) {
+        int lines = pass == 0 ? 2 : 3;
+        label_h = (L & RENDER_LAYER_LABELS) ? lines * line + 0.3f * fp : 0;
+        float wy0 = top + label_h, wy1 = H - m;
+        float chh = wy1 - wy0;
+        double s = INFINITY;
+        for (int i = 0; i < n; i++) {
+            panel_view *v = &views[i];
+            world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
+            double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
+            if (si < s) s = si;
+            v->colour = panel_colour(&f->panel[i], i);
+        }
+        if (!(s > 0) || cw < 4 || chh < 4) {
+            if (err && errlen)
+                snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
+            return -1;
+        }
+        float maxph = 0, totw = 0;
+        for (int i = 0; i < n; i++) {
+            views[i].pw = (float)((views[i].x1 - views[i].x0) * s);
+            views[i].ph = (float)((views[i].y1 - views[i].y0) * s);
+            maxph = fmaxf(maxph, views[i].ph);
+            totw += views[i].pw;
+        }
+        /* Centre the group of panels in the world area, spreading spare width into the gaps. */
+        float spare = (wx1 - wx0) - totw - gap * (n - 1);
+        float g2 = gap + (n > 1 ? fminf(spare / (n + 1), 3 * fp) : 0);
+        float start = wx0 + 0.5f * ((wx1 - wx0) - totw - g2 * (n - 1));
+        float cx = start;
+        float oy = wy0 + 0.5f * (chh - maxph);
+        for (int i = 0; i < n; i++) {
+            panel_view *v = &views[i];
+            v->s = s;
+            v->ox = cx;
+            v->oy = oy + (maxph - v->ph);
+            cx += v->pw + g2;
+            double rs = 0;
+            const snap_panel *p = &f->panel[i];
+            for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
+            v->r_mean = p->n_disks ? (float)(rs / p->n_disks * s) : 3.0f;
+        }
+        /* Each label may use its panel's share of the width (up to the middle of the gaps),
+         * kept inside the world area. */
+        int need3 = 0;
+        for (int i = 0; i < n; i++) {
+            float left = i == 0 ? wx0 : views[i].ox - 0.5f * g2 + 0.6f * fp;
+            float right = i == n - 1 ? wx1 : views[i].ox + views[i].pw + 0.5f * g2 - 0.6f * fp;
+            float c = views[i].ox + 0.5f * views[i].pw;
+            float half = fminf(c - left, right - c);
+            if (half < 0.5f * views[i].pw) half = 0.5f * views[i].pw;
+            lw[i] = 2 * half;
+            lx[i] = c - half;
+            form[i] = label_form(ctx, &lt[i], lw[i], fp, pass == 0 ? 1 : 2);
+            if (pass == 0 && form[i] == 1 && label_scale(ctx, &lt[i], 1, lw[i], fp) < 0.85f)
+                need3 = 1;
+        }
+        if (!need3 || !(L & RENDER_LAYER_LABELS)) break;
     }
     for (int i = 0; i < n; i++) {
         draw_panel(ctx, f, &f->panel[i], &views[i]);
-        if (L & RENDER_LAYER_LABELS) {
-            /* Labels may use the panel's share of the width, not only its drawn width. */
-            float lw = fmaxf(views[i].pw, fminf(cw, views[i].pw + g2 - 0.5f * fp));
-            float lx = views[i].ox + 0.5f * views[i].pw - 0.5f * lw;
-            draw_panel_labels(ctx, f, &f->panel[i], &views[i], lx, views[i].oy - label_h, lw, fp);
-        }
+        if (L & RENDER_LAYER_LABELS)
+            draw_panel_labels(ctx, &lt[i], form[i], &views[i], lx[i], views[i].oy - label_h, lw[i],
+                              fp);
     }
 
     /* Side column: plot, legend, colour bar. */
@@ -538,9 +610,9 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
             /* No plot: legend and colour bar sit at the top of the column. */
         }
         if (n_leg) {
-            float lx = sx + m;
+            float legx = sx + m;
             float r_demo = 0.55f * sp;
-            draw_legend(ctx, &it, lx + 0.2f * fp, sy + 0.5f * fp, side_w - 2 * m, sp, r_demo);
+            draw_legend(ctx, &it, legx + 0.2f * fp, sy + 0.5f * fp, side_w - 2 * m, sp, r_demo);
             sy += leg_h;
         }
         if (want_bar) draw_colourbar(ctx, sx + 1.2f * m, sy + 0.3f * fp, side_w - 2.4f * m, sp);
