@@ -113,9 +113,14 @@ void chart_tick_label(double v, int log, double step, char *buf, size_t n) {
             return;
         }
     } else {
+        /* As many decimals as the step needs (0.25 -> 2), the same for every tick. */
         int dec = 0;
-        if (step > 0 && step < 1) dec = (int)ceil(-log10(step) - 1e-9);
-        if (dec > 6) dec = 6;
+        if (step > 0)
+            while (dec < 6) {
+                double sc = step * pow(10.0, dec);
+                if (fabs(sc - round(sc)) <= 1e-6 * sc) break;
+                dec++;
+            }
         if (fabs(v) >= 1e6 || (step > 0 && step < 1e-6))
             snprintf(tmp, sizeof tmp, "%g", v);
         else
