@@ -9,11 +9,12 @@
 #   make bench-render           ms per frame (draw, read-back, encode) at 1280x720 for
 #                               4,000 and 40,000 disks (BENCH_DISKS="4000 40000")
 #   make test-render            the renderer's tests only
+#   make valgrind-render        the same under valgrind (Mesa's own leaks suppressed)
 
 RENDER_BENCH := $(BUILD)/tests/bench_render
 GOLDEN_TESTS := $(BUILD)/tests/test_render_snapshot
 
-.PHONY: bench-render test-render
+.PHONY: bench-render test-render valgrind-render
 
 $(RENDER_BENCH): tests/bench_render.c $(LIBRENDER) $(LIBCORE) | $(BUILD)/tests
 	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(RENDER_CFLAGS) -Isrc -Itests $< -o $@ $(LDFLAGS) \
@@ -44,3 +45,19 @@ movie:
 	  -i "$(FRAMES)/frame_%05d.png" -c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p \
 	  -vf "pad=ceil(iw/2)*2:ceil(ih/2)*2" -movflags +faststart "$$out" && \
 	echo "movie: wrote $$out ($$(ls "$(FRAMES)" | grep -c '^frame_[0-9]*\.png$$') frames at $(FPS) fps)"
+
+# The renderer's tests under valgrind. Mesa leaks a little per context from
+# OSMesaCreateContextAttribs and the framebuffers OSMesaMakeCurrent hangs off it (FACTS.md);
+# those are suppressed, anything else fails.
+VALGRIND_SUPP := $(BUILD)/osmesa.supp
+valgrind-render: $(TEST_RENDER_BIN)
+	@printf '%s\n' '{' ' osmesa_leak_create' ' Memcheck:Leak' ' match-leak-kinds: definite,indirect' \
+	  ' fun:*alloc' ' ...' ' fun:OSMesaCreateContext*' '}' '{' ' osmesa_leak_makecurrent' \
+	  ' Memcheck:Leak' ' match-leak-kinds: indirect' ' fun:*alloc' ' ...' ' fun:OSMesaMakeCurrent' '}' \
+	  > $(VALGRIND_SUPP)
+	@for t in $(TEST_RENDER_BIN); do \
+	  echo "valgrind $$t"; \
+	  LP_NUM_THREADS=1 valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	    --error-exitcode=9 --suppressions=$(VALGRIND_SUPP) $$t > $(BUILD)/valgrind.log 2>&1 \
+	    || { cat $(BUILD)/valgrind.log; exit 1; }; \
+	done; echo "valgrind-render: no errors, no leaks"

@@ -97,6 +97,9 @@ static void test_not_a_font(void **state) {
     trt_rmtree(dir);
 }
 
+/* argv[0], to run this program again as test_no_gl_context's child. */
+static const char *self_path = "build/tests/test_render_errors";
+
 /* The child's half of test_no_gl_context: a fresh process (Mesa reads its overrides once). */
 static int no_gl_child(int fd) {
     char err[512] = "";
@@ -121,7 +124,7 @@ static void test_no_gl_context(void **state) {
         setenv("MESA_GL_VERSION_OVERRIDE", "3.0", 1);
         char fd[16];
         snprintf(fd, sizeof fd, "%d", fds[1]);
-        execl("/proc/self/exe", "test_render_errors", "--no-gl-child", fd, (char *)NULL);
+        execl(self_path, self_path, "--no-gl-child", fd, (char *)NULL);
         _exit(4);
     }
     close(fds[1]);
@@ -241,6 +244,7 @@ static void test_png_roundtrip(void **state) {
 
 int main(int argc, char **argv) {
     if (argc == 3 && !strcmp(argv[1], "--no-gl-child")) return no_gl_child(atoi(argv[2]));
+    if (argc > 0 && strchr(argv[0], '/')) self_path = argv[0];
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shader_compile_error),
         cmocka_unit_test(test_missing_shader),
