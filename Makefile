@@ -1,0 +1,126 @@
+# regolith - 2D DEM of lunar and terrestrial soil, with an offscreen renderer.
+#
+#   make demo    install what is missing, build, run the default scene (frames + curves)
+#   make test    install what is missing, build, run the whole cmocka suite
+#   make bench   speed benchmarks (particle-steps per second; peers when installed)
+#   make asan    the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#
+# Layout: src/ holds flat modules, one concern per file, one prefix per module.
+#   Core (no graphics): law_* (contact laws), dem_* (world, broad phase, step), bx_* (biaxial
+#   protocol), scene_* (scene files), io_* (atomic output), snap.c (frame snapshots).
+#   Renderer (OSMesa, libpng, FreeType): render_*, png_*, text_*, chart_*.
+#   Program: app_*.c.
+# tests/test_*.c are cmocka programs; tests/test_render_* link the renderer, all others link
+# the core alone, which is how we know the physics builds and runs without GL.
+
+CC      ?= cc
+BUILD   ?= build
+# Why these flags:
+#   -O2                  fast, and no value-changing optimisations
+#   -ffp-contract=off    no fused multiply-add: results are the same whether or not the
+#                        compiler vectorises a loop, so output is byte-identical run to run
+#   -fno-math-errno      lets sqrt inline to one instruction (errno is never read)
+#   -fopenmp             threads for the force loop and for Earth/Moon side by side
+#   -Werror              warnings are bugs here (the flags below are strict); messages
+#                        are cut to their buffers on purpose, so -Wno-format-truncation
+OPT     ?= -O2
+CFLAGS  ?= $(OPT) -g
+CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
+           -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter -Wno-format-truncation \
+           -Werror -ffp-contract=off -fno-math-errno -fopenmp -pthread -MMD -MP
+LDFLAGS += -fopenmp -pthread
+
+PKG_CORE   := inih libcjson
+PKG_RENDER := osmesa libpng freetype2
+PKG_TEST   := cmocka
+
+pc_cflags = $(shell pkg-config --cflags $(1) 2>/dev/null)
+pc_libs   = $(shell pkg-config --libs $(1) 2>/dev/null)
+
+CORE_CFLAGS   = $(call pc_cflags,$(PKG_CORE))
+CORE_LIBS     = $(call pc_libs,$(PKG_CORE)) -lm
+# FACTS.md: libOSMesa exports the GL entry points itself; link it alone (never with -lGL).
+RENDER_CFLAGS = $(call pc_cflags,$(PKG_RENDER)) -DGL_GLEXT_PROTOTYPES
+RENDER_LIBS   = $(call pc_libs,$(PKG_RENDER))
+TEST_CFLAGS   = $(call pc_cflags,$(PKG_TEST))
+TEST_LIBS     = $(call pc_libs,$(PKG_TEST))
+
+ALL_SRC    := $(wildcard src/*.c)
+RENDER_SRC := $(filter src/render_% src/png_% src/text_% src/chart_%,$(ALL_SRC))
+APP_SRC    := $(filter src/app_%,$(ALL_SRC))
+CORE_SRC   := $(filter-out $(RENDER_SRC) $(APP_SRC),$(ALL_SRC))
+
+CORE_OBJ   := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(CORE_SRC))
+RENDER_OBJ := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(RENDER_SRC))
+APP_OBJ    := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(APP_SRC))
+
+TEST_SRC        := $(wildcard tests/test_*.c)
+TEST_RENDER_SRC := $(filter tests/test_render%,$(TEST_SRC))
+TEST_CORE_SRC   := $(filter-out $(TEST_RENDER_SRC),$(TEST_SRC))
+TEST_CORE_BIN   := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_CORE_SRC))
+TEST_RENDER_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_RENDER_SRC))
+
+LIBCORE   := $(BUILD)/libregolith_core.a
+LIBRENDER := $(BUILD)/libregolith_render.a
+
+.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper
+.DEFAULT_GOAL := all
+
+all: regolith
+
+deps:
+	@tools/deps.sh
+
+$(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
+	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(if $(filter $<,$(RENDER_SRC) $(APP_SRC)),$(RENDER_CFLAGS)) -c $< -o $@
+
+$(BUILD)/obj $(BUILD)/tests:
+	@mkdir -p $@
+
+$(LIBCORE): $(CORE_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(LIBRENDER): $(RENDER_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+regolith: $(APP_OBJ) $(LIBRENDER) $(LIBCORE)
+	$(CC) $(LDFLAGS) -o $@ $(APP_OBJ) $(LIBRENDER) $(LIBCORE) $(RENDER_LIBS) $(CORE_LIBS)
+
+# Core tests: the core library only (no GL, no PNG, no FreeType).
+$(BUILD)/tests/%: tests/%.c tests/test_util.h $(LIBCORE) | $(BUILD)/tests
+	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(TEST_CFLAGS) -Isrc -Itests $(if $(filter $<,$(TEST_RENDER_SRC)),$(RENDER_CFLAGS)) \
+	  $< -o $@ $(LDFLAGS) $(if $(filter $<,$(TEST_RENDER_SRC)),$(LIBRENDER)) $(LIBCORE) \
+	  $(TEST_LIBS) $(if $(filter $<,$(TEST_RENDER_SRC)),$(RENDER_LIBS)) $(CORE_LIBS)
+
+$(TEST_RENDER_BIN): $(LIBRENDER)
+
+demo: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith run scenes/earth_vs_moon.scene
+
+# The whole suite. tools/run_tests.sh runs every test binary (two at a time on two cores),
+# prints each one's cmocka report and a summary, and fails if any test fails.
+test: deps
+	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
+	@tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
+
+test-core: $(TEST_CORE_BIN)
+	@tools/run_tests.sh $(TEST_CORE_BIN)
+
+bench: deps
+	@$(MAKE) --no-print-directory regolith
+	@tools/bench.sh
+
+asan:
+	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+	  LDFLAGS="-fsanitize=address,undefined" test-core
+
+clean:
+	rm -rf $(BUILD) build-asan regolith
+
+-include $(wildcard $(BUILD)/obj/*.d $(BUILD)/tests/*.d)
+
+# Renderer targets (snapshots, movie) live beside the renderer.
+-include render.mk

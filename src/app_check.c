@@ -1,0 +1,131 @@
+/* app_check.c - `regolith check SCENE`: validate and print what the scene implies, without
+ * running it: particles and masses, the critical and chosen time step (and which mode binds),
+ * the van der Waals force Fv0 of a typical contact, each test's inertial number, the steps
+ * to expect, and a time estimate from a short timing of this machine on such grains. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "app.h"
+#include "app_progress.h"
+#include "bx_test.h"
+#include "dem_rng.h"
+#include "dem_timestep.h"
+#include "scene_build.h"
+
+/* Particle-steps per second of one core on a dense packing of these grains (0.3 s). */
+static double measure_rate(const scene *s) {
+    const int side = 40, n = side * side;
+    dem_world *w = dem_world_create(n);
+    if (!w) return 0;
+    scene_material(s, &w->mat);
+    scene_env(s, &w->env);
+    w->env.gx = w->env.gy = 0;
+    w->mat.local_damping = 0.7;
+    dem_rng g;
+    dem_rng_seed(&g, 7);
+    const double r = s->type == SCENE_BIAXIAL ? 0.5 * (s->radius_min + s->radius_max) : 1e-3;
+    for (int i = 0; i < n; i++) {
+        /* a triangular lattice, slightly compressed: six contacts per disk, more than a real
+         * packing's four or so, so the estimate errs on the long side */
+        int ix = i % side, iy = i / side;
+        double jitter = 1e-3 * r * (dem_rng_uniform(&g) - 0.5);
+        dem_world_add(w, (ix + 0.5 * (iy % 2)) * 1.998 * r + jitter, iy * 1.998 * r * 0.8660254037844386, r, 0, 0, 0);
+    }
+    dem_world_prepare(w);
+    dem_timestep_info ti;
+    dem_timestep_estimate(w, s->coordination, 0, 0, &ti);
+    w->dt = 0.2 * ti.dt_crit;
+    double t0 = app_now();
+    long k = 0;
+    while (app_now() - t0 < 0.3 && k < 20000) {
+        for (int j = 0; j < 50; j++) dem_world_step(w);
+        k += 50;
+    }
+    double rate = k * (double)n / (app_now() - t0);
+    dem_world_destroy(w);
+    return rate;
+}
+
+int app_check(const app_options *o, const scene *s) {
+    char err[1024];
+    printf("%s: valid %s scene '%s', environment %s (gravity %g %g m/s^2, van der Waals %s)\n", s->path,
+           s->type == SCENE_BIAXIAL ? "biaxial" : "free", s->name, s->preset, s->gravity[0], s->gravity[1],
+           s->vdw ? "on" : "off");
+    double rate = measure_rate(s);
+    if (s->type == SCENE_BIAXIAL) {
+        bx_config c;
+        scene_bx_config(s, 0, o->unsafe, &c);
+        double dtc, dt, fv0, kv;
+        const char *bind;
+        if (bx_estimate(&c, &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s: %s\n", s->path, err);
+            return 1;
+        }
+        const double rmean = 0.5 * (s->radius_min + s->radius_max);
+        /* Mean disk area for radii uniform in [a, b]: pi (a^2 + ab + b^2) / 3. */
+        const double a = s->radius_min, b = s->radius_max;
+        const double mean_area = M_PI * (a * a + a * b + b * b) / 3.0;
+        printf("  particles       %d disks, radius %g to %g m (uniform), density %g kg/m^3\n", s->particles,
+               a, b, s->density);
+        printf("  masses          %.4g to %.4g kg/m (mean %.4g), sample %.4g kg/m, solid area %.4g m^2\n",
+               s->density * M_PI * a * a, s->density * M_PI * b * b, s->density * mean_area,
+               s->density * mean_area * s->particles, mean_area * s->particles);
+        printf("  sample          void ratio %.4f, about %.4g x %.4g m (aspect %g)\n", s->void_ratio,
+               sqrt(mean_area * s->particles * (1 + s->void_ratio) / s->aspect),
+               s->aspect * sqrt(mean_area * s->particles * (1 + s->void_ratio) / s->aspect), s->aspect);
+        printf("  time step       critical %.4g s (%s binds", dtc, bind);
+        if (kv > 0) printf("; van der Waals tail stiffness %.3g N/m per m vs kn %.3g", kv, s->kn);
+        printf("), chosen %.4g s = %.2f x critical\n", dt, s->dt_safety);
+        if (s->vdw)
+            printf("  van der Waals   Fv0 = A B / (6 pi D^3) = %.4g N/m for two disks of radius %.3g m "
+                   "(A = %g J, D = %g m, beta = %g)\n", fv0, rmean, s->hamaker, s->micro_separation, s->beta);
+        else
+            printf("  van der Waals   off\n");
+        double total_steps = 0;
+        for (int t = 0; t < s->n_confining; t++) {
+            double I = s->strain_rate * 2 * rmean * sqrt(s->density / s->confining[t]);
+            double shear = s->max_axial_strain / (s->strain_rate * dt);
+            total_steps += shear + 130000.0;
+            printf("  test %-2d         sigma3 = %g Pa: inertial number %.3g (%s), %.3g shear steps\n", t,
+                   s->confining[t], I, I < 1e-3 ? "quasi-static" : I < 1e-2 ? "above 1e-3: not quasi-static" : "above 1e-2: far too fast",
+                   shear);
+        }
+        double secs = rate > 0 ? total_steps * s->particles / rate : 0;
+        printf("  expected        %.3g steps in all (about 1.3e5 of them preparing each sample)\n", total_steps);
+        printf("  estimate        %.0f s on one core at %.3g particle-steps/s measured now; the tests run "
+               "one per core\n", secs, rate);
+    } else {
+        scene_particles p;
+        if (scene_particles_load(s->particles_file, &p, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            return 1;
+        }
+        dem_timestep_info ti;
+        dem_world *w = scene_free_world(s, &p, o->unsafe, &ti, err, sizeof err);
+        if (!w) {
+            scene_particles_free(&p);
+            fprintf(stderr, "regolith: %s\n", err);
+            return 1;
+        }
+        double mmin = INFINITY, mmax = 0, mt = 0;
+        for (int i = 0; i < w->n; i++) {
+            double m = 1.0 / w->b[i].inv_m;
+            mmin = fmin(mmin, m);
+            mmax = fmax(mmax, m);
+            mt += m;
+        }
+        printf("  particles       %d from %s, %d walls\n", p.n, s->particles_file, s->n_walls);
+        printf("  masses          %.4g to %.4g kg/m, total %.4g kg/m\n", mmin, mmax, mt);
+        printf("  time step       critical %.4g s (%s binds), chosen %.4g s = %.2f x critical\n", ti.dt_crit,
+               ti.binding, w->dt, s->dt_safety);
+        if (s->vdw) printf("  van der Waals   Fv0 = %.4g N/m for a typical contact\n", ti.fv0_typical);
+        long steps = (long)ceil(s->duration / w->dt);
+        printf("  expected        %ld steps for %g s\n", steps, s->duration);
+        printf("  estimate        %.2f s at %.3g particle-steps/s measured now\n",
+               rate > 0 ? steps * (double)p.n / rate : 0, rate);
+        dem_world_destroy(w);
+        scene_particles_free(&p);
+    }
+    return 0;
+}

@@ -1,0 +1,27 @@
+/* app_frames.h - frames while a scene runs: the bridge from the simulation to the renderer's
+ * pipeline (render.h). Biaxial scenes render one frame per fixed increment of axial strain,
+ * all tests of the scene side by side (at most two); free scenes one per time interval. */
+#ifndef APP_FRAMES_H
+#define APP_FRAMES_H
+
+#include "app.h"
+#include "bx_test.h"
+#include "dem_world.h"
+
+typedef struct app_frames app_frames;
+
+/* Does this scene ask for frames (a [render] section)? */
+int app_frames_wanted(const scene *s);
+/* Create the pipeline for n_panels simulated worlds. NULL with err on failure (bad [render]
+ * keys named by file and line, no GL context, missing shader or font, unwritable folder). */
+app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
+                              char *err, size_t errlen);
+/* Called by each biaxial test's observer; renders when every panel has passed the next
+ * strain mark. Returns non-zero on a rendering error (the run then stops). */
+int app_frames_biaxial(app_frames *f, int panel, const bx_state *st);
+/* Called every step of a free scene; renders at each time interval. */
+int app_frames_free(app_frames *f, const dem_world *w, long total_steps);
+/* Wait for the frames in flight, free everything. Returns 0 or -1 with err. */
+int app_frames_finish(app_frames *f, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,304 @@
+/* app_run.c - `regolith run`: biaxial scenes (every confining stress, one test per core)
+ * and free scenes, their outputs, progress and frames. */
+#include <errno.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "app_frames.h"
+#include "app_progress.h"
+#include "bx_strength.h"
+#include "bx_test.h"
+#include "dem_timestep.h"
+#include "io_atomic.h"
+#include "io_results.h"
+#include "scene_build.h"
+
+volatile sig_atomic_t app_interrupted = 0;
+
+void app_out_dir(const app_options *o, const scene *s, char *buf, size_t n) {
+    if (o->out_dir)
+        snprintf(buf, n, "%s", o->out_dir);
+    else
+        snprintf(buf, n, "frames/%s", s->name);
+}
+
+/* --- biaxial ---------------------------------------------------------------------------- */
+
+typedef struct {
+    app_progress *prog;
+    int k;
+    double expected_shear;   /* steps */
+    app_frames *frames;      /* NULL: no frames */
+} bx_watch;
+
+static int bx_watch_fn(void *user, const bx_state *st) {
+    bx_watch *wt = user;
+    if (app_interrupted) return 1;
+    const double prep_guess = 130000.0;
+    double frac;
+    long steps = st->world->step;
+    if (st->phase == BX_SHEAR) {
+        double done_prep = (double)(steps - 0) - st->axial_strain / st->cfg->max_axial_strain * wt->expected_shear;
+        if (done_prep < 0) done_prep = 0;
+        frac = (done_prep + st->axial_strain / st->cfg->max_axial_strain * wt->expected_shear) /
+               (done_prep + wt->expected_shear);
+    } else {
+        frac = fmin(0.3, steps / (prep_guess + wt->expected_shear));
+    }
+    app_progress_update(wt->prog, wt->k, bx_phase_name(st->phase), frac, st->axial_strain, steps);
+    if (wt->frames && app_frames_biaxial(wt->frames, wt->k, st)) return 1;
+    return 0;
+}
+
+static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
+    const int nt = s->n_confining;
+    bx_config *cfg = calloc((size_t)nt, sizeof *cfg);
+    bx_result *res = calloc((size_t)nt, sizeof *res);
+    bx_watch *watch = calloc((size_t)nt, sizeof *watch);
+    bx_summary *sum = calloc((size_t)nt, sizeof *sum);
+    int *rc = calloc((size_t)nt, sizeof *rc);
+    int status = 1;
+    app_frames *frames = NULL;
+    if (!cfg || !res || !watch || !sum || !rc) {
+        fprintf(stderr, "regolith: out of memory\n");
+        goto done;
+    }
+    for (int t = 0; t < nt; t++) {
+        scene_bx_config(s, t, o->unsafe, &cfg[t]);
+        if (o->threads > 0) cfg[t].threads = o->threads;
+    }
+    /* Refuse a bad time step before any work, with the scene named. */
+    {
+        double dtc, dt, fv0, kv;
+        const char *bind;
+        char err[512];
+        if (bx_estimate(&cfg[0], &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s: %s\n", s->path, err);
+            goto done;
+        }
+        for (int t = 0; t < nt; t++) {
+            double I = cfg[t].strain_rate * 0.5 * (s->radius_min + s->radius_max) * 2.0 *
+                       sqrt(s->density / cfg[t].sigma3);
+            if (I > 1e-2)
+                fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                        "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
+                        t, cfg[t].sigma3, I);
+            else if (I > 1e-3)
+                fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                        "1e-3, MODEL.md's bound for a quasi-static test; the summary marks it so\n",
+                        t, cfg[t].sigma3, I);
+            watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
+        }
+    }
+    if (!o->no_render && app_frames_wanted(s)) {
+        char err[1024];
+        frames = app_frames_create(o, s, dir, nt, err, sizeof err);
+        if (!frames) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+    }
+    app_progress prog;
+    app_progress_init(&prog, s->name, nt, s->particles, o->quiet);
+    const double t0 = app_now();
+    int procs = omp_get_num_procs();
+    int par = nt < procs ? nt : procs;
+    if (par < 1) par = 1;
+    for (int t = 0; t < nt; t++) {
+        watch[t].prog = &prog;
+        watch[t].k = t;
+        watch[t].frames = frames;
+    }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(par)
+    for (int t = 0; t < nt; t++) {
+        rc[t] = bx_run(&cfg[t], &res[t], bx_watch_fn, &watch[t], 2000);
+        if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
+    }
+    const double wall = app_now() - t0;
+    app_progress_finish(&prog);
+    char ferr[1024] = "";
+    int frames_failed = frames ? app_frames_finish(frames, ferr, sizeof ferr) : 0;
+    frames = NULL;
+    for (int t = 0; t < nt; t++) {
+        if (rc[t]) {
+            if (app_interrupted)
+                fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were\n", dir);
+            else
+                fprintf(stderr, "regolith: %s: test %d (sigma3 = %g Pa): %s\n", s->path, t, cfg[t].sigma3, res[t].err);
+            goto done;
+        }
+    }
+    if (frames_failed) {
+        fprintf(stderr, "regolith: frames: %s\n", ferr);
+        goto done;
+    }
+
+    double ss[SCENE_MAX_CONFINING], tt[SCENE_MAX_CONFINING];
+    for (int t = 0; t < nt; t++) {
+        bx_summarize(res[t].rows, res[t].n_rows, cfg[t].sigma3, res[t].void_ratio_initial, &sum[t]);
+        ss[t] = sum[t].peak_s;
+        tt[t] = sum[t].peak_t;
+    }
+    bx_envelope env;
+    int have_env = nt >= 3 && bx_mohr_coulomb(ss, tt, nt, &env) == 0;
+    char err[1024], path[1200];
+    if (io_mkdirs(dir, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/history.csv", dir);
+    if (io_write_history(path, res, nt, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if (io_write_summary_biaxial(path, s, res, sum, nt, have_env ? &env : NULL, wall, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    if (!o->quiet) {
+        printf("%s: %d biaxial test%s, %d disks, environment %s, dt = %.3g s (%.2f x critical %.3g s)\n",
+               s->name, nt, nt > 1 ? "s" : "", s->particles, s->preset, res[0].dt, s->dt_safety, res[0].dt_crit);
+        printf("  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi  max psi  steps     time\n");
+        for (int t = 0; t < nt; t++)
+            printf("  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n",
+                   sum[t].sigma3 / 1e3, sum[t].void_ratio_initial, sum[t].peak_q / 1e3, sum[t].peak_phi_deg,
+                   sum[t].peak_axial_strain, sum[t].residual_phi_deg, sum[t].max_dilatancy_deg, res[t].steps,
+                   res[t].wall_seconds);
+        if (have_env)
+            printf("  Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa (r^2 = %.4f)\n",
+                   env.friction_angle_deg, env.cohesion / 1e3, env.fit_r2);
+        printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
+    }
+    status = 0;
+done:
+    if (frames) {
+        char e2[256];
+        app_frames_finish(frames, e2, sizeof e2);
+    }
+    if (res)
+        for (int t = 0; t < nt; t++) bx_result_free(&res[t]);
+    free(cfg);
+    free(res);
+    free(watch);
+    free(sum);
+    free(rc);
+    return status;
+}
+
+/* --- free scenes ------------------------------------------------------------------------ */
+
+static int run_free(const app_options *o, const scene *s, const char *dir) {
+    char err[1024], path[1200];
+    scene_particles p;
+    if (scene_particles_load(s->particles_file, &p, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return 1;
+    }
+    dem_timestep_info ti;
+    dem_world *w = scene_free_world(s, &p, o->unsafe, &ti, err, sizeof err);
+    scene_particles_free(&p);
+    if (!w) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return 1;
+    }
+    if (o->threads > 0) w->threads = o->threads;
+    int status = 1;
+    io_file traj = {0};
+    app_frames *frames = NULL;
+    if (io_mkdirs(dir, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    if (io_open(&traj, path, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    if (!o->no_render && app_frames_wanted(s)) {
+        frames = app_frames_create(o, s, dir, 1, err, sizeof err);
+        if (!frames) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+    }
+    fputs(io_particle_header, traj.fp);
+    const long nsteps = (long)ceil(s->duration / w->dt - 1e-9);
+    app_progress prog;
+    app_progress_init(&prog, s->name, 1, w->n, o->quiet);
+    const double t0 = app_now();
+    for (long k = 0;; k++) {
+        if (k % s->output_every == 0 || k == nsteps) {
+            dem_world_index_ids(w);
+            io_write_particles(traj.fp, w);
+        }
+        if (frames && app_frames_free(frames, w, nsteps)) goto done;
+        if (k == nsteps) break;
+        if (app_interrupted) {
+            fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
+            goto done;
+        }
+        if (dem_world_step(w) != DEM_OK) {
+            app_progress_finish(&prog);
+            fprintf(stderr, "regolith: %s: %s\n", s->path, w->err);
+            goto done;
+        }
+        if (k % 1000 == 0) app_progress_update(&prog, 0, "run", (double)k / nsteps, (double)k / nsteps, w->step);
+    }
+    app_progress_finish(&prog);
+    const double wall = app_now() - t0;
+    if (frames) {
+        int bad = app_frames_finish(frames, err, sizeof err);
+        frames = NULL;
+        if (bad) {
+            fprintf(stderr, "regolith: frames: %s\n", err);
+            goto done;
+        }
+    }
+    if (io_commit(&traj, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    {
+        io_file fin;
+        snprintf(path, sizeof path, "%s/final_particles.csv", dir);
+        if (io_open(&fin, path, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+        fputs(io_particle_header, fin.fp);
+        dem_world_index_ids(w);
+        io_write_particles(fin.fp, w);
+        if (io_commit(&fin, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+    }
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if (io_write_summary_free(path, s, w->n, w->dt, ti.dt_crit, w->step, wall, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    if (!o->quiet)
+        printf("%s: %d particles, %ld steps of %.3g s (%.2f x critical %.3g s, %s binds), %.2f s; wrote %s/\n",
+               s->name, w->n, w->step, w->dt, s->dt_safety, ti.dt_crit, ti.binding, wall, dir);
+    status = 0;
+done:
+    if (frames) {
+        char e2[256];
+        app_frames_finish(frames, e2, sizeof e2);
+    }
+    io_abort(&traj);
+    dem_world_destroy(w);
+    return status;
+}
+
+int app_run(const app_options *o, const scene *s) {
+    char dir[1024];
+    app_out_dir(o, s, dir, sizeof dir);
+    return s->type == SCENE_BIAXIAL ? run_biaxial(o, s, dir) : run_free(o, s, dir);
+}

@@ -1,0 +1,694 @@
+/* bx_test.c - the biaxial test protocol (see bx_test.h for the procedure).
+ *
+ * Why this way of reaching the void ratio: the void ratio a granular sample settles at under
+ * a given stress is set mainly by the friction active while it is packed (frictionless disks
+ * pack densest, e ~ 0.19 for radii spread 2:1; frictional ones jam looser). So the sample is
+ * compacted under the servo at sigma3 with a preparation friction that starts at the
+ * material's value and is lowered in steps, letting it settle each time, until e reaches the
+ * target; then the material friction is restored (raising friction never loosens a static
+ * packing). This is the friction-control method of YADE's triaxial compaction; like Jiang's
+ * multi-layer under-compaction it avoids density gradients, because the sample is grown and
+ * compacted isotropically rather than deposited layer by layer under gravity.
+ */
+#include "bx_test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dem_diag.h"
+#include "dem_rng.h"
+#include "dem_timestep.h"
+
+enum { WB = 0, WT = 1, WL = 2, WR = 3 };
+
+void bx_config_defaults(bx_config *c) {
+    memset(c, 0, sizeof *c);
+    c->particles = 2000;
+    c->radius_min = 0.2e-3;
+    c->radius_max = 0.4e-3;
+    c->void_ratio = 0.21;
+    c->void_ratio_tolerance = 0.005;
+    c->aspect = 2.0;
+    c->seed = 1;
+    c->sigma3 = 10e3;
+    c->strain_rate = 1.0;
+    c->max_axial_strain = 0.15;
+    c->servo_gain = 0.5;
+    c->static_tolerance = 1e-3;
+    c->wall_kn = 1e8;
+    c->wall_mu = 0.0;
+    c->mat.density = 3100.0;
+    c->mat.kn = 1e8;
+    c->mat.ks = 0.5e8;
+    c->mat.mu = 0.5;
+    c->mat.beta = 1.0;
+    c->mat.zeta_r = 1.0;
+    c->mat.local_damping = 0.7;
+    c->mat.rolling = 1;
+    c->env.gy = -9.81;
+    c->env.cut_fraction = 0.01;
+    c->dt_safety = 0.2;
+    c->coordination = 4.0;
+    c->output_every = 1000;
+    c->threads = 1;
+    c->track_rotation = 1;
+}
+
+const char *bx_phase_name(bx_phase p) {
+    switch (p) {
+    case BX_GROW: return "grow";
+    case BX_COMPACT: return "compact";
+    case BX_CONSOLIDATE: return "consolidate";
+    case BX_SHEAR: return "shear";
+    case BX_DONE: return "done";
+    }
+    return "?";
+}
+
+void bx_result_free(bx_result *r) {
+    free(r->rows);
+    r->rows = NULL;
+    r->n_rows = r->cap_rows = 0;
+}
+
+/* Radii uniform in [rmin, rmax], from the seed. */
+static void make_radii(const bx_config *c, double *r) {
+    dem_rng g;
+    dem_rng_seed(&g, (uint64_t)c->seed);
+    for (int i = 0; i < c->particles; i++)
+        r[i] = c->radius_min + (c->radius_max - c->radius_min) * dem_rng_uniform(&g);
+}
+
+typedef struct {
+    double r;
+    int i;
+} radius_key;
+
+static int radius_desc(const void *a, const void *b) {
+    const radius_key *p = a, *q = b;
+    if (p->r != q->r) return p->r < q->r ? 1 : -1;
+    return p->i - q->i;
+}
+
+static void sort_by_radius_desc(const double *r, int *order, int n) {
+    radius_key *k = malloc((size_t)n * sizeof *k);
+    if (!k) {
+        for (int i = 0; i < n; i++) order[i] = i;
+        return;
+    }
+    for (int i = 0; i < n; i++) k[i] = (radius_key){r[i], i};
+    qsort(k, (size_t)n, sizeof *k, radius_desc);
+    for (int i = 0; i < n; i++) order[i] = k[i].i;
+    free(k);
+}
+
+/* Random sequential addition without overlap into [0, W] x [0, H], larger disks first so
+ * the small ones fill the gaps. Uses a grid of cells of the largest diameter. */
+static int place_rsa(const bx_config *c, const double *r, double scale, double W, double H,
+                     double *x, double *y) {
+    const int n = c->particles;
+    int *order = malloc((size_t)n * sizeof *order);
+    const double h = 2.0 * c->radius_max * scale;
+    const int nx = (int)(W / h) + 1, ny = (int)(H / h) + 1;
+    int *head = malloc((size_t)nx * ny * sizeof *head), *next = malloc((size_t)n * sizeof *next);
+    if (!order || !head || !next) {
+        free(order);
+        free(head);
+        free(next);
+        return -1;
+    }
+    sort_by_radius_desc(r, order, n);
+    for (int i = 0; i < nx * ny; i++) head[i] = -1;
+    dem_rng g;
+    dem_rng_seed(&g, (uint64_t)c->seed ^ 0x5ca1ab1eULL);
+    int ok = 0;
+    for (int k = 0; k < n; k++) {
+        const int i = order[k];
+        const double ri = r[i] * scale;
+        int placed = 0;
+        for (int attempt = 0; attempt < 20000 && !placed; attempt++) {
+            double px = ri + (W - 2 * ri) * dem_rng_uniform(&g);
+            double py = ri + (H - 2 * ri) * dem_rng_uniform(&g);
+            int cx = (int)(px / h), cy = (int)(py / h);
+            int clash = 0;
+            for (int dy = -1; dy <= 1 && !clash; dy++) {
+                int yy = cy + dy;
+                if (yy < 0 || yy >= ny) continue;
+                for (int dx = -1; dx <= 1 && !clash; dx++) {
+                    int xx = cx + dx;
+                    if (xx < 0 || xx >= nx) continue;
+                    for (int q = head[xx + nx * yy]; q >= 0; q = next[q]) {
+                        double ex = x[q] - px, ey = y[q] - py, rr = r[q] * scale + ri;
+                        if (ex * ex + ey * ey < rr * rr) {
+                            clash = 1;
+                            break;
+                        }
+                    }
+                }
+            }
+            if (!clash) {
+                x[i] = px;
+                y[i] = py;
+                next[i] = head[cx + nx * cy];
+                head[cx + nx * cy] = i;
+                placed = 1;
+            }
+        }
+        if (!placed) goto done;
+    }
+    ok = 1;
+done:
+    free(order);
+    free(head);
+    free(next);
+    return ok ? 0 : -1;
+}
+
+/* Outward normal force on each wall of the box (positive: the sample pushes it out). */
+static double out_force(const dem_world *w, int k) {
+    const dem_wall *wl = &w->walls[k];
+    switch (k) {
+    case WB: return -wl->fy;
+    case WT: return wl->fy;
+    case WL: return -wl->fx;
+    default: return wl->fx;
+    }
+}
+
+typedef struct {
+    double W, H;            /* current sample width and height (between wall lines) */
+    double s1, s3;          /* mean platen and lateral stresses */
+} box_state;
+
+static box_state measure(const dem_world *w) {
+    box_state b;
+    b.W = w->walls[WR].x1 - w->walls[WL].x1;
+    b.H = w->walls[WT].y1 - w->walls[WB].y1;
+    b.s1 = 0.5 * (out_force(w, WB) + out_force(w, WT)) / b.W;
+    b.s3 = 0.5 * (out_force(w, WL) + out_force(w, WR)) / b.H;
+    return b;
+}
+
+/* Servo one pair of opposite walls (lo, hi) on their mean outward force; axis 0 = x.
+ *
+ *   v = G (F - F_target) + v_i,   G = a / (K dt),   v_i += (G (F - F_target)) / n_i
+ *
+ * The first term is MODEL.md's proportional servo. Alone it lags a sample that dilates (or
+ * contracts) steadily during shearing: the walls must keep moving, which a proportional law
+ * can only do with a standing error, several per cent here. The slow integral term v_i
+ * (time constant n_i = 400 steps, far slower than the proportional response) supplies that
+ * motion and removes the standing error.
+ * k_min: the stiffness assumed when the wall touches few grains. Taking the actual sum alone
+ * makes a wall with one or two contacts (or none) rush in and bang against the grains, a
+ * limit cycle; k_min = kn_wall x (half the grains along the wall) keeps each step's move
+ * near the overlap a grain carries at the target stress. */
+typedef struct {
+    double v_int;
+} servo_state;
+
+static void servo_pair(dem_world *w, int lo, int hi, int axis, double target, double gain,
+                       double vcap, double k_min, servo_state *st) {
+    double f = 0.5 * (out_force(w, lo) + out_force(w, hi));
+    double K = 0.5 * (w->walls[lo].kn_sum + w->walls[hi].kn_sum);
+    if (K < k_min) K = k_min;
+    double vp = gain * (f - target) / (K * w->dt);
+    double v = vp;
+    if (st) {
+        st->v_int += vp / 400.0;
+        if (st->v_int > vcap) st->v_int = vcap;
+        if (st->v_int < -vcap) st->v_int = -vcap;
+        v += st->v_int;
+    }
+    if (v > vcap) v = vcap;
+    if (v < -vcap) v = -vcap;
+    if (axis == 0) {
+        w->walls[hi].vx = v;
+        w->walls[lo].vx = -v;
+    } else {
+        w->walls[hi].vy = v;
+        w->walls[lo].vy = -v;
+    }
+}
+
+/* Mean unbalanced force (contact + gravity) over the contact force scale sigma3 d_mean. */
+static double unbalanced_ratio(const dem_world *w, double sigma3, double d_mean) {
+    double s = 0.0;
+    for (int i = 0; i < w->n; i++) {
+        double m = 1.0 / w->b[i].inv_m;
+        double fx = w->f[i].fx + m * w->env.gx, fy = w->f[i].fy + m * w->env.gy;
+        s += sqrt(fx * fx + fy * fy);
+    }
+    return w->n ? s / w->n / (sigma3 * d_mean) : 0.0;
+}
+
+static double void_ratio(double W, double H, double solid) { return (W * H - solid) / solid; }
+
+static int push_row(bx_result *r, const bx_row *row) {
+    if (r->n_rows >= r->cap_rows) {
+        int c = r->cap_rows ? 2 * r->cap_rows : 256;
+        bx_row *nr = realloc(r->rows, (size_t)c * sizeof *nr);
+        if (!nr) return -1;
+        r->rows = nr;
+        r->cap_rows = c;
+    }
+    r->rows[r->n_rows++] = *row;
+    return 0;
+}
+
+static double now_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static int check_config(const bx_config *c, char *err, size_t n) {
+    if (c->particles < 4) return snprintf(err, n, "particles = %d: a biaxial sample needs at least 4", c->particles), -1;
+    if (!(c->radius_min > 0) || !(c->radius_max >= c->radius_min))
+        return snprintf(err, n, "radius_min = %g, radius_max = %g: need 0 < radius_min <= radius_max", c->radius_min, c->radius_max), -1;
+    if (!(c->sigma3 > 0)) return snprintf(err, n, "confining stress %g Pa: must be positive", c->sigma3), -1;
+    if (!(c->dt_safety > 0)) return snprintf(err, n, "dt_safety = %g: must be positive", c->dt_safety), -1;
+    if (c->dt_safety > 1.0 && !c->unsafe)
+        return snprintf(err, n, "dt_safety = %g is above 1 (the critical time step estimate); refused "
+                        "unless --unsafe is given (for stability studies)", c->dt_safety), -1;
+    return 0;
+}
+
+/* Build a world holding the grains at their final radii (for the estimate and the run). */
+static dem_world *make_world(const bx_config *c, const double *r, char *err, size_t n) {
+    dem_world *w = dem_world_create(c->particles);
+    if (!w) {
+        snprintf(err, n, "out of memory for %d particles", c->particles);
+        return NULL;
+    }
+    w->mat = c->mat;
+    w->env = c->env;
+    w->threads = c->threads;
+    w->keep.track_rotation = c->track_rotation;
+    for (int i = 0; i < c->particles; i++) dem_world_add(w, 0, 0, r[i], 0, 0, 0);
+    dem_world_prepare(w);
+    return w;
+}
+
+int bx_estimate(const bx_config *c, double *dt_crit, double *dt, double *fv0, double *kvdw,
+                const char **binding, char *err, size_t errlen) {
+    if (check_config(c, err, errlen)) return -1;
+    double *r = malloc((size_t)c->particles * sizeof *r);
+    if (!r) return snprintf(err, errlen, "out of memory"), -1;
+    make_radii(c, r);
+    dem_world *w = make_world(c, r, err, errlen);
+    free(r);
+    if (!w) return -1;
+    dem_timestep_info ti;
+    dem_timestep_estimate(w, c->coordination, c->wall_kn, 0, &ti);
+    *dt_crit = ti.dt_crit;
+    *dt = c->dt_safety * ti.dt_crit;
+    *fv0 = ti.fv0_typical;
+    *kvdw = ti.k_vdw;
+    *binding = ti.binding;
+    dem_world_destroy(w);
+    return 0;
+}
+
+static int call_observer(bx_observer obs, void *user, const dem_world *w, bx_phase ph,
+                         const bx_config *c, const bx_result *res, double eps, int new_row) {
+    if (!obs) return 0;
+    box_state b = measure(w);
+    bx_state s = {w, ph, c, res, eps, b.W, b.H, b.s1, b.s3, {WB, WT, WL, WR}, new_row};
+    return obs(user, &s);
+}
+
+/* Everything one test run carries around. */
+typedef struct {
+    const bx_config *c;
+    bx_result *res;
+    bx_observer observe;
+    void *user;
+    long observe_every;
+    const double *r;        /* final radii, by particle id */
+    double d_mean;
+    dem_world *w;
+    bx_phase phase;
+    double vcap;            /* largest servo wall speed */
+    double prep_damping;    /* local damping while compacting */
+    servo_state servo_v, servo_h; /* platens, lateral walls */
+} run_ctx;
+
+#define KMIN(x, len) ((x)->c->wall_kn * 0.5 * (len) / (x)->d_mean)
+
+static int step(run_ctx *x) {
+    dem_world *w = x->w;
+    if (dem_world_step(w) != DEM_OK) {
+        snprintf(x->res->err, sizeof x->res->err, "%s (during %s)", w->err, bx_phase_name(x->phase));
+        return -1;
+    }
+    if (x->observe && x->observe_every > 0 && w->step % x->observe_every == 0 &&
+        call_observer(x->observe, x->user, w, x->phase, x->c, x->res,
+                      x->phase == BX_SHEAR ? (x->res->height0 - measure(w).H) / x->res->height0 : 0.0, 0)) {
+        snprintf(x->res->err, sizeof x->res->err, "interrupted during %s", bx_phase_name(x->phase));
+        return -1;
+    }
+    return 0;
+}
+
+/* A box of area solid (1 + e_g) with the disks placed at random at a fraction of their size. */
+static int build_sample(run_ctx *x, double e_g, double *s0_out) {
+    const bx_config *c = x->c;
+    const int n = c->particles;
+    const double solid = x->res->solid_area;
+    const double W0 = sqrt(solid * (1.0 + e_g) / c->aspect), H0 = c->aspect * W0;
+    const double e_rsa = 1.6;
+    const double s0 = sqrt((1.0 + e_g) / (1.0 + e_rsa));
+    double *px = malloc((size_t)n * sizeof *px), *py = malloc((size_t)n * sizeof *py);
+    if (!px || !py || place_rsa(c, x->r, s0, W0, H0, px, py)) {
+        free(px);
+        free(py);
+        snprintf(x->res->err, sizeof x->res->err, "could not place %d disks at random in the initial box", n);
+        return -1;
+    }
+    dem_world *w = make_world(c, x->r, x->res->err, sizeof x->res->err);
+    if (!w) {
+        free(px);
+        free(py);
+        return -1;
+    }
+    w->dt = x->res->dt;
+    for (int i = 0; i < n; i++) {
+        w->b[i].x = px[i];
+        w->b[i].y = py[i];
+        w->b[i].r = x->r[i] * s0;
+    }
+    free(px);
+    free(py);
+    /* Walls long enough to close the box whatever it does: bottom, top, left, right. */
+    const double ext = W0 + H0;
+    dem_world_add_wall(w, -ext, 0.0, W0 + ext, 0.0);
+    dem_world_add_wall(w, W0 + ext, H0, -ext, H0);
+    dem_world_add_wall(w, 0.0, H0 + ext, 0.0, -ext);
+    dem_world_add_wall(w, W0, -ext, W0, H0 + ext);
+    for (int k = 0; k < 4; k++) {
+        w->walls[k].kn = c->wall_kn;
+        w->walls[k].ks = c->wall_kn * (c->mat.kn > 0 ? c->mat.ks / c->mat.kn : 0.5);
+        w->walls[k].mu = c->wall_mu;
+        w->walls[k].rolling = 0;
+    }
+    x->w = w;
+    *s0_out = s0;
+    return 0;
+}
+
+/* Grow the disks in place to their final radii without friction, a little every step: with
+ * stiff grains a sudden growth would kick touching pairs violently (an overlap's energy
+ * kn dr^2 / 2 grows with the square of the increment), and a frictionless loose fluid
+ * cannot jam, so the grown arrangement is even. A dashpot removes the energy the growth
+ * feeds in (Cundall's local damping cannot slow a grain in free flight). */
+static int grow(run_ctx *x, double s0) {
+    const bx_config *c = x->c;
+    dem_world *w = x->w;
+    const int n = w->n;
+    w->env.gx = w->env.gy = 0.0;
+    w->mat.local_damping = fmax(c->mat.local_damping, 0.7);
+    w->mat.zeta_n = fmax(c->mat.zeta_n, 0.5);
+    w->mat.mu = 0.0;
+    dem_world_prepare(w);
+    const long steps = 10000;
+    double grown = 0.0; /* largest radius growth since the last neighbour rebuild */
+    long last_rebuilds = w->rebuilds;
+    for (long s = 1; s <= steps; s++) {
+        const double scale = s0 + (1.0 - s0) * (double)s / steps;
+        for (int i = 0; i < n; i++) {
+            dem_body *bi = &w->b[i];
+            bi->r = x->r[w->id[i]] * scale; /* slots are reordered: index by id */
+            bi->inv_m = 1.0 / (c->mat.density * M_PI * bi->r * bi->r);
+            bi->inv_i = 2.0 * bi->inv_m / (bi->r * bi->r);
+        }
+        w->r_max = c->radius_max; /* cells sized for the final disks */
+        if (w->rebuilds != last_rebuilds) {
+            grown = 0.0;
+            last_rebuilds = w->rebuilds;
+        }
+        grown += c->radius_max * (1.0 - s0) / steps;
+        if (4.0 * grown >= w->skin) w->force_rebuild = 1;
+        if (step(x)) return -1;
+    }
+    return 0;
+}
+
+/* Compact under the servo at sigma3 with a preparation friction mu_c that starts at the
+ * material's and decays (exp(-steps / tau), with the rolling cap scaled alike: rolling
+ * resistance alone would hold a frictionless packing loose), so the packing follows the
+ * jamming density of the current friction. When e reaches e0 + delta the material friction
+ * is restored, which freezes it (raising friction never loosens a static packing). */
+static int compact(run_ctx *x, double tau, double *e_loosest) {
+    const bx_config *c = x->c;
+    dem_world *w = x->w;
+    const double e0 = c->void_ratio, delta = 0.3 * c->void_ratio_tolerance;
+    const long check_every = 100;
+    w->mat = c->mat;
+    w->env.gx = w->env.gy = 0.0;
+    w->mat.local_damping = x->prep_damping;
+    dem_world_prepare(w);
+    double mu_c = c->mat.mu;
+    int decaying = 0;
+    long start = w->step, since = 0;
+    double e_prev = INFINITY;
+    for (;;) {
+        box_state b = measure(w);
+        servo_pair(w, WB, WT, 1, c->sigma3 * b.W, c->servo_gain, x->vcap, KMIN(x, b.W), &x->servo_v);
+        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+        if (step(x)) return -1;
+        if ((w->step - start) % check_every) continue;
+        b = measure(w);
+        const double e = void_ratio(b.W, b.H, x->res->solid_area);
+        if (!decaying) {
+            /* First let the sample come to rest at sigma3 with the material's friction:
+             * that is the loosest state this preparation makes. */
+            int rest = fabs(b.s1 - c->sigma3) < 0.02 * c->sigma3 &&
+                       fabs(b.s3 - c->sigma3) < 0.02 * c->sigma3 && fabs(e - e_prev) < 2e-5;
+            e_prev = e;
+            if (!rest) {
+                if (w->step - start > 400000) {
+                    snprintf(x->res->err, sizeof x->res->err,
+                             "the sample did not come to rest at sigma3 = %g Pa within 400000 "
+                             "steps of compaction (e = %.4f)", c->sigma3, e);
+                    return -1;
+                }
+                continue;
+            }
+            *e_loosest = e;
+            if (e < e0 - c->void_ratio_tolerance) {
+                snprintf(x->res->err, sizeof x->res->err,
+                         "void_ratio = %.4f is looser than this material stands at sigma3 = %g "
+                         "Pa: compacted with its own friction (mu = %.3g) it comes to rest at "
+                         "e = %.4f", e0, c->sigma3, c->mat.mu, e);
+                return -1;
+            }
+            if (e <= e0 + delta) break;
+            decaying = 1;
+            since = 0;
+        }
+        if (e <= e0 + delta) break;
+        since += check_every;
+        mu_c = c->mat.mu * exp(-(double)since / tau);
+        if (mu_c < 1e-4 * c->mat.mu + 1e-6) {
+            if (since > 3 * (long)tau + 20 * (long)tau) {
+                snprintf(x->res->err, sizeof x->res->err,
+                         "void_ratio = %.4f is denser than these disks pack at sigma3 = %g Pa: "
+                         "even without friction they come to rest at e = %.4f", e0, c->sigma3, e);
+                return -1;
+            }
+            mu_c = 0.0;
+        }
+        w->mat.mu = mu_c;
+        w->mat.zeta_r = c->mat.mu > 0 ? c->mat.zeta_r * mu_c / c->mat.mu : c->mat.zeta_r;
+        dem_world_prepare(w);
+    }
+    x->res->grown_void_ratio = mu_c; /* the friction at which e0 was reached */
+    return 0;
+}
+
+/* Servo all four walls to sigma3 until the sample is static: both stresses within 1 %, the
+ * mean unbalanced force below static_tolerance x sigma3 d_mean, and the void ratio steady. */
+static int settle(run_ctx *x, long min_steps, long max_steps) {
+    const bx_config *c = x->c;
+    dem_world *w = x->w;
+    const long start = w->step, check_every = 100;
+    double e_prev = INFINITY;
+    for (;;) {
+        box_state b = measure(w);
+        servo_pair(w, WB, WT, 1, c->sigma3 * b.W, c->servo_gain, x->vcap, KMIN(x, b.W), &x->servo_v);
+        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+        if (step(x)) return -1;
+        if ((w->step - start) % check_every) continue;
+        b = measure(w);
+        double e = void_ratio(b.W, b.H, x->res->solid_area);
+        int ok = fabs(b.s1 - c->sigma3) < 0.01 * c->sigma3 &&
+                 fabs(b.s3 - c->sigma3) < 0.01 * c->sigma3 &&
+                 unbalanced_ratio(w, c->sigma3, x->d_mean) < c->static_tolerance &&
+                 fabs(e - e_prev) < 1e-5 && w->step - start >= min_steps;
+        e_prev = e;
+        if (ok) return 0;
+        if (w->step - start > max_steps) {
+            snprintf(x->res->err, sizeof x->res->err,
+                     "the sample did not settle at sigma3 = %g Pa within %ld steps (%s; "
+                     "sigma1 = %.4g Pa, sigma3 = %.4g Pa, e = %.4f)",
+                     c->sigma3, max_steps, bx_phase_name(x->phase), b.s1, b.s3, e);
+            return -1;
+        }
+    }
+}
+
+static int shear(run_ctx *x) {
+    const bx_config *c = x->c;
+    bx_result *res = x->res;
+    dem_world *w = x->w;
+    box_state b0 = measure(w);
+    const double vplat = 0.5 * c->strain_rate * b0.H;
+    w->walls[WB].vy = vplat;
+    w->walls[WT].vy = -vplat;
+    const double A0 = b0.W * b0.H;
+    const long start = w->step;
+    for (;;) {
+        box_state b = measure(w);
+        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+        const double eps = (b0.H - b.H) / b0.H;
+        const int last = eps >= c->max_axial_strain;
+        const long k = w->step - start;
+        if (k % c->output_every == 0 || last) {
+            dem_contact_stats cs;
+            dem_diag_contacts(w, &cs);
+            bx_row row;
+            row.step = k;
+            row.time = k * w->dt;
+            row.axial_strain = eps;
+            row.volumetric_strain = (A0 - b.W * b.H) / A0;
+            row.sigma1 = b.s1;
+            row.sigma3 = b.s3;
+            row.q = b.s1 - b.s3;
+            row.p = 0.5 * (b.s1 + b.s3);
+            row.phi_mobilized_deg = asin(row.q / (b.s1 + b.s3)) * 180.0 / M_PI;
+            row.void_ratio = void_ratio(b.W, b.H, res->solid_area);
+            row.coordination = cs.coordination;
+            row.sliding_fraction = cs.sliding_fraction;
+            row.kinetic_energy = dem_world_kinetic_energy(w);
+            if (push_row(res, &row)) {
+                snprintf(res->err, sizeof res->err, "out of memory for the history");
+                return -1;
+            }
+            const double se = fabs(b.s3 - c->sigma3) / c->sigma3;
+            if (se > res->max_servo_error) res->max_servo_error = se;
+            if (call_observer(x->observe, x->user, w, x->phase, c, res, eps, 1)) {
+                snprintf(res->err, sizeof res->err, "interrupted during shear");
+                return -1;
+            }
+        }
+        if (last) break;
+        if (step(x)) return -1;
+    }
+    res->shear_steps = w->step - start;
+    return 0;
+}
+
+int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
+           long observe_every) {
+    memset(res, 0, sizeof *res);
+    const double t_start = now_s();
+    if (check_config(c, res->err, sizeof res->err)) return -1;
+    const int n = c->particles;
+    double *r = malloc((size_t)n * sizeof *r);
+    if (!r) {
+        snprintf(res->err, sizeof res->err, "out of memory for %d particles", n);
+        return -1;
+    }
+    make_radii(c, r);
+    double solid = 0.0, dsum = 0.0;
+    for (int i = 0; i < n; i++) {
+        solid += M_PI * r[i] * r[i];
+        dsum += 2.0 * r[i];
+    }
+    run_ctx x = {c, res, observe, user, observe_every, r, dsum / n, NULL, BX_GROW, 0.0, 0.1, {0}, {0}};
+    res->solid_area = solid;
+    res->inertial_number = c->strain_rate * x.d_mean * sqrt(c->mat.density / c->sigma3);
+    {
+        double fv0, kv;
+        const char *bind;
+        if (bx_estimate(c, &res->dt_crit, &res->dt, &fv0, &kv, &bind, res->err, sizeof res->err)) {
+            free(r);
+            return -1;
+        }
+    }
+    x.vcap = 0.005 * c->radius_min / res->dt_crit;
+    x.prep_damping = getenv("BX_ALPHA") ? atof(getenv("BX_ALPHA")) : 0.1;
+
+    /* Reach e0: grow the disks without friction to a loose fluid, then compact under the
+     * servo while lowering the preparation friction until e reaches the target. If the
+     * packing overshoots (it went on collapsing after friction was restored), redo the
+     * compaction from the same grown fluid with a slower decay. */
+    const double e0 = c->void_ratio, tol = c->void_ratio_tolerance;
+    const double e_grow = fmax(e0 + 0.15, 0.4);
+    long steps_before = 0;
+    int rc = -1;
+    double tau = 10000.0;
+    for (int attempt = 0;; attempt++) {
+        double s0, e_loose;
+        if (x.w) {
+            steps_before += x.w->step;
+            dem_world_destroy(x.w);
+            x.w = NULL;
+        }
+        if (build_sample(&x, e_grow, &s0)) goto out;
+        x.phase = BX_GROW;
+        if (grow(&x, s0)) goto out;
+        x.phase = BX_COMPACT;
+        if (compact(&x, tau, &e_loose)) goto out;
+        /* Consolidate under gravity with the material (the test's own state). */
+        x.phase = BX_CONSOLIDATE;
+        x.w->mat = c->mat;
+        x.w->env = c->env;
+        dem_world_prepare(x.w);
+        if (settle(&x, 2000, 400000)) goto out;
+        box_state b = measure(x.w);
+        double e1 = void_ratio(b.W, b.H, solid);
+        if (fabs(e1 - e0) <= tol) break;
+        if (attempt >= 3) {
+            snprintf(res->err, sizeof res->err,
+                     "could not prepare the sample at void_ratio = %.4f +- %.4f in 4 attempts "
+                     "(last consolidated at e = %.4f)", e0, tol, e1);
+            goto out;
+        }
+        tau *= 2.5;
+    }
+    /* Consolidate under gravity with the material (the test's own state). */
+    {
+        box_state b0 = measure(x.w);
+        res->width0 = b0.W;
+        res->height0 = b0.H;
+        res->void_ratio_initial = void_ratio(b0.W, b0.H, solid);
+        double sxx, syy, sxy;
+        dem_diag_stress(x.w, b0.W * b0.H, &sxx, &syy, &sxy);
+        res->love_weber_sigma1 = syy;
+        res->love_weber_sigma3 = sxx;
+    }
+    if (fabs(res->void_ratio_initial - e0) > tol) {
+        snprintf(res->err, sizeof res->err,
+                 "the consolidated sample has e = %.4f, outside the target %.4f +- %.4f",
+                 res->void_ratio_initial, e0, tol);
+        goto out;
+    }
+    if (c->prep_only) {
+        rc = 0;
+        goto out;
+    }
+    x.phase = BX_SHEAR;
+    if (shear(&x)) goto out;
+    x.phase = BX_DONE;
+    rc = 0;
+out:
+    res->steps = steps_before + (x.w ? x.w->step : 0);
+    res->wall_seconds = now_s() - t_start;
+    dem_world_destroy(x.w);
+    free(r);
+    return rc;
+}

@@ -1,0 +1,113 @@
+/* dem_contact.h - one contact, composed from the laws: normal spring and dashpot, van der
+ * Waals attraction, tangential spring with Coulomb cap, rolling spring with cap.
+ *
+ * The same function serves particle-particle and particle-wall contacts (for a wall the
+ * caller passes the common radius 2 ri, rj = 0 in the slip velocity since a wall does not
+ * spin, and m_eff = mi). It is a pure function of its inputs and the contact's history; the
+ * flags in dem_contact_params are compile-time constants in each specialised force loop
+ * (dem_force.c), so a component that is off costs nothing.
+ *
+ * Conventions (MODEL.md "Frame and units"): n points from i to j, t = (-ny, nx); the
+ * results are the force and moment ON j (i receives the opposite force); torques follow from
+ *     torque on i = -ri Ft - Mr,   torque on j = -rj Ft + Mr   (n x t = +1).
+ */
+#ifndef DEM_CONTACT_H
+#define DEM_CONTACT_H
+
+#include "law_geometry.h"
+#include "law_normal.h"
+#include "law_rolling.h"
+#include "law_tangential.h"
+#include "law_vdw.h"
+
+/* Parameters of a contact type (immutable during a step). */
+typedef struct {
+    double kn;          /* normal stiffness, N/m per m */
+    double ks;          /* tangential stiffness */
+    double mu;          /* Coulomb friction */
+    double beta;        /* shape parameter: B = beta r */
+    double zeta_r;      /* rolling cap factor: |Mr| <= zeta_r Fs_n B / 6 */
+    double zeta_n;      /* normal dashpot damping ratio */
+    double zeta_t;      /* tangential dashpot damping ratio (benchmark law; 0 in Jiang's) */
+    double zeta_roll;   /* rolling dashpot damping ratio (0 by default) */
+    double vdw_a_6pi_d3;/* A / (6 pi D^3): Fv0 = this * B */
+    double vdw_D;       /* micro-separation D */
+    double vdw_gcut;    /* cut-off gap */
+    double vdw_f;       /* cut fraction f */
+    int rolling;        /* rolling resistance on */
+    int vdw;            /* van der Waals on */
+    int damping;        /* any dashpot on */
+} dem_contact_params;
+
+/* Geometry and relative motion of one contact. */
+typedef struct {
+    double un;          /* overlap ri + rj - d (m); negative: a gap */
+    double nx, ny;      /* unit normal from i to j */
+    double dvx, dvy;    /* vj - vi (m/s), including any affine (cell) flow */
+    double wi, wj;      /* spins (rad/s); wj = 0 for a wall */
+    double ri, rj;      /* radii entering the slip velocity; rj = 0 for a wall */
+    double rc;          /* common radius 2 ri rj / (ri + rj), or 2 ri against a wall */
+    double m_eff;       /* mi mj / (mi + mj), or mi against a wall (dashpots only) */
+    double i_eff;       /* Ii Ij / (Ii + Ij), or Ii (rolling dashpot only) */
+    double dt;
+} dem_contact_in;
+
+/* Per-contact history, carried while the pair stays within contact range. */
+typedef struct {
+    double ft;          /* tangential spring force on j along t */
+    double mr;          /* rolling moment on j */
+} dem_contact_hist;
+
+typedef struct {
+    double fn;          /* net normal force on j along n: repulsion - Fv (> 0 pushes apart) */
+    double ft;          /* total tangential force on j along t (spring + dashpot) */
+    double mr;          /* total rolling moment on j */
+    double fs;          /* spring force Fs_n = kn un (>= 0) */
+    int sliding;        /* Coulomb cap active */
+    int rolling_cap;    /* rolling cap active */
+} dem_contact_out;
+
+/* Evaluate one contact within range and update its history (*h). */
+static inline dem_contact_out dem_contact_eval(const dem_contact_params *p,
+                                               const dem_contact_in *c,
+                                               dem_contact_hist *h) {
+    dem_contact_out o;
+    const double B = law_contact_width(p->beta, c->rc);
+    const double fs = law_normal_spring(p->kn, c->un);
+    const double vn = c->dvx * c->nx + c->dvy * c->ny;
+    double cn = 0.0;
+    if (p->damping && p->zeta_n > 0.0) cn = law_normal_dashpot_coef(p->zeta_n, c->m_eff, p->kn);
+    double fn = law_normal_repulsion(fs, cn, vn, c->un);
+    if (p->vdw) fn -= law_vdw_force(c->un, p->vdw_a_6pi_d3 * B, p->vdw_D, p->vdw_gcut, p->vdw_f);
+
+    /* Tangential: incremental spring, Coulomb cap on the spring force alone. */
+    const double vt = law_tangential_slip(c->dvx, c->dvy, c->nx, c->ny, c->wi, c->ri, c->wj, c->rj);
+    int sliding;
+    const double cap_t = p->mu * fs;
+    h->ft = law_tangential_spring(h->ft, p->ks, vt, c->dt, cap_t, &sliding);
+    double ft = h->ft;
+    if (p->damping && p->zeta_t > 0.0 && !sliding) {
+        ft -= law_normal_dashpot_coef(p->zeta_t, c->m_eff, p->ks) * vt;
+        ft = fmin(fmax(ft, -cap_t), cap_t);
+    }
+
+    double mr = 0.0;
+    int at_cap = 0;
+    if (p->rolling) {
+        const double kr = law_rolling_stiffness(p->kn, B);
+        const double dw = c->wj - c->wi;
+        h->mr = law_rolling_spring(h->mr, kr, dw, c->dt, law_rolling_cap(p->zeta_r, fs, B), &at_cap);
+        mr = h->mr;
+        if (p->damping && p->zeta_roll > 0.0 && !at_cap)
+            mr -= law_normal_dashpot_coef(p->zeta_roll, c->i_eff, kr) * dw;
+    }
+    o.fn = fn;
+    o.ft = ft;
+    o.mr = mr;
+    o.fs = fs;
+    o.sliding = sliding;
+    o.rolling_cap = at_cap;
+    return o;
+}
+
+#endif

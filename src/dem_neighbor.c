@@ -1,0 +1,328 @@
+/* dem_neighbor.c - the broad phase: a cell grid, a Verlet neighbour list with a skin, and
+ * the carrying of contact history from one list to the next.
+ *
+ * Cost O(N) per rebuild: particles are binned into square cells at least as wide as the
+ * longest pair range (2 r_max + van der Waals reach + skin), counting-sorted by cell, and
+ * (w->reorder) moved into that order so that neighbours sit close in memory. Each particle
+ * then lists the particles j > i (by slot) in its own and the 8 surrounding cells that lie
+ * within ri + rj + reach + skin. The list stays valid until some particle has moved half
+ * the skin (dem_step.c decides), so it is rebuilt only every few dozen steps.
+ *
+ * Periodic cells: positions are wrapped into [0, lx) x [0, ly) at each rebuild, and each
+ * entry records the image of j nearest to i; this needs at least 3 cells per direction
+ * (otherwise a pair could be found twice), which is checked.
+ *
+ * History: an entry's (ft, mr) are looked up in the previous list under the old slots. If the
+ * pair's order flips (old slot of i > old slot of j) the normal and tangent flip with it:
+ * Ft keeps its value (force on j along t equals force on i along -t... of the swapped pair)
+ * and Mr changes sign (the moment on j becomes the moment on i).
+ */
+#include "dem_neighbor.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int ensure_int(int **a, int *cap, int n) {
+    if (n <= *cap) return 0;
+    int c = *cap ? *cap : 256;
+    while (c < n) c *= 2;
+    int *na = realloc(*a, (size_t)c * sizeof **a);
+    if (!na) return -1;
+    *a = na;
+    *cap = c;
+    return 0;
+}
+
+static int push_nb(dem_world *w, dem_nb e) {
+    if (w->nb_n >= w->nb_cap) {
+        int c = w->nb_cap ? 2 * w->nb_cap : 1024;
+        dem_nb *nn = realloc(w->nb, (size_t)c * sizeof *nn);
+        if (!nn) return -1;
+        w->nb = nn;
+        w->nb_cap = c;
+    }
+    w->nb[w->nb_n++] = e;
+    return 0;
+}
+
+/* Apply the permutation perm (new slot -> old slot) to every per-particle array. */
+static void permute_particles(dem_world *w, dem_body *tmp_b, double *tmp_d, int *tmp_i) {
+    const int n = w->n;
+    const int *perm = w->perm;
+    for (int i = 0; i < n; i++) tmp_b[i] = w->b[perm[i]];
+    memcpy(w->b, tmp_b, (size_t)n * sizeof *w->b);
+    for (int i = 0; i < n; i++) tmp_i[i] = w->id[perm[i]];
+    memcpy(w->id, tmp_i, (size_t)n * sizeof *w->id);
+    for (int i = 0; i < n; i++) tmp_d[i] = w->theta[perm[i]];
+    memcpy(w->theta, tmp_d, (size_t)n * sizeof *w->theta);
+    for (int i = 0; i < n; i++) tmp_d[i] = w->theta_ref[perm[i]];
+    memcpy(w->theta_ref, tmp_d, (size_t)n * sizeof *w->theta_ref);
+}
+
+/* Squared distance from (px, py) to the segment of wall wl. */
+static double seg_dist2(const dem_wall *wl, double px, double py) {
+    double ex = wl->x2 - wl->x1, ey = wl->y2 - wl->y1;
+    double l2 = ex * ex + ey * ey;
+    double s = l2 > 0.0 ? ((px - wl->x1) * ex + (py - wl->y1) * ey) / l2 : 0.0;
+    s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
+    double qx = wl->x1 + s * ex - px, qy = wl->y1 + s * ey - py;
+    return qx * qx + qy * qy;
+}
+
+static int rebuild_walls(dem_world *w) {
+    const int n = w->n;
+    /* inv_perm maps old slot -> new slot; old entries are re-keyed, then matched. */
+    for (int k = 0; k < w->n_walls; k++) {
+        dem_wall *wl = &w->walls[k];
+        /* Keep the old entries' history in a slot-indexed scratch (perm is free to reuse
+         * only after this loop, so use cell_of as scratch: it is rebuilt next time). */
+        int *hist_at = w->cell_of; /* new slot -> old entry index, or -1 */
+        for (int i = 0; i < n; i++) hist_at[i] = -1;
+        for (int e = 0; e < wl->n_nb; e++) hist_at[w->inv_perm[wl->nb[e].i]] = e;
+        dem_wnb *old = wl->nb;
+        int n_old = wl->n_nb;
+        dem_wnb *fresh = malloc((size_t)(n_old + 16) * sizeof *fresh);
+        int cap = n_old + 16, cnt = 0;
+        if (!fresh) return -1;
+        for (int i = 0; i < n; i++) {
+            double lim = w->b[i].r + w->skin;
+            if (seg_dist2(wl, w->b[i].x, w->b[i].y) >= lim * lim) continue;
+            if (cnt >= cap) {
+                cap *= 2;
+                dem_wnb *nf = realloc(fresh, (size_t)cap * sizeof *nf);
+                if (!nf) {
+                    free(fresh);
+                    return -1;
+                }
+                fresh = nf;
+            }
+            dem_wnb e = {i, 0.0, 0.0};
+            int oe = hist_at[i];
+            if (oe >= 0) {
+                e.ft = old[oe].ft;
+                e.mr = old[oe].mr;
+            }
+            fresh[cnt++] = e;
+        }
+        (void)n_old;
+        free(old);
+        wl->nb = fresh;
+        wl->n_nb = cnt;
+        wl->cap_nb = cap;
+        wl->moved = 0.0;
+    }
+    return 0;
+}
+
+int dem_neighbor_rebuild(dem_world *w) {
+    const int n = w->n;
+    const double range_max = 2.0 * w->r_max + w->reach + w->skin;
+    const int periodic = w->cell.on;
+    double lx = w->cell.lx, ly = w->cell.ly;
+
+    if (periodic) {
+        for (int i = 0; i < n; i++) {
+            dem_body *b = &w->b[i];
+            b->x -= lx * floor(b->x / lx);
+            b->y -= ly * floor(b->y / ly);
+            if (b->x >= lx) b->x -= lx; /* rounding at the upper edge */
+            if (b->y >= ly) b->y -= ly;
+        }
+    }
+
+    /* Grid. */
+    double x0, y0, hx, hy;
+    int nx, ny;
+    if (periodic) {
+        nx = (int)floor(lx / range_max);
+        ny = (int)floor(ly / range_max);
+        if (nx < 3 || ny < 3) {
+            w->status = DEM_ERR_CELL;
+            return -1;
+        }
+        if (nx > 4 * n + 16) nx = 4 * n + 16;
+        if (ny > 4 * n + 16) ny = 4 * n + 16;
+        x0 = 0.0;
+        y0 = 0.0;
+        hx = lx / nx;
+        hy = ly / ny;
+    } else {
+        double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+        for (int i = 0; i < n; i++) {
+            const dem_body *b = &w->b[i];
+            xmin = fmin(xmin, b->x);
+            xmax = fmax(xmax, b->x);
+            ymin = fmin(ymin, b->y);
+            ymax = fmax(ymax, b->y);
+        }
+        if (n == 0) xmin = xmax = ymin = ymax = 0.0;
+        hx = hy = range_max;
+        nx = (int)((xmax - xmin) / hx) + 1;
+        ny = (int)((ymax - ymin) / hy) + 1;
+        /* A particle far away must not make the grid huge: widen the cells instead. */
+        while ((double)nx * ny > 4.0 * n + 64.0) {
+            hx *= 2.0;
+            hy *= 2.0;
+            nx = (int)((xmax - xmin) / hx) + 1;
+            ny = (int)((ymax - ymin) / hy) + 1;
+        }
+        x0 = xmin;
+        y0 = ymin;
+    }
+    const int ncell = nx * ny;
+    if (ncell + 1 > w->n_cells_cap) {
+        int c = ncell + 1;
+        int *cs = realloc(w->cell_start, (size_t)c * sizeof *cs);
+        if (!cs) return -1;
+        w->cell_start = cs;
+        int *cc = realloc(w->cell_count, (size_t)c * sizeof *cc);
+        if (!cc) return -1;
+        w->cell_count = cc;
+        w->n_cells_cap = c;
+    }
+
+    /* Bin and counting-sort (stable: ties keep slot order, so the result is deterministic). */
+    int *count = w->cell_count;
+    memset(count, 0, (size_t)(ncell + 1) * sizeof *count);
+    for (int i = 0; i < n; i++) {
+        int cx = (int)((w->b[i].x - x0) / hx);
+        int cy = (int)((w->b[i].y - y0) / hy);
+        cx = cx < 0 ? 0 : (cx >= nx ? nx - 1 : cx);
+        cy = cy < 0 ? 0 : (cy >= ny ? ny - 1 : cy);
+        w->cell_of[i] = cx + nx * cy;
+        count[w->cell_of[i] + 1]++;
+    }
+    for (int c = 0; c < ncell; c++) count[c + 1] += count[c];
+    memcpy(w->cell_start, count, (size_t)(ncell + 1) * sizeof *count);
+    if (w->reorder) {
+        /* count[c] is now the next free position of cell c. */
+        for (int i = 0; i < n; i++) w->perm[count[w->cell_of[i]]++] = i;
+    } else {
+        for (int i = 0; i < n; i++) w->perm[i] = i;
+    }
+    for (int i = 0; i < n; i++) w->inv_perm[w->perm[i]] = i;
+
+    int *cell_list = NULL; /* without reordering: particles listed by cell */
+    if (w->reorder) {
+        int identity = 1;
+        for (int i = 0; i < n && identity; i++) identity = w->perm[i] == i;
+        if (!identity) {
+            dem_body *tb = malloc((size_t)n * sizeof *tb);
+            double *td = malloc((size_t)n * sizeof *td);
+            int *ti = malloc((size_t)n * sizeof *ti);
+            if (!tb || !td || !ti) {
+                free(tb);
+                free(td);
+                free(ti);
+                return -1;
+            }
+            permute_particles(w, tb, td, ti);
+            free(tb);
+            free(td);
+            free(ti);
+        }
+        for (int i = 0; i < n; i++) w->cell_of[i] = -1; /* recomputed below */
+    } else {
+        cell_list = malloc((size_t)(n ? n : 1) * sizeof *cell_list);
+        if (!cell_list) return -1;
+        memcpy(count, w->cell_start, (size_t)(ncell + 1) * sizeof *count);
+        for (int i = 0; i < n; i++) cell_list[count[w->cell_of[i]]++] = i;
+    }
+
+    /* Swap lists: the old one keeps its (old-slot) history for lookup. */
+    {
+        dem_nb *t = w->nb_old;
+        w->nb_old = w->nb;
+        w->nb = t;
+        int tc = w->nb_old_cap;
+        w->nb_old_cap = w->nb_cap;
+        w->nb_cap = tc;
+        int *ts = w->nb_old_start;
+        w->nb_old_start = w->nb_start;
+        w->nb_start = ts;
+    }
+    const int old_had_list = w->rebuilds > 0;
+    w->nb_n = 0;
+
+    for (int i = 0; i < n; i++) {
+        const dem_body bi = w->b[i];
+        int cx = (int)((bi.x - x0) / hx);
+        int cy = (int)((bi.y - y0) / hy);
+        cx = cx < 0 ? 0 : (cx >= nx ? nx - 1 : cx);
+        cy = cy < 0 ? 0 : (cy >= ny ? ny - 1 : cy);
+        w->nb_start[i] = w->nb_n;
+        const int oi = w->perm[i];
+        for (int dy = -1; dy <= 1; dy++) {
+            int ccy = cy + dy, sy = 0;
+            if (periodic) {
+                if (ccy < 0) { ccy += ny; sy = -1; }
+                else if (ccy >= ny) { ccy -= ny; sy = 1; }
+            } else if (ccy < 0 || ccy >= ny) continue;
+            for (int dx = -1; dx <= 1; dx++) {
+                int ccx = cx + dx, sx = 0;
+                if (periodic) {
+                    if (ccx < 0) { ccx += nx; sx = -1; }
+                    else if (ccx >= nx) { ccx -= nx; sx = 1; }
+                } else if (ccx < 0 || ccx >= nx) continue;
+                int c = ccx + nx * ccy;
+                for (int q = w->cell_start[c]; q < w->cell_start[c + 1]; q++) {
+                    int j = cell_list ? cell_list[q] : q;
+                    if (j <= i) continue;
+                    const dem_body *bj = &w->b[j];
+                    double ddx = bj->x + sx * lx - bi.x, ddy = bj->y + sy * ly - bi.y;
+                    double lim = bi.r + bj->r + w->reach + w->skin;
+                    if (ddx * ddx + ddy * ddy >= lim * lim) continue;
+                    dem_nb e = {j, (short)((sx + 1) + 3 * (sy + 1)), 0, 0.0, 0.0};
+                    if (old_had_list) {
+                        int oj = w->perm[j];
+                        int lo = oi < oj ? oi : oj, hi = oi < oj ? oj : oi;
+                        for (int p = w->nb_old_start[lo]; p < w->nb_old_start[lo + 1]; p++) {
+                            if (w->nb_old[p].j == hi) {
+                                e.ft = w->nb_old[p].ft;
+                                e.flags = w->nb_old[p].flags;
+                                e.mr = oi < oj ? w->nb_old[p].mr : -w->nb_old[p].mr;
+                                break;
+                            }
+                        }
+                    }
+                    if (push_nb(w, e)) {
+                        free(cell_list);
+                        return -1;
+                    }
+                }
+            }
+        }
+    }
+    w->nb_start[n] = w->nb_n;
+    free(cell_list);
+
+    /* Reference positions for the skin criterion. */
+    for (int i = 0; i < n; i++) {
+        w->x0[i] = w->b[i].x;
+        w->y0[i] = w->b[i].y;
+    }
+    if (rebuild_walls(w)) return -1;
+
+    /* Transposed list for the threaded gather: entries p with nb[p].j == k, by row order. */
+    if (w->threads > 1) {
+        if (ensure_int(&w->tr_idx, &w->tr_cap, w->nb_n + 1)) return -1;
+        int *ts = w->tr_start;
+        memset(ts, 0, (size_t)(n + 1) * sizeof *ts);
+        for (int p = 0; p < w->nb_n; p++) ts[w->nb[p].j + 1]++;
+        for (int k = 0; k < n; k++) ts[k + 1] += ts[k];
+        int *fill = w->cell_of; /* scratch, n ints */
+        memcpy(fill, ts, (size_t)n * sizeof *fill);
+        for (int p = 0; p < w->nb_n; p++) w->tr_idx[fill[w->nb[p].j]++] = p;
+        if (w->nb_n * 3 > w->pair_f_cap) {
+            int c = w->nb_cap * 3;
+            double *pf = realloc(w->pair_f, (size_t)c * sizeof *pf);
+            if (!pf) return -1;
+            w->pair_f = pf;
+            w->pair_f_cap = c;
+        }
+    }
+    w->rebuilds++;
+    w->force_rebuild = 0;
+    return 0;
+}

@@ -1,0 +1,165 @@
+/* dem_world.c - creating a world, adding disks and walls, deriving contact parameters. */
+#include "dem_world.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+dem_world *dem_world_create(int cap) {
+    dem_world *w = calloc(1, sizeof *w);
+    if (!w) return NULL;
+    if (cap < 1) cap = 1;
+    w->cap = cap;
+    w->b = calloc((size_t)cap, sizeof *w->b);
+    w->f = calloc((size_t)cap, sizeof *w->f);
+    w->id = calloc((size_t)cap, sizeof *w->id);
+    w->theta = calloc((size_t)cap, sizeof *w->theta);
+    w->theta_ref = calloc((size_t)cap, sizeof *w->theta_ref);
+    w->x0 = calloc((size_t)cap, sizeof *w->x0);
+    w->y0 = calloc((size_t)cap, sizeof *w->y0);
+    w->slot_of_id = calloc((size_t)cap, sizeof *w->slot_of_id);
+    w->nb_start = calloc((size_t)cap + 1, sizeof *w->nb_start);
+    w->nb_old_start = calloc((size_t)cap + 1, sizeof *w->nb_old_start);
+    w->perm = calloc((size_t)cap, sizeof *w->perm);
+    w->inv_perm = calloc((size_t)cap, sizeof *w->inv_perm);
+    w->cell_of = calloc((size_t)cap, sizeof *w->cell_of);
+    w->own = calloc((size_t)cap, sizeof *w->own);
+    w->tr_start = calloc((size_t)cap + 1, sizeof *w->tr_start);
+    if (!w->b || !w->f || !w->id || !w->theta || !w->theta_ref || !w->x0 || !w->y0 ||
+        !w->slot_of_id || !w->nb_start || !w->nb_old_start || !w->perm || !w->inv_perm ||
+        !w->cell_of || !w->own || !w->tr_start) {
+        dem_world_destroy(w);
+        return NULL;
+    }
+    w->threads = 1;
+    w->reorder = 1;
+    w->force_rebuild = 1;
+    w->overlap_limit = 0.05;
+    w->ke_check_every = 16;
+    w->env.cut_fraction = 0.01;
+    w->keep.track_rotation = 1;
+    return w;
+}
+
+void dem_world_destroy(dem_world *w) {
+    if (!w) return;
+    free(w->b);
+    free(w->f);
+    free(w->id);
+    free(w->theta);
+    free(w->theta_ref);
+    free(w->x0);
+    free(w->y0);
+    free(w->slot_of_id);
+    free(w->nb_start);
+    free(w->nb);
+    free(w->nb_old);
+    free(w->nb_old_start);
+    free(w->perm);
+    free(w->inv_perm);
+    free(w->cell_of);
+    free(w->cell_start);
+    free(w->cell_count);
+    free(w->tr_start);
+    free(w->tr_idx);
+    free(w->pair_f);
+    free(w->own);
+    for (int k = 0; k < w->n_walls; k++) free(w->walls[k].nb);
+    free(w->walls);
+    free(w);
+}
+
+int dem_world_add(dem_world *w, double x, double y, double r, double vx, double vy, double wz) {
+    if (w->n >= w->cap) return -1;
+    int i = w->n++;
+    dem_body *b = &w->b[i];
+    b->x = x;
+    b->y = y;
+    b->vx = vx;
+    b->vy = vy;
+    b->w = wz;
+    b->r = r;
+    w->id[i] = i;
+    w->theta[i] = 0.0;
+    w->theta_ref[i] = 0.0;
+    w->force_rebuild = 1;
+    return i;
+}
+
+int dem_world_add_wall(dem_world *w, double x1, double y1, double x2, double y2) {
+    dem_wall *nw = realloc(w->walls, (size_t)(w->n_walls + 1) * sizeof *nw);
+    if (!nw) return -1;
+    w->walls = nw;
+    dem_wall *wl = &w->walls[w->n_walls];
+    memset(wl, 0, sizeof *wl);
+    wl->x1 = x1;
+    wl->y1 = y1;
+    wl->x2 = x2;
+    wl->y2 = y2;
+    wl->kn = w->mat.kn;
+    wl->ks = w->mat.ks;
+    w->force_rebuild = 1;
+    return w->n_walls++;
+}
+
+void dem_world_index_ids(dem_world *w) {
+    for (int i = 0; i < w->n; i++) w->slot_of_id[w->id[i]] = i;
+}
+
+int dem_world_prepare(dem_world *w) {
+    const dem_material *m = &w->mat;
+    double rmin = INFINITY, rmax = 0.0;
+    for (int i = 0; i < w->n; i++) {
+        dem_body *b = &w->b[i];
+        double mass = m->density * M_PI * b->r * b->r;
+        b->inv_m = 1.0 / mass;
+        b->inv_i = 1.0 / (0.5 * mass * b->r * b->r);
+        if (b->r < rmin) rmin = b->r;
+        if (b->r > rmax) rmax = b->r;
+    }
+    w->r_min = w->n ? rmin : 0.0;
+    w->r_max = rmax;
+
+    dem_contact_params *p = &w->pp;
+    memset(p, 0, sizeof *p);
+    p->kn = m->kn;
+    p->ks = m->ks;
+    p->mu = m->mu;
+    p->beta = m->beta;
+    p->zeta_r = m->zeta_r;
+    p->zeta_n = m->zeta_n;
+    p->zeta_t = m->zeta_t;
+    p->zeta_roll = m->zeta_roll;
+    p->rolling = m->rolling && m->beta > 0.0;
+    p->damping = m->zeta_n > 0.0 || m->zeta_t > 0.0 || (p->rolling && m->zeta_roll > 0.0);
+    p->vdw = w->env.vdw && w->env.hamaker > 0.0 && m->beta > 0.0;
+    w->reach = 0.0;
+    if (p->vdw) {
+        double D = w->env.micro_separation;
+        p->vdw_D = D;
+        p->vdw_f = w->env.cut_fraction;
+        p->vdw_gcut = law_vdw_gcut(D, p->vdw_f);
+        p->vdw_a_6pi_d3 = w->env.hamaker / (6.0 * M_PI * D * D * D);
+        w->reach = p->vdw_gcut;
+    }
+    if (w->skin <= 0.0) w->skin = 0.3 * (w->r_min > 0 ? w->r_min : 1e-3);
+    w->force_rebuild = 1;
+    return 0;
+}
+
+double dem_world_kinetic_energy(const dem_world *w) {
+    /* Fixed blocks summed in order: the same value for any thread count. */
+    enum { BLOCK = 4096 };
+    double total = 0.0;
+    for (int s = 0; s < w->n; s += BLOCK) {
+        int e = s + BLOCK < w->n ? s + BLOCK : w->n;
+        double part = 0.0;
+        for (int i = s; i < e; i++) {
+            const dem_body *b = &w->b[i];
+            part += 0.5 * (b->vx * b->vx + b->vy * b->vy) / b->inv_m + 0.5 * b->w * b->w / b->inv_i;
+        }
+        total += part;
+    }
+    return total;
+}

@@ -1,0 +1,213 @@
+/* dem_world.h - the DEM world: particles (disks), walls, an optional periodic cell, the
+ * neighbour list with per-contact history, and the step.
+ *
+ * Everything hangs off a dem_world; there are no globals, so two worlds (Earth and Moon)
+ * run side by side in one process. State is kept in three kinds:
+ *   - parameters (dem_material, dem_env, dt): set up front, changed only between steps;
+ *   - per-particle state in contiguous arrays indexed by particle slot: hot state (the 64-byte
+ *     dem_body read by the force loop and the integrator), forces, and cold bookkeeping
+ *     (id, theta, reference positions). Slots are reordered along the cell grid at neighbour
+ *     rebuilds for memory locality; id[] keeps each particle's stable identity;
+ *   - per-contact history (tangential force, rolling moment) stored beside the neighbour
+ *     list entry of the ordered pair (i < j by slot) and carried across rebuilds.
+ *
+ * Time integration is the central-difference (leapfrog) form of velocity Verlet used by DEM
+ * codes: forces at time t from positions at t and velocities at t - dt/2, then
+ *     v(t + dt/2) = v(t - dt/2) + a(t) dt,   x(t + dt) = x(t) + v(t + dt/2) dt.
+ * Velocities stored in dem_body are therefore half-step velocities.
+ */
+#ifndef DEM_WORLD_H
+#define DEM_WORLD_H
+
+#include <stddef.h>
+
+#include "dem_contact.h"
+
+/* Hot per-particle state (one cache line). */
+typedef struct {
+    double x, y;        /* position (m) */
+    double vx, vy;      /* velocity at the half step (m/s); peculiar velocity in a deforming cell */
+    double w;           /* spin (rad/s), counter-clockwise positive */
+    double r;           /* radius (m) */
+    double inv_m;       /* 1 / mass, mass = rho pi r^2 per metre of thickness (kg/m) */
+    double inv_i;       /* 1 / moment of inertia, I = m r^2 / 2 */
+} dem_body;
+
+typedef struct {
+    double fx, fy, t;   /* contact force (N/m) and torque (N m / m) of the current step */
+} dem_force;
+
+/* A neighbour-list entry: the pair (i, j > i), its periodic image and its history. */
+typedef struct {
+    int j;
+    short img;          /* periodic image of j: (sx + 1) + 3 (sy + 1); 4 = no shift */
+    short flags;        /* state at the last force evaluation: DEM_NB_* */
+    double ft, mr;      /* history (dem_contact_hist) */
+} dem_nb;
+
+enum {
+    DEM_NB_TOUCH = 1,   /* un > 0 */
+    DEM_NB_SLIDING = 2, /* Coulomb cap active */
+    DEM_NB_ROLLCAP = 4  /* rolling cap active */
+};
+
+/* A particle near a wall, with its contact history. */
+typedef struct {
+    int i;
+    double ft, mr;
+} dem_wnb;
+
+/* A rigid wall segment. Walls move with a set velocity (servo or constant). */
+typedef struct {
+    double x1, y1, x2, y2;  /* current end points (m) */
+    double vx, vy;          /* velocity (m/s) */
+    double kn, ks, mu;      /* contact stiffnesses and friction against this wall */
+    int rolling;            /* rolling resistance against this wall */
+    /* Results of the last force evaluation: */
+    double fx, fy;          /* total force exerted BY the particles ON the wall (N/m) */
+    double kn_sum;          /* summed normal stiffness of its active contacts, with the
+                             * dashpots' c / dt (servo) */
+    int n_contacts;
+    /* Neighbour list of particles within reach. */
+    int n_nb, cap_nb;
+    dem_wnb *nb;
+    double moved;           /* distance moved since the last rebuild (m) */
+} dem_wall;
+
+/* Material of the grains (MODEL.md). */
+typedef struct {
+    double density;         /* kg/m^3 */
+    double kn;              /* N/m per m */
+    double ks;              /* N/m per m (ks_over_kn * kn) */
+    double mu;              /* interparticle friction */
+    double beta;            /* shape parameter, B = beta r */
+    double zeta_r;          /* rolling cap factor */
+    double zeta_n;          /* normal dashpot damping ratio */
+    double zeta_t;          /* tangential dashpot damping ratio */
+    double zeta_roll;       /* rolling dashpot damping ratio */
+    double local_damping;   /* Cundall's non-viscous damping alpha */
+    int rolling;            /* rolling resistance on (off: no moment at all) */
+} dem_material;
+
+/* Environment: gravity and van der Waals attraction. */
+typedef struct {
+    double gx, gy;          /* m/s^2 */
+    int vdw;                /* attraction on */
+    double hamaker;         /* A (J) */
+    double micro_separation;/* D (m) */
+    double cut_fraction;    /* f: the tail is cut where the plate law reaches f Fv0 */
+} dem_env;
+
+/* Periodic, affinely deforming rectangular cell [0, lx) x [0, ly). */
+typedef struct {
+    int on;
+    double lx, ly;
+    double rate_x, rate_y;  /* true strain rates d ln(l)/dt (1/s): pure shear has rate_x = -rate_y */
+} dem_cell;
+
+/* What the step keeps track of beyond the physics (switched per scene, issue 4). */
+typedef struct {
+    int track_rotation;     /* theta (accumulated rotation) per particle */
+} dem_bookkeeping;
+
+typedef enum {
+    DEM_OK = 0,
+    DEM_ERR_NAN,            /* a position or velocity became NaN or infinite */
+    DEM_ERR_OVERLAP,        /* an overlap above the limit (5 % of the smaller radius) */
+    DEM_ERR_ENERGY,         /* kinetic energy growing geometrically */
+    DEM_ERR_SPEED,          /* a particle crossing more than the skin in one step */
+    DEM_ERR_MEMORY,
+    DEM_ERR_CELL            /* periodic cell too small for the contact range */
+} dem_status;
+
+typedef struct dem_world {
+    /* Particles. */
+    int n, cap;
+    dem_body *b;
+    dem_force *f;
+    int *id;                /* stable id of the particle in each slot */
+    double *theta;          /* accumulated rotation (rad) */
+    double *theta_ref;      /* theta at the last frame (rotation increments) */
+    double *x0, *y0;        /* positions at the last neighbour rebuild */
+    int *slot_of_id;        /* inverse of id[], valid after dem_world_index_ids */
+
+    /* Neighbour list (half list, slot order), CSR layout. */
+    int *nb_start;          /* n + 1 */
+    dem_nb *nb;
+    int nb_n, nb_cap;
+    dem_nb *nb_old;         /* previous list, for carrying history */
+    int *nb_old_start;
+    int nb_old_cap;
+    int *perm;              /* scratch: new slot -> old slot at a rebuild */
+    int *inv_perm;          /* old slot -> new slot */
+    int *cell_of, *cell_start, *cell_count;
+    int n_cells_cap;
+    double skin;            /* neighbour skin (m) */
+    long rebuilds;
+    double cell_shrink;     /* product of the cell's shrink factors since the rebuild */
+    int force_rebuild;
+    int reorder;            /* reorder slots along the grid at each rebuild */
+
+    /* Threads: > 1 computes pair forces into per-pair buffers and gathers them per
+     * particle in the same order a single thread adds them, so results are identical. */
+    int threads;
+    int *tr_start, *tr_idx; /* transposed list: for slot k, entries p with nb[p].j == k */
+    int tr_cap;
+    double *pair_f;         /* 3 per entry: fx, fy (on j, negated) and torque on j */
+    int pair_f_cap;
+    dem_force *own;         /* per-slot sum over its own row */
+
+    /* Walls. */
+    int n_walls;
+    dem_wall *walls;
+
+    dem_cell cell;
+    dem_material mat;
+    dem_env env;
+    dem_bookkeeping keep;
+    double dt;
+    long step;
+    double time;
+
+    /* Derived contact parameters (dem_world_prepare). */
+    dem_contact_params pp;  /* particle-particle */
+    double reach;           /* contact range beyond touching: g_cut with vdW, else 0 */
+    double r_max, r_min;
+
+    /* Blow-up detection. */
+    double overlap_limit;   /* fraction of the smaller radius (0.05) */
+    double ke_last;
+    int ke_growth_checks;
+    long ke_check_every;
+    dem_status status;
+    char err[320];
+} dem_world;
+
+/* Create an empty world with room for cap particles. Returns NULL when out of memory. */
+dem_world *dem_world_create(int cap);
+void dem_world_destroy(dem_world *w);
+
+/* Add a disk; returns its slot or -1 (out of room). Mass from the material density:
+ * m = rho pi r^2 (per metre of thickness), I = m r^2 / 2. Call dem_world_prepare after
+ * changing material or adding particles. */
+int dem_world_add(dem_world *w, double x, double y, double r, double vx, double vy, double wz);
+/* Add a wall segment; returns its index or -1 (out of memory). */
+int dem_world_add_wall(dem_world *w, double x1, double y1, double x2, double y2);
+
+/* Recompute masses and derived contact parameters from w->mat and w->env. Must be called
+ * before the first step and after changing them (e.g. the friction during sample
+ * preparation). Returns 0 or -1 (out of memory; message in w->err). */
+int dem_world_prepare(dem_world *w);
+
+/* Advance one step. Returns DEM_OK, or the blow-up or failure found (w->err says what,
+ * at which step and which particle). */
+dem_status dem_world_step(dem_world *w);
+
+/* Fill slot_of_id[] (ids are 0..n-1). */
+void dem_world_index_ids(dem_world *w);
+
+/* Total kinetic energy (J per metre), translation + rotation, from half-step velocities;
+ * summed in a fixed order whatever the thread count. */
+double dem_world_kinetic_energy(const dem_world *w);
+
+#endif

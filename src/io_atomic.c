@@ -1,0 +1,74 @@
+/* io_atomic.c - see io_atomic.h. */
+#include "io_atomic.h"
+
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int io_open(io_file *f, const char *path, char *err, size_t errlen) {
+    memset(f, 0, sizeof *f);
+    snprintf(f->path, sizeof f->path, "%s", path);
+    snprintf(f->tmp, sizeof f->tmp, "%s.tmp.%ld", path, (long)getpid());
+    f->fp = fopen(f->tmp, "w");
+    if (!f->fp) {
+        snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
+        f->tmp[0] = 0;
+        return -1;
+    }
+    return 0;
+}
+
+int io_commit(io_file *f, char *err, size_t errlen) {
+    if (!f->fp) return snprintf(err, errlen, "%s: not open", f->path), -1;
+    int bad = ferror(f->fp);
+    if (fflush(f->fp) != 0) bad = 1;
+    if (fclose(f->fp) != 0) bad = 1;
+    f->fp = NULL;
+    if (bad) {
+        snprintf(err, errlen, "cannot write %s: %s", f->path, strerror(errno));
+        unlink(f->tmp);
+        f->tmp[0] = 0;
+        return -1;
+    }
+    if (rename(f->tmp, f->path) != 0) {
+        snprintf(err, errlen, "cannot move %s into place: %s", f->path, strerror(errno));
+        unlink(f->tmp);
+        f->tmp[0] = 0;
+        return -1;
+    }
+    f->tmp[0] = 0;
+    return 0;
+}
+
+void io_abort(io_file *f) {
+    if (f->fp) {
+        fclose(f->fp);
+        f->fp = NULL;
+    }
+    if (f->tmp[0]) unlink(f->tmp);
+    f->tmp[0] = 0;
+}
+
+int io_mkdirs(const char *dir, char *err, size_t errlen) {
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", dir);
+    size_t n = strlen(buf);
+    if (n == 0) return 0;
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] != '/' && buf[i] != 0) continue;
+        char c = buf[i];
+        buf[i] = 0;
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+            snprintf(err, errlen, "cannot create the output folder %s: %s", buf, strerror(errno));
+            return -1;
+        }
+        struct stat st;
+        if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            snprintf(err, errlen, "cannot create the output folder %s: a file of that name is in the way", buf);
+            return -1;
+        }
+        buf[i] = c;
+    }
+    return 0;
+}

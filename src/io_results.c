@@ -1,0 +1,117 @@
+/* io_results.c - see io_results.h. */
+#include "io_results.h"
+
+#include <cJSON.h>
+#include <math.h>
+#include <string.h>
+
+const char io_particle_header[] = "step,time,id,x,y,vx,vy,omega,theta\n";
+
+int io_write_history(const char *path, const bx_result *res, int n_tests, char *err, size_t errlen) {
+    io_file f;
+    if (io_open(&f, path, err, errlen)) return -1;
+    fputs("test,step,time,axial_strain,volumetric_strain,sigma1,sigma3,q,p,phi_mobilized_deg,"
+          "void_ratio,coordination,sliding_fraction,kinetic_energy\n", f.fp);
+    for (int t = 0; t < n_tests; t++) {
+        for (int i = 0; i < res[t].n_rows; i++) {
+            const bx_row *r = &res[t].rows[i];
+            fprintf(f.fp, "%d,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    t, r->step, r->time, r->axial_strain, r->volumetric_strain, r->sigma1, r->sigma3, r->q,
+                    r->p, r->phi_mobilized_deg, r->void_ratio, r->coordination, r->sliding_fraction,
+                    r->kinetic_energy);
+        }
+    }
+    return io_commit(&f, err, errlen);
+}
+
+static cJSON *num(double v) {
+    return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull();
+}
+
+static void add_common(cJSON *o, const scene *s, int particles, double dt, double dt_crit,
+                       long steps, double wall_seconds) {
+    cJSON_AddStringToObject(o, "scene", s->name);
+    cJSON_AddStringToObject(o, "type", s->type == SCENE_BIAXIAL ? "biaxial" : "free");
+    cJSON_AddStringToObject(o, "environment", s->preset);
+    cJSON *env = cJSON_AddObjectToObject(o, "environment_detail");
+    cJSON *g = cJSON_AddArrayToObject(env, "gravity");
+    cJSON_AddItemToArray(g, num(s->gravity[0]));
+    cJSON_AddItemToArray(g, num(s->gravity[1]));
+    cJSON_AddBoolToObject(env, "vdw", s->vdw);
+    cJSON_AddItemToObject(env, "hamaker", num(s->hamaker));
+    cJSON_AddItemToObject(env, "micro_separation", num(s->micro_separation));
+    cJSON_AddNumberToObject(o, "particles", particles);
+    cJSON_AddItemToObject(o, "dt", num(dt));
+    cJSON_AddItemToObject(o, "dt_critical", num(dt_crit));
+    cJSON_AddNumberToObject(o, "steps", (double)steps);
+    cJSON_AddItemToObject(o, "wall_seconds", num(wall_seconds));
+}
+
+static int write_json(const char *path, cJSON *root, char *err, size_t errlen) {
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (!text) return snprintf(err, errlen, "out of memory writing %s", path), -1;
+    io_file f;
+    if (io_open(&f, path, err, errlen)) {
+        cJSON_free(text);
+        return -1;
+    }
+    fputs(text, f.fp);
+    fputc('\n', f.fp);
+    cJSON_free(text);
+    return io_commit(&f, err, errlen);
+}
+
+int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
+                             const bx_summary *sum, int n_tests, const bx_envelope *env,
+                             double wall_seconds, char *err, size_t errlen) {
+    cJSON *o = cJSON_CreateObject();
+    long steps = 0;
+    double dt = n_tests ? res[0].dt : 0, dtc = n_tests ? res[0].dt_crit : 0;
+    for (int t = 0; t < n_tests; t++) steps += res[t].steps;
+    add_common(o, s, s->particles, dt, dtc, steps, wall_seconds);
+    cJSON *tests = cJSON_AddArrayToObject(o, "tests");
+    for (int t = 0; t < n_tests; t++) {
+        const bx_summary *m = &sum[t];
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddItemToObject(e, "sigma3", num(m->sigma3));
+        cJSON_AddItemToObject(e, "void_ratio_initial", num(m->void_ratio_initial));
+        cJSON_AddItemToObject(e, "peak_q", num(m->peak_q));
+        cJSON_AddItemToObject(e, "peak_axial_strain", num(m->peak_axial_strain));
+        cJSON_AddItemToObject(e, "peak_phi_deg", num(m->peak_phi_deg));
+        cJSON_AddItemToObject(e, "residual_phi_deg", num(m->residual_phi_deg));
+        cJSON_AddItemToObject(e, "max_dilatancy_deg", num(m->max_dilatancy_deg));
+        cJSON_AddItemToObject(e, "residual_q", num(m->residual_q));
+        cJSON_AddItemToObject(e, "inertial_number", num(res[t].inertial_number));
+        cJSON_AddBoolToObject(e, "quasi_static", res[t].inertial_number < 1e-3);
+        cJSON_AddItemToObject(e, "max_servo_error", num(res[t].max_servo_error));
+        cJSON_AddNumberToObject(e, "steps", (double)res[t].steps);
+        cJSON_AddNumberToObject(e, "shear_steps", (double)res[t].shear_steps);
+        cJSON_AddItemToObject(e, "wall_seconds", num(res[t].wall_seconds));
+        cJSON_AddItemToArray(tests, e);
+    }
+    if (env) {
+        cJSON *st = cJSON_AddObjectToObject(o, "strength");
+        cJSON_AddItemToObject(st, "friction_angle_deg", num(env->friction_angle_deg));
+        cJSON_AddItemToObject(st, "cohesion", num(env->cohesion));
+        cJSON_AddItemToObject(st, "fit_r2", num(env->fit_r2));
+    }
+    return write_json(path, o, err, errlen);
+}
+
+int io_write_summary_free(const char *path, const scene *s, int particles, double dt,
+                          double dt_crit, long steps, double wall_seconds, char *err,
+                          size_t errlen) {
+    cJSON *o = cJSON_CreateObject();
+    add_common(o, s, particles, dt, dt_crit, steps, wall_seconds);
+    return write_json(path, o, err, errlen);
+}
+
+void io_write_particles(FILE *fp, const dem_world *w) {
+    for (int id = 0; id < w->n; id++) {
+        int i = w->slot_of_id[id];
+        const dem_body *b = &w->b[i];
+        fprintf(fp, "%ld,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w->step, w->time, id, b->x,
+                b->y, b->vx, b->vy, b->w, w->theta[i]);
+    }
+}

@@ -1,0 +1,32 @@
+/* io_results.h - the files a run leaves in its output folder (README.md "Outputs"), each
+ * written atomically, numbers with 17 significant digits so they read back exactly. */
+#ifndef IO_RESULTS_H
+#define IO_RESULTS_H
+
+#include <stdio.h>
+
+#include "bx_strength.h"
+#include "bx_test.h"
+#include "dem_world.h"
+#include "io_atomic.h"
+#include "scene.h"
+
+/* history.csv of a biaxial scene: every test's rows, tests in order. */
+int io_write_history(const char *path, const bx_result *res, int n_tests, char *err, size_t errlen);
+
+/* summary.json of a biaxial scene. env may be NULL (fewer than 3 tests: no "strength"). */
+int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
+                             const bx_summary *sum, int n_tests, const bx_envelope *env,
+                             double wall_seconds, char *err, size_t errlen);
+
+/* summary.json of a free scene. */
+int io_write_summary_free(const char *path, const scene *s, int particles, double dt,
+                          double dt_crit, long steps, double wall_seconds, char *err,
+                          size_t errlen);
+
+/* Particle rows step,time,id,x,y,vx,vy,omega,theta in id order (trajectory.csv rows and
+ * final_particles.csv). The header is io_particle_header. */
+extern const char io_particle_header[];
+void io_write_particles(FILE *fp, const dem_world *w);
+
+#endif

@@ -1,0 +1,104 @@
+/* scene.h - scene files: INI-style text that a user, a test and a benchmark all share.
+ *
+ *   [section]            key = value     # comment          lists separated by spaces
+ *
+ * The INI syntax is read by inih (Debian libinih, which reports the line of a syntax
+ * error); every section, key and value is validated here, and every error names the file and
+ * line (or the --set override) and what is wrong. The full reference is in README.md
+ * ("Scene reference"); scene.c holds the table of keys with their defaults and ranges.
+ */
+#ifndef SCENE_H
+#define SCENE_H
+
+#include <limits.h>
+#include <stddef.h>
+
+#define SCENE_MAX_CONFINING 32
+#define SCENE_MAX_WALLS 64
+#define SCENE_MAX_RENDER 48
+#define SCENE_PATH 1024
+
+typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
+
+/* One [wall] section of a free scene. */
+typedef struct {
+    double from[2], to[2];
+    double velocity[2];
+    double mu;
+    int rolling;
+    int line;               /* where it was declared */
+} scene_wall;
+
+/* A raw key of the [render] section, validated by the renderer (which the core does not
+ * link). where: "file:line" or "--set render.key". */
+typedef struct {
+    char key[64];
+    char value[256];
+    char where[SCENE_PATH + 32];
+} scene_kv;
+
+typedef struct {
+    char path[SCENE_PATH];  /* as given */
+    char dir[SCENE_PATH];   /* its folder, for relative paths */
+    /* [scene] */
+    char name[64];
+    scene_type type;
+    unsigned long seed;
+    /* [environment] */
+    char preset[16];        /* earth, moon, custom */
+    double gravity[2];
+    int vdw;
+    double hamaker;         /* J */
+    double micro_separation;/* m */
+    double vdw_cut_fraction;
+    /* [material] */
+    double density, kn, ks_over_kn, mu, beta, zeta_r, zeta_n, zeta_t, rolling_damping;
+    double local_damping;
+    int rolling;
+    /* [walls] (biaxial) */
+    double walls_kn, walls_mu;
+    /* [sample] (biaxial) */
+    int particles;
+    double radius_min, radius_max, void_ratio, aspect;
+    /* [biaxial] */
+    double confining[SCENE_MAX_CONFINING];
+    int n_confining;
+    double strain_rate, max_axial_strain, servo_gain;
+    /* [run] */
+    double dt_safety, duration, coordination;
+    long output_every;
+    int threads;
+    /* [particles] (free) */
+    char particles_file[SCENE_PATH]; /* resolved against dir */
+    /* [wall] (free, repeatable) */
+    scene_wall walls[SCENE_MAX_WALLS];
+    int n_walls;
+    /* [render] */
+    scene_kv render[SCENE_MAX_RENDER];
+    int n_render;
+    /* Which sections appeared (bit per section id), for type checks. */
+    unsigned sections_seen;
+} scene;
+
+/* Load a scene file and apply the overrides (each "section.key=value", the n-th repeated
+ * section as "wall.2.mu=0.3"), then validate. Returns 0, or -1 with a message in err that
+ * names the file and line or the override. */
+int scene_load(const char *path, const char *const *sets, int n_sets, scene *out, char *err,
+               size_t errlen);
+
+/* Defaults (what a missing key means); scene_load starts from these. */
+void scene_defaults(scene *s);
+
+/* Particles of a free scene: CSV with header x,y,r,vx,vy,omega. */
+typedef struct {
+    int n;
+    double *x, *y, *r, *vx, *vy, *omega;
+} scene_particles;
+
+int scene_particles_load(const char *path, scene_particles *p, char *err, size_t errlen);
+void scene_particles_free(scene_particles *p);
+
+/* The calibrated micro-separation of the moon preset (m). */
+extern const double scene_moon_micro_separation;
+
+#endif

@@ -1,0 +1,93 @@
+/* snap.h - a self-contained copy of what one frame shows.
+ *
+ * The simulation fills a snap_frame (copying out of its own arrays), then hands it to the
+ * renderer, which may draw and encode it on another thread while the simulation goes on.
+ * Nothing in here points into live simulation state: a snap_frame owns all of its memory.
+ * This header is the only thing the renderer and the physics core share, so the core builds
+ * and runs without any graphics library.
+ *
+ * Units are SI (metres, radians, N/m, Pa). Coordinates are the simulation's own (y up).
+ */
+#ifndef SNAP_H
+#define SNAP_H
+
+#include <stddef.h>
+
+/* One disk. theta is the accumulated rotation (rad, counter-clockwise positive) since the
+ * start of the run; dtheta the rotation over the last frame interval (for the "increment"
+ * colouring, which shows a shear band forming). */
+typedef struct {
+    float x, y, r, theta, dtheta;
+} snap_disk;
+
+/* One contact drawn as a force-chain segment from centre to centre (for periodic cells the
+ * far end is the image nearest to the first disk, so the segment may leave the cell).
+ * fn is the net normal force in N/m: positive in compression, negative when the contact is
+ * held in tension by van der Waals attraction. */
+typedef struct {
+    float x1, y1, x2, y2, fn;
+} snap_chain;
+
+/* A rigid wall segment (biaxial platens and lateral walls, or a free scene's walls). */
+typedef struct {
+    float x1, y1, x2, y2;
+} snap_wall;
+
+/* One simulated world as seen in a frame. */
+typedef struct {
+    int n_disks, cap_disks;
+    snap_disk *disks;
+    int n_chains, cap_chains;
+    snap_chain *chains;
+    int n_walls, cap_walls;
+    snap_wall *walls;
+    /* The world window to draw (m). Kept fixed over a run so every frame has the same scale;
+     * side-by-side panels use the same window size. */
+    double view_xmin, view_ymin, view_xmax, view_ymax;
+    /* Periodic cell outline, drawn when periodic != 0. */
+    int periodic;
+    double cell_xmin, cell_ymin, cell_xmax, cell_ymax;
+    /* Labels. env_name: "Earth" / "Moon" / a custom name. */
+    char env_name[64];
+    double gravity;          /* |g| in m/s^2 */
+    int vdw_on;              /* van der Waals attraction on? */
+    double sigma3;           /* confining stress, Pa (biaxial; 0 for free scenes) */
+    double axial_strain;     /* current axial strain (biaxial) */
+    double phi_mobilized_deg;
+    double time;             /* simulated time, s */
+    long step;
+    double mean_fn;          /* mean compressive normal force over contacts (N/m) */
+} snap_panel;
+
+/* A curve for the live plot panel: points up to now, one per history row. */
+typedef struct {
+    int n, cap;
+    float *axial_strain;     /* x */
+    float *q;                /* deviator stress, Pa */
+    float *volumetric_strain;/* compression positive */
+    char label[64];          /* legend text, e.g. "Moon" */
+} snap_curve;
+
+#define SNAP_MAX_PANELS 2
+
+typedef struct {
+    long frame_index;
+    char title[160];
+    int n_panels;
+    snap_panel panel[SNAP_MAX_PANELS];
+    /* Live plot (biaxial): one curve per panel; has_plot = 0 for free scenes. */
+    int has_plot;
+    snap_curve curve[SNAP_MAX_PANELS];
+    double plot_strain_max;  /* x-axis end: the test's max_axial_strain */
+} snap_frame;
+
+/* Memory management: capacities grow as needed; a frame is reused from one draw to the next. */
+snap_frame *snap_frame_create(void);
+void snap_frame_destroy(snap_frame *f);
+/* Ensure capacity in panel p (returns 0 on success, -1 if out of memory). */
+int snap_panel_reserve(snap_panel *p, int n_disks, int n_chains, int n_walls);
+int snap_curve_reserve(snap_curve *c, int n);
+/* Deep copy src into dst (dst capacities grow). Returns 0 or -1 (out of memory). */
+int snap_frame_copy(snap_frame *dst, const snap_frame *src);
+
+#endif

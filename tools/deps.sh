@@ -1,0 +1,37 @@
+#!/bin/sh
+# deps.sh - install the Debian packages regolith needs, but only those that are missing.
+# Each dependency is checked first (pkg-config, or the file it provides); apt-get runs only
+# when something is absent, so a machine that has everything is not touched.
+# Usage: tools/deps.sh [render]   ("render" adds what frames and movies need)
+set -eu
+missing=""
+need_pc() { pkg-config --exists "$1" 2>/dev/null || missing="$missing $2"; }
+need_file() { [ -e "$1" ] || missing="$missing $2"; }
+
+command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
+command -v cc >/dev/null 2>&1 || missing="$missing gcc"
+command -v make >/dev/null 2>&1 || missing="$missing make"
+need_pc cmocka libcmocka-dev
+need_pc inih libinih-dev
+need_pc libcjson libcjson-dev
+need_pc osmesa libosmesa6-dev
+need_file /usr/include/GL/glcorearb.h libgl-dev
+need_pc libpng libpng-dev
+need_pc freetype2 libfreetype-dev
+need_file /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf fonts-dejavu-core
+if [ "${1:-}" = "movie" ]; then
+    command -v ffmpeg >/dev/null 2>&1 || missing="$missing ffmpeg"
+fi
+
+[ -z "$missing" ] && exit 0
+echo "deps: installing missing Debian packages:$missing" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+        echo "deps: need root (or sudo) to apt-get install:$missing" >&2; exit 1; fi
+fi
+export DEBIAN_FRONTEND=noninteractive
+# Refresh the package index only if the first attempt cannot find a package.
+$SUDO apt-get install -y --no-install-recommends $missing >/dev/null 2>&1 || {
+    $SUDO apt-get update -qq && $SUDO apt-get install -y --no-install-recommends $missing; }
+echo "deps: done" >&2
