@@ -16,7 +16,8 @@ void main() {
     vec3 rim = base * 0.55;
     float rw = clamp(0.12 * v_r, 0.35, 1.5);
     float rim_t = clamp(d + rw + 0.5, 0.0, 1.0);
-    vec3 col = mix(base, rim, rim_t * clamp(v_r - 0.5, 0.0, 1.0));
+    // Small disks get no rim (it would grey them out): none under 2.5 px, full from 4.5 px.
+    vec3 col = mix(base, rim, rim_t * clamp((v_r - 2.5) * 0.5, 0.0, 1.0));
     if (v_col.a > 0.5) {
         float t = clamp(dot(v_local, v_dir), 0.0, v_r);
         float ld = length(v_local - t * v_dir);

@@ -57,7 +57,8 @@ typedef enum {
     CHART_LEGEND_UPPER_RIGHT,
     CHART_LEGEND_LOWER_LEFT,
     CHART_LEGEND_LOWER_RIGHT,
-    CHART_LEGEND_OUTSIDE_RIGHT /* a column right of the axes */
+    CHART_LEGEND_OUTSIDE_RIGHT, /* a column right of the axes */
+    CHART_LEGEND_ABOVE          /* one row above the axes, centred (never covers data) */
 } chart_legend;
 
 typedef struct {

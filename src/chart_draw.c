@@ -65,6 +65,33 @@ static void place(frame2 *f, box2 b) {
     if (f->n_placed < MAX_PLACED) f->placed[f->n_placed++] = b;
 }
 
+/* Data points (and segment midpoints) of all series inside b, with a margin. */
+static long count_points(const chart_desc *d, const frame2 *f, box2 b, float margin) {
+    long cnt = 0;
+    for (int s = 0; s < d->n_series; s++) {
+        const chart_series *se = &d->series[s];
+        if (!se->x || !se->y) continue;
+        float lx = 0, ly = 0;
+        int have = 0;
+        for (int i = 0; i < se->n; i++) {
+            if (!ok_val(se->x[i], f->xlog) || !ok_val(se->y[i], f->ylog)) {
+                have = 0;
+                continue;
+            }
+            float px = map_x(f, se->x[i]), py = map_y(f, se->y[i]);
+            if (px >= b.x0 - margin && px <= b.x1 + margin && py >= b.y0 - margin &&
+                py <= b.y1 + margin)
+                cnt++;
+            if (have) {
+                float qx = 0.5f * (px + lx), qy = 0.5f * (py + ly);
+                if (qx >= b.x0 && qx <= b.x1 && qy >= b.y0 && qy <= b.y1) cnt++;
+            }
+            lx = px, ly = py, have = 1;
+        }
+    }
+    return cnt;
+}
+
 static void data_extent(const chart_desc *d, int axis, int lg, double *mn, double *mx) {
     double lo = INFINITY, hi = -INFINITY;
     for (int s = 0; s < d->n_series; s++) {
@@ -152,7 +179,6 @@ int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, 
         render_text(ctx, x + 0.5f * w, top, np, 1, 1, 0, grey, d->note);
         top += np * 1.3f;
     }
-    top += 0.4f * slh; /* room for the top tick label's half height */
 
     /* Legend column outside (measured first: it narrows the plot). */
     float lw_def = 2.0f * sc, ms_def = 3.5f * sc;
@@ -166,6 +192,17 @@ int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, 
             n_leg++;
         }
     leg_w += sample_len + 0.9f * fp;
+    /* A legend row above the axes. */
+    float above_y = 0, above_w = 0;
+    if (d->legend == CHART_LEGEND_ABOVE && n_leg) {
+        for (int s2 = 0; s2 < d->n_series; s2++)
+            if (in_legend(&d->series[s2]))
+                above_w += sample_len + 0.4f * fp + render_text_width(ctx, small, d->series[s2].label) +
+                           1.2f * fp;
+        above_y = top + 0.5f * slh;
+        top += 1.3f * slh;
+    }
+    top += 0.4f * slh; /* room for the top tick label's half height */
     float right = x + w - pad;
     if (d->legend == CHART_LEGEND_OUTSIDE_RIGHT && n_leg) right -= leg_w + pad;
 
@@ -366,28 +403,39 @@ int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, 
             /* Turned text right of the line, from the top; else left of it. */
             float ys[3] = {f.py0 + m + tw, f.py1 - m, 0.5f * (f.py0 + f.py1 + tw)};
             float xs[2] = {gx + m, gx - m - slh};
-            int done = 0;
-            for (int k = 0; k < 6 && !done; k++) {
+            long best = -1;
+            box2 pick = {0, 0, 0, 0};
+            for (int k = 0; k < 6; k++) {
                 float tx = xs[k / 3], ty = ys[k % 3];
                 box2 bb = {tx, ty - tw, tx + slh, ty};
                 if (bb.x1 > f.px1 || bb.x0 < f.px0 || overlaps(&f, bb)) continue;
-                place(&f, bb);
-                render_rect_fill(ctx, bb.x0, bb.y0 - 2, bb.x1, bb.y1 + 2, render_hex(0xFFFFFF, 0.75f));
-                render_text(ctx, tx + sasc, ty, small, 0, 0, 1, c, rf->label);
-                done = 1;
+                long cnt = count_points(d, &f, bb, 2);
+                if (best < 0 || cnt < best) best = cnt, pick = bb;
+            }
+            if (best >= 0) {
+                place(&f, pick);
+                render_rect_fill(ctx, pick.x0, pick.y0 - 2, pick.x1, pick.y1 + 2,
+                                 render_hex(0xFFFFFF, 0.75f));
+                render_text(ctx, pick.x0 + sasc, pick.y1, small, 0, 0, 1, c, rf->label);
             }
         } else {
             float gy = map_y(&f, rf->value);
             float xs[3] = {f.px1 - m - tw, f.px0 + m, 0.5f * (f.px0 + f.px1 - tw)};
             float ys[2] = {gy - m - slh, gy + m};
-            for (int k = 0; k < 6; k++) {
+            long best = -1;
+            box2 pick = {0, 0, 0, 0};
+            for (int k = 0; k < 6; k++) { /* the free place covering the fewest points */
                 float tx = xs[k % 3], ty = ys[k / 3];
                 box2 bb = {tx, ty, tx + tw, ty + slh};
                 if (bb.y0 < f.py0 || bb.y1 > f.py1 || overlaps(&f, bb)) continue;
-                place(&f, bb);
-                render_rect_fill(ctx, bb.x0 - 2, bb.y0, bb.x1 + 2, bb.y1, render_hex(0xFFFFFF, 0.75f));
-                render_text(ctx, tx, ty, small, 0, 1, 0, c, rf->label);
-                break;
+                long cnt = count_points(d, &f, bb, 2);
+                if (best < 0 || cnt < best) best = cnt, pick = bb;
+            }
+            if (best >= 0) {
+                place(&f, pick);
+                render_rect_fill(ctx, pick.x0 - 2, pick.y0, pick.x1 + 2, pick.y1,
+                                 render_hex(0xFFFFFF, 0.75f));
+                render_text(ctx, pick.x0, pick.y0, small, 0, 1, 0, c, rf->label);
             }
         }
     }
@@ -443,7 +491,21 @@ int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, 
     }
 
     /* Legend. */
-    if (n_leg && d->legend != CHART_LEGEND_NONE) {
+    if (n_leg && d->legend == CHART_LEGEND_ABOVE) {
+        float ex = 0.5f * (f.px0 + f.px1) - 0.5f * above_w;
+        if (ex < x + pad) ex = x + pad;
+        for (int s = 0; s < d->n_series; s++) {
+            const chart_series *se = &d->series[s];
+            if (!in_legend(se)) continue;
+            render_rgba c = series_colour(se, s);
+            float lw = se->line_width > 0 ? se->line_width * sc : lw_def;
+            float ms = se->marker_size > 0 ? se->marker_size * sc : ms_def;
+            legend_sample(ctx, se, c, ex, above_y, sample_len, lw, ms);
+            float tw = render_text(ctx, ex + sample_len + 0.4f * fp, above_y, small, 0, 2, 0, ink,
+                                   se->label);
+            ex += sample_len + 0.4f * fp + tw + 1.2f * fp;
+        }
+    } else if (n_leg && d->legend != CHART_LEGEND_NONE) {
         float row = 1.35f * slh;
         float bw = leg_w + 0.4f * fp, bh = n_leg * row + 0.5f * fp;
         float bx = 0, by = 0;

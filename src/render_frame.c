@@ -21,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "chart_axis.h"
 #include "chart_draw.h"
 #include "render_internal.h"
 
@@ -148,7 +149,10 @@ static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p
         if (cap < 1.0f) cap = 1.0f;
         render_rgba weak = render_hex(CHAIN_WEAK, 0.45f), strong = render_hex(CHAIN_STRONG, 0.9f);
         render_rgba tens = render_hex(CHAIN_TENSION, 1);
-        for (int pass = 0; pass < 3; pass++) {
+        /* Grains under 2.5 px: the weak network is only noise at that scale (and hides the
+         * colouring), so only the strong network and tension are drawn. */
+        int first_pass = v->r_mean < 2.5f ? 1 : 0;
+        for (int pass = first_pass; pass < 3; pass++) {
             for (int i = 0; i < p->n_chains; i++) {
                 const snap_chain *c = &p->chains[i];
                 int kind = c->fn < 0 ? 2 : c->fn > mean ? 1 : 0;
@@ -275,11 +279,11 @@ static void draw_panel_labels(render_ctx *ctx, const label_text *t, int form, co
 /* ---- legend and colour bar ---- */
 
 typedef struct {
-    int chains, tension, walls, periodic, marks;
+    int chains, weak, tension, walls, periodic, marks;
 } legend_items;
 
 static int legend_rows(const legend_items *it) {
-    return it->chains * 2 + it->tension + it->walls + it->periodic + it->marks;
+    return it->chains * (1 + it->weak) + it->tension + it->walls + it->periodic + it->marks;
 }
 
 static float legend_width(render_ctx *ctx, const legend_items *it, float sp) {
@@ -309,6 +313,8 @@ static float draw_legend(render_ctx *ctx, const legend_items *it, float x, float
                    RENDER_CAP_ROUND, 0, 0);
         render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "contact force above the mean");
         cy += row;
+    }
+    if (it->chains && it->weak) {
         render_seg(ctx, sx, cy, sx + sl, cy, 0.5f * hw_mean, render_hex(CHAIN_WEAK, 0.6f),
                    RENDER_CAP_ROUND, 0, 0);
         render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "contact force below the mean");
@@ -403,8 +409,8 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     chart_desc_init(&ev);
     q.y.label = "deviator stress q (kPa)";
     q.y.from_zero = 1;
-    /* q rises to a plateau in the upper half: the lower right stays free all test long. */
-    q.legend = CHART_LEGEND_LOWER_RIGHT;
+    /* The legend sits above the q chart, where it never covers a curve. */
+    q.legend = CHART_LEGEND_ABOVE;
     ev.y.label = "volumetric strain \xce\xb5_{v} (%)";
     ev.y.from_zero = 1;
     ev.x.label = q.x.label = "axial strain \xce\xb5_{a} (%)";
@@ -438,6 +444,26 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
         a->n = b->n = n;
         a->mark_last = b->mark_last = 1;
         a->line_width = b->line_width = 2.2f;
+    }
+    /* Axes that only grow during a run, so an animation's axes do not jump from frame to
+     * frame: the ranges seen so far are kept in the context, and forgotten when the frame
+     * index does not increase (a new run, or the same frame drawn again). */
+    if (!ctx->plot_valid || f->frame_index <= ctx->plot_last_index) {
+        ctx->plot_valid = 1;
+        ctx->q_lo = ctx->ev_lo = INFINITY;
+        ctx->q_hi = ctx->ev_hi = -INFINITY;
+    }
+    ctx->plot_last_index = f->frame_index;
+    for (int i = 0; i < q.n_series; i++)
+        for (int k = 0; k < q.series[i].n; k++) {
+            double a = q.series[i].y[k], b = ev.series[i].y[k];
+            if (isfinite(a)) ctx->q_lo = fmin(ctx->q_lo, a), ctx->q_hi = fmax(ctx->q_hi, a);
+            if (isfinite(b)) ctx->ev_lo = fmin(ctx->ev_lo, b), ctx->ev_hi = fmax(ctx->ev_hi, b);
+        }
+    if (ctx->q_hi >= ctx->q_lo) {
+        chart_axis_fit(&q.y, ctx->q_lo, ctx->q_hi, 5, &q.y.min, &q.y.max);
+        chart_axis_fit(&ev.y, ctx->ev_lo, ctx->ev_hi, 5, &ev.y.min, &ev.y.max);
+        q.y.fixed = ev.y.fixed = 1;
     }
     ev.legend = CHART_LEGEND_NONE; /* one legend (in the q chart) is enough */
     ev.refs[0] = (chart_ref){0, 0.0, "\xe2\x86\x91 compaction   \xe2\x86\x93 dilation", 0x888888, 1};
@@ -492,7 +518,7 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
     if (L & RENDER_LAYER_LEGEND) {
         for (int i = 0; i < f->n_panels; i++) {
             const snap_panel *p = &f->panel[i];
-            if ((L & RENDER_LAYER_CHAINS) && p->n_chains) it.chains = 1;
+            if ((L & RENDER_LAYER_CHAINS) && p->n_chains) it.chains = it.weak = 1;
             if (L & RENDER_LAYER_CHAINS) {
                 if (p->vdw_on) it.tension = 1;
                 for (int k = 0; k < p->n_chains && !it.tension; k++)
@@ -584,6 +610,9 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
         }
         if (!need3 || !(L & RENDER_LAYER_LABELS)) break;
     }
+    for (int i = 0; i < n; i++)
+        if (views[i].r_mean < 2.5f) it.weak = 0; /* not drawn at that size (draw_panel) */
+    n_leg = legend_rows(&it);
     for (int i = 0; i < n; i++) {
         draw_panel(ctx, f, &f->panel[i], &views[i]);
         if (L & RENDER_LAYER_LABELS)

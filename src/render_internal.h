@@ -70,6 +70,10 @@ struct render_ctx {
     double *scratch;
     size_t scratch_cap;
     double last_draw_ms, last_readback_ms;
+    /* live plot ranges seen so far in this run (render_frame.c) */
+    int plot_valid;
+    long plot_last_index;
+    double q_lo, q_hi, ev_lo, ev_hi;
 };
 
 /* Target size w x h (<= 8192), cleared to bg. 0 or -1 (err: out of memory, GL refused). */
