@@ -154,6 +154,11 @@ static int in_legend(const chart_series *s) { return s->label && s->label[0] && 
 
 int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, float h,
                float fp) {
+    return chart_draw_aligned(ctx, d, x, y, w, h, fp, NULL);
+}
+
+int chart_draw_aligned(render_ctx *ctx, const chart_desc *d, float x, float y, float w, float h,
+                       float fp, float *left_io) {
     const render_rgba ink = render_hex(0x222222, 1), grey = render_hex(0x555555, 1);
     const render_rgba gridc = render_hex(0xE4E4E4, 1);
     float sc = fp / 16.0f; /* line widths scale with the text */
@@ -234,6 +239,10 @@ int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, 
     float left = x + pad;
     if (d->y.label && d->y.label[0]) left += lh;
     left += ytw + 0.6f * fp;
+    if (left_io) {
+        if (x + *left_io > left) left = x + *left_io;
+        *left_io = left - x;
+    }
     f.px0 = left;
     f.px1 = right;
     f.py0 = top;

@@ -8,5 +8,10 @@
 #include "render_internal.h"
 
 int chart_draw(render_ctx *ctx, const chart_desc *d, float x, float y, float w, float h, float fp);
+/* The same, with the plot area's left edge at least *left_io from x; *left_io gets the
+ * offset used. Stacked charts measure first (render_mark / render_rollback), then draw with
+ * the largest offset, so their y axes line up. */
+int chart_draw_aligned(render_ctx *ctx, const chart_desc *d, float x, float y, float w, float h,
+                       float fp, float *left_io);
 
 #endif

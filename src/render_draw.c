@@ -129,6 +129,22 @@ void render_clip(render_ctx *ctx, float x0, float y0, float x1, float y1) {
 
 void render_noclip(render_ctx *ctx) { ctx->clip = 0; }
 
+void render_mark(const render_ctx *ctx, render_mark_t *m) {
+    for (int k = 0; k < RENDER_KIND_N; k++) m->n[k] = ctx->arr[k].n;
+    m->n_cmds = ctx->n_cmds;
+    m->n_tcmds = ctx->n_tcmds;
+    m->cmd_count = ctx->n_cmds ? ctx->cmds[ctx->n_cmds - 1].count : 0;
+    m->tcmd_count = ctx->n_tcmds ? ctx->tcmds[ctx->n_tcmds - 1].count : 0;
+}
+
+void render_rollback(render_ctx *ctx, const render_mark_t *m) {
+    for (int k = 0; k < RENDER_KIND_N; k++) ctx->arr[k].n = m->n[k];
+    ctx->n_cmds = m->n_cmds;
+    ctx->n_tcmds = m->n_tcmds;
+    if (ctx->n_cmds) ctx->cmds[ctx->n_cmds - 1].count = m->cmd_count;
+    if (ctx->n_tcmds) ctx->tcmds[ctx->n_tcmds - 1].count = m->tcmd_count;
+}
+
 /* ---- text ---- */
 
 static int font_px(float px) {

@@ -407,7 +407,7 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     chart_desc q, ev;
     chart_desc_init(&q);
     chart_desc_init(&ev);
-    q.y.label = "deviator stress q (kPa)";
+    q.y.label = "q = \xcf\x83_{1} \xe2\x88\x92 \xcf\x83_{3} (kPa)";
     q.y.from_zero = 1;
     /* The legend sits above the q chart, where it never covers a curve. */
     q.legend = CHART_LEGEND_ABOVE;
@@ -470,8 +470,16 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     ev.n_refs = 1;
     float gap = 0.3f * fp;
     float h1 = 0.5f * (h - gap);
-    if (chart_draw(ctx, &q, x, y, w, h1, fp)) return -1;
-    if (chart_draw(ctx, &ev, x, y + h1 + gap, w, h1, fp)) return -1;
+    /* Measure both, roll back, draw both with the wider left margin: aligned y axes. */
+    render_mark_t mk;
+    render_mark(ctx, &mk);
+    float l1 = 0, l2 = 0;
+    if (chart_draw_aligned(ctx, &q, x, y, w, h1, fp, &l1)) return -1;
+    if (chart_draw_aligned(ctx, &ev, x, y + h1 + gap, w, h1, fp, &l2)) return -1;
+    render_rollback(ctx, &mk);
+    float left = fmaxf(l1, l2);
+    if (chart_draw_aligned(ctx, &q, x, y, w, h1, fp, &left)) return -1;
+    if (chart_draw_aligned(ctx, &ev, x, y + h1 + gap, w, h1, fp, &left)) return -1;
     return 0;
 }
 
@@ -609,6 +617,27 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
                 need3 = 1;
         }
         if (!need3 || !(L & RENDER_LAYER_LABELS)) break;
+    }
+    /* Tall samples leave width unused beside the panels: give it to the plot column. */
+    if (want_plot && side_w > 0) {
+        float used = views[n - 1].ox + views[n - 1].pw - views[0].ox;
+        if (L & RENDER_LAYER_LABELS) { /* labels wider than their panel (centred on it) */
+            for (int e = 0; e < n; e += n - 1 > 0 ? n - 1 : 1) {
+                float sc = label_scale(ctx, &lt[e], form[e], lw[e], fp);
+                float over = 0.5f * (label_width(ctx, &lt[e], form[e], fp * sc) - views[e].pw);
+                if (over > 0) used += over;
+                if (n == 1) used += over > 0 ? over : 0;
+            }
+        }
+        float extra = (wx1 - wx0) - used - 2 * fp;
+        if (side_w + extra > 0.46f * W) extra = 0.46f * W - side_w;
+        if (extra > 0) {
+            side_w += extra;
+            for (int i = 0; i < n; i++) {
+                views[i].ox -= 0.5f * extra;
+                lx[i] -= 0.5f * extra;
+            }
+        }
     }
     for (int i = 0; i < n; i++)
         if (views[i].r_mean < 2.5f) it.weak = 0; /* not drawn at that size (draw_panel) */

@@ -113,6 +113,15 @@ float render_text(render_ctx *ctx, float x, float y, float px, int align, int va
 float render_text_width(render_ctx *ctx, float px, const char *s);
 void render_text_metrics(render_ctx *ctx, float px, float *ascent, float *descent);
 
+/* Checkpoint of the queued primitives: draw to measure, then roll back. */
+typedef struct {
+    int n[RENDER_KIND_N];
+    int n_cmds, n_tcmds;
+    int cmd_count, tcmd_count; /* instance counts of the last commands */
+} render_mark_t;
+void render_mark(const render_ctx *ctx, render_mark_t *m);
+void render_rollback(render_ctx *ctx, const render_mark_t *m);
+
 void render_clip(render_ctx *ctx, float x0, float y0, float x1, float y1);
 void render_noclip(render_ctx *ctx);
 
