@@ -65,8 +65,22 @@
  *   printf("draw %.1f ms, read-back %.1f ms, encode %.1f ms per frame (median)\n",
  *          st.draw_median_ms, st.readback_median_ms, st.encode_median_ms);
  *
- * Environment: REGOLITH_SHADERS overrides the default shader folder ("shaders");
- * LP_NUM_THREADS sets llvmpipe's worker threads (cfg.gl_threads sets it if it is unset).
+ * Signals: render_pipe's threads block all signals, so SIGINT is delivered to the caller's
+ * threads. The handler should only set a flag; the main loop then calls render_pipe_abort and
+ * render_pipe_finish. Frames are written to ".NAME.XXXXXX.tmp" beside their final name and
+ * renamed when complete, so an interrupted run never leaves a half-written frame_NNNNN.png.
+ *
+ * Cost (1280x720, llvmpipe, this 2-core machine, idle; make bench-render): 4,000 disks +
+ * 7,800 chains: draw ~30 ms, read-back 0.5 ms, encode ~25 ms; 40,000 disks + 79,000 chains:
+ * draw ~75 ms, read-back 0.5 ms, encode ~27 ms. Draw and encode overlap on two threads; the
+ * simulation pays ~70 ms of CPU per frame at 4,000 disks.
+ *
+ * See also: chart.h (charts and chart grids to PNG, same context), render_demo.h (synthetic
+ * frames for tests and benchmarks), png_write.h (the atomic PNG writer on its own).
+ *
+ * Environment: REGOLITH_SHADERS overrides the default shader folder ("shaders", relative to
+ * the working directory); LP_NUM_THREADS sets llvmpipe's worker threads (cfg.gl_threads sets
+ * it if it is unset, before the first context).
  */
 #ifndef RENDER_H
 #define RENDER_H

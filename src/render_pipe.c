@@ -239,6 +239,13 @@ render_pipe *render_pipe_create(const render_config *cfg, char *err, size_t errl
             return NULL;
         }
     }
+    /* LP_NUM_THREADS is read when the first GL context is made: set it here, on the caller's
+     * thread before any worker exists, rather than in render_create on the render thread. */
+    if (cfg->gl_threads > 0) {
+        char nt[16];
+        snprintf(nt, sizeof nt, "%d", cfg->gl_threads);
+        setenv("LP_NUM_THREADS", nt, 0);
+    }
     /* Workers inherit a mask that blocks every signal: SIGINT goes to the caller. */
     sigset_t all, old;
     sigfillset(&all);
