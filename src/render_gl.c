@@ -172,6 +172,7 @@ int render_begin(render_ctx *ctx, int w, int h, render_rgba bg, char *err, size_
     ctx->w = w;
     ctx->h = h;
     ctx->rgb_valid = 0;
+    text_font_trim(ctx->font);
     for (int k = 0; k < RENDER_KIND_N; k++) ctx->arr[k].n = 0;
     ctx->n_cmds = ctx->n_tcmds = 0;
     ctx->clip = 0;

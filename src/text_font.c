@@ -146,6 +146,18 @@ const text_glyph *text_font_glyph(text_font *f, unsigned cp, int px) {
     return &f->slots[h].g;
 }
 
+int text_font_trim(text_font *f) {
+    /* Full when the shelves reach 3/4 of the atlas or the hash is 3/4 of its limit. */
+    if (f->shelf_y + f->shelf_h < ATLAS * 3 / 4 && f->used < HCAP * 3 / 8) return 0;
+    memset(f->atlas, 0, (size_t)ATLAS * ATLAS);
+    memset(f->slots, 0, HCAP * sizeof(slot));
+    f->used = 0;
+    f->shelf_x = f->shelf_y = f->shelf_h = 0;
+    f->dirty_y0 = 0;
+    f->dirty_y1 = ATLAS;
+    return 1;
+}
+
 float text_font_width(text_font *f, int px, const char *s) {
     float w = 0;
     while (*s) {

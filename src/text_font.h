@@ -27,6 +27,10 @@ void text_font_close(text_font *f);
 const text_glyph *text_font_glyph(text_font *f, unsigned codepoint, int px);
 /* Line metrics at px pixels: ascent above and descent below the baseline (both positive). */
 void text_font_metrics(text_font *f, int px, float *ascent, float *descent);
+/* Empties the atlas if it is nearly full (call between pictures, never while glyphs of the
+ * current picture are queued); returns 1 if it did. Keeps long runs with many text sizes
+ * from ever running out of room. */
+int text_font_trim(text_font *f);
 /* Advance width of a UTF-8 string at px pixels. */
 float text_font_width(text_font *f, int px, const char *utf8);
 /* The atlas bitmap (size x size bytes). *dirty_y0..*dirty_y1 (exclusive) are the rows that

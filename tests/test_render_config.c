@@ -4,6 +4,7 @@
 
 #include "chart.h"
 #include "chart_axis.h"
+#include "text_font.h"
 
 #define assert_contains(hay, needle)                                                       \
     do {                                                                                   \
@@ -134,11 +135,36 @@ static void test_axis_fit_and_labels(void **state) {
     assert_string_equal(b, "100");
 }
 
+/* The glyph atlas: widths add up, UTF-8 decodes, and a full atlas is emptied between
+ * pictures instead of dropping text. */
+static void test_glyph_atlas(void **state) {
+    (void)state;
+    char err[512];
+    render_config c;
+    render_config_defaults(&c);
+    text_font *f = text_font_open(c.font_path, err, sizeof err);
+    assert_non_null(f);
+    const char *s = "\xcf\x83\xe2\x82\x83";
+    assert_int_equal(text_utf8_next(&s), 0x3C3);
+    assert_int_equal(text_utf8_next(&s), 0x2083);
+    float w1 = text_font_width(f, 16, "ab"), wa = text_font_width(f, 16, "a"),
+          wb = text_font_width(f, 16, "b");
+    assert_close(w1, wa + wb, 1e-6);
+    int trimmed = 0;
+    for (int px = 8; px < 200 && !trimmed; px += 3) {
+        for (unsigned cp = 33; cp < 127; cp++) assert_non_null(text_font_glyph(f, cp, px));
+        trimmed = text_font_trim(f);
+    }
+    assert_true(trimmed);
+    assert_non_null(text_font_glyph(f, 'A', 16));
+    text_font_close(f);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults),    cmocka_unit_test(test_keys),
         cmocka_unit_test(test_bad_values),  cmocka_unit_test(test_nice_ticks),
-        cmocka_unit_test(test_axis_fit_and_labels),
+        cmocka_unit_test(test_axis_fit_and_labels), cmocka_unit_test(test_glyph_atlas),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
