@@ -305,7 +305,7 @@ int dem_neighbor_rebuild(dem_world *w) {
     if (rebuild_walls(w)) return -1;
 
     /* Transposed list for the threaded gather: entries p with nb[p].j == k, by row order. */
-    if (w->threads > 1) {
+    if (w->threads > 1 && w->n >= 2 * w->min_per_thread) {
         if (ensure_int(&w->tr_idx, &w->tr_cap, w->nb_n + 1)) return -1;
         int *ts = w->tr_start;
         memset(ts, 0, (size_t)(n + 1) * sizeof *ts);

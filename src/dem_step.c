@@ -122,7 +122,8 @@ dem_status dem_world_step(dem_world *w) {
 
     double worst;
     integ_result res = {0.0, 0.0, 0};
-    const int T = w->threads > 1 && n >= 2 * w->threads ? w->threads : 1;
+    int T = w->threads < 64 ? w->threads : 64;
+    while (T > 1 && n < T * w->min_per_thread) T--;
     if (T == 1) {
         memset(w->f, 0, (size_t)n * sizeof *w->f);
         worst = dem_force_pairs(w, 0, n, 0);

@@ -33,6 +33,7 @@ dem_world *dem_world_create(int cap) {
         return NULL;
     }
     w->threads = 1;
+    w->min_per_thread = 4000;
     w->reorder = 1;
     w->force_rebuild = 1;
     w->overlap_limit = 0.05;

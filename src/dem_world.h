@@ -151,6 +151,8 @@ typedef struct dem_world {
     /* Threads: > 1 computes pair forces into per-pair buffers and gathers them per
      * particle in the same order a single thread adds them, so results are identical. */
     int threads;
+    int min_per_thread;     /* below this many particles per thread, use one (default 4000):
+                             * a step of a small world is shorter than the threads' handshakes */
     int *tr_start, *tr_idx; /* transposed list: for slot k, entries p with nb[p].j == k */
     int tr_cap;
     double *pair_f;         /* 3 per entry: fx, fy (on j, negated) and torque on j */

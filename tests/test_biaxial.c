@@ -1,0 +1,116 @@
+/* test_biaxial.c - a small biaxial test has the expected shape (q rises to a peak, the
+ * sample dilates, sigma3 is held within 1 %), reaches its void ratio, agrees with the
+ * Love-Weber stress, and is deterministic: the same run twice gives the same bytes (one
+ * against two threads: tests/test_determinism.c). */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "bx_strength.h"
+#include "bx_test.h"
+
+static bx_config small(void) {
+    bx_config c;
+    bx_config_defaults(&c);
+    c.particles = 300;
+    c.void_ratio = 0.24;
+    c.sigma3 = 10e3;
+    c.strain_rate = 2.0;
+    c.max_axial_strain = 0.06;
+    c.output_every = 1000;
+    c.seed = 5;
+    return c;
+}
+
+static bx_result first; /* shared by the determinism tests */
+
+static void shape_of_a_small_test(void **state) {
+    (void)state;
+    bx_config c = small();
+    int rc = bx_run(&c, &first, NULL, NULL, 0);
+    if (rc) print_error("%s\n", first.err);
+    assert_int_equal(rc, 0);
+    /* void ratio reached */
+    assert_close(first.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
+    /* Love-Weber stress of the consolidated sample agrees with the walls within 0.5 % */
+    assert_rel(first.love_weber_sigma1, c.sigma3, 0.005);
+    assert_rel(first.love_weber_sigma3, c.sigma3, 0.005);
+    /* sigma3 held within 1 % on every row */
+    assert_lt(first.max_servo_error, 0.01);
+    for (int i = 0; i < first.n_rows; i++) assert_rel(first.rows[i].sigma3, c.sigma3, 0.01);
+    bx_summary s;
+    bx_summarize(first.rows, first.n_rows, c.sigma3, first.void_ratio_initial, &s);
+    /* q rises to a peak well inside the test, then does not exceed it */
+    assert_true(s.peak_axial_strain > 0.002 && s.peak_axial_strain < 0.9 * c.max_axial_strain);
+    assert_true(s.peak_q > 2.0 * c.sigma3);
+    const bx_row *r0 = &first.rows[0];
+    assert_close(r0->q, 0.0, 0.02 * c.sigma3); /* starts isotropic */
+    /* dilation follows: the volume grows (eps_v falls) from the peak to the end */
+    int ip = 0;
+    for (int i = 0; i < first.n_rows; i++)
+        if (first.rows[i].q == s.peak_q) ip = i;
+    const bx_row *end = &first.rows[first.n_rows - 1];
+    assert_lt(end->volumetric_strain, first.rows[ip].volumetric_strain - 0.002);
+    assert_true(s.max_dilatancy_deg > 2.0);
+    assert_true(end->axial_strain >= c.max_axial_strain);
+    /* mobilised friction angle is consistent with the stresses */
+    assert_close(sin(s.peak_phi_deg * M_PI / 180), s.peak_t / s.peak_s, 1e-12);
+}
+
+static void same_run_same_bytes(void **state) {
+    (void)state;
+    bx_config c = small();
+    bx_result again;
+    assert_int_equal(bx_run(&c, &again, NULL, NULL, 0), 0);
+    assert_int_equal(again.n_rows, first.n_rows);
+    assert_memory_equal(again.rows, first.rows, (size_t)first.n_rows * sizeof *first.rows);
+    bx_result_free(&again);
+}
+
+/* Mohr-Coulomb: t = s sin(phi) + c cos(phi) recovers the line it was given. */
+static void mohr_coulomb_fit(void **state) {
+    (void)state;
+    const double phi = 44.0 * M_PI / 180, coh = 900.0;
+    double s[4], t[4];
+    for (int i = 0; i < 4; i++) {
+        s[i] = 5e3 * (i + 1);
+        t[i] = s[i] * sin(phi) + coh * cos(phi);
+    }
+    bx_envelope e;
+    assert_int_equal(bx_mohr_coulomb(s, t, 4, &e), 0);
+    assert_close(e.friction_angle_deg, 44.0, 1e-9);
+    assert_close(e.cohesion, 900.0, 1e-6);
+    assert_close(e.fit_r2, 1.0, 1e-12);
+    t[1] += 100;
+    assert_int_equal(bx_mohr_coulomb(s, t, 4, &e), 0);
+    assert_true(e.fit_r2 < 1.0);
+    assert_int_equal(bx_mohr_coulomb(s, t, 1, &e), -1);
+}
+
+/* A time step above the critical estimate is refused unless asked for. */
+static void unsafe_time_step_refused(void **state) {
+    (void)state;
+    bx_config c = small();
+    c.dt_safety = 1.5;
+    bx_result r;
+    assert_int_equal(bx_run(&c, &r, NULL, NULL, 0), -1);
+    assert_non_null(strstr(r.err, "dt_safety = 1.5 is above 1"));
+    assert_non_null(strstr(r.err, "--unsafe"));
+    bx_result_free(&r);
+}
+
+static int done(void **state) {
+    (void)state;
+    bx_result_free(&first);
+    return 0;
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(shape_of_a_small_test),
+        cmocka_unit_test(same_run_same_bytes),
+        cmocka_unit_test(mohr_coulomb_fit),
+        cmocka_unit_test(unsafe_time_step_refused),
+    };
+    return cmocka_run_group_tests_name("biaxial test", tests, NULL, done);
+}

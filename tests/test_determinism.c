@@ -1,0 +1,124 @@
+/* test_determinism.c - one thread and several give the same bits: the threaded force loop
+ * stores each pair's force and adds them per particle in exactly the order the one-thread
+ * loop does (src/dem_force.c). Checked on dense packings that compress against walls (with
+ * every physics component on) and that shear in a periodic cell, over enough steps for
+ * neighbour rebuilds, slot reordering and history carrying to happen many times. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem_rng.h"
+#include "dem_world.h"
+
+/* A dense triangular packing (every disk touching its six neighbours, overlaps under 1 %),
+ * stirred with random velocities: each disk has several partners above and below it in slot
+ * order, so the order of additions matters. */
+static dem_world *packing(int threads, int periodic, int vdw, int damping) {
+    const int nx = 48, ny = 48, n = nx * ny;
+    const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
+    const double Lx = nx * h, Ly = ny * hy;
+    dem_world *w = dem_world_create(n);
+    w->threads = threads;
+    w->min_per_thread = 64; /* force the threaded path on this small world */
+    w->mat.density = 2650;
+    w->mat.kn = 1e8;
+    w->mat.ks = 5e7;
+    w->mat.mu = 0.5;
+    w->mat.beta = 0.8;
+    w->mat.zeta_r = 1.0;
+    w->mat.rolling = 1;
+    w->mat.local_damping = damping ? 0.3 : 0.0;
+    w->mat.zeta_n = damping ? 0.2 : 0.0;
+    w->mat.zeta_roll = damping ? 0.1 : 0.0;
+    w->env.vdw = vdw;
+    w->env.hamaker = 4.3e-20;
+    w->env.micro_separation = 5e-9;
+    w->env.cut_fraction = 0.01;
+    w->env.gy = periodic ? 0.0 : -9.81;
+    dem_rng g;
+    dem_rng_seed(&g, 42);
+    for (int i = 0; i < n; i++) {
+        int ix = i % nx, iy = i / nx;
+        double rr = r * (1.0 + 0.004 * (dem_rng_uniform(&g) - 0.5));
+        double x = (ix + 0.5 + 0.5 * (iy % 2)) * h, y = (iy + 0.5) * hy;
+        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5), 0.4 * (dem_rng_uniform(&g) - 0.5),
+                      100 * (dem_rng_uniform(&g) - 0.5));
+    }
+    if (periodic) {
+        w->cell.on = 1;
+        w->cell.lx = Lx;
+        w->cell.ly = Ly;
+        w->cell.rate_x = -50.0; /* 2 % pure shear over the run */
+        w->cell.rate_y = 50.0;
+    } else {
+        /* walls just touching the outer disks */
+        const double x0 = 0.5 * h - r, x1 = nx * h + r, y0 = 0.5 * hy - r, y1 = (ny - 0.5) * hy + r;
+        dem_world_add_wall(w, -Lx, y0, 2 * Lx, y0);
+        dem_world_add_wall(w, 2 * Lx, y1, -Lx, y1);
+        dem_world_add_wall(w, x0, 2 * Ly, x0, -Ly);
+        dem_world_add_wall(w, x1, -Ly, x1, 2 * Ly);
+        w->walls[2].vx = 0.02; /* squeeze from the sides */
+        w->walls[3].vx = -0.02;
+        for (int k = 0; k < 4; k++) w->walls[k].mu = 0.3;
+    }
+    w->skin = 0.02 * r; /* a thin skin: many rebuilds (and slot reorderings) in a short run */
+    dem_world_prepare(w);
+    w->dt = 2e-7;
+    return w;
+}
+
+static void compare(int periodic, int vdw, int damping) {
+    dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
+    for (int s = 0; s < 2000; s++) {
+        dem_status sa = dem_world_step(a), sb = dem_world_step(b);
+        if (sa != DEM_OK) print_error("%s\n", a->err);
+        assert_int_equal(sa, DEM_OK);
+        assert_int_equal(sb, DEM_OK);
+    }
+    assert_true(a->rebuilds > 5);
+    assert_true(a->nb_n > 0);
+    assert_int_equal(a->rebuilds, b->rebuilds);
+    assert_memory_equal(a->id, b->id, (size_t)a->n * sizeof *a->id);
+    assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
+    assert_memory_equal(a->f, b->f, (size_t)a->n * sizeof *a->f);
+    assert_memory_equal(a->theta, b->theta, (size_t)a->n * sizeof *a->theta);
+    assert_int_equal(a->nb_n, b->nb_n);
+    assert_memory_equal(a->nb, b->nb, (size_t)a->nb_n * sizeof *a->nb);
+    for (int k = 0; k < a->n_walls; k++) {
+        assert_true(a->walls[k].fx == b->walls[k].fx && a->walls[k].fy == b->walls[k].fy);
+    }
+    /* there was something to get wrong: contacts carrying tangential history at the end */
+    int with_history = 0;
+    for (int p = 0; p < a->nb_n; p++) with_history += a->nb[p].ft != 0.0;
+    assert_true(with_history > a->n / 4);
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+}
+
+static void walls_all_physics(void **s) {
+    (void)s;
+    compare(0, 1, 1);
+}
+static void walls_plain(void **s) {
+    (void)s;
+    compare(0, 0, 0);
+}
+static void periodic_shear(void **s) {
+    (void)s;
+    compare(1, 0, 1);
+}
+static void periodic_shear_vdw(void **s) {
+    (void)s;
+    compare(1, 1, 0);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(walls_all_physics),
+        cmocka_unit_test(walls_plain),
+        cmocka_unit_test(periodic_shear),
+        cmocka_unit_test(periodic_shear_vdw),
+    };
+    return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
+}

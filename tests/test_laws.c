@@ -1,0 +1,275 @@
+/* test_laws.c - each contact law called directly, against the equation it implements
+ * (MODEL.md; the equations are quoted in src/law_*.h). */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "dem_contact.h"
+#include "dem_force.h"
+#include "dem_neighbor.h"
+#include "dem_world.h"
+
+static const double A = 4.3e-20, D = 10e-9;
+
+/* Fs_n = kn un for un > 0, else 0. */
+static void normal_spring_at_known_overlap(void **state) {
+    (void)state;
+    assert_close(law_normal_spring(1e8, 2e-7), 1e8 * 2e-7, 1e-12);
+    assert_close(law_normal_spring(3.5e7, 1e-6), 35.0, 1e-12);
+    assert_true(law_normal_spring(1e8, -1e-9) == 0.0);
+    assert_true(law_normal_spring(1e8, 0.0) == 0.0);
+}
+
+/* The dashpot adds -c vn while overlapping, and the total never pulls (clipped at 0). */
+static void dashpot_is_clipped(void **state) {
+    (void)state;
+    const double kn = 1e8, m = 1e-3, zeta = 0.3;
+    const double c = law_normal_dashpot_coef(zeta, m, kn);
+    assert_close(c, 2 * zeta * sqrt(m * kn), 1e-9);
+    const double fs = kn * 1e-7;
+    /* approaching (vn < 0): more repulsion */
+    assert_close(law_normal_repulsion(fs, c, -0.01, 1e-7), fs + c * 0.01, 1e-9);
+    /* separating fast: the dashpot would pull; clipped to zero */
+    assert_true(law_normal_repulsion(fs, c, +1.0, 1e-7) == 0.0);
+    /* out of contact: nothing, whatever the velocity */
+    assert_true(law_normal_repulsion(0.0, c, -1.0, -1e-9) == 0.0);
+}
+
+/* Fv0 = A B / (6 pi D^3); in contact the attraction is constant = Fv0. */
+static void vdw_plate_law_in_contact(void **state) {
+    (void)state;
+    const double B = 0.5 * 3e-4;
+    const double fv0 = law_vdw_fv0(A, B, D);
+    assert_rel(fv0, A * B / (6 * M_PI * D * D * D), 1e-14);
+    const double gcut = law_vdw_gcut(D, 0.01);
+    assert_true(law_vdw_force(0.0, fv0, D, gcut, 0.01) == fv0);
+    assert_true(law_vdw_force(1e-6, fv0, D, gcut, 0.01) == fv0);
+}
+
+/* g_cut = D (100^(1/3) - 1): the plate law has fallen to 1 % of Fv0 there. The tail is
+ * Fv0 (s^3 - f) / (1 - f), s = D / (D + g): continuous at contact (-> Fv0) and at the cut
+ * (-> 0), within f / (1 - f) Fv0 of the plate law everywhere, and decreasing. */
+static void vdw_tail_continuity_and_cut(void **state) {
+    (void)state;
+    const double f = 0.01, B = 1.5e-4;
+    const double fv0 = law_vdw_fv0(A, B, D);
+    const double gcut = law_vdw_gcut(D, f);
+    assert_rel(gcut, D * (cbrt(100.0) - 1.0), 1e-14);
+    assert_rel(law_vdw_plate(A, B, D, gcut), 0.01 * fv0, 1e-12);
+    /* continuity at contact: a gap of 1e-6 D changes the force by about 3e-6 Fv0 */
+    assert_close(law_vdw_force(-1e-6 * D, fv0, D, gcut, f), fv0, 4e-6 * fv0);
+    /* continuity at the cut: just inside, nearly zero; at and beyond, exactly zero */
+    assert_close(law_vdw_force(-(gcut * (1 - 1e-9)), fv0, D, gcut, f), 0.0, 1e-8 * fv0);
+    assert_true(law_vdw_force(-gcut, fv0, D, gcut, f) == 0.0);
+    assert_true(law_vdw_force(-2 * gcut, fv0, D, gcut, f) == 0.0);
+    double prev = fv0;
+    for (int k = 1; k < 1000; k++) {
+        double g = gcut * k / 1000.0;
+        double fv = law_vdw_force(-g, fv0, D, gcut, f);
+        double s = D / (D + g);
+        assert_rel(fv, fv0 * (s * s * s - f) / (1 - f), 1e-12);
+        assert_close(fv, law_vdw_plate(A, B, D, g), f / (1 - f) * fv0 * (1 + 1e-9));
+        assert_true(fv < prev);
+        prev = fv;
+    }
+    /* the steepest gradient, just outside contact: 3 Fv0 / (D (1 - f)) */
+    double h = 1e-6 * D;
+    double slope = (fv0 - law_vdw_force(-h, fv0, D, gcut, f)) / h;
+    assert_rel(slope, law_vdw_stiffness(fv0, D, f), 1e-5);
+}
+
+static dem_contact_params jiang(double kn, double mu, double beta, int vdw) {
+    dem_contact_params p;
+    memset(&p, 0, sizeof p);
+    p.kn = kn;
+    p.ks = 0.5 * kn;
+    p.mu = mu;
+    p.beta = beta;
+    p.zeta_r = 1.0;
+    p.rolling = beta > 0;
+    p.vdw = vdw;
+    if (vdw) {
+        p.vdw_D = D;
+        p.vdw_f = 0.01;
+        p.vdw_gcut = law_vdw_gcut(D, 0.01);
+        p.vdw_a_6pi_d3 = A / (6 * M_PI * D * D * D);
+    }
+    return p;
+}
+
+static dem_contact_in pair_in(double r, double un) {
+    dem_contact_in c;
+    memset(&c, 0, sizeof c);
+    c.un = un;
+    c.nx = 1;
+    c.ny = 0;
+    c.ri = c.rj = r;
+    c.rc = law_common_radius(r, r);
+    c.m_eff = 1e-3;
+    c.i_eff = 1e-11;
+    c.dt = 1e-7;
+    return c;
+}
+
+/* The Coulomb cap is mu Fs_n = mu (Fn + Fv) (dashpot off): attraction raises it. */
+static void coulomb_cap_uses_fn_plus_fv(void **state) {
+    (void)state;
+    const double kn = 1e8, mu = 0.4, r = 3e-4, un = 2e-8;
+    dem_contact_params p = jiang(kn, mu, 1.0, 1);
+    dem_contact_in c = pair_in(r, un);
+    c.dvy = 5.0; /* a large slip along t = (0, 1) */
+    dem_contact_hist h = {0, 0};
+    dem_contact_out o = dem_contact_eval(&p, &c, &h);
+    const double fv0 = A * (1.0 * c.rc) / (6 * M_PI * D * D * D);
+    assert_close(o.fn, kn * un - fv0, 1e-9 * fv0);
+    assert_true(o.sliding);
+    assert_close(fabs(o.ft), mu * (o.fn + fv0), 1e-12 * fv0);
+    assert_close(fabs(o.ft), mu * kn * un, 1e-12 * fv0);
+    assert_true(o.ft < 0); /* opposes the slip */
+    /* without van der Waals the same overlap gives the same cap: it is the spring force */
+    dem_contact_params q = jiang(kn, mu, 1.0, 0);
+    dem_contact_hist h2 = {0, 0};
+    dem_contact_out o2 = dem_contact_eval(&q, &c, &h2);
+    assert_close(o2.fn, kn * un, 1e-12);
+    assert_close(fabs(o2.ft), mu * o2.fn, 1e-12);
+}
+
+/* Below the cap the tangential spring is incremental: Ft = -ks vt dt per step. */
+static void tangential_spring_increment(void **state) {
+    (void)state;
+    dem_contact_params p = jiang(1e8, 0.5, 0.0, 0);
+    dem_contact_in c = pair_in(3e-4, 1e-6);
+    c.dvy = 1e-3;
+    dem_contact_hist h = {0, 0};
+    dem_contact_out o = dem_contact_eval(&p, &c, &h);
+    assert_false(o.sliding);
+    assert_close(o.ft, -p.ks * 1e-3 * c.dt, 1e-15);
+    o = dem_contact_eval(&p, &c, &h);
+    assert_close(o.ft, -2 * p.ks * 1e-3 * c.dt, 1e-15);
+    /* spin enters the slip: vt = (vj - vi).t - (wi ri + wj rj) */
+    assert_close(law_tangential_slip(0, 0, 1, 0, 2.0, 1e-3, 3.0, 2e-3), -(2.0e-3 + 6.0e-3), 1e-15);
+}
+
+/* kr = kn B^2 / 12 and |Mr| <= zeta_r Fs_n B / 6. */
+static void rolling_stiffness_and_cap(void **state) {
+    (void)state;
+    const double kn = 1e8, beta = 0.8, r = 3e-4, un = 1e-7;
+    dem_contact_params p = jiang(kn, 0.5, beta, 0);
+    dem_contact_in c = pair_in(r, un);
+    const double B = beta * c.rc;
+    assert_rel(law_rolling_stiffness(kn, B), kn * B * B / 12, 1e-14);
+    assert_rel(law_rolling_cap(1.0, kn * un, B), kn * un * B / 6, 1e-14);
+    /* a small relative rotation: elastic, Mr = -kr (wj - wi) dt */
+    c.wj = 1e-3;
+    dem_contact_hist h = {0, 0};
+    dem_contact_out o = dem_contact_eval(&p, &c, &h);
+    assert_false(o.rolling_cap);
+    assert_rel(o.mr, -kn * B * B / 12 * 1e-3 * c.dt, 1e-12);
+    /* a large one: the cap */
+    c.wj = 1e4;
+    h.mr = 0;
+    o = dem_contact_eval(&p, &c, &h);
+    assert_true(o.rolling_cap);
+    assert_rel(fabs(o.mr), kn * un * B / 6, 1e-12);
+    /* a rigid rotation of the pair (wi = wj) stores nothing */
+    c.wi = c.wj = 7.0;
+    h.mr = 0;
+    o = dem_contact_eval(&p, &c, &h);
+    assert_true(o.mr == 0.0);
+}
+
+static dem_world *two_disks(double gap_or_overlap, int vdw) {
+    dem_world *w = dem_world_create(2);
+    w->mat.density = 3100;
+    w->mat.kn = 1e8;
+    w->mat.ks = 5e7;
+    w->mat.mu = 0.5;
+    w->mat.beta = 1.0;
+    w->mat.zeta_r = 1.0;
+    w->mat.rolling = 1;
+    w->env.vdw = vdw;
+    w->env.hamaker = A;
+    w->env.micro_separation = D;
+    const double r = 3e-4;
+    dem_world_add(w, 0, 0, r, 0, 0, 0);
+    dem_world_add(w, 2 * r - gap_or_overlap, 1e-5, r, 0, 0, 0);
+    dem_world_prepare(w);
+    w->dt = 1e-8;
+    return w;
+}
+
+/* The force on i is exactly minus the force on j; the torques follow -ri Ft - Mr and
+ * -rj Ft + Mr. */
+static void newtons_third_law(void **state) {
+    (void)state;
+    dem_world *w = two_disks(1.1e-6, 1);
+    w->b[1].vy = 0.01;
+    w->b[0].w = 3.0;
+    w->b[1].w = -2.0;
+    dem_neighbor_rebuild(w);
+    for (int k = 0; k < 5; k++) {
+        memset(w->f, 0, 2 * sizeof *w->f);
+        dem_force_pairs(w, 0, 2, 0);
+        assert_true(w->f[0].fx == -w->f[1].fx);
+        assert_true(w->f[0].fy == -w->f[1].fy);
+        /* torques: t_i + t_j = -(ri + rj) Ft exactly (the moments cancel) */
+        const dem_nb *e = &w->nb[0];
+        assert_close(w->f[0].t + w->f[1].t, -(w->b[0].r + w->b[1].r) * e->ft, 1e-15);
+        assert_true(e->ft != 0.0 && e->mr != 0.0);
+        w->b[1].y += 1e-9;
+    }
+    dem_world_destroy(w);
+}
+
+/* History is zeroed when a pair leaves contact range and starts from zero when it returns. */
+static void history_reset_on_separation(void **state) {
+    (void)state;
+    dem_world *w = two_disks(1.1e-6, 0);
+    w->b[1].vy = 0.05;
+    w->b[1].w = 10.0;
+    dem_world_step(w);
+    dem_world_step(w);
+    assert_int_equal(w->nb_n, 1);
+    assert_true(w->nb[0].ft != 0.0);
+    assert_true(w->nb[0].mr != 0.0);
+    /* pull the pair apart, inside the list's skin but out of contact */
+    w->b[1].x += 2e-6;
+    w->b[1].vx = w->b[1].vy = w->b[1].w = 0.0;
+    w->b[0].vx = w->b[0].vy = w->b[0].w = 0.0;
+    memset(w->f, 0, 2 * sizeof *w->f);
+    dem_force_pairs(w, 0, 2, 0);
+    assert_int_equal(w->nb_n, 1);
+    assert_true(w->nb[0].ft == 0.0);
+    assert_true(w->nb[0].mr == 0.0);
+    /* back into contact with no relative motion: no tangential force builds */
+    w->b[1].x -= 2e-6;
+    memset(w->f, 0, 2 * sizeof *w->f);
+    dem_force_pairs(w, 0, 2, 0);
+    assert_true(w->nb[0].ft == 0.0);
+    dem_world_destroy(w);
+}
+
+/* Common radius r = 2 ri rj / (ri + rj), 2 ri against a wall; B = beta r. */
+static void contact_geometry(void **state) {
+    (void)state;
+    assert_close(law_common_radius(1.0, 3.0), 1.5, 1e-15);
+    assert_close(law_common_radius(2.0, 2.0), 2.0, 1e-15);
+    assert_close(law_common_radius_wall(2.0), 4.0, 1e-15);
+    assert_close(law_contact_width(0.5, 4.0), 2.0, 1e-15);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(normal_spring_at_known_overlap),
+        cmocka_unit_test(dashpot_is_clipped),
+        cmocka_unit_test(vdw_plate_law_in_contact),
+        cmocka_unit_test(vdw_tail_continuity_and_cut),
+        cmocka_unit_test(coulomb_cap_uses_fn_plus_fv),
+        cmocka_unit_test(tangential_spring_increment),
+        cmocka_unit_test(rolling_stiffness_and_cap),
+        cmocka_unit_test(newtons_third_law),
+        cmocka_unit_test(history_reset_on_separation),
+        cmocka_unit_test(contact_geometry),
+    };
+    return cmocka_run_group_tests_name("contact laws", tests, NULL, NULL);
+}
