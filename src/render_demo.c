@@ -135,6 +135,10 @@ static int fill_free(snap_panel *p) {
     p->n_chains = 2;
     p->mean_fn = 2.0;
     p->view_xmin = p->view_xmax = 0; /* let the renderer fit the extent */
+    p->periodic = 0;
+    p->sigma3 = 0;
+    p->axial_strain = 0;
+    p->phi_mobilized_deg = 0;
     snprintf(p->env_name, sizeof p->env_name, "Moon");
     p->gravity = 1.62;
     p->vdw_on = 1;

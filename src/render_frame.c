@@ -375,21 +375,31 @@ static void draw_colourbar(render_ctx *ctx, float x, float y, float w, float sp)
         render_rect_fill(ctx, a, by, b + 0.6f, by + bh, render_diverging(t));
     }
     render_rect_stroke(ctx, x, by, x + w, by + bh, 1.0f, render_hex(0x777777, 1));
+    /* Five ticks if their labels fit side by side, else the ends and zero. */
+    char labs[5][32];
+    float need = 0;
     for (int i = 0; i <= 4; i++) {
         double v = -R + R * i / 2.0;
+        if (fabs(v) < 1e-12 * R) snprintf(labs[i], sizeof labs[i], "0");
+        else snprintf(labs[i], sizeof labs[i], "%s%.3g", v < 0 ? "\xe2\x88\x92" : "+", fabs(v));
+        need += render_text_width(ctx, sp, labs[i]) + 0.8f * sp;
+    }
+    int step = need <= w ? 1 : 2;
+    for (int i = 0; i <= 4; i += step) {
         float tx = x + w * i / 4.0f;
         render_seg(ctx, tx, by + bh, tx, by + bh + 0.3f * sp, 0.5f, render_hex(0x555555, 1),
                    RENDER_CAP_BUTT, 0, 0);
-        char lab[32];
-        if (fabs(v) < 1e-12 * R) snprintf(lab, sizeof lab, "0");
-        else snprintf(lab, sizeof lab, "%s%.3g", v < 0 ? "\xe2\x88\x92" : "+", fabs(v));
         int al = i == 0 ? 0 : i == 4 ? 2 : 1;
         float ax = i == 0 ? x : i == 4 ? x + w : tx;
-        render_text(ctx, ax, by + bh + 0.35f * sp, sp, al, 1, 0, render_hex(INK, 1), lab);
+        render_text(ctx, ax, by + bh + 0.35f * sp, sp, al, 1, 0, render_hex(INK, 1), labs[i]);
     }
     float cy = by + bh + 0.35f * sp + lh;
-    render_text(ctx, x, cy, 0.9f * sp, 0, 1, 0, render_hex(0x2166AC, 1), "clockwise");
-    render_text(ctx, x + w, cy, 0.9f * sp, 2, 1, 0, render_hex(0xB2182B, 1), "counter-clockwise");
+    float dp = 0.9f * sp;
+    float both = render_text_width(ctx, dp, "clockwise") +
+                 render_text_width(ctx, dp, "counter-clockwise") + sp;
+    if (both > w) dp *= w / both;
+    render_text(ctx, x, cy, dp, 0, 1, 0, render_hex(0x2166AC, 1), "clockwise");
+    render_text(ctx, x + w, cy, dp, 2, 1, 0, render_hex(0xB2182B, 1), "counter-clockwise");
 }
 
 /* ---- live plot ---- */
@@ -544,7 +554,7 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
     float side_w = 0;
     if (want_plot) side_w = 0.34f * W;
     if (n_leg) side_w = fmaxf(side_w, legend_width(ctx, &it, sp) + 2 * m);
-    if (want_bar) side_w = fmaxf(side_w, 14.0f * sp);
+    if (want_bar) side_w = fmaxf(side_w, 18.0f * sp);
     if (side_w > 0.5f * W) side_w = 0.5f * W;
 
     /* World panels: one scale for all, the largest that fits every panel's window. The
