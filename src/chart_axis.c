@@ -82,14 +82,16 @@ void chart_axis_fit(const chart_axis *a, double dmin, double dmax, int target, d
         if (*hi <= *lo) *hi = *lo * 10;
         return;
     }
+    int nonneg = dmin >= 0, nonpos = dmax <= 0;
     if (a->from_zero) {
         if (dmin > 0) dmin = 0;
         if (dmax < 0) dmax = 0;
     }
     if (dmax - dmin < 1e-12 * (fabs(dmax) + fabs(dmin)) || dmax == dmin) {
         double m = fabs(dmax) > 0 ? 0.1 * fabs(dmax) : 1;
-        dmin -= m;
-        dmax += m;
+        /* All data at one value: from zero, open the range away from zero only. */
+        if (!(a->from_zero && nonneg)) dmin -= m;
+        if (!(a->from_zero && nonpos && !nonneg)) dmax += m;
     }
     double pad = 0.04 * (dmax - dmin);
     double l = dmin - ((a->from_zero && dmin == 0) ? 0 : pad);

@@ -359,17 +359,20 @@ int chart_draw_aligned(render_ctx *ctx, const chart_desc *d, float x, float y, f
                 draw_marker(ctx, map_x(&f, se->x[i]), map_y(&f, se->y[i]), se->marker, ms, c);
             }
         }
-        if (se->mark_last) {
-            int i = se->n - 1;
-            if (ok_val(se->x[i], f.xlog) && ok_val(se->y[i], f.ylog)) {
-                float px = map_x(&f, se->x[i]), py = map_y(&f, se->y[i]);
-                render_marker(ctx, px, py, 1.9f * ms_def + 1.5f * sc, RENDER_CAP_ROUND,
-                              render_hex(0xFFFFFF, 1), 0);
-                render_marker(ctx, px, py, 1.45f * ms_def, RENDER_CAP_ROUND, c, 0);
-            }
-        }
     }
     render_noclip(ctx);
+    /* The current points, unclipped so that one on the axis end shows whole. */
+    for (int s = 0; s < d->n_series; s++) {
+        const chart_series *se = &d->series[s];
+        if (!se->mark_last || !se->x || !se->y || se->n <= 0) continue;
+        int i = se->n - 1;
+        if (!ok_val(se->x[i], f.xlog) || !ok_val(se->y[i], f.ylog)) continue;
+        float px = map_x(&f, se->x[i]), py = map_y(&f, se->y[i]);
+        if (px < f.px0 - 1 || px > f.px1 + 1 || py < f.py0 - 1 || py > f.py1 + 1) continue;
+        render_marker(ctx, px, py, 1.9f * ms_def + 1.5f * sc, RENDER_CAP_ROUND,
+                      render_hex(0xFFFFFF, 1), 0);
+        render_marker(ctx, px, py, 1.45f * ms_def, RENDER_CAP_ROUND, series_colour(se, s), 0);
+    }
 
     /* Labels of boxes and reference lines, inside the plot area, kept apart. */
     for (int b = 0; b < d->n_boxes; b++) {
