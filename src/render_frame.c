@@ -484,9 +484,10 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     render_mark_t mk;
     render_mark(ctx, &mk);
     float l1 = 0, l2 = 0;
-    if (chart_draw_aligned(ctx, &q, x, y, w, h1, fp, &l1)) return -1;
-    if (chart_draw_aligned(ctx, &ev, x, y + h1 + gap, w, h1, fp, &l2)) return -1;
+    int fits = !chart_draw_aligned(ctx, &q, x, y, w, h1, fp, &l1) &&
+               !chart_draw_aligned(ctx, &ev, x, y + h1 + gap, w, h1, fp, &l2);
     render_rollback(ctx, &mk);
+    if (!fits) return 0; /* too small a picture for the plot: leave it out, draw the rest */
     float left = fmaxf(l1, l2);
     if (chart_draw_aligned(ctx, &q, x, y, w, h1, fp, &left)) return -1;
     if (chart_draw_aligned(ctx, &ev, x, y + h1 + gap, w, h1, fp, &left)) return -1;
