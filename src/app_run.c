@@ -71,6 +71,13 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         scene_bx_config(s, t, o->unsafe, &cfg[t]);
         if (o->threads > 0) cfg[t].threads = o->threads;
     }
+    {
+        char err[1024];
+        if (io_mkdirs(dir, err, sizeof err)) { /* before any work, not after it */
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+    }
     /* Refuse a bad time step before any work, with the scene named. */
     {
         double dtc, dt, fv0, kv;
@@ -146,10 +153,6 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     bx_envelope env;
     int have_env = nt >= 3 && bx_mohr_coulomb(ss, tt, nt, &env) == 0;
     char err[1024], path[1200];
-    if (io_mkdirs(dir, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        goto done;
-    }
     snprintf(path, sizeof path, "%s/history.csv", dir);
     if (io_write_history(path, res, nt, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
