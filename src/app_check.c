@@ -97,7 +97,7 @@ int app_check(const app_options *o, const scene *s) {
                "one per core\n", secs, rate);
     } else {
         scene_particles p;
-        if (scene_particles_load(s->particles_file, &p, err, sizeof err)) {
+        if (scene_particles_for(s, &p, err, sizeof err)) {
             fprintf(stderr, "regolith: %s\n", err);
             return 1;
         }

@@ -198,7 +198,7 @@ done:
 static int run_free(const app_options *o, const scene *s, const char *dir) {
     char err[1024], path[1200];
     scene_particles p;
-    if (scene_particles_load(s->particles_file, &p, err, sizeof err)) {
+    if (scene_particles_for(s, &p, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         return 1;
     }
@@ -218,7 +218,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         goto done;
     }
     snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-    if (io_open(&traj, path, err, sizeof err)) {
+    if (s->trajectory && io_open(&traj, path, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
@@ -229,13 +229,13 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
     }
-    fputs(io_particle_header, traj.fp);
+    if (traj.fp) fputs(io_particle_header, traj.fp);
     const long nsteps = (long)ceil(s->duration / w->dt - 1e-9);
     app_progress prog;
     app_progress_init(&prog, s->name, 1, w->n, o->quiet);
     const double t0 = app_now();
     for (long k = 0;; k++) {
-        if (k % s->output_every == 0 || k == nsteps) {
+        if (traj.fp && (k % s->output_every == 0 || k == nsteps)) {
             dem_world_index_ids(w);
             io_write_particles(traj.fp, w);
         }
@@ -254,6 +254,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     }
     app_progress_finish(&prog);
     const double wall = app_now() - t0;
+    const double loop = wall; /* the step loop, outputs included */
     if (frames) {
         int bad = app_frames_finish(frames, err, sizeof err);
         frames = NULL;
@@ -262,7 +263,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
     }
-    if (io_commit(&traj, err, sizeof err)) {
+    if (traj.fp && io_commit(&traj, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
@@ -282,13 +283,14 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         }
     }
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (io_write_summary_free(path, s, w->n, w->dt, ti.dt_crit, w->step, wall, err, sizeof err)) {
+    if (io_write_summary_free(path, s, w->n, w->dt, ti.dt_crit, w->step, wall, loop, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
     if (!o->quiet)
-        printf("%s: %d particles, %ld steps of %.3g s (%.2f x critical %.3g s, %s binds), %.2f s; wrote %s/\n",
-               s->name, w->n, w->step, w->dt, s->dt_safety, ti.dt_crit, ti.binding, wall, dir);
+        printf("%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g particle-steps/s; "
+               "wrote %s/\n", s->name, w->n, w->step, w->dt, ti.dt_crit, ti.binding, wall,
+               wall > 0 ? w->step * (double)w->n / wall : 0.0, dir);
     status = 0;
 done:
     if (frames) {

@@ -52,6 +52,7 @@ void bx_config_defaults(bx_config *c) {
     c->env.cut_fraction = 0.01;
     c->dt_safety = 0.2;
     c->coordination = 4.0;
+    c->overlap_limit = 0.05;
     c->output_every = 1000;
     c->threads = 1;
     c->track_rotation = 1;
@@ -286,6 +287,7 @@ static dem_world *make_world(const bx_config *c, const double *r, char *err, siz
     w->mat = c->mat;
     w->env = c->env;
     w->threads = c->threads;
+    w->overlap_limit = c->overlap_limit;
     w->keep.track_rotation = c->track_rotation;
     for (int i = 0; i < c->particles; i++) dem_world_add(w, 0, 0, r[i], 0, 0, 0);
     dem_world_prepare(w);

@@ -43,6 +43,7 @@ typedef struct {
     double dt_safety;
     double coordination;            /* Z in the time step estimate */
     int unsafe;                     /* allow dt_safety > 1 */
+    double overlap_limit;           /* blow-up: overlap above this fraction of a radius */
     /* Output. */
     int output_every;               /* steps between rows while shearing */
     int threads;

@@ -14,6 +14,8 @@
 #ifndef DEM_CONTACT_H
 #define DEM_CONTACT_H
 
+#include "dem_inline.h"
+
 #include "law_geometry.h"
 #include "law_normal.h"
 #include "law_rolling.h"
@@ -68,7 +70,7 @@ typedef struct {
 } dem_contact_out;
 
 /* Evaluate one contact within range and update its history (*h). */
-static inline dem_contact_out dem_contact_eval(const dem_contact_params *p,
+DEM_INLINE dem_contact_out dem_contact_eval(const dem_contact_params *p,
                                                const dem_contact_in *c,
                                                dem_contact_hist *h) {
     dem_contact_out o;
@@ -88,7 +90,7 @@ static inline dem_contact_out dem_contact_eval(const dem_contact_params *p,
     double ft = h->ft;
     if (p->damping && p->zeta_t > 0.0 && !sliding) {
         ft -= law_normal_dashpot_coef(p->zeta_t, c->m_eff, p->ks) * vt;
-        ft = fmin(fmax(ft, -cap_t), cap_t);
+        ft = dem_clamp(ft, -cap_t, cap_t);
     }
 
     double mr = 0.0;

@@ -66,7 +66,7 @@ pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, cons
             c.nx = dx * inv_d;
             c.ny = dy * inv_d;
             c.un = rs - d;
-            worst = fmax(worst, c.un - lim * fmin(bi.r, bj->r));
+            worst = dem_max(worst, c.un - lim * dem_min(bi.r, bj->r));
             c.dvx = bj->vx - bi.vx;
             c.dvy = bj->vy - bi.vy;
             if (per) { /* affine flow of the deforming cell between the two centres */
@@ -202,7 +202,7 @@ double dem_force_walls(dem_world *w) {
             c.nx = dx / d;
             c.ny = dy / d;
             c.un = bi->r - d;
-            worst = fmax(worst, c.un - lim * bi->r);
+            worst = dem_max(worst, c.un - lim * bi->r);
             c.dvx = wl->vx - bi->vx;
             c.dvy = wl->vy - bi->vy;
             c.wi = bi->w;

@@ -4,6 +4,7 @@
 #include <cJSON.h>
 #include <math.h>
 #include <string.h>
+#include <sys/resource.h>
 
 const char io_particle_header[] = "step,time,id,x,y,vx,vy,omega,theta\n";
 
@@ -99,11 +100,20 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
     return write_json(path, o, err, errlen);
 }
 
+double io_peak_rss_mb(void) {
+    struct rusage u;
+    if (getrusage(RUSAGE_SELF, &u) != 0) return NAN;
+    return u.ru_maxrss / 1024.0; /* kilobytes on Linux */
+}
+
 int io_write_summary_free(const char *path, const scene *s, int particles, double dt,
-                          double dt_crit, long steps, double wall_seconds, char *err,
-                          size_t errlen) {
+                          double dt_crit, long steps, double wall_seconds, double loop_seconds,
+                          char *err, size_t errlen) {
     cJSON *o = cJSON_CreateObject();
     add_common(o, s, particles, dt, dt_crit, steps, wall_seconds);
+    cJSON_AddItemToObject(o, "particle_steps_per_second",
+                          num(loop_seconds > 0 ? steps * (double)particles / loop_seconds : NAN));
+    cJSON_AddItemToObject(o, "peak_rss_mb", num(io_peak_rss_mb()));
     return write_json(path, o, err, errlen);
 }
 

@@ -21,8 +21,11 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
 
 /* summary.json of a free scene. */
 int io_write_summary_free(const char *path, const scene *s, int particles, double dt,
-                          double dt_crit, long steps, double wall_seconds, char *err,
-                          size_t errlen);
+                          double dt_crit, long steps, double wall_seconds, double loop_seconds,
+                          char *err, size_t errlen);
+
+/* Peak resident memory of this process so far (MB). */
+double io_peak_rss_mb(void);
 
 /* Particle rows step,time,id,x,y,vx,vy,omega,theta in id order (trajectory.csv rows and
  * final_particles.csv). The header is io_particle_header. */

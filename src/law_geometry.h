@@ -7,13 +7,15 @@
 #ifndef LAW_GEOMETRY_H
 #define LAW_GEOMETRY_H
 
-static inline double law_common_radius(double ri, double rj) {
+#include "dem_inline.h"
+
+DEM_INLINE double law_common_radius(double ri, double rj) {
     return 2.0 * ri * rj / (ri + rj);
 }
 
 /* Against a wall the limit rj -> infinity of the expression above. */
-static inline double law_common_radius_wall(double ri) { return 2.0 * ri; }
+DEM_INLINE double law_common_radius_wall(double ri) { return 2.0 * ri; }
 
-static inline double law_contact_width(double beta, double r) { return beta * r; }
+DEM_INLINE double law_contact_width(double beta, double r) { return beta * r; }
 
 #endif

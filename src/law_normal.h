@@ -12,24 +12,26 @@
 #ifndef LAW_NORMAL_H
 #define LAW_NORMAL_H
 
+#include "dem_inline.h"
+
 #include <math.h>
 
 /* Spring: Fs_n = kn * un for un > 0, else 0 (repulsive only, not incremental). */
-static inline double law_normal_spring(double kn, double un) {
+DEM_INLINE double law_normal_spring(double kn, double un) {
     return un > 0.0 ? kn * un : 0.0;
 }
 
 /* Dashpot coefficient from a damping ratio: c = 2 zeta sqrt(m* kn), m* = mi mj / (mi + mj)
  * (m* = mi against a wall). This is the critical-damping scaling; the restitution it gives
  * is NOT exp(-pi zeta / sqrt(1 - zeta^2)) because the force is clipped (see below). */
-static inline double law_normal_dashpot_coef(double zeta, double m_eff, double kn) {
+DEM_INLINE double law_normal_dashpot_coef(double zeta, double m_eff, double kn) {
     return 2.0 * zeta * sqrt(m_eff * kn);
 }
 
 /* Repulsive normal force with the dashpot: F = Fs_n - c * vn while un > 0, clipped at zero
  * so the dashpot never pulls the pair together (MODEL.md: "the total repulsive force is
  * clipped at zero (no viscous pull)"). With c = 0 this is the spring alone. */
-static inline double law_normal_repulsion(double fs, double c, double vn, double un) {
+DEM_INLINE double law_normal_repulsion(double fs, double c, double vn, double un) {
     if (!(un > 0.0)) return 0.0;
     double f = fs - c * vn;
     return f > 0.0 ? f : 0.0;

@@ -18,24 +18,26 @@
 #ifndef LAW_ROLLING_H
 #define LAW_ROLLING_H
 
+#include "dem_inline.h"
+
 #include <math.h>
 
 /* kr = kn B^2 / 12. */
-static inline double law_rolling_stiffness(double kn, double B) {
+DEM_INLINE double law_rolling_stiffness(double kn, double B) {
     return kn * B * B / 12.0;
 }
 
 /* Cap on |Mr|: zeta_r Fs_n B / 6. */
-static inline double law_rolling_cap(double zeta_r, double fs, double B) {
+DEM_INLINE double law_rolling_cap(double zeta_r, double fs, double B) {
     return zeta_r * fs * B / 6.0;
 }
 
 /* One increment of the moment spring, capped: returns the new Mr; *at_cap = 1 if capped. */
-static inline double law_rolling_spring(double mr_old, double kr, double dw, double dt,
+DEM_INLINE double law_rolling_spring(double mr_old, double kr, double dw, double dt,
                                         double cap, int *at_cap) {
     double mr = mr_old - kr * dw * dt;
     *at_cap = fabs(mr) > cap;
-    return fmin(fmax(mr, -cap), cap);
+    return dem_clamp(mr, -cap, cap);
 }
 
 #endif

@@ -16,21 +16,23 @@
 #ifndef LAW_TANGENTIAL_H
 #define LAW_TANGENTIAL_H
 
+#include "dem_inline.h"
+
 #include <math.h>
 
 /* Slip velocity: vt = (vj - vi) . t - (wi ri + wj rj), with t = (-ny, nx). */
-static inline double law_tangential_slip(double dvx, double dvy, double nx, double ny,
+DEM_INLINE double law_tangential_slip(double dvx, double dvy, double nx, double ny,
                                          double wi, double ri, double wj, double rj) {
     return -dvx * ny + dvy * nx - (wi * ri + wj * rj);
 }
 
 /* One increment of the spring, capped: returns the new Ft; *sliding = 1 if the cap acted.
  * cap = mu * Fs_n >= 0. */
-static inline double law_tangential_spring(double ft_old, double ks, double vt, double dt,
+DEM_INLINE double law_tangential_spring(double ft_old, double ks, double vt, double dt,
                                            double cap, int *sliding) {
     double ft = ft_old - ks * vt * dt;
     *sliding = fabs(ft) > cap;
-    return fmin(fmax(ft, -cap), cap);
+    return dem_clamp(ft, -cap, cap);
 }
 
 #endif

@@ -26,21 +26,23 @@
 #ifndef LAW_VDW_H
 #define LAW_VDW_H
 
+#include "dem_inline.h"
+
 #include <math.h>
 
 /* Fv0 = A B / (6 pi D^3). */
-static inline double law_vdw_fv0(double hamaker, double B, double D) {
+DEM_INLINE double law_vdw_fv0(double hamaker, double B, double D) {
     return hamaker * B / (6.0 * M_PI * D * D * D);
 }
 
 /* g_cut = D (f^(-1/3) - 1): the gap at which the plate law falls to f Fv0. */
-static inline double law_vdw_gcut(double D, double f) {
+DEM_INLINE double law_vdw_gcut(double D, double f) {
     return D * (cbrt(1.0 / f) - 1.0);
 }
 
 /* Attraction at overlap un (un >= 0 in contact, gap g = -un otherwise).
  * fv0: Fv0 of this contact; D micro-separation; gcut from law_vdw_gcut; f the cut fraction. */
-static inline double law_vdw_force(double un, double fv0, double D, double gcut, double f) {
+DEM_INLINE double law_vdw_force(double un, double fv0, double D, double gcut, double f) {
     if (un >= 0.0) return fv0;
     double g = -un;
     if (g >= gcut) return 0.0;
@@ -49,13 +51,13 @@ static inline double law_vdw_force(double un, double fv0, double D, double gcut,
 }
 
 /* The unshifted plate law A B / (6 pi (D + g)^3), for tests and documentation. */
-static inline double law_vdw_plate(double hamaker, double B, double D, double g) {
+DEM_INLINE double law_vdw_plate(double hamaker, double B, double D, double g) {
     double h = D + g;
     return hamaker * B / (6.0 * M_PI * h * h * h);
 }
 
 /* Steepest gradient of the tail (at g -> 0+), as a stiffness in N/m per m: 3 Fv0 / (D (1-f)). */
-static inline double law_vdw_stiffness(double fv0, double D, double f) {
+DEM_INLINE double law_vdw_stiffness(double fv0, double D, double f) {
     return 3.0 * fv0 / (D * (1.0 - f));
 }
 

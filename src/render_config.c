@@ -33,6 +33,7 @@ void render_config_defaults(render_config *cfg) {
     cfg->png_level = 2;
     cfg->chain_scale = 1.0;
     cfg->gl_threads = 0;
+    cfg->nice = 10;
     copy_path(cfg->font_path, DEFAULT_FONT);
     const char *sd = getenv("REGOLITH_SHADERS");
     if (!sd || !*sd || copy_path(cfg->shader_dir, sd)) copy_path(cfg->shader_dir, "shaders");
@@ -179,6 +180,14 @@ int render_config_set(render_config *cfg, const char *key, const char *value, ch
         cfg->gl_threads = (int)i;
         return 0;
     }
+    if (!strcmp(key, "nice")) {
+        if (parse_int(value, 0, 19, &i)) {
+            set_err(err, errlen, "%s: '%s' is not a nice value 0..19", key, value);
+            return -1;
+        }
+        cfg->nice = (int)i;
+        return 0;
+    }
     if (!strcmp(key, "chain_scale")) {
         if (parse_double(value, 0.01, 100, &d)) {
             set_err(err, errlen, "%s: '%s' is not a width factor in 0.01..100", key, value);
@@ -199,7 +208,7 @@ int render_config_set(render_config *cfg, const char *key, const char *value, ch
     set_err(err, errlen,
             "unknown [render] key '%s' (value '%s'; known: width height layers colouring "
             "rotation_range increment_range png_level font shaders gl_threads chain_scale "
-            "strain_interval time_interval)",
+            "nice strain_interval time_interval)",
             key, value);
     return -1;
 }

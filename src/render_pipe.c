@@ -16,6 +16,9 @@
  */
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -84,9 +87,19 @@ static int oldest(const int *state, const long *seq, int n, int want) {
     return best;
 }
 
+/* Lowers this thread's priority (Linux nice is per thread; threads it creates inherit it,
+ * llvmpipe's workers included). The simulation keeps both cores; rendering fills the gaps
+ * (barriers, waits) and catches up when acquire makes the simulation wait. */
+static void lower_priority(int nice_value) {
+    if (nice_value <= 0) return;
+    pid_t tid = (pid_t)syscall(SYS_gettid);
+    (void)setpriority(PRIO_PROCESS, (id_t)tid, nice_value);
+}
+
 static void *draw_main(void *arg) {
     render_pipe *rp = arg;
     char err[512] = "";
+    lower_priority(rp->cfg.nice);
     render_ctx *ctx = render_create(&rp->cfg, err, sizeof err);
     pthread_mutex_lock(&rp->mu);
     rp->init_done = 1;
@@ -168,6 +181,7 @@ static void *draw_main(void *arg) {
 static void *enc_main(void *arg) {
     render_pipe *rp = arg;
     char err[512];
+    lower_priority(rp->cfg.nice);
     for (;;) {
         pthread_mutex_lock(&rp->mu);
         int k;

@@ -21,13 +21,13 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_COUNT };
+       S_RENDER, S_CELL, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render"};
+    "render", "cell"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2 } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -82,6 +82,14 @@ static const keydef keys[] = {
     {S_RUN, "threads", K_INT, SO(threads), GE, 1, 64, ""},
     {S_RUN, "coordination", K_DOUBLE, SO(coordination), GE, 1, 12, ""},
     {S_PARTICLES, "file", K_PATH, SO(particles_file), GE, 0, 0, ""},
+    {S_PARTICLES, "format", K_FORMAT, SO(particles_format), GE, 0, 0, ""},
+    {S_PARTICLES, "replicate", K_IVEC2, SO(replicate), GE, 1, 1000, ""},
+    {S_CELL, "periodic", K_ONOFF, SO(periodic), GE, 0, 0, ""},
+    {S_CELL, "size", K_VEC2, SO(cell_size), GE, 0, 1e6, "m"},
+    {S_CELL, "strain_rate", K_VEC2, SO(cell_rate), GE, -1e6, 1e6, "1/s"},
+    {S_RUN, "dt", K_DOUBLE, SO(dt_fixed), GT, 0, 1, "s"},
+    {S_RUN, "trajectory", K_ONOFF, SO(trajectory), GE, 0, 0, ""},
+    {S_RUN, "overlap_limit", K_DOUBLE, SO(overlap_limit), GT, 0, 1, ""},
     {S_WALL, "from", K_VEC2, WO(from), GE, -1e9, 1e9, "m"},
     {S_WALL, "to", K_VEC2, WO(to), GE, -1e9, 1e9, "m"},
     {S_WALL, "velocity", K_VEC2, WO(velocity), GE, -1e6, 1e6, "m/s"},
@@ -129,6 +137,9 @@ void scene_defaults(scene *s) {
     s->coordination = 4.0;
     s->output_every = 1000;
     s->threads = 1;
+    s->replicate[0] = s->replicate[1] = 1;
+    s->trajectory = 1;
+    s->overlap_limit = 0.05;
 }
 
 /* Environment presets (MODEL.md "Environments"). Keys given after a preset override it. */
@@ -394,6 +405,23 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         s->n_confining = n;
         break;
     }
+    case K_FORMAT:
+        if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
+        else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;
+        else fail_at(p, "[%s] %s = '%s': expected csv or lammps", section_names[sec], name, value);
+        break;
+    case K_IVEC2: {
+        long a, b;
+        char extra[2];
+        if (sscanf(value, "%ld %ld %1s", &a, &b, extra) != 2 || !in_range(k, (double)a) || !in_range(k, (double)b)) {
+            fail_at(p, "[%s] %s = '%s': expected two whole numbers from %g to %g", section_names[sec], name,
+                    value, k->lo, k->hi);
+            return;
+        }
+        ((int *)dst)[0] = (int)a;
+        ((int *)dst)[1] = (int)b;
+        break;
+    }
     case K_PATH:
         if (!*value) {
             fail_at(p, "[%s] %s is empty", section_names[sec], name);
@@ -403,6 +431,10 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
             snprintf(s->particles_file, sizeof s->particles_file, "%s", value);
         else
             snprintf(s->particles_file, sizeof s->particles_file, "%s/%s", s->dir, value);
+        {
+            size_t l = strlen(value);
+            if (l > 5 && !strcmp(value + l - 5, ".data")) s->particles_format = SCENE_LAMMPS;
+        }
         break;
     }
 }
@@ -529,7 +561,7 @@ static void apply_set(parse_ctx *p, const char *set) {
 /* Checks that involve several keys, or the scene type. */
 static int validate(const scene *s, const char *file, char *err, size_t n) {
     const unsigned biax = (1u << S_WALLS) | (1u << S_SAMPLE) | (1u << S_BIAXIAL);
-    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL);
+    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL);
     for (int sec = 0; sec < S_COUNT; sec++) {
         unsigned bit = 1u << sec;
         if (!(s->sections_seen & bit)) continue;
@@ -561,6 +593,12 @@ static int validate(const scene *s, const char *file, char *err, size_t n) {
     } else {
         if (!*s->particles_file)
             return snprintf(err, n, "%s: a free scene needs [particles] file = a CSV of x,y,r,vx,vy,omega", file), -1;
+        if ((s->replicate[0] > 1 || s->replicate[1] > 1) && !s->periodic)
+            return snprintf(err, n, "%s: [particles] replicate needs a periodic cell ([cell] periodic = on)", file), -1;
+        if (s->periodic && s->particles_format != SCENE_LAMMPS && !(s->cell_size[0] > 0 && s->cell_size[1] > 0))
+            return snprintf(err, n, "%s: [cell] periodic = on needs size = lx ly (or a LAMMPS data file's box)", file), -1;
+        if (!s->periodic && (s->cell_rate[0] != 0 || s->cell_rate[1] != 0))
+            return snprintf(err, n, "%s: [cell] strain_rate needs periodic = on", file), -1;
         for (int i = 0; i < s->n_walls; i++) {
             const scene_wall *w = &s->walls[i];
             if (isnan(w->from[0]) || isnan(w->to[0]))
@@ -702,4 +740,154 @@ done:
     fclose(f);
     if (rc) scene_particles_free(p);
     return rc;
+}
+
+/* --- LAMMPS data files ----------------------------------------------------------------- */
+
+int scene_particles_load_lammps(const char *path, scene_particles *p, char *err, size_t errlen) {
+    memset(p, 0, sizeof *p);
+    FILE *f = fopen(path, "r");
+    if (!f) return snprintf(err, errlen, "%s: cannot open the LAMMPS data file: %s", path, strerror(errno)), -1;
+    char line[1024];
+    int ln = 0, rc = -1;
+    long natoms = -1;
+    double xlo = NAN, xhi = NAN, ylo = NAN, yhi = NAN;
+    int in_atoms = 0, got = 0;
+    while (fgets(line, sizeof line, f)) {
+        ln++;
+        char *q = line;
+        while (*q == ' ' || *q == '\t') q++;
+        if (!in_atoms) {
+            double a, b;
+            long na;
+            if (strstr(q, " atoms") && sscanf(q, "%ld", &na) == 1 && !strstr(q, "types")) natoms = na;
+            else if (strstr(q, "xlo xhi") && sscanf(q, "%lf %lf", &a, &b) == 2) { xlo = a; xhi = b; }
+            else if (strstr(q, "ylo yhi") && sscanf(q, "%lf %lf", &a, &b) == 2) { ylo = a; yhi = b; }
+            else if (!strncmp(q, "Atoms", 5)) {
+                if (natoms <= 0) {
+                    snprintf(err, errlen, "%s:%d: Atoms section before the atom count", path, ln);
+                    goto done;
+                }
+                if (!strstr(q, "sphere") && strstr(q, "#")) {
+                    snprintf(err, errlen, "%s:%d: expected 'Atoms # sphere' (id type diameter density x y z)", path, ln);
+                    goto done;
+                }
+                p->x = malloc((size_t)natoms * sizeof(double));
+                p->y = malloc((size_t)natoms * sizeof(double));
+                p->r = malloc((size_t)natoms * sizeof(double));
+                p->vx = calloc((size_t)natoms, sizeof(double));
+                p->vy = calloc((size_t)natoms, sizeof(double));
+                p->omega = calloc((size_t)natoms, sizeof(double));
+                if (!p->x || !p->y || !p->r || !p->vx || !p->vy || !p->omega) {
+                    snprintf(err, errlen, "%s: out of memory for %ld atoms", path, natoms);
+                    goto done;
+                }
+                for (long i = 0; i < natoms; i++) p->r[i] = -1;
+                in_atoms = 1;
+            }
+            continue;
+        }
+        if (*q == '\n' || *q == 0) {
+            if (got) break; /* the blank line after the atoms */
+            continue;
+        }
+        long id;
+        int type;
+        double dia, dens, x, y, z;
+        if (sscanf(q, "%ld %d %lf %lf %lf %lf %lf", &id, &type, &dia, &dens, &x, &y, &z) != 7) {
+            snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln);
+            goto done;
+        }
+        if (id < 1 || id > natoms || p->r[id - 1] >= 0 || !(dia > 0)) {
+            snprintf(err, errlen, "%s:%d: atom id %ld is out of range, repeated, or has no diameter", path, ln, id);
+            goto done;
+        }
+        p->x[id - 1] = x;
+        p->y[id - 1] = y;
+        p->r[id - 1] = 0.5 * dia;
+        got++;
+        if (got == natoms) break;
+    }
+    if (!in_atoms || got != natoms) {
+        snprintf(err, errlen, "%s: expected %ld atoms in an 'Atoms # sphere' section, found %d", path, natoms, got);
+        goto done;
+    }
+    if (!isfinite(xlo) || !isfinite(xhi) || !isfinite(ylo) || !isfinite(yhi) || !(xhi > xlo) || !(yhi > ylo)) {
+        snprintf(err, errlen, "%s: no valid 'xlo xhi' and 'ylo yhi' box lines", path);
+        goto done;
+    }
+    p->n = (int)natoms;
+    p->has_box = 1;
+    p->box[0] = xlo;
+    p->box[1] = xhi;
+    p->box[2] = ylo;
+    p->box[3] = yhi;
+    rc = 0;
+done:
+    fclose(f);
+    if (rc) scene_particles_free(p);
+    return rc;
+}
+
+int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t errlen) {
+    int rc = s->particles_format == SCENE_LAMMPS ? scene_particles_load_lammps(s->particles_file, p, err, errlen)
+                                                 : scene_particles_load(s->particles_file, p, err, errlen);
+    if (rc) return rc;
+    double lx = s->cell_size[0], ly = s->cell_size[1], x0 = 0, y0 = 0;
+    if (p->has_box) {
+        x0 = p->box[0];
+        y0 = p->box[2];
+        if (!(lx > 0)) lx = p->box[1] - p->box[0];
+        if (!(ly > 0)) ly = p->box[3] - p->box[2];
+    }
+    for (int i = 0; i < p->n; i++) {
+        p->x[i] -= x0;
+        p->y[i] -= y0;
+    }
+    const int rx = s->replicate[0], ry = s->replicate[1];
+    if (rx * ry > 1) {
+        long n2 = (long)p->n * rx * ry;
+        scene_particles q;
+        memset(&q, 0, sizeof q);
+        double **dst[6] = {&q.x, &q.y, &q.r, &q.vx, &q.vy, &q.omega};
+        for (int a = 0; a < 6; a++) {
+            *dst[a] = malloc((size_t)n2 * sizeof(double));
+            if (!*dst[a]) {
+                scene_particles_free(&q);
+                scene_particles_free(p);
+                return snprintf(err, errlen, "out of memory replicating %ld particles", n2), -1;
+            }
+        }
+        long k = 0;
+        for (int iy = 0; iy < ry; iy++)
+            for (int ix = 0; ix < rx; ix++)
+                for (int i = 0; i < p->n; i++, k++) {
+                    q.x[k] = p->x[i] + ix * lx;
+                    q.y[k] = p->y[i] + iy * ly;
+                    q.r[k] = p->r[i];
+                    q.vx[k] = p->vx[i];
+                    q.vy[k] = p->vy[i];
+                    q.omega[k] = p->omega[i];
+                }
+        q.n = (int)n2;
+        q.has_box = 1;
+        q.box[0] = 0;
+        q.box[1] = lx * rx;
+        q.box[2] = 0;
+        q.box[3] = ly * ry;
+        scene_particles_free(p);
+        *p = q;
+    } else if (p->has_box) {
+        p->box[0] = 0;
+        p->box[1] = lx;
+        p->box[2] = 0;
+        p->box[3] = ly;
+    } else if (lx > 0) {
+        p->has_box = 1;
+        p->box[0] = 0;
+        p->box[1] = lx;
+        p->box[2] = 0;
+        p->box[3] = ly;
+    }
+    return 0;
 }

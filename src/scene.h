@@ -19,6 +19,7 @@
 #define SCENE_PATH 1024
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
+enum { SCENE_CSV = 0, SCENE_LAMMPS = 1 };
 
 /* One [wall] section of a free scene. */
 typedef struct {
@@ -70,6 +71,16 @@ typedef struct {
     int threads;
     /* [particles] (free) */
     char particles_file[SCENE_PATH]; /* resolved against dir */
+    int particles_format;   /* SCENE_CSV or SCENE_LAMMPS */
+    int replicate[2];       /* copies of the set along x and y (periodic cells) */
+    /* [cell] (free): a periodic, affinely deforming rectangular cell */
+    int periodic;
+    double cell_size[2];    /* 0 0: from the LAMMPS data file's box */
+    double cell_rate[2];    /* true strain rates d ln L / dt (1/s); pure shear: -r r */
+    /* [run] dt: a fixed time step (0: dt_safety x the critical estimate) */
+    double dt_fixed;
+    int trajectory;         /* [run] trajectory = on | off (free scenes) */
+    double overlap_limit;   /* [run] overlap that counts as a blow-up, fraction of a radius */
     /* [wall] (free, repeatable) */
     scene_wall walls[SCENE_MAX_WALLS];
     int n_walls;
@@ -89,13 +100,21 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *out
 /* Defaults (what a missing key means); scene_load starts from these. */
 void scene_defaults(scene *s);
 
-/* Particles of a free scene: CSV with header x,y,r,vx,vy,omega. */
+/* Particles of a free scene: CSV with header x,y,r,vx,vy,omega, or the atoms of a LAMMPS
+ * data file (atom_style sphere: id type diameter density x y z ...; ordered by id, with the
+ * file's box). */
 typedef struct {
     int n;
     double *x, *y, *r, *vx, *vy, *omega;
+    int has_box;
+    double box[4];          /* xlo xhi ylo yhi of a LAMMPS file */
 } scene_particles;
 
 int scene_particles_load(const char *path, scene_particles *p, char *err, size_t errlen);
+int scene_particles_load_lammps(const char *path, scene_particles *p, char *err, size_t errlen);
+/* Load what s names (format and replication applied; LAMMPS positions shifted so the box
+ * starts at 0 0). */
+int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t errlen);
 void scene_particles_free(scene_particles *p);
 
 /* The calibrated micro-separation of the moon preset (m). */

@@ -51,6 +51,7 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c) {
     c->unsafe = unsafe;
     c->output_every = (int)s->output_every;
     c->threads = s->threads;
+    c->overlap_limit = s->overlap_limit;
 }
 
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,
@@ -68,6 +69,7 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     scene_material(s, &w->mat);
     scene_env(s, &w->env);
     w->threads = s->threads;
+    w->overlap_limit = s->overlap_limit;
     for (int i = 0; i < p->n; i++) dem_world_add(w, p->x[i], p->y[i], p->r[i], p->vx[i], p->vy[i], p->omega[i]);
     int wall_rolling = 0;
     for (int k = 0; k < s->n_walls; k++) {
@@ -88,8 +90,25 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
         w->walls[i].vy = sw->velocity[1];
         wall_rolling |= sw->rolling;
     }
+    if (s->periodic) {
+        w->cell.on = 1;
+        w->cell.lx = p->box[1] - p->box[0];
+        w->cell.ly = p->box[3] - p->box[2];
+        w->cell.rate_x = s->cell_rate[0];
+        w->cell.rate_y = s->cell_rate[1];
+    }
     dem_world_prepare(w);
     dem_timestep_estimate(w, s->coordination, 0.0, wall_rolling, ti);
-    w->dt = s->dt_safety * ti->dt_crit;
+    if (s->dt_fixed > 0) {
+        if (s->dt_fixed > ti->dt_crit && !unsafe) {
+            snprintf(err, errlen, "%s: [run] dt = %g s is above the critical time step estimate %g s; refused "
+                     "unless --unsafe is given (for stability studies)", s->path, s->dt_fixed, ti->dt_crit);
+            dem_world_destroy(w);
+            return NULL;
+        }
+        w->dt = s->dt_fixed;
+    } else {
+        w->dt = s->dt_safety * ti->dt_crit;
+    }
     return w;
 }
