@@ -46,6 +46,8 @@ static void test_keys(void **state) {
     assert_int_equal(render_config_set(&c, "shaders", "/opt/regolith/shaders", err, sizeof err), 0);
     assert_int_equal(render_config_set(&c, "gl_threads", "2", err, sizeof err), 0);
     assert_int_equal(render_config_set(&c, "chain_scale", "1.5", err, sizeof err), 0);
+    assert_int_equal(render_config_set(&c, "nice", "0", err, sizeof err), 0);
+    assert_int_equal(c.nice, 0);
     assert_int_equal(c.width, 640);
     assert_int_equal(c.height, 360);
     assert_int_equal(c.layers, RENDER_LAYER_DISKS | RENDER_LAYER_CHAINS | RENDER_LAYER_WALLS);
@@ -73,7 +75,7 @@ static void test_bad_values(void **state) {
         {"layers", "disks sparkles"}, {"colouring", "rainbow"}, {"rotation_range", "-1"},
         {"increment_range", "x"},  {"png_level", "12"},       {"strain_interval", "0"},
         {"time_interval", "-2"},   {"gl_threads", "lots"},    {"chain_scale", "0"},
-        {"colour_by", "rotation"},
+        {"colour_by", "rotation"}, {"nice", "20"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         render_config c;
