@@ -45,6 +45,20 @@
  * render_pipe_stats(pipe, &stats)      ms per frame so far (mean, median) for draw, read-back
  *                                      (RGBA -> RGB packing) and encode
  *
+ * ---- [render] keys (render_config_set) ---------------------------------------------------
+ *   width = 1280, height = 720        pixels, 16..8192
+ *   layers = disks chains rotation walls labels plot colorbar legend   (or all / none)
+ *   colouring = plain | rotation | rotation_increment
+ *   rotation_range = 0.5              rad, colour scale +-range for accumulated rotation
+ *   increment_range = 0.02            rad, colour scale for the rotation over one interval
+ *   png_level = 2                     zlib level 0..9
+ *   font = /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
+ *   shaders = shaders                 folder with seg/disk/text .vert/.frag
+ *   chain_scale = 1                   force-chain width factor
+ *   nice = 10                         priority of the render threads (0..19)
+ *   gl_threads = 0                    llvmpipe threads (0: its default, the core count)
+ *   strain_interval, time_interval    frame spacing, stored for the caller
+ *
  * ---- Usage --------------------------------------------------------------------------------
  *   render_config cfg;
  *   render_config_defaults(&cfg);
