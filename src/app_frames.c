@@ -1,11 +1,60 @@
-/* app_frames.c - placeholder until the renderer lands: scenes with a [render] section are
- * refused with a clear message rather than silently producing no frames. */
+/* app_frames.c - frames while a scene runs (see app_frames.h).
+ *
+ * Biaxial scenes: each test (one panel, at most two side by side) runs on its own thread.
+ * When a test passes the next axial-strain mark it copies what the frame shows of it (disks,
+ * force chains, walls, its curve so far, its labels) into its own queue; when every panel has
+ * passed a mark, the frame is assembled from the queues and handed to the renderer's pipeline,
+ * which draws and encodes it on its own threads while the simulations go on. A faster test
+ * therefore never waits for a slower one; it only queues its snapshots.
+ * Free scenes: one panel, a frame every time_interval of simulated time.
+ * The view of each panel is fixed at its first frame (the consolidated sample with room for
+ * it to bulge) and the same size in both panels, so every frame has the same scale.
+ */
 #include "app_frames.h"
 
+#include <dirent.h>
+#include <math.h>
+#include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dem_diag.h"
+#include "render.h"
+
+typedef struct {
+    snap_panel p;           /* own memory */
+    snap_curve c;
+    long mark;
+} queued;
+
+typedef struct {
+    queued *q;
+    int n, cap, head;       /* FIFO of captured marks */
+    long next_mark;         /* next mark this panel will capture */
+    int failed;
+    double *theta_ref;      /* by particle id: theta at the last captured frame */
+    int n_ref;
+    double view_w, view_h;  /* the panel's own extent at its first frame */
+} panel_state;
 
 struct app_frames {
-    int unused;
+    render_pipe *pipe;
+    render_config cfg;
+    char dir[1024];
+    char title[160];
+    int n_panels;
+    int biaxial;
+    double strain_interval, time_interval, strain_max;
+    long next_frame;        /* index of the next frame to submit */
+    double next_time;       /* free scenes */
+    panel_state ps[SNAP_MAX_PANELS];
+    double view_w, view_h;  /* common view size (biaxial), set at the first frame */
+    scene env;              /* free scenes: the environment for the labels */
+    pthread_mutex_t lock;
+    int error;
+    char err[512];
 };
 
 int app_frames_wanted(const scene *s) { return s->n_render > 0; }
@@ -13,12 +62,338 @@ int app_frames_wanted(const scene *s) { return s->n_render > 0; }
 app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
                               char *err, size_t errlen) {
     (void)o;
-    (void)dir;
-    (void)n_panels;
-    snprintf(err, errlen, "%s: this build of regolith cannot render frames yet; run with --no-render", s->path);
-    return NULL;
+    app_frames *f = calloc(1, sizeof *f);
+    if (!f) return snprintf(err, errlen, "out of memory"), NULL;
+    render_config_defaults(&f->cfg);
+    for (int i = 0; i < s->n_render; i++) {
+        char e[512];
+        if (render_config_set(&f->cfg, s->render[i].key, s->render[i].value, e, sizeof e)) {
+            snprintf(err, errlen, "%s: [render] %s", s->render[i].where, e);
+            free(f);
+            return NULL;
+        }
+    }
+    snprintf(f->dir, sizeof f->dir, "%s", dir);
+    f->n_panels = n_panels < 1 ? 1 : (n_panels > SNAP_MAX_PANELS ? SNAP_MAX_PANELS : n_panels);
+    f->biaxial = s->type == SCENE_BIAXIAL;
+    f->strain_max = s->max_axial_strain;
+    f->strain_interval = f->cfg.strain_interval > 0 ? f->cfg.strain_interval : s->max_axial_strain / 300.0;
+    f->time_interval = f->cfg.time_interval > 0 ? f->cfg.time_interval : s->duration / 200.0;
+    if (f->biaxial) {
+        if (s->n_compare > 1 && s->n_confining == 1)
+            snprintf(f->title, sizeof f->title, "Biaxial compression of lunar regolith: Earth and Moon, "
+                     "confining stress %.3g kPa", s->confining[0] / 1e3);
+        else
+            snprintf(f->title, sizeof f->title, "Biaxial compression: %s", s->name);
+    } else {
+        snprintf(f->title, sizeof f->title, "%s", s->name);
+    }
+    f->env = *s;
+    pthread_mutex_init(&f->lock, NULL);
+    f->pipe = render_pipe_create(&f->cfg, err, errlen);
+    if (!f->pipe) {
+        pthread_mutex_destroy(&f->lock);
+        free(f);
+        return NULL;
+    }
+    return f;
 }
 
-int app_frames_biaxial(app_frames *f, int panel, const bx_state *st) { return 0; }
-int app_frames_free(app_frames *f, const dem_world *w, long total_steps) { return 0; }
-int app_frames_finish(app_frames *f, char *err, size_t errlen) { return 0; }
+static void env_label(const scene *env, snap_panel *p) {
+    const char *n = env->preset;
+    snprintf(p->env_name, sizeof p->env_name, "%s", !strcmp(n, "earth") ? "Earth" : !strcmp(n, "moon") ? "Moon" : "Custom");
+    p->gravity = hypot(env->gravity[0], env->gravity[1]);
+    p->vdw_on = env->vdw;
+}
+
+/* Copy what a frame shows of a world into p (own memory). theta_ref (by id) gives the
+ * rotation increments and is updated. */
+static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
+    int nc = 0;
+    for (int i = 0; i < w->n; i++) nc += w->nb_start[i + 1] - w->nb_start[i];
+    if (snap_panel_reserve(p, w->n, nc, w->n_walls + 4)) return -1;
+    for (int i = 0; i < w->n; i++) {
+        const dem_body *b = &w->b[i];
+        const int id = w->id[i];
+        p->disks[i] = (snap_disk){(float)b->x, (float)b->y, (float)b->r, (float)w->theta[i],
+                                  (float)(w->theta[i] - theta_ref[id])};
+        theta_ref[id] = w->theta[i];
+    }
+    p->n_disks = w->n;
+    int k = 0;
+    double sum = 0;
+    int npos = 0;
+    for (int i = 0; i < w->n; i++) {
+        for (int q = w->nb_start[i]; q < w->nb_start[i + 1]; q++) {
+            double fn, bx, by;
+            if (!dem_diag_pair(w, i, q, &fn, &bx, &by) || fn == 0.0) continue;
+            const dem_body *b = &w->b[i];
+            p->chains[k++] = (snap_chain){(float)b->x, (float)b->y, (float)(b->x + bx), (float)(b->y + by), (float)fn};
+            if (fn > 0) {
+                sum += fn;
+                npos++;
+            }
+        }
+    }
+    p->n_chains = k;
+    p->mean_fn = npos ? sum / npos : 0.0;
+    for (int j = 0; j < w->n_walls; j++) {
+        const dem_wall *wl = &w->walls[j];
+        p->walls[j] = (snap_wall){(float)wl->x1, (float)wl->y1, (float)wl->x2, (float)wl->y2};
+    }
+    p->n_walls = w->n_walls;
+    p->periodic = w->cell.on;
+    p->cell_xmin = 0;
+    p->cell_ymin = 0;
+    p->cell_xmax = w->cell.lx;
+    p->cell_ymax = w->cell.ly;
+    p->time = w->time;
+    p->step = w->step;
+    return 0;
+}
+
+static int ensure_ref(panel_state *ps, int n) {
+    if (ps->n_ref >= n) return 0;
+    double *r = realloc(ps->theta_ref, (size_t)n * sizeof *r);
+    if (!r) return -1;
+    for (int i = ps->n_ref; i < n; i++) r[i] = 0.0;
+    ps->theta_ref = r;
+    ps->n_ref = n;
+    return 0;
+}
+
+static void fail_frames(app_frames *f, const char *msg) {
+    if (!f->error) {
+        f->error = 1;
+        snprintf(f->err, sizeof f->err, "%s", msg);
+    }
+}
+
+/* Submit every frame for which all live panels have a queued capture. Lock held. */
+static int flush_ready(app_frames *f) {
+    for (;;) {
+        int ready = 1, any = 0;
+        for (int k = 0; k < f->n_panels; k++) {
+            panel_state *ps = &f->ps[k];
+            if (ps->failed) continue;
+            any = 1;
+            if (ps->n == 0) ready = 0;
+        }
+        if (!ready || !any) return 0;
+        snap_frame *fr = render_pipe_acquire(f->pipe);
+        if (!fr) {
+            fail_frames(f, "the renderer stopped (see the message above)");
+            return -1;
+        }
+        fr->frame_index = f->next_frame;
+        snprintf(fr->title, sizeof fr->title, "%s", f->title);
+        fr->n_panels = f->n_panels;
+        fr->has_plot = f->biaxial;
+        fr->plot_strain_max = f->strain_max;
+        for (int k = 0; k < f->n_panels; k++) {
+            panel_state *ps = &f->ps[k];
+            if (ps->failed || ps->n == 0) {
+                fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls = 0;
+                fr->curve[k].n = 0;
+                continue;
+            }
+            queued *qd = &ps->q[ps->head];
+            if (snap_panel_copy(&fr->panel[k], &qd->p) || snap_curve_copy(&fr->curve[k], &qd->c)) {
+                fail_frames(f, "out of memory for a frame");
+                return -1;
+            }
+            ps->head++;
+            ps->n--;
+            if (ps->n == 0) ps->head = 0;
+        }
+        char path[1200];
+        snprintf(path, sizeof path, "%s/frame_%05ld.png", f->dir, f->next_frame);
+        if (render_pipe_submit(f->pipe, fr, path)) {
+            fail_frames(f, "the renderer stopped (see the message above)");
+            return -1;
+        }
+        f->next_frame++;
+    }
+}
+
+static queued *push_queue(panel_state *ps) {
+    if (ps->head > 0 && ps->head + ps->n == ps->cap) {
+        /* slide the live entries to the front, keeping their buffers */
+        for (int i = 0; i < ps->n; i++) {
+            queued t = ps->q[i];
+            ps->q[i] = ps->q[ps->head + i];
+            ps->q[ps->head + i] = t;
+        }
+        ps->head = 0;
+    }
+    if (ps->head + ps->n == ps->cap) {
+        int c = ps->cap ? 2 * ps->cap : 8;
+        queued *nq = realloc(ps->q, (size_t)c * sizeof *nq);
+        if (!nq) return NULL;
+        memset(nq + ps->cap, 0, (size_t)(c - ps->cap) * sizeof *nq);
+        ps->q = nq;
+        ps->cap = c;
+    }
+    return &ps->q[ps->head + ps->n++];
+}
+
+int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_state *st) {
+    if (st->phase != BX_SHEAR || panel >= f->n_panels) return 0;
+    panel_state *ps = &f->ps[panel];
+    /* The simulation thread owns its world: capture here, outside the lock. */
+    if (st->axial_strain + 1e-12 < ps->next_mark * f->strain_interval && !(st->new_row && st->axial_strain >= f->strain_max))
+        return 0;
+    pthread_mutex_lock(&f->lock);
+    int bad = f->error;
+    queued *qd = bad ? NULL : push_queue(ps);
+    pthread_mutex_unlock(&f->lock);
+    if (bad) return -1;
+    if (!qd || ensure_ref(ps, st->world->n) || capture_world(st->world, &qd->p, ps->theta_ref)) {
+        pthread_mutex_lock(&f->lock);
+        fail_frames(f, "out of memory for a frame");
+        pthread_mutex_unlock(&f->lock);
+        return -1;
+    }
+    const dem_world *w = st->world;
+    snap_panel *p = &qd->p;
+    env_label(env, p);
+    p->sigma3 = st->cfg->sigma3;
+    p->axial_strain = st->axial_strain;
+    p->phi_mobilized_deg = st->sigma1 + st->sigma3 > 0
+                               ? asin((st->sigma1 - st->sigma3) / (st->sigma1 + st->sigma3)) * 180.0 / M_PI
+                               : 0.0;
+    /* The view: the consolidated sample with room to bulge sideways; same size in every
+     * panel (the first panel to get here sets it, wide enough for both). */
+    const double xl = w->walls[st->walls[2]].x1, xr = w->walls[st->walls[3]].x1;
+    const double yb = w->walls[st->walls[0]].y1, yt = w->walls[st->walls[1]].y1;
+    if (ps->view_w == 0) {
+        ps->view_w = 1.25 * st->res->width0;
+        ps->view_h = 1.06 * st->res->height0;
+    }
+    pthread_mutex_lock(&f->lock);
+    if (f->view_w == 0 || ps->view_w > f->view_w) f->view_w = ps->view_w;
+    if (f->view_h == 0 || ps->view_h > f->view_h) f->view_h = ps->view_h;
+    const double vw = f->view_w, vh = f->view_h;
+    pthread_mutex_unlock(&f->lock);
+    const double cx = 0.5 * (xl + xr), cy = 0.5 * (yb + yt);
+    (void)cy;
+    p->view_xmin = cx - 0.5 * vw;
+    p->view_xmax = cx + 0.5 * vw;
+    /* keep the bottom platen's starting height fixed in the picture */
+    const double y0 = 0.5 * (yb + yt) - 0.5 * st->res->height0 * (1.0 - st->axial_strain);
+    p->view_ymin = y0 - 0.03 * vh;
+    p->view_ymax = p->view_ymin + vh;
+    /* the curve so far */
+    const bx_result *res = st->res;
+    if (snap_curve_reserve(&qd->c, res->n_rows + 1)) {
+        pthread_mutex_lock(&f->lock);
+        fail_frames(f, "out of memory for a frame");
+        pthread_mutex_unlock(&f->lock);
+        return -1;
+    }
+    for (int i = 0; i < res->n_rows; i++) {
+        qd->c.axial_strain[i] = (float)res->rows[i].axial_strain;
+        qd->c.q[i] = (float)res->rows[i].q;
+        qd->c.volumetric_strain[i] = (float)res->rows[i].volumetric_strain;
+    }
+    qd->c.n = res->n_rows;
+    snprintf(qd->c.label, sizeof qd->c.label, "%s", p->env_name);
+    qd->mark = ps->next_mark;
+    /* every mark passed since the last capture is this one (a long output interval) */
+    while (ps->next_mark * f->strain_interval <= st->axial_strain + 1e-12) ps->next_mark++;
+    pthread_mutex_lock(&f->lock);
+    int rc = flush_ready(f);
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
+
+void app_frames_panel_failed(app_frames *f, int panel) {
+    if (panel >= f->n_panels) return;
+    pthread_mutex_lock(&f->lock);
+    f->ps[panel].failed = 1;
+    if (!f->error) flush_ready(f);
+    pthread_mutex_unlock(&f->lock);
+}
+
+int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
+    (void)total_steps;
+    if (w->time + 1e-15 < f->next_time) return 0;
+    panel_state *ps = &f->ps[0];
+    snap_frame *fr = render_pipe_acquire(f->pipe);
+    if (!fr || ensure_ref(ps, w->n)) {
+        fail_frames(f, fr ? "out of memory for a frame" : "the renderer stopped (see the message above)");
+        return -1;
+    }
+    if (capture_world(w, &fr->panel[0], ps->theta_ref)) {
+        fail_frames(f, "out of memory for a frame");
+        return -1;
+    }
+    snap_panel *p = &fr->panel[0];
+    env_label(&f->env, p);
+    p->view_xmin = p->view_xmax = 0; /* fitted to the scene's extent */
+    p->view_ymin = p->view_ymax = 0;
+    p->sigma3 = 0;
+    p->axial_strain = 0;
+    p->phi_mobilized_deg = 0;
+    fr->frame_index = f->next_frame;
+    fr->n_panels = 1;
+    fr->has_plot = 0;
+    snprintf(fr->title, sizeof fr->title, "%s", f->title);
+    char path[1200];
+    snprintf(path, sizeof path, "%s/frame_%05ld.png", f->dir, f->next_frame);
+    if (render_pipe_submit(f->pipe, fr, path)) {
+        fail_frames(f, "the renderer stopped (see the message above)");
+        return -1;
+    }
+    f->next_frame++;
+    while (f->next_time <= w->time + 1e-15) f->next_time += f->time_interval;
+    return 0;
+}
+
+/* Frames of an earlier, longer run beyond the last one written now would mix into a movie. */
+static void remove_stale(const app_frames *f) {
+    DIR *d = opendir(f->dir);
+    if (!d) return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        long k;
+        char tail[8];
+        if (sscanf(e->d_name, "frame_%ld.%4s", &k, tail) == 2 && !strcmp(tail, "png") && k >= f->next_frame) {
+            char path[1400];
+            snprintf(path, sizeof path, "%s/%s", f->dir, e->d_name);
+            unlink(path);
+        }
+    }
+    closedir(d);
+}
+
+int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t errlen) {
+    if (!f) return 0;
+    if (!complete || f->error) render_pipe_abort(f->pipe);
+    render_stats st;
+    char perr[512] = "";
+    int rc = render_pipe_finish(f->pipe, &st, perr, sizeof perr);
+    int failed = f->error || rc;
+    if (failed) snprintf(err, errlen, "%s", rc ? perr : f->err);
+    if (!failed && complete) remove_stale(f);
+    if (!failed && !quiet && st.frames > 0)
+        printf("  frames: %ld in %s/ (%dx%d); per frame (median): draw %.1f ms, read-back %.1f ms, encode %.1f ms\n",
+               st.frames, f->dir, f->cfg.width, f->cfg.height, st.draw_median_ms, st.readback_median_ms,
+               st.encode_median_ms);
+    for (int k = 0; k < SNAP_MAX_PANELS; k++) {
+        panel_state *ps = &f->ps[k];
+        for (int i = 0; i < ps->cap; i++) {
+            free(ps->q[i].p.disks);
+            free(ps->q[i].p.chains);
+            free(ps->q[i].p.walls);
+            free(ps->q[i].c.axial_strain);
+            free(ps->q[i].c.q);
+            free(ps->q[i].c.volumetric_strain);
+        }
+        free(ps->q);
+        free(ps->theta_ref);
+    }
+    pthread_mutex_destroy(&f->lock);
+    free(f);
+    return failed ? -1 : 0;
+}

@@ -16,12 +16,17 @@ int app_frames_wanted(const scene *s);
  * keys named by file and line, no GL context, missing shader or font, unwritable folder). */
 app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
                               char *err, size_t errlen);
-/* Called by each biaxial test's observer; renders when every panel has passed the next
- * strain mark. Returns non-zero on a rendering error (the run then stops). */
-int app_frames_biaxial(app_frames *f, int panel, const bx_state *st);
+/* Called by each biaxial test's observer (panel = test index, env = its environment);
+ * renders when every panel has passed the next strain mark. Returns non-zero on a rendering
+ * error (the run then stops). Thread-safe: each panel's test runs on its own thread. */
+int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_state *st);
+/* A panel's test failed: stop waiting for it (frames in flight are still written). */
+void app_frames_panel_failed(app_frames *f, int panel);
 /* Called every step of a free scene; renders at each time interval. */
 int app_frames_free(app_frames *f, const dem_world *w, long total_steps);
-/* Wait for the frames in flight, free everything. Returns 0 or -1 with err. */
-int app_frames_finish(app_frames *f, char *err, size_t errlen);
+/* Wait for the frames in flight (complete = 1: the run finished, so stale frames of an earlier,
+ * longer run beyond the last one written are removed; 0: keep everything, abort the queue),
+ * print the per-frame cost unless quiet, free everything. Returns 0 or -1 with err. */
+int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t errlen);
 
 #endif

@@ -16,6 +16,7 @@
 #include "io_atomic.h"
 #include "io_results.h"
 #include "scene_build.h"
+#include "snap.h"
 
 volatile sig_atomic_t app_interrupted = 0;
 
@@ -33,6 +34,7 @@ typedef struct {
     int k;
     double expected_shear;   /* steps */
     app_frames *frames;      /* NULL: no frames */
+    const scene *env;        /* the test's environment */
 } bx_watch;
 
 static int bx_watch_fn(void *user, const bx_state *st) {
@@ -50,25 +52,50 @@ static int bx_watch_fn(void *user, const bx_state *st) {
         frac = fmin(0.3, steps / (prep_guess + wt->expected_shear));
     }
     app_progress_update(wt->prog, wt->k, bx_phase_name(st->phase), frac, st->axial_strain, steps);
-    if (wt->frames && app_frames_biaxial(wt->frames, wt->k, st)) return 1;
+    if (wt->frames && wt->k < SNAP_MAX_PANELS && app_frames_biaxial(wt->frames, wt->k, wt->env, st)) return 1;
     return 0;
 }
 
+/* The tests of a biaxial scene: every confining stress, in every environment of
+ * [scene] compare (or the scene's own). Test k = environment (k / n_confining), confining
+ * stress (k % n_confining). */
+typedef struct {
+    int n_env, n_conf, n;
+    scene env[4];
+} bx_plan;
+
+static void plan_tests(const scene *s, bx_plan *p) {
+    p->n_conf = s->n_confining;
+    p->n_env = s->n_compare > 0 ? s->n_compare : 1;
+    for (int e = 0; e < p->n_env; e++) {
+        if (s->n_compare > 0)
+            scene_with_preset(s, s->compare[e], &p->env[e]);
+        else
+            p->env[e] = *s;
+    }
+    p->n = p->n_env * p->n_conf;
+}
+
 static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
-    const int nt = s->n_confining;
+    static bx_plan plan;
+    plan_tests(s, &plan);
+    const int nt = plan.n;
     bx_config *cfg = calloc((size_t)nt, sizeof *cfg);
     bx_result *res = calloc((size_t)nt, sizeof *res);
     bx_watch *watch = calloc((size_t)nt, sizeof *watch);
     bx_summary *sum = calloc((size_t)nt, sizeof *sum);
+    const char **env_name = calloc((size_t)nt, sizeof *env_name);
     int *rc = calloc((size_t)nt, sizeof *rc);
     int status = 1;
     app_frames *frames = NULL;
-    if (!cfg || !res || !watch || !sum || !rc) {
+    if (!cfg || !res || !watch || !sum || !rc || !env_name) {
         fprintf(stderr, "regolith: out of memory\n");
         goto done;
     }
     for (int t = 0; t < nt; t++) {
-        scene_bx_config(s, t, o->unsafe, &cfg[t]);
+        const scene *se = &plan.env[t / plan.n_conf];
+        scene_bx_config(se, t % plan.n_conf, o->unsafe, &cfg[t]);
+        env_name[t] = se->preset;
         if (o->threads > 0) cfg[t].threads = o->threads;
     }
     {
@@ -79,31 +106,28 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         }
     }
     /* Refuse a bad time step before any work, with the scene named. */
-    {
+    for (int t = 0; t < nt; t++) {
         double dtc, dt, fv0, kv;
         const char *bind;
         char err[512];
-        if (bx_estimate(&cfg[0], &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
+        if (bx_estimate(&cfg[t], &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
             fprintf(stderr, "regolith: %s: %s\n", s->path, err);
             goto done;
         }
-        for (int t = 0; t < nt; t++) {
-            double I = cfg[t].strain_rate * 0.5 * (s->radius_min + s->radius_max) * 2.0 *
-                       sqrt(s->density / cfg[t].sigma3);
-            if (I > 1e-2)
-                fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                        "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
-                        t, cfg[t].sigma3, I);
-            else if (I > 1e-3)
-                fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                        "1e-3, MODEL.md's bound for a quasi-static test; the summary marks it so\n",
-                        t, cfg[t].sigma3, I);
-            watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
-        }
+        double I = cfg[t].strain_rate * (s->radius_min + s->radius_max) * sqrt(s->density / cfg[t].sigma3);
+        if (I > 1e-2)
+            fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                    "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
+                    t, cfg[t].sigma3, I);
+        else if (I > 1e-3)
+            fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                    "1e-3, MODEL.md's bound for a quasi-static test; the summary marks it so\n",
+                    t, cfg[t].sigma3, I);
+        watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
     }
     if (!o->no_render && app_frames_wanted(s)) {
         char err[1024];
-        frames = app_frames_create(o, s, dir, nt, err, sizeof err);
+        frames = app_frames_create(o, s, dir, nt < SNAP_MAX_PANELS ? nt : SNAP_MAX_PANELS, err, sizeof err);
         if (!frames) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
@@ -119,23 +143,31 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         watch[t].prog = &prog;
         watch[t].k = t;
         watch[t].frames = frames;
+        watch[t].env = &plan.env[t / plan.n_conf];
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
         rc[t] = bx_run(&cfg[t], &res[t], bx_watch_fn, &watch[t], 2000);
         if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
+        else if (frames) app_frames_panel_failed(frames, t);
     }
     const double wall = app_now() - t0;
     app_progress_finish(&prog);
     char ferr[1024] = "";
-    int frames_failed = frames ? app_frames_finish(frames, ferr, sizeof ferr) : 0;
-    frames = NULL;
+    int frames_failed = 0;
+    if (frames) {
+        int ok = 1;
+        for (int t = 0; t < nt; t++) ok &= rc[t] == 0;
+        frames_failed = app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
+        frames = NULL;
+    }
     for (int t = 0; t < nt; t++) {
         if (rc[t]) {
             if (app_interrupted)
                 fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were\n", dir);
             else
-                fprintf(stderr, "regolith: %s: test %d (sigma3 = %g Pa): %s\n", s->path, t, cfg[t].sigma3, res[t].err);
+                fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t, env_name[t],
+                        cfg[t].sigma3, res[t].err);
             goto done;
         }
     }
@@ -144,14 +176,18 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         goto done;
     }
 
-    double ss[SCENE_MAX_CONFINING], tt[SCENE_MAX_CONFINING];
-    for (int t = 0; t < nt; t++) {
+    bx_envelope env[4];
+    int have_env[4] = {0, 0, 0, 0};
+    for (int t = 0; t < nt; t++)
         bx_summarize(res[t].rows, res[t].n_rows, cfg[t].sigma3, res[t].void_ratio_initial, &sum[t]);
-        ss[t] = sum[t].peak_s;
-        tt[t] = sum[t].peak_t;
+    for (int e = 0; e < plan.n_env; e++) {
+        double ss[SCENE_MAX_CONFINING], tt[SCENE_MAX_CONFINING];
+        for (int k = 0; k < plan.n_conf; k++) {
+            ss[k] = sum[e * plan.n_conf + k].peak_s;
+            tt[k] = sum[e * plan.n_conf + k].peak_t;
+        }
+        have_env[e] = plan.n_conf >= 3 && bx_mohr_coulomb(ss, tt, plan.n_conf, &env[e]) == 0;
     }
-    bx_envelope env;
-    int have_env = nt >= 3 && bx_mohr_coulomb(ss, tt, nt, &env) == 0;
     char err[1024], path[1200];
     snprintf(path, sizeof path, "%s/history.csv", dir);
     if (io_write_history(path, res, nt, err, sizeof err)) {
@@ -159,29 +195,31 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         goto done;
     }
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (io_write_summary_biaxial(path, s, res, sum, nt, have_env ? &env : NULL, wall, err, sizeof err)) {
+    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, have_env, wall, err,
+                                 sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
     if (!o->quiet) {
-        printf("%s: %d biaxial test%s, %d disks, environment %s, dt = %.3g s (%.2f x critical %.3g s)\n",
-               s->name, nt, nt > 1 ? "s" : "", s->particles, s->preset, res[0].dt, s->dt_safety, res[0].dt_crit);
-        printf("  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi  max psi  steps     time\n");
+        printf("%s: %d biaxial test%s, %d disks, dt = %.3g s (%.2f x critical %.3g s)\n", s->name, nt,
+               nt > 1 ? "s" : "", s->particles, res[0].dt, s->dt_safety, res[0].dt_crit);
+        printf("  environment  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi  max psi  steps     time\n");
         for (int t = 0; t < nt; t++)
-            printf("  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n",
+            printf("  %-11s  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n", env_name[t],
                    sum[t].sigma3 / 1e3, sum[t].void_ratio_initial, sum[t].peak_q / 1e3, sum[t].peak_phi_deg,
                    sum[t].peak_axial_strain, sum[t].residual_phi_deg, sum[t].max_dilatancy_deg, res[t].steps,
                    res[t].wall_seconds);
-        if (have_env)
-            printf("  Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa (r^2 = %.4f)\n",
-                   env.friction_angle_deg, env.cohesion / 1e3, env.fit_r2);
+        for (int e = 0; e < plan.n_env; e++)
+            if (have_env[e])
+                printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa (r^2 = %.4f)\n",
+                       plan.env[e].preset, env[e].friction_angle_deg, env[e].cohesion / 1e3, env[e].fit_r2);
         printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
     }
     status = 0;
 done:
     if (frames) {
         char e2[256];
-        app_frames_finish(frames, e2, sizeof e2);
+        app_frames_finish(frames, 0, 1, e2, sizeof e2);
     }
     if (res)
         for (int t = 0; t < nt; t++) bx_result_free(&res[t]);
@@ -190,6 +228,7 @@ done:
     free(watch);
     free(sum);
     free(rc);
+    free(env_name);
     return status;
 }
 
@@ -256,7 +295,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     const double wall = app_now() - t0;
     const double loop = wall; /* the step loop, outputs included */
     if (frames) {
-        int bad = app_frames_finish(frames, err, sizeof err);
+        int bad = app_frames_finish(frames, 1, o->quiet, err, sizeof err);
         frames = NULL;
         if (bad) {
             fprintf(stderr, "regolith: frames: %s\n", err);
@@ -295,7 +334,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
 done:
     if (frames) {
         char e2[256];
-        app_frames_finish(frames, e2, sizeof e2);
+        app_frames_finish(frames, 0, 1, e2, sizeof e2);
     }
     io_abort(&traj);
     dem_world_destroy(w);

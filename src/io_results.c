@@ -63,8 +63,17 @@ static int write_json(const char *path, cJSON *root, char *err, size_t errlen) {
     return io_commit(&f, err, errlen);
 }
 
+static cJSON *envelope_json(const bx_envelope *env) {
+    cJSON *st = cJSON_CreateObject();
+    cJSON_AddItemToObject(st, "friction_angle_deg", num(env->friction_angle_deg));
+    cJSON_AddItemToObject(st, "cohesion", num(env->cohesion));
+    cJSON_AddItemToObject(st, "fit_r2", num(env->fit_r2));
+    return st;
+}
+
 int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
-                             const bx_summary *sum, int n_tests, const bx_envelope *env,
+                             const bx_summary *sum, const char *const *env_name, int n_tests,
+                             int n_env, const bx_envelope *env, const int *have_env,
                              double wall_seconds, char *err, size_t errlen) {
     cJSON *o = cJSON_CreateObject();
     long steps = 0;
@@ -75,6 +84,7 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
     for (int t = 0; t < n_tests; t++) {
         const bx_summary *m = &sum[t];
         cJSON *e = cJSON_CreateObject();
+        cJSON_AddStringToObject(e, "environment", env_name[t]);
         cJSON_AddItemToObject(e, "sigma3", num(m->sigma3));
         cJSON_AddItemToObject(e, "void_ratio_initial", num(m->void_ratio_initial));
         cJSON_AddItemToObject(e, "peak_q", num(m->peak_q));
@@ -91,11 +101,12 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
         cJSON_AddItemToObject(e, "wall_seconds", num(res[t].wall_seconds));
         cJSON_AddItemToArray(tests, e);
     }
-    if (env) {
-        cJSON *st = cJSON_AddObjectToObject(o, "strength");
-        cJSON_AddItemToObject(st, "friction_angle_deg", num(env->friction_angle_deg));
-        cJSON_AddItemToObject(st, "cohesion", num(env->cohesion));
-        cJSON_AddItemToObject(st, "fit_r2", num(env->fit_r2));
+    if (n_env == 1 && have_env[0]) {
+        cJSON_AddItemToObject(o, "strength", envelope_json(&env[0]));
+    } else if (n_env > 1) {
+        cJSON *by = cJSON_AddObjectToObject(o, "strength_by_environment");
+        for (int e = 0; e < n_env; e++)
+            if (have_env[e]) cJSON_AddItemToObject(by, env_name[e * (n_tests / n_env)], envelope_json(&env[e]));
     }
     return write_json(path, o, err, errlen);
 }

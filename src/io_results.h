@@ -14,9 +14,12 @@
 /* history.csv of a biaxial scene: every test's rows, tests in order. */
 int io_write_history(const char *path, const bx_result *res, int n_tests, char *err, size_t errlen);
 
-/* summary.json of a biaxial scene. env may be NULL (fewer than 3 tests: no "strength"). */
+/* summary.json of a biaxial scene: n_tests tests (env_name[t] each) in n_env environments;
+ * env[e] is used where have_env[e] (three or more confining stresses). One environment:
+ * "strength"; several ([scene] compare): "strength_by_environment". */
 int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
-                             const bx_summary *sum, int n_tests, const bx_envelope *env,
+                             const bx_summary *sum, const char *const *env_name, int n_tests,
+                             int n_env, const bx_envelope *env, const int *have_env,
                              double wall_seconds, char *err, size_t errlen);
 
 /* summary.json of a free scene. */

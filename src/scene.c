@@ -27,7 +27,7 @@ static const char *const section_names[S_COUNT] = {
     "render", "cell"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2 } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -48,6 +48,7 @@ static const keydef keys[] = {
     {S_SCENE, "name", K_NAME, SO(name), GE, 0, 0, ""},
     {S_SCENE, "type", K_TYPE, SO(type), GE, 0, 0, ""},
     {S_SCENE, "seed", K_ULONG, SO(seed), GE, 0, 0, ""},
+    {S_SCENE, "compare", K_COMPARE, SO(compare), GE, 0, 0, ""},
     {S_ENV, "preset", K_PRESET, SO(preset), GE, 0, 0, ""},
     {S_ENV, "gravity", K_VEC2, SO(gravity), GE, -1e4, 1e4, "m/s^2"},
     {S_ENV, "vdw", K_ONOFF, SO(vdw), GE, 0, 0, ""},
@@ -159,6 +160,11 @@ static int apply_preset(scene *s, const char *v) {
     }
     snprintf(s->preset, sizeof s->preset, "%s", v);
     return 0;
+}
+
+void scene_with_preset(const scene *s, const char *p, scene *out) {
+    *out = *s;
+    apply_preset(out, p);
 }
 
 /* --- the parse state ------------------------------------------------------------------ */
@@ -403,6 +409,24 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
             return;
         }
         s->n_confining = n;
+        break;
+    }
+    case K_COMPARE: {
+        char tmp[256];
+        snprintf(tmp, sizeof tmp, "%s", value);
+        int n = 0;
+        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+            if (strcmp(t, "earth") && strcmp(t, "moon")) {
+                fail_at(p, "[scene] compare: '%s' is not an environment preset (earth or moon)", t);
+                return;
+            }
+            if (n >= 4) {
+                fail_at(p, "[scene] compare: at most 4 environments");
+                return;
+            }
+            snprintf(s->compare[n++], sizeof s->compare[0], "%s", t);
+        }
+        s->n_compare = n;
         break;
     }
     case K_FORMAT:

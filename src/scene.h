@@ -45,6 +45,8 @@ typedef struct {
     char name[64];
     scene_type type;
     unsigned long seed;
+    char compare[4][16];    /* [scene] compare = earth moon: run once per environment preset */
+    int n_compare;
     /* [environment] */
     char preset[16];        /* earth, moon, custom */
     double gravity[2];
@@ -99,6 +101,9 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *out
 
 /* Defaults (what a missing key means); scene_load starts from these. */
 void scene_defaults(scene *s);
+
+/* A copy of s with the environment preset p applied (for [scene] compare). */
+void scene_with_preset(const scene *s, const char *p, scene *out);
 
 /* Particles of a free scene: CSV with header x,y,r,vx,vy,omega, or the atoms of a LAMMPS
  * data file (atom_style sphere: id type diameter density x y z ...; ordered by id, with the

@@ -59,6 +59,37 @@ int snap_curve_reserve(snap_curve *c, int n) {
     return 0;
 }
 
+int snap_panel_copy(snap_panel *d, const snap_panel *s) {
+    if (snap_panel_reserve(d, s->n_disks, s->n_chains, s->n_walls)) return -1;
+    snap_disk *dd = d->disks;
+    snap_chain *dc = d->chains;
+    snap_wall *dw = d->walls;
+    int cd = d->cap_disks, cc = d->cap_chains, cw = d->cap_walls;
+    *d = *s;
+    d->disks = dd;
+    d->chains = dc;
+    d->walls = dw;
+    d->cap_disks = cd;
+    d->cap_chains = cc;
+    d->cap_walls = cw;
+    if (s->n_disks) memcpy(d->disks, s->disks, (size_t)s->n_disks * sizeof(snap_disk));
+    if (s->n_chains) memcpy(d->chains, s->chains, (size_t)s->n_chains * sizeof(snap_chain));
+    if (s->n_walls) memcpy(d->walls, s->walls, (size_t)s->n_walls * sizeof(snap_wall));
+    return 0;
+}
+
+int snap_curve_copy(snap_curve *d, const snap_curve *s) {
+    if (snap_curve_reserve(d, s->n)) return -1;
+    d->n = s->n;
+    memcpy(d->label, s->label, sizeof d->label);
+    if (s->n) {
+        memcpy(d->axial_strain, s->axial_strain, (size_t)s->n * sizeof(float));
+        memcpy(d->q, s->q, (size_t)s->n * sizeof(float));
+        memcpy(d->volumetric_strain, s->volumetric_strain, (size_t)s->n * sizeof(float));
+    }
+    return 0;
+}
+
 int snap_frame_copy(snap_frame *dst, const snap_frame *src) {
     dst->frame_index = src->frame_index;
     memcpy(dst->title, src->title, sizeof dst->title);
@@ -66,34 +97,8 @@ int snap_frame_copy(snap_frame *dst, const snap_frame *src) {
     dst->has_plot = src->has_plot;
     dst->plot_strain_max = src->plot_strain_max;
     for (int i = 0; i < SNAP_MAX_PANELS; i++) {
-        const snap_panel *s = &src->panel[i];
-        snap_panel *d = &dst->panel[i];
-        if (snap_panel_reserve(d, s->n_disks, s->n_chains, s->n_walls)) return -1;
-        snap_disk *dd = d->disks;
-        snap_chain *dc = d->chains;
-        snap_wall *dw = d->walls;
-        int cd = d->cap_disks, cc = d->cap_chains, cw = d->cap_walls;
-        *d = *s;
-        d->disks = dd;
-        d->chains = dc;
-        d->walls = dw;
-        d->cap_disks = cd;
-        d->cap_chains = cc;
-        d->cap_walls = cw;
-        if (s->n_disks) memcpy(d->disks, s->disks, (size_t)s->n_disks * sizeof(snap_disk));
-        if (s->n_chains) memcpy(d->chains, s->chains, (size_t)s->n_chains * sizeof(snap_chain));
-        if (s->n_walls) memcpy(d->walls, s->walls, (size_t)s->n_walls * sizeof(snap_wall));
-
-        const snap_curve *sc = &src->curve[i];
-        snap_curve *dcv = &dst->curve[i];
-        if (snap_curve_reserve(dcv, sc->n)) return -1;
-        dcv->n = sc->n;
-        memcpy(dcv->label, sc->label, sizeof dcv->label);
-        if (sc->n) {
-            memcpy(dcv->axial_strain, sc->axial_strain, (size_t)sc->n * sizeof(float));
-            memcpy(dcv->q, sc->q, (size_t)sc->n * sizeof(float));
-            memcpy(dcv->volumetric_strain, sc->volumetric_strain, (size_t)sc->n * sizeof(float));
-        }
+        if (snap_panel_copy(&dst->panel[i], &src->panel[i])) return -1;
+        if (snap_curve_copy(&dst->curve[i], &src->curve[i])) return -1;
     }
     return 0;
 }

@@ -87,7 +87,9 @@ void snap_frame_destroy(snap_frame *f);
 /* Ensure capacity in panel p (returns 0 on success, -1 if out of memory). */
 int snap_panel_reserve(snap_panel *p, int n_disks, int n_chains, int n_walls);
 int snap_curve_reserve(snap_curve *c, int n);
-/* Deep copy src into dst (dst capacities grow). Returns 0 or -1 (out of memory). */
+/* Deep copies (dst keeps and grows its own buffers). Return 0 or -1 (out of memory). */
+int snap_panel_copy(snap_panel *dst, const snap_panel *src);
+int snap_curve_copy(snap_curve *dst, const snap_curve *src);
 int snap_frame_copy(snap_frame *dst, const snap_frame *src);
 
 #endif
