@@ -340,8 +340,20 @@ typedef struct {
 
 #define KMIN(x, len) ((x)->c->wall_kn * 0.5 * (len) / (x)->d_mean)
 
+/* The sample's mean flow, from its walls' velocities (see dem_damp_frame). */
+static void set_damp_frame(dem_world *w) {
+    const dem_wall *b = &w->walls[WB], *t = &w->walls[WT], *l = &w->walls[WL], *r = &w->walls[WR];
+    const double W = r->x1 - l->x1, H = t->y1 - b->y1;
+    w->damp_frame.on = 1;
+    w->damp_frame.cx = 0.5 * (l->x1 + r->x1);
+    w->damp_frame.cy = 0.5 * (b->y1 + t->y1);
+    w->damp_frame.rate_x = W > 0 ? (r->vx - l->vx) / W : 0.0;
+    w->damp_frame.rate_y = H > 0 ? (t->vy - b->vy) / H : 0.0;
+}
+
 static int step(run_ctx *x) {
     dem_world *w = x->w;
+    set_damp_frame(w);
     if (dem_world_step(w) != DEM_OK) {
         snprintf(x->res->err, sizeof x->res->err, "%s (during %s)", w->err, bx_phase_name(x->phase));
         return -1;

@@ -43,6 +43,7 @@ static void integrate(dem_world *restrict w, int i0, int i1, integ_result *res) 
     const double sx = per ? exp(w->cell.rate_x * dt) : 1.0;
     const double sy = per ? exp(w->cell.rate_y * dt) : 1.0;
     const int track = w->keep.track_rotation;
+    const dem_damp_frame df = w->damp_frame;
     double maxd2 = 0.0, maxv2 = 0.0, check = 0.0;
     for (int i = i0; i < i1; i++) {
         dem_body *p = &b[i];
@@ -50,8 +51,13 @@ static void integrate(dem_world *restrict w, int i0, int i1, integ_result *res) 
         double ay = f[i].fy * p->inv_m + gy;
         double aw = f[i].t * p->inv_i;
         if (alpha > 0.0) {
-            ax -= alpha * fabs(ax) * sgn(p->vx);
-            ay -= alpha * fabs(ay) * sgn(p->vy);
+            double ux = p->vx, uy = p->vy;
+            if (df.on) {
+                ux -= df.rate_x * (p->x - df.cx);
+                uy -= df.rate_y * (p->y - df.cy);
+            }
+            ax -= alpha * fabs(ax) * sgn(ux);
+            ay -= alpha * fabs(ay) * sgn(uy);
             aw -= alpha * fabs(aw) * sgn(p->w);
         }
         p->vx += ax * dt;

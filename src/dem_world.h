@@ -105,6 +105,16 @@ typedef struct {
     double rate_x, rate_y;  /* true strain rates d ln(l)/dt (1/s): pure shear has rate_x = -rate_y */
 } dem_cell;
 
+/* The mean flow that local damping measures velocities against: v_ref = (rate_x (x - cx),
+ * rate_y (y - cy)). A sample deformed by moving walls flows with its boundaries; damping the
+ * absolute velocity would brake that flow itself, a drag that grows with the loading rate
+ * (measured: the peak friction angle at 5 kPa rose from 37 to 44 deg between strain rates
+ * 0.25 and 1 per second). Damping v - v_ref removes only the grains' own fluctuations. */
+typedef struct {
+    int on;
+    double cx, cy, rate_x, rate_y;
+} dem_damp_frame;
+
 /* What the step keeps track of beyond the physics (switched per scene, issue 4). */
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
@@ -167,6 +177,7 @@ typedef struct dem_world {
     dem_material mat;
     dem_env env;
     dem_bookkeeping keep;
+    dem_damp_frame damp_frame;
     double dt;
     long step;
     double time;
