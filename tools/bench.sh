@@ -1,0 +1,220 @@
+#!/bin/sh
+# bench.sh - regolith's speed on the common 2D DEM benchmark (../shared/bench/README.md), side
+# by side with LAMMPS and LIGGGHTS when they are installed, in one invocation.
+#
+# Usage (make bench calls this after building ./regolith):
+#   tools/bench.sh                 every measurement, medians of RUNS=3 runs
+#   QUICK=1 tools/bench.sh         a sanity run: a tenth of the steps, one run each
+#   PEERS=1 tools/bench.sh         apt-get install lammps and liggghts first if missing
+#   PEERS=0 tools/bench.sh         regolith only
+#   (default PEERS=auto: the peers that are installed run, nothing is installed)
+#   ONLY="hooke-rolling:40000"     restrict to some model:disks pairs (space separated)
+#   THREADS="1 2"                  the thread (rank) counts to measure
+#
+# Output on stdout, one line per measurement (medians of the runs):
+#   bench code=regolith model=hooke-rolling disks=40000 threads=1 steps=5000 seconds=... \
+#         particle_steps_per_s=... peak_rss_mb=...
+# then the same lines for code=lammps and code=liggghts, then
+#   ratio regolith/lammps model=hooke-rolling disks=40000 threads=1 value=...
+#   ratio regolith/lammps model=jiang ...    (regolith's full Jiang model against LAMMPS's
+#                                             benchmark law: the issue's ">= 2x" target)
+#   speedup code=regolith model=... disks=... threads=2 value=...   (over its own one thread)
+#   scale code=regolith model=hooke-rolling threads=... disks=400000/4000 value=...
+#                                            (cost per particle-step, 400k over 4k)
+# Progress goes to stderr. The medians are also written, one row per measurement, to
+# tests/bench/results/<cpu>-<n>cpu.csv (replaced by a full run; a QUICK run writes
+# build/bench/quick.csv instead so it never overwrites real results).
+#
+# How each code is timed, so that the numbers compare:
+#   seconds      the time-stepping loop only: regolith's summary.json wall_seconds (from the
+#                first step to the last, neighbour list builds included), LAMMPS's and
+#                LIGGGHTS's "Loop time" (the same span); set-up and file reading excluded
+#   peak_rss_mb  the whole process's peak resident memory, libraries included, from
+#                /usr/bin/time -f %M (getrusage of the child); with two MPI ranks it is the
+#                largest single process
+# The runs are interleaved (run 1 of every measurement, then run 2, ...), so a burst of load
+# on this shared machine hits all codes alike; compare the ratios, not the absolute numbers.
+set -eu
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+cd "$ROOT"
+QUICK=${QUICK:-0}
+PEERS=${PEERS:-auto}
+RUNS=${RUNS:-3}
+THREADS=${THREADS:-1 2}
+[ "$QUICK" = 1 ] && RUNS=${QUICK_RUNS:-1}
+OUT="$ROOT/build/bench"
+mkdir -p "$OUT"
+log() { echo "bench: $*" >&2; }
+
+# --- data -----------------------------------------------------------------------------------
+SHARED=${BENCH_SHARED:-$ROOT/../shared/bench}
+if [ -f "$SHARED/pack_4000.data" ] && [ -f "$SHARED/pack_40000.data" ]; then
+    D4="$SHARED/pack_4000.data"
+    D40="$SHARED/pack_40000.data"
+else
+    SHARED=""
+    D4="$ROOT/tests/bench/data/pack_4000.data"
+    D40="$OUT/pack_40000.data"
+    if [ ! -f "$D40" ] || [ "$ROOT/tests/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
+        gunzip -c "$ROOT/tests/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
+    fi
+fi
+
+# --- tools ----------------------------------------------------------------------------------
+apt_install() {
+    log "installing Debian packages: $*"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get install -y --no-install-recommends "$@" >/dev/null 2>&1 ||
+        { apt-get update -qq && apt-get install -y --no-install-recommends "$@" >/dev/null; }
+}
+if [ ! -x /usr/bin/time ]; then
+    if [ "$(id -u)" = 0 ]; then apt_install time; else log "/usr/bin/time missing (apt-get install time)"; exit 1; fi
+fi
+HAVE_LMP=0
+HAVE_LIGG=0
+if [ "$PEERS" != 0 ]; then
+    if [ "$PEERS" = 1 ] && [ "$(id -u)" = 0 ]; then
+        want=""
+        command -v lmp >/dev/null 2>&1 || want="$want lammps"
+        command -v liggghts >/dev/null 2>&1 || want="$want liggghts"
+        [ -n "$want" ] && apt_install $want
+    fi
+    if [ -z "$SHARED" ]; then
+        log "no ../shared/bench inputs: the peers are skipped"
+    else
+        command -v lmp >/dev/null 2>&1 && HAVE_LMP=1
+        command -v liggghts >/dev/null 2>&1 && HAVE_LIGG=1
+        [ $HAVE_LMP = 1 ] || log "lmp not installed: LAMMPS skipped (PEERS=1 installs it)"
+        [ $HAVE_LIGG = 1 ] || log "liggghts not installed: LIGGGHTS skipped (PEERS=1 installs it)"
+    fi
+fi
+if [ $HAVE_LIGG = 1 ]; then
+    for d in 4000 40000; do
+        sed -e 's/^Atoms # sphere/Atoms/' "$SHARED/pack_$d.data" > "$OUT/pack_$d.ligg.data"
+    done
+fi
+export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+# --- the measurements -------------------------------------------------------------------------
+# model:disks:steps. The 400,000 set is the 4,000 one replicated 10 x 10.
+CASES="hooke-rolling:4000:20000 hooke-rolling:40000:5000 hooke-rolling:400000:1000 jiang:4000:20000 jiang:40000:5000"
+want_case() {
+    [ -z "${ONLY:-}" ] && return 0
+    for o in $ONLY; do [ "$o" = "$1:$2" ] && return 0; done
+    return 1
+}
+qsteps() { if [ "$QUICK" = 1 ]; then echo $(($1 / 10)); else echo "$1"; fi; }
+
+RAW="$OUT/raw.txt"      # code model disks threads steps seconds rss_mb, one line per run
+: > "$RAW"
+
+# One run of regolith: seconds and peak RSS into $RAW.
+run_regolith() { # model disks steps threads
+    scene="scenes/bench/$(echo "$1" | sed 's/-rolling//')_$2.scene"
+    data="$D4"; [ "$2" = 40000 ] && data="$D40"
+    dur=$(awk -v s="$3" 'BEGIN { printf "%.10g", s * 2e-7 }')
+    dir="$OUT/regolith_$1_$2_$4"
+    /usr/bin/time -f "%M" -o "$OUT/time.txt" ./regolith run "$scene" -o "$dir" --quiet --no-render \
+        --threads "$4" --set "particles.file=$data" --set "run.duration=$dur" >/dev/null
+    sec=$(sed -n 's/.*"wall_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
+    steps=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
+    echo "regolith $1 $2 $4 $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt")" >> "$RAW"
+}
+
+# One run of a peer from ../shared/bench exactly as its README says.
+run_peer() { # code model disks steps threads
+    code=$1 disks=$3 steps=$4 np=$5
+    rep=""
+    if [ "$code" = lammps ]; then
+        dir="$SHARED/lammps" exe=lmp data="$D4"; [ "$disks" = 40000 ] && data="$D40"
+    else
+        dir="$SHARED/liggghts" exe=liggghts data="$OUT/pack_4000.ligg.data"
+        [ "$disks" = 40000 ] && data="$OUT/pack_40000.ligg.data"
+    fi
+    [ "$disks" = 400000 ] && rep="-var rx 10 -var ry 10"
+    mpi=""; [ "$np" -gt 1 ] && mpi="mpirun -np $np"
+    (cd "$dir" && /usr/bin/time -f "%M" -o "$OUT/time.txt" $mpi $exe -in in.bench -var data "$data" \
+        -var nsteps "$steps" $rep -log none > "$OUT/peer.log" 2>&1) || {
+        log "$code failed (disks=$disks np=$np): see $OUT/peer.log"; return 0; }
+    sec=$(sed -n 's/^Loop time of \([0-9.eE+-]*\) on .*/\1/p' "$OUT/peer.log" | tail -n 1)
+    [ -n "$sec" ] || { log "$code printed no Loop time: see $OUT/peer.log"; return 0; }
+    echo "$code $2 $disks $np $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt")" >> "$RAW"
+}
+
+r=1
+while [ $r -le "$RUNS" ]; do
+    for c in $CASES; do
+        model=${c%%:*} rest=${c#*:} disks=${rest%%:*} steps=$(qsteps "${rest#*:}")
+        want_case "$model" "$disks" || continue
+        for t in $THREADS; do
+            log "run $r/$RUNS: regolith $model disks=$disks threads=$t steps=$steps"
+            run_regolith "$model" "$disks" "$steps" "$t"
+            [ "$model" = jiang ] && continue # the peers have no Jiang model
+            if [ $HAVE_LMP = 1 ]; then
+                log "run $r/$RUNS: lammps disks=$disks ranks=$t"
+                run_peer lammps "$model" "$disks" "$steps" "$t"
+            fi
+            if [ $HAVE_LIGG = 1 ] && [ "$disks" != 400000 ]; then
+                log "run $r/$RUNS: liggghts disks=$disks ranks=$t"
+                run_peer liggghts "$model" "$disks" "$steps" "$t"
+            fi
+        done
+    done
+    r=$((r + 1))
+done
+
+# --- medians, ratios, CSV ---------------------------------------------------------------------
+cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1 |
+      tr 'A-Z' 'a-z' | sed -e 's/([^)]*)//g' -e 's/[^a-z0-9]\{1,\}/-/g' -e 's/^-//' -e 's/-$//')
+fam=$(sed -n 's/^cpu family[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
+name="${cpu:-cpu}-family${fam:-0}-$(nproc)cpu"
+if [ "$QUICK" = 1 ]; then CSV="$OUT/quick.csv"; else mkdir -p tests/bench/results; CSV="tests/bench/results/$name.csv"; fi
+rev=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+when=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+
+awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" '
+function median(s,   a, n, i, j, t) {
+    n = split(s, a, " ")
+    for (i = 2; i <= n; i++) { t = a[i]; for (j = i - 1; j >= 1 && a[j] > t; j--) a[j + 1] = a[j]; a[j + 1] = t }
+    return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+}
+{
+    k = $1 " " $2 " " $3 " " $4
+    if (!(k in steps)) { order[++nk] = k; steps[k] = $5 }
+    sec[k] = sec[k] " " $6; rss[k] = rss[k] " " $7
+}
+END {
+    print "date,commit,code,model,disks,threads,steps,seconds,particle_steps_per_s,peak_rss_mb,runs" > csv
+    for (i = 1; i <= nk; i++) {
+        k = order[i]; split(k, f, " ")
+        s = median(sec[k]); m = median(rss[k]); rate[k] = f[3] * steps[k] / s
+        printf "bench code=%s model=%s disks=%s threads=%s steps=%s seconds=%.3f particle_steps_per_s=%.4g peak_rss_mb=%.1f\n",
+               f[1], f[2], f[3], f[4], steps[k], s, rate[k], m
+        printf "%s,%s,%s,%s,%s,%s,%s,%.4f,%.0f,%.1f,%d\n", when, rev, f[1], f[2], f[3], f[4], steps[k], s, rate[k], m, runs > csv
+    }
+    for (i = 1; i <= nk; i++) {
+        k = order[i]; split(k, f, " ")
+        if (f[1] != "regolith") continue
+        for (p = 1; p <= 2; p++) {
+            peer = p == 1 ? "lammps" : "liggghts"
+            pk = peer " hooke-rolling " f[3] " " f[4]
+            if (pk in rate)
+                printf "ratio regolith/%s model=%s disks=%s threads=%s value=%.2f\n", peer, f[2], f[3], f[4], rate[k] / rate[pk]
+        }
+    }
+    for (i = 1; i <= nk; i++) {
+        k = order[i]; split(k, f, " ")
+        if (f[4] == 1) continue
+        one = f[1] " " f[2] " " f[3] " 1"
+        if (one in rate)
+            printf "speedup code=%s model=%s disks=%s threads=%s value=%.2f\n", f[1], f[2], f[3], f[4], rate[k] / rate[one]
+    }
+    for (i = 1; i <= nk; i++) {
+        k = order[i]; split(k, f, " ")
+        if (f[1] != "regolith" || f[3] != 400000) continue
+        small = f[1] " " f[2] " 4000 " f[4]
+        if (small in rate)
+            printf "scale code=%s model=%s threads=%s disks=400000/4000 value=%.2f\n", f[1], f[2], f[4], rate[small] / rate[k]
+    }
+}' "$RAW"
+log "medians of $RUNS run(s) written to $CSV"
