@@ -10,27 +10,48 @@ void bx_summarize(const bx_row *rows, int n, double sigma3, double e_init, bx_su
     o->peak_axial_strain = o->peak_phi_deg = o->peak_s = o->peak_t = 0.0;
     o->residual_phi_deg = o->residual_q = o->max_dilatancy_deg = 0.0;
     if (n <= 0) return;
+    /* The peak of the curve averaged over a centred window of BX_PEAK_WINDOW axial strain:
+     * the raw q carries the small drops and recoveries of individual rearrangements, and the
+     * largest raw value overstates the peak by picking the luckiest of them. */
+    int lo = 0, hi = 0;
+    double sq = 0.0, s1 = 0.0, s3 = 0.0;
     for (int i = 0; i < n; i++) {
-        if (rows[i].q > o->peak_q) {
-            o->peak_q = rows[i].q;
-            o->peak_axial_strain = rows[i].axial_strain;
-            o->peak_phi_deg = rows[i].phi_mobilized_deg;
-            o->peak_s = 0.5 * (rows[i].sigma1 + rows[i].sigma3);
-            o->peak_t = 0.5 * (rows[i].sigma1 - rows[i].sigma3);
+        const double e = rows[i].axial_strain;
+        while (hi < n && rows[hi].axial_strain <= e + 0.5 * BX_PEAK_WINDOW) {
+            sq += rows[hi].q;
+            s1 += rows[hi].sigma1;
+            s3 += rows[hi].sigma3;
+            hi++;
+        }
+        while (rows[lo].axial_strain < e - 0.5 * BX_PEAK_WINDOW) {
+            sq -= rows[lo].q;
+            s1 -= rows[lo].sigma1;
+            s3 -= rows[lo].sigma3;
+            lo++;
+        }
+        const int k = hi - lo;
+        const double q = sq / k;
+        if (q > o->peak_q) {
+            const double m1 = s1 / k, m3 = s3 / k;
+            o->peak_q = q;
+            o->peak_axial_strain = e;
+            o->peak_phi_deg = asin((m1 - m3) / (m1 + m3)) * 180.0 / M_PI;
+            o->peak_s = 0.5 * (m1 + m3);
+            o->peak_t = 0.5 * (m1 - m3);
         }
     }
     const double eps_end = rows[n - 1].axial_strain;
-    double sphi = 0.0, sq = 0.0;
+    double sphi = 0.0, sqr = 0.0;
     int k = 0;
     for (int i = 0; i < n; i++) {
         if (rows[i].axial_strain >= 0.9 * eps_end) {
             sphi += rows[i].phi_mobilized_deg;
-            sq += rows[i].q;
+            sqr += rows[i].q;
             k++;
         }
     }
     o->residual_phi_deg = k ? sphi / k : rows[n - 1].phi_mobilized_deg;
-    o->residual_q = k ? sq / k : rows[n - 1].q;
+    o->residual_q = k ? sqr / k : rows[n - 1].q;
     /* Dilatancy from the slope of eps_v against eps_a over a 1 % strain window. */
     double best = -INFINITY;
     int j = 0;

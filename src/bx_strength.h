@@ -6,10 +6,14 @@
 
 #include "bx_test.h"
 
+/* Width of the centred moving average the peak is taken on (axial strain). */
+#define BX_PEAK_WINDOW 0.005
+
 typedef struct {
     double sigma3;              /* the test's confining stress (Pa) */
     double void_ratio_initial;
-    double peak_q;              /* max deviator stress (Pa) */
+    double peak_q;              /* max deviator stress (Pa), on the curve averaged over
+                                 * BX_PEAK_WINDOW of axial strain */
     double peak_axial_strain;
     double peak_phi_deg;        /* mobilised friction angle at the peak */
     double peak_s, peak_t;      /* (sigma1 + sigma3) / 2 and (sigma1 - sigma3) / 2 there */

@@ -660,6 +660,7 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
         /* Consolidate under gravity with the material (the test's own state). */
         x.phase = BX_CONSOLIDATE;
         x.w->mat = c->mat;
+        x.w->mat.local_damping = fmax(c->mat.local_damping, 0.7); /* only has to come to rest */
         x.w->env = c->env;
         dem_world_prepare(x.w);
         if (settle(&x, 2000, 400000)) goto out;
@@ -696,6 +697,7 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
         goto out;
     }
     x.phase = BX_SHEAR;
+    x.w->mat.local_damping = c->mat.local_damping;
     if (shear(&x)) goto out;
     x.phase = BX_DONE;
     rc = 0;
