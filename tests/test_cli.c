@@ -265,6 +265,48 @@ static void unwritable_output_folder(void **st) {
     expect_in("plainfile");
 }
 
+/* Frames: a side-by-side scene writes complete PNGs frame_00000.png ... and, when the run
+ * completes, removes frames of an earlier, longer run beyond its last one (a movie made from
+ * the folder must not mix two runs). */
+static void frames_written(void **st) {
+    (void)st;
+    char dir[400], stale[500], p[500];
+    snprintf(dir, sizeof dir, "%s/frames", tmp);
+    run("mkdir -p %s", dir);
+    snprintf(stale, sizeof stale, "%s/frame_00099.png", dir);
+    write_file(stale, "old");
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s --quiet --set sample.particles=200 "
+                         "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.004 "
+                         "--set biaxial.strain_rate=3 --set render.strain_interval=0.001 "
+                         "--set render.width=320 --set render.height=180", dir), 0);
+    for (int k = 0; k < 5; k++) {
+        snprintf(p, sizeof p, "%s/frame_%05d.png", dir, k);
+        size_t n;
+        char *png = read_file(p, &n);
+        if (!png) print_error("missing %s\n", p);
+        assert_non_null(png);
+        assert_true(n > 100);
+        assert_memory_equal(png, "\x89PNG\r\n\x1a\n", 8);
+        free(png);
+    }
+    assert_int_equal(access(stale, F_OK), -1);
+    no_temporaries(dir);
+    /* --no-render: no frames at all */
+    char dir2[400];
+    snprintf(dir2, sizeof dir2, "%s/noframes", tmp);
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s --quiet --no-render --set sample.particles=200 "
+                         "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3", dir2), 0);
+    snprintf(p, sizeof p, "%s/frame_00000.png", dir2);
+    assert_int_equal(access(p, F_OK), -1);
+    /* a bad [render] key is named with its file and line */
+    char scn[400];
+    snprintf(scn, sizeof scn, "%s/badrender.scene", tmp);
+    write_file(scn, "[scene]\nname = br\n[render]\nwidth = 640\ncolouring = sepia\n");
+    assert_int_equal(run("./regolith run %s -o %s/br", scn, tmp), 1);
+    expect_in("badrender.scene:5: [render]");
+    expect_in("sepia");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(help_and_usage_errors),
@@ -275,6 +317,7 @@ int main(void) {
         cmocka_unit_test(interrupted_run),
         cmocka_unit_test(free_scene_outputs),
         cmocka_unit_test(unwritable_output_folder),
+        cmocka_unit_test(frames_written),
     };
     return cmocka_run_group_tests_name("command line", tests, setup, teardown);
 }
