@@ -219,9 +219,10 @@ static void label_texts(const snap_frame *f, const snap_panel *p, label_text *t)
                  "\xcf\x83_{3} %s  \xce\xb5_{a} %.2f %%  \xcf\x86 %.1f\xc2\xb0", s3,
                  100.0 * p->axial_strain, p->phi_mobilized_deg);
     } else {
-        snprintf(t->state[0], sizeof t->state[0], "t = %.4g s   step %ld   %d grains", p->time,
-                 p->step, p->n_disks);
-        snprintf(t->state[1], sizeof t->state[1], "t = %.3g s  %d grains", p->time, p->n_disks);
+        const char *gr = p->n_disks == 1 ? "grain" : "grains";
+        snprintf(t->state[0], sizeof t->state[0], "t = %.4g s   step %ld   %d %s", p->time,
+                 p->step, p->n_disks, gr);
+        snprintf(t->state[1], sizeof t->state[1], "t = %.3g s  %d %s", p->time, p->n_disks, gr);
     }
 }
 
