@@ -69,18 +69,48 @@ typedef struct {
     int rolling_cap;    /* rolling cap active */
 } dem_contact_out;
 
-/* Evaluate one contact within range and update its history (*h). */
-DEM_INLINE dem_contact_out dem_contact_eval(const dem_contact_params *p,
-                                               const dem_contact_in *c,
-                                               dem_contact_hist *h) {
+/* What a contact's law needs that depends only on the two particles' radii and masses and the
+ * parameters, not on the motion: computed once per pair and neighbour-list rebuild by the
+ * force loop (dem_force.c), per call by dem_contact_eval. The values are the laws' own
+ * expressions, so a precomputed contact and a recomputed one give the same bits. */
+typedef struct {
+    double B;           /* contact width beta r (law_geometry.h) */
+    double cn;          /* normal dashpot coefficient, 0 when off */
+    double ct;          /* tangential dashpot coefficient, 0 when off */
+    double kr;          /* rolling stiffness kn B^2 / 12 (rolling on) */
+    double cr;          /* rolling dashpot coefficient, 0 when off */
+    double fv0;         /* van der Waals Fv0 = A B / (6 pi D^3) (vdW on) */
+} dem_contact_pair;
+
+DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, double rc, double m_eff,
+                                                double i_eff) {
+    dem_contact_pair k;
+    k.B = law_contact_width(p->beta, rc);
+    k.cn = 0.0;
+    if (p->damping && p->zeta_n > 0.0) k.cn = law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn);
+    k.ct = 0.0;
+    if (p->damping && p->zeta_t > 0.0) k.ct = law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks);
+    k.kr = 0.0;
+    k.cr = 0.0;
+    if (p->rolling) {
+        k.kr = law_rolling_stiffness(p->kn, k.B);
+        if (p->damping && p->zeta_roll > 0.0) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
+    }
+    k.fv0 = 0.0;
+    if (p->vdw) k.fv0 = p->vdw_a_6pi_d3 * k.B;
+    return k;
+}
+
+/* Evaluate one contact within range with its pair constants k and update its history (*h).
+ * c->rc, c->m_eff and c->i_eff are not read (k carries what follows from them). */
+DEM_INLINE dem_contact_out dem_contact_eval_pair(const dem_contact_params *p, const dem_contact_pair *k,
+                                                 const dem_contact_in *c, dem_contact_hist *h) {
     dem_contact_out o;
-    const double B = law_contact_width(p->beta, c->rc);
+    const double B = k->B;
     const double fs = law_normal_spring(p->kn, c->un);
     const double vn = c->dvx * c->nx + c->dvy * c->ny;
-    double cn = 0.0;
-    if (p->damping && p->zeta_n > 0.0) cn = law_normal_dashpot_coef(p->zeta_n, c->m_eff, p->kn);
-    double fn = law_normal_repulsion(fs, cn, vn, c->un);
-    if (p->vdw) fn -= law_vdw_force(c->un, p->vdw_a_6pi_d3 * B, p->vdw_D, p->vdw_gcut, p->vdw_f);
+    double fn = law_normal_repulsion(fs, k->cn, vn, c->un);
+    if (p->vdw) fn -= law_vdw_force(c->un, k->fv0, p->vdw_D, p->vdw_gcut, p->vdw_f);
 
     /* Tangential: incremental spring, Coulomb cap on the spring force alone. */
     const double vt = law_tangential_slip(c->dvx, c->dvy, c->nx, c->ny, c->wi, c->ri, c->wj, c->rj);
@@ -89,19 +119,17 @@ DEM_INLINE dem_contact_out dem_contact_eval(const dem_contact_params *p,
     h->ft = law_tangential_spring(h->ft, p->ks, vt, c->dt, cap_t, &sliding);
     double ft = h->ft;
     if (p->damping && p->zeta_t > 0.0 && !sliding) {
-        ft -= law_normal_dashpot_coef(p->zeta_t, c->m_eff, p->ks) * vt;
+        ft -= k->ct * vt;
         ft = dem_clamp(ft, -cap_t, cap_t);
     }
 
     double mr = 0.0;
     int at_cap = 0;
     if (p->rolling) {
-        const double kr = law_rolling_stiffness(p->kn, B);
         const double dw = c->wj - c->wi;
-        h->mr = law_rolling_spring(h->mr, kr, dw, c->dt, law_rolling_cap(p->zeta_r, fs, B), &at_cap);
+        h->mr = law_rolling_spring(h->mr, k->kr, dw, c->dt, law_rolling_cap(p->zeta_r, fs, B), &at_cap);
         mr = h->mr;
-        if (p->damping && p->zeta_roll > 0.0 && !at_cap)
-            mr -= law_normal_dashpot_coef(p->zeta_roll, c->i_eff, kr) * dw;
+        if (p->damping && p->zeta_roll > 0.0 && !at_cap) mr -= k->cr * dw;
     }
     o.fn = fn;
     o.ft = ft;
@@ -110,6 +138,14 @@ DEM_INLINE dem_contact_out dem_contact_eval(const dem_contact_params *p,
     o.sliding = sliding;
     o.rolling_cap = at_cap;
     return o;
+}
+
+/* Evaluate one contact within range and update its history (*h). */
+DEM_INLINE dem_contact_out dem_contact_eval(const dem_contact_params *p,
+                                               const dem_contact_in *c,
+                                               dem_contact_hist *h) {
+    const dem_contact_pair k = dem_contact_pair_of(p, c->rc, c->m_eff, c->i_eff);
+    return dem_contact_eval_pair(p, &k, c, h);
 }
 
 #endif

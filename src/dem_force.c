@@ -1,28 +1,175 @@
-/* dem_force.c - the pair force loop, specialised per set of physics components.
+/* dem_force.c - the pair force loop, specialised per set of physics components, and the plan
+ * it follows.
  *
- * One generic loop body (pair_rows_generic) is instantiated for every combination of
- * rolling resistance, van der Waals, dashpots and periodic images, and for two ways of
- * delivering the forces:
- *   - scatter (one thread): the force on j is added to f[j] at once, the row's sum to f[i];
- *   - store (several threads): each entry's force is stored, and dem_force_gather adds, for
- *     each particle, the stored forces of the rows above it in row order, then its own row's
- *     sum. This is exactly the sequence of additions the scatter form performs on that
- *     particle, so one and several threads give the same bits (tests/test_determinism.c).
- * A component that is off is compiled out of its variants: it costs nothing.
+ * One generic loop body (rows_generic) is instantiated for every combination of rolling
+ * resistance, van der Waals, dashpots and periodic images (a component that is off is compiled
+ * out of its variants: it costs nothing), and for three modes:
+ *   - FORCES: forces only, added to w->f (dem_force_pairs: the tests' entry point);
+ *   - FUSED:  one thread; the force on j is added to f[j] at once, the row's sum to f[i]; and
+ *             since every pair of the half list has j > i, the force on i is complete when its
+ *             own row is done and no later row reads it, so i is integrated right there
+ *             (dem_integrate.h) while its state is in cache: the step makes one pass over the
+ *             particles, not two;
+ *   - SPLIT:  several threads, each its own range of rows (slots are in cell-grid order, so a
+ *             range is a band of the domain). A pair whose j lies in a later thread's range
+ *             (a "band" particle: just across the boundary, or across the periodic seam) cannot
+ *             be added to f[j] by this thread; it is stored, and so is every other contribution
+ *             to that band particle, at positions laid out at the plan in the particle's order.
+ *             After a barrier each thread sums its band particles' stored contributions in row
+ *             order, then their own row: exactly the sequence of additions the one-thread loop
+ *             performs on that particle, so one and several threads give the same bits
+ *             (tests/test_determinism.c). Everything else is added and integrated at once, as in
+ *             FUSED. Only the band (a few per cent of the particles) goes through memory twice.
+ * Particles within reach of a wall wait until the wall forces are added (dem_step.c), so the
+ * order of additions is pairs, then walls, whatever the thread count.
+ *
+ * The plan (dem_force_plan, after each rebuild or a change of thread count) also computes each
+ * entry's constants (dem_contact_pair: contact width, dashpot coefficients, rolling stiffness,
+ * van der Waals Fv0) from the two radii and masses: the same expressions the law evaluates,
+ * once per rebuild instead of once per step, which removes four square roots and five
+ * divisions from each contact. An entry whose radii changed since (a biaxial sample grows its
+ * grains between rebuilds) is recomputed on the spot.
  */
 #include "dem_force.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "dem_integrate.h"
+
+static int grow(void *pp, int *cap, int n, size_t size) {
+    void **a = pp;
+    if (n <= *cap && *a) return 0;
+    int c = *cap > 0 ? *cap : 256;
+    while (c < n) c *= 2;
+    void *na = realloc(*a, (size_t)c * size);
+    if (!na) return -1;
+    *a = na;
+    *cap = c;
+    return 0;
+}
+
+static inline __attribute__((always_inline)) void pair_consts(const dem_world *w, const dem_body *bi,
+                                                              const dem_body *bj, dem_pair_k *k) {
+    k->rs = bi->r + bj->r;
+    const double rc = law_common_radius(bi->r, bj->r);
+    const double m_eff = 1.0 / (bi->inv_m + bj->inv_m);
+    const double i_eff = 1.0 / (bi->inv_i + bj->inv_i);
+    k->k = dem_contact_pair_of(&w->pp, rc, m_eff, i_eff);
+}
+
+static __attribute__((noinline, cold)) void pair_consts_refresh(const dem_world *w, int i, int j,
+                                                                dem_pair_k *k) {
+    pair_consts(w, &w->b[i], &w->b[j], k);
+}
+
+int dem_force_plan(dem_world *w, int T) {
+    const int n = w->n, ne = w->nb_n;
+    if (T < 1) T = 1;
+    if (T > 64) T = 64;
+    if (grow(&w->pk, &w->pk_cap, ne + 1, sizeof *w->pk)) return -1;
+    for (int i = 0; i < n; i++)
+        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) pair_consts(w, &w->b[i], &w->b[w->nb[p].j], &w->pk[p]);
+
+    /* Walls: their particles are integrated after the wall forces. */
+    unsigned char *fl = w->pflag;
+    if (n > 0) memset(fl, 0, (size_t)n);
+    for (int k = 0; k < w->n_walls; k++)
+        for (int e = 0; e < w->walls[k].n_nb; e++) fl[w->walls[k].nb[e].i] |= DEM_P_WALL;
+    int nw = 0;
+    for (int i = 0; i < n; i++) nw += (fl[i] & DEM_P_WALL) != 0;
+    if (grow(&w->wdef, &w->wdef_cap, nw + 1, sizeof *w->wdef)) return -1;
+    w->n_wdef = 0;
+    for (int i = 0; i < n; i++)
+        if (fl[i] & DEM_P_WALL) w->wdef[w->n_wdef++] = i;
+
+    /* Rows per thread, balanced by entries (the pair loop's work) with one entry's worth
+     * per particle for the integration. */
+    w->chunk[0] = 0;
+    {
+        const double total = (double)ne + n;
+        int t = 1;
+        for (int i = 0; i < n && t < T; i++) {
+            while (t < T && (double)(w->nb_start[i] + i) >= total * t / T) w->chunk[t++] = i;
+        }
+        while (t < T) w->chunk[t++] = n;
+        w->chunk[T] = n;
+    }
+
+    /* Band particles: j of an entry whose row belongs to an earlier thread. */
+    w->n_band = 0;
+    if (T > 1) {
+        for (int t = 0; t < T; t++)
+            for (int i = w->chunk[t]; i < w->chunk[t + 1]; i++)
+                for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++)
+                    if (w->nb[p].j >= w->chunk[t + 1]) fl[w->nb[p].j] |= DEM_P_BAND;
+        int nbnd = 0;
+        for (int i = 0; i < n; i++) nbnd += (fl[i] & DEM_P_BAND) != 0;
+        if (grow(&w->band, &w->band_cap, nbnd + 1, sizeof *w->band)) return -1;
+        int cap_bt = 0, cap_own = 0;
+        free(w->bt_start);
+        free(w->own);
+        w->bt_start = NULL;
+        w->own = NULL;
+        if (grow(&w->bt_start, &cap_bt, nbnd + 1, sizeof *w->bt_start) ||
+            grow(&w->own, &cap_own, nbnd + 1, sizeof *w->own))
+            return -1;
+        int *bidx = malloc((size_t)(n ? n : 1) * sizeof *bidx);
+        if (!bidx) return -1;
+        for (int t = 0, i = 0; i < n; i++) {
+            while (t < T && i >= w->chunk[t]) w->band_first[t++] = w->n_band;
+            bidx[i] = -1;
+            if (fl[i] & DEM_P_BAND) {
+                bidx[i] = w->n_band;
+                w->band[w->n_band++] = i;
+            }
+        }
+        for (int t = 0; t <= T; t++)
+            if (w->chunk[t] >= n) w->band_first[t] = w->n_band;
+        /* Stored positions: per band particle, its contributions in row order. */
+        int *bt = w->bt_start;
+        memset(bt, 0, (size_t)(w->n_band + 1) * sizeof *bt);
+        for (int p = 0; p < ne; p++)
+            if (bidx[w->nb[p].j] >= 0) bt[bidx[w->nb[p].j] + 1]++;
+        for (int b = 0; b < w->n_band; b++) bt[b + 1] += bt[b];
+        const int stored = bt[w->n_band];
+        if (grow(&w->dst, &w->dst_cap, ne + 1, sizeof *w->dst) ||
+            grow(&w->pair_f, &w->pair_f_cap, 3 * stored + 3, sizeof *w->pair_f)) {
+            free(bidx);
+            return -1;
+        }
+        int *fill = malloc((size_t)(w->n_band + 1) * sizeof *fill);
+        if (!fill) {
+            free(bidx);
+            return -1;
+        }
+        memcpy(fill, bt, (size_t)(w->n_band + 1) * sizeof *fill);
+        for (int p = 0; p < ne; p++) {
+            const int b = bidx[w->nb[p].j];
+            w->dst[p] = b >= 0 ? fill[b]++ : -1;
+        }
+        free(fill);
+        free(bidx);
+    }
+    w->plan_threads = T;
+    return 0;
+}
+
+enum { MODE_FORCES, MODE_FUSED, MODE_SPLIT };
+
 static inline __attribute__((always_inline)) void
-pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, const int roll,
-                  const int vdw, const int damp, const int per, const int store) {
+rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
+             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode) {
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
+    dem_pair_k *restrict pk = w->pk;
     const int *restrict start = w->nb_start;
+    const int *restrict dst = w->dst;
+    const unsigned char *restrict fl = w->pflag;
     double *restrict pf = w->pair_f;
+    dem_force *restrict own = w->own;
     dem_contact_params pp = w->pp;
     pp.rolling = roll;
     pp.vdw = vdw;
@@ -30,9 +177,16 @@ pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, cons
     const double reach = w->reach;
     const double dt = w->dt;
     const double lim = w->overlap_limit;
-    const double lx = w->cell.lx, ly = w->cell.ly;
     const double erx = w->cell.rate_x, ery = w->cell.rate_y;
+    double shx[9], shy[9]; /* periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly */
+    for (int m = 0; m < 9; m++) {
+        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
+        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
+    }
+    int band_next = mode == MODE_SPLIT ? w->band_first[t] : 0;
     double worst = -INFINITY;
+    dem_integ_acc a = {0.0, 0.0, 0.0};
+    if (mode != MODE_FORCES) a = *acc;
 
     for (int i = i0; i < i1; i++) {
         const dem_body bi = b[i];
@@ -43,8 +197,8 @@ pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, cons
             double dx = bj->x - bi.x, dy = bj->y - bi.y;
             if (per) {
                 const int img = nb[p].img;
-                dx += (double)(img % 3 - 1) * lx;
-                dy += (double)(img / 3 - 1) * ly;
+                dx += shx[img];
+                dy += shy[img];
             }
             const double d2 = dx * dx + dy * dy;
             const double rs = bi.r + bj->r;
@@ -53,13 +207,15 @@ pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, cons
                 nb[p].ft = 0.0;
                 nb[p].mr = 0.0;
                 nb[p].flags = 0;
-                if (store) {
-                    pf[3 * p] = 0.0;
-                    pf[3 * p + 1] = 0.0;
-                    pf[3 * p + 2] = 0.0;
+                if (mode == MODE_SPLIT && dst[p] >= 0) {
+                    pf[3 * dst[p]] = 0.0;
+                    pf[3 * dst[p] + 1] = 0.0;
+                    pf[3 * dst[p] + 2] = 0.0;
                 }
                 continue;
             }
+            dem_pair_k *k = &pk[p];
+            if (__builtin_expect(k->rs != rs, 0)) pair_consts_refresh(w, i, j, k);
             const double d = sqrt(d2);
             const double inv_d = 1.0 / d;
             dem_contact_in c;
@@ -77,12 +233,9 @@ pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, cons
             c.wj = bj->w;
             c.ri = bi.r;
             c.rj = bj->r;
-            c.rc = law_common_radius(bi.r, bj->r);
-            c.m_eff = damp ? 1.0 / (bi.inv_m + bj->inv_m) : 0.0;
-            c.i_eff = damp ? 1.0 / (bi.inv_i + bj->inv_i) : 0.0;
             c.dt = dt;
             dem_contact_hist h = {nb[p].ft, nb[p].mr};
-            const dem_contact_out o = dem_contact_eval(&pp, &c, &h);
+            const dem_contact_out o = dem_contact_eval_pair(&pp, &k->k, &c, &h);
             nb[p].ft = h.ft;
             nb[p].mr = h.mr;
             nb[p].flags = (short)((c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2));
@@ -94,44 +247,49 @@ pair_rows_generic(dem_world *restrict w, int i0, int i1, double *worst_out, cons
             afx -= fx;
             afy -= fy;
             at += ti;
-            if (store) {
-                pf[3 * p] = fx;
-                pf[3 * p + 1] = fy;
-                pf[3 * p + 2] = tj;
+            if (mode == MODE_SPLIT && dst[p] >= 0) {
+                pf[3 * dst[p]] = fx;
+                pf[3 * dst[p] + 1] = fy;
+                pf[3 * dst[p] + 2] = tj;
             } else {
                 f[j].fx += fx;
                 f[j].fy += fy;
                 f[j].t += tj;
             }
         }
-        if (store) {
-            w->own[i].fx = afx;
-            w->own[i].fy = afy;
-            w->own[i].t = at;
-        } else {
-            f[i].fx += afx;
-            f[i].fy += afy;
-            f[i].t += at;
+        if (mode == MODE_SPLIT && (fl[i] & DEM_P_BAND)) {
+            own[band_next].fx = afx;
+            own[band_next].fy = afy;
+            own[band_next].t = at;
+            band_next++;
+            continue;
         }
+        const double fx = f[i].fx + afx, fy = f[i].fy + afy, tq = f[i].t + at;
+        f[i].fx = fx;
+        f[i].fy = fy;
+        f[i].t = tq;
+        if (mode != MODE_FORCES && !(fl[i] & DEM_P_WALL)) dem_integrate_one(w, q, i, fx, fy, tq, &a);
     }
     *worst_out = worst;
+    if (mode != MODE_FORCES) *acc = a;
 }
 
-typedef void (*rows_fn)(dem_world *, int, int, double *);
+typedef void (*rows_fn)(dem_world *, int, int, int, const dem_integ *, dem_integ_acc *, double *);
 
-#define ROWS(R, V, D, P, S)                                                                   \
-    static void rows_##R##V##D##P##S(dem_world *w, int i0, int i1, double *worst) {          \
-        pair_rows_generic(w, i0, i1, worst, R, V, D, P, S);                                  \
+#define ROWS(R, V, D, P, M)                                                                    \
+    static void rows_##R##V##D##P##M(dem_world *w, int t, int i0, int i1, const dem_integ *q,  \
+                                     dem_integ_acc *acc, double *worst) {                      \
+        rows_generic(w, t, i0, i1, q, acc, worst, R, V, D, P, M);                              \
     }
-#define ROWS_S(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1)
-#define ROWS_P(R, V, D) ROWS_S(R, V, D, 0) ROWS_S(R, V, D, 1)
+#define ROWS_M(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1) ROWS(R, V, D, P, 2)
+#define ROWS_P(R, V, D) ROWS_M(R, V, D, 0) ROWS_M(R, V, D, 1)
 #define ROWS_D(R, V) ROWS_P(R, V, 0) ROWS_P(R, V, 1)
 #define ROWS_V(R) ROWS_D(R, 0) ROWS_D(R, 1)
 ROWS_V(0)
 ROWS_V(1)
 
-#define E(R, V, D, P) {rows_##R##V##D##P##0, rows_##R##V##D##P##1}
-static const rows_fn table[16][2] = {
+#define E(R, V, D, P) {rows_##R##V##D##P##0, rows_##R##V##D##P##1, rows_##R##V##D##P##2}
+static const rows_fn table[16][3] = {
     E(0, 0, 0, 0), E(0, 0, 0, 1), E(0, 0, 1, 0), E(0, 0, 1, 1),
     E(0, 1, 0, 0), E(0, 1, 0, 1), E(0, 1, 1, 0), E(0, 1, 1, 1),
     E(1, 0, 0, 0), E(1, 0, 0, 1), E(1, 0, 1, 0), E(1, 0, 1, 1),
@@ -144,26 +302,51 @@ static int variant(const dem_world *w) {
 }
 
 double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
-    double worst;
-    table[variant(w)][store ? 1 : 0](w, i0, i1, &worst);
+    (void)store;
+    double worst = -INFINITY;
+    if (w->plan_threads == 0 && dem_force_plan(w, 1)) return worst;
+    table[variant(w)][MODE_FORCES](w, 0, i0, i1, NULL, NULL, &worst);
     return worst;
 }
 
-void dem_force_gather(dem_world *w, int k0, int k1) {
+double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
+    double worst;
+    memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
+    table[variant(w)][w->plan_threads > 1 ? MODE_SPLIT : MODE_FUSED](w, t, w->chunk[t], w->chunk[t + 1], q, acc,
+                                                                     &worst);
+    return worst;
+}
+
+void dem_force_gather_band(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
     const double *pf = w->pair_f;
-    const int *ts = w->tr_start, *ti = w->tr_idx;
-    for (int k = k0; k < k1; k++) {
+    const int *bt = w->bt_start;
+    dem_integ_acc a = *acc;
+    for (int k = w->band_first[t]; k < w->band_first[t + 1]; k++) {
         double sx = 0.0, sy = 0.0, st = 0.0;
-        for (int q = ts[k]; q < ts[k + 1]; q++) {
-            const int p = ti[q];
-            sx += pf[3 * p];
-            sy += pf[3 * p + 1];
-            st += pf[3 * p + 2];
+        for (int s = bt[k]; s < bt[k + 1]; s++) {
+            sx += pf[3 * s];
+            sy += pf[3 * s + 1];
+            st += pf[3 * s + 2];
         }
-        w->f[k].fx = sx + w->own[k].fx;
-        w->f[k].fy = sy + w->own[k].fy;
-        w->f[k].t = st + w->own[k].t;
+        const int i = w->band[k];
+        const double fx = sx + w->own[k].fx, fy = sy + w->own[k].fy, tq = st + w->own[k].t;
+        w->f[i].fx = fx;
+        w->f[i].fy = fy;
+        w->f[i].t = tq;
+        if (!(w->pflag[i] & DEM_P_WALL)) dem_integrate_one(w, q, i, fx, fy, tq, &a);
     }
+    *acc = a;
+}
+
+void dem_force_integrate_walls(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
+    dem_integ_acc a = *acc;
+    const int lo = w->chunk[t], hi = w->chunk[t + 1];
+    for (int e = 0; e < w->n_wdef; e++) {
+        const int i = w->wdef[e];
+        if (i < lo || i >= hi) continue;
+        dem_integrate_one(w, q, i, w->f[i].fx, w->f[i].fy, w->f[i].t, &a);
+    }
+    *acc = a;
 }
 
 /* Disk-wall contacts: the same composed law with rj -> infinity (r = 2 ri), the wall's own

@@ -23,17 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int ensure_int(int **a, int *cap, int n) {
-    if (n <= *cap) return 0;
-    int c = *cap ? *cap : 256;
-    while (c < n) c *= 2;
-    int *na = realloc(*a, (size_t)c * sizeof **a);
-    if (!na) return -1;
-    *a = na;
-    *cap = c;
-    return 0;
-}
-
 static int push_nb(dem_world *w, dem_nb e) {
     if (w->nb_n >= w->nb_cap) {
         int c = w->nb_cap ? 2 * w->nb_cap : 1024;
@@ -304,24 +293,7 @@ int dem_neighbor_rebuild(dem_world *w) {
     }
     if (rebuild_walls(w)) return -1;
 
-    /* Transposed list for the threaded gather: entries p with nb[p].j == k, by row order. */
-    if (w->threads > 1 && w->n >= 2 * w->min_per_thread) {
-        if (ensure_int(&w->tr_idx, &w->tr_cap, w->nb_n + 1)) return -1;
-        int *ts = w->tr_start;
-        memset(ts, 0, (size_t)(n + 1) * sizeof *ts);
-        for (int p = 0; p < w->nb_n; p++) ts[w->nb[p].j + 1]++;
-        for (int k = 0; k < n; k++) ts[k + 1] += ts[k];
-        int *fill = w->cell_of; /* scratch, n ints */
-        memcpy(fill, ts, (size_t)n * sizeof *fill);
-        for (int p = 0; p < w->nb_n; p++) w->tr_idx[fill[w->nb[p].j]++] = p;
-        if (w->nb_n * 3 > w->pair_f_cap) {
-            int c = w->nb_cap * 3;
-            double *pf = realloc(w->pair_f, (size_t)c * sizeof *pf);
-            if (!pf) return -1;
-            w->pair_f = pf;
-            w->pair_f_cap = c;
-        }
-    }
+    w->plan_threads = 0; /* the force loop's plan follows the list (dem_force_plan) */
     w->rebuilds++;
     w->force_rebuild = 0;
     return 0;

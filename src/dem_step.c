@@ -1,9 +1,12 @@
 /* dem_step.c - one time step, as a list of named stages:
  *
  *   1. neighbours   rebuild the list when some particle has moved half the skin
- *   2. pair forces  dem_force_pairs (and dem_force_gather with several threads)
+ *   2. pair forces  dem_force_step_rows (and dem_force_gather_band with several threads)
  *   3. wall forces  dem_force_walls
  *   4. integrate    local damping, leapfrog velocity and position update, rotation
+ *                   (dem_integrate.h), done for each particle as soon as its force is
+ *                   complete: inside stage 2 for all but the few that wait for stage 3 or
+ *                   for another thread's rows
  *   5. boundaries   move the walls, deform the periodic cell (affine remap)
  *   6. checks       NaN, overlap above the limit, a particle outrunning the skin,
  *                   kinetic energy growing geometrically: stop and say where
@@ -23,66 +26,6 @@
 #include "dem_force.h"
 #include "dem_neighbor.h"
 #include "dem_world.h"
-
-typedef struct {
-    double maxd2;   /* largest squared displacement since the last rebuild */
-    double maxv2;   /* largest squared speed */
-    int bad;        /* a non-finite position or velocity */
-} integ_result;
-
-static inline double sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
-
-static void integrate(dem_world *restrict w, int i0, int i1, integ_result *res) {
-    dem_body *restrict b = w->b;
-    const dem_force *restrict f = w->f;
-    double *restrict x0 = w->x0, *restrict y0 = w->y0;
-    double *restrict th = w->theta;
-    const double dt = w->dt, gx = w->env.gx, gy = w->env.gy;
-    const double alpha = w->mat.local_damping;
-    const int per = w->cell.on && (w->cell.rate_x != 0.0 || w->cell.rate_y != 0.0);
-    const double sx = per ? exp(w->cell.rate_x * dt) : 1.0;
-    const double sy = per ? exp(w->cell.rate_y * dt) : 1.0;
-    const int track = w->keep.track_rotation;
-    const dem_damp_frame df = w->damp_frame;
-    double maxd2 = 0.0, maxv2 = 0.0, check = 0.0;
-    for (int i = i0; i < i1; i++) {
-        dem_body *p = &b[i];
-        double ax = f[i].fx * p->inv_m + gx;
-        double ay = f[i].fy * p->inv_m + gy;
-        double aw = f[i].t * p->inv_i;
-        if (alpha > 0.0) {
-            double ux = p->vx, uy = p->vy;
-            if (df.on) {
-                ux -= df.rate_x * (p->x - df.cx);
-                uy -= df.rate_y * (p->y - df.cy);
-            }
-            ax -= alpha * fabs(ax) * sgn(ux);
-            ay -= alpha * fabs(ay) * sgn(uy);
-            aw -= alpha * fabs(aw) * sgn(p->w);
-        }
-        p->vx += ax * dt;
-        p->vy += ay * dt;
-        p->w += aw * dt;
-        p->x += p->vx * dt;
-        p->y += p->vy * dt;
-        if (per) {
-            p->x *= sx;
-            p->y *= sy;
-            x0[i] *= sx;
-            y0[i] *= sy;
-        }
-        if (track) th[i] += p->w * dt;
-        const double ddx = p->x - x0[i], ddy = p->y - y0[i];
-        const double d2 = ddx * ddx + ddy * ddy;
-        const double v2 = p->vx * p->vx + p->vy * p->vy;
-        maxd2 = d2 > maxd2 ? d2 : maxd2;
-        maxv2 = v2 > maxv2 ? v2 : maxv2;
-        check += d2 + v2 + p->w * p->w; /* NaN or inf anywhere makes this non-finite */
-    }
-    res->maxd2 = maxd2;
-    res->maxv2 = maxv2;
-    res->bad = !isfinite(check);
-}
 
 static void move_boundaries(dem_world *w) {
     const double dt = w->dt;
@@ -126,37 +69,53 @@ dem_status dem_world_step(dem_world *w) {
         w->cell_shrink = 1.0;
     }
 
-    double worst;
-    integ_result res = {0.0, 0.0, 0};
+    /* Stages 2-4: pair forces, wall forces, integration. Each particle is integrated as soon
+     * as its force is complete (dem_force.c): in the pair loop itself for most, after the
+     * threads' barrier for the band between two threads' rows, after the wall forces for the
+     * particles near a wall. */
     int T = w->threads < 64 ? w->threads : 64;
     while (T > 1 && n < T * w->min_per_thread) T--;
+    /* Already inside a parallel region (a biaxial scene runs one test per core) with no room
+     * for another level: the inner team would have one thread, so plan for one. */
+    if (T > 1 && omp_get_active_level() >= omp_get_max_active_levels()) T = 1;
+    if (w->plan_threads != T && dem_force_plan(w, T)) {
+        snprintf(w->err, sizeof w->err, "out of memory planning the force loop");
+        return fail(w, DEM_ERR_MEMORY);
+    }
+    const dem_integ q = dem_integ_of(w);
+    double worst;
+    dem_integ_acc res = {0.0, 0.0, 0.0};
     if (T == 1) {
-        memset(w->f, 0, (size_t)n * sizeof *w->f);
-        worst = dem_force_pairs(w, 0, n, 0);
-        worst = fmax(worst, dem_force_walls(w));
-        integrate(w, 0, n, &res);
+        worst = dem_force_step_rows(w, 0, &q, &res);
+        if (w->n_walls > 0) {
+            worst = fmax(worst, dem_force_walls(w));
+            dem_force_integrate_walls(w, 0, &q, &res);
+        }
     } else {
         double worst_t[64];
-        integ_result res_t[64];
+        dem_integ_acc acc_t[64];
         double worst_wall = -INFINITY;
+        for (int c = 0; c < T; c++) acc_t[c] = res;
 #pragma omp parallel num_threads(T)
         {
+            /* A team smaller than T (a thread limit) takes several chunks per thread. */
             const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            const int a = (int)((long)n * t / nt), z = (int)((long)n * (t + 1) / nt);
-            worst_t[t] = dem_force_pairs(w, a, z, 1);
+            for (int c = t; c < T; c += nt) worst_t[c] = dem_force_step_rows(w, c, &q, &acc_t[c]);
 #pragma omp barrier
-            dem_force_gather(w, a, z);
+            for (int c = t; c < T; c += nt) dem_force_gather_band(w, c, &q, &acc_t[c]);
+            if (w->n_walls > 0) {
 #pragma omp barrier
 #pragma omp single
-            worst_wall = dem_force_walls(w);
-            integrate(w, a, z, &res_t[t]);
+                worst_wall = dem_force_walls(w);
+                for (int c = t; c < T; c += nt) dem_force_integrate_walls(w, c, &q, &acc_t[c]);
+            }
         }
         worst = worst_wall;
-        for (int t = 0; t < T; t++) {
-            worst = fmax(worst, worst_t[t]);
-            res.maxd2 = fmax(res.maxd2, res_t[t].maxd2);
-            res.maxv2 = fmax(res.maxv2, res_t[t].maxv2);
-            res.bad |= res_t[t].bad;
+        for (int c = 0; c < T; c++) {
+            worst = fmax(worst, worst_t[c]);
+            res.maxd2 = fmax(res.maxd2, acc_t[c].maxd2);
+            res.maxv2 = fmax(res.maxv2, acc_t[c].maxv2);
+            res.check += acc_t[c].check;
         }
     }
     move_boundaries(w);
@@ -164,7 +123,7 @@ dem_status dem_world_step(dem_world *w) {
     w->time += w->dt;
 
     /* Checks (stage 6). */
-    if (res.bad) {
+    if (!isfinite(res.check)) {
         int i = dem_diag_find_nonfinite(w);
         snprintf(w->err, sizeof w->err,
                  "numerical blow-up at step %ld: particle %d has a non-finite position or "

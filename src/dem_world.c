@@ -24,11 +24,10 @@ dem_world *dem_world_create(int cap) {
     w->perm = calloc((size_t)cap, sizeof *w->perm);
     w->inv_perm = calloc((size_t)cap, sizeof *w->inv_perm);
     w->cell_of = calloc((size_t)cap, sizeof *w->cell_of);
-    w->own = calloc((size_t)cap, sizeof *w->own);
-    w->tr_start = calloc((size_t)cap + 1, sizeof *w->tr_start);
+    w->pflag = calloc((size_t)cap, sizeof *w->pflag);
     if (!w->b || !w->f || !w->id || !w->theta || !w->theta_ref || !w->x0 || !w->y0 ||
         !w->slot_of_id || !w->nb_start || !w->nb_old_start || !w->perm || !w->inv_perm ||
-        !w->cell_of || !w->own || !w->tr_start) {
+        !w->cell_of || !w->pflag) {
         dem_world_destroy(w);
         return NULL;
     }
@@ -62,10 +61,14 @@ void dem_world_destroy(dem_world *w) {
     free(w->cell_of);
     free(w->cell_start);
     free(w->cell_count);
-    free(w->tr_start);
-    free(w->tr_idx);
-    free(w->pair_f);
+    free(w->pk);
+    free(w->pflag);
+    free(w->band);
+    free(w->bt_start);
     free(w->own);
+    free(w->dst);
+    free(w->pair_f);
+    free(w->wdef);
     for (int k = 0; k < w->n_walls; k++) free(w->walls[k].nb);
     free(w->walls);
     free(w);

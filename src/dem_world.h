@@ -45,6 +45,19 @@ typedef struct {
     double ft, mr;      /* history (dem_contact_hist) */
 } dem_nb;
 
+/* Constants of a neighbour-list entry, computed at each rebuild (dem_force.c). */
+typedef struct {
+    double rs;              /* ri + rj they were computed for: radii that changed without a
+                             * rebuild (a sample growing) make the loop recompute them */
+    dem_contact_pair k;
+} dem_pair_k;
+
+/* pflag bits: how the force loop treats a particle (dem_force.c). */
+enum {
+    DEM_P_BAND = 1,         /* receives forces from another thread's rows: gathered */
+    DEM_P_WALL = 2          /* within reach of a wall: integrated after the wall forces */
+};
+
 enum {
     DEM_NB_TOUCH = 1,   /* un > 0 */
     DEM_NB_SLIDING = 2, /* Coulomb cap active */
@@ -158,16 +171,26 @@ typedef struct dem_world {
     int force_rebuild;
     int reorder;            /* reorder slots along the grid at each rebuild */
 
-    /* Threads: > 1 computes pair forces into per-pair buffers and gathers them per
-     * particle in the same order a single thread adds them, so results are identical. */
-    int threads;
+    /* The force loop's plan (dem_force_plan, after each rebuild; dem_force.c explains it). */
+    dem_pair_k *pk;         /* per-entry constants, parallel to nb[] */
+    int pk_cap;
+    unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
+    int threads;            /* requested threads */
     int min_per_thread;     /* below this many particles per thread, use one (default 4000):
                              * a step of a small world is shorter than the threads' handshakes */
-    int *tr_start, *tr_idx; /* transposed list: for slot k, entries p with nb[p].j == k */
-    int tr_cap;
-    double *pair_f;         /* 3 per entry: fx, fy (on j, negated) and torque on j */
+    int plan_threads;       /* the thread count the plan below was made for (0: none) */
+    int chunk[65];          /* rows [chunk[t], chunk[t + 1]) belong to thread t */
+    int band_first[65];     /* band particles of thread t: band indices [band_first[t], ..[t + 1]) */
+    int n_band, band_cap;
+    int *band;              /* band index -> slot (slot order) */
+    int *bt_start;          /* band index -> first stored position of its contributions */
+    dem_force *own;         /* band index -> sum over its own row */
+    int *dst;               /* per entry: stored position (contribution to a band particle) or -1 */
+    int dst_cap;
+    double *pair_f;         /* 3 per stored position: fx, fy, torque on the band particle */
     int pair_f_cap;
-    dem_force *own;         /* per-slot sum over its own row */
+    int n_wdef, wdef_cap;
+    int *wdef;              /* slots within reach of a wall (integrated after the wall forces) */
 
     /* Walls. */
     int n_walls;
