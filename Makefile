@@ -23,8 +23,21 @@ BUILD   ?= build
 #   -fopenmp             threads for the force loop and for Earth/Moon side by side
 #   -Werror              warnings are bugs here (the flags below are strict); messages
 #                        are cut to their buffers on purpose, so -Wno-format-truncation
+#   -march=x86-64-v3     (ARCH, when the building CPU has AVX2, BMI2 and FMA: the build machine
+#                        is the run machine) three-operand AVX forms: 15 % fewer instructions in
+#                        the pair loop (callgrind). No value changes: with -ffp-contract=off no
+#                        FMA is formed, and the benchmark's final state hashes the same with and
+#                        without it. Not -march=native: AVX-512 code does not run under valgrind
+#                        (profiling, make valgrind-render) and gained nothing measurable here.
+#                        `make ARCH=` builds for any x86-64.
 OPT     ?= -O2
+ifeq ($(origin ARCH),undefined)
+ARCH    := $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && grep -qw bmi2 /proc/cpuinfo && \
+             grep -qw fma /proc/cpuinfo && $(CC) -march=x86-64-v3 -x c -c -o /dev/null /dev/null 2>/dev/null && \
+             echo -march=x86-64-v3)
+endif
 CFLAGS  ?= $(OPT) -g
+CFLAGS  += $(ARCH)
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
            -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter -Wno-format-truncation \
            -Werror -ffp-contract=off -fno-math-errno -fopenmp -pthread -MMD -MP

@@ -184,6 +184,10 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
         shy[m] = (double)(m / 3 - 1) * w->cell.ly;
     }
     int band_next = mode == MODE_SPLIT ? w->band_first[t] : 0;
+    double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
+    dem_integ qq;
+    memset(&qq, 0, sizeof qq);
+    if (mode != MODE_FORCES) qq = *q;
     double worst = -INFINITY;
     dem_integ_acc a = {0.0, 0.0, 0.0};
     if (mode != MODE_FORCES) a = *acc;
@@ -268,7 +272,8 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
         f[i].fx = fx;
         f[i].fy = fy;
         f[i].t = tq;
-        if (mode != MODE_FORCES && !(fl[i] & DEM_P_WALL)) dem_integrate_one(w, q, i, fx, fy, tq, &a);
+        if (mode != MODE_FORCES && !(fl[i] & DEM_P_WALL))
+            dem_integrate_body(&b[i], &x0[i], &y0[i], &th[i], &qq, fx, fy, tq, &a);
     }
     *worst_out = worst;
     if (mode != MODE_FORCES) *acc = a;

@@ -50,10 +50,11 @@ static inline dem_integ dem_integ_of(const dem_world *w) {
 
 DEM_INLINE double dem_sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
 
-/* Integrate slot i of w under force (fx, fy) and torque t. */
-DEM_INLINE void dem_integrate_one(dem_world *restrict w, const dem_integ *q, int i, double fx, double fy,
-                                  double t, dem_integ_acc *acc) {
-    dem_body *p = &w->b[i];
+/* Integrate particle p (with its reference position *x0p, *y0p and rotation *thp) under force
+ * (fx, fy) and torque t. Callers keep q and acc in locals so that they stay in registers. */
+DEM_INLINE void dem_integrate_body(dem_body *restrict p, double *restrict x0p, double *restrict y0p,
+                                   double *restrict thp, const dem_integ *q, double fx, double fy, double t,
+                                   dem_integ_acc *acc) {
     const double dt = q->dt;
     double ax = fx * p->inv_m + q->gx;
     double ay = fy * p->inv_m + q->gy;
@@ -73,22 +74,31 @@ DEM_INLINE void dem_integrate_one(dem_world *restrict w, const dem_integ *q, int
     p->w += aw * dt;
     p->x += p->vx * dt;
     p->y += p->vy * dt;
-    double x0 = w->x0[i], y0 = w->y0[i];
+    double x0 = *x0p, y0 = *y0p;
     if (q->per) {
         p->x *= q->sx;
         p->y *= q->sy;
         x0 *= q->sx;
         y0 *= q->sy;
-        w->x0[i] = x0;
-        w->y0[i] = y0;
+        *x0p = x0;
+        *y0p = y0;
     }
-    if (q->track) w->theta[i] += p->w * dt;
+    if (q->track) *thp += p->w * dt;
     const double ddx = p->x - x0, ddy = p->y - y0;
     const double d2 = ddx * ddx + ddy * ddy;
     const double v2 = p->vx * p->vx + p->vy * p->vy;
     acc->maxd2 = d2 > acc->maxd2 ? d2 : acc->maxd2;
     acc->maxv2 = v2 > acc->maxv2 ? v2 : acc->maxv2;
     acc->check += d2 + v2 + p->w * p->w; /* NaN or inf anywhere makes this non-finite */
+}
+
+/* The same for slot i of w. */
+DEM_INLINE void dem_integrate_one(dem_world *restrict w, const dem_integ *q, int i, double fx, double fy,
+                                  double t, dem_integ_acc *acc) {
+    dem_integ_acc a = *acc;
+    const dem_integ qq = *q;
+    dem_integrate_body(&w->b[i], &w->x0[i], &w->y0[i], &w->theta[i], &qq, fx, fy, t, &a);
+    *acc = a;
 }
 
 #endif
