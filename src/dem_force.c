@@ -316,6 +316,11 @@ double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
 
 double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
     double worst;
+    if (t < 0) { /* all rows on this thread, whatever the plan */
+        if (w->n > 0) memset(w->f, 0, (size_t)w->n * sizeof *w->f);
+        table[variant(w)][MODE_FUSED](w, 0, 0, w->n, q, acc, &worst);
+        return worst;
+    }
     memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
     table[variant(w)][w->plan_threads > 1 ? MODE_SPLIT : MODE_FUSED](w, t, w->chunk[t], w->chunk[t + 1], q, acc,
                                                                      &worst);

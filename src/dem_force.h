@@ -17,7 +17,8 @@ double dem_force_pairs(dem_world *w, int i0, int i1, int store);
 
 /* A step's pair forces for the rows of thread t of the plan, integrating every particle whose
  * force is then complete (not band, not near a wall); zeroes f of those rows first. Returns the
- * largest overlap excess. With several threads, all threads must have finished this before
+ * largest overlap excess. t = -1: every row on the calling thread (one-thread step with any
+ * plan). With several threads, all threads must have finished this before
  * any calls dem_force_gather_band. */
 double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc);
 

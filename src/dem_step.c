@@ -21,10 +21,12 @@
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "dem_diag.h"
 #include "dem_force.h"
 #include "dem_neighbor.h"
+#include "dem_pool.h"
 #include "dem_world.h"
 
 static void move_boundaries(dem_world *w) {
@@ -43,6 +45,74 @@ static void move_boundaries(dem_world *w) {
         w->cell.ly *= sy;
         const double s = sx < sy ? sx : sy;
         if (s < 1.0) w->cell_shrink *= s;
+    }
+}
+
+static double now_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* The threaded stages 2-4 (dem_pool.h): each thread its rows, a barrier, its band; with walls
+ * a second barrier, thread 0 the walls (serially, in wall order), a third, then each thread
+ * its particles near a wall. */
+typedef struct {
+    dem_world *w;
+    dem_integ q;
+    double worst_t[64];
+    dem_integ_acc acc_t[64];
+    double worst_wall;
+} step_ctx;
+
+static void step_threads(void *ctx, int t, int nt) {
+    step_ctx *sc = ctx;
+    dem_world *w = sc->w;
+    const int T = w->plan_threads;
+    for (int c = t; c < T; c += nt) sc->worst_t[c] = dem_force_step_rows(w, c, &sc->q, &sc->acc_t[c]);
+    dem_pool_barrier(w->pool);
+    for (int c = t; c < T; c += nt) dem_force_gather_band(w, c, &sc->q, &sc->acc_t[c]);
+    if (w->n_walls > 0) {
+        dem_pool_barrier(w->pool);
+        if (t == 0) sc->worst_wall = dem_force_walls(w);
+        dem_pool_barrier(w->pool);
+        for (int c = t; c < T; c += nt) dem_force_integrate_walls(w, c, &sc->q, &sc->acc_t[c]);
+    }
+}
+
+/* Adaptive team size. One and T threads give the same bits, so the step may use whichever is
+ * faster right now: on this shared machine another process often holds a core, and then two
+ * threads that must meet twice per step run slower than one. Stages 2-4 are timed over
+ * windows of ADAPT_WINDOW steps; after the first window with T threads one window with a single
+ * thread is measured, the faster is kept, and the other is measured again every adapt_period
+ * steps (doubling, up to ADAPT_PERIOD_MAX, while the choice stands). w->adapt_threads = 0 (or
+ * REGOLITH_FIXED_THREADS=1 in the environment) always uses T. */
+enum { ADAPT_WINDOW = 32, ADAPT_PERIOD_MIN = 1024, ADAPT_PERIOD_MAX = 16384 };
+
+static int choose_team(const dem_world *w, int T) {
+    if (!w->adapt_threads) return T;
+    return w->ad_team == 1 ? 1 : T;
+}
+
+static void team_measured(dem_world *w, int T, int team, double seconds) {
+    w->ad_sum += seconds;
+    if (++w->ad_count < ADAPT_WINDOW) return;
+    const double mean = w->ad_sum / w->ad_count;
+    w->ad_sum = 0.0;
+    w->ad_count = 0;
+    w->ad_mean[team == 1 ? 0 : 1] = mean;
+    if (w->ad_probing) {
+        /* Both measured, the probe just now: keep the faster (ties to T threads). */
+        const int best = w->ad_mean[0] < 0.97 * w->ad_mean[1] ? 1 : T;
+        w->ad_period = best == w->ad_before ? 2 * w->ad_period : ADAPT_PERIOD_MIN;
+        if (w->ad_period > ADAPT_PERIOD_MAX) w->ad_period = ADAPT_PERIOD_MAX;
+        w->ad_team = best;
+        w->ad_probing = 0;
+        w->ad_next = w->step + w->ad_period;
+    } else if (w->step >= w->ad_next) {
+        w->ad_before = team;
+        w->ad_team = team == 1 ? T : 1;
+        w->ad_probing = 1;
     }
 }
 
@@ -75,49 +145,47 @@ dem_status dem_world_step(dem_world *w) {
      * particles near a wall. */
     int T = w->threads < 64 ? w->threads : 64;
     while (T > 1 && n < T * w->min_per_thread) T--;
-    /* Already inside a parallel region (a biaxial scene runs one test per core) with no room
-     * for another level: the inner team would have one thread, so plan for one. */
-    if (T > 1 && omp_get_active_level() >= omp_get_max_active_levels()) T = 1;
+    /* Inside an OpenMP team already (a biaxial scene runs one test per core): more threads
+     * would only oversubscribe the cores. */
+    if (T > 1 && omp_in_parallel()) T = 1;
     if (w->plan_threads != T && dem_force_plan(w, T)) {
         snprintf(w->err, sizeof w->err, "out of memory planning the force loop");
         return fail(w, DEM_ERR_MEMORY);
     }
-    const dem_integ q = dem_integ_of(w);
+    if (T > 1 && (!w->pool || dem_pool_size(w->pool) != T)) {
+        dem_pool_destroy(w->pool);
+        w->pool = dem_pool_create(T);
+    }
+    const int team = T > 1 && w->pool ? choose_team(w, T) : 1;
+    const double t_start = T > 1 && w->adapt_threads ? now_s() : 0.0;
+    step_ctx sc;
+    sc.w = w;
+    sc.q = dem_integ_of(w);
+    sc.worst_wall = -INFINITY;
     double worst;
     dem_integ_acc res = {0.0, 0.0, 0.0};
-    if (T == 1) {
-        worst = dem_force_step_rows(w, 0, &q, &res);
+    if (team == 1) {
+        /* One thread: FUSED for any plan (its bands are simply not needed). */
+        worst = dem_force_step_rows(w, -1, &sc.q, &res);
         if (w->n_walls > 0) {
             worst = fmax(worst, dem_force_walls(w));
-            dem_force_integrate_walls(w, 0, &q, &res);
+            for (int c = 0; c < w->plan_threads; c++) dem_force_integrate_walls(w, c, &sc.q, &res);
         }
     } else {
-        double worst_t[64];
-        dem_integ_acc acc_t[64];
-        double worst_wall = -INFINITY;
-        for (int c = 0; c < T; c++) acc_t[c] = res;
-#pragma omp parallel num_threads(T)
-        {
-            /* A team smaller than T (a thread limit) takes several chunks per thread. */
-            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            for (int c = t; c < T; c += nt) worst_t[c] = dem_force_step_rows(w, c, &q, &acc_t[c]);
-#pragma omp barrier
-            for (int c = t; c < T; c += nt) dem_force_gather_band(w, c, &q, &acc_t[c]);
-            if (w->n_walls > 0) {
-#pragma omp barrier
-#pragma omp single
-                worst_wall = dem_force_walls(w);
-                for (int c = t; c < T; c += nt) dem_force_integrate_walls(w, c, &q, &acc_t[c]);
-            }
-        }
-        worst = worst_wall;
         for (int c = 0; c < T; c++) {
-            worst = fmax(worst, worst_t[c]);
-            res.maxd2 = fmax(res.maxd2, acc_t[c].maxd2);
-            res.maxv2 = fmax(res.maxv2, acc_t[c].maxv2);
-            res.check += acc_t[c].check;
+            sc.acc_t[c] = res;
+            sc.worst_t[c] = -INFINITY;
+        }
+        dem_pool_run(w->pool, step_threads, &sc);
+        worst = sc.worst_wall;
+        for (int c = 0; c < T; c++) {
+            worst = fmax(worst, sc.worst_t[c]);
+            res.maxd2 = fmax(res.maxd2, sc.acc_t[c].maxd2);
+            res.maxv2 = fmax(res.maxv2, sc.acc_t[c].maxv2);
+            res.check += sc.acc_t[c].check;
         }
     }
+    if (T > 1 && w->pool && w->adapt_threads) team_measured(w, T, team, now_s() - t_start);
     move_boundaries(w);
     w->step++;
     w->time += w->dt;

@@ -1,6 +1,8 @@
 /* dem_world.c - creating a world, adding disks and walls, deriving contact parameters. */
 #include "dem_world.h"
 
+#include "dem_pool.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,7 +34,12 @@ dem_world *dem_world_create(int cap) {
         return NULL;
     }
     w->threads = 1;
-    w->min_per_thread = 4000;
+    w->min_per_thread = 1000;
+    {
+        const char *fixed = getenv("REGOLITH_FIXED_THREADS");
+        w->adapt_threads = !(fixed && *fixed && strcmp(fixed, "0"));
+    }
+    w->ad_period = 1024;
     w->reorder = 1;
     w->force_rebuild = 1;
     w->overlap_limit = 0.05;
@@ -69,6 +76,7 @@ void dem_world_destroy(dem_world *w) {
     free(w->dst);
     free(w->pair_f);
     free(w->wdef);
+    dem_pool_destroy(w->pool);
     for (int k = 0; k < w->n_walls; k++) free(w->walls[k].nb);
     free(w->walls);
     free(w);

@@ -176,7 +176,7 @@ typedef struct dem_world {
     int pk_cap;
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     int threads;            /* requested threads */
-    int min_per_thread;     /* below this many particles per thread, use one (default 4000):
+    int min_per_thread;     /* below this many particles per thread, use one (default 1000):
                              * a step of a small world is shorter than the threads' handshakes */
     int plan_threads;       /* the thread count the plan below was made for (0: none) */
     int chunk[65];          /* rows [chunk[t], chunk[t + 1]) belong to thread t */
@@ -191,6 +191,12 @@ typedef struct dem_world {
     int pair_f_cap;
     int n_wdef, wdef_cap;
     int *wdef;              /* slots within reach of a wall (integrated after the wall forces) */
+    struct dem_pool *pool;  /* persistent threads (dem_pool.h), made at the first threaded step */
+    int adapt_threads;      /* 1 (default): use one thread while it is measured faster than
+                             * threads (dem_step.c); 0: always threads */
+    int ad_team, ad_count, ad_probing, ad_before;
+    long ad_next, ad_period;
+    double ad_sum, ad_mean[2];
 
     /* Walls. */
     int n_walls;

@@ -1,6 +1,6 @@
 /* test_determinism.c - one thread and several give the same bits: the threaded force loop
- * stores each pair's force and adds them per particle in exactly the order the one-thread
- * loop does (src/dem_force.c). Checked on dense packings that compress against walls (with
+ * stores the forces on the particles another thread's rows reach (the band) and adds them per
+ * particle in exactly the order the one-thread loop does (src/dem_force.c). Checked on dense packings that compress against walls (with
  * every physics component on) and that shear in a periodic cell, over enough steps for
  * neighbour rebuilds, slot reordering and history carrying to happen many times. */
 #include "test_util.h"
@@ -21,6 +21,7 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
     dem_world *w = dem_world_create(n);
     w->threads = threads;
     w->min_per_thread = 64; /* force the threaded path on this small world */
+    w->adapt_threads = 0;   /* and keep it even when one thread would be faster */
     w->mat.density = 2650;
     w->mat.kn = 1e8;
     w->mat.ks = 5e7;
@@ -68,15 +69,18 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
     return w;
 }
 
-static void compare(int periodic, int vdw, int damping) {
+/* schedule: b's thread count at step s (NULL: always 2). */
+static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)(int)) {
     dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
     for (int s = 0; s < 2000; s++) {
+        if (schedule) b->threads = schedule(s);
         dem_status sa = dem_world_step(a), sb = dem_world_step(b);
         if (sa != DEM_OK) print_error("%s\n", a->err);
         assert_int_equal(sa, DEM_OK);
         assert_int_equal(sb, DEM_OK);
     }
     assert_true(a->rebuilds > 5);
+    if (!schedule) assert_true(b->plan_threads == 2 && b->n_band > 0); /* the threaded path ran */
     assert_true(a->nb_n > 0);
     assert_int_equal(a->rebuilds, b->rebuilds);
     assert_memory_equal(a->id, b->id, (size_t)a->n * sizeof *a->id);
@@ -94,6 +98,31 @@ static void compare(int periodic, int vdw, int damping) {
     assert_true(with_history > a->n / 4);
     dem_world_destroy(a);
     dem_world_destroy(b);
+}
+
+static void compare(int periodic, int vdw, int damping) { compare_schedule(periodic, vdw, damping, NULL); }
+
+/* The step may change its team between steps (dem_step.c picks one thread while it is
+ * faster): 1, 2 and 3 threads in turn, the plan remade at each change, still the same bits. */
+static int rotate(int s) { return 1 + (s / 7) % 3; }
+
+static void switching_threads_periodic(void **s) {
+    (void)s;
+    compare_schedule(1, 1, 1, rotate);
+}
+static void switching_threads_walls(void **s) {
+    (void)s;
+    compare_schedule(0, 1, 1, rotate);
+}
+
+/* Three threads: two bands, and a band that is also near a wall. */
+static int three(int s) {
+    (void)s;
+    return 3;
+}
+static void three_threads_walls(void **s) {
+    (void)s;
+    compare_schedule(0, 0, 1, three);
 }
 
 static void walls_all_physics(void **s) {
@@ -119,6 +148,9 @@ int main(void) {
         cmocka_unit_test(walls_plain),
         cmocka_unit_test(periodic_shear),
         cmocka_unit_test(periodic_shear_vdw),
+        cmocka_unit_test(switching_threads_periodic),
+        cmocka_unit_test(switching_threads_walls),
+        cmocka_unit_test(three_threads_walls),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }
