@@ -87,7 +87,7 @@ deps:
 $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
 	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(if $(filter $<,$(RENDER_SRC) $(APP_SRC)),$(RENDER_CFLAGS)) -c $< -o $@
 
-$(BUILD)/obj $(BUILD)/tests:
+$(BUILD)/obj $(BUILD)/tests $(BUILD)/pic:
 	@mkdir -p $@
 
 $(LIBCORE): $(CORE_OBJ)
@@ -98,8 +98,23 @@ $(LIBRENDER): $(RENDER_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-regolith: $(APP_OBJ) $(LIBRENDER) $(LIBCORE)
-	$(CC) $(LDFLAGS) -o $@ $(APP_OBJ) $(LIBRENDER) $(LIBCORE) $(RENDER_LIBS) $(CORE_LIBS)
+# The renderer is a plugin that `regolith` loads only when a run draws frames
+# (src/app_render_dl.c): OSMesa's LLVM makes a process about 50 MB resident as soon as it is
+# loaded, more than a 40,000-disk simulation needs. Its objects are built again with -fPIC
+# (with snap.c, the one core file it uses); the tests link the static libraries as before.
+PLUGIN     := $(BUILD)/regolith_render.so
+PLUGIN_OBJ := $(patsubst src/%.c,$(BUILD)/pic/%.o,$(RENDER_SRC) src/snap.c)
+
+$(BUILD)/obj/app_render_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+
+$(BUILD)/pic/%.o: src/%.c | $(BUILD)/pic
+	$(CC) $(CFLAGS) -fPIC $(CORE_CFLAGS) $(RENDER_CFLAGS) -c $< -o $@
+
+$(PLUGIN): $(PLUGIN_OBJ)
+	$(CC) -shared -Wl,-Bsymbolic $(LDFLAGS) -o $@ $(PLUGIN_OBJ) $(RENDER_LIBS) -lm
+
+regolith: $(APP_OBJ) $(LIBCORE) $(PLUGIN)
+	$(CC) $(LDFLAGS) -o $@ $(APP_OBJ) $(LIBCORE) $(CORE_LIBS) -ldl
 
 # Core tests: the core library only (no GL, no PNG, no FreeType).
 $(BUILD)/tests/%: tests/%.c tests/test_util.h $(LIBCORE) | $(BUILD)/tests
@@ -133,7 +148,7 @@ asan:
 clean:
 	rm -rf $(BUILD) build-asan regolith
 
--include $(wildcard $(BUILD)/obj/*.d $(BUILD)/tests/*.d)
+-include $(wildcard $(BUILD)/obj/*.d $(BUILD)/tests/*.d $(BUILD)/pic/*.d)
 
 # Renderer targets (snapshots, movie) live beside the renderer.
 -include render.mk

@@ -10,6 +10,7 @@
 #   (default PEERS=auto: the peers that are installed run, nothing is installed)
 #   ONLY="hooke-rolling:40000"     restrict to some model:disks pairs (space separated)
 #   THREADS="1 2"                  the thread (rank) counts to measure
+#   FRAMES=0                       skip the frames measurement (default: on, off in QUICK)
 #
 # Output on stdout, one line per measurement (medians of the runs):
 #   bench code=regolith model=hooke-rolling disks=40000 threads=1 steps=5000 seconds=... \
@@ -21,6 +22,12 @@
 #   speedup code=regolith model=... disks=... threads=2 value=...   (over its own one thread)
 #   scale code=regolith model=hooke-rolling threads=... disks=400000/4000 value=...
 #                                            (cost per particle-step, 400k over 4k)
+#   frames code=regolith disks=40000 threads=... width=1280 height=720 draw_ms=... encode_ms=...
+#         interval_ms=... held_median_ms=... held_max_ms=... particle_steps_per_s=...
+#         (scenes/bench/frames_40000.scene: a frame every 100 steps while the cell shears; the
+#         renderer's median draw and PNG encode times per frame, the mean time between frames,
+#         and how long the simulation was held up per frame, median and worst: the wait for a
+#         free frame plus the copy of the world; REGOLITH_FRAME_STATS in src/app_render_dl.c)
 # Progress goes to stderr. The medians are also written, one row per measurement, to
 # tests/bench/results/<cpu>-<n>cpu.csv (replaced by a full run; a QUICK run writes
 # build/bench/quick.csv instead so it never overwrites real results).
@@ -163,6 +170,27 @@ while [ $r -le "$RUNS" ]; do
     r=$((r + 1))
 done
 
+# --- frames -------------------------------------------------------------------------------------
+FRAMES=${FRAMES:-$([ "$QUICK" = 1 ] && echo 0 || echo 1)}
+FRAME_LINES=""
+if [ "$FRAMES" = 1 ] && want_case frames 40000; then
+    fdur=$([ "$QUICK" = 1 ] && echo 0.0002 || echo 0.001)
+    for t in $THREADS; do
+        log "frames: 40,000 disks, threads=$t"
+        dir="$OUT/frames_$t"
+        REGOLITH_FRAME_STATS=1 ./regolith run scenes/bench/frames_40000.scene -o "$dir" --quiet --threads "$t" \
+            --set "particles.file=$D40" --set "run.duration=$fdur" 2> "$OUT/frames.log" >/dev/null ||
+            { log "frames run failed: see $OUT/frames.log"; continue; }
+        st=$(grep '^frame-stats' "$OUT/frames.log" | tail -n 1)
+        rate=$(sed -n 's/.*"particle_steps_per_second":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
+        FRAME_LINES="$FRAME_LINES$(echo "$st" | awk -v t="$t" -v rate="$rate" '{
+            for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+            printf "frames code=regolith disks=40000 threads=%s width=1280 height=720 frames=%s draw_ms=%s encode_ms=%s interval_ms=%s held_median_ms=%s held_max_ms=%s particle_steps_per_s=%.4g\n",
+                   t, v["frames"], v["draw_median_ms"], v["encode_median_ms"], v["interval_mean_ms"], v["held_median_ms"], v["held_max_ms"], rate }')
+"
+    done
+fi
+
 # --- medians, ratios, CSV ---------------------------------------------------------------------
 cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1 |
       tr 'A-Z' 'a-z' | sed -e 's/([^)]*)//g' -e 's/[^a-z0-9]\{1,\}/-/g' -e 's/^-//' -e 's/-$//')
@@ -217,4 +245,5 @@ END {
             printf "scale code=%s model=%s threads=%s disks=400000/4000 value=%.2f\n", f[1], f[2], f[4], rate[small] / rate[k]
     }
 }' "$RAW"
+printf "%s" "$FRAME_LINES"
 log "medians of $RUNS run(s) written to $CSV"
