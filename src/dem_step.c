@@ -83,37 +83,46 @@ static void step_threads(void *ctx, int t, int nt) {
 /* Adaptive team size. One and T threads give the same bits, so the step may use whichever is
  * faster right now: on this shared machine another process often holds a core, and then two
  * threads that must meet twice per step run slower than one. Stages 2-4 are timed over
- * windows of ADAPT_WINDOW steps; after the first window with T threads one window with a single
- * thread is measured, the faster is kept, and the other is measured again every adapt_period
- * steps (doubling, up to ADAPT_PERIOD_MAX, while the choice stands). w->adapt_threads = 0 (or
+ * windows of ADAPT_WINDOW steps. A run starts with one thread (never far off the best); after
+ * its first window T threads are tried for a window, the faster is kept, and the other is
+ * tried again every ad_period steps (doubling, up to ADAPT_PERIOD_MAX, while the choice
+ * stands). A trial that has already spent 1.5 windows' worth of the current choice's time
+ * stops there as the loser, so a bad moment costs little. w->adapt_threads = 0 (or
  * REGOLITH_FIXED_THREADS=1 in the environment) always uses T. */
 enum { ADAPT_WINDOW = 32, ADAPT_PERIOD_MIN = 1024, ADAPT_PERIOD_MAX = 16384 };
 
 static int choose_team(const dem_world *w, int T) {
     if (!w->adapt_threads) return T;
-    return w->ad_team == 1 ? 1 : T;
+    return w->ad_team > 1 ? T : 1;
 }
 
 static void team_measured(dem_world *w, int T, int team, double seconds) {
     w->ad_sum += seconds;
-    if (++w->ad_count < ADAPT_WINDOW) return;
-    const double mean = w->ad_sum / w->ad_count;
-    w->ad_sum = 0.0;
-    w->ad_count = 0;
-    w->ad_mean[team == 1 ? 0 : 1] = mean;
+    w->ad_count++;
+    const int k = team == 1 ? 0 : 1;
     if (w->ad_probing) {
-        /* Both measured, the probe just now: keep the faster (ties to T threads). */
-        const int best = w->ad_mean[0] < 0.97 * w->ad_mean[1] ? 1 : T;
-        w->ad_period = best == w->ad_before ? 2 * w->ad_period : ADAPT_PERIOD_MIN;
+        const double best = w->ad_mean[w->ad_before == 1 ? 0 : 1];
+        const int losing = w->ad_sum > 1.5 * ADAPT_WINDOW * best;
+        if (w->ad_count < ADAPT_WINDOW && !losing) return;
+        w->ad_mean[k] = w->ad_sum / w->ad_count;
+        int pick = w->ad_before;
+        if (!losing) pick = w->ad_mean[0] < 0.97 * w->ad_mean[1] ? 1 : T;
+        w->ad_period = pick == w->ad_before ? 2 * w->ad_period : ADAPT_PERIOD_MIN;
         if (w->ad_period > ADAPT_PERIOD_MAX) w->ad_period = ADAPT_PERIOD_MAX;
-        w->ad_team = best;
+        w->ad_team = pick;
         w->ad_probing = 0;
         w->ad_next = w->step + w->ad_period;
-    } else if (w->step >= w->ad_next) {
-        w->ad_before = team;
-        w->ad_team = team == 1 ? T : 1;
-        w->ad_probing = 1;
+    } else {
+        if (w->ad_count < ADAPT_WINDOW) return;
+        w->ad_mean[k] = w->ad_sum / w->ad_count;
+        if (w->step >= w->ad_next) {
+            w->ad_before = team;
+            w->ad_team = team == 1 ? T : 1;
+            w->ad_probing = 1;
+        }
     }
+    w->ad_sum = 0.0;
+    w->ad_count = 0;
 }
 
 static dem_status fail(dem_world *w, dem_status s) {
