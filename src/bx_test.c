@@ -36,17 +36,17 @@ void bx_config_defaults(bx_config *c) {
     c->sigma3 = 10e3;
     c->strain_rate = 1.0;
     c->max_axial_strain = 0.15;
-    c->servo_gain = 0.5;
+    c->servo_gain = 0.8;
     c->static_tolerance = 1e-3;
     c->wall_kn = 1e8;
     c->wall_mu = 0.0;
     c->mat.density = 3100.0;
     c->mat.kn = 1e8;
     c->mat.ks = 0.5e8;
-    c->mat.mu = 0.5;
-    c->mat.beta = 1.0;
+    c->mat.mu = 0.9;
+    c->mat.beta = 2.0;
     c->mat.zeta_r = 1.0;
-    c->mat.local_damping = 0.7;
+    c->mat.local_damping = 0.1;
     c->mat.rolling = 1;
     c->env.gy = -9.81;
     c->env.cut_fraction = 0.01;
@@ -560,17 +560,34 @@ static int shear(run_ctx *x) {
     dem_world *w = x->w;
     box_state b0 = measure(w);
     const double vplat = 0.5 * c->strain_rate * b0.H;
-    w->walls[WB].vy = vplat;
-    w->walls[WT].vy = -vplat;
+    /* The platens start smoothly, over the first 0.05 % of axial strain: started at full speed
+     * they jolt the sample and the lateral stress overshoots by more than 1 %. */
+    const long ramp = (long)(0.0005 / (c->strain_rate * w->dt)) + 1;
     const double A0 = b0.W * b0.H;
     const long start = w->step;
+    /* Each row's stresses are the mean over the steps since the previous row: the wall forces
+     * ring with the elastic waves of every rearrangement, and one step's value says less about
+     * the sample's state than their mean over the interval (as LAMMPS's fix ave/time). */
+    double sum1 = 0.0, sum3 = 0.0;
+    long nsum = 0;
     for (;;) {
+        const long ks = w->step - start;
+        const double v = ks < ramp ? vplat * (double)ks / ramp : vplat;
+        w->walls[WB].vy = v;
+        w->walls[WT].vy = -v;
         box_state b = measure(w);
         servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
         const double eps = (b0.H - b.H) / b0.H;
         const int last = eps >= c->max_axial_strain;
         const long k = w->step - start;
+        sum1 += b.s1;
+        sum3 += b.s3;
+        nsum++;
         if (k % c->output_every == 0 || last) {
+            b.s1 = sum1 / nsum;
+            b.s3 = sum3 / nsum;
+            sum1 = sum3 = 0.0;
+            nsum = 0;
             dem_contact_stats cs;
             dem_diag_contacts(w, &cs);
             bx_row row;

@@ -18,7 +18,7 @@
 
 /* The moon preset's micro-separation D, calibrated so that the default lunar material's
  * Mohr-Coulomb envelope falls in Table 1's 0-30 cm row (README.md "Calibration"). */
-const double scene_moon_micro_separation = 10e-9;
+const double scene_moon_micro_separation = 11e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
        S_RENDER, S_CELL, S_COUNT };
@@ -113,13 +113,13 @@ void scene_defaults(scene *s) {
     s->density = 3100.0;
     s->kn = 1e8;
     s->ks_over_kn = 0.5;
-    s->mu = 0.5;
-    s->beta = 1.0;
+    s->mu = 0.9;               /* the calibrated lunar material (README "Calibration") */
+    s->beta = 2.0;
     s->zeta_r = 1.0;
     s->zeta_n = 0.0;
     s->zeta_t = 0.0;
     s->rolling_damping = 0.0;
-    s->local_damping = 0.7;
+    s->local_damping = 0.1;
     s->rolling = 1;
     s->walls_kn = 1e8;
     s->walls_mu = 0.0;
@@ -132,7 +132,7 @@ void scene_defaults(scene *s) {
     s->n_confining = 1;
     s->strain_rate = 1.0;
     s->max_axial_strain = 0.15;
-    s->servo_gain = 0.5;
+    s->servo_gain = 0.8;
     s->dt_safety = 0.2;
     s->duration = 0.01;
     s->coordination = 4.0;

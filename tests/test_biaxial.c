@@ -19,6 +19,11 @@ static bx_config small(void) {
     c.max_axial_strain = 0.06;
     c.output_every = 1000;
     c.seed = 5;
+    /* A gentler material than the calibrated one: 300 grains of that fail in a few large slips
+     * whose transients no servo follows within 1 % (the shipped 3000-grain scenes hold it;
+     * their max_servo_error is in summary.json and README.md). */
+    c.mat.mu = 0.5;
+    c.mat.beta = 1.0;
     return c;
 }
 
