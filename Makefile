@@ -87,6 +87,12 @@ deps:
 $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
 	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(if $(filter $<,$(RENDER_SRC) $(APP_SRC)),$(RENDER_CFLAGS)) -c $< -o $@
 
+# The pair loop's contact law runs as a vector loop (src/dem_force.c, blk_compute): the
+# compiler may evaluate both sides of the law's branches and select, which it does only when
+# told that floating-point operations do not trap (nothing here enables FP traps). This
+# changes no value: results are the same bits as the scalar loop's.
+$(BUILD)/obj/dem_force.o: CFLAGS += -fno-trapping-math
+
 $(BUILD)/obj $(BUILD)/tests $(BUILD)/pic:
 	@mkdir -p $@
 
@@ -152,3 +158,6 @@ clean:
 
 # Renderer targets (snapshots, movie) live beside the renderer.
 -include render.mk
+
+# The speed-accuracy study (make chart) and its benchmark.
+-include study.mk

@@ -1,9 +1,12 @@
 /* dem_force.c - the pair force loop, specialised per set of physics components, and the plan
  * it follows.
  *
- * One generic loop body (rows_generic) is instantiated for every combination of rolling
- * resistance, van der Waals, dashpots and periodic images (a component that is off is compiled
- * out of its variants: it costs nothing), and for three modes:
+ * One generic loop body (rows_blocked: the contact law as a vector loop over blocks of entries;
+ * rows_generic is the same loop written plainly, kept as the reference: build with
+ * -DROWS_BODY=rows_generic and tests/bench_core's state hash must not change) is instantiated
+ * for every combination of rolling resistance, van der Waals, dashpots and periodic images (a
+ * component that is off is compiled out of its variants: it costs nothing), and for three
+ * modes:
  *   - FORCES: forces only, added to w->f (dem_force_pairs: the tests' entry point);
  *   - FUSED:  one thread; the force on j is added to f[j] at once, the row's sum to f[i]; and
  *             since every pair of the half list has j > i, the force on i is complete when its
@@ -279,12 +282,216 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     if (mode != MODE_FORCES) *acc = a;
 }
 
+/* The same loop in blocks of BLK entries, in three phases, so that the contact law runs as a
+ * vector loop: (1) gather: each entry's geometry, relative motion, pair constants and history
+ * into arrays, one per quantity; (2) compute: the contact law for every entry of the block, in
+ * range or not (out of range the results are discarded), a loop without branches that the
+ * compiler vectorises (#pragma omp simd); (3) scatter: in entry order, the forces added and the
+ * rows finished exactly as rows_generic does. Vector lanes compute the same IEEE operations
+ * as scalar code (no FMA: -ffp-contract=off), and every sum and maximum is taken in phase 3 in
+ * the original order, so the results are the same bits as rows_generic's. */
+enum { BLK = 64 };
+
+typedef struct {
+    double dx[BLK], dy[BLK], rs[BLK], dvx[BLK], dvy[BLK], wi[BLK], wj[BLK], ri[BLK], rj[BLK];
+    double B[BLK], cn[BLK], ct[BLK], kr[BLK], cr[BLK], fv0[BLK];
+    double ft[BLK], mr[BLK];
+    double fx[BLK], fy[BLK], ti[BLK], tj[BLK], wv[BLK];
+    int flags[BLK], inr[BLK], ie[BLK];
+} blk_t;
+
+static inline __attribute__((always_inline)) void
+blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach, double dt,
+            double lim, double erx, double ery, const int per) {
+    const dem_contact_params pp = *ppp;
+#pragma omp simd
+    for (int e = 0; e < cnt; e++) {
+        const double dx = s->dx[e], dy = s->dy[e];
+        const double d2 = dx * dx + dy * dy;
+        const double rs = s->rs[e];
+        const double rr = rs + reach;
+        const int in = !(d2 >= rr * rr);
+        const double d = sqrt(d2);
+        const double inv_d = 1.0 / d;
+        dem_contact_in c;
+        c.nx = dx * inv_d;
+        c.ny = dy * inv_d;
+        c.un = rs - d;
+        s->wv[e] = c.un - lim * dem_min(s->ri[e], s->rj[e]);
+        c.dvx = s->dvx[e];
+        c.dvy = s->dvy[e];
+        if (per) {
+            c.dvx += erx * dx;
+            c.dvy += ery * dy;
+        }
+        c.wi = s->wi[e];
+        c.wj = s->wj[e];
+        c.ri = s->ri[e];
+        c.rj = s->rj[e];
+        c.dt = dt;
+        c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
+        const dem_contact_pair k = {s->B[e], s->cn[e], s->ct[e], s->kr[e], s->cr[e], s->fv0[e]};
+        dem_contact_hist h = {s->ft[e], s->mr[e]};
+        const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
+        s->fx[e] = o.fn * c.nx - o.ft * c.ny;
+        s->fy[e] = o.fn * c.ny + o.ft * c.nx;
+        s->ti[e] = -c.ri * o.ft - o.mr;
+        s->tj[e] = -c.rj * o.ft + o.mr;
+        s->ft[e] = h.ft;
+        s->mr[e] = h.mr;
+        s->flags[e] = (c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2);
+        s->inr[e] = in;
+    }
+}
+
+static inline __attribute__((always_inline)) void
+rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
+             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode) {
+    dem_body *restrict b = w->b;
+    dem_force *restrict f = w->f;
+    dem_nb *restrict nb = w->nb;
+    dem_pair_k *restrict pk = w->pk;
+    const int *restrict start = w->nb_start;
+    const int *restrict dst = w->dst;
+    const unsigned char *restrict fl = w->pflag;
+    double *restrict pf = w->pair_f;
+    dem_force *restrict own = w->own;
+    dem_contact_params pp = w->pp;
+    pp.rolling = roll;
+    pp.vdw = vdw;
+    pp.damping = damp;
+    const double reach = w->reach;
+    const double dt = w->dt;
+    const double lim = w->overlap_limit;
+    const double erx = w->cell.rate_x, ery = w->cell.rate_y;
+    double shx[9], shy[9]; /* periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly */
+    for (int m = 0; m < 9; m++) {
+        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
+        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
+    }
+    int band_next = mode == MODE_SPLIT ? w->band_first[t] : 0;
+    double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
+    dem_integ qq;
+    memset(&qq, 0, sizeof qq);
+    if (mode != MODE_FORCES) qq = *q;
+    double worst = -INFINITY;
+    dem_integ_acc a = {0.0, 0.0, 0.0};
+    if (mode != MODE_FORCES) a = *acc;
+    blk_t s;
+
+    /* Phase 3's row: the next row to finish and its sums so far. */
+    int row = i0;
+    double afx = 0.0, afy = 0.0, at = 0.0;
+#define FINISH_ROW()                                                                            \
+    do {                                                                                        \
+        if (mode == MODE_SPLIT && (fl[row] & DEM_P_BAND)) {                                     \
+            own[band_next].fx = afx;                                                            \
+            own[band_next].fy = afy;                                                            \
+            own[band_next].t = at;                                                              \
+            band_next++;                                                                        \
+        } else {                                                                                \
+            const double fx_ = f[row].fx + afx, fy_ = f[row].fy + afy, tq_ = f[row].t + at;      \
+            f[row].fx = fx_;                                                                    \
+            f[row].fy = fy_;                                                                    \
+            f[row].t = tq_;                                                                     \
+            if (mode != MODE_FORCES && !(fl[row] & DEM_P_WALL))                                 \
+                dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
+        }                                                                                       \
+        afx = afy = at = 0.0;                                                                   \
+        row++;                                                                                  \
+    } while (0)
+
+    const int p_end = start[i1];
+    int gi = i0; /* phase 1's row */
+    for (int pa = start[i0]; pa < p_end; pa += BLK) {
+        const int cnt = p_end - pa < BLK ? p_end - pa : BLK;
+        /* 1. gather */
+        for (int e = 0; e < cnt; e++) {
+            const int p = pa + e;
+            while (p >= start[gi + 1]) gi++;
+            const dem_body *bi = &b[gi];
+            const int j = nb[p].j;
+            const dem_body *bj = &b[j];
+            double dx = bj->x - bi->x, dy = bj->y - bi->y;
+            if (per) {
+                const int img = nb[p].img;
+                dx += shx[img];
+                dy += shy[img];
+            }
+            const double rs = bi->r + bj->r;
+            dem_pair_k *k = &pk[p];
+            if (__builtin_expect(k->rs != rs, 0)) pair_consts_refresh(w, gi, j, k);
+            s.ie[e] = gi;
+            s.dx[e] = dx;
+            s.dy[e] = dy;
+            s.rs[e] = rs;
+            s.dvx[e] = bj->vx - bi->vx;
+            s.dvy[e] = bj->vy - bi->vy;
+            s.wi[e] = bi->w;
+            s.wj[e] = bj->w;
+            s.ri[e] = bi->r;
+            s.rj[e] = bj->r;
+            s.B[e] = k->k.B;
+            s.cn[e] = k->k.cn;
+            s.ct[e] = k->k.ct;
+            s.kr[e] = k->k.kr;
+            s.cr[e] = k->k.cr;
+            s.fv0[e] = k->k.fv0;
+            s.ft[e] = nb[p].ft;
+            s.mr[e] = nb[p].mr;
+        }
+        /* 2. compute */
+        blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per);
+        /* 3. scatter, in entry order */
+        for (int e = 0; e < cnt; e++) {
+            const int p = pa + e;
+            while (row < s.ie[e]) FINISH_ROW();
+            if (!s.inr[e]) {
+                nb[p].ft = 0.0;
+                nb[p].mr = 0.0;
+                nb[p].flags = 0;
+                if (mode == MODE_SPLIT && dst[p] >= 0) {
+                    pf[3 * dst[p]] = 0.0;
+                    pf[3 * dst[p] + 1] = 0.0;
+                    pf[3 * dst[p] + 2] = 0.0;
+                }
+                continue;
+            }
+            worst = dem_max(worst, s.wv[e]);
+            nb[p].ft = s.ft[e];
+            nb[p].mr = s.mr[e];
+            nb[p].flags = (short)s.flags[e];
+            const double fx = s.fx[e], fy = s.fy[e], tj = s.tj[e];
+            afx -= fx;
+            afy -= fy;
+            at += s.ti[e];
+            if (mode == MODE_SPLIT && dst[p] >= 0) {
+                pf[3 * dst[p]] = fx;
+                pf[3 * dst[p] + 1] = fy;
+                pf[3 * dst[p] + 2] = tj;
+            } else {
+                const int j = nb[p].j;
+                f[j].fx += fx;
+                f[j].fy += fy;
+                f[j].t += tj;
+            }
+        }
+    }
+    while (row < i1) FINISH_ROW();
+#undef FINISH_ROW
+    *worst_out = worst;
+    if (mode != MODE_FORCES) *acc = a;
+}
+
 typedef void (*rows_fn)(dem_world *, int, int, int, const dem_integ *, dem_integ_acc *, double *);
 
+#ifndef ROWS_BODY
+#define ROWS_BODY rows_blocked
+#endif
 #define ROWS(R, V, D, P, M)                                                                    \
     static void rows_##R##V##D##P##M(dem_world *w, int t, int i0, int i1, const dem_integ *q,  \
                                      dem_integ_acc *acc, double *worst) {                      \
-        rows_generic(w, t, i0, i1, q, acc, worst, R, V, D, P, M);                              \
+        ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M);                                 \
     }
 #define ROWS_M(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1) ROWS(R, V, D, P, 2)
 #define ROWS_P(R, V, D) ROWS_M(R, V, D, 0) ROWS_M(R, V, D, 1)
