@@ -21,10 +21,10 @@
 const double scene_moon_micro_separation = 11e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell"};
+    "render", "cell", "sweep"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
                K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE } ktype;
@@ -261,6 +261,19 @@ static int in_range(const keydef *k, double d) {
 
 static void set_value(parse_ctx *p, int sec, const char *name, const char *value) {
     scene *s = p->s;
+    if (sec == S_SWEEP) {
+        /* Raw, every line in order (a key may repeat): `regolith sweep` validates them
+         * (src/sweep_grid.c); other commands ignore the section. */
+        if (s->n_sweep >= SCENE_MAX_SWEEP) {
+            fail_at(p, "too many lines in [sweep] (at most %d)", SCENE_MAX_SWEEP);
+            return;
+        }
+        scene_kv *kv = &s->sweep[s->n_sweep++];
+        snprintf(kv->key, sizeof kv->key, "%s", name);
+        snprintf(kv->value, sizeof kv->value, "%s", value);
+        snprintf(kv->where, sizeof kv->where, "%s", p->where);
+        return;
+    }
     if (sec == S_RENDER) {
         /* Raw: the renderer validates. A repeated key replaces the earlier value. */
         int i;

@@ -16,6 +16,7 @@
 #define SCENE_MAX_CONFINING 32
 #define SCENE_MAX_WALLS 64
 #define SCENE_MAX_RENDER 48
+#define SCENE_MAX_SWEEP 64
 #define SCENE_PATH 1024
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
@@ -89,6 +90,9 @@ typedef struct {
     /* [render] */
     scene_kv render[SCENE_MAX_RENDER];
     int n_render;
+    /* [sweep] (regolith sweep): every line, raw and in order, validated by sweep_grid.c */
+    scene_kv sweep[SCENE_MAX_SWEEP];
+    int n_sweep;
     /* Which sections appeared (bit per section id), for type checks. */
     unsigned sections_seen;
 } scene;
