@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 double app_now(void) {
     struct timespec t;
@@ -17,6 +18,7 @@ void app_progress_init(app_progress *p, const char *label, int n, int particles,
     p->n = n < APP_PROGRESS_MAX ? n : APP_PROGRESS_MAX;
     p->particles = particles;
     p->quiet = quiet;
+    p->tty = isatty(2);
     p->start = p->last_print = app_now();
     for (int k = 0; k < p->n; k++) p->task[k].phase = "waiting";
 }
@@ -39,7 +41,9 @@ void app_progress_update(app_progress *p, int k, const char *phase, double fract
         t->strain = strain;
         t->steps = steps;
         double now = app_now();
-        if (!p->quiet && now - p->last_print >= 0.5) {
+        /* On a terminal the line is redrawn twice a second; into a file or a pipe, a line
+         * every 10 s (a log, not thousands of carriage returns). */
+        if (!p->quiet && now - p->last_print >= (p->tty ? 0.5 : 10.0)) {
             p->last_print = now;
             double el = now - p->start, frac = 0;
             long total = 0;
@@ -60,7 +64,10 @@ void app_progress_update(app_progress *p, int k, const char *phase, double fract
             }
             snprintf(line + used, sizeof line - used, " | %.1f M particle-steps/s | %.0f%% | %s left",
                      el > 0 ? total * (double)p->particles / el / 1e6 : 0.0, 100 * frac, left);
-            fprintf(stderr, "\r%-150.150s", line);
+            if (p->tty)
+                fprintf(stderr, "\r%-150.150s", line);
+            else
+                fprintf(stderr, "%s\n", line);
             fflush(stderr);
             p->printed = 1;
         }
@@ -68,5 +75,5 @@ void app_progress_update(app_progress *p, int k, const char *phase, double fract
 }
 
 void app_progress_finish(app_progress *p) {
-    if (p->printed && !p->quiet) fprintf(stderr, "\r%150s\r", "");
+    if (p->printed && !p->quiet && p->tty) fprintf(stderr, "\r%150s\r", "");
 }

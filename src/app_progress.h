@@ -15,6 +15,7 @@ typedef struct {
 
 typedef struct {
     int quiet;
+    int tty;                /* stderr is a terminal */
     char label[64];
     int n;
     app_task_progress task[APP_PROGRESS_MAX];
