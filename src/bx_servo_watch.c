@@ -1,0 +1,48 @@
+/* bx_servo_watch.c - see bx_servo_watch.h. */
+#include "bx_servo_watch.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+int bx_servo_chatter(const double *e, int n, double *rms, double *rate) {
+    double s2 = 0.0;
+    int crossings = 0;
+    for (int i = 0; i < n; i++) {
+        s2 += e[i] * e[i];
+        if (i > 0 && ((e[i] > 0.0 && e[i - 1] < 0.0) || (e[i] < 0.0 && e[i - 1] > 0.0))) crossings++;
+    }
+    const double r = n > 0 ? sqrt(s2 / n) : 0.0;
+    const double c = n > 1 ? (double)crossings / (n - 1) : 0.0;
+    if (rms) *rms = r;
+    if (rate) *rate = c;
+    return n > 1 && isfinite(r) && r >= BX_SERVO_RMS && c >= BX_SERVO_CROSSING_RATE;
+}
+
+void bx_servo_watch_init(bx_servo_watch *w) { memset(w, 0, sizeof *w); }
+
+int bx_servo_watch_push(bx_servo_watch *w, double rel_err) {
+    w->steps++;
+    if (w->chatter) return 1;
+    w->e[w->fill++] = rel_err;
+    if (w->fill < BX_SERVO_WINDOW) return 0;
+    w->fill = 0;
+    if (bx_servo_chatter(w->e, BX_SERVO_WINDOW, &w->rms, &w->rate))
+        w->windows++;
+    else
+        w->windows = 0;
+    if (w->windows >= BX_SERVO_WINDOWS) {
+        w->chatter = 1;
+        w->detected_at = w->steps;
+    }
+    return w->chatter;
+}
+
+void bx_servo_watch_message(const bx_servo_watch *w, double gain, char *buf, size_t n) {
+    const double period = w->rate > 0 ? 2.0 / w->rate : 0.0;
+    snprintf(buf, n,
+             "servo chatter: the wall force oscillates by %.0f %% of its target with a period of about %.0f "
+             "steps (%d steps in a row); the servo gain %g is too high (G = a / (K dt) needs a <= 0.8; "
+             "biaxial.servo_gain)",
+             100.0 * w->rms * sqrt(2.0), period, BX_SERVO_WINDOW * BX_SERVO_WINDOWS, gain);
+}

@@ -1,0 +1,449 @@
+/* study_stability.c - see study_stability.h: amplification matrices of the integrators on a
+ * single spring, the same integrators run on a dem_world with the core's force stage, and
+ * the growth of a dense packing's kinetic energy against omega dt. */
+#include "study_stability.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem_force.h"
+#include "dem_neighbor.h"
+#include "dem_rng.h"
+#include "dem_timestep.h"
+
+const char *study_method_name(study_method m) {
+    switch (m) {
+    case STUDY_EULER: return "explicit Euler";
+    case STUDY_SEMI_IMPLICIT: return "semi-implicit Euler";
+    case STUDY_LEAPFROG: return "velocity Verlet (leapfrog, core)";
+    case STUDY_VERLET_IMPLICIT: return "Verlet, implicit dashpot";
+    default: return "?";
+    }
+}
+
+const char *study_method_key(study_method m) {
+    switch (m) {
+    case STUDY_EULER: return "euler";
+    case STUDY_SEMI_IMPLICIT: return "semi_implicit";
+    case STUDY_LEAPFROG: return "leapfrog";
+    case STUDY_VERLET_IMPLICIT: return "verlet_implicit_dashpot";
+    default: return "?";
+    }
+}
+
+/* One step of the recurrence of method m on x'' = -x - 2 zeta x' (omega = 1). For the
+ * leapfrog, v is the stored half-step velocity. */
+static void spring_step(study_method m, double h, double zeta, double *x, double *v) {
+    const double x0 = *x, v0 = *v;
+    switch (m) {
+    case STUDY_EULER:
+        *x = x0 + h * v0;
+        *v = v0 + h * (-x0 - 2.0 * zeta * v0);
+        break;
+    case STUDY_SEMI_IMPLICIT:
+    case STUDY_LEAPFROG: {
+        const double v1 = v0 + h * (-x0 - 2.0 * zeta * v0);
+        *v = v1;
+        *x = x0 + h * v1;
+        break;
+    }
+    case STUDY_VERLET_IMPLICIT: {
+        /* a(t) uses v(t): the state carries the full-step velocity */
+        const double vh = v0 + 0.5 * h * (-x0 - 2.0 * zeta * v0);
+        const double x1 = x0 + h * vh;
+        *x = x1;
+        *v = (vh - 0.5 * h * x1) / (1.0 + zeta * h);
+        break;
+    }
+    default: break;
+    }
+}
+
+void study_spring_matrix(study_method m, double h, double zeta, double M[2][2]) {
+    /* Columns are the images of (1, 0) and (0, 1): the recurrence is linear. */
+    for (int c = 0; c < 2; c++) {
+        double x = c == 0, v = c == 1;
+        spring_step(m, h, zeta, &x, &v);
+        M[0][c] = x;
+        M[1][c] = v;
+    }
+}
+
+double study_spring_radius(study_method m, double h, double zeta) {
+    double M[2][2];
+    study_spring_matrix(m, h, zeta, M);
+    const double tr = M[0][0] + M[1][1], det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    const double complex disc = csqrt(0.25 * tr * tr - det + 0.0 * I);
+    const double a = cabs(0.5 * tr + disc), b = cabs(0.5 * tr - disc);
+    return a > b ? a : b;
+}
+
+double study_spring_limit_theory(study_method m, double zeta) {
+    switch (m) {
+    case STUDY_EULER: return 2.0 * zeta;
+    case STUDY_SEMI_IMPLICIT:
+    case STUDY_LEAPFROG: return 2.0 * (sqrt(1.0 + zeta * zeta) - zeta);
+    case STUDY_VERLET_IMPLICIT: return 2.0;
+    default: return 0.0;
+    }
+}
+
+double study_spring_limit_matrix(study_method m, double zeta) {
+    const double tol = 1e-12;
+    /* Scan up from small h for the first unstable step, then bisect. */
+    double lo = 0.0, hi = -1.0;
+    for (double h = 1e-3; h <= 8.0; h += 1e-3) {
+        if (study_spring_radius(m, h, zeta) > 1.0 + tol) {
+            hi = h;
+            break;
+        }
+        lo = h;
+    }
+    if (hi < 0) return 8.0;
+    if (lo == 0.0) return 0.0;
+    for (int k = 0; k < 60; k++) {
+        const double mid = 0.5 * (lo + hi);
+        if (study_spring_radius(m, mid, zeta) > 1.0 + tol) hi = mid; else lo = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+double study_spring_run(study_method m, double h, double zeta, int steps) {
+    double x = 1.0, v = 0.0, logsum = 0.0;
+    int counted = 0;
+    for (int k = 0; k < steps; k++) {
+        const double n0 = sqrt(x * x + v * v);
+        spring_step(m, h, zeta, &x, &v);
+        const double n1 = sqrt(x * x + v * v);
+        if (!(n1 > 0.0) || !isfinite(n1)) return n1 > 0.0 ? INFINITY : 0.0;
+        if (k >= steps / 2) {
+            logsum += log(n1 / n0);
+            counted++;
+        }
+        x /= n1;
+        v /= n1;
+    }
+    return counted ? exp(logsum / counted) : 1.0;
+}
+
+/* --- the world: force stage of the core, integration here ------------------------------ */
+
+static void move_boundaries(dem_world *w) {
+    const double dt = w->dt;
+    for (int k = 0; k < w->n_walls; k++) {
+        dem_wall *wl = &w->walls[k];
+        wl->x1 += wl->vx * dt;
+        wl->x2 += wl->vx * dt;
+        wl->y1 += wl->vy * dt;
+        wl->y2 += wl->vy * dt;
+        wl->moved += sqrt(wl->vx * wl->vx + wl->vy * wl->vy) * dt;
+    }
+    if (w->cell.on) {
+        const double sx = exp(w->cell.rate_x * dt), sy = exp(w->cell.rate_y * dt);
+        w->cell.lx *= sx;
+        w->cell.ly *= sy;
+        const double s = sx < sy ? sx : sy;
+        if (s < 1.0) w->cell_shrink *= s;
+    }
+}
+
+static double sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
+
+/* The integration of one particle: the same expressions, in the same order, as the core's
+ * (dem_integrate.h), so the leapfrog reproduces dem_world_step to the bit. Explicit Euler
+ * moves the position with the velocity it had before the kick. */
+static void integrate(dem_world *w, int i, int euler, double sx, double sy, int per,
+                      double *maxd2) {
+    dem_body *p = &w->b[i];
+    const double dt = w->dt;
+    double ax = w->f[i].fx * p->inv_m + w->env.gx;
+    double ay = w->f[i].fy * p->inv_m + w->env.gy;
+    double aw = w->f[i].t * p->inv_i;
+    const double alpha = w->mat.local_damping;
+    if (alpha > 0.0) {
+        double ux = p->vx, uy = p->vy;
+        if (w->damp_frame.on) {
+            ux -= w->damp_frame.rate_x * (p->x - w->damp_frame.cx);
+            uy -= w->damp_frame.rate_y * (p->y - w->damp_frame.cy);
+        }
+        ax -= alpha * fabs(ax) * sgn(ux);
+        ay -= alpha * fabs(ay) * sgn(uy);
+        aw -= alpha * fabs(aw) * sgn(p->w);
+    }
+    if (euler) {
+        p->x += p->vx * dt;
+        p->y += p->vy * dt;
+        if (w->keep.track_rotation) w->theta[i] += p->w * dt;
+        p->vx += ax * dt;
+        p->vy += ay * dt;
+        p->w += aw * dt;
+    } else {
+        p->vx += ax * dt;
+        p->vy += ay * dt;
+        p->w += aw * dt;
+        p->x += p->vx * dt;
+        p->y += p->vy * dt;
+        if (w->keep.track_rotation) w->theta[i] += p->w * dt;
+    }
+    double x0 = w->x0[i], y0 = w->y0[i];
+    if (per) {
+        p->x *= sx;
+        p->y *= sy;
+        x0 *= sx;
+        y0 *= sy;
+        w->x0[i] = x0;
+        w->y0[i] = y0;
+    }
+    const double ddx = p->x - x0, ddy = p->y - y0;
+    const double d2 = ddx * ddx + ddy * ddy;
+    if (d2 > *maxd2) *maxd2 = d2;
+}
+
+int study_world_step(dem_world *w, study_method m) {
+    if (w->force_rebuild) {
+        if (dem_neighbor_rebuild(w)) {
+            snprintf(w->err, sizeof w->err, "could not build the neighbour list");
+            return -1;
+        }
+        w->cell_shrink = 1.0;
+    }
+    const int n = w->n;
+    memset(w->f, 0, (size_t)n * sizeof *w->f);
+    dem_force_pairs(w, 0, n, 0);
+    if (w->n_walls > 0) dem_force_walls(w);
+    const int per = w->cell.on && (w->cell.rate_x != 0.0 || w->cell.rate_y != 0.0);
+    const double sx = per ? exp(w->cell.rate_x * w->dt) : 1.0;
+    const double sy = per ? exp(w->cell.rate_y * w->dt) : 1.0;
+    const int euler = m == STUDY_EULER;
+    double maxd2 = 0.0;
+    for (int i = 0; i < n; i++) integrate(w, i, euler, sx, sy, per, &maxd2);
+    move_boundaries(w);
+    w->step++;
+    w->time += w->dt;
+    /* The core's rebuild criterion (dem_step.c): some particle moved half the skin, a wall
+     * moved into the skin, or the cell shrank into it. */
+    double dmax = sqrt(maxd2), wmax = 0.0;
+    for (int k = 0; k < w->n_walls; k++) wmax = fmax(wmax, w->walls[k].moved);
+    double shrink = w->cell.on ? (1.0 - w->cell_shrink) * (2.0 * w->r_max + w->reach + w->skin) : 0.0;
+    if (2.0 * dmax + shrink >= w->skin || dmax + wmax >= w->skin) w->force_rebuild = 1;
+    return 0;
+}
+
+/* --- a single spring in the world ------------------------------------------------------ */
+
+dem_world *study_spring_world(double kn, double zeta_n, double kick) {
+    dem_world *w = dem_world_create(1);
+    if (!w) return NULL;
+    const double r = 1e-3, rho = 2650.0, g = 9.81;
+    w->mat.density = rho;
+    w->mat.kn = kn;
+    w->mat.ks = 0.5 * kn;
+    w->mat.mu = 0.0;
+    w->mat.beta = 0.0;
+    w->mat.zeta_r = 1.0;
+    w->mat.rolling = 0;
+    w->mat.zeta_n = zeta_n;
+    w->env.gy = -g;
+    const double m = rho * M_PI * r * r, d0 = m * g / kn;
+    /* The wall at y = -r puts the disk's centre near 0: its position then carries the small
+     * displacement to the last bit of the overlap the contact law computes. */
+    if (dem_world_add(w, 0.0, -d0 * (1.0 + kick), r, 0.0, 0.0, 0.0) < 0 ||
+        dem_world_add_wall(w, -1.0, -r, 1.0, -r) < 0) {
+        dem_world_destroy(w);
+        return NULL;
+    }
+    w->walls[0].kn = kn;
+    w->walls[0].ks = 0.5 * kn;
+    w->walls[0].mu = 0.0;
+    w->walls[0].rolling = 0;
+    w->overlap_limit = 0.9; /* the study watches the growth itself */
+    w->ke_check_every = 0;
+    dem_world_prepare(w);
+    return w;
+}
+
+double study_spring_world_growth(study_method m, double h, double zeta_n, int steps, int core) {
+    const double kn = 1e7, kick = 1e-5;
+    dem_world *w = study_spring_world(kn, zeta_n, kick);
+    if (!w) return NAN;
+    const double mass = 1.0 / w->b[0].inv_m;
+    const double omega = sqrt(kn / mass), d0 = mass * 9.81 / kn;
+    w->dt = h / omega;
+    /* The amplitude A = sqrt(delta^2 + (v / omega)^2) of the displacement from equilibrium
+     * and the stored velocity; the growth per step is exp of the least-squares slope of log A
+     * over the steps after the first four (the kick sorts itself into the eigenmodes there).
+     * For explicit Euler A grows by exactly rho each step; for a stable leapfrog it only
+     * oscillates (the stored velocity is the half step's), and the slope over many steps
+     * vanishes. The run stops when A reaches 1 % of the equilibrium overlap (beyond, the
+     * clipped dashpot turns an unstable growth into a bounded limit cycle: no longer the
+     * linear spring) or has decayed by 1e4: it starts at 2.6e-13 m, and the overlap r - d the
+     * contact law sees is known to the last bit of r, 2e-19 m. */
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, first = 0.0;
+    int c = 0;
+    for (long k = 1; k <= steps; k++) {
+        if (core && m == STUDY_LEAPFROG) {
+            if (dem_world_step(w) != DEM_OK) break;
+        } else if (study_world_step(w, m)) {
+            break;
+        }
+        const double delta = -w->b[0].y - d0, u = w->b[0].vy / omega;
+        const double A = sqrt(delta * delta + u * u);
+        if (!isfinite(A) || !(A > 0.0)) break;
+        if (k == 1) first = A;
+        if (k > 4) {
+            const double y = log(A);
+            sx += (double)k;
+            sy += y;
+            sxx += (double)k * k;
+            sxy += k * y;
+            c++;
+        }
+        if (A > 0.01 * d0 || A < 1e-4 * first) break;
+    }
+    dem_world_destroy(w);
+    if (c < 2) return NAN;
+    return exp((c * sxy - sx * sy) / (c * sxx - sx * sx));
+}
+
+/* --- dense packings -------------------------------------------------------------------- */
+
+dem_world *study_world_clone(const dem_world *w) {
+    dem_world *c = dem_world_create(w->n > 0 ? w->n : 1);
+    if (!c) return NULL;
+    c->mat = w->mat;
+    c->env = w->env;
+    c->keep = w->keep;
+    c->cell = w->cell;
+    c->damp_frame = w->damp_frame;
+    c->dt = w->dt;
+    c->threads = w->threads;
+    c->overlap_limit = w->overlap_limit;
+    c->ke_check_every = w->ke_check_every;
+    c->skin = w->skin;
+    for (int i = 0; i < w->n; i++) {
+        const dem_body *b = &w->b[i];
+        dem_world_add(c, b->x, b->y, b->r, b->vx, b->vy, b->w);
+        c->id[i] = w->id[i];
+        c->theta[i] = w->theta[i];
+    }
+    for (int k = 0; k < w->n_walls; k++) {
+        const dem_wall *s = &w->walls[k];
+        int j = dem_world_add_wall(c, s->x1, s->y1, s->x2, s->y2);
+        if (j < 0) {
+            dem_world_destroy(c);
+            return NULL;
+        }
+        dem_wall *d = &c->walls[j];
+        d->vx = s->vx;
+        d->vy = s->vy;
+        d->kn = s->kn;
+        d->ks = s->ks;
+        d->mu = s->mu;
+        d->rolling = s->rolling;
+    }
+    dem_world_prepare(c);
+    return c;
+}
+
+double study_world_energy(const dem_world *w) {
+    double e = dem_world_kinetic_energy(w);
+    if (w->nb_start == NULL || w->nb == NULL) return e;
+    const double kn = w->mat.kn, ks = w->mat.ks;
+    for (int i = 0; i < w->n; i++) {
+        const dem_body *bi = &w->b[i];
+        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
+            const dem_nb *q = &w->nb[p];
+            const dem_body *bj = &w->b[q->j];
+            double dx = bj->x - bi->x, dy = bj->y - bi->y;
+            if (w->cell.on) {
+                dx += (double)(q->img % 3 - 1) * w->cell.lx;
+                dy += (double)(q->img / 3 - 1) * w->cell.ly;
+            }
+            const double un = bi->r + bj->r - sqrt(dx * dx + dy * dy);
+            if (!(un > 0.0)) continue;
+            e += 0.5 * kn * un * un;
+            if (ks > 0.0) e += 0.5 * q->ft * q->ft / ks;
+            if (w->pp.rolling) {
+                const double B = law_contact_width(w->mat.beta, law_common_radius(bi->r, bj->r));
+                const double kr = law_rolling_stiffness(kn, B);
+                if (kr > 0.0) e += 0.5 * q->mr * q->mr / kr;
+            }
+        }
+    }
+    return e;
+}
+
+int study_pack_relax(dem_world *w, long steps) {
+    const double alpha = w->mat.local_damping, zeta = w->mat.zeta_n;
+    const double rx = w->cell.rate_x, ry = w->cell.rate_y, dt = w->dt;
+    w->mat.local_damping = 0.7;
+    w->mat.zeta_n = 0.0;
+    w->cell.rate_x = w->cell.rate_y = 0.0;
+    dem_world_prepare(w);
+    dem_timestep_info ti;
+    dem_timestep_estimate(w, 4.0, 0.0, 0, &ti);
+    w->dt = 0.2 * ti.dt_crit;
+    int rc = 0;
+    for (long k = 0; k < steps && !rc; k++) rc = dem_world_step(w) != DEM_OK;
+    for (int i = 0; i < w->n; i++) w->b[i].vx = w->b[i].vy = w->b[i].w = 0.0;
+    w->mat.local_damping = alpha;
+    w->mat.zeta_n = zeta;
+    w->cell.rate_x = rx;
+    w->cell.rate_y = ry;
+    w->dt = dt;
+    dem_world_prepare(w);
+    return rc ? -1 : 0;
+}
+
+int study_pack_stability(const dem_world *proto, study_method m, double zeta_n, double dt_over_crit,
+                         int steps, study_pack_point *out) {
+    memset(out, 0, sizeof *out);
+    out->dt_over_crit = dt_over_crit;
+    dem_world *w = study_world_clone(proto);
+    if (!w) return -1;
+    w->mat.zeta_n = 0.0;
+    dem_world_prepare(w);
+    dem_timestep_info ti;
+    dem_timestep_estimate(w, 4.0, 0.0, 0, &ti); /* omega = 1 / dt_crit, undamped */
+    w->mat.zeta_n = zeta_n;
+    dem_world_prepare(w);
+    w->dt = dt_over_crit * ti.dt_crit;
+    /* A small random kick that excites every mode, the same for every method and step. */
+    dem_rng g;
+    dem_rng_seed(&g, 12345);
+    const double vk = 1e-4 * w->r_min / ti.dt_crit;
+    for (int i = 0; i < w->n; i++) {
+        w->b[i].vx += vk * (dem_rng_uniform(&g) - 0.5);
+        w->b[i].vy += vk * (dem_rng_uniform(&g) - 0.5);
+        w->b[i].w += vk / w->b[i].r * (dem_rng_uniform(&g) - 0.5);
+    }
+    /* The total energy, kinetic and elastic, after the first step (once the neighbour list
+     * exists: the packing need not be at rest, its stored energy counts). A stable undamped
+     * integrator keeps it (a linear network: the leapfrog conserves a shadow of it), a dashpot
+     * lowers it; an unstable mode makes it grow until contacts open. */
+    if (study_world_step(w, m)) {
+        dem_world_destroy(w);
+        return -1;
+    }
+    const double e0 = study_world_energy(w);
+    double e = e0;
+    long k;
+    for (k = 1; k < steps; k++) {
+        if (study_world_step(w, m)) break;
+        if ((k & 15) == 15) {
+            e = dem_world_kinetic_energy(w);
+            if (!isfinite(e) || e > 1e12 * e0) break;
+        }
+    }
+    e = study_world_energy(w);
+    out->steps_run = k < steps ? k + 1 : steps;
+    out->ke_ratio = isfinite(e) ? e / e0 : INFINITY;
+    if (out->ke_ratio > 1e12) out->ke_ratio = INFINITY;
+    out->growth = isfinite(out->ke_ratio) ? pow(out->ke_ratio, 0.5 / (double)out->steps_run) : INFINITY;
+    out->unstable = !(out->ke_ratio <= 1.1);
+    dem_world_destroy(w);
+    return 0;
+}
