@@ -161,3 +161,6 @@ clean:
 
 # The speed-accuracy study (make chart) and its benchmark.
 -include study.mk
+
+# The paper's parameter study (make paper).
+-include paper.mk

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_sweep.h" /* issue 6: regolith sweep */
 #include "scene.h"
 
 static const char usage[] =
@@ -13,6 +14,7 @@ static const char usage[] =
     "usage:\n"
     "  regolith run SCENE [options]     run a scene: curves, summary and frames into the output folder\n"
     "  regolith check SCENE [options]   validate a scene and print what it implies, without running it\n"
+    "  regolith sweep SCENE [--quick] [-o DIR]  a parameter study (scenes/paper_study.scene; sweep --help)\n"
     "  regolith --help                  this text\n"
     "\n"
     "options:\n"
@@ -39,6 +41,7 @@ int main(int argc, char **argv) {
         return argc < 2 ? 2 : 0;
     }
     const char *cmd = argv[1];
+    if (!strcmp(cmd, "sweep")) return app_sweep_main(argc - 1, argv + 1); /* issue 6: app_sweep.c */
     if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
         fprintf(stderr, "regolith: unknown command '%s' (try: regolith --help)\n", cmd);
         return 2;

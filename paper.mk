@@ -1,0 +1,34 @@
+# paper.mk - the paper's parameter study (issue 6), included at the end of the Makefile.
+#
+#   make paper        install what is missing, build, run scenes/paper_study.scene: the
+#                     default grid (under an hour on two cores; a sweep that is interrupted
+#                     continues where it stopped): frames/paper_study/strength.csv, tests.csv
+#                     and the charts (docs/paper_study.md)
+#   make paper-quick  the --quick grid (under 5 minutes) into frames/paper_study_quick/
+#   make paper-table1 the parameter sets of Table 1's four depth rows
+#                     (scenes/paper_table1.scene) into frames/paper_table1/
+
+.PHONY: paper paper-quick paper-table1
+
+# The sweep draws its charts through the renderer plugin, like app_render_dl.c.
+$(BUILD)/obj/app_sweep_charts.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+
+# The cache of a sweep is keyed by every parameter of a test and by the code that runs it:
+# SWEEP_CODE_ID hashes the sources of the physics and of the biaxial protocol, so a change
+# there recomputes the tests instead of reading back results of the old code.
+SWEEP_CODE_SRC := $(sort $(wildcard src/bx_*.c src/bx_*.h src/dem_*.c src/dem_*.h src/law_*.h) src/scene_build.c)
+SWEEP_CODE_ID  := $(shell cat $(SWEEP_CODE_SRC) 2>/dev/null | cksum | tr ' ' '-')
+$(BUILD)/obj/sweep_cache.o: CFLAGS += -DSWEEP_CODE_ID='"$(SWEEP_CODE_ID)"'
+$(BUILD)/obj/sweep_cache.o: $(SWEEP_CODE_SRC)
+
+paper: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith sweep scenes/paper_study.scene
+
+paper-quick: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith sweep scenes/paper_study.scene --quick
+
+paper-table1: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith sweep scenes/paper_table1.scene

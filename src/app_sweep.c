@@ -1,0 +1,278 @@
+/* app_sweep.c - `regolith sweep SCENE [--quick] [-o DIR]`: the paper's parameter study
+ * (issue 6). Reads the grid from the scene's [sweep] section (sweep_grid.h), runs every test
+ * one per core with a progress line over the whole grid, reads back what the cache already
+ * holds (sweep_cache.h: an interrupted sweep continues where it stopped), and writes
+ * strength.csv, tests.csv and the charts. */
+#include <math.h>
+#include <omp.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "app.h"
+#include "app_sweep.h"
+#include "io_atomic.h"
+
+static const char usage[] =
+    "usage: regolith sweep SCENE [options]\n"
+    "  Runs the parameter study of the scene's [sweep] section: one Mohr-Coulomb envelope per point\n"
+    "  (one biaxial test per confining stress), tests one per core. Writes strength.csv, tests.csv and\n"
+    "  the charts into the output folder; every test's result is kept in DIR/cache, so an interrupted\n"
+    "  sweep continues where it stopped when run again.\n"
+    "options:\n"
+    "  --quick                the small grid of the quick_ keys (default folder frames/<name>_quick)\n"
+    "  -o DIR                 output folder (default frames/<scene name>)\n"
+    "  --set SECTION.KEY=VAL  override a key of the scene (sweep.mu=\"0.2 0.4\" too)\n"
+    "  --fresh                recompute every test (the cache is overwritten)\n"
+    "  --jobs N               tests at once (default: one per core)\n"
+    "  --no-charts            CSV files only\n"
+    "  --dry-run              print the grid and the estimated time, run nothing\n"
+    "  --quiet                no progress line and no table\n";
+
+static void on_signal(int sig) {
+    (void)sig;
+    app_interrupted = 1;
+}
+
+static double now_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static void fmt_time(double s, char *buf, size_t n) {
+    if (!(s >= 0) || s > 1e7) snprintf(buf, n, "?");
+    else if (s < 60) snprintf(buf, n, "%.0fs", s);
+    else if (s < 3600) snprintf(buf, n, "%dm%02ds", (int)(s / 60), (int)s % 60);
+    else snprintf(buf, n, "%dh%02dm", (int)(s / 3600), ((int)s % 3600) / 60);
+}
+
+typedef struct {
+    const sweep_plan *pl;
+    const int *test_point;      /* a point each test belongs to */
+    int tty, quiet, printed;
+    double last;
+    char name[64];
+} progress_ctx;
+
+/* "moon mu=0.5 5kPa": what sets a test apart. */
+static void describe(const progress_ctx *pc, int t, char *buf, size_t n) {
+    const sweep_point *p = &pc->pl->points[pc->test_point[t]];
+    const double s3 = pc->pl->tests[t].cfg.sigma3;
+    char what[64];
+    switch (p->factor) {
+    case SWEEP_F_MU: snprintf(what, sizeof what, " mu=%g", p->mu); break;
+    case SWEEP_F_BETA: snprintf(what, sizeof what, " beta=%g", p->beta); break;
+    case SWEEP_F_VOID: snprintf(what, sizeof what, " e=%g", p->void_ratio); break;
+    case SWEEP_F_D: snprintf(what, sizeof what, " D=%gnm", p->micro_separation * 1e9); break;
+    case SWEEP_F_POINT: snprintf(what, sizeof what, " %s", *p->label ? p->label : "point"); break;
+    case SWEEP_F_FULL: snprintf(what, sizeof what, " mu=%g b=%g e=%g", p->mu, p->beta, p->void_ratio); break;
+    default: what[0] = 0; break;
+    }
+    snprintf(buf, n, "%s%s %gkPa", sweep_env_name(p->env), what, s3 / 1e3);
+}
+
+static void on_progress(void *user, const sweep_progress *p) {
+    progress_ctx *pc = user;
+    if (pc->quiet) return;
+    const double t = now_s();
+    /* a terminal: redrawn twice a second; a file or pipe: a line every 30 s and at each test's end */
+    const int ended = p->n_done != pc->printed;
+    if (!pc->tty && !ended && t - pc->last < 30.0) return;
+    pc->last = t;
+    pc->printed = p->n_done;
+    char line[600], left[32], el[32];
+    const double f = p->work_todo > 0 ? p->work_done / p->work_todo : 1.0;
+    fmt_time(f > 0.005 ? p->elapsed * (1.0 - f) / f : -1, left, sizeof left);
+    fmt_time(p->elapsed, el, sizeof el);
+    int u = snprintf(line, sizeof line, "[%s] %d/%d tests", pc->name, p->n_cached + p->n_done, p->n_tests);
+    if (p->n_cached) u += snprintf(line + u, sizeof line - u, " (%d cached)", p->n_cached);
+    if (p->n_failed) u += snprintf(line + u, sizeof line - u, " %d failed", p->n_failed);
+    for (int s = 0; s < p->n_running && u < (int)sizeof line - 80; s++) {
+        if (p->running[s] < 0) continue;
+        char d[96];
+        describe(pc, p->running[s], d, sizeof d);
+        u += snprintf(line + u, sizeof line - u, " | %s %s %.0f%%", d, p->running_phase[s] ? p->running_phase[s] : "",
+                      100.0 * p->running_fraction[s]);
+    }
+    snprintf(line + u, sizeof line - u, " | %.0f%% %s, %s left", 100.0 * f, el, left);
+    if (pc->tty) fprintf(stderr, "\r%-160.160s", line);
+    else fprintf(stderr, "%s\n", line);
+    fflush(stderr);
+}
+
+int app_sweep_main(int argc, char **argv) {
+    app_options o;
+    memset(&o, 0, sizeof o);
+    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            fputs(usage, stdout);
+            return 0;
+        } else if (!strcmp(a, "-o")) {
+            if (++i >= argc) return fprintf(stderr, "regolith: -o needs a folder\n"), 2;
+            o.out_dir = argv[i];
+        } else if (!strcmp(a, "--set")) {
+            if (++i >= argc) return fprintf(stderr, "regolith: --set needs section.key=value\n"), 2;
+            if (o.n_sets >= 256) return fprintf(stderr, "regolith: at most 256 --set overrides\n"), 2;
+            o.sets[o.n_sets++] = argv[i];
+        } else if (!strcmp(a, "--quick")) {
+            quick = 1;
+        } else if (!strcmp(a, "--fresh")) {
+            fresh = 1;
+        } else if (!strcmp(a, "--no-charts")) {
+            charts = 0;
+        } else if (!strcmp(a, "--dry-run")) {
+            dry = 1;
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            o.quiet = 1;
+        } else if (!strcmp(a, "--jobs")) {
+            char *end;
+            if (++i >= argc || (jobs = (int)strtol(argv[i], &end, 10)) < 1 || *end || jobs > SWEEP_MAX_RUNNING)
+                return fprintf(stderr, "regolith: --jobs needs a number from 1 to %d\n", SWEEP_MAX_RUNNING), 2;
+        } else if (a[0] == '-') {
+            return fprintf(stderr, "regolith: sweep: unknown option '%s' (try: regolith sweep --help)\n", a), 2;
+        } else if (!o.scene_path) {
+            o.scene_path = a;
+        } else {
+            return fprintf(stderr, "regolith: one scene at a time ('%s' and '%s')\n", o.scene_path, a), 2;
+        }
+    }
+    if (!o.scene_path) return fprintf(stderr, "regolith: sweep needs a scene file (try: regolith sweep --help)\n"), 2;
+    static scene s;
+    static sweep_spec sp;
+    char err[2048];
+    if (scene_load(o.scene_path, o.sets, o.n_sets, &s, err, sizeof err) ||
+        sweep_spec_read(&s, quick, &sp, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return 1;
+    }
+    sweep_plan pl;
+    if (sweep_plan_make(&sp, &pl, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s: %s\n", o.scene_path, err);
+        return 1;
+    }
+    char dir[1024], cache[1100];
+    if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
+    else snprintf(dir, sizeof dir, "frames/%s%s", s.name, quick ? "_quick" : "");
+    snprintf(cache, sizeof cache, "%s/cache", dir);
+    int status = 1;
+    sweep_test_result *res = calloc((size_t)pl.n_tests, sizeof *res);
+    sweep_point_result *pr = calloc((size_t)pl.n_points, sizeof *pr);
+    int *test_point = calloc((size_t)pl.n_tests, sizeof *test_point);
+    if (!res || !pr || !test_point) {
+        fprintf(stderr, "regolith: out of memory\n");
+        goto done;
+    }
+    for (int i = pl.n_points - 1; i >= 0; i--)
+        for (int k = 0; k < pl.points[i].n_tests; k++) test_point[pl.points[i].test[k]] = i;
+    const int cores = jobs > 0 ? jobs : omp_get_num_procs();
+    if (!o.quiet || dry) {
+        double cost = 0.0;
+        for (int t = 0; t < pl.n_tests; t++) cost += sweep_test_cost(&pl.tests[t].cfg);
+        printf("%s: %d points x %d confining stresses = %d biaxial tests of %d disks (%s%s), %d at a time;\n"
+               "  %.3g particle-steps in all if none is cached: about %.0f min at 1.6e7 per second per core\n",
+               s.name, pl.n_points, sp.base.n_confining, pl.n_tests, sp.base.particles,
+               sp.mode == SWEEP_FULL ? "full grid" : sp.mode == SWEEP_POINTS ? "listed points" : "one factor at a time",
+               quick ? ", quick" : "", cores, cost, cost / 1.6e7 / cores / 60.0);
+        fflush(stdout);
+    }
+    if (dry) {
+        for (int i = 0; i < pl.n_points; i++) {
+            const sweep_point *p = &pl.points[i];
+            printf("  %3d  %-12s %-8s mu %-5g beta %-5g D %-6g nm e0 %-5g %s\n", i, sweep_env_name(p->env),
+                   sweep_factor_name(p->factor), p->mu, p->beta, p->micro_separation * 1e9, p->void_ratio, p->label);
+        }
+        status = 0;
+        goto done;
+    }
+    if (io_mkdirs(dir, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    progress_ctx pc;
+    memset(&pc, 0, sizeof pc);
+    pc.pl = &pl;
+    pc.test_point = test_point;
+    pc.tty = isatty(2);
+    pc.quiet = o.quiet;
+    pc.printed = -1;
+    snprintf(pc.name, sizeof pc.name, "%s", s.name);
+    sweep_run_options ro;
+    memset(&ro, 0, sizeof ro);
+    ro.cache_dir = cache;
+    ro.threads = cores;
+    ro.fresh = fresh;
+    ro.stop = &app_interrupted;
+    ro.progress = on_progress;
+    ro.user = &pc;
+    const double t0 = now_s();
+    const int rrc = sweep_run_tests(&pl, &ro, res, err, sizeof err);
+    const double wall = now_s() - t0;
+    if (pc.tty && !o.quiet) fprintf(stderr, "\r%160s\r", "");
+    if (rrc) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    int computed = 0, failed = 0;
+    for (int t = 0; t < pl.n_tests; t++) {
+        computed += !res[t].cached;
+        failed += !res[t].ok;
+    }
+    for (int i = 0; i < pl.n_points; i++) sweep_point_evaluate(&pl, i, res, &pr[i]);
+    if (sweep_write_csv(dir, &pl, res, pr, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        goto done;
+    }
+    if (!o.quiet) {
+        printf("  environment   factor      mu     beta   D(nm)  e0     e0 reached  phi(deg)  c(kPa)  r^2     "
+               "softening  psi_max(deg)\n");
+        for (int i = 0; i < pl.n_points; i++) {
+            const sweep_point *p = &pl.points[i];
+            const sweep_point_result *r = &pr[i];
+            printf("  %-12s  %-10s  %-5g  %-5g  %-5.3g  %-5g  %-10.4f  %8.2f  %6.3f  %.4f  %9.3f  %12.2f%s%s%s\n",
+                   sweep_env_name(p->env), *p->label ? p->label : sweep_factor_name(p->factor), p->mu, p->beta,
+                   p->micro_separation * 1e9, p->void_ratio, r->void_ratio_reached, r->env.friction_angle_deg,
+                   r->env.cohesion / 1e3, r->env.fit_r2, r->softening, r->max_dilatancy_deg, r->ok ? "" : "  (",
+                   r->ok ? "" : r->status, r->ok ? "" : ")");
+        }
+        const int pe = app_sweep_centre(&pl, SWEEP_EARTH), pm = app_sweep_centre(&pl, SWEEP_MOON);
+        if (pe >= 0 && pm >= 0 && pr[pe].ok && pr[pm].ok)
+            printf("  Earth to Moon (centre material): friction angle %+.1f deg, cohesion %+.2f kPa (simulants in "
+                   "vacuum: +13 deg, +1.1 kPa)\n",
+                   pr[pm].env.friction_angle_deg - pr[pe].env.friction_angle_deg,
+                   (pr[pm].env.cohesion - pr[pe].env.cohesion) / 1e3);
+    }
+    char written[1024] = "";
+    if (charts) {
+        if (app_sweep_charts(&sp, &pl, res, pr, dir, written, sizeof written, err, sizeof err)) {
+            fprintf(stderr, "regolith: charts: %s\n", err);
+            goto done;
+        }
+    }
+    if (!o.quiet) {
+        char w[32];
+        fmt_time(wall, w, sizeof w);
+        printf("  %d tests computed in %s, %d read from %s; wrote %s/strength.csv, tests.csv%s%s\n", computed, w,
+               pl.n_tests - computed, cache, dir, *written ? ", " : "", written);
+        if (failed) printf("  %d test%s failed: see the status column of %s/tests.csv\n", failed, failed > 1 ? "s" : "", dir);
+    }
+    status = failed ? 1 : 0;
+done:
+    if (res)
+        for (int t = 0; t < pl.n_tests; t++) sweep_test_result_free(&res[t]);
+    free(res);
+    free(pr);
+    free(test_point);
+    sweep_plan_free(&pl);
+    return status;
+}
