@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_study.h" /* issue 4: regolith chart */
 #include "app_sweep.h" /* issue 6: regolith sweep */
 #include "scene.h"
 
@@ -14,6 +15,7 @@ static const char usage[] =
     "usage:\n"
     "  regolith run SCENE [options]     run a scene: curves, summary and frames into the output folder\n"
     "  regolith check SCENE [options]   validate a scene and print what it implies, without running it\n"
+    "  regolith chart [--quick] [-o DIR]  the speed-accuracy study: frames/study/*.csv, *.png\n"
     "  regolith sweep SCENE [--quick] [-o DIR]  a parameter study (scenes/paper_study.scene; sweep --help)\n"
     "  regolith --help                  this text\n"
     "\n"
@@ -41,6 +43,7 @@ int main(int argc, char **argv) {
         return argc < 2 ? 2 : 0;
     }
     const char *cmd = argv[1];
+    if (!strcmp(cmd, "chart")) return app_study_main(argc - 1, argv + 1); /* issue 4: app_study.c */
     if (!strcmp(cmd, "sweep")) return app_sweep_main(argc - 1, argv + 1); /* issue 6: app_sweep.c */
     if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
         fprintf(stderr, "regolith: unknown command '%s' (try: regolith --help)\n", cmd);

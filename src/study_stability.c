@@ -281,8 +281,9 @@ double study_spring_world_growth(study_method m, double h, double zeta_n, int st
      * clipped dashpot turns an unstable growth into a bounded limit cycle: no longer the
      * linear spring) or has decayed by 1e4: it starts at 2.6e-13 m, and the overlap r - d the
      * contact law sees is known to the last bit of r, 2e-19 m. */
-    double sx = 0, sy = 0, sxx = 0, sxy = 0, first = 0.0;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, first = 0.0, last = 0.0;
     int c = 0;
+    long k_last = 0;
     for (long k = 1; k <= steps; k++) {
         if (core && m == STUDY_LEAPFROG) {
             if (dem_world_step(w) != DEM_OK) break;
@@ -293,6 +294,8 @@ double study_spring_world_growth(study_method m, double h, double zeta_n, int st
         const double A = sqrt(delta * delta + u * u);
         if (!isfinite(A) || !(A > 0.0)) break;
         if (k == 1) first = A;
+        last = A;
+        k_last = k;
         if (k > 4) {
             const double y = log(A);
             sx += (double)k;
@@ -304,7 +307,8 @@ double study_spring_world_growth(study_method m, double h, double zeta_n, int st
         if (A > 0.01 * d0 || A < 1e-4 * first) break;
     }
     dem_world_destroy(w);
-    if (c < 2) return NAN;
+    if (c < 2) /* grew or decayed past the bounds within a few steps: from the two ends */
+        return k_last > 1 ? pow(last / first, 1.0 / (double)(k_last - 1)) : NAN;
     return exp((c * sxy - sx * sy) / (c * sxx - sx * sx));
 }
 

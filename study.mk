@@ -1,0 +1,30 @@
+# study.mk - the speed-accuracy study (issue 4), included at the end of the Makefile.
+#
+#   make chart        install what is missing, build, run the study (about 15 minutes on two
+#                     cores): frames/study/speed_accuracy.csv and .png, stability_map.csv and
+#                     .png, components.csv and .png (docs/speed_accuracy.md reads them)
+#   make chart-quick  the small variant (under 2 minutes; tests/test_study_chart.c runs it)
+#   make bench-components
+#                     what each physics component costs per step on the 4,000-disk packing
+#                     (tools/bench_components.sh: medians of 3; `make bench` may call it)
+
+.PHONY: chart chart-quick bench-components
+
+# The chart command draws through the renderer plugin, like app_render_dl.c.
+$(BUILD)/obj/app_study_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+
+chart: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith chart
+
+chart-quick: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith chart --quick -o build/study_quick
+
+BENCH_COMPONENTS := $(BUILD)/tests/bench_components
+
+$(BENCH_COMPONENTS): tests/bench_components.c $(LIBCORE) | $(BUILD)/tests
+	$(CC) $(CFLAGS) $(CORE_CFLAGS) -Isrc -Itests $< -o $@ $(LDFLAGS) $(LIBCORE) $(CORE_LIBS)
+
+bench-components: $(BENCH_COMPONENTS)
+	@tools/bench_components.sh
