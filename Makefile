@@ -164,6 +164,3 @@ clean:
 
 # The paper's parameter study (make paper).
 -include paper.mk
-
-# The speed-accuracy study (make chart) and its benchmark.
--include study.mk
