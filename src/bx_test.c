@@ -43,7 +43,7 @@ void bx_config_defaults(bx_config *c) {
     c->mat.density = 3100.0;
     c->mat.kn = 1e8;
     c->mat.ks = 0.5e8;
-    c->mat.mu = 0.9;
+    c->mat.mu = 0.8;
     c->mat.beta = 2.0;
     c->mat.zeta_r = 1.0;
     c->mat.local_damping = 0.1;

@@ -18,7 +18,7 @@
 
 /* The moon preset's micro-separation D, calibrated so that the default lunar material's
  * Mohr-Coulomb envelope falls in Table 1's 0-30 cm row (README.md "Calibration"). */
-const double scene_moon_micro_separation = 11e-9;
+const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
        S_RENDER, S_CELL, S_SWEEP, S_COUNT };
@@ -113,7 +113,7 @@ void scene_defaults(scene *s) {
     s->density = 3100.0;
     s->kn = 1e8;
     s->ks_over_kn = 0.5;
-    s->mu = 0.9;               /* the calibrated lunar material (README "Calibration") */
+    s->mu = 0.8;               /* the calibrated lunar material (README "Calibration") */
     s->beta = 2.0;
     s->zeta_r = 1.0;
     s->zeta_n = 0.0;
