@@ -96,15 +96,9 @@ int app_check(const app_options *o, const scene *s) {
         printf("  estimate        %.0f s on one core at %.3g particle-steps/s measured now; the tests run "
                "one per core\n", secs, rate);
     } else {
-        scene_particles p;
-        if (scene_particles_for(s, &p, err, sizeof err)) {
-            fprintf(stderr, "regolith: %s\n", err);
-            return 1;
-        }
         dem_timestep_info ti;
-        dem_world *w = scene_free_world(s, &p, o->unsafe, &ti, err, sizeof err);
+        dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
         if (!w) {
-            scene_particles_free(&p);
             fprintf(stderr, "regolith: %s\n", err);
             return 1;
         }
@@ -115,7 +109,7 @@ int app_check(const app_options *o, const scene *s) {
             mmax = fmax(mmax, m);
             mt += m;
         }
-        printf("  particles       %d from %s, %d walls\n", p.n, s->particles_file, s->n_walls);
+        printf("  particles       %d from %s, %d walls\n", w->n, s->particles_file, s->n_walls);
         printf("  masses          %.4g to %.4g kg/m, total %.4g kg/m\n", mmin, mmax, mt);
         printf("  time step       critical %.4g s (%s binds), chosen %.4g s = %.2f x critical\n", ti.dt_crit,
                ti.binding, w->dt, s->dt_safety);
@@ -123,9 +117,8 @@ int app_check(const app_options *o, const scene *s) {
         long steps = (long)ceil(s->duration / w->dt);
         printf("  expected        %ld steps for %g s\n", steps, s->duration);
         printf("  estimate        %.2f s at %.3g particle-steps/s measured now\n",
-               rate > 0 ? steps * (double)p.n / rate : 0, rate);
+               rate > 0 ? steps * (double)w->n / rate : 0, rate);
         dem_world_destroy(w);
-        scene_particles_free(&p);
     }
     return 0;
 }

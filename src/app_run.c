@@ -236,14 +236,8 @@ done:
 
 static int run_free(const app_options *o, const scene *s, const char *dir) {
     char err[1024], path[1200];
-    scene_particles p;
-    if (scene_particles_for(s, &p, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        return 1;
-    }
     dem_timestep_info ti;
-    dem_world *w = scene_free_world(s, &p, o->unsafe, &ti, err, sizeof err);
-    scene_particles_free(&p);
+    dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
     if (!w) {
         fprintf(stderr, "regolith: %s\n", err);
         return 1;

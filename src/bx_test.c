@@ -413,6 +413,15 @@ static int build_sample(run_ctx *x, double e_g, double *s0_out) {
     return 0;
 }
 
+/* Both pairs of walls to sigma3 (preparation and consolidation). */
+static void servo_all(run_ctx *x) {
+    const bx_config *c = x->c;
+    dem_world *w = x->w;
+    box_state b = measure(w);
+    servo_pair(w, WB, WT, 1, c->sigma3 * b.W, c->servo_gain, x->vcap, KMIN(x, b.W), &x->servo_v);
+    servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+}
+
 /* Grow the disks in place to their final radii without friction, a little every step: with
  * stiff grains a sudden growth would kick touching pairs violently (an overlap's energy
  * kn dr^2 / 2 grows with the square of the increment), and a frictionless loose fluid
@@ -469,12 +478,10 @@ static int compact(run_ctx *x, double tau, double *e_loosest) {
     long start = w->step, since = 0;
     double e_prev = INFINITY;
     for (;;) {
-        box_state b = measure(w);
-        servo_pair(w, WB, WT, 1, c->sigma3 * b.W, c->servo_gain, x->vcap, KMIN(x, b.W), &x->servo_v);
-        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+        servo_all(x);
         if (step(x)) return -1;
         if ((w->step - start) % check_every) continue;
-        b = measure(w);
+        box_state b = measure(w);
         const double e = void_ratio(b.W, b.H, x->res->solid_area);
         if (!decaying) {
             /* First let the sample come to rest at sigma3 with the material's friction:
@@ -531,12 +538,10 @@ static int settle(run_ctx *x, long min_steps, long max_steps) {
     const long start = w->step, check_every = 100;
     double e_prev = INFINITY;
     for (;;) {
-        box_state b = measure(w);
-        servo_pair(w, WB, WT, 1, c->sigma3 * b.W, c->servo_gain, x->vcap, KMIN(x, b.W), &x->servo_v);
-        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+        servo_all(x);
         if (step(x)) return -1;
         if ((w->step - start) % check_every) continue;
-        b = measure(w);
+        box_state b = measure(w);
         double e = void_ratio(b.W, b.H, x->res->solid_area);
         int ok = fabs(b.s1 - c->sigma3) < 0.01 * c->sigma3 &&
                  fabs(b.s3 - c->sigma3) < 0.01 * c->sigma3 &&
@@ -651,7 +656,7 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
         }
     }
     x.vcap = 0.005 * c->radius_min / res->dt_crit;
-    x.prep_damping = getenv("BX_ALPHA") ? atof(getenv("BX_ALPHA")) : 0.1;
+    x.prep_damping = 0.1; /* compaction must let grains rearrange: light damping */
 
     /* Reach e0: grow the disks without friction to a loose fluid, then compact under the
      * servo while lowering the preparation friction until e reaches the target. If the

@@ -3,6 +3,15 @@
 
 #include <math.h>
 
+/* From the centre (px, py) to the closest point of wall wl. */
+static void to_wall(const dem_wall *wl, double px, double py, double *dx, double *dy) {
+    const double ex = wl->x2 - wl->x1, ey = wl->y2 - wl->y1, l2 = ex * ex + ey * ey;
+    double s = l2 > 0 ? ((px - wl->x1) * ex + (py - wl->y1) * ey) / l2 : 0.0;
+    s = s < 0 ? 0 : (s > 1 ? 1 : s);
+    *dx = wl->x1 + s * ex - px;
+    *dy = wl->y1 + s * ey - py;
+}
+
 static void branch(const dem_world *w, int i, const dem_nb *e, double *dx, double *dy) {
     const dem_body *bi = &w->b[i], *bj = &w->b[e->j];
     *dx = bj->x - bi->x;
@@ -73,12 +82,10 @@ void dem_diag_stress(const dem_world *w, double area, double *sxx, double *syy, 
     }
     for (int k = 0; k < w->n_walls; k++) {
         const dem_wall *wl = &w->walls[k];
-        double ex = wl->x2 - wl->x1, ey = wl->y2 - wl->y1, l2 = ex * ex + ey * ey;
         for (int e = 0; e < wl->n_nb; e++) {
             const dem_body *b = &w->b[wl->nb[e].i];
-            double s = l2 > 0 ? ((b->x - wl->x1) * ex + (b->y - wl->y1) * ey) / l2 : 0.0;
-            s = s < 0 ? 0 : (s > 1 ? 1 : s);
-            double dx = wl->x1 + s * ex - b->x, dy = wl->y1 + s * ey - b->y;
+            double dx, dy;
+            to_wall(wl, b->x, b->y, &dx, &dy);
             double d = sqrt(dx * dx + dy * dy);
             if (d >= b->r || d == 0.0) continue;
             double nx = dx / d, ny = dy / d, un = b->r - d;
@@ -127,12 +134,10 @@ double dem_diag_worst_overlap(const dem_world *w, int *a, int *c) {
     }
     for (int k = 0; k < w->n_walls; k++) {
         const dem_wall *wl = &w->walls[k];
-        double ex = wl->x2 - wl->x1, ey = wl->y2 - wl->y1, l2 = ex * ex + ey * ey;
         for (int e = 0; e < wl->n_nb; e++) {
             const dem_body *b = &w->b[wl->nb[e].i];
-            double s = l2 > 0 ? ((b->x - wl->x1) * ex + (b->y - wl->y1) * ey) / l2 : 0.0;
-            s = s < 0 ? 0 : (s > 1 ? 1 : s);
-            double dx = wl->x1 + s * ex - b->x, dy = wl->y1 + s * ey - b->y;
+            double dx, dy;
+            to_wall(wl, b->x, b->y, &dx, &dy);
             double frac = (b->r - sqrt(dx * dx + dy * dy)) / b->r;
             if (frac > worst) {
                 worst = frac;

@@ -112,3 +112,12 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     }
     return w;
 }
+
+dem_world *scene_free_world_load(const scene *s, int unsafe, dem_timestep_info *ti, char *err,
+                                 size_t errlen) {
+    scene_particles p;
+    if (scene_particles_for(s, &p, err, errlen)) return NULL;
+    dem_world *w = scene_free_world(s, &p, unsafe, ti, err, errlen);
+    scene_particles_free(&p);
+    return w;
+}

@@ -18,4 +18,8 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c);
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,
                             dem_timestep_info *ti, char *err, size_t errlen);
 
+/* Load a free scene's particles (scene_particles_for) and build its world; NULL with err. */
+dem_world *scene_free_world_load(const scene *s, int unsafe, dem_timestep_info *ti, char *err,
+                                 size_t errlen);
+
 #endif
