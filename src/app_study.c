@@ -23,11 +23,12 @@
 #include "study_sweep.h"
 
 static const char usage[] =
-    "usage: regolith chart [--quick] [-o DIR] [--threads N]\n"
+    "usage: regolith chart [--quick] [-o DIR] [--threads N] [--from-csv]\n"
     "  Runs the speed-accuracy study (time step, loading rate, sample size, shortcuts, components,\n"
     "  restitution, stability map) and writes DIR/speed_accuracy.csv and .png, stability_map.csv and\n"
     "  .png, components.csv and .png (DIR: frames/study). --quick: the small variant (under 2 minutes,\n"
-    "  what make test runs); --threads N: tests run side by side (default 2). See docs/speed_accuracy.md.\n";
+    "  what make test runs); --threads N: tests run side by side (default 2); --from-csv: no runs, redraw\n"
+    "  the pictures from the CSVs already in DIR. See docs/speed_accuracy.md.\n";
 
 static void on_signal(int sig) {
     (void)sig;
@@ -90,7 +91,7 @@ static int distinct(const study_report *rep, row_sel sel, double *out, int max) 
 }
 
 static int sel_timestep(const study_row *r) { return is(r, "timestep") && !is_floor(r); }
-static int sel_rate(const study_row *r) { return is(r, "rate"); }
+static int sel_rate(const study_row *r) { return is(r, "rate") && !is_floor(r); }
 static int sel_size(const study_row *r) { return is(r, "size"); }
 
 static chart_series *add_series(const app_study_gfx *g, chart_desc *d, const char *label, unsigned colour,
@@ -262,6 +263,13 @@ static void chart_rate(const app_study_gfx *g, const study_report *rep, chart_de
     add_ref(d, 1, 1e-3, "quasi-static: I < 10^{-3}", C_GREY, 0);
     add_ref(d, 1, 1e-2, "warning: I > 10^{-2}", C_RED, 0);
     add_ref(d, 0, 1.0, "1° tolerance", C_DARK, 1);
+    for (int i = 0; i < rep->n_rows; i++) {
+        const study_row *r = &rep->rows[i];
+        if (!is(r, "rate") || !is_floor(r)) continue;
+        add_ref(d, 0, r->error_peak_phi_deg, fmt(t, "chaos floor φ: %.2g° (rate × (1+10^{-9}))", r->error_peak_phi_deg),
+                C_BLUE, 0);
+        add_ref(d, 0, r->error_curve_pct, fmt(t, "chaos floor curve: %.2g %%", r->error_curve_pct), C_ORANGE, 0);
+    }
     d->note = fmt(t, "vs the I = %.0e run of the same sample · %d disks · k_{n}/σ_{3} = 10^{3} (softer, for speed) · 3 %% strain",
                   nv ? v[0] : 1e-5, particles);
 }
@@ -435,7 +443,7 @@ static void chart_shortcuts(const app_study_gfx *g, const study_report *rep, cha
             const study_row *r = &rep->rows[i];
             if (!is(r, gs[k].sweep) || !isfinite(r->error_peak_phi_deg)) continue;
             if (!isnan(gs[k].value) && fabs(r->value - gs[k].value) > 1e-9) continue;
-            if (is(r, "rate") && r->seed != 1) continue;
+            if (is(r, "rate") && (r->seed != 1 || is_floor(r))) continue;
             x[n] = ref_cost / r->shear_particle_steps;
             y[n++] = r->error_peak_phi_deg;
         }
@@ -584,17 +592,24 @@ static int draw_components(const app_study_gfx *g, render_ctx *ctx, const study_
     static const int cost_of[] = {STUDY_COMP_ROLLING, STUDY_COMP_VDW, STUDY_COMP_GRAVITY, STUDY_COMP_LOCAL_DAMPING,
                                   STUDY_COMP_DASHPOT};
     static const char *lab[] = {"rolling resistance (left out)", "van der Waals (left out)", "gravity (left out)",
-                                "local damping (left out)", "dashpot ζ_{n} = 0.2 (added)"};
+                                "local damping (left out)", "dashpot ζ_{n} = 0.2 (added, shear)"};
     static const unsigned col[] = {C_BLUE, C_ORANGE, C_GREEN, C_PURPLE, C_BROWN, C_GREY};
     static const chart_marker mk[] = {CHART_MARKER_CIRCLE, CHART_MARKER_SQUARE, CHART_MARKER_DIAMOND,
                                       CHART_MARKER_TRIANGLE, CHART_MARKER_OPEN_SQUARE, CHART_MARKER_OPEN_CIRCLE};
-    double full_phi = NAN, full_c = NAN;
-    int particles = 0;
+    double full_phi = NAN, full_c = NAN, full_sphi = NAN, full_sc = NAN;
+    int particles = 0, seeds = 0;
     for (int i = 0; i < rep->n_rows; i++) {
         const study_row *r = &rep->rows[i];
-        if (is(r, "component") && !strcmp(r->parameter, "full") && strstr(r->variant, "envelope")) {
+        if (is(r, "component") && !strcmp(r->parameter, "full") && r->seed > seeds && strstr(r->variant, "envelope seed"))
+            seeds = (int)r->seed;
+    }
+    for (int i = 0; i < rep->n_rows; i++) {
+        const study_row *r = &rep->rows[i];
+        if (is(r, "component") && !strcmp(r->parameter, "full") && strstr(r->variant, "envelope:")) {
             full_phi = r->peak_phi_deg;
             full_c = r->cohesion_kpa;
+            full_sphi = r->seed_scatter_deg;
+            full_sc = r->cohesion_scatter_kpa;
             particles = r->particles;
         }
     }
@@ -606,15 +621,20 @@ static int draw_components(const app_study_gfx *g, render_ctx *ctx, const study_
         c->y.label = k ? "cohesion change when switched (kPa)" : "friction angle change when switched (°)";
         c->legend = CHART_LEGEND_OUTSIDE_RIGHT;
         for (int q = 0; q < 6; q++) {
-            double *x = take(&p, 1), *y = take(&p, 1);
-            if (!x || !y) return -1;
+            double *x = take(&p, 1), *y = take(&p, 1), *ye = take(&p, 1);
+            if (!x || !y || !ye) return -1;
+            ye[0] = NAN;
             if (q < 5) {
                 x[0] = rep->have_costs ? rep->costs[cost_of[q]].cost_pct : NAN;
                 y[0] = NAN;
                 for (int i = 0; i < rep->n_rows; i++) {
                     const study_row *r = &rep->rows[i];
-                    if (is(r, "component") && !strcmp(r->parameter, keys[q]) && strstr(r->variant, "envelope"))
+                    if (is(r, "component") && !strcmp(r->parameter, keys[q]) && strstr(r->variant, "envelope:")) {
                         y[0] = k ? r->cohesion_kpa - full_c : r->peak_phi_deg - full_phi;
+                        /* the seed scatter of both envelopes */
+                        const double a = k ? r->cohesion_scatter_kpa : r->seed_scatter_deg, b = k ? full_sc : full_sphi;
+                        if (isfinite(a) && isfinite(b)) ye[0] = sqrt(a * a + b * b);
+                    }
                 }
             } else {
                 x[0] = rep->have_costs ? rep->costs[STUDY_COMP_ROTATION].cost_pct : NAN;
@@ -623,13 +643,15 @@ static int draw_components(const app_study_gfx *g, render_ctx *ctx, const study_
             if (!isfinite(x[0]) || !isfinite(y[0])) continue; /* not measured (quick variant) */
             chart_series *s = add_series(g, c, q < 5 ? lab[q] : "rotation tracking (frames only)", col[q], mk[q], 0);
             s->x = x, s->y = y, s->n = 1;
+            if (isfinite(ye[0])) s->yerr = ye;
             s->marker_size = 6.0f;
         }
         add_ref(c, 0, 0.0, "", C_GREY, 1);
         add_ref(c, 1, 0.0, "", C_GREY, 1);
-        c->note = k ? fmt(&t, "full model: c = %.2f kPa · rotation tracking changes nothing (bit-identical)", full_c)
-                    : fmt(&t, "full model: φ = %.1f° · envelope of %d disks at σ_{3} = 2.5, 5, 10 kPa (moon) · costs: 4,000-disk packing",
-                          full_phi, particles);
+        c->note = k ? fmt(&t, "full model: c = %.2f ± %.2f kPa · bars: seed scatter · rotation tracking changes nothing (bit-identical)",
+                          full_c, full_sc)
+                    : fmt(&t, "full model: φ = %.1f ± %.1f° · envelopes of %d disks, %d seed%s, σ_{3} = 2.5, 5, 10 kPa (moon) · costs: 4,000-disk packing",
+                          full_phi, full_sphi, particles, seeds, seeds == 1 ? "" : "s");
     }
     chart_figure fig = {"Model no more than a scene needs: cost per step against effect on the strength", 1, 2, d};
     const int rc = g->figure_png(ctx, &fig, 2000, 720, path, err, errlen);
@@ -640,7 +662,10 @@ static int draw_components(const app_study_gfx *g, render_ctx *ctx, const study_
 /* --- the command -------------------------------------------------------------------------- */
 
 static void summary(const study_report *rep, double first_fail) {
-    printf("regolith chart: %d runs in %.0f s%s\n", rep->n_rows, rep->seconds, rep->quick ? " (quick)" : "");
+    if (rep->seconds > 0)
+        printf("regolith chart: %d runs in %.0f s%s\n", rep->n_rows, rep->seconds, rep->quick ? " (quick)" : "");
+    else
+        printf("regolith chart: %d runs%s, redrawn from the CSVs\n", rep->n_rows, rep->quick ? " (quick)" : "");
     printf("  restitution: measured order %.2f elastic (theory 2), %.2f with dashpot zeta_n = %g (theory 1)\n",
            rep->order[0], rep->order[1], rep->zeta_restitution);
     printf("  single spring: unstable from omega dt = %.3g (leapfrog, theory 2), %.3g with zeta_n = %g (theory %.3g)\n",
@@ -659,10 +684,13 @@ int app_study_main(int argc, char **argv) {
     study_options o;
     study_options_defaults(&o);
     const char *dir = "frames/study";
+    int from_csv = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--quick")) {
             o.quick = 1;
+        } else if (!strcmp(a, "--from-csv")) {
+            from_csv = 1;
         } else if (!strcmp(a, "-o")) {
             if (++i >= argc) {
                 fprintf(stderr, "regolith: chart: -o needs a folder\n");
@@ -703,13 +731,19 @@ int app_study_main(int argc, char **argv) {
     o.progress = progress;
     o.user = &t0;
     static study_report rep;
-    if (study_run(&o, &rep, err, sizeof err)) {
+    if (from_csv) {
+        if (study_read_csv(&rep, dir, err, sizeof err)) {
+            fprintf(stderr, "regolith: chart: %s\n", err);
+            study_report_free(&rep);
+            return 1;
+        }
+    } else if (study_run(&o, &rep, err, sizeof err)) {
         fprintf(stderr, "regolith: chart: %s%s\n", err,
                 app_interrupted ? "; earlier results in the folder are left as they were" : "");
         study_report_free(&rep);
         return 1;
     }
-    if (study_write_csv(&rep, dir, err, sizeof err)) {
+    if (!from_csv && study_write_csv(&rep, dir, err, sizeof err)) {
         fprintf(stderr, "regolith: chart: %s\n", err);
         study_report_free(&rep);
         return 1;
@@ -718,6 +752,7 @@ int app_study_main(int argc, char **argv) {
     g.config_defaults(&cfg);
     cfg.width = 640;
     cfg.height = 360;
+    cfg.png_level = 9; /* three pictures: the smallest files (the README shows one) */
     render_ctx *ctx = g.create(&cfg, err, sizeof err);
     if (!ctx) {
         fprintf(stderr, "regolith: chart: %s\n", err);

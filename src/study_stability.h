@@ -28,7 +28,12 @@
  * (dem_neighbor_rebuild, dem_force_pairs, dem_force_walls) and an integration loop of this
  * file. STUDY_LEAPFROG reproduces dem_world_step bit for bit (same operations in the same
  * order; tests/test_study.c checks it); STUDY_SEMI_IMPLICIT is the same loop (the same map,
- * see above); STUDY_EULER moves positions with the old velocity before the kick.
+ * see above); STUDY_EULER moves positions with the old velocity before the kick. Note what
+ * that means in a packing: the tangential and rolling springs are incremental, the force
+ * stage adds ks vt dt (kr dw dt) with the velocity it is handed, so their displacement is
+ * integrated with v(t) at the force evaluation, before the kick: semi-implicitly. Only the
+ * normal spring, a total-form function of the positions, is explicit there; the packing's
+ * explicit Euler with a normal dashpot is therefore stable far beyond 2 zeta.
  * None of the core's blow-up checks run here: the caller measures what grows.
  */
 #ifndef STUDY_STABILITY_H

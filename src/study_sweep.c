@@ -57,8 +57,10 @@ static study_row *new_row(study_report *rep) {
     memset(r, 0, sizeof *r);
     r->value = r->inertial_number = r->dt_safety = NAN;
     r->wall_seconds = r->particle_steps = r->shear_seconds = r->shear_particle_steps = NAN;
+    r->void_ratio = r->peak_axial_strain = NAN;
     r->peak_phi_deg = r->error_peak_phi_deg = r->error_curve_pct = r->seed_scatter_deg = NAN;
-    r->cohesion_kpa = r->error_cohesion_kpa = r->restitution = r->error_restitution = NAN;
+    r->cohesion_kpa = r->error_cohesion_kpa = r->cohesion_scatter_kpa = NAN;
+    r->restitution = r->error_restitution = NAN;
     r->seed = -1;
     snprintf(r->status, sizeof r->status, "ok");
     return r;
@@ -86,10 +88,11 @@ void study_report_free(study_report *rep) {
 
 /* --- the biaxial sweeps ---------------------------------------------------------------- */
 
-enum { SW_TIMESTEP, SW_FLOOR, SW_RATE, SW_MASS, SW_DAMPING, SW_DASHPOT, SW_SIZE, SW_COMPONENT };
+enum { SW_TIMESTEP, SW_FLOOR, SW_RATE, SW_RATE_FLOOR, SW_MASS, SW_DAMPING, SW_DASHPOT, SW_SIZE, SW_COMPONENT };
 
 static const char *sweep_name(int k) {
-    static const char *n[] = {"timestep", "timestep", "rate", "mass_scaling", "damping", "dashpot", "size", "component"};
+    static const char *n[] = {"timestep", "timestep", "rate", "rate", "mass_scaling", "damping", "dashpot", "size",
+                              "component"};
     return n[k];
 }
 
@@ -100,6 +103,7 @@ typedef struct {
     char variant[48];
     int ref;            /* job index of the reference (-1: none, or itself) */
     int envelope;       /* component: envelope index */
+    int seed;
     double sigma3;
 } spec;
 
@@ -241,6 +245,17 @@ static int build_plan(const study_options *o, plan *p, int *n_env, char *err, si
                     ref = id;
                     p->s[id].ref = id;
                 }
+                /* the chaos floor: the I = 1e-4 run of seed 1 with its rate changed by 1e-9 */
+                if (seed == 1 && Is[k] == 1e-4) {
+                    study_job fj = j;
+                    fj.cfg.strain_rate *= 1.0 + 1e-9;
+                    spec fs = s;
+                    fs.kind = SW_RATE_FLOOR;
+                    fs.value = Is[k] * (1.0 + 1e-9);
+                    snprintf(fs.variant, sizeof fs.variant, "seed %d chaos floor", seed);
+                    fs.ref = id;
+                    if (add_job(p, &fs, &fj) < 0) goto oom;
+                }
             }
             if (seed == 1) ref1 = ref;
         }
@@ -313,7 +328,6 @@ static int build_plan(const study_options *o, plan *p, int *n_env, char *err, si
                 j.cfg.particles = N;
                 j.cfg.seed = (unsigned long)seed;
                 if (quick) j.cfg.max_axial_strain = 0.02;
-                if (!quick && N >= 16000) j.cfg.max_axial_strain = 0.03;
                 memset(&s, 0, sizeof s);
                 s.kind = SW_SIZE;
                 s.param = "particles";
@@ -328,35 +342,41 @@ static int build_plan(const study_options *o, plan *p, int *n_env, char *err, si
     /* Components: the envelope with each left out. */
     {
         const int nconf = n_confining(o->envelope_scene);
-        const int nv = quick ? 3 : 6;
+        const int nv = quick ? 3 : 6, ns = quick ? 1 : 2;
         *n_env = nv;
         for (int v = 0; v < nv; v++)
-            for (int t = 0; t < nconf; t++) {
-                bx_config c;
-                if (load_config(o->envelope_scene, t, &c, err, errlen)) return -1;
-                study_job_init(&j, &c);
-                if (quick) {
-                    j.cfg.particles = 200;
-                    j.cfg.max_axial_strain = 0.02;
+            for (int seed = 1; seed <= ns; seed++)
+                for (int t = 0; t < nconf; t++) {
+                    bx_config c;
+                    if (load_config(o->envelope_scene, t, &c, err, errlen)) return -1;
+                    study_job_init(&j, &c);
+                    j.cfg.seed = (unsigned long)seed;
+                    if (quick) {
+                        j.cfg.particles = 200;
+                        j.cfg.max_axial_strain = 0.02;
+                    }
+                    switch (v) {
+                    case 1: j.cfg.mat.rolling = 0; break;
+                    case 2: j.cfg.env.vdw = 0; break;
+                    case 3: j.cfg.env.gx = j.cfg.env.gy = 0.0; break;
+                    case 4: j.cfg.mat.local_damping = 0.0; break;
+                    /* a dashpot during the shear (one in the preparation too changes the packing
+                     * and, at 400 disks, made the growth phase overlap 5 %: bx_test.c's growth
+                     * takes 10,000 steps whatever dt, and the dashpot shortens dt) */
+                    case 5: j.shear_zeta_n = 0.2; break;
+                    default: break;
+                    }
+                    memset(&s, 0, sizeof s);
+                    s.kind = SW_COMPONENT;
+                    s.param = env_keys[v];
+                    s.value = v;
+                    snprintf(s.variant, sizeof s.variant, "seed %d sigma3=%g", seed, c.sigma3);
+                    s.ref = -1;
+                    s.envelope = v;
+                    s.seed = seed;
+                    s.sigma3 = c.sigma3;
+                    if (add_job(p, &s, &j) < 0) goto oom;
                 }
-                switch (v) {
-                case 1: j.cfg.mat.rolling = 0; break;
-                case 2: j.cfg.env.vdw = 0; break;
-                case 3: j.cfg.env.gx = j.cfg.env.gy = 0.0; break;
-                case 4: j.cfg.mat.local_damping = 0.0; break;
-                case 5: j.cfg.mat.zeta_n = 0.2; break;
-                default: break;
-                }
-                memset(&s, 0, sizeof s);
-                s.kind = SW_COMPONENT;
-                s.param = env_keys[v];
-                s.value = v;
-                snprintf(s.variant, sizeof s.variant, "sigma3=%g", c.sigma3);
-                s.ref = -1;
-                s.envelope = v;
-                s.sigma3 = c.sigma3;
-                if (add_job(p, &s, &j) < 0) goto oom;
-            }
     }
     for (int k = 0; k < p->n; k++) {
         /* the quick variant's 200-disk samples pack no denser than about 0.247 between walls */
@@ -397,8 +417,10 @@ static void fill_common(study_row *row, const spec *s, const study_job *j, const
     row->particle_steps = r->particle_steps;
     row->shear_seconds = r->shear_seconds;
     row->shear_particle_steps = r->shear_particle_steps;
+    row->void_ratio = r->void_ratio_initial > 0 ? r->void_ratio_initial : NAN;
     if (r->ok) {
         row->peak_phi_deg = r->sum.peak_phi_deg;
+        row->peak_axial_strain = r->sum.peak_axial_strain;
     } else {
         snprintf(row->status, sizeof row->status, "%s", r->err);
     }
@@ -410,6 +432,7 @@ static void reference_text(char *buf, size_t n, const spec *s, const plan *p, co
         snprintf(buf, n, "dt_safety=%g run of the same sample", p->s[s->ref].value);
         break;
     case SW_FLOOR: snprintf(buf, n, "dt_safety=0.2 run of the same sample"); break;
+    case SW_RATE_FLOOR: snprintf(buf, n, "I=1e-4 run of the same sample"); break;
     case SW_RATE:
     case SW_MASS:
     case SW_DAMPING:
@@ -454,67 +477,103 @@ static int make_rows(study_report *rep, const plan *p, study_result *res, int n_
             if (c >= 2) row->seed_scatter_deg = sqrt(fmax(0.0, (sum2 - sum * sum / c) / (c - 1)));
         }
     }
-    /* components: a row per test and one per envelope */
-    bx_envelope full = {0};
-    int have_full = 0;
+    /* components: a row per test, one per envelope and seed, and one per component: the
+     * mean of its seeds' envelopes and half their difference (the seed scatter) */
+    double full_phi = NAN, full_c = NAN, full_sphi = 0, full_sc = 0;
     for (int v = 0; v < n_env; v++) {
-        double ss[16], tt[16], wall = 0, ps = 0, sw = 0, sps = 0;
-        int m = 0, ok = 1;
+        double phis[8], cs[8], wall = 0, ps = 0, sw = 0, sps = 0;
+        int ne = 0, particles = 0, seeds = 0;
         char why[200] = "";
-        for (int k = 0; k < p->n; k++) {
-            const spec *s = &p->s[k];
-            if (s->kind != SW_COMPONENT || s->envelope != v) continue;
-            const study_result *r = &res[k];
+        for (int seed = 1; seed <= 8; seed++) {
+            double ss[16], tt[16];
+            int m = 0, any = 0, ok = 1;
+            for (int k = 0; k < p->n; k++) {
+                const spec *s = &p->s[k];
+                if (s->kind != SW_COMPONENT || s->envelope != v || s->seed != seed) continue;
+                any = 1;
+                const study_result *r = &res[k];
+                study_row *row = new_row(rep);
+                if (!row) return -1;
+                fill_common(row, s, &p->j[k], r);
+                snprintf(row->reference, sizeof row->reference, "one test of the envelope");
+                particles = p->j[k].cfg.particles;
+                wall += r->wall_seconds;
+                ps += r->particle_steps;
+                sw += r->shear_seconds;
+                sps += r->shear_particle_steps;
+                if (r->ok && m < 16) {
+                    ss[m] = r->sum.peak_s;
+                    tt[m] = r->sum.peak_t;
+                    m++;
+                } else if (!r->ok) {
+                    ok = 0;
+                    snprintf(why, sizeof why, "%s", r->err);
+                }
+            }
+            if (!any) continue;
+            seeds++;
+            bx_envelope e;
             study_row *row = new_row(rep);
             if (!row) return -1;
-            fill_common(row, s, &p->j[k], r);
-            snprintf(row->reference, sizeof row->reference, "one test of the envelope");
-            wall += r->wall_seconds;
-            ps += r->particle_steps;
-            sw += r->shear_seconds;
-            sps += r->shear_particle_steps;
-            if (r->ok && m < 16) {
-                ss[m] = r->sum.peak_s;
-                tt[m] = r->sum.peak_t;
-                m++;
-            } else if (!r->ok) {
-                ok = 0;
-                snprintf(why, sizeof why, "%s", r->err);
+            snprintf(row->sweep, sizeof row->sweep, "component");
+            snprintf(row->parameter, sizeof row->parameter, "%s", env_keys[v]);
+            row->value = v;
+            row->seed = seed;
+            snprintf(row->variant, sizeof row->variant, "envelope seed %d", seed);
+            row->particles = particles;
+            snprintf(row->reference, sizeof row->reference, "its %d tests", m);
+            if (ok && m >= 2 && bx_mohr_coulomb(ss, tt, m, &e) == 0) {
+                row->peak_phi_deg = e.friction_angle_deg;
+                row->cohesion_kpa = e.cohesion / 1e3;
+                phis[ne] = row->peak_phi_deg;
+                cs[ne] = row->cohesion_kpa;
+                ne++;
+            } else {
+                snprintf(row->status, sizeof row->status, "no envelope: %s", why[0] ? why : "fit failed");
             }
         }
-        bx_envelope e;
         study_row *row = new_row(rep);
         if (!row) return -1;
         snprintf(row->sweep, sizeof row->sweep, "component");
         snprintf(row->parameter, sizeof row->parameter, "%s", env_keys[v]);
         row->value = v;
         snprintf(row->variant, sizeof row->variant, "envelope: %s", v == 0 ? "full model" : env_names[v]);
-        row->particles = p->n > 0 ? p->j[0].cfg.particles : 0;
-        for (int k = 0; k < p->n; k++)
-            if (p->s[k].kind == SW_COMPONENT) {
-                row->particles = p->j[k].cfg.particles;
-                break;
-            }
+        row->particles = particles;
         row->wall_seconds = wall;
         row->particle_steps = ps;
         row->shear_seconds = sw;
         row->shear_particle_steps = sps;
-        snprintf(row->reference, sizeof row->reference, "the full model's envelope");
-        if (ok && m >= 2 && bx_mohr_coulomb(ss, tt, m, &e) == 0) {
-            row->peak_phi_deg = e.friction_angle_deg;
-            row->cohesion_kpa = e.cohesion / 1e3;
-            if (v == 0) {
-                full = e;
-                have_full = 1;
+        snprintf(row->reference, sizeof row->reference, "the full model's envelopes (mean of %d seeds)", seeds);
+        if (ne == seeds && ne > 0) {
+            double mp = 0, mc = 0, lo_p = INFINITY, hi_p = -INFINITY, lo_c = INFINITY, hi_c = -INFINITY;
+            for (int q = 0; q < ne; q++) {
+                mp += phis[q] / ne;
+                mc += cs[q] / ne;
+                lo_p = fmin(lo_p, phis[q]);
+                hi_p = fmax(hi_p, phis[q]);
+                lo_c = fmin(lo_c, cs[q]);
+                hi_c = fmax(hi_c, cs[q]);
             }
-            if (have_full) {
-                row->error_peak_phi_deg = fabs(e.friction_angle_deg - full.friction_angle_deg);
-                row->error_cohesion_kpa = fabs(e.cohesion - full.cohesion) / 1e3;
+            row->peak_phi_deg = mp;
+            row->cohesion_kpa = mc;
+            row->seed_scatter_deg = 0.5 * (hi_p - lo_p);
+            row->cohesion_scatter_kpa = 0.5 * (hi_c - lo_c);
+            if (v == 0) {
+                full_phi = mp;
+                full_c = mc;
+                full_sphi = row->seed_scatter_deg;
+                full_sc = row->cohesion_scatter_kpa;
+            }
+            if (isfinite(full_phi)) {
+                row->error_peak_phi_deg = fabs(mp - full_phi);
+                row->error_cohesion_kpa = fabs(mc - full_c);
             }
         } else {
-            snprintf(row->status, sizeof row->status, "no envelope: %s", why[0] ? why : "fit failed");
+            snprintf(row->status, sizeof row->status, "no envelope for every seed: %s", why[0] ? why : "fit failed");
         }
     }
+    (void)full_sphi;
+    (void)full_sc;
     return 0;
 }
 
@@ -782,8 +841,9 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
     snprintf(path, sizeof path, "%s/speed_accuracy.csv", dir);
     if (io_open(&f, path, err, errlen)) return -1;
     fputs("sweep,parameter,value,variant,particles,seed,inertial_number,dt_safety,wall_seconds,particle_steps,"
-          "shear_wall_seconds,shear_particle_steps,peak_phi_deg,error_peak_phi_deg,error_curve_pct,seed_scatter_deg,"
-          "cohesion_kpa,error_cohesion_kpa,restitution,error_restitution,reference,status\n",
+          "shear_wall_seconds,shear_particle_steps,void_ratio,peak_axial_strain,peak_phi_deg,error_peak_phi_deg,"
+          "error_curve_pct,seed_scatter_deg,cohesion_kpa,error_cohesion_kpa,cohesion_scatter_kpa,restitution,"
+          "error_restitution,reference,status\n",
           f.fp);
     for (int i = 0; i < rep->n_rows; i++) {
         const study_row *r = &rep->rows[i];
@@ -800,12 +860,15 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
         num(f.fp, r->particle_steps, 0);
         num(f.fp, r->shear_seconds, 0);
         num(f.fp, r->shear_particle_steps, 0);
+        num(f.fp, r->void_ratio, 0);
+        num(f.fp, r->peak_axial_strain, 0);
         num(f.fp, r->peak_phi_deg, 0);
         num(f.fp, r->error_peak_phi_deg, 0);
         num(f.fp, r->error_curve_pct, 0);
         num(f.fp, r->seed_scatter_deg, 0);
         num(f.fp, r->cohesion_kpa, 0);
         num(f.fp, r->error_cohesion_kpa, 0);
+        num(f.fp, r->cohesion_scatter_kpa, 0);
         num(f.fp, r->restitution, 0);
         num(f.fp, r->error_restitution, 0);
         text(f.fp, r->reference, 0);
@@ -840,6 +903,155 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
             num(f.fp, k->cost_pct, 1);
         }
         if (io_commit(&f, err, errlen)) return -1;
+    }
+    return 0;
+}
+
+/* --- reading the CSVs back (regolith chart --from-csv: redraw without running) --------- */
+
+/* Split one CSV line in place into at most max cells (quoted cells may hold commas). */
+static int split_line(char **p, char **cells, int max) {
+    int k = 0;
+    char *s = *p;
+    for (;;) {
+        char *start = s, *w = s;
+        if (*s == '"') {
+            s++;
+            start = w = s;
+            while (*s && !(*s == '"' && s[1] != '"')) {
+                if (*s == '"') s++;
+                *w++ = *s++;
+            }
+            if (*s == '"') s++;
+        } else {
+            while (*s && *s != ',' && *s != '\n') w = ++s;
+        }
+        const char end = *s;
+        *w = 0;
+        if (k < max) cells[k++] = start;
+        if (end == ',') {
+            s++;
+            continue;
+        }
+        if (end == '\n') s++;
+        break;
+    }
+    *p = s;
+    return k;
+}
+
+static char *slurp(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    if (b) b[fread(b, 1, (size_t)n, f)] = 0;
+    fclose(f);
+    return b;
+}
+
+static double cell_num(const char *c) { return *c ? strtod(c, NULL) : NAN; }
+
+int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen) {
+    memset(rep, 0, sizeof *rep);
+    char path[1200];
+    char *cells[32];
+    snprintf(path, sizeof path, "%s/speed_accuracy.csv", dir);
+    char *b = slurp(path);
+    if (!b) return snprintf(err, errlen, "cannot read %s (run regolith chart first)", path), -1;
+    char *p = b;
+    if (split_line(&p, cells, 32) != 25) {
+        free(b);
+        return snprintf(err, errlen, "%s: not a speed_accuracy.csv of this version", path), -1;
+    }
+    int n_timestep = 0;
+    while (*p) {
+        if (split_line(&p, cells, 32) != 25) continue;
+        study_row *r = new_row(rep);
+        if (!r) break;
+        snprintf(r->sweep, sizeof r->sweep, "%s", cells[0]);
+        snprintf(r->parameter, sizeof r->parameter, "%s", cells[1]);
+        r->value = cell_num(cells[2]);
+        snprintf(r->variant, sizeof r->variant, "%s", cells[3]);
+        r->particles = atoi(cells[4]);
+        r->seed = *cells[5] ? atol(cells[5]) : -1;
+        double *f[] = {&r->inertial_number, &r->dt_safety, &r->wall_seconds, &r->particle_steps, &r->shear_seconds,
+                       &r->shear_particle_steps, &r->void_ratio, &r->peak_axial_strain, &r->peak_phi_deg,
+                       &r->error_peak_phi_deg, &r->error_curve_pct, &r->seed_scatter_deg, &r->cohesion_kpa,
+                       &r->error_cohesion_kpa, &r->cohesion_scatter_kpa, &r->restitution, &r->error_restitution};
+        for (int k = 0; k < 17; k++) *f[k] = cell_num(cells[6 + k]);
+        snprintf(r->reference, sizeof r->reference, "%s", cells[23]);
+        snprintf(r->status, sizeof r->status, "%s", cells[24]);
+        n_timestep += !strcmp(r->sweep, "timestep");
+        if (!strcmp(r->sweep, "restitution") && !strcmp(r->parameter, "order")) {
+            const int z = strcmp(r->variant, "elastic") != 0;
+            rep->order[z] = r->value;
+            if (z) rep->zeta_restitution = strtod(r->variant + strlen("zeta_n="), NULL);
+        }
+    }
+    free(b);
+    rep->quick = n_timestep <= 7;
+
+    snprintf(path, sizeof path, "%s/stability_map.csv", dir);
+    b = slurp(path);
+    if (!b) return snprintf(err, errlen, "cannot read %s", path), -1;
+    p = b;
+    split_line(&p, cells, 32);
+    for (int m = 0; m < 4; m++) rep->spring_limit[m][0] = rep->spring_limit[m][1] = rep->pack_limit[m][0] =
+                                     rep->pack_limit[m][1] = NAN;
+    while (*p) {
+        if (split_line(&p, cells, 32) != 8) continue;
+        study_stab_row *r = new_stab(rep);
+        if (!r) break;
+        snprintf(r->system, sizeof r->system, "%s", cells[0]);
+        snprintf(r->method, sizeof r->method, "%s", cells[1]);
+        r->zeta_n = cell_num(cells[2]);
+        r->omega_dt = cell_num(cells[3]);
+        r->growth = cell_num(cells[4]);
+        r->ke_ratio = cell_num(cells[5]);
+        if (!strcmp(cells[5], "inf")) r->ke_ratio = INFINITY;
+        r->unstable = atoi(cells[6]);
+        r->limit_theory = cell_num(cells[7]);
+        if (r->zeta_n > rep->zeta_map) rep->zeta_map = r->zeta_n;
+    }
+    free(b);
+    for (int i = 0; i < rep->n_stab; i++) {
+        const study_stab_row *r = &rep->stab[i];
+        int m = -1;
+        for (int k = 0; k < STUDY_N_METHODS; k++)
+            if (!strcmp(r->method, study_method_key(k))) m = k;
+        if (m < 0 || !r->unstable) continue;
+        const int z = r->zeta_n > 0;
+        double *lim = !strcmp(r->system, "packing") ? &rep->pack_limit[m][z]
+                      : (!strcmp(r->system, "spring_world") || !strcmp(r->system, "spring_run")) ? &rep->spring_limit[m][z]
+                                                                                                 : NULL;
+        if (lim && (isnan(*lim) || r->omega_dt < *lim)) *lim = r->omega_dt;
+    }
+    rep->pack_limit[STUDY_SEMI_IMPLICIT][0] = rep->pack_limit[STUDY_LEAPFROG][0];
+    rep->pack_limit[STUDY_SEMI_IMPLICIT][1] = rep->pack_limit[STUDY_LEAPFROG][1];
+
+    snprintf(path, sizeof path, "%s/components.csv", dir);
+    b = slurp(path);
+    if (b) {
+        p = b;
+        split_line(&p, cells, 32);
+        int c = 0;
+        while (*p && c < STUDY_N_COMP) {
+            if (split_line(&p, cells, 32) != 7) continue;
+            study_cost *k = &rep->costs[c];
+            k->component = c;
+            k->disks = atoi(cells[1]);
+            k->steps = atol(cells[2]);
+            k->repeats = atoi(cells[3]);
+            k->seconds_median = cell_num(cells[4]);
+            k->particle_steps_per_s = cell_num(cells[5]);
+            k->cost_pct = cell_num(cells[6]);
+            c++;
+        }
+        rep->have_costs = c == STUDY_N_COMP;
+        free(b);
     }
     return 0;
 }

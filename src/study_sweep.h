@@ -7,15 +7,17 @@
  *                 errors against the dt_safety 0.02 run of the same sample, and a "chaos
  *                 floor" run whose step differs by 1e-9 from the 0.2 one
  *   rate          inertial number 1e-5 ... 1e-1 (scenes/study/rate.scene: 500 disks,
- *                 kn / sigma3 = 1e3, 3 % strain); errors against the slowest run
+ *                 kn / sigma3 = 1e3, 3 % strain); errors against the slowest run, and a chaos
+ *                 floor (the I = 1e-4 run with its rate changed by 1e-9)
  *   mass_scaling  density x s with gravity / s (the weight kept) at the strain rate of
  *                 I = 1e-4: a time step sqrt(s) longer, and an inertial number sqrt(s) larger
  *   damping       local damping alpha at I = 1e-3 and 1e-2 (against the slowest run)
  *   dashpot       a normal dashpot zeta_n for the shear, at I = 1e-3 and 1e-2
  *   size          250 ... 16,000 disks, several seeds (base.scene); error of each run against
  *                 the largest sample, and the scatter over seeds
- *   component     the envelope of scenes/study/envelope.scene (moon, 3 confining stresses)
- *                 with each component left out (or the dashpot added)
+ *   component     the envelope of scenes/study/envelope.scene (moon, 3 confining stresses,
+ *                 two seeds) with each component left out (or a dashpot added to the shear);
+ *                 an envelope per seed, their mean and half their difference
  *   restitution   head-on impact against steps per contact (study_restitution.h)
  * The stability map (study_stability.h): the single spring's spectral radius (matrix),
  * its numerical runs, and a dense packing's energy growth, against omega dt.
@@ -51,8 +53,9 @@ typedef struct {
     double inertial_number, dt_safety;
     double wall_seconds, particle_steps;            /* the whole test */
     double shear_seconds, shear_particle_steps;     /* its shearing (what the sweep changes) */
+    double void_ratio, peak_axial_strain;           /* the sample's e after consolidation, the peak's strain */
     double peak_phi_deg, error_peak_phi_deg, error_curve_pct, seed_scatter_deg;
-    double cohesion_kpa, error_cohesion_kpa;
+    double cohesion_kpa, error_cohesion_kpa, cohesion_scatter_kpa;
     double restitution, error_restitution;
     char reference[96];
     char status[200];           /* "ok" or what went wrong (a blow-up names step and particle) */
@@ -94,5 +97,9 @@ void study_report_free(study_report *rep);
 /* Write dir/speed_accuracy.csv, dir/stability_map.csv and dir/components.csv (atomic).
  * Returns 0 or -1 with err. */
 int study_write_csv(const study_report *rep, const char *dir, char *err, size_t errlen);
+
+/* Read what study_write_csv wrote back into rep (for redrawing the charts without running).
+ * Returns 0 or -1 with err. */
+int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen);
 
 #endif

@@ -181,15 +181,16 @@ static void speed_accuracy_csv_complete(void **st) {
                           "error_curve_pct", "reference", "status"};
     for (size_t k = 0; k < sizeof need / sizeof need[0]; k++) col(&c, need[k]);
     for (int r = 0; r < c.n; r++) assert_int_equal(c.ncol[r], c.nhead);
-    /* the quick plan: 6 steps + the chaos floor, 4 rates, 1 mass scaling, 1 damping, 1 dashpot,
-     * 2 + 2 + 1 sizes, 3 envelopes of 3 tests (+ a row each), 2 x 6 impacts + 2 orders */
+    /* the quick plan: 6 steps + the chaos floor, 4 rates + the chaos floor, 1 mass scaling,
+     * 1 damping, 1 dashpot, 2 + 2 + 1 sizes, 3 envelopes of 3 tests of one seed (+ a row for the
+     * seed and one for the component), 2 x 6 impacts + 2 orders */
     assert_int_equal(count(&c, "timestep"), 7);
-    assert_int_equal(count(&c, "rate"), 4);
+    assert_int_equal(count(&c, "rate"), 5);
     assert_int_equal(count(&c, "mass_scaling"), 1);
     assert_int_equal(count(&c, "damping"), 1);
     assert_int_equal(count(&c, "dashpot"), 1);
     assert_int_equal(count(&c, "size"), 5);
-    assert_int_equal(count(&c, "component"), 12);
+    assert_int_equal(count(&c, "component"), 15);
     assert_int_equal(count(&c, "restitution"), 14);
     for (int r = 0; r < c.n; r++) {
         assert_true(strlen(get(&c, r, "status")) > 0);
