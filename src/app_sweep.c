@@ -70,7 +70,7 @@ static void describe(const progress_ctx *pc, int t, char *buf, size_t n) {
     case SWEEP_F_D: snprintf(what, sizeof what, " D=%gnm", p->micro_separation * 1e9); break;
     case SWEEP_F_POINT: snprintf(what, sizeof what, " %s", *p->label ? p->label : "point"); break;
     case SWEEP_F_FULL: snprintf(what, sizeof what, " mu=%g b=%g e=%g", p->mu, p->beta, p->void_ratio); break;
-    default: what[0] = 0; break;
+    default: snprintf(what, sizeof what, " centre"); break;
     }
     snprintf(buf, n, "%s%s %gkPa", sweep_env_name(p->env), what, s3 / 1e3);
 }

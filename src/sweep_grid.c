@@ -34,10 +34,11 @@ const char *sweep_factor_name(sweep_factor f) {
 
 /* --- reading [sweep] ---------------------------------------------------------------------- */
 
-enum { K_MODE, K_ENVS, K_MU, K_BETA, K_VOID, K_D, K_POINT, K_COMPARE, K_Q_PARTICLES, K_Q_CONFINING,
+enum { K_MODE, K_ENVS, K_MU, K_BETA, K_VOID, K_D, K_POINT, K_COMPARE, K_INERTIAL, K_Q_PARTICLES, K_Q_CONFINING,
        K_Q_STRAIN, K_Q_ENVS, K_Q_MU, K_Q_BETA, K_Q_VOID, K_Q_D, K_COUNT };
 static const char *const key_names[K_COUNT] = {
     "mode", "environments", "mu", "beta", "void_ratio", "micro_separation", "point", "compare_confining",
+    "inertial_number",
     "quick_particles", "quick_confining", "quick_max_axial_strain", "quick_environments", "quick_mu",
     "quick_beta", "quick_void_ratio", "quick_micro_separation"};
 
@@ -221,7 +222,7 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
                 }
             }
             return snprintf(err, n, "%s: unknown key '%s' in [sweep]%s; the keys of [sweep] are: mode, environments, "
-                            "mu, beta, void_ratio, micro_separation, point, compare_confining and quick_particles, "
+                            "mu, beta, void_ratio, micro_separation, point, compare_confining, inertial_number and quick_particles, "
                             "quick_confining, quick_max_axial_strain, quick_environments, quick_mu, quick_beta, "
                             "quick_void_ratio, quick_micro_separation", kv->where, kv->key, sug), -1;
         }
@@ -273,6 +274,13 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
                 return snprintf(err, n, "%s: [sweep] compare_confining = '%s' is not a number", kv->where,
                                 kv->value), -1;
             if (!in_range(&r_conf, d)) return range_msg(&r_conf, d, kv->where, err, n);
+            break;
+        }
+        case K_INERTIAL: {
+            double d;
+            if (parse_num(kv->value, &d) || !(d > 0 && d <= 0.1))
+                return snprintf(err, n, "%s: [sweep] inertial_number = '%s': expected a number > 0 and <= 0.1 "
+                                "(quasi-static: below 1e-3)", kv->where, kv->value), -1;
             break;
         }
         case K_Q_PARTICLES: {
@@ -350,6 +358,7 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
                             kv->where, sp->compare_confining), -1;
         if (!found) sp->compare_confining = 0; /* quick stresses differ: the lowest */
     }
+    if (use[K_INERTIAL] >= 0) sp->inertial_number = strtod(s->sweep[use[K_INERTIAL]].value, NULL);
     for (int i = 0; i < s->n_sweep; i++) {
         const scene_kv *kv = &s->sweep[i];
         if (strcmp(kv->key, "point")) continue;
@@ -492,6 +501,11 @@ int sweep_plan_make(const sweep_spec *sp, sweep_plan *pl, char *err, size_t n) {
             scene_bx_config(&ps, t, 0, &c);
             c.threads = 1;          /* one test per core */
             c.track_rotation = 0;
+            /* The same inertial number at every confining stress, I = rate d_mean sqrt(rho /
+             * sigma3) (d_mean = radius_min + radius_max, as app_run.c): a quasi-static test
+             * needs I below 1e-3, so the higher stresses can shear faster. */
+            if (sp->inertial_number > 0)
+                c.strain_rate = sp->inertial_number / ((c.radius_min + c.radius_max) * sqrt(c.mat.density / c.sigma3));
             /* SWEEP_ROWS history rows over the shear, whatever the time step */
             double dtc, dt, fv0, kv;
             const char *bind;

@@ -24,6 +24,11 @@
  *   compare_confining = 5000
  *          the confining stress (Pa, one of [biaxial] confining) of the Earth-against-Moon
  *          curves; default the lowest.
+ *   inertial_number = 6.7e-4
+ *          each test's axial strain rate is set so that its inertial number I = rate d_mean
+ *          sqrt(rho / sigma3) has this value ([biaxial] strain_rate is then not used): the
+ *          higher stresses shear faster and stay as quasi-static as the lowest (measured: the
+ *          peak moves by 0.1 deg when the rate is doubled, docs/paper_study.md).
  *   quick_particles, quick_confining, quick_max_axial_strain, quick_environments, quick_mu,
  *   quick_beta, quick_void_ratio, quick_micro_separation
  *          what --quick uses instead of [sample] particles, [biaxial] confining and
@@ -80,6 +85,7 @@ typedef struct {
     int n_points;
     sweep_point_spec points[64];
     double compare_confining;   /* Pa; 0: the lowest */
+    double inertial_number;     /* > 0: each test's strain rate from it */
     int quick;
     /* The base of every point: the scene, with --quick's sample size, stresses and strain
      * applied. */
