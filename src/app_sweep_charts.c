@@ -175,6 +175,7 @@ static int factor_chart(drawer *d, factor f, char *err, size_t n) {
             se->y = y[k][a];
             se->n = cnt[k];
             se->line = 1;
+            se->marker_size = 5.0f;
         }
         c[a].n_series = s;
     }
@@ -189,7 +190,7 @@ static int factor_chart(drawer *d, factor f, char *err, size_t n) {
     const char *title = tx(&t, "Peak strength against %s (%s; %s)",
                            f == F_MU ? "μ" : f == F_BETA ? "β" : f == F_VOID ? "void ratio" : "D", fixed, d->note);
     chart_figure fig = {title, 1, 2, c};
-    return draw(d, &fig, 1200, 500, file[f], err, n);
+    return draw(d, &fig, 1100, 520, file[f], err, n);
 }
 
 /* --- Earth against Moon: the curves ------------------------------------------------------- */
@@ -264,7 +265,7 @@ static int curves_chart(drawer *d, char *err, size_t n) {
     const char *title = tx(&t, "Earth against Moon at σ_{3} = %g kPa (μ = %g, β = %g, e_{0} = %g, %d disks)", s3 / 1e3,
                            pl->mu0, pl->beta0, pl->e0, pl->tests[te].cfg.particles);
     chart_figure fig = {title, 1, 2, c};
-    int rc = draw(d, &fig, 1200, 500, "earth_vs_moon_curves.png", err, n);
+    int rc = draw(d, &fig, 1100, 520, "earth_vs_moon_curves.png", err, n);
     for (int i = 0; i < 2; i++)
         for (int a = 0; a < 3; a++) free(buf[i][a]);
     return rc;
@@ -312,6 +313,7 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
         m->y = pt[k];
         m->n = pt0->n_tests;
         m->line = 0;
+        m->marker_size = 6.0f;
         chart_series *l = &c.series[s++];
         d->g.series_init(l);
         l->label = tx(&t, "%s: φ = %.1f°, c = %.2f kPa", sweep_env_title(env), d->pr[p].env.friction_angle_deg, coh);
@@ -325,7 +327,7 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
     c.n_series = s;
     c.note = "markers: each test's peak (one per confining stress); lines: the least-squares fit t = s sin φ + c cos φ";
     chart_figure fig = {NULL, 1, 1, &c};
-    return draw(d, &fig, 900, 640, "envelopes.png", err, n);
+    return draw(d, &fig, 860, 620, "envelopes.png", err, n);
 }
 
 /* --- the strength map with Table 1 ------------------------------------------------------ */
@@ -378,36 +380,63 @@ static int map_chart(drawer *d, char *err, size_t n) {
         se->n = m;
         se->line = 0;
         se->marker = (chart_marker)(CHART_MARKER_CIRCLE + s % 4);
-        se->marker_size = 1.3f;
+        se->marker_size = 6.0f;
         s++;
     }
+    /* The Moon's points by the line they lie on (which parameters reach which depth), the
+     * other environments' points one series each, open markers. */
+    static const chart_marker fmark[] = {CHART_MARKER_DIAMOND, CHART_MARKER_CIRCLE, CHART_MARKER_TRIANGLE,
+                                         CHART_MARKER_SQUARE, CHART_MARKER_OPEN_CIRCLE, CHART_MARKER_CIRCLE};
     for (int k = 0; k < d->sp->n_env && s < CHART_MAX_SERIES; k++) {
         const sweep_env env = d->sp->env[k];
-        int m = 0;
-        for (int i = 0; i < pl->n_points; i++)
-            if (pl->points[i].env == env && !*pl->points[i].label && d->pr[i].ok) {
+        const int by_factor = env == SWEEP_MOON;
+        for (int f = SWEEP_F_CENTRE; f <= (by_factor ? SWEEP_F_FULL : SWEEP_F_CENTRE) && s < CHART_MAX_SERIES; f++) {
+            int m = 0;
+            double lo = INFINITY, hi = -INFINITY;
+            for (int i = 0; i < pl->n_points; i++) {
+                const sweep_point *p = &pl->points[i];
+                if (p->env != env || *p->label || !d->pr[i].ok) continue;
+                if (by_factor && (int)p->factor != f) continue;
                 x[s][m] = d->pr[i].env.friction_angle_deg;
                 y[s][m] = d->pr[i].env.cohesion / 1e3;
                 m++;
+                const double v = f == SWEEP_F_MU ? p->mu : f == SWEEP_F_BETA ? p->beta
+                               : f == SWEEP_F_VOID ? p->void_ratio : p->micro_separation * 1e9;
+                lo = fmin(lo, v);
+                hi = fmax(hi, v);
             }
-        if (!m) continue;
-        chart_series *se = &c.series[s];
-        d->g.series_init(se);
-        se->label = sweep_env_title(env);
-        se->colour = env_colour[env];
-        se->marker = env_marker[env];
-        se->x = x[s];
-        se->y = y[s];
-        se->n = m;
-        se->line = 0;
-        s++;
+            if (!m) continue;
+            chart_series *se = &c.series[s];
+            d->g.series_init(se);
+            if (!by_factor)
+                se->label = tx(&t, "%s (%d points)", sweep_env_title(env), m);
+            else if (f == SWEEP_F_CENTRE)
+                se->label = tx(&t, "Moon, centre: μ %g, β %g, e_{0} %g", pl->mu0, pl->beta0, pl->e0);
+            else if (f == SWEEP_F_FULL)
+                se->label = tx(&t, "Moon (%d points)", m);
+            else if (lo < hi)
+                se->label = tx(&t, "Moon, %s = %g to %g", f == SWEEP_F_MU ? "μ" : f == SWEEP_F_BETA ? "β"
+                               : f == SWEEP_F_VOID ? "e_{0}" : "D (nm)", lo, hi);
+            else
+                se->label = tx(&t, "Moon, %s = %g", f == SWEEP_F_MU ? "μ" : f == SWEEP_F_BETA ? "β"
+                               : f == SWEEP_F_VOID ? "e_{0}" : "D (nm)", lo);
+            se->colour = env_colour[env];
+            se->marker = by_factor ? fmark[f] : env == SWEEP_MOON_NO_VDW ? CHART_MARKER_OPEN_SQUARE
+                                                                         : CHART_MARKER_OPEN_CIRCLE;
+            se->marker_size = by_factor ? 6.0f : 5.0f;
+            se->x = x[s];
+            se->y = y[s];
+            se->n = m;
+            se->line = 0;
+            s++;
+        }
     }
     if (s == 0) return 0;
     c.n_series = s;
     c.note = "boxes: Table 1 ranges of real lunar regolith (Jiang et al. 2013, after Mitchell et al.); "
              "markers: one sweep point each";
     chart_figure fig = {NULL, 1, 1, &c};
-    return draw(d, &fig, 1100, 640, "strength_map.png", err, n);
+    return draw(d, &fig, 1100, 620, "strength_map.png", err, n);
 }
 
 int app_sweep_charts(const sweep_spec *sp, const sweep_plan *pl, const sweep_test_result *res,
