@@ -195,7 +195,7 @@ fi
 cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1 |
       tr 'A-Z' 'a-z' | sed -e 's/([^)]*)//g' -e 's/[^a-z0-9]\{1,\}/-/g' -e 's/^-//' -e 's/-$//')
 fam=$(sed -n 's/^cpu family[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
-name="${cpu:-cpu}-family${fam:-0}-$(nproc)cpu"
+name="${cpu:-cpu}-family${fam:-0}-$(getconf _NPROCESSORS_ONLN)cpu"
 if [ "$QUICK" = 1 ]; then CSV="$OUT/quick.csv"; else mkdir -p tests/bench/results; CSV="tests/bench/results/$name.csv"; fi
 rev=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 when=$(date -u +%Y-%m-%dT%H:%M:%SZ)
