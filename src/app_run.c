@@ -176,7 +176,7 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         goto done;
     }
 
-    bx_envelope env[4];
+    bx_envelope env[4], env_ols[4];
     int have_env[4] = {0, 0, 0, 0};
     for (int t = 0; t < nt; t++)
         bx_summarize(res[t].rows, res[t].n_rows, cfg[t].sigma3, res[t].void_ratio_initial, &sum[t]);
@@ -186,7 +186,8 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
             ss[k] = sum[e * plan.n_conf + k].peak_s;
             tt[k] = sum[e * plan.n_conf + k].peak_t;
         }
-        have_env[e] = plan.n_conf >= 3 && bx_mohr_coulomb(ss, tt, plan.n_conf, &env[e]) == 0;
+        have_env[e] = plan.n_conf >= 3 && bx_mohr_coulomb(ss, tt, plan.n_conf, &env[e]) == 0 &&
+                      bx_mohr_coulomb_unweighted(ss, tt, plan.n_conf, &env_ols[e]) == 0;
     }
     char err[1024], path[1200];
     snprintf(path, sizeof path, "%s/history.csv", dir);
@@ -195,8 +196,8 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         goto done;
     }
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, have_env, wall, err,
-                                 sizeof err)) {
+    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, env_ols, have_env, wall,
+                                 err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
@@ -211,8 +212,9 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                    res[t].wall_seconds);
         for (int e = 0; e < plan.n_env; e++)
             if (have_env[e])
-                printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa (r^2 = %.4f)\n",
-                       plan.env[e].preset, env[e].friction_angle_deg, env[e].cohesion / 1e3, env[e].fit_r2);
+                printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa (r^2 = %.4f; "
+                       "unweighted: %.2f deg, %.3f kPa)\n", plan.env[e].preset, env[e].friction_angle_deg,
+                       env[e].cohesion / 1e3, env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
         printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
     }
     status = 0;

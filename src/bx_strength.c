@@ -69,22 +69,26 @@ void bx_summarize(const bx_row *rows, int n, double sigma3, double e_init, bx_su
     o->max_dilatancy_deg = isfinite(best) ? best : 0.0;
 }
 
-int bx_mohr_coulomb(const double *s, const double *t, int n, bx_envelope *out) {
+static int fit(const double *s, const double *t, int n, int weighted, bx_envelope *out) {
     out->n = n;
     out->friction_angle_deg = out->cohesion = out->fit_r2 = NAN;
     if (n < 2) return -1;
-    double ms = 0, mt = 0;
+    double W = 0, ms = 0, mt = 0;
     for (int i = 0; i < n; i++) {
-        ms += s[i];
-        mt += t[i];
+        if (!(s[i] > 0)) return -1;
+        const double wi = weighted ? 1.0 / (s[i] * s[i]) : 1.0;
+        W += wi;
+        ms += wi * s[i];
+        mt += wi * t[i];
     }
-    ms /= n;
-    mt /= n;
+    ms /= W;
+    mt /= W;
     double sxx = 0, sxy = 0, syy = 0;
     for (int i = 0; i < n; i++) {
-        sxx += (s[i] - ms) * (s[i] - ms);
-        sxy += (s[i] - ms) * (t[i] - mt);
-        syy += (t[i] - mt) * (t[i] - mt);
+        const double wi = weighted ? 1.0 / (s[i] * s[i]) : 1.0;
+        sxx += wi * (s[i] - ms) * (s[i] - ms);
+        sxy += wi * (s[i] - ms) * (t[i] - mt);
+        syy += wi * (t[i] - mt) * (t[i] - mt);
     }
     if (!(sxx > 0)) return -1;
     double a = sxy / sxx, b = mt - a * ms;
@@ -94,9 +98,18 @@ int bx_mohr_coulomb(const double *s, const double *t, int n, bx_envelope *out) {
     out->cohesion = b / cos(phi);
     double ssr = 0;
     for (int i = 0; i < n; i++) {
+        const double wi = weighted ? 1.0 / (s[i] * s[i]) : 1.0;
         double d = t[i] - (a * s[i] + b);
-        ssr += d * d;
+        ssr += wi * d * d;
     }
     out->fit_r2 = syy > 0 ? 1.0 - ssr / syy : 1.0;
     return 0;
+}
+
+int bx_mohr_coulomb(const double *s, const double *t, int n, bx_envelope *out) {
+    return fit(s, t, n, 1, out);
+}
+
+int bx_mohr_coulomb_unweighted(const double *s, const double *t, int n, bx_envelope *out) {
+    return fit(s, t, n, 0, out);
 }

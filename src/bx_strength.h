@@ -33,8 +33,15 @@ typedef struct {
     int n;
 } bx_envelope;
 
-/* Least-squares fit of t = s sin(phi) + c cos(phi) through (s_k, t_k). Returns 0, or -1
- * when fewer than two points or the slope is not below 1. */
+/* Least-squares fit of t = s sin(phi) + c cos(phi) through (s_k, t_k), each point weighted
+ * by 1 / s_k^2: the envelope regolith reports. Why weighted: a test's peak scatters
+ * by about the same angle at every confining stress, so the scatter of t grows in proportion
+ * to s; weighting each point by the inverse of its variance is then the best linear
+ * estimate, where equal weights let the noise of the highest stress decide the intercept
+ * (measured: Earth, 6000 disks, 2.5-20 kPa: c = 0.35 kPa unweighted, 0.06 weighted).
+ * Returns 0, or -1 when fewer than two points or the slope is not below 1. */
 int bx_mohr_coulomb(const double *s, const double *t, int n, bx_envelope *out);
+/* The same with equal weights (ordinary least squares), reported beside it. */
+int bx_mohr_coulomb_unweighted(const double *s, const double *t, int n, bx_envelope *out);
 
 #endif

@@ -73,8 +73,8 @@ static cJSON *envelope_json(const bx_envelope *env) {
 
 int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
                              const bx_summary *sum, const char *const *env_name, int n_tests,
-                             int n_env, const bx_envelope *env, const int *have_env,
-                             double wall_seconds, char *err, size_t errlen) {
+                             int n_env, const bx_envelope *env, const bx_envelope *env_ols,
+                             const int *have_env, double wall_seconds, char *err, size_t errlen) {
     cJSON *o = cJSON_CreateObject();
     long steps = 0;
     double dt = n_tests ? res[0].dt : 0, dtc = n_tests ? res[0].dt_crit : 0;
@@ -103,10 +103,15 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
     }
     if (n_env == 1 && have_env[0]) {
         cJSON_AddItemToObject(o, "strength", envelope_json(&env[0]));
+        cJSON_AddItemToObject(o, "strength_unweighted", envelope_json(&env_ols[0]));
     } else if (n_env > 1) {
         cJSON *by = cJSON_AddObjectToObject(o, "strength_by_environment");
         for (int e = 0; e < n_env; e++)
-            if (have_env[e]) cJSON_AddItemToObject(by, env_name[e * (n_tests / n_env)], envelope_json(&env[e]));
+            if (have_env[e]) {
+                cJSON *both = envelope_json(&env[e]);
+                cJSON_AddItemToObject(both, "unweighted", envelope_json(&env_ols[e]));
+                cJSON_AddItemToObject(by, env_name[e * (n_tests / n_env)], both);
+            }
     }
     return write_json(path, o, err, errlen);
 }

@@ -15,12 +15,13 @@
 int io_write_history(const char *path, const bx_result *res, int n_tests, char *err, size_t errlen);
 
 /* summary.json of a biaxial scene: n_tests tests (env_name[t] each) in n_env environments;
- * env[e] is used where have_env[e] (three or more confining stresses). One environment:
- * "strength"; several ([scene] compare): "strength_by_environment". */
+ * env[e] (weighted fit) and env_ols[e] (unweighted, as "strength_unweighted") are used where
+ * have_env[e] (three or more confining stresses). One environment: "strength"; several
+ * ([scene] compare): "strength_by_environment". */
 int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
                              const bx_summary *sum, const char *const *env_name, int n_tests,
-                             int n_env, const bx_envelope *env, const int *have_env,
-                             double wall_seconds, char *err, size_t errlen);
+                             int n_env, const bx_envelope *env, const bx_envelope *env_ols,
+                             const int *have_env, double wall_seconds, char *err, size_t errlen);
 
 /* summary.json of a free scene. */
 int io_write_summary_free(const char *path, const scene *s, int particles, double dt,

@@ -72,7 +72,9 @@ static void same_run_same_bytes(void **state) {
     bx_result_free(&again);
 }
 
-/* Mohr-Coulomb: t = s sin(phi) + c cos(phi) recovers the line it was given. */
+/* Mohr-Coulomb: t = s sin(phi) + c cos(phi) recovers the line it was given (weighted and not),
+ * and the weighted fit follows the precise low-stress points where noise at high stress
+ * would move the unweighted one. */
 static void mohr_coulomb_fit(void **state) {
     (void)state;
     const double phi = 44.0 * M_PI / 180, coh = 900.0;
@@ -86,6 +88,16 @@ static void mohr_coulomb_fit(void **state) {
     assert_close(e.friction_angle_deg, 44.0, 1e-9);
     assert_close(e.cohesion, 900.0, 1e-6);
     assert_close(e.fit_r2, 1.0, 1e-12);
+    assert_int_equal(bx_mohr_coulomb_unweighted(s, t, 4, &e), 0);
+    assert_close(e.friction_angle_deg, 44.0, 1e-9);
+    assert_close(e.cohesion, 900.0, 1e-6);
+    /* scatter proportional to s: +-2 % of t at each point, alternating */
+    double tn[4];
+    for (int i = 0; i < 4; i++) tn[i] = t[i] * (1 + (i % 2 ? 0.02 : -0.02));
+    bx_envelope w, u;
+    assert_int_equal(bx_mohr_coulomb(s, tn, 4, &w), 0);
+    assert_int_equal(bx_mohr_coulomb_unweighted(s, tn, 4, &u), 0);
+    assert_lt(fabs(w.cohesion - 900.0), fabs(u.cohesion - 900.0));
     t[1] += 100;
     assert_int_equal(bx_mohr_coulomb(s, t, 4, &e), 0);
     assert_true(e.fit_r2 < 1.0);
