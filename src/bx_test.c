@@ -565,9 +565,11 @@ static int shear(run_ctx *x) {
     dem_world *w = x->w;
     box_state b0 = measure(w);
     const double vplat = 0.5 * c->strain_rate * b0.H;
-    /* The platens start smoothly, over the first 0.05 % of axial strain: started at full speed
-     * they jolt the sample and the lateral stress overshoots by more than 1 %. */
-    const long ramp = (long)(0.0005 / (c->strain_rate * w->dt)) + 1;
+    /* The platens start smoothly, reaching full speed at 0.2 % axial strain: started at full
+     * speed they jolt the sample, and the lateral stress overshoots by more than 1 % before
+     * the servo's integral term has learnt how fast the walls must give way (measured:
+     * 1.6 % at 2.5 kPa on Earth with a 0.05 % ramp). */
+    const long ramp = (long)(0.002 / (c->strain_rate * w->dt)) + 1;
     const double A0 = b0.W * b0.H;
     const long start = w->step;
     /* Each row's stresses are the mean over the steps since the previous row: the wall forces
