@@ -27,6 +27,8 @@ static const char usage[] =
     "  -o DIR                 output folder (default frames/<scene name>)\n"
     "  --set SECTION.KEY=VAL  override a key of the scene (sweep.mu=\"0.2 0.4\" too)\n"
     "  --fresh                recompute every test (the cache is overwritten)\n"
+    "  --any-code             also read back tests computed by another version of the physics code\n"
+    "                         (src/bx_test.*, dem_*, law_*); by default they are run again\n"
     "  --jobs N               tests at once (default: one per core)\n"
     "  --no-charts            CSV files only\n"
     "  --dry-run              print the grid and the estimated time, run nothing\n"
@@ -107,7 +109,7 @@ static void on_progress(void *user, const sweep_progress *p) {
 int app_sweep_main(int argc, char **argv) {
     app_options o;
     memset(&o, 0, sizeof o);
-    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0;
+    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -124,6 +126,8 @@ int app_sweep_main(int argc, char **argv) {
             quick = 1;
         } else if (!strcmp(a, "--fresh")) {
             fresh = 1;
+        } else if (!strcmp(a, "--any-code")) {
+            any_code = 1;
         } else if (!strcmp(a, "--no-charts")) {
             charts = 0;
         } else if (!strcmp(a, "--dry-run")) {
@@ -212,6 +216,7 @@ int app_sweep_main(int argc, char **argv) {
     ro.cache_dir = cache;
     ro.threads = cores;
     ro.fresh = fresh;
+    ro.any_code = any_code;
     ro.stop = &app_interrupted;
     ro.progress = on_progress;
     ro.user = &pc;
@@ -223,11 +228,15 @@ int app_sweep_main(int argc, char **argv) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
-    int computed = 0, failed = 0;
+    int computed = 0, failed = 0, other = 0;
     for (int t = 0; t < pl.n_tests; t++) {
         computed += !res[t].cached;
         failed += !res[t].ok;
+        other += res[t].other_code;
     }
+    if (other)
+        fprintf(stderr, "regolith: warning: %d of the %d tests were read back from results of another version of the "
+                "physics code (--any-code); without it they are run again\n", other, pl.n_tests);
     for (int i = 0; i < pl.n_points; i++) sweep_point_evaluate(&pl, i, res, &pr[i]);
     if (sweep_write_csv(dir, &pl, res, pr, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);

@@ -108,8 +108,14 @@ unsigned long long sweep_hash(const char *text) {
     return h;
 }
 
+/* The key after its first line (the code line). */
+static const char *params_of(const char *key) {
+    const char *nl = strchr(key, '\n');
+    return nl ? nl + 1 : key;
+}
+
 void sweep_cache_path(const char *dir, const char *key, char *path, size_t n) {
-    snprintf(path, n, "%s/%016llx.txt", dir, sweep_hash(key));
+    snprintf(path, n, "%s/%016llx.txt", dir, sweep_hash(params_of(key)));
 }
 
 /* --- the file ----------------------------------------------------------------------------- */
@@ -142,7 +148,7 @@ int sweep_cache_write(const char *path, const char *key, const sweep_test_result
     return io_commit(&f, err, n);
 }
 
-int sweep_cache_read(const char *path, const char *key, const bx_config *c, sweep_test_result *r) {
+int sweep_cache_read(const char *path, const char *key, const bx_config *c, int any_code, sweep_test_result *r) {
     memset(r, 0, sizeof *r);
     FILE *fp = fopen(path, "r");
     if (!fp) return 0;
@@ -152,9 +158,15 @@ int sweep_cache_read(const char *path, const char *key, const bx_config *c, swee
     char line[1024];
     if (!buf) goto done;
     if (!fgets(line, sizeof line, fp) || strncmp(line, CACHE_MAGIC, strlen(CACHE_MAGIC))) goto done;
-    /* the key, byte for byte */
-    if (fread(buf, 1, klen, fp) != klen || memcmp(buf, key, klen)) goto done;
+    /* the key: its code line, then the parameters byte for byte */
+    if (!fgets(line, sizeof line, fp) || strncmp(line, "code ", 5)) goto done;
+    const size_t lc = (size_t)(params_of(key) - key);
+    const int same_code = strlen(line) == lc && !memcmp(line, key, lc);
+    if (!same_code && !any_code) goto done;
+    const size_t lp = klen - lc;
+    if (fread(buf, 1, lp, fp) != lp || memcmp(buf, key + lc, lp)) goto done;
     if (!fgets(line, sizeof line, fp) || strcmp(line, "end key\n")) goto done;
+    r->other_code = !same_code;
     if (!fgets(line, sizeof line, fp)) goto done;
     if (!strcmp(line, "status ok\n")) {
         r->ok = 1;

@@ -3,11 +3,16 @@
  *
  * Key: the text of every input that affects the result, one `name value` line per field of
  * the test's bx_config (material, environment, sample, loading, time step, output interval),
- * plus the sizes of those structs and SWEEP_CODE_ID, a hash of the sources of the physics and
- * the biaxial protocol (bx_*, dem_*, law_*, scene_build.c) that paper.mk computes at build
- * time: a change of the code that runs a test is a change of its parameters. The file name is
- * the 64-bit FNV-1a hash of that text; the file repeats the text and is only used when it
- * matches exactly (so a hash collision cannot return the wrong test).
+ * plus the sizes of those structs, under a first line `code SWEEP_CODE_ID`: a hash of the
+ * sources that run a test (bx_test.*, dem_*, law_*) that paper.mk computes at build time. A
+ * change of that code is a change of the test, so by default a result of other code is not
+ * used (the test is run again and its file replaced); with any_code it is used (a sweep
+ * redrawn after an edit of the physics that changes nothing, e.g. a faster force loop, and
+ * the caller says how many such results it used). The summary is always recomputed from the
+ * stored rows, so bx_strength.c (peaks, envelope) is not part of the key.
+ * The file name is the 64-bit FNV-1a hash of the key without its code line; the file repeats
+ * the whole key and is used only when it matches (so a hash collision cannot return the
+ * wrong test).
  *
  * File: DIR/<16 hex digits>.txt, written atomically (io_atomic.h): the key lines, the status
  * ("ok" or the error of a test that failed for a reason of its own, e.g. a void ratio that
@@ -30,6 +35,7 @@ typedef struct {
     int ok;                     /* 1: ran to its end; 0: failed (err) or not run */
     int cached;                 /* read from the cache */
     int interrupted;
+    int other_code;             /* read back, computed by another version of the code */
     char err[400];
     bx_row *rows;
     int n_rows;
@@ -45,11 +51,12 @@ void sweep_test_result_take(sweep_test_result *r, const bx_config *c, int rc, bx
 /* The key text of a test. Returns its length. */
 size_t sweep_cache_key(const bx_config *c, char *text, size_t n);
 unsigned long long sweep_hash(const char *text);
-/* DIR/<hash>.txt */
+/* DIR/<hash of the key without its code line>.txt */
 void sweep_cache_path(const char *dir, const char *key, char *path, size_t n);
 
-/* 1: found (r filled, r->cached = 1), 0: no valid entry for this key. */
-int sweep_cache_read(const char *path, const char *key, const bx_config *c, sweep_test_result *r);
+/* 1: found (r filled, r->cached = 1, r->other_code when its code line differs, which only
+ * any_code accepts), 0: no valid entry for this key. */
+int sweep_cache_read(const char *path, const char *key, const bx_config *c, int any_code, sweep_test_result *r);
 /* Returns 0 or -1 with err. */
 int sweep_cache_write(const char *path, const char *key, const sweep_test_result *r, char *err,
                       size_t errlen);

@@ -102,8 +102,9 @@ int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test
         if (o->cache_dir && !o->fresh) {
             char path[1200];
             sweep_cache_path(o->cache_dir, keys[t], path, sizeof path);
-            if (sweep_cache_read(path, keys[t], &pl->tests[t].cfg, &res[t])) {
+            if (sweep_cache_read(path, keys[t], &pl->tests[t].cfg, o->any_code, &res[t])) {
                 rs.prog.n_cached++;
+                rs.prog.n_other_code += res[t].other_code;
                 continue;
             }
         }

@@ -18,6 +18,7 @@
 
 typedef struct {
     int n_tests, n_cached;      /* in the plan; read back from the cache */
+    int n_other_code;           /* of those, computed by another version of the code */
     int n_todo, n_done, n_failed; /* to compute; computed so far (failed included) */
     double work_todo, work_done; /* estimated particle-steps: all to compute; done so far
                                   * (running tests counted by their fraction) */
@@ -32,6 +33,7 @@ typedef struct {
     const char *cache_dir;      /* NULL: no cache */
     int threads;                /* tests at once; 0: one per core */
     int fresh;                  /* recompute every test (and overwrite the cache) */
+    int any_code;               /* use results of another version of the physics code */
     volatile sig_atomic_t *stop;/* set: running tests stop, no new ones start (may be NULL) */
     /* Called under a lock from the threads that run tests, at most every `every` seconds
      * and when a test ends (may be NULL). */

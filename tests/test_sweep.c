@@ -231,29 +231,42 @@ static void the_cache(void **state) {
     sweep_cache_path(tmpdir, k1, path, sizeof path);
     assert_int_equal(sweep_cache_write(path, k1, &r, err, sizeof err), 0);
     sweep_test_result back;
-    assert_int_equal(sweep_cache_read(path, k1, &c, &back), 1);
-    assert_true(back.cached && back.ok);
+    assert_int_equal(sweep_cache_read(path, k1, &c, 0, &back), 1);
+    assert_true(back.cached && back.ok && !back.other_code);
     assert_int_equal(back.n_rows, 50);
     assert_memory_equal(back.rows, r.rows, 50 * sizeof *r.rows);
     assert_memory_equal(&back.sum, &r.sum, sizeof r.sum);
     assert_true(back.dt == r.dt && back.steps == r.steps && back.void_ratio_initial == r.void_ratio_initial);
     sweep_test_result_free(&back);
     /* read with another key: not used */
-    assert_int_equal(sweep_cache_read(path, k2, &c, &back), 0);
+    assert_int_equal(sweep_cache_read(path, k2, &c, 0, &back), 0);
     /* a failed test is stored with its reason */
     r.ok = 0;
     snprintf(r.err, sizeof r.err, "void_ratio = 0.2 is denser than these disks pack");
     assert_int_equal(sweep_cache_write(path, k1, &r, err, sizeof err), 0);
-    assert_int_equal(sweep_cache_read(path, k1, &c, &back), 1);
+    assert_int_equal(sweep_cache_read(path, k1, &c, 0, &back), 1);
     assert_false(back.ok);
     assert_string_equal(back.err, r.err);
     sweep_test_result_free(&back);
+    /* results of another version of the physics code: found under the same name, used only
+     * with any_code */
+    {
+        static char k3[SWEEP_KEY_MAX];
+        snprintf(k3, sizeof k3, "code another-version\n%s", strchr(k1, '\n') + 1);
+        char p3[600];
+        sweep_cache_path(tmpdir, k3, p3, sizeof p3);
+        assert_string_equal(p3, path);
+        assert_int_equal(sweep_cache_read(path, k3, &c, 0, &back), 0);
+        assert_int_equal(sweep_cache_read(path, k3, &c, 1, &back), 1);
+        assert_true(back.other_code);
+        sweep_test_result_free(&back);
+    }
     /* a truncated file is not used */
     FILE *f = fopen(path, "r+");
     assert_non_null(f);
     assert_int_equal(ftruncate(fileno(f), 400), 0);
     fclose(f);
-    assert_int_equal(sweep_cache_read(path, k1, &c, &back), 0);
+    assert_int_equal(sweep_cache_read(path, k1, &c, 1, &back), 0);
     unlink(path);
     sweep_test_result_free(&r);
 }
