@@ -23,12 +23,13 @@
 #include "study_sweep.h"
 
 static const char usage[] =
-    "usage: regolith chart [--quick] [-o DIR] [--threads N] [--from-csv]\n"
+    "usage: regolith chart [--quick] [-o DIR] [--threads N] [--from-csv [--retime]]\n"
     "  Runs the speed-accuracy study (time step, loading rate, sample size, shortcuts, components,\n"
     "  restitution, stability map) and writes DIR/speed_accuracy.csv and .png, stability_map.csv and\n"
     "  .png, components.csv and .png (DIR: frames/study). --quick: the small variant (under 2 minutes,\n"
     "  what make test runs); --threads N: tests run side by side (default 2); --from-csv: no runs, redraw\n"
-    "  the pictures from the CSVs already in DIR. See docs/speed_accuracy.md.\n";
+    "  the pictures from the CSVs already in DIR; --retime: with it, time the components again (a quiet\n"
+    "  machine gives steadier costs) and rewrite components.csv. See docs/speed_accuracy.md.\n";
 
 static void on_signal(int sig) {
     (void)sig;
@@ -222,7 +223,7 @@ static void chart_rate(const app_study_gfx *g, const study_report *rep, chart_de
     d->x.log = 1;
     d->y.label = "error: φ_{peak} (°) or q–ε curve (% of q_{peak})";
     d->y.log = 1;
-    d->legend = CHART_LEGEND_AUTO;
+    d->legend = CHART_LEGEND_UPPER_LEFT; /* the curves run low on the left */
     double v[32];
     const int nv = distinct(rep, sel_rate, v, 32);
     int nrow = rep->n_rows;
@@ -617,7 +618,7 @@ static int draw_components(const app_study_gfx *g, render_ctx *ctx, const study_
         chart_desc *c = &d[k];
         g->desc_init(c);
         c->title = k ? "…and on the cohesion" : "What each component costs, and what it does to φ";
-        c->x.label = "extra time per step when on (%)";
+        c->x.label = "extra time per step when on (%; ±5 on a shared machine)";
         c->y.label = k ? "cohesion change when switched (kPa)" : "friction angle change when switched (°)";
         c->legend = CHART_LEGEND_OUTSIDE_RIGHT;
         for (int q = 0; q < 6; q++) {
@@ -684,13 +685,15 @@ int app_study_main(int argc, char **argv) {
     study_options o;
     study_options_defaults(&o);
     const char *dir = "frames/study";
-    int from_csv = 0;
+    int from_csv = 0, retime = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--quick")) {
             o.quick = 1;
         } else if (!strcmp(a, "--from-csv")) {
             from_csv = 1;
+        } else if (!strcmp(a, "--retime")) {
+            retime = 1;
         } else if (!strcmp(a, "-o")) {
             if (++i >= argc) {
                 fprintf(stderr, "regolith: chart: -o needs a folder\n");
@@ -731,8 +734,13 @@ int app_study_main(int argc, char **argv) {
     o.progress = progress;
     o.user = &t0;
     static study_report rep;
+    if (retime && !from_csv) {
+        fprintf(stderr, "regolith: chart: --retime goes with --from-csv (a full run times the components anyway)\n");
+        return 2;
+    }
     if (from_csv) {
-        if (study_read_csv(&rep, dir, err, sizeof err)) {
+        if (study_read_csv(&rep, dir, err, sizeof err) || (retime && study_retime(&o, &rep, err, sizeof err)) ||
+            (retime && study_write_csv(&rep, dir, err, sizeof err))) {
             fprintf(stderr, "regolith: chart: %s\n", err);
             study_report_free(&rep);
             return 1;

@@ -122,10 +122,11 @@ int study_component_costs(const char *scene_path, long steps, int repeats, study
         out[c].steps = steps;
         out[c].repeats = repeats;
         out[c].seconds_median = med;
+        out[c].seconds_min = sec[c * repeats];
         out[c].particle_steps_per_s = med > 0 ? (double)steps * disks / med : 0.0;
     }
     for (int c = 0; c < STUDY_N_COMP; c++)
-        out[c].cost_pct = 100.0 * (out[c].seconds_median / out[STUDY_COMP_BASE].seconds_median - 1.0);
+        out[c].cost_pct = 100.0 * (out[c].seconds_min / out[STUDY_COMP_BASE].seconds_min - 1.0);
     free(sec);
     return 0;
 }

@@ -8,7 +8,8 @@
  * particle, for frames coloured by rotation). Each is timed switched on alone, against the
  * scene with all off ("base"), and all of them together ("all"). Measurements are
  * interleaved (repeat 1 of every variant, then repeat 2, ...) so a burst of load on a shared
- * machine hits all alike; each variant's figure is the median over the repeats.
+ * machine hits all alike; each variant's speed is the median over the repeats, its cost the
+ * ratio of the fastest repeats (on a loaded machine medians of three moved by +-15 %).
  * Force-chain lists are not a step cost: frames build them from the neighbour list when they
  * capture a frame (app_frames.c), and nothing else does. */
 #ifndef STUDY_COMPONENTS_H
@@ -38,7 +39,9 @@ typedef struct {
     int repeats;
     double seconds_median;
     double particle_steps_per_s;    /* median */
-    double cost_pct;                /* extra time per step against "base", per cent */
+    double seconds_min;             /* the fastest repeat: the least disturbed by other load */
+    double cost_pct;                /* extra time per step against "base", per cent, from the
+                                     * fastest repeats (medians move with the machine's load) */
 } study_cost;
 
 /* Time every variant: `steps` steps each, `repeats` times. out has STUDY_N_COMP entries.

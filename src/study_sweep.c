@@ -769,7 +769,7 @@ int study_run(const study_options *o, study_report *rep, char *err, size_t errle
 
     /* The component costs first, alone on the machine (as alone as it gets): timings. */
     say(o, "timing each component on %s", o->pack_scene);
-    if (study_component_costs(o->pack_scene, o->quick ? 500 : 3000, 3, rep->costs, err, errlen))
+    if (study_component_costs(o->pack_scene, o->quick ? 500 : 1500, o->quick ? 3 : 7, rep->costs, err, errlen))
         goto out;
     rep->have_costs = 1;
     for (int c = 1; c < STUDY_N_COMP; c++)
@@ -811,6 +811,13 @@ out:
     free(p.s);
     free(p.j);
     return rc;
+}
+
+int study_retime(const study_options *o, study_report *rep, char *err, size_t errlen) {
+    if (study_component_costs(o->pack_scene, o->quick ? 500 : 1500, o->quick ? 3 : 7, rep->costs, err, errlen))
+        return -1;
+    rep->have_costs = 1;
+    return 0;
 }
 
 /* --- CSV ------------------------------------------------------------------------------- */
@@ -894,11 +901,12 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
     if (rep->have_costs) {
         snprintf(path, sizeof path, "%s/components.csv", dir);
         if (io_open(&f, path, err, errlen)) return -1;
-        fputs("component,disks,steps,repeats,seconds_median,particle_steps_per_s,cost_pct\n", f.fp);
+        fputs("component,disks,steps,repeats,seconds_median,seconds_min,particle_steps_per_s,cost_pct\n", f.fp);
         for (int c = 0; c < STUDY_N_COMP; c++) {
             const study_cost *k = &rep->costs[c];
             fprintf(f.fp, "%s,%d,%ld,%d,", study_component_key(c), k->disks, k->steps, k->repeats);
             num(f.fp, k->seconds_median, 0);
+            num(f.fp, k->seconds_min, 0);
             num(f.fp, k->particle_steps_per_s, 0);
             num(f.fp, k->cost_pct, 1);
         }
@@ -1039,15 +1047,18 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
         split_line(&p, cells, 32);
         int c = 0;
         while (*p && c < STUDY_N_COMP) {
-            if (split_line(&p, cells, 32) != 7) continue;
+            const int nc = split_line(&p, cells, 32);
+            if (nc != 7 && nc != 8) continue;
+            const int o8 = nc == 8; /* seconds_min (7: an earlier version's file) */
             study_cost *k = &rep->costs[c];
             k->component = c;
             k->disks = atoi(cells[1]);
             k->steps = atol(cells[2]);
             k->repeats = atoi(cells[3]);
             k->seconds_median = cell_num(cells[4]);
-            k->particle_steps_per_s = cell_num(cells[5]);
-            k->cost_pct = cell_num(cells[6]);
+            k->seconds_min = o8 ? cell_num(cells[5]) : NAN;
+            k->particle_steps_per_s = cell_num(cells[5 + o8]);
+            k->cost_pct = cell_num(cells[6 + o8]);
             c++;
         }
         rep->have_costs = c == STUDY_N_COMP;

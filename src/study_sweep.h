@@ -98,6 +98,10 @@ void study_report_free(study_report *rep);
  * Returns 0 or -1 with err. */
 int study_write_csv(const study_report *rep, const char *dir, char *err, size_t errlen);
 
+/* Measure the component costs again (the only figures that depend on the machine and its
+ * load). Returns 0 or -1 with err. */
+int study_retime(const study_options *o, study_report *rep, char *err, size_t errlen);
+
 /* Read what study_write_csv wrote back into rep (for redrawing the charts without running).
  * Returns 0 or -1 with err. */
 int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen);

@@ -8,7 +8,8 @@
  * Prints, per component, the median with it off (the all-off packing) and on:
  *   bench component=rolling state=off disks=4000 steps=5000 particle_steps_per_s=...
  *   bench component=rolling state=on disks=4000 steps=5000 particle_steps_per_s=... cost_pct=...
- * and the same for vdw, gravity, dashpot, local_damping, rotation_tracking and all. Links the
+ * and the same for vdw, gravity, dashpot, local_damping, rotation_tracking and all; cost_pct
+ * compares the fastest repeats (the least disturbed on a shared machine). Links the
  * core only. Not part of make test (no timing is asserted anywhere in the suite). */
 #include <stdio.h>
 #include <stdlib.h>
