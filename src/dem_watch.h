@@ -21,7 +21,18 @@
  *     exceeded (the estimate includes them all); with --unsafe, or a fixed [run] dt, they can
  *     be. dem_watch_vdw_crossing measures, while running, how much of the tail's range a
  *     pair inside it crosses in one step.
- * All three are pure reads of the world (dem_watch_rolling keeps one sign per contact). */
+ * All three are pure reads of the world (dem_watch_rolling keeps one sign per contact).
+ *
+ * Where the step would call them (dem_step.c, stage 6, beside the kinetic-energy check; a
+ * proposal, not done here): with `struct dem_watch_roll *roll_watch` in dem_world,
+ *     if (w->pp.rolling && w->ke_check_every > 0 && w->step % w->ke_check_every <= 1) {
+ *         (allocate and dem_watch_roll_init w->roll_watch at the first call)
+ *         dem_watch_rolling(w->roll_watch, w);
+ *         if (dem_watch_rolling_chatter(w->roll_watch)) -> fail, naming w->roll_watch->i
+ *     }
+ * (two comparisons' worth of list passes every 16 steps: about 1/8 of a pair loop), and
+ * dem_watch_modes + dem_watch_modes_message once before a run with --unsafe or a fixed
+ * [run] dt, printed as a warning. */
 #ifndef DEM_WATCH_H
 #define DEM_WATCH_H
 
@@ -52,7 +63,9 @@ void dem_watch_modes(const dem_world *w, double coordination, double kn_walls_ma
  * when none is exceeded, 1 otherwise. */
 int dem_watch_modes_message(const dem_watch_modes_t *m, double dt, char *buf, size_t n);
 
-typedef struct {
+/* Tagged so that dem_world.h can hold a pointer to one (struct dem_watch_roll *) without
+ * including this header. */
+typedef struct dem_watch_roll {
     signed char *sign;          /* per neighbour entry, then per wall entry: +1 / -1 at a cap */
     int cap;
     long step;                  /* the step of the last record (-1: none) */
