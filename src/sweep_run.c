@@ -253,18 +253,19 @@ int sweep_write_csv(const char *dir, const sweep_plan *pl, const sweep_test_resu
         const sweep_point *p = &pl->points[i];
         const sweep_point_result *r = &pr[i];
         const bx_config *c0 = &pl->tests[p->test[0]].cfg;
-        fprintf(f.fp, "%.17g,%.17g,%s,%.17g", p->mu, p->beta, sweep_env_name(p->env), p->void_ratio);
+        /* inputs as given (15 digits: 0.8, not 0.80000000000000004); results at 17 */
+        fprintf(f.fp, "%.15g,%.15g,%s,%.15g", p->mu, p->beta, sweep_env_name(p->env), p->void_ratio);
         num(f.fp, r->env.friction_angle_deg);
         num(f.fp, r->env.cohesion);
         num(f.fp, r->env.fit_r2);
         num(f.fp, r->softening);
         num(f.fp, r->max_dilatancy_deg);
-        fprintf(f.fp, ",%.17g,%.17g,%s,%s,", p->micro_separation, sweep_env_gravity(p->env),
+        fprintf(f.fp, ",%.15g,%.15g,%s,%s,", p->micro_separation, sweep_env_gravity(p->env),
                 sweep_env_vdw(p->env) ? "on" : "off", sweep_factor_name(p->factor));
         csv_text(f.fp, p->label);
         fprintf(f.fp, ",%d,", c0->particles);
         for (int k = 0; k < p->n_tests; k++)
-            fprintf(f.fp, "%s%.17g", k ? " " : "", pl->tests[p->test[k]].cfg.sigma3);
+            fprintf(f.fp, "%s%.15g", k ? " " : "", pl->tests[p->test[k]].cfg.sigma3);
         num(f.fp, r->void_ratio_reached);
         fputc(',', f.fp);
         csv_text(f.fp, r->status);
@@ -281,7 +282,7 @@ int sweep_write_csv(const char *dir, const sweep_plan *pl, const sweep_test_resu
         for (int k = 0; k < p->n_tests; k++) {
             const sweep_test_result *r = &res[p->test[k]];
             const bx_summary *s = &r->sum;
-            fprintf(f.fp, "%d,%.17g,%.17g,%s,%.17g,%.17g,%.17g", i, p->mu, p->beta, sweep_env_name(p->env),
+            fprintf(f.fp, "%d,%.15g,%.15g,%s,%.15g,%.15g,%.15g", i, p->mu, p->beta, sweep_env_name(p->env),
                     p->void_ratio, p->micro_separation, pl->tests[p->test[k]].cfg.sigma3);
             if (r->ok) {
                 fprintf(f.fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", s->peak_q, s->peak_axial_strain,
