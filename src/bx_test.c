@@ -18,6 +18,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bx_servo_watch.h"
 #include "dem_diag.h"
 #include "dem_rng.h"
 #include "dem_timestep.h"
@@ -208,11 +209,13 @@ static box_state measure(const dem_world *w) {
  * near the overlap a grain carries at the target stress. */
 typedef struct {
     double v_int;
+    bx_servo_watch watch; /* chatter: what a gain above 1 does (bx_servo_watch.h) */
 } servo_state;
 
 static void servo_pair(dem_world *w, int lo, int hi, int axis, double target, double gain,
                        double vcap, double k_min, servo_state *st) {
     double f = 0.5 * (out_force(w, lo) + out_force(w, hi));
+    if (st && target > 0) bx_servo_watch_push(&st->watch, (f - target) / target);
     double K = 0.5 * (w->walls[lo].kn_sum + w->walls[hi].kn_sum);
     if (K < k_min) K = k_min;
     double vp = gain * (f - target) / (K * w->dt);
@@ -356,6 +359,15 @@ static int step(run_ctx *x) {
     set_damp_frame(w);
     if (dem_world_step(w) != DEM_OK) {
         snprintf(x->res->err, sizeof x->res->err, "%s (during %s)", w->err, bx_phase_name(x->phase));
+        return -1;
+    }
+    const bx_servo_watch *sw = x->servo_h.watch.chatter ? &x->servo_h.watch
+                               : x->servo_v.watch.chatter ? &x->servo_v.watch : NULL;
+    if (sw) {
+        char msg[300];
+        bx_servo_watch_message(sw, x->c->servo_gain, msg, sizeof msg);
+        snprintf(x->res->err, sizeof x->res->err, "%s, at step %ld (during %s)", msg, w->step,
+                 bx_phase_name(x->phase));
         return -1;
     }
     if (x->observe && x->observe_every > 0 && w->step % x->observe_every == 0 &&
@@ -646,7 +658,16 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
         solid += M_PI * r[i] * r[i];
         dsum += 2.0 * r[i];
     }
-    run_ctx x = {c, res, observe, user, observe_every, r, dsum / n, NULL, BX_GROW, 0.0, 0.1, {0}, {0}};
+    run_ctx x;
+    memset(&x, 0, sizeof x);
+    x.c = c;
+    x.res = res;
+    x.observe = observe;
+    x.user = user;
+    x.observe_every = observe_every;
+    x.r = r;
+    x.d_mean = dsum / n;
+    x.phase = BX_GROW;
     res->solid_area = solid;
     res->inertial_number = c->strain_rate * x.d_mean * sqrt(c->mat.density / c->sigma3);
     {

@@ -295,32 +295,12 @@ static void vdw_tail_unresolved(void **st) {
     assert_true(cross > 1.0); /* the tail's 36 nm crossed in one step */
 }
 
-typedef struct {
-    bx_servo_watch sw;
-    double gain;
-    int chatter;
-    bx_phase phase;
-    char msg[400];
-} servo_obs;
 
-/* The observer sees the lateral walls' stress every step (observe_every = 1): the servo's
- * relative error, fed to the chatter detector. bx_test.c would call it inside its servo;
- * the lead is told where (docs/speed_accuracy.md). */
-static int servo_observer(void *user, const bx_state *s) {
-    servo_obs *o = user;
-    if (bx_servo_watch_push(&o->sw, (s->sigma3 - s->cfg->sigma3) / s->cfg->sigma3)) {
-        o->chatter = 1;
-        o->phase = s->phase;
-        bx_servo_watch_message(&o->sw, o->gain, o->msg, sizeof o->msg);
-        return 1; /* stop: the run would be garbage */
-    }
-    return 0;
-}
 
 /* 4. A servo gain above 1: the lateral servo chatters (period 6 steps, tens of per cent of
- * sigma3), and the preparation fails later with a misleading message, or worse goes on. The
- * detector names it within a few hundred steps of its start; at the default gain 0.5 it stays
- * silent through a whole test. */
+ * sigma3), and the preparation would fail later with a misleading message, or worse go on.
+ * bx_run watches every servo step (bx_servo_watch) and stops within a few hundred steps,
+ * naming the chatter and the gain; at the default gain it stays silent through a whole test. */
 static void servo_gain_above_one(void **st) {
     (void)st;
     static scene s;
@@ -331,21 +311,18 @@ static void servo_gain_above_one(void **st) {
     c.particles = 250;
     c.max_axial_strain = 0.01;
     c.track_rotation = 0;
-    servo_obs o;
-    memset(&o, 0, sizeof o);
-    bx_servo_watch_init(&o.sw);
-    o.gain = c.servo_gain = 1.5;
+    c.servo_gain = 1.5;
     bx_result r;
-    assert_int_equal(bx_run(&c, &r, servo_observer, &o, 1), -1);
+    assert_int_equal(bx_run(&c, &r, NULL, NULL, 0), -1);
+    assert_non_null(strstr(r.err, "servo chatter"));
+    assert_non_null(strstr(r.err, "servo gain 1.5"));
     bx_result_free(&r);
-    assert_true(o.chatter);
-    assert_non_null(strstr(o.msg, "servo chatter"));
-    assert_non_null(strstr(o.msg, "servo gain 1.5"));
-    memset(&o, 0, sizeof o);
-    bx_servo_watch_init(&o.sw);
-    o.gain = c.servo_gain = 0.5;
-    assert_int_equal(bx_run(&c, &r, servo_observer, &o, 1), 0);
-    assert_false(o.chatter);
+    bx_config_defaults(&c);
+    scene_bx_config(&s, 0, 0, &c);
+    c.particles = 250;
+    c.max_axial_strain = 0.01;
+    c.track_rotation = 0;
+    assert_int_equal(bx_run(&c, &r, NULL, NULL, 0), 0);
     assert_true(r.n_rows > 5);
     bx_result_free(&r);
 }
