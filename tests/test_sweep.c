@@ -287,9 +287,48 @@ static const char trend_grid[] =
     "point = label=beta environment=earth beta=0\n"
     "point = label=loose environment=earth void_ratio=0.28\n";
 
+/* Under AddressSanitizer (make asan: -O1, instrumented, ten times slower) the nine tests would
+ * take a quarter of an hour: there, two tiny tests go through the same path (the runner, the
+ * cache written and read back) and the trends are left to the optimised build. */
+#if defined(__SANITIZE_ADDRESS__)
+static void the_runner_under_a_sanitizer(void) {
+    static sweep_spec sp;
+    char err[2048];
+    const char *sets[] = {"sample.particles=200", "sample.void_ratio=0.27", "biaxial.max_axial_strain=0.004"};
+    assert_int_equal(load("[sweep]\nmode = points\npoint = label=a environment=moon\n", sets, 3, 0, &sp, err,
+                          sizeof err), 0);
+    sweep_plan pl;
+    assert_int_equal(sweep_plan_make(&sp, &pl, err, sizeof err), 0);
+    sweep_plan q = pl;
+    q.n_tests = 2;
+    q.n_points = 0;
+    static sweep_test_result res[2], again[2];
+    sweep_run_options o;
+    memset(&o, 0, sizeof o);
+    char cache[600];
+    snprintf(cache, sizeof cache, "%s/cache_asan", tmpdir);
+    o.cache_dir = cache;
+    o.threads = 2;
+    assert_int_equal(sweep_run_tests(&q, &o, res, err, sizeof err), 0);
+    assert_int_equal(sweep_run_tests(&q, &o, again, err, sizeof err), 0);
+    for (int k = 0; k < 2; k++) {
+        if (!res[k].ok) print_error("test %d: %s\n", k, res[k].err);
+        assert_true(res[k].ok && again[k].cached);
+        assert_memory_equal(&again[k].sum, &res[k].sum, sizeof res[k].sum);
+        sweep_test_result_free(&res[k]);
+        sweep_test_result_free(&again[k]);
+    }
+    sweep_plan_free(&pl);
+}
+#endif
+
 static void the_trends_of_the_paper(void **state) {
     (void)state;
     if (getenv("REGOLITH_SWEEP_NO_RUNS")) skip(); /* while working on the parser */
+#if defined(__SANITIZE_ADDRESS__)
+    the_runner_under_a_sanitizer();
+    return;
+#endif
     /* REGOLITH_SWEEP_TEST_SEED=n runs the same grid on other samples (the margins were set
      * over seeds 1 to 3) */
     char seed[64];
