@@ -146,6 +146,7 @@ test-core: $(TEST_CORE_BIN)
 bench: deps
 	@$(MAKE) --no-print-directory regolith
 	@tools/bench.sh
+	@tools/bench_components.sh
 
 asan:
 	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
