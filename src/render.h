@@ -55,7 +55,7 @@
  *   font = /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
  *   shaders = shaders                 folder with seg/disk/text .vert/.frag
  *   chain_scale = 1                   force-chain width factor
- *   nice = 10                         priority of the render threads (0..19)
+ *   nice = 0                          priority of the render threads (0..19)
  *   gl_threads = 0                    llvmpipe threads (0: its default, the core count)
  *   strain_interval, time_interval    frame spacing, stored for the caller
  *
@@ -135,7 +135,7 @@ typedef struct {
     char shader_dir[RENDER_PATH_MAX];
     int gl_threads;             /* >0: LP_NUM_THREADS if unset; 0: leave llvmpipe's default */
     double chain_scale;         /* force-chain width multiplier (default 1) */
-    int nice;                   /* render_pipe threads' nice value 0..19 (default 10): the
+    int nice;                   /* render_pipe threads' nice value 0..19 (default 0): the
                                    simulation keeps priority on busy cores */
     /* Frame intervals, stored for the caller (the renderer does not use them):
      * strain_interval = axial strain between frames (biaxial), time_interval = seconds (free

@@ -33,7 +33,8 @@ void render_config_defaults(render_config *cfg) {
     cfg->png_level = 2;
     cfg->chain_scale = 1.0;
     cfg->gl_threads = 0;
-    cfg->nice = 10;
+    cfg->nice = 0; /* measured: at 10 the render threads starve on a busy machine and the
+                     * simulation waits for them (56 ms a frame against 1.5 ms at 0) */
     copy_path(cfg->font_path, DEFAULT_FONT);
     const char *sd = getenv("REGOLITH_SHADERS");
     if (!sd || !*sd || copy_path(cfg->shader_dir, sd)) copy_path(cfg->shader_dir, "shaders");
