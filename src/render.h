@@ -135,8 +135,9 @@ typedef struct {
     char shader_dir[RENDER_PATH_MAX];
     int gl_threads;             /* >0: LP_NUM_THREADS if unset; 0: leave llvmpipe's default */
     double chain_scale;         /* force-chain width multiplier (default 1) */
-    int nice;                   /* render_pipe threads' nice value 0..19 (default 0): the
-                                   simulation keeps priority on busy cores */
+    int nice;                   /* render_pipe threads' nice value 0..19 (default 0: a higher
+                                   value starves them on busy cores, and the simulation then
+                                   waits for its frames) */
     /* Frame intervals, stored for the caller (the renderer does not use them):
      * strain_interval = axial strain between frames (biaxial), time_interval = seconds (free
      * scenes). 0 = not set. */
