@@ -291,6 +291,7 @@ static dem_world *make_world(const bx_config *c, const double *r, char *err, siz
     w->env = c->env;
     w->threads = c->threads;
     w->overlap_limit = c->overlap_limit;
+    w->watch_rolling = c->dt_safety > 1.0; /* only a step above the estimate can chatter */
     w->keep.track_rotation = c->track_rotation;
     for (int i = 0; i < c->particles; i++) dem_world_add(w, 0, 0, r[i], 0, 0, 0);
     dem_world_prepare(w);

@@ -20,6 +20,7 @@
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -27,6 +28,7 @@
 #include "dem_force.h"
 #include "dem_neighbor.h"
 #include "dem_pool.h"
+#include "dem_watch.h"
 #include "dem_world.h"
 
 static void move_boundaries(dem_world *w) {
@@ -250,6 +252,38 @@ dem_status dem_world_step(dem_world *w) {
                      "the time step (dt = %.3g s) is too large",
                      w->step, 8 * w->ke_check_every, ke, w->id[i], w->dt);
             return fail(w, DEM_ERR_ENERGY);
+        }
+    }
+
+    /* Rolling chatter: compared every 16 steps over two consecutive steps (dem_watch.h). */
+    if (w->watch_rolling && w->pp.rolling && w->step % 16 <= 1) {
+        if (!w->roll_watch) {
+            w->roll_watch = malloc(sizeof *w->roll_watch);
+            if (!w->roll_watch) {
+                snprintf(w->err, sizeof w->err, "out of memory watching the rolling springs");
+                return fail(w, DEM_ERR_MEMORY);
+            }
+            dem_watch_roll_init(w->roll_watch);
+        }
+        if (dem_watch_rolling(w->roll_watch, w) < 0) {
+            snprintf(w->err, sizeof w->err, "out of memory watching the rolling springs");
+            return fail(w, DEM_ERR_MEMORY);
+        }
+        if (dem_watch_rolling_chatter(w->roll_watch)) {
+            const dem_watch_roll *r = w->roll_watch;
+            if (r->j >= 0)
+                snprintf(w->err, sizeof w->err,
+                         "rolling chatter at step %ld: rolling moments flip from one cap to the other "
+                         "every step (last seen between particles %d and %d); the rolling spring "
+                         "kr = kn B^2 / 12 is too stiff for dt = %.3g s: lower run.dt_safety (or beta)",
+                         w->step, r->i, r->j, w->dt);
+            else
+                snprintf(w->err, sizeof w->err,
+                         "rolling chatter at step %ld: rolling moments flip from one cap to the other "
+                         "every step (last seen between particle %d and wall %d); the rolling spring "
+                         "kr = kn B^2 / 12 is too stiff for dt = %.3g s: lower run.dt_safety (or beta)",
+                         w->step, r->i, -r->j - 1, w->dt);
+            return fail(w, DEM_ERR_ROLLING);
         }
     }
 

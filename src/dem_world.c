@@ -1,6 +1,8 @@
 /* dem_world.c - creating a world, adding disks and walls, deriving contact parameters. */
 #include "dem_world.h"
 
+#include "dem_watch.h"
+
 #include "dem_pool.h"
 
 #include <math.h>
@@ -51,6 +53,10 @@ dem_world *dem_world_create(int cap) {
 
 void dem_world_destroy(dem_world *w) {
     if (!w) return;
+    if (w->roll_watch) {
+        dem_watch_roll_free(w->roll_watch);
+        free(w->roll_watch);
+    }
     free(w->b);
     free(w->f);
     free(w->id);

@@ -140,7 +140,8 @@ typedef enum {
     DEM_ERR_ENERGY,         /* kinetic energy growing geometrically */
     DEM_ERR_SPEED,          /* a particle crossing more than the skin in one step */
     DEM_ERR_MEMORY,
-    DEM_ERR_CELL            /* periodic cell too small for the contact range */
+    DEM_ERR_CELL,           /* periodic cell too small for the contact range */
+    DEM_ERR_ROLLING         /* rolling moments flipping cap to cap: the step is too long */
 } dem_status;
 
 typedef struct dem_world {
@@ -221,6 +222,10 @@ typedef struct dem_world {
     double ke_last;
     int ke_growth_checks;
     long ke_check_every;
+    /* Rolling chatter (dem_watch.h): watched when the step is above its estimate (--unsafe or
+     * a fixed [run] dt), the only way it can happen; otherwise it costs nothing. */
+    int watch_rolling;
+    struct dem_watch_roll *roll_watch;
     dem_status status;
     char err[320];
 } dem_world;

@@ -110,6 +110,7 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     } else {
         w->dt = s->dt_safety * ti->dt_crit;
     }
+    w->watch_rolling = w->dt > ti->dt_crit;
     return w;
 }
 

@@ -207,6 +207,23 @@ static void rolling_spring_too_stiff(void **st) {
     dem_watch_roll_free(&r);
     dem_world_destroy(w);
 
+    /* the step itself watches when the step is above its estimate (--unsafe, a fixed dt):
+     * it stops, naming the chatter, the contact and the remedy */
+    w = rolling_disk(1.5, &wn);
+    w->watch_rolling = 1;
+    dem_status stt = DEM_OK;
+    long at = -1;
+    for (long s = 1; s <= 20000 && stt == DEM_OK; s++) {
+        stt = dem_world_step(w);
+        at = s;
+    }
+    assert_int_equal(stt, DEM_ERR_ROLLING);
+    assert_true(at < 2000);
+    assert_non_null(strstr(w->err, "rolling chatter at step"));
+    assert_non_null(strstr(w->err, "particle 0 and wall 0"));
+    assert_non_null(strstr(w->err, "dt_safety"));
+    dem_world_destroy(w);
+
     /* at a proper step: no chatter, the spin stays where it was */
     w = rolling_disk(0.5, &wn);
     dem_watch_modes(w, 1.0, w->mat.kn, 1, &md);
