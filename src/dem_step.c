@@ -211,21 +211,27 @@ dem_status dem_world_step(dem_world *w) {
         return fail(w, DEM_ERR_NAN);
     }
     if (worst > 0.0) {
+        /* The force loop saw an overlap above the limit; the positions have moved on by a
+         * step since, so the pair named is the one overlapping most now. */
         int a, c;
         double frac = dem_diag_worst_overlap(w, &a, &c);
-        if (c >= 0)
+        if (a < 0)
             snprintf(w->err, sizeof w->err,
-                     "numerical blow-up at step %ld: particles %d and %d overlap by %.1f %% of "
-                     "the smaller radius (limit %.0f %%); the time step (dt = %.3g s) is too "
-                     "large or the loading too fast",
-                     w->step, w->id[a], w->id[c], 100.0 * frac, 100.0 * w->overlap_limit, w->dt);
+                     "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius; the "
+                     "time step (dt = %.3g s) is too large or the loading too fast",
+                     w->step, 100.0 * w->overlap_limit, w->dt);
+        else if (c >= 0)
+            snprintf(w->err, sizeof w->err,
+                     "numerical blow-up at step %ld: an overlap went above %.0f %% of the smaller "
+                     "radius (particles %d and %d overlap most now: %.1f %%); the time step "
+                     "(dt = %.3g s) is too large or the loading too fast",
+                     w->step, 100.0 * w->overlap_limit, w->id[a], w->id[c], 100.0 * frac, w->dt);
         else
             snprintf(w->err, sizeof w->err,
-                     "numerical blow-up at step %ld: particle %d overlaps wall %d by %.1f %% of "
-                     "its radius (limit %.0f %%); the time step (dt = %.3g s) is too large or "
-                     "the wall too fast",
-                     w->step, a >= 0 ? w->id[a] : -1, -c - 1, 100.0 * frac,
-                     100.0 * w->overlap_limit, w->dt);
+                     "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius "
+                     "(particle %d and wall %d overlap most now: %.1f %%); the time step "
+                     "(dt = %.3g s) is too large or the wall too fast",
+                     w->step, 100.0 * w->overlap_limit, w->id[a], -c - 1, 100.0 * frac, w->dt);
         return fail(w, DEM_ERR_OVERLAP);
     }
     if (sqrt(res.maxv2) * w->dt > 0.5 * w->skin) {
