@@ -449,7 +449,12 @@ static int grow(run_ctx *x, double s0) {
     w->mat.zeta_n = fmax(c->mat.zeta_n, 0.5);
     w->mat.mu = 0.0;
     dem_world_prepare(w);
-    const long steps = 10000;
+    /* The growth lasts a fixed time, 3000 undamped critical steps (15000 steps at the default
+     * dt_safety): a fixed number of steps would grow faster in time when a dashpot or a
+     * smaller dt_safety shortens the step, and jam. */
+    const double zeta = fmax(c->mat.zeta_n, c->mat.zeta_t);
+    const double dt_undamped = x->res->dt_crit / (zeta > 0 ? sqrt(1.0 + zeta * zeta) - zeta : 1.0);
+    const long steps = (long)ceil(3000.0 * dt_undamped / w->dt);
     double grown = 0.0; /* largest radius growth since the last neighbour rebuild */
     long last_rebuilds = w->rebuilds;
     for (long s = 1; s <= steps; s++) {
