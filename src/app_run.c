@@ -13,6 +13,7 @@
 #include "bx_strength.h"
 #include "bx_test.h"
 #include "dem_timestep.h"
+#include "dem_watch.h"
 #include "io_atomic.h"
 #include "io_results.h"
 #include "scene_build.h"
@@ -245,6 +246,19 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         return 1;
     }
     if (o->threads > 0) w->threads = o->threads;
+    if (w->dt > ti.dt_crit) {
+        /* --unsafe (or a fixed [run] dt) above the estimate: say which modes the step cannot
+         * resolve before the first step (dem_watch_modes), so a blow-up or chatter that
+         * follows has a named cause */
+        int wall_rolling = 0;
+        for (int k = 0; k < s->n_walls; k++) wall_rolling |= s->walls[k].rolling;
+        dem_watch_modes_t m;
+        dem_watch_modes(w, s->coordination, 0.0, wall_rolling, &m);
+        char msg[1024];
+        if (dem_watch_modes_message(&m, w->dt, msg, sizeof msg))
+            fprintf(stderr, "regolith: warning: %s: the step is %.3g x the critical estimate; %s\n", s->path,
+                    w->dt / ti.dt_crit, msg);
+    }
     int status = 1;
     io_file traj = {0};
     app_frames *frames = NULL;

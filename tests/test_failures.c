@@ -121,6 +121,10 @@ static void time_step_above_critical(void **st) {
     assert_int_equal(run("./regolith run scenes/study/drop.scene -o %s --quiet --unsafe --set run.dt_safety=3", dir), 1);
     expect_in("numerical blow-up at step ");
     expect_in("particle");
+    /* and before the first step, a warning that names the mode the step cannot resolve */
+    expect_in("warning: ");
+    expect_in("3 x the critical estimate");
+    expect_in("the normal springs (omega dt = ");
     const long step = atol(strstr(out, "at step ") + 8);
     assert_true(step > 0);
     const double t_blow = step * dt, interval = 0.002; /* the scene's render.time_interval */
