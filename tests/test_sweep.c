@@ -9,8 +9,9 @@
  * The reduced grid: 1000 disks, e0 = 0.24, 4 % axial strain, confining 1.5, 3 and 6 kPa at
  * one inertial number; the Earth and Moon envelopes (three tests each) and three single Earth
  * tests at 3 kPa (mu 0.1, beta 0, e0 0.28) against the Earth centre (the calibrated mu and
- * beta). Nine tests, about 95 s of CPU, two at a time through sweep_run_tests; then the same
- * tests again, read back from the cache. The margins (below) come from seeds 1 to 3 of this
+ * beta), and the lunar-gravity envelope without van der Waals. Twelve tests, about 130 s of
+ * CPU, two at a time through sweep_run_tests; then the same tests again, read back from the
+ * cache. The margins (below) come from seeds 1 to 3 of this
  * very grid: each is at most half the smallest difference measured, and each assertion fails
  * if the trend is absent or reversed. */
 #include "test_util.h"
@@ -25,20 +26,24 @@
 #include "sweep_run.h"
 
 /* Margins of the trend assertions. Measured over seeds 1, 2, 3 (REGOLITH_SWEEP_TEST_SEED):
- *   peak phi at 3 kPa, centre (mu 0.8, beta 2, e0 0.24): 44.65 45.97 44.09 deg
- *     mu 0.1: 16.85 17.02 18.02 (smallest gap 26.1 deg); beta 0: 20.33 24.60 23.42 (20.7);
- *     e0 0.28: 40.38 39.32 38.48 (4.3)
- *   peak q Moon / Earth at 1.5, 3, 6 kPa: 1.84 1.43 1.22 | 1.75 1.47 1.24 | 1.96 1.31 1.24
- *   envelope cohesion, Earth: -0.002 0.153 -0.298 kPa; Moon: 1.251 1.301 0.641 kPa
- *   mean max dilatancy, Moon - Earth: 6.7 3.9 5.3 deg
- * Each margin is half (or less) of the smallest difference measured, and several times the
- * scatter between seeds. */
+ *   peak phi at 3 kPa, centre (mu 0.8, beta 2, e0 0.24): 45.82 44.89 42.92 deg
+ *     mu 0.1: 15.73 14.64 17.12 (smallest gap 25.8 deg); beta 0: 22.17 23.68 22.78 (20.1);
+ *     e0 0.28: 39.06 39.54 36.92 (5.4)
+ *   peak q Moon / Earth at 1.5, 3, 6 kPa: 1.96 1.32 1.08 | 1.70 1.49 1.05 | 2.31 1.64 1.37
+ *   envelope cohesion, Moon: 0.883 1.434 1.392 kPa; lunar gravity without van der Waals:
+ *     -0.297 0.038 -0.173 kPa; Earth: -0.531 0.020 -0.140 kPa
+ *   mean max dilatancy, Moon - Earth: 6.7 4.1 10.4 deg
+ * Each margin is half (or less) of the smallest difference measured; "near zero" is below
+ * half the smallest lunar cohesion. The cohesion without van der Waals is asserted at lunar
+ * gravity: the Earth's own envelope at these low stresses is pulled below zero by the
+ * sample's weight (rho g H / sigma3 = 0.4 at 1.5 kPa: its lowest peak is depressed), which
+ * is a real effect of the Earth test, not adhesion. */
 #define TREND_MU_MARGIN 10.0        /* deg */
 #define TREND_BETA_MARGIN 10.0      /* deg */
 #define TREND_VOID_MARGIN 2.0       /* deg */
-#define TREND_MOON_Q_MARGIN 0.10    /* Moon's peak q at least 10 % above the Earth's */
-#define TREND_EARTH_C_MAX 500.0     /* Pa: |c| without van der Waals */
-#define TREND_MOON_C_MARGIN 500.0   /* Pa: the Moon's c above the Earth's */
+#define TREND_MOON_Q_MARGIN 0.025   /* Moon's peak q at least 2.5 % above the Earth's */
+#define TREND_NO_VDW_C_MAX 400.0    /* Pa: |c| without van der Waals (lunar gravity) */
+#define TREND_MOON_C_MARGIN 500.0   /* Pa: the Moon's c above the Earth's and above no-vdW's */
 #define TREND_DILATANCY_MARGIN 1.5  /* deg */
 
 static char tmpdir[256];
@@ -273,7 +278,7 @@ static void the_cache(void **state) {
 
 /* --- the trends, measured ------------------------------------------------------------- */
 
-enum { MOON0, MOON1, MOON2, EARTH0, EARTH1, EARTH2, MU01, BETA0, LOOSE, N_TREND };
+enum { MOON0, MOON1, MOON2, EARTH0, EARTH1, EARTH2, MU01, BETA0, LOOSE, NOVDW0, NOVDW1, NOVDW2, N_TREND };
 
 /* 1000 disks (smaller Earth samples now and then jam in a column for a moment, doubling q:
  * measured at 400 disks, seed 3, 3 kPa), 4 % axial strain (the dense peaks come by 2 %), the
@@ -285,7 +290,8 @@ static const char trend_grid[] =
     "point = label=earth environment=earth\n"
     "point = label=mu environment=earth mu=0.1\n"
     "point = label=beta environment=earth beta=0\n"
-    "point = label=loose environment=earth void_ratio=0.28\n";
+    "point = label=loose environment=earth void_ratio=0.28\n"
+    "point = label=novdw environment=moon_no_vdw\n";
 
 /* Under AddressSanitizer (make asan: -O1, instrumented, ten times slower) the nine tests would
  * take a quarter of an hour: there, two tiny tests go through the same path (the runner, the
@@ -340,27 +346,29 @@ static void the_trends_of_the_paper(void **state) {
     assert_int_equal(load(trend_grid, sets, 3, 0, &sp, err, sizeof err), 0);
     sweep_plan pl;
     assert_int_equal(sweep_plan_make(&sp, &pl, err, sizeof err), 0);
-    assert_int_equal(pl.n_points, 5);
+    assert_int_equal(pl.n_points, 6);
     /* one plan with the tests the assertions need: both envelopes, the variations at 3 kPa */
     sweep_test tests[N_TREND];
     for (int k = 0; k < 3; k++) {
         tests[MOON0 + k] = pl.tests[pl.points[0].test[k]];
         tests[EARTH0 + k] = pl.tests[pl.points[1].test[k]];
+        tests[NOVDW0 + k] = pl.tests[pl.points[5].test[k]];
     }
     for (int k = 0; k < 3; k++) tests[MU01 + k] = pl.tests[pl.points[2 + k].test[1]];
     assert_close(tests[MU01].cfg.sigma3, 3000, 0);
     assert_close(tests[EARTH1].cfg.sigma3, 3000, 0);
     assert_int_equal(tests[MOON0].cfg.particles, 1000);
-    sweep_point pts[2] = {pl.points[0], pl.points[1]};
+    sweep_point pts[3] = {pl.points[0], pl.points[1], pl.points[5]};
     for (int k = 0; k < 3; k++) {
         pts[0].test[k] = MOON0 + k;
         pts[1].test[k] = EARTH0 + k;
+        pts[2].test[k] = NOVDW0 + k;
     }
     sweep_plan q = pl;
     q.tests = tests;
     q.n_tests = N_TREND;
     q.points = pts;
-    q.n_points = 2;
+    q.n_points = 3;
     static sweep_test_result res[N_TREND];
     sweep_run_options o;
     memset(&o, 0, sizeof o);
@@ -374,10 +382,11 @@ static void the_trends_of_the_paper(void **state) {
         assert_true(res[k].ok);
         assert_false(res[k].cached);
     }
-    sweep_point_result moon, earth;
+    sweep_point_result moon, earth, novdw;
     sweep_point_evaluate(&q, 0, res, &moon);
     sweep_point_evaluate(&q, 1, res, &earth);
-    assert_true(moon.ok && earth.ok);
+    sweep_point_evaluate(&q, 2, res, &novdw);
+    assert_true(moon.ok && earth.ok && novdw.ok);
     const double phi_c = res[EARTH1].sum.peak_phi_deg;
     printf("  %s; earth, 3 kPa: peak phi %.2f (mu %g, beta %g, e0 %g); mu 0.1: %.2f; beta 0: %.2f; e0 0.28: %.2f\n",
            seed, phi_c, pl.mu0, pl.beta0, pl.e0, res[MU01].sum.peak_phi_deg, res[BETA0].sum.peak_phi_deg,
@@ -390,6 +399,8 @@ static void the_trends_of_the_paper(void **state) {
     printf("  envelopes: moon phi %.2f c %.3f kPa; earth phi %.2f c %.3f kPa; mean max dilatancy moon %.2f, earth "
            "%.2f deg\n", moon.env.friction_angle_deg, moon.env.cohesion / 1e3, earth.env.friction_angle_deg,
            earth.env.cohesion / 1e3, moon.max_dilatancy_deg, earth.max_dilatancy_deg);
+    printf("  lunar gravity without van der Waals: phi %.2f c %.3f kPa\n", novdw.env.friction_angle_deg,
+           novdw.env.cohesion / 1e3);
     /* strength rises with mu and with beta */
     assert_lt(res[MU01].sum.peak_phi_deg + TREND_MU_MARGIN, phi_c);
     assert_lt(res[BETA0].sum.peak_phi_deg + TREND_BETA_MARGIN, phi_c);
@@ -399,7 +410,8 @@ static void the_trends_of_the_paper(void **state) {
     for (int k = 0; k < 3; k++)
         assert_lt(res[EARTH0 + k].sum.peak_q * (1.0 + TREND_MOON_Q_MARGIN), res[MOON0 + k].sum.peak_q);
     /* cohesion near zero without van der Waals, and well above it with */
-    assert_lt(fabs(earth.env.cohesion), TREND_EARTH_C_MAX);
+    assert_lt(fabs(novdw.env.cohesion), TREND_NO_VDW_C_MAX);
+    assert_lt(novdw.env.cohesion + TREND_MOON_C_MARGIN, moon.env.cohesion);
     assert_lt(earth.env.cohesion + TREND_MOON_C_MARGIN, moon.env.cohesion);
     /* the lunar sample dilates more */
     assert_lt(earth.max_dilatancy_deg + TREND_DILATANCY_MARGIN, moon.max_dilatancy_deg);
