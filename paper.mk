@@ -5,8 +5,9 @@
 #                     continues where it stopped): frames/paper_study/strength.csv, tests.csv
 #                     and the charts (docs/paper_study.md)
 #   make paper-quick  the --quick grid (under 5 minutes) into frames/paper_study_quick/
-#   make paper-table1 the parameter sets of Table 1's four depth rows
-#                     (scenes/paper_table1.scene) into frames/paper_table1/
+#   make paper-table1 the parameter sets of Table 1's depth rows other than 0-30 cm (that
+#                     row is the calibration, scenes/moon.scene), scenes/paper_table1.scene,
+#                     into frames/paper_table1/
 
 .PHONY: paper paper-quick paper-table1
 
