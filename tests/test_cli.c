@@ -40,20 +40,6 @@ static void write_file(const char *path, const char *text) {
     fclose(f);
 }
 
-static char *read_file(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t got = fread(b, 1, (size_t)n, f);
-    b[got] = 0;
-    fclose(f);
-    if (len) *len = got;
-    return b;
-}
-
 static void expect_in(const char *needle) {
     if (!strstr(out, needle)) {
         print_error("output lacks '%s':\n%s\n", needle, out);
@@ -113,7 +99,7 @@ static void bad_scene_keeps_earlier_output(void **st) {
     assert_int_equal(run("./regolith run %s -o %s", scn, dir), 1);
     expect_in("bad.scene:4:");
     expect_in("kn = 'abc' is not a number");
-    char *kept = read_file(path, NULL);
+    char *kept = test_read_file(path, NULL);
     assert_string_equal(kept, "earlier results\n");
     free(kept);
     no_temporaries(dir);
@@ -145,9 +131,9 @@ static void outputs_and_determinism(void **st) {
     assert_int_equal(run("./regolith run scenes/small.scene -o %s --quiet %s", b, quick), 0);
     size_t la, lb;
     snprintf(p, sizeof p, "%s/history.csv", a);
-    char *ha = read_file(p, &la);
+    char *ha = test_read_file(p, &la);
     snprintf(p, sizeof p, "%s/history.csv", b);
-    char *hb = read_file(p, &lb);
+    char *hb = test_read_file(p, &lb);
     assert_non_null(ha);
     assert_non_null(hb);
     assert_int_equal(la, lb);
@@ -169,7 +155,7 @@ static void outputs_and_determinism(void **st) {
     free(ha);
     free(hb);
     snprintf(p, sizeof p, "%s/summary.json", a);
-    char *js = read_file(p, NULL);
+    char *js = test_read_file(p, NULL);
     cJSON *j = cJSON_Parse(js);
     free(js);
     assert_non_null(j);
@@ -198,7 +184,7 @@ static void unsafe_time_step(void **st) {
     assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=3 --unsafe --quiet", dir, quick), 1);
     expect_in("numerical blow-up at step ");
     expect_in("particle");
-    char *kept = read_file(path, NULL);
+    char *kept = test_read_file(path, NULL);
     assert_string_equal(kept, "earlier\n");
     free(kept);
     no_temporaries(dir);
@@ -215,7 +201,7 @@ static void interrupted_run(void **st) {
     int rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -INT $pid; wait $pid", dir);
     assert_true(rc != 0);
     expect_in("interrupted");
-    char *kept = read_file(path, NULL);
+    char *kept = test_read_file(path, NULL);
     assert_string_equal(kept, "earlier\n");
     free(kept);
     no_temporaries(dir);
@@ -234,12 +220,12 @@ static void free_scene_outputs(void **st) {
     snprintf(dir, sizeof dir, "%s/two", tmp);
     assert_int_equal(run("./regolith run %s -o %s --quiet", scn, dir), 0);
     snprintf(p, sizeof p, "%s/trajectory.csv", dir);
-    char *t = read_file(p, NULL);
+    char *t = test_read_file(p, NULL);
     assert_non_null(t);
     assert_int_equal(strncmp(t, "step,time,id,x,y,vx,vy,omega,theta\n", 35), 0);
     free(t);
     snprintf(p, sizeof p, "%s/final_particles.csv", dir);
-    char *f = read_file(p, NULL);
+    char *f = test_read_file(p, NULL);
     assert_non_null(f);
     /* after the elastic collision the disks have swapped velocities: id 0 moves at -0.1 */
     char *line = strchr(f, '\n') + 1;
@@ -282,7 +268,7 @@ static void frames_written(void **st) {
     for (int k = 0; k < 5; k++) {
         snprintf(p, sizeof p, "%s/frame_%05d.png", dir, k);
         size_t n;
-        char *png = read_file(p, &n);
+        char *png = test_read_file(p, &n);
         if (!png) print_error("missing %s\n", p);
         assert_non_null(png);
         assert_true(n > 100);

@@ -49,20 +49,6 @@ static void expect_in(const char *needle) {
     }
 }
 
-static char *read_file(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t got = fread(b, 1, (size_t)n, f);
-    b[got] = 0;
-    fclose(f);
-    if (len) *len = got;
-    return b;
-}
-
 static void write_file(const char *path, const char *text) {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
@@ -89,7 +75,7 @@ static int teardown(void **state) {
 /* A complete PNG: the signature and, at the end, the IEND chunk. */
 static int complete_png(const char *path) {
     size_t n;
-    char *b = read_file(path, &n);
+    char *b = test_read_file(path, &n);
     if (!b) return 0;
     int ok = n > 20 && !memcmp(b, "\x89PNG\r\n\x1a\n", 8) && !memcmp(b + n - 8, "IEND", 4);
     free(b);
@@ -369,7 +355,7 @@ static void inertial_number_above_1e_2(void **st) {
             assert_null(strstr(out, "warning"));
         }
         snprintf(p, sizeof p, "%s/summary.json", dir);
-        char *js = read_file(p, NULL);
+        char *js = test_read_file(p, NULL);
         assert_non_null(js);
         cJSON *j = cJSON_Parse(js);
         free(js);

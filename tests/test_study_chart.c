@@ -31,20 +31,6 @@ static int run(const char *fmt, ...) {
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-static char *read_file(const char *path, size_t *len) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t got = fread(b, 1, (size_t)n, f);
-    b[got] = 0;
-    fclose(f);
-    if (len) *len = got;
-    return b;
-}
-
 /* --- a small CSV reader (quoted cells may hold commas) ------------------------------------ */
 
 #define MAXC 32
@@ -90,7 +76,7 @@ static int split(char **p, char **cells) {
 
 static int csv_load(csv *c, const char *path) {
     memset(c, 0, sizeof *c);
-    c->buf = read_file(path, NULL);
+    c->buf = test_read_file(path, NULL);
     if (!c->buf) return -1;
     char *p = c->buf;
     c->nhead = split(&p, c->head);
@@ -119,7 +105,7 @@ static double num(const csv *c, int r, const char *name) {
 
 static int png_size(const char *path, int *w, int *h) {
     size_t n;
-    unsigned char *b = (unsigned char *)read_file(path, &n);
+    unsigned char *b = (unsigned char *)test_read_file(path, &n);
     if (!b) return -1;
     int ok = n > 33 && !memcmp(b, "\x89PNG\r\n\x1a\n", 8) && !memcmp(b + 12, "IHDR", 4) &&
              !memcmp(b + n - 8, "IEND", 4);

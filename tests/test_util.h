@@ -9,6 +9,27 @@
 #include <cmocka.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+
+/* The whole file at path, NUL-terminated (its length in *len when len is not NULL), or NULL
+ * when it cannot be opened. The caller frees it. */
+static inline char *test_read_file(const char *path, size_t *len) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    if (!b) {
+        fclose(f);
+        return NULL;
+    }
+    size_t got = fread(b, 1, (size_t)n, f);
+    b[got] = 0;
+    fclose(f);
+    if (len) *len = got;
+    return b;
+}
 
 /* |actual - expected| <= tol, printing all three when it fails. */
 #define assert_close(actual, expected, tol)                                                   \
