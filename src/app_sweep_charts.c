@@ -325,7 +325,7 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
     }
     if (s == 0) return 0;
     c.n_series = s;
-    c.note = "markers: each test's peak (one per confining stress); lines: the least-squares fit t = s sin φ + c cos φ";
+    c.note = "markers: each test's peak (one per confining stress); lines: the fit t = s sin φ + c cos φ, least squares weighted by 1/s²";
     chart_figure fig = {NULL, 1, 1, &c};
     return draw(d, &fig, 860, 620, "envelopes.png", err, n);
 }
