@@ -6,8 +6,9 @@
 #                     and the charts (docs/paper_study.md)
 #   make paper-quick  the --quick grid (under 5 minutes) into frames/paper_study_quick/
 #   make paper-table1 the parameter sets of Table 1's depth rows other than 0-30 cm (that
-#                     row is the calibration, scenes/moon.scene), scenes/paper_table1.scene,
-#                     into frames/paper_table1/
+#                     row is the calibration, scenes/moon.scene): scenes/paper_table1.scene
+#                     into frames/paper_table1/, and the deepest row, packed without
+#                     adhesion, scenes/paper_table1_deep.scene into frames/paper_table1_deep/
 
 .PHONY: paper paper-quick paper-table1
 
@@ -34,3 +35,4 @@ paper-quick: deps
 paper-table1: deps
 	@$(MAKE) --no-print-directory regolith
 	./regolith sweep scenes/paper_table1.scene
+	./regolith sweep scenes/paper_table1_deep.scene

@@ -57,6 +57,7 @@ void bx_config_defaults(bx_config *c) {
     c->output_every = 1000;
     c->threads = 1;
     c->track_rotation = 1;
+    c->prepare_vdw = 1;
 }
 
 const char *bx_phase_name(bx_phase p) {
@@ -445,6 +446,7 @@ static int grow(run_ctx *x, double s0) {
     dem_world *w = x->w;
     const int n = w->n;
     w->env.gx = w->env.gy = 0.0;
+    if (!c->prepare_vdw) w->env.vdw = 0;
     w->mat.local_damping = fmax(c->mat.local_damping, 0.7);
     w->mat.zeta_n = fmax(c->mat.zeta_n, 0.5);
     w->mat.mu = 0.0;
@@ -489,6 +491,7 @@ static int compact(run_ctx *x, double tau, double *e_loosest) {
     const long check_every = 100;
     w->mat = c->mat;
     w->env.gx = w->env.gy = 0.0;
+    if (!c->prepare_vdw) w->env.vdw = 0;
     w->mat.local_damping = x->prep_damping;
     dem_world_prepare(w);
     double mu_c = c->mat.mu;

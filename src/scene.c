@@ -73,6 +73,7 @@ static const keydef keys[] = {
     {S_SAMPLE, "radius_max", K_DOUBLE, SO(radius_max), GT, 0, 10, "m"},
     {S_SAMPLE, "void_ratio", K_DOUBLE, SO(void_ratio), GT, 0, 5, ""},
     {S_SAMPLE, "aspect", K_DOUBLE, SO(aspect), GT, 0.1, 10, ""},
+    {S_SAMPLE, "prepare_vdw", K_ONOFF, SO(prepare_vdw), GE, 0, 0, ""},
     {S_BIAXIAL, "confining", K_LIST, SO(confining), GT, 0, 1e9, "Pa"},
     {S_BIAXIAL, "strain_rate", K_DOUBLE, SO(strain_rate), GT, 0, 1e6, "1/s"},
     {S_BIAXIAL, "max_axial_strain", K_DOUBLE, SO(max_axial_strain), GT, 0, 0.6, ""},
@@ -128,6 +129,7 @@ void scene_defaults(scene *s) {
     s->radius_max = 0.4e-3;
     s->void_ratio = 0.23;
     s->aspect = 2.0;
+    s->prepare_vdw = 1;
     s->confining[0] = 10e3;
     s->n_confining = 1;
     s->strain_rate = 1.0;

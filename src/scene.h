@@ -64,6 +64,7 @@ typedef struct {
     /* [sample] (biaxial) */
     int particles;
     double radius_min, radius_max, void_ratio, aspect;
+    int prepare_vdw;          /* van der Waals during growth and compaction (on) */
     /* [biaxial] */
     double confining[SCENE_MAX_CONFINING];
     int n_confining;

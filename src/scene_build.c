@@ -37,6 +37,7 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c) {
     c->radius_max = s->radius_max;
     c->void_ratio = s->void_ratio;
     c->aspect = s->aspect;
+    c->prepare_vdw = s->prepare_vdw;
     c->seed = s->seed;
     c->sigma3 = s->confining[test];
     c->strain_rate = s->strain_rate;

@@ -63,6 +63,7 @@ size_t sweep_cache_key(const bx_config *c, char *text, size_t n) {
     put(&s, "void_ratio", c->void_ratio);
     put(&s, "void_ratio_tolerance", c->void_ratio_tolerance);
     put(&s, "aspect", c->aspect);
+    if (!c->prepare_vdw) put(&s, "prepare_vdw", 0); /* written only when off */
     put(&s, "seed", (double)c->seed);
     put(&s, "sigma3", c->sigma3);
     put(&s, "strain_rate", c->strain_rate);

@@ -105,6 +105,36 @@ static void mohr_coulomb_fit(void **state) {
 }
 
 /* A time step above the critical estimate is refused unless asked for. */
+/* [sample] prepare_vdw: strong adhesion (D = 7.5 nm, Fv0 2.4 times the calibrated) holds the
+ * grains apart while they are packed, so at 2.5 kPa they do not reach e0 = 0.23 even without
+ * friction and the preparation says so; packed without adhesion (prepare_vdw = 0) and then
+ * consolidated with it, the same sample reaches 0.23 within the tolerance. Measured at these
+ * 400 disks: the frictionless rest with adhesion is e = 0.2345. */
+static void packed_without_adhesion(void **state) {
+    (void)state;
+    bx_config c;
+    bx_config_defaults(&c);
+    c.particles = 400;
+    c.void_ratio = 0.23;
+    c.sigma3 = 2500;
+    c.env.gy = -1.62;
+    c.env.vdw = 1;
+    c.env.hamaker = 4.3e-20;
+    c.env.micro_separation = 7.5e-9;
+    c.prep_only = 1;
+    bx_result r;
+    assert_int_not_equal(bx_run(&c, &r, NULL, NULL, 0), 0);
+    if (!strstr(r.err, "denser than these disks pack")) print_error("got '%s'\n", r.err);
+    assert_non_null(strstr(r.err, "denser than these disks pack"));
+    bx_result_free(&r);
+    c.prepare_vdw = 0;
+    int rc = bx_run(&c, &r, NULL, NULL, 0);
+    if (rc) print_error("%s\n", r.err);
+    assert_int_equal(rc, 0);
+    assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
+    bx_result_free(&r);
+}
+
 static void unsafe_time_step_refused(void **state) {
     (void)state;
     bx_config c = small();
@@ -127,6 +157,7 @@ int main(void) {
         cmocka_unit_test(shape_of_a_small_test),
         cmocka_unit_test(same_run_same_bytes),
         cmocka_unit_test(mohr_coulomb_fit),
+        cmocka_unit_test(packed_without_adhesion),
         cmocka_unit_test(unsafe_time_step_refused),
     };
     return cmocka_run_group_tests_name("biaxial test", tests, NULL, done);
