@@ -24,14 +24,17 @@
 typedef struct {
     /* Sample. */
     int particles;
+    int prepare_vdw;                /* 1: van der Waals acts while the sample is grown and
+                                     * compacted (default); 0: it is packed without adhesion
+                                     * and adhesion switched on for the consolidation, as a
+                                     * layer densified by something other than its own weight.
+                                     * (Here, in the padding before a double, it leaves
+                                     * sizeof(bx_config) and so the sweep cache keys as they
+                                     * were.) */
     double radius_min, radius_max;  /* uniform distribution of radii */
     double void_ratio;              /* target e0 after consolidation */
     double void_ratio_tolerance;    /* required |e - e0| (0.005) */
     double aspect;                  /* height / width */
-    int prepare_vdw;                /* 1: van der Waals acts while the sample is grown and
-                                     * compacted (default); 0: it is packed without adhesion
-                                     * and adhesion switched on for the consolidation, as a
-                                     * layer densified by something other than its own weight */
     unsigned long seed;
     /* Loading. */
     double sigma3;                  /* Pa */
