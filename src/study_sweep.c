@@ -11,6 +11,7 @@
 
 #include "bx_strength.h"
 #include "io_atomic.h"
+#include "io_csv.h"
 #include "scene.h"
 #include "scene_build.h"
 #include "study_bx.h"
@@ -917,37 +918,6 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
 
 /* --- reading the CSVs back (regolith chart --from-csv: redraw without running) --------- */
 
-/* Split one CSV line in place into at most max cells (quoted cells may hold commas). */
-static int split_line(char **p, char **cells, int max) {
-    int k = 0;
-    char *s = *p;
-    for (;;) {
-        char *start = s, *w = s;
-        if (*s == '"') {
-            s++;
-            start = w = s;
-            while (*s && !(*s == '"' && s[1] != '"')) {
-                if (*s == '"') s++;
-                *w++ = *s++;
-            }
-            if (*s == '"') s++;
-        } else {
-            while (*s && *s != ',' && *s != '\n') w = ++s;
-        }
-        const char end = *s;
-        *w = 0;
-        if (k < max) cells[k++] = start;
-        if (end == ',') {
-            s++;
-            continue;
-        }
-        if (end == '\n') s++;
-        break;
-    }
-    *p = s;
-    return k;
-}
-
 static char *slurp(const char *path) {
     FILE *f = fopen(path, "rb");
     if (!f) return NULL;
@@ -970,13 +940,13 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
     char *b = slurp(path);
     if (!b) return snprintf(err, errlen, "cannot read %s (run regolith chart first)", path), -1;
     char *p = b;
-    if (split_line(&p, cells, 32) != 25) {
+    if (io_csv_split(&p, cells, 32) != 25) {
         free(b);
         return snprintf(err, errlen, "%s: not a speed_accuracy.csv of this version", path), -1;
     }
     int n_timestep = 0;
     while (*p) {
-        if (split_line(&p, cells, 32) != 25) continue;
+        if (io_csv_split(&p, cells, 32) != 25) continue;
         study_row *r = new_row(rep);
         if (!r) break;
         snprintf(r->sweep, sizeof r->sweep, "%s", cells[0]);
@@ -1006,11 +976,11 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
     b = slurp(path);
     if (!b) return snprintf(err, errlen, "cannot read %s", path), -1;
     p = b;
-    split_line(&p, cells, 32);
+    io_csv_split(&p, cells, 32);
     for (int m = 0; m < 4; m++) rep->spring_limit[m][0] = rep->spring_limit[m][1] = rep->pack_limit[m][0] =
                                      rep->pack_limit[m][1] = NAN;
     while (*p) {
-        if (split_line(&p, cells, 32) != 8) continue;
+        if (io_csv_split(&p, cells, 32) != 8) continue;
         study_stab_row *r = new_stab(rep);
         if (!r) break;
         snprintf(r->system, sizeof r->system, "%s", cells[0]);
@@ -1044,10 +1014,10 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
     b = slurp(path);
     if (b) {
         p = b;
-        split_line(&p, cells, 32);
+        io_csv_split(&p, cells, 32);
         int c = 0;
         while (*p && c < STUDY_N_COMP) {
-            const int nc = split_line(&p, cells, 32);
+            const int nc = io_csv_split(&p, cells, 32);
             if (nc != 7 && nc != 8) continue;
             const int o8 = nc == 8; /* seconds_min (7: an earlier version's file) */
             study_cost *k = &rep->costs[c];

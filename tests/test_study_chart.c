@@ -6,6 +6,8 @@
  * on two cores. Run from the top folder, after make. */
 #include "test_util.h"
 
+#include "io_csv.h"
+
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,35 +46,7 @@ typedef struct {
     char *buf;
 } csv;
 
-static int split(char **p, char **cells) {
-    int k = 0;
-    char *s = *p;
-    for (;;) {
-        char *start = s, *w = s;
-        if (*s == '"') {
-            s++;
-            start = w = s;
-            while (*s && !(*s == '"' && s[1] != '"')) {
-                if (*s == '"') s++;
-                *w++ = *s++;
-            }
-            if (*s == '"') s++;
-        } else {
-            while (*s && *s != ',' && *s != '\n') w = ++s;
-        }
-        const char end = *s;
-        *w = 0;
-        if (k < MAXC) cells[k++] = start;
-        if (end == ',') {
-            s++;
-            continue;
-        }
-        if (end == '\n') s++;
-        break;
-    }
-    *p = s;
-    return k;
-}
+static int split(char **p, char **cells) { return io_csv_split(p, cells, MAXC); }
 
 static int csv_load(csv *c, const char *path) {
     memset(c, 0, sizeof *c);
