@@ -536,9 +536,14 @@ static int compact(run_ctx *x, double tau, double *e_loosest) {
         mu_c = c->mat.mu * exp(-(double)since / tau);
         if (mu_c < 1e-4 * c->mat.mu + 1e-6) {
             if (since > 3 * (long)tau + 20 * (long)tau) {
+                /* Frictionless rest is as dense as this preparation goes: accept it when it
+                 * is within the tolerance of e0 (the consolidation below then checks the
+                 * test's own state against the same tolerance). */
+                if (e <= e0 + c->void_ratio_tolerance) break;
                 snprintf(x->res->err, sizeof x->res->err,
                          "void_ratio = %.4f is denser than these disks pack at sigma3 = %g Pa: "
-                         "even without friction they come to rest at e = %.4f", e0, c->sigma3, e);
+                         "even without friction they come to rest at e = %.4f (tolerance "
+                         "%.4f)", e0, c->sigma3, e, c->void_ratio_tolerance);
                 return -1;
             }
             mu_c = 0.0;

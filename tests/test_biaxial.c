@@ -104,14 +104,9 @@ static void mohr_coulomb_fit(void **state) {
     assert_int_equal(bx_mohr_coulomb(s, t, 1, &e), -1);
 }
 
-/* A time step above the critical estimate is refused unless asked for. */
-/* [sample] prepare_vdw: strong adhesion (D = 7.5 nm, Fv0 2.4 times the calibrated) holds the
- * grains apart while they are packed, so at 2.5 kPa they do not reach e0 = 0.23 even without
- * friction and the preparation says so; packed without adhesion (prepare_vdw = 0) and then
- * consolidated with it, the same sample reaches 0.23 within the tolerance. Measured at these
- * 400 disks: the frictionless rest with adhesion is e = 0.2345. */
-static void packed_without_adhesion(void **state) {
-    (void)state;
+/* Strong adhesion (D = 7.5 nm, Fv0 2.4 times the calibrated) on 400 disks at 2.5 kPa: packed
+ * with it, the frictionless rest is e = 0.2345 (measured), just above e0 = 0.23. */
+static bx_config sticky_sample(void) {
     bx_config c;
     bx_config_defaults(&c);
     c.particles = 400;
@@ -122,6 +117,31 @@ static void packed_without_adhesion(void **state) {
     c.env.hamaker = 4.3e-20;
     c.env.micro_separation = 7.5e-9;
     c.prep_only = 1;
+    return c;
+}
+
+/* The frictionless rest is accepted when it is within the tolerance of e0 (0.2345 against
+ * 0.23 +- 0.005): the preparation does not demand the compaction's inner target
+ * e0 + 0.3 tol when no friction is left to lower. */
+static void frictionless_rest_within_tolerance(void **state) {
+    (void)state;
+    bx_config c = sticky_sample();
+    bx_result r;
+    int rc = bx_run(&c, &r, NULL, NULL, 0);
+    if (rc) print_error("%s\n", r.err);
+    assert_int_equal(rc, 0);
+    assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
+    assert_true(r.void_ratio_initial > c.void_ratio + 0.3 * c.void_ratio_tolerance);
+    bx_result_free(&r);
+}
+
+/* [sample] prepare_vdw: with a tolerance of 0.003 the same rest (0.2345) is too loose and the
+ * preparation says so; packed without adhesion (prepare_vdw = 0) and then consolidated with
+ * it, the same sample reaches 0.23 within that tolerance. */
+static void packed_without_adhesion(void **state) {
+    (void)state;
+    bx_config c = sticky_sample();
+    c.void_ratio_tolerance = 0.003;
     bx_result r;
     assert_int_not_equal(bx_run(&c, &r, NULL, NULL, 0), 0);
     if (!strstr(r.err, "denser than these disks pack")) print_error("got '%s'\n", r.err);
@@ -135,6 +155,7 @@ static void packed_without_adhesion(void **state) {
     bx_result_free(&r);
 }
 
+/* A time step above the critical estimate is refused unless asked for. */
 static void unsafe_time_step_refused(void **state) {
     (void)state;
     bx_config c = small();
@@ -157,6 +178,7 @@ int main(void) {
         cmocka_unit_test(shape_of_a_small_test),
         cmocka_unit_test(same_run_same_bytes),
         cmocka_unit_test(mohr_coulomb_fit),
+        cmocka_unit_test(frictionless_rest_within_tolerance),
         cmocka_unit_test(packed_without_adhesion),
         cmocka_unit_test(unsafe_time_step_refused),
     };
