@@ -467,6 +467,7 @@ static int grow(run_ctx *x, double s0) {
             bi->inv_m = 1.0 / (c->mat.density * M_PI * bi->r * bi->r);
             bi->inv_i = 2.0 * bi->inv_m / (bi->r * bi->r);
         }
+        dem_world_radii_changed(w);
         w->r_max = c->radius_max; /* cells sized for the final disks */
         if (w->rebuilds != last_rebuilds) {
             grown = 0.0;

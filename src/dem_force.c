@@ -27,11 +27,15 @@
  * order of additions is pairs, then walls, whatever the thread count.
  *
  * The plan (dem_force_plan, after each rebuild or a change of thread count) also computes each
- * entry's constants (dem_contact_pair: contact width, dashpot coefficients, rolling stiffness,
- * van der Waals Fv0) from the two radii and masses: the same expressions the law evaluates,
- * once per rebuild instead of once per step, which removes four square roots and five
- * divisions from each contact. An entry whose radii changed since (a biaxial sample grows its
- * grains between rebuilds) is recomputed on the spot.
+ * entry's constants (dem_contact_pair: contact width, dashpot coefficients) from the two radii
+ * and masses: the same expressions the law evaluates, once per rebuild instead of once per
+ * step, which removes four square roots and five divisions from each contact. They are kept
+ * one array per quantity, and only those the parameters make non-zero (the calibrated lunar
+ * material, without dashpots, keeps 8 bytes per entry, the benchmark's law 32); the rolling
+ * stiffness kn B^2 / 12 and Fv0 = A B / (6 pi D^3) are formed from B in the loop by the same
+ * expressions. At 400,000 disks the step streams its arrays from memory, so bytes per entry
+ * are time (docs/performance.md). Radii changed between rebuilds (a biaxial sample grows its
+ * grains) are announced with dem_world_radii_changed, and the next step recomputes them all.
  */
 #include "dem_force.h"
 
@@ -40,6 +44,7 @@
 #include <string.h>
 
 #include "dem_integrate.h"
+#include "dem_mem.h"
 
 static int grow(void *pp, int *cap, int n, size_t size) {
     void **a = pp;
@@ -53,27 +58,78 @@ static int grow(void *pp, int *cap, int n, size_t size) {
     return 0;
 }
 
-static inline __attribute__((always_inline)) void pair_consts(const dem_world *w, const dem_body *bi,
-                                                              const dem_body *bj, dem_pair_k *k) {
-    k->rs = bi->r + bj->r;
-    const double rc = law_common_radius(bi->r, bj->r);
-    const double m_eff = 1.0 / (bi->inv_m + bj->inv_m);
-    const double i_eff = 1.0 / (bi->inv_i + bj->inv_i);
-    k->k = dem_contact_pair_of(&w->pp, rc, m_eff, i_eff);
+/* Which per-entry constants the parameters make non-zero (dem_contact_pair_of): B for rolling
+ * resistance or van der Waals, each dashpot coefficient when its damping ratio is set. */
+static void pair_needs(const dem_contact_params *p, int *nB, int *ncn, int *nct, int *ncr) {
+    *nB = p->rolling || p->vdw;
+    *ncn = p->damping && p->zeta_n > 0.0;
+    *nct = p->damping && p->zeta_t > 0.0;
+    *ncr = p->rolling && p->damping && p->zeta_roll > 0.0;
 }
 
-static __attribute__((noinline, cold)) void pair_consts_refresh(const dem_world *w, int i, int j,
-                                                                dem_pair_k *k) {
-    pair_consts(w, &w->b[i], &w->b[j], k);
+/* One constants array, cap entries long when needed, freed when not. */
+static int pk_array(double **a, int need, int cap) {
+    if (!need) {
+        free(*a);
+        *a = NULL;
+        return 0;
+    }
+    double *na = realloc(*a, (size_t)cap * sizeof *na);
+    if (!na) return -1;
+    dem_mem_hint_huge(na, (size_t)cap * sizeof *na);
+    *a = na;
+    return 0;
+}
+
+/* Every entry's constants from the current radii and masses: dem_contact_pair_of, the laws'
+ * own expressions (the rolling stiffness and Fv0 are formed from B in the loop, by the same
+ * expressions), stored for the quantities that are not zero. */
+static int pair_consts_all(dem_world *w) {
+    const int n = w->n, ne = w->nb_n;
+    int nB, ncn, nct, ncr;
+    pair_needs(&w->pp, &nB, &ncn, &nct, &ncr);
+    int cap = w->pk_cap > 0 ? w->pk_cap : 256;
+    while (cap < ne + 1) cap *= 2;
+    if (pk_array(&w->pk_B, nB, cap) || pk_array(&w->pk_cn, ncn, cap) || pk_array(&w->pk_ct, nct, cap) ||
+        pk_array(&w->pk_cr, ncr, cap))
+        return -1;
+    w->pk_cap = cap;
+    for (int i = 0; i < n; i++) {
+        const dem_body *bi = &w->b[i];
+        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
+            const dem_body *bj = &w->b[w->nb[p].j];
+            const double rc = law_common_radius(bi->r, bj->r);
+            const double m_eff = 1.0 / (bi->inv_m + bj->inv_m);
+            const double i_eff = 1.0 / (bi->inv_i + bj->inv_i);
+            const dem_contact_pair k = dem_contact_pair_of(&w->pp, rc, m_eff, i_eff);
+            if (nB) w->pk_B[p] = k.B;
+            if (ncn) w->pk_cn[p] = k.cn;
+            if (nct) w->pk_ct[p] = k.ct;
+            if (ncr) w->pk_cr[p] = k.cr;
+        }
+    }
+    w->pk_stale = 0;
+    return 0;
+}
+
+/* Entry p's constants as dem_contact_pair_of gives them (the loop's reference form). */
+static inline __attribute__((always_inline)) dem_contact_pair pair_k(const dem_world *w, const dem_contact_params *pp,
+                                                                     int p) {
+    dem_contact_pair k;
+    k.B = w->pk_B ? w->pk_B[p] : 0.0;
+    k.cn = w->pk_cn ? w->pk_cn[p] : 0.0;
+    k.ct = w->pk_ct ? w->pk_ct[p] : 0.0;
+    k.cr = w->pk_cr ? w->pk_cr[p] : 0.0;
+    k.kr = pp->rolling ? law_rolling_stiffness(pp->kn, k.B) : 0.0;
+    k.fv0 = pp->vdw ? pp->vdw_a_6pi_d3 * k.B : 0.0;
+    return k;
 }
 
 int dem_force_plan(dem_world *w, int T) {
     const int n = w->n, ne = w->nb_n;
     if (T < 1) T = 1;
     if (T > 64) T = 64;
-    if (grow(&w->pk, &w->pk_cap, ne + 1, sizeof *w->pk)) return -1;
-    for (int i = 0; i < n; i++)
-        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) pair_consts(w, &w->b[i], &w->b[w->nb[p].j], &w->pk[p]);
+    if (pair_consts_all(w)) return -1;
 
     /* Walls: their particles are integrated after the wall forces. */
     unsigned char *fl = w->pflag;
@@ -159,6 +215,8 @@ int dem_force_plan(dem_world *w, int T) {
     return 0;
 }
 
+int dem_force_refresh(dem_world *w) { return w->pk_stale ? pair_consts_all(w) : 0; }
+
 enum { MODE_FORCES, MODE_FUSED, MODE_SPLIT };
 
 static inline __attribute__((always_inline)) void
@@ -167,7 +225,6 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
-    dem_pair_k *restrict pk = w->pk;
     const int *restrict start = w->nb_start;
     const int *restrict dst = w->dst;
     const unsigned char *restrict fl = w->pflag;
@@ -221,8 +278,7 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 }
                 continue;
             }
-            dem_pair_k *k = &pk[p];
-            if (__builtin_expect(k->rs != rs, 0)) pair_consts_refresh(w, i, j, k);
+            const dem_contact_pair k = pair_k(w, &pp, p);
             const double d = sqrt(d2);
             const double inv_d = 1.0 / d;
             dem_contact_in c;
@@ -242,7 +298,7 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             c.rj = bj->r;
             c.dt = dt;
             dem_contact_hist h = {nb[p].ft, nb[p].mr};
-            const dem_contact_out o = dem_contact_eval_pair(&pp, &k->k, &c, &h);
+            const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
             nb[p].ft = h.ft;
             nb[p].mr = h.mr;
             nb[p].flags = (short)((c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2));
@@ -294,7 +350,7 @@ enum { BLK = 64 };
 
 typedef struct {
     double dx[BLK], dy[BLK], rs[BLK], dvx[BLK], dvy[BLK], wi[BLK], wj[BLK], ri[BLK], rj[BLK];
-    double B[BLK], cn[BLK], ct[BLK], kr[BLK], cr[BLK], fv0[BLK];
+    double B[BLK], cn[BLK], ct[BLK], cr[BLK];
     double ft[BLK], mr[BLK];
     double fx[BLK], fy[BLK], ti[BLK], tj[BLK], wv[BLK];
     int flags[BLK], inr[BLK], ie[BLK];
@@ -330,7 +386,11 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
         c.rj = s->rj[e];
         c.dt = dt;
         c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
-        const dem_contact_pair k = {s->B[e], s->cn[e], s->ct[e], s->kr[e], s->cr[e], s->fv0[e]};
+        /* kr and Fv0 as dem_contact_pair_of forms them from B */
+        const double B = s->B[e];
+        const double kr = pp.rolling ? law_rolling_stiffness(pp.kn, B) : 0.0;
+        const double fv0 = pp.vdw ? pp.vdw_a_6pi_d3 * B : 0.0;
+        const dem_contact_pair k = {B, s->cn[e], s->ct[e], kr, s->cr[e], fv0};
         dem_contact_hist h = {s->ft[e], s->mr[e]};
         const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
         s->fx[e] = o.fn * c.nx - o.ft * c.ny;
@@ -350,7 +410,8 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
-    dem_pair_k *restrict pk = w->pk;
+    const double *restrict pkB = w->pk_B, *restrict pkcn = w->pk_cn, *restrict pkct = w->pk_ct,
+                           *restrict pkcr = w->pk_cr;
     const int *restrict start = w->nb_start;
     const int *restrict dst = w->dst;
     const unsigned char *restrict fl = w->pflag;
@@ -419,8 +480,6 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 dy += shy[img];
             }
             const double rs = bi->r + bj->r;
-            dem_pair_k *k = &pk[p];
-            if (__builtin_expect(k->rs != rs, 0)) pair_consts_refresh(w, gi, j, k);
             s.ie[e] = gi;
             s.dx[e] = dx;
             s.dy[e] = dy;
@@ -431,12 +490,10 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             s.wj[e] = bj->w;
             s.ri[e] = bi->r;
             s.rj[e] = bj->r;
-            s.B[e] = k->k.B;
-            s.cn[e] = k->k.cn;
-            s.ct[e] = k->k.ct;
-            s.kr[e] = k->k.kr;
-            s.cr[e] = k->k.cr;
-            s.fv0[e] = k->k.fv0;
+            s.B[e] = pkB ? pkB[p] : 0.0;
+            s.cn[e] = pkcn ? pkcn[p] : 0.0;
+            s.ct[e] = pkct ? pkct[p] : 0.0;
+            s.cr[e] = pkcr ? pkcr[p] : 0.0;
             s.ft[e] = nb[p].ft;
             s.mr[e] = nb[p].mr;
         }
@@ -517,6 +574,7 @@ double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
     (void)store;
     double worst = -INFINITY;
     if (w->plan_threads == 0 && dem_force_plan(w, 1)) return worst;
+    if (w->pk_stale && pair_consts_all(w)) return worst;
     table[variant(w)][MODE_FORCES](w, 0, i0, i1, NULL, NULL, &worst);
     return worst;
 }

@@ -10,6 +10,10 @@
  * wait for the wall forces. Returns 0 or -1 (out of memory). */
 int dem_force_plan(dem_world *w, int T);
 
+/* After dem_world_radii_changed: every entry's constants again from the current radii and
+ * masses (the step calls it). Returns 0 or -1 (out of memory). */
+int dem_force_refresh(dem_world *w);
+
 /* Pair forces of rows [i0, i1), added to w->f (forces only, one thread; the tests' entry
  * point; store is ignored). Makes a one-thread plan if there is none. Returns the largest
  * overlap excess un - limit * min(ri, rj) seen (> 0 means a blow-up). */

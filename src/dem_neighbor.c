@@ -19,6 +19,8 @@
  */
 #include "dem_neighbor.h"
 
+#include "dem_mem.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,8 +28,13 @@
 static int push_nb(dem_world *w, dem_nb e) {
     if (w->nb_n >= w->nb_cap) {
         int c = w->nb_cap ? 2 * w->nb_cap : 1024;
-        dem_nb *nn = realloc(w->nb, (size_t)c * sizeof *nn);
+        /* A fresh block, hinted before the copy touches it (dem_mem.h); realloc would move
+         * the old pages as they are. */
+        dem_nb *nn = malloc((size_t)c * sizeof *nn);
         if (!nn) return -1;
+        dem_mem_hint_huge(nn, (size_t)c * sizeof *nn);
+        if (w->nb_n > 0) memcpy(nn, w->nb, (size_t)w->nb_n * sizeof *nn);
+        free(w->nb);
         w->nb = nn;
         w->nb_cap = c;
     }

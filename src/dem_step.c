@@ -159,7 +159,7 @@ dem_status dem_world_step(dem_world *w) {
     /* Inside an OpenMP team already (a biaxial scene runs one test per core): more threads
      * would only oversubscribe the cores. */
     if (T > 1 && omp_in_parallel()) T = 1;
-    if (w->plan_threads != T && dem_force_plan(w, T)) {
+    if ((w->plan_threads != T && dem_force_plan(w, T)) || dem_force_refresh(w)) {
         snprintf(w->err, sizeof w->err, "out of memory planning the force loop");
         return fail(w, DEM_ERR_MEMORY);
     }

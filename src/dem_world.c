@@ -3,6 +3,7 @@
 
 #include "dem_watch.h"
 
+#include "dem_mem.h"
 #include "dem_pool.h"
 
 #include <math.h>
@@ -35,6 +36,10 @@ dem_world *dem_world_create(int cap) {
         dem_world_destroy(w);
         return NULL;
     }
+    dem_mem_hint_huge(w->b, (size_t)cap * sizeof *w->b);
+    dem_mem_hint_huge(w->f, (size_t)cap * sizeof *w->f);
+    dem_mem_hint_huge(w->x0, (size_t)cap * sizeof *w->x0);
+    dem_mem_hint_huge(w->y0, (size_t)cap * sizeof *w->y0);
     w->threads = 1;
     w->min_per_thread = 1000;
     {
@@ -74,7 +79,10 @@ void dem_world_destroy(dem_world *w) {
     free(w->cell_of);
     free(w->cell_start);
     free(w->cell_count);
-    free(w->pk);
+    free(w->pk_B);
+    free(w->pk_cn);
+    free(w->pk_ct);
+    free(w->pk_cr);
     free(w->pflag);
     free(w->band);
     free(w->bt_start);
@@ -124,6 +132,8 @@ int dem_world_add_wall(dem_world *w, double x1, double y1, double x2, double y2)
 void dem_world_index_ids(dem_world *w) {
     for (int i = 0; i < w->n; i++) w->slot_of_id[w->id[i]] = i;
 }
+
+void dem_world_radii_changed(dem_world *w) { w->pk_stale = 1; }
 
 int dem_world_prepare(dem_world *w) {
     const dem_material *m = &w->mat;

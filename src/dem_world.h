@@ -45,13 +45,6 @@ typedef struct {
     double ft, mr;      /* history (dem_contact_hist) */
 } dem_nb;
 
-/* Constants of a neighbour-list entry, computed at each rebuild (dem_force.c). */
-typedef struct {
-    double rs;              /* ri + rj they were computed for: radii that changed without a
-                             * rebuild (a sample growing) make the loop recompute them */
-    dem_contact_pair k;
-} dem_pair_k;
-
 /* pflag bits: how the force loop treats a particle (dem_force.c). */
 enum {
     DEM_P_BAND = 1,         /* receives forces from another thread's rows: gathered */
@@ -173,8 +166,13 @@ typedef struct dem_world {
     int reorder;            /* reorder slots along the grid at each rebuild */
 
     /* The force loop's plan (dem_force_plan, after each rebuild; dem_force.c explains it). */
-    dem_pair_k *pk;         /* per-entry constants, parallel to nb[] */
+    /* Per-entry constants (dem_contact_pair), one array per quantity, parallel to nb[]. Only
+     * the ones the parameters make non-zero are kept (NULL otherwise); the rolling stiffness
+     * and Fv0 follow from B in the loop. Radii changed between rebuilds (a sample growing)
+     * must be announced with dem_world_radii_changed: the next step recomputes them. */
+    double *pk_B, *pk_cn, *pk_ct, *pk_cr;
     int pk_cap;
+    int pk_stale;
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     int threads;            /* requested threads */
     int min_per_thread;     /* below this many particles per thread, use one (default 1000):
@@ -249,6 +247,10 @@ int dem_world_prepare(dem_world *w);
 /* Advance one step. Returns DEM_OK, or the blow-up or failure found (w->err says what,
  * at which step and which particle). */
 dem_status dem_world_step(dem_world *w);
+
+/* Radii (and with them masses) were changed in place between steps without
+ * dem_world_prepare: the per-contact constants are recomputed before the next step. */
+void dem_world_radii_changed(dem_world *w);
 
 /* Fill slot_of_id[] (ids are 0..n-1). */
 void dem_world_index_ids(dem_world *w);

@@ -249,6 +249,52 @@ static void history_reset_on_separation(void **state) {
     dem_world_destroy(w);
 }
 
+/* The force loop keeps each pair's constants (contact width, dashpot coefficients) from the
+ * last rebuild. Radii grown in place and announced with dem_world_radii_changed give the same
+ * forces, to the bit, as a world built with the new radii; unannounced, the stale constants
+ * give other forces (which is what this test would catch). */
+static void pair_constants_follow_radii(void **state) {
+    (void)state;
+    const double r1 = 3.3e-4; /* disk 1 grown from 3e-4 */
+    dem_world *w = two_disks(1.1e-6, 1);
+    dem_world *fresh = two_disks(1.1e-6, 1);
+    dem_world *all[2] = {w, fresh};
+    for (int k = 0; k < 2; k++) {
+        dem_world *v = all[k];
+        v->mat.zeta_n = 0.2;
+        v->mat.zeta_t = 0.1;
+        v->mat.zeta_roll = 0.1;
+        v->b[1].vy = 0.01;
+        v->b[0].w = 3.0;
+        v->b[1].w = -2.0;
+        v->b[1].x += r1 - 3e-4; /* the same overlap with the larger disk */
+    }
+    fresh->b[1].r = r1;
+    dem_world_prepare(w);
+    dem_world_prepare(fresh);
+    dem_neighbor_rebuild(w);
+    dem_neighbor_rebuild(fresh);
+    memset(w->f, 0, 2 * sizeof *w->f);
+    dem_force_pairs(w, 0, 2, 0); /* plans the constants for r = 3e-4 */
+    /* grow disk 1 in place, masses with it (as the biaxial sample's growth does) */
+    w->b[1].r = r1;
+    w->b[1].inv_m = fresh->b[1].inv_m;
+    w->b[1].inv_i = fresh->b[1].inv_i;
+    dem_force f[3][2];
+    for (int k = 0; k < 3; k++) {
+        dem_world *v = k == 2 ? fresh : w;
+        if (k == 1) dem_world_radii_changed(w);
+        v->nb[0].ft = v->nb[0].mr = 0.0;
+        memset(v->f, 0, 2 * sizeof *v->f);
+        dem_force_pairs(v, 0, 2, 0);
+        memcpy(f[k], v->f, sizeof f[k]);
+    }
+    assert_true(f[0][1].t != f[2][1].t); /* stale */
+    assert_memory_equal(f[1], f[2], sizeof f[1]);
+    dem_world_destroy(w);
+    dem_world_destroy(fresh);
+}
+
 /* Common radius r = 2 ri rj / (ri + rj), 2 ri against a wall; B = beta r. */
 static void contact_geometry(void **state) {
     (void)state;
@@ -269,6 +315,7 @@ int main(void) {
         cmocka_unit_test(rolling_stiffness_and_cap),
         cmocka_unit_test(newtons_third_law),
         cmocka_unit_test(history_reset_on_separation),
+        cmocka_unit_test(pair_constants_follow_radii),
         cmocka_unit_test(contact_geometry),
     };
     return cmocka_run_group_tests_name("contact laws", tests, NULL, NULL);
