@@ -498,7 +498,7 @@ static int compact(run_ctx *x, double tau, double *e_loosest) {
     double mu_c = c->mat.mu;
     int decaying = 0;
     long start = w->step, since = 0;
-    double e_prev = INFINITY;
+    double e_prev = INFINITY, e_mark = INFINITY;
     for (;;) {
         servo_all(x);
         if (step(x)) return -1;
@@ -540,12 +540,30 @@ static int compact(run_ctx *x, double tau, double *e_loosest) {
                 /* Frictionless rest is as dense as this preparation goes: accept it when it
                  * is within the tolerance of e0 (the consolidation below then checks the
                  * test's own state against the same tolerance). */
-                if (e <= e0 + c->void_ratio_tolerance) break;
-                snprintf(x->res->err, sizeof x->res->err,
-                         "void_ratio = %.4f is denser than these disks pack at sigma3 = %g Pa: "
-                         "even without friction they come to rest at e = %.4f (tolerance "
-                         "%.4f)", e0, c->sigma3, e, c->void_ratio_tolerance);
-                return -1;
+                const double tol = c->void_ratio_tolerance;
+                if (e_mark == INFINITY && e <= e0 + tol) break;
+                /* A very loose start (rough grains: e = 0.44 at 2.5 kPa with mu 1.05 and
+                 * beta 2.6) is still creeping denser at this point, by 0.0025 per 10,000
+                 * steps: wait while it falls by more than 1e-4 per 10,000 steps. */
+                if (e_mark == INFINITY || since % 10000 == 0) {
+                    const int creeping = e_mark - e > 1e-4;
+                    e_mark = e;
+                    if (!creeping) {
+                        if (e <= e0 + tol) break;
+                        snprintf(x->res->err, sizeof x->res->err,
+                                 "void_ratio = %.4f is denser than these disks pack at sigma3 = %g "
+                                 "Pa: even without friction they come to rest at e = %.4f "
+                                 "(tolerance %.4f)", e0, c->sigma3, e, tol);
+                        return -1;
+                    }
+                    if (since > 200 * (long)tau) {
+                        snprintf(x->res->err, sizeof x->res->err,
+                                 "void_ratio = %.4f was not reached at sigma3 = %g Pa: without "
+                                 "friction the sample was still compacting after %ld steps "
+                                 "(e = %.4f)", e0, c->sigma3, w->step - start, e);
+                        return -1;
+                    }
+                }
             }
             mu_c = 0.0;
         }

@@ -105,7 +105,8 @@ static void mohr_coulomb_fit(void **state) {
 }
 
 /* Strong adhesion (D = 7.5 nm, Fv0 2.4 times the calibrated) on 400 disks at 2.5 kPa: packed
- * with it, the frictionless rest is e = 0.2345 (measured), just above e0 = 0.23. */
+ * with it, the sample is at e = 0.2345 (measured) when the decaying friction has reached zero
+ * and the compaction's usual time is up, just above e0 = 0.23. */
 static bx_config sticky_sample(void) {
     bx_config c;
     bx_config_defaults(&c);
@@ -120,9 +121,9 @@ static bx_config sticky_sample(void) {
     return c;
 }
 
-/* The frictionless rest is accepted when it is within the tolerance of e0 (0.2345 against
- * 0.23 +- 0.005): the preparation does not demand the compaction's inner target
- * e0 + 0.3 tol when no friction is left to lower. */
+/* That state is accepted when it is within the tolerance of e0 (0.2345 against 0.23 +-
+ * 0.005): the preparation does not demand the compaction's inner target e0 + 0.3 tol when no
+ * friction is left to lower. */
 static void frictionless_rest_within_tolerance(void **state) {
     (void)state;
     bx_config c = sticky_sample();
@@ -135,24 +136,24 @@ static void frictionless_rest_within_tolerance(void **state) {
     bx_result_free(&r);
 }
 
-/* [sample] prepare_vdw: with a tolerance of 0.003 the same rest (0.2345) is too loose and the
- * preparation says so; packed without adhesion (prepare_vdw = 0) and then consolidated with
- * it, the same sample reaches 0.23 within that tolerance. */
-static void packed_without_adhesion(void **state) {
+/* A frictionless compaction that is still creeping denser when the friction has run out is
+ * waited for, not stopped: with a tolerance of 0.003 the same sample, at e = 0.2345 at that
+ * point, goes on to 0.23 +- 0.003 (it used to be reported as "come to rest at 0.2345"; it
+ * takes 357,000 steps in all). And [sample] prepare_vdw = 0 (packed without adhesion, then
+ * consolidated with it) reaches the same void ratio. */
+static void compaction_waits_while_creeping(void **state) {
     (void)state;
     bx_config c = sticky_sample();
     c.void_ratio_tolerance = 0.003;
-    bx_result r;
-    assert_int_not_equal(bx_run(&c, &r, NULL, NULL, 0), 0);
-    if (!strstr(r.err, "denser than these disks pack")) print_error("got '%s'\n", r.err);
-    assert_non_null(strstr(r.err, "denser than these disks pack"));
-    bx_result_free(&r);
-    c.prepare_vdw = 0;
-    int rc = bx_run(&c, &r, NULL, NULL, 0);
-    if (rc) print_error("%s\n", r.err);
-    assert_int_equal(rc, 0);
-    assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
-    bx_result_free(&r);
+    for (int k = 0; k < 2; k++) {
+        c.prepare_vdw = k == 0;
+        bx_result r;
+        int rc = bx_run(&c, &r, NULL, NULL, 0);
+        if (rc) print_error("prepare_vdw %d: %s\n", c.prepare_vdw, r.err);
+        assert_int_equal(rc, 0);
+        assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
+        bx_result_free(&r);
+    }
 }
 
 /* A time step above the critical estimate is refused unless asked for. */
@@ -179,7 +180,7 @@ int main(void) {
         cmocka_unit_test(same_run_same_bytes),
         cmocka_unit_test(mohr_coulomb_fit),
         cmocka_unit_test(frictionless_rest_within_tolerance),
-        cmocka_unit_test(packed_without_adhesion),
+        cmocka_unit_test(compaction_waits_while_creeping),
         cmocka_unit_test(unsafe_time_step_refused),
     };
     return cmocka_run_group_tests_name("biaxial test", tests, NULL, done);
