@@ -5,10 +5,10 @@
 #                     continues where it stopped): frames/paper_study/strength.csv, tests.csv
 #                     and the charts (docs/paper_study.md)
 #   make paper-quick  the --quick grid (under 5 minutes) into frames/paper_study_quick/
-#   make paper-table1 the parameter sets of Table 1's depth rows other than 0-30 cm (that
-#                     row is the calibration, scenes/moon.scene): scenes/paper_table1.scene
-#                     into frames/paper_table1/, and the deepest row, packed without
-#                     adhesion, scenes/paper_table1_deep.scene into frames/paper_table1_deep/
+#   make paper-table1 a parameter set for each of Table 1's four depth rows,
+#                     scenes/paper_table1.scene (6000 disks, 16 tests, about 50 minutes on two
+#                     cores) into frames/paper_table1/: strength.csv and the map of the four
+#                     sets against the rows
 
 .PHONY: paper paper-quick paper-table1
 
@@ -35,4 +35,3 @@ paper-quick: deps
 paper-table1: deps
 	@$(MAKE) --no-print-directory regolith
 	./regolith sweep scenes/paper_table1.scene
-	./regolith sweep scenes/paper_table1_deep.scene

@@ -188,8 +188,9 @@ int app_sweep_main(int argc, char **argv) {
     if (dry) {
         for (int i = 0; i < pl.n_points; i++) {
             const sweep_point *p = &pl.points[i];
-            printf("  %3d  %-12s %-8s mu %-5g beta %-5g D %-6g nm e0 %-5g %s\n", i, sweep_env_name(p->env),
-                   sweep_factor_name(p->factor), p->mu, p->beta, p->micro_separation * 1e9, p->void_ratio, p->label);
+            printf("  %3d  %-12s %-8s mu %-5g beta %-5g D %-6g nm e0 %-5g %s%s\n", i, sweep_env_name(p->env),
+                   sweep_factor_name(p->factor), p->mu, p->beta, p->micro_separation * 1e9, p->void_ratio, p->label,
+                   p->prepare_vdw ? "" : " (packed without vdW)");
         }
         status = 0;
         goto done;

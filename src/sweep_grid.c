@@ -139,6 +139,7 @@ static int parse_point(const char *value, const char *where, sweep_point_spec *p
     memset(p, 0, sizeof *p);
     p->env = -1;
     p->mu = p->beta = p->micro_separation = p->void_ratio = NAN;
+    p->prepare_vdw = -1;
     snprintf(p->where, sizeof p->where, "%s", where);
     char tmp[256];
     snprintf(tmp, sizeof tmp, "%s", value);
@@ -147,7 +148,7 @@ static int parse_point(const char *value, const char *where, sweep_point_spec *p
         char *eq = strchr(t, '=');
         if (!eq || eq == t)
             return snprintf(err, n, "%s: [sweep] point: '%s' should be name=value (label, environment, mu, beta, "
-                            "micro_separation or void_ratio)", where, t), -1;
+                            "micro_separation, void_ratio or prepare_vdw)", where, t), -1;
         *eq = 0;
         const char *k = t, *v = eq + 1;
         double d;
@@ -170,11 +171,18 @@ static int parse_point(const char *value, const char *where, sweep_point_spec *p
             any = 1;
             continue;
         }
+        if (!strcmp(k, "prepare_vdw")) {
+            if (strcmp(v, "on") && strcmp(v, "off"))
+                return snprintf(err, n, "%s: [sweep] point: prepare_vdw = '%s' should be on or off", where, v), -1;
+            p->prepare_vdw = !strcmp(v, "on");
+            any = 1;
+            continue;
+        }
         const range *r = !strcmp(k, "mu") ? &r_mu : !strcmp(k, "beta") ? &r_beta
                        : !strcmp(k, "void_ratio") ? &r_void : !strcmp(k, "micro_separation") ? &r_d : NULL;
         if (!r)
             return snprintf(err, n, "%s: [sweep] point: unknown field '%s' (label, environment, mu, beta, "
-                            "micro_separation, void_ratio)", where, k), -1;
+                            "micro_separation, void_ratio, prepare_vdw)", where, k), -1;
         if (parse_num(v, &d))
             return snprintf(err, n, "%s: [sweep] point: %s = '%s' is not a number", where, k, v), -1;
         if (!in_range(r, d)) return range_msg(r, d, where, err, n);
@@ -385,18 +393,19 @@ void sweep_point_scene(const sweep_spec *sp, const sweep_point *p, scene *out) {
     out->beta = p->beta;
     out->micro_separation = p->micro_separation;
     out->void_ratio = p->void_ratio;
+    out->prepare_vdw = p->prepare_vdw;
 }
 
 static int same(double a, double b) { return a == b || fabs(a - b) <= 1e-12 * fabs(b); }
 
-static int add_point(sweep_plan *pl, sweep_env env, double mu, double beta, double d, double e, sweep_factor f,
-                     const char *label, char *err, size_t n) {
+static int add_point(sweep_plan *pl, sweep_env env, double mu, double beta, double d, double e, int prep_vdw,
+                     sweep_factor f, const char *label, char *err, size_t n) {
     /* one point per parameter set, except labelled points (a Table 1 row may repeat one) */
     if (!label || !*label)
         for (int i = 0; i < pl->n_points; i++) {
             const sweep_point *q = &pl->points[i];
             if (q->env == env && same(q->mu, mu) && same(q->beta, beta) && same(q->micro_separation, d) &&
-                same(q->void_ratio, e) && !*q->label)
+                same(q->void_ratio, e) && q->prepare_vdw == prep_vdw && !*q->label)
                 return 0;
         }
     if (pl->n_points >= SWEEP_MAX_POINTS)
@@ -409,6 +418,7 @@ static int add_point(sweep_plan *pl, sweep_env env, double mu, double beta, doub
     p->beta = beta;
     p->micro_separation = d;
     p->void_ratio = e;
+    p->prepare_vdw = prep_vdw;
     p->factor = f;
     if (label) snprintf(p->label, sizeof p->label, "%s", label);
     return 0;
@@ -440,15 +450,15 @@ int sweep_plan_make(const sweep_spec *sp, sweep_plan *pl, char *err, size_t n) {
         const sweep_env env = sp->env[k];
         const int vdw = sweep_env_vdw(env);
         if (sp->mode == SWEEP_ONE_AT_A_TIME) {
-            rc |= add_point(pl, env, pl->mu0, pl->beta0, pl->d0, pl->e0, SWEEP_F_CENTRE, NULL, err, n);
+            rc |= add_point(pl, env, pl->mu0, pl->beta0, pl->d0, pl->e0, b->prepare_vdw, SWEEP_F_CENTRE, NULL, err, n);
             for (int i = 0; i < mu.n && !rc; i++)
-                rc |= add_point(pl, env, mu.v[i], pl->beta0, pl->d0, pl->e0, SWEEP_F_MU, NULL, err, n);
+                rc |= add_point(pl, env, mu.v[i], pl->beta0, pl->d0, pl->e0, b->prepare_vdw, SWEEP_F_MU, NULL, err, n);
             for (int i = 0; i < beta.n && !rc; i++)
-                rc |= add_point(pl, env, pl->mu0, beta.v[i], pl->d0, pl->e0, SWEEP_F_BETA, NULL, err, n);
+                rc |= add_point(pl, env, pl->mu0, beta.v[i], pl->d0, pl->e0, b->prepare_vdw, SWEEP_F_BETA, NULL, err, n);
             for (int i = 0; i < ev.n && !rc; i++)
-                rc |= add_point(pl, env, pl->mu0, pl->beta0, pl->d0, ev.v[i], SWEEP_F_VOID, NULL, err, n);
+                rc |= add_point(pl, env, pl->mu0, pl->beta0, pl->d0, ev.v[i], b->prepare_vdw, SWEEP_F_VOID, NULL, err, n);
             for (int i = 0; i < dd.n && vdw && !rc; i++)
-                rc |= add_point(pl, env, pl->mu0, pl->beta0, dd.v[i], pl->e0, SWEEP_F_D, NULL, err, n);
+                rc |= add_point(pl, env, pl->mu0, pl->beta0, dd.v[i], pl->e0, b->prepare_vdw, SWEEP_F_D, NULL, err, n);
         } else if (sp->mode == SWEEP_FULL) {
             const int nd = vdw ? dd.n : 1;
             for (int a = 0; a < mu.n && !rc; a++)
@@ -456,7 +466,7 @@ int sweep_plan_make(const sweep_spec *sp, sweep_plan *pl, char *err, size_t n) {
                     for (int e = 0; e < ev.n && !rc; e++)
                         for (int d = 0; d < nd && !rc; d++)
                             rc |= add_point(pl, env, mu.v[a], beta.v[c], vdw ? dd.v[d] : pl->d0, ev.v[e],
-                                            SWEEP_F_FULL, NULL, err, n);
+                                            b->prepare_vdw, SWEEP_F_FULL, NULL, err, n);
         }
     }
     for (int i = 0; i < sp->n_points && !rc; i++) {
@@ -464,7 +474,8 @@ int sweep_plan_make(const sweep_spec *sp, sweep_plan *pl, char *err, size_t n) {
         const sweep_env env = q->env >= 0 ? (sweep_env)q->env : sp->env[0];
         rc |= add_point(pl, env, isnan(q->mu) ? pl->mu0 : q->mu, isnan(q->beta) ? pl->beta0 : q->beta,
                         isnan(q->micro_separation) ? pl->d0 : q->micro_separation,
-                        isnan(q->void_ratio) ? pl->e0 : q->void_ratio, SWEEP_F_POINT,
+                        isnan(q->void_ratio) ? pl->e0 : q->void_ratio,
+                        q->prepare_vdw >= 0 ? q->prepare_vdw : b->prepare_vdw, SWEEP_F_POINT,
                         *q->label ? q->label : NULL, err, n);
     }
     if (rc) {

@@ -74,6 +74,7 @@ typedef struct {
     char label[48];
     int env;                    /* sweep_env, or -1: the first environment */
     double mu, beta, micro_separation, void_ratio; /* NAN: the centre's */
+    int prepare_vdw;            /* [sample] prepare_vdw for this point; -1: the scene's */
     char where[SCENE_PATH + 32];
 } sweep_point_spec;
 
@@ -104,6 +105,7 @@ const char *sweep_factor_name(sweep_factor f);
 typedef struct {
     sweep_env env;
     double mu, beta, micro_separation, void_ratio;
+    int prepare_vdw;            /* van der Waals while the sample is packed (bx_config) */
     sweep_factor factor;
     char label[48];
     int n_tests;                /* one per confining stress */

@@ -102,6 +102,8 @@ static void errors_name_file_and_line(void **state) {
     expect_error("[sweep]\nmode = none\nmu = 0.1\n", NULL, 0, ":13", "expected one_at_a_time, full or points");
     expect_error("[sweep]\nmode = points\npoint = mu=0.5 colour=red\n", NULL, 0, where, "unknown field 'colour'");
     expect_error("[sweep]\nmode = points\npoint = mu=0.5 void_ratio=0.05\n", NULL, 0, where, "out of range");
+    expect_error("[sweep]\nmode = points\npoint = mu=0.5 prepare_vdw=no\n", NULL, 0, where,
+                 "prepare_vdw = 'no' should be on or off");
     expect_error("[sweep]\nmode = one_at_a_time\nvoid_ratio = 0.23 0.25 1.5\n", NULL, 0, where, "out of range");
     expect_error("[sweep]\nmode = one_at_a_time\nquick_confining = 1000 2000\n", NULL, 0, where,
                  "three or more confining stresses");
@@ -170,6 +172,18 @@ static void the_grid(void **state) {
     assert_int_equal(pl.n_points, 17);
     /* the labelled point repeats a full-grid point: it shares its tests */
     assert_int_equal(pl.n_tests, 16 * 3);
+    sweep_plan_free(&pl);
+
+    /* a point's prepare_vdw reaches its tests (the scene's value elsewhere), and the same
+     * parameters packed otherwise are other tests */
+    assert_int_equal(load("[sweep]\nmode = points\nenvironments = moon\n"
+                          "point = label=a mu=0.9\npoint = label=b mu=0.9 prepare_vdw=off\n",
+                          NULL, 0, 0, &sp, err, sizeof err), 0);
+    assert_int_equal(sweep_plan_make(&sp, &pl, err, sizeof err), 0);
+    assert_int_equal(pl.n_points, 2);
+    assert_int_equal(pl.n_tests, 2 * 3);
+    assert_int_equal(pl.tests[pl.points[0].test[0]].cfg.prepare_vdw, 1);
+    assert_int_equal(pl.tests[pl.points[1].test[0]].cfg.prepare_vdw, 0);
     sweep_plan_free(&pl);
 
     /* --quick: the quick_ keys replace the sample, the stresses and the lists */
