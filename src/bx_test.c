@@ -455,7 +455,20 @@ static int grow(run_ctx *x, double s0) {
      * dt_safety): a fixed number of steps would grow faster in time when a dashpot or a
      * smaller dt_safety shortens the step, and jam. */
     const double zeta = fmax(c->mat.zeta_n, c->mat.zeta_t);
-    const double dt_undamped = x->res->dt_crit / (zeta > 0 ? sqrt(1.0 + zeta * zeta) - zeta : 1.0);
+    /* Grown without adhesion, the time is the contacts' own: the van der Waals tail, which
+     * can set the critical step (three times shorter at D = 7 nm than at 14 nm), is not
+     * acting, and a growth timed by it ran so fast in physical time that at D = 6.5 nm two
+     * disks overlapped 5 %. */
+    double dt_grow = x->res->dt_crit;
+    if (!c->prepare_vdw && c->env.vdw) {
+        bx_config q = *c;
+        q.env.vdw = 0;
+        double dtc_q, dt_q, fv0, kv;
+        const char *bind;
+        char e[64];
+        if (!bx_estimate(&q, &dtc_q, &dt_q, &fv0, &kv, &bind, e, sizeof e) && dtc_q > dt_grow) dt_grow = dtc_q;
+    }
+    const double dt_undamped = dt_grow / (zeta > 0 ? sqrt(1.0 + zeta * zeta) - zeta : 1.0);
     const long steps = (long)ceil(3000.0 * dt_undamped / w->dt);
     double grown = 0.0; /* largest radius growth since the last neighbour rebuild */
     long last_rebuilds = w->rebuilds;

@@ -156,6 +156,23 @@ static void compaction_waits_while_creeping(void **state) {
     }
 }
 
+/* Grown without adhesion, the growth is timed by the contacts' critical step, not by the
+ * shorter one of the van der Waals tail that is not acting: timed by the tail (D = 6.5 nm) the
+ * growth ran so fast that two disks overlapped 5 % and the run stopped as a blow-up (measured
+ * with the code before, at these 400 disks and at 6000). */
+static void growth_without_adhesion_keeps_its_time(void **state) {
+    (void)state;
+    bx_config c = sticky_sample();
+    c.env.micro_separation = 6.5e-9;
+    c.prepare_vdw = 0;
+    bx_result r;
+    int rc = bx_run(&c, &r, NULL, NULL, 0);
+    if (rc) print_error("%s\n", r.err);
+    assert_int_equal(rc, 0);
+    assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
+    bx_result_free(&r);
+}
+
 /* A time step above the critical estimate is refused unless asked for. */
 static void unsafe_time_step_refused(void **state) {
     (void)state;
@@ -181,6 +198,7 @@ int main(void) {
         cmocka_unit_test(mohr_coulomb_fit),
         cmocka_unit_test(frictionless_rest_within_tolerance),
         cmocka_unit_test(compaction_waits_while_creeping),
+        cmocka_unit_test(growth_without_adhesion_keeps_its_time),
         cmocka_unit_test(unsafe_time_step_refused),
     };
     return cmocka_run_group_tests_name("biaxial test", tests, NULL, done);
