@@ -82,22 +82,28 @@ typedef struct {
     double fv0;         /* van der Waals Fv0 = A B / (6 pi D^3) (vdW on) */
 } dem_contact_pair;
 
+/* The pair constants given B and the dashpot coefficients: the rolling stiffness kn B^2 / 12
+ * and Fv0 = A B / (6 pi D^3) follow from B alone (the force loop stores B, cn, ct, cr and
+ * forms the other two here, with the same expressions and so the same bits). */
+DEM_INLINE dem_contact_pair dem_contact_pair_from(const dem_contact_params *p, double B, double cn, double ct,
+                                                  double cr) {
+    dem_contact_pair k;
+    k.B = B;
+    k.cn = cn;
+    k.ct = ct;
+    k.kr = p->rolling ? law_rolling_stiffness(p->kn, B) : 0.0;
+    k.cr = cr;
+    k.fv0 = p->vdw ? p->vdw_a_6pi_d3 * B : 0.0;
+    return k;
+}
+
 DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, double rc, double m_eff,
                                                 double i_eff) {
-    dem_contact_pair k;
-    k.B = law_contact_width(p->beta, rc);
-    k.cn = 0.0;
-    if (p->damping && p->zeta_n > 0.0) k.cn = law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn);
-    k.ct = 0.0;
-    if (p->damping && p->zeta_t > 0.0) k.ct = law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks);
-    k.kr = 0.0;
-    k.cr = 0.0;
-    if (p->rolling) {
-        k.kr = law_rolling_stiffness(p->kn, k.B);
-        if (p->damping && p->zeta_roll > 0.0) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
-    }
-    k.fv0 = 0.0;
-    if (p->vdw) k.fv0 = p->vdw_a_6pi_d3 * k.B;
+    const double B = law_contact_width(p->beta, rc);
+    const double cn = p->damping && p->zeta_n > 0.0 ? law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn) : 0.0;
+    const double ct = p->damping && p->zeta_t > 0.0 ? law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks) : 0.0;
+    dem_contact_pair k = dem_contact_pair_from(p, B, cn, ct, 0.0);
+    if (p->rolling && p->damping && p->zeta_roll > 0.0) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
     return k;
 }
 

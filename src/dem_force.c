@@ -115,14 +115,8 @@ static int pair_consts_all(dem_world *w) {
 /* Entry p's constants as dem_contact_pair_of gives them (the loop's reference form). */
 static inline __attribute__((always_inline)) dem_contact_pair pair_k(const dem_world *w, const dem_contact_params *pp,
                                                                      int p) {
-    dem_contact_pair k;
-    k.B = w->pk_B ? w->pk_B[p] : 0.0;
-    k.cn = w->pk_cn ? w->pk_cn[p] : 0.0;
-    k.ct = w->pk_ct ? w->pk_ct[p] : 0.0;
-    k.cr = w->pk_cr ? w->pk_cr[p] : 0.0;
-    k.kr = pp->rolling ? law_rolling_stiffness(pp->kn, k.B) : 0.0;
-    k.fv0 = pp->vdw ? pp->vdw_a_6pi_d3 * k.B : 0.0;
-    return k;
+    return dem_contact_pair_from(pp, w->pk_B ? w->pk_B[p] : 0.0, w->pk_cn ? w->pk_cn[p] : 0.0,
+                                 w->pk_ct ? w->pk_ct[p] : 0.0, w->pk_cr ? w->pk_cr[p] : 0.0);
 }
 
 int dem_force_plan(dem_world *w, int T) {
@@ -386,11 +380,7 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
         c.rj = s->rj[e];
         c.dt = dt;
         c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
-        /* kr and Fv0 as dem_contact_pair_of forms them from B */
-        const double B = s->B[e];
-        const double kr = pp.rolling ? law_rolling_stiffness(pp.kn, B) : 0.0;
-        const double fv0 = pp.vdw ? pp.vdw_a_6pi_d3 * B : 0.0;
-        const dem_contact_pair k = {B, s->cn[e], s->ct[e], kr, s->cr[e], fv0};
+        const dem_contact_pair k = dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
         dem_contact_hist h = {s->ft[e], s->mr[e]};
         const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
         s->fx[e] = o.fn * c.nx - o.ft * c.ny;
