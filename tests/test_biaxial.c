@@ -121,19 +121,26 @@ static bx_config sticky_sample(void) {
     return c;
 }
 
+/* Prepare c (prep_only) and assert it reached its void ratio within its tolerance; returns
+ * the void ratio reached. */
+static double prepares_to_e0(const bx_config *c) {
+    bx_result r;
+    int rc = bx_run(c, &r, NULL, NULL, 0);
+    if (rc) print_error("prepare_vdw %d, D %g m: %s\n", c->prepare_vdw, c->env.micro_separation, r.err);
+    assert_int_equal(rc, 0);
+    assert_close(r.void_ratio_initial, c->void_ratio, c->void_ratio_tolerance);
+    const double e = r.void_ratio_initial;
+    bx_result_free(&r);
+    return e;
+}
+
 /* That state is accepted when it is within the tolerance of e0 (0.2345 against 0.23 +-
  * 0.005): the preparation does not demand the compaction's inner target e0 + 0.3 tol when no
  * friction is left to lower. */
 static void frictionless_rest_within_tolerance(void **state) {
     (void)state;
     bx_config c = sticky_sample();
-    bx_result r;
-    int rc = bx_run(&c, &r, NULL, NULL, 0);
-    if (rc) print_error("%s\n", r.err);
-    assert_int_equal(rc, 0);
-    assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
-    assert_true(r.void_ratio_initial > c.void_ratio + 0.3 * c.void_ratio_tolerance);
-    bx_result_free(&r);
+    assert_true(prepares_to_e0(&c) > c.void_ratio + 0.3 * c.void_ratio_tolerance);
 }
 
 /* A frictionless compaction that is still creeping denser when the friction has run out is
@@ -147,12 +154,7 @@ static void compaction_waits_while_creeping(void **state) {
     c.void_ratio_tolerance = 0.003;
     for (int k = 0; k < 2; k++) {
         c.prepare_vdw = k == 0;
-        bx_result r;
-        int rc = bx_run(&c, &r, NULL, NULL, 0);
-        if (rc) print_error("prepare_vdw %d: %s\n", c.prepare_vdw, r.err);
-        assert_int_equal(rc, 0);
-        assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
-        bx_result_free(&r);
+        prepares_to_e0(&c);
     }
 }
 
@@ -165,12 +167,7 @@ static void growth_without_adhesion_keeps_its_time(void **state) {
     bx_config c = sticky_sample();
     c.env.micro_separation = 6.5e-9;
     c.prepare_vdw = 0;
-    bx_result r;
-    int rc = bx_run(&c, &r, NULL, NULL, 0);
-    if (rc) print_error("%s\n", r.err);
-    assert_int_equal(rc, 0);
-    assert_close(r.void_ratio_initial, c.void_ratio, c.void_ratio_tolerance);
-    bx_result_free(&r);
+    prepares_to_e0(&c);
 }
 
 /* A time step above the critical estimate is refused unless asked for. */
