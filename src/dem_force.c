@@ -81,6 +81,22 @@ static int pk_array(double **a, int need, int cap) {
     return 0;
 }
 
+/* A pair's constants from the two bodies' radii, inverse masses and inverse moments of
+ * inertia: rc = 2 ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij). */
+DEM_INLINE dem_contact_pair pair_of_bodies(const dem_contact_params *pp, double ri, double rj, double imi,
+                                           double imj, double iii, double iij) {
+    return dem_contact_pair_of(pp, law_common_radius(ri, rj), 1.0 / (imi + imj), 1.0 / (iii + iij));
+}
+
+/* When the loop forms the constants instead of reading them (DEM_PK_AUTO): three or more of
+ * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and
+ * arrays that would not stay in the cache. Measured here (docs/performance.md "Formed or
+ * stored"): the benchmark law's 32 bytes per entry at 400,000 disks (30 MB), formed, 10 %
+ * faster; at 40,000 (3 MB) and 4,000, stored, 7 % faster; the Jiang bench's 16 bytes, stored,
+ * faster at every size. */
+enum { PK_FORM_ENTRY_BYTES = 24 };
+#define PK_FORM_TOTAL_BYTES (16.0 * 1024 * 1024)
+
 /* Every entry's constants from the current radii and masses: dem_contact_pair_of, the laws'
  * own expressions (the rolling stiffness and Fv0 are formed from B in the loop, by the same
  * expressions), stored for the quantities that are not zero. */
@@ -88,6 +104,11 @@ static int pair_consts_all(dem_world *w) {
     const int n = w->n, ne = w->nb_n;
     int nB, ncn, nct, ncr;
     pair_needs(&w->pp, &nB, &ncn, &nct, &ncr);
+    const int per_entry = (int)sizeof(double) * (nB + ncn + nct + ncr);
+    w->pk_formed = per_entry > 0 && (w->pk_policy == DEM_PK_FORMED ||
+                                     (w->pk_policy == DEM_PK_AUTO && per_entry >= PK_FORM_ENTRY_BYTES &&
+                                      (double)ne * per_entry > PK_FORM_TOTAL_BYTES));
+    if (w->pk_formed) nB = ncn = nct = ncr = 0;
     int cap = w->pk_cap > 0 ? w->pk_cap : 256;
     while (cap < ne + 1) cap *= 2;
     if (pk_array(&w->pk_B, nB, cap) || pk_array(&w->pk_cn, ncn, cap) || pk_array(&w->pk_ct, nct, cap) ||
@@ -98,10 +119,7 @@ static int pair_consts_all(dem_world *w) {
         const dem_body *bi = &w->b[i];
         for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
             const dem_body *bj = &w->b[w->nb[p].j];
-            const double rc = law_common_radius(bi->r, bj->r);
-            const double m_eff = 1.0 / (bi->inv_m + bj->inv_m);
-            const double i_eff = 1.0 / (bi->inv_i + bj->inv_i);
-            const dem_contact_pair k = dem_contact_pair_of(&w->pp, rc, m_eff, i_eff);
+            const dem_contact_pair k = pair_of_bodies(&w->pp, bi->r, bj->r, bi->inv_m, bj->inv_m, bi->inv_i, bj->inv_i);
             if (nB) w->pk_B[p] = k.B;
             if (ncn) w->pk_cn[p] = k.cn;
             if (nct) w->pk_ct[p] = k.ct;
@@ -215,7 +233,8 @@ enum { MODE_FORCES, MODE_FUSED, MODE_SPLIT };
 
 static inline __attribute__((always_inline)) void
 rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode) {
+             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
+             const int kin) {
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -272,7 +291,8 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 }
                 continue;
             }
-            const dem_contact_pair k = pair_k(w, &pp, p);
+            const dem_contact_pair k =
+                kin ? pair_of_bodies(&pp, bi.r, bj->r, bi.inv_m, bj->inv_m, bi.inv_i, bj->inv_i) : pair_k(w, &pp, p);
             const double d = sqrt(d2);
             const double inv_d = 1.0 / d;
             dem_contact_in c;
@@ -345,6 +365,7 @@ enum { BLK = 64 };
 typedef struct {
     double dx[BLK], dy[BLK], rs[BLK], dvx[BLK], dvy[BLK], wi[BLK], wj[BLK], ri[BLK], rj[BLK];
     double B[BLK], cn[BLK], ct[BLK], cr[BLK];
+    double imi[BLK], imj[BLK], iii[BLK], iij[BLK];
     double ft[BLK], mr[BLK];
     double fx[BLK], fy[BLK], ti[BLK], tj[BLK], wv[BLK];
     int flags[BLK], inr[BLK], ie[BLK];
@@ -352,7 +373,7 @@ typedef struct {
 
 static inline __attribute__((always_inline)) void
 blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach, double dt,
-            double lim, double erx, double ery, const int per) {
+            double lim, double erx, double ery, const int per, const int kin) {
     const dem_contact_params pp = *ppp;
 #pragma omp simd
     for (int e = 0; e < cnt; e++) {
@@ -380,7 +401,8 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
         c.rj = s->rj[e];
         c.dt = dt;
         c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
-        const dem_contact_pair k = dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
+        const dem_contact_pair k = kin ? pair_of_bodies(&pp, c.ri, c.rj, s->imi[e], s->imj[e], s->iii[e], s->iij[e])
+                                       : dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
         dem_contact_hist h = {s->ft[e], s->mr[e]};
         const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
         s->fx[e] = o.fn * c.nx - o.ft * c.ny;
@@ -396,7 +418,8 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
 
 static inline __attribute__((always_inline)) void
 rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode) {
+             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
+             const int kin) {
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -480,15 +503,22 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             s.wj[e] = bj->w;
             s.ri[e] = bi->r;
             s.rj[e] = bj->r;
-            s.B[e] = pkB ? pkB[p] : 0.0;
-            s.cn[e] = pkcn ? pkcn[p] : 0.0;
-            s.ct[e] = pkct ? pkct[p] : 0.0;
-            s.cr[e] = pkcr ? pkcr[p] : 0.0;
+            if (kin) {
+                s.imi[e] = bi->inv_m;
+                s.imj[e] = bj->inv_m;
+                s.iii[e] = bi->inv_i;
+                s.iij[e] = bj->inv_i;
+            } else {
+                s.B[e] = pkB ? pkB[p] : 0.0;
+                s.cn[e] = pkcn ? pkcn[p] : 0.0;
+                s.ct[e] = pkct ? pkct[p] : 0.0;
+                s.cr[e] = pkcr ? pkcr[p] : 0.0;
+            }
             s.ft[e] = nb[p].ft;
             s.mr[e] = nb[p].mr;
         }
         /* 2. compute */
-        blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per);
+        blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per, kin);
         /* 3. scatter, in entry order */
         for (int e = 0; e < cnt; e++) {
             const int p = pa + e;
@@ -538,7 +568,10 @@ typedef void (*rows_fn)(dem_world *, int, int, int, const dem_integ *, dem_integ
 #define ROWS(R, V, D, P, M)                                                                    \
     static void rows_##R##V##D##P##M(dem_world *w, int t, int i0, int i1, const dem_integ *q,  \
                                      dem_integ_acc *acc, double *worst) {                      \
-        ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M);                                 \
+        if (w->pk_formed)                                                                      \
+            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 1);                          \
+        else                                                                                   \
+            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 0);                          \
     }
 #define ROWS_M(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1) ROWS(R, V, D, P, 2)
 #define ROWS_P(R, V, D) ROWS_M(R, V, D, 0) ROWS_M(R, V, D, 1)

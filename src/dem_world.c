@@ -46,6 +46,16 @@ dem_world *dem_world_create(int cap) {
         const char *fixed = getenv("REGOLITH_FIXED_THREADS");
         w->adapt_threads = !(fixed && *fixed && strcmp(fixed, "0"));
     }
+    {
+        const char *e = getenv("REGOLITH_PAIR_CONSTANTS");
+        w->pk_policy = DEM_PK_AUTO;
+        if (e && !strcmp(e, "stored"))
+            w->pk_policy = DEM_PK_STORED;
+        else if (e && !strcmp(e, "formed"))
+            w->pk_policy = DEM_PK_FORMED;
+        else if (e && *e && strcmp(e, "auto"))
+            fprintf(stderr, "regolith: REGOLITH_PAIR_CONSTANTS=%s is not stored, formed or auto: using auto\n", e);
+    }
     w->ad_period = 1024;
     w->reorder = 1;
     w->force_rebuild = 1;

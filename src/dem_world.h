@@ -51,6 +51,10 @@ enum {
     DEM_P_WALL = 2          /* within reach of a wall: integrated after the wall forces */
 };
 
+/* Where the pair loop takes the per-entry constants from (dem_force.c): the arrays, or formed
+ * in the loop from the two bodies by the same expressions (the same bits either way). */
+enum { DEM_PK_AUTO, DEM_PK_STORED, DEM_PK_FORMED };
+
 enum {
     DEM_NB_TOUCH = 1,   /* un > 0 */
     DEM_NB_SLIDING = 2, /* Coulomb cap active */
@@ -173,6 +177,8 @@ typedef struct dem_world {
     double *pk_B, *pk_cn, *pk_ct, *pk_cr;
     int pk_cap;
     int pk_stale;
+    int pk_policy;          /* DEM_PK_AUTO (default), _STORED or _FORMED: REGOLITH_PAIR_CONSTANTS */
+    int pk_formed;          /* this list: no arrays, the loop forms the constants from the bodies */
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     int threads;            /* requested threads */
     int min_per_thread;     /* below this many particles per thread, use one (default 1000):

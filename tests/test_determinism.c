@@ -2,7 +2,8 @@
  * stores the forces on the particles another thread's rows reach (the band) and adds them per
  * particle in exactly the order the one-thread loop does (src/dem_force.c). Checked on dense packings that compress against walls (with
  * every physics component on) and that shear in a periodic cell, over enough steps for
- * neighbour rebuilds, slot reordering and history carrying to happen many times. */
+ * neighbour rebuilds, slot reordering and history carrying to happen many times; and the pair
+ * constants formed in the loop give the same bits as the stored ones. */
 #include "test_util.h"
 
 #include <stdlib.h>
@@ -31,6 +32,7 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
     w->mat.rolling = 1;
     w->mat.local_damping = damping ? 0.3 : 0.0;
     w->mat.zeta_n = damping ? 0.2 : 0.0;
+    w->mat.zeta_t = damping ? 0.1 : 0.0;
     w->mat.zeta_roll = damping ? 0.1 : 0.0;
     w->env.vdw = vdw;
     w->env.hamaker = 4.3e-20;
@@ -69,9 +71,12 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
     return w;
 }
 
-/* schedule: b's thread count at step s (NULL: always 2). */
-static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)(int)) {
+/* schedule: b's thread count at step s (NULL: always 2); b_policy: where b's pair loop takes
+ * the per-entry constants from (a always reads them from the arrays). */
+static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy) {
     dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
+    a->pk_policy = DEM_PK_STORED;
+    b->pk_policy = b_policy;
     for (int s = 0; s < 2000; s++) {
         if (schedule) b->threads = schedule(s);
         dem_status sa = dem_world_step(a), sb = dem_world_step(b);
@@ -80,6 +85,7 @@ static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)
         assert_int_equal(sb, DEM_OK);
     }
     assert_true(a->rebuilds > 5);
+    assert_int_equal(b->pk_formed, b_policy == DEM_PK_FORMED);
     if (!schedule) assert_true(b->plan_threads == 2 && b->n_band > 0); /* the threaded path ran */
     assert_true(a->nb_n > 0);
     assert_int_equal(a->rebuilds, b->rebuilds);
@@ -100,6 +106,9 @@ static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)
     dem_world_destroy(b);
 }
 
+static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)(int)) {
+    compare_policy(periodic, vdw, damping, schedule, DEM_PK_STORED);
+}
 static void compare(int periodic, int vdw, int damping) { compare_schedule(periodic, vdw, damping, NULL); }
 
 /* The step may change its team between steps (dem_step.c picks one thread while it is
@@ -142,6 +151,19 @@ static void periodic_shear_vdw(void **s) {
     compare(1, 1, 0);
 }
 
+/* The pair constants (contact width, the three dashpot coefficients) formed in the loop from
+ * the two bodies instead of read from the arrays (dem_force.c, what large worlds do): the same
+ * expressions, so the same bits, with walls (every component on) and in the sheared cell,
+ * one thread against two with threads switching. */
+static void formed_constants_walls(void **s) {
+    (void)s;
+    compare_policy(0, 1, 1, NULL, DEM_PK_FORMED);
+}
+static void formed_constants_periodic(void **s) {
+    (void)s;
+    compare_policy(1, 1, 1, rotate, DEM_PK_FORMED);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(walls_all_physics),
@@ -151,6 +173,8 @@ int main(void) {
         cmocka_unit_test(switching_threads_periodic),
         cmocka_unit_test(switching_threads_walls),
         cmocka_unit_test(three_threads_walls),
+        cmocka_unit_test(formed_constants_walls),
+        cmocka_unit_test(formed_constants_periodic),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }
