@@ -11,6 +11,8 @@
 #   ONLY="hooke-rolling:40000"     restrict to some model:disks pairs (space separated)
 #   THREADS="1 2"                  the thread (rank) counts to measure
 #   FRAMES=0                       skip the frames measurement (default: on, off in QUICK)
+#   SIZES=0                        skip the cost-against-size sweep (default: on, off in QUICK;
+#                                  with ONLY, run when ONLY names "sizes")
 #
 # Output on stdout, one line per measurement (medians of the runs):
 #   bench code=regolith model=hooke-rolling disks=40000 threads=1 steps=5000 seconds=... \
@@ -22,6 +24,10 @@
 #   speedup code=regolith model=... disks=... threads=2 value=...   (over its own one thread)
 #   scale code=regolith model=hooke-rolling threads=... disks=400000/4000 value=...
 #                                            (cost per particle-step, 400k over 4k)
+#   size code=regolith model=hooke-rolling disks=... threads=1 steps=... ns_per_particle_step=...
+#         (the 4,000 set replicated 1x1, 2x1, 2x2, 3x3, 5x5, 10x10: where the cost per
+#         particle-step changes with size; the step from 8,000 to 16,000 disks is the 1 MB L2
+#         cache on this machine, docs/performance.md "Cost against size")
 #   frames code=regolith disks=40000 threads=... width=1280 height=720 draw_ms=... encode_ms=...
 #         interval_ms=... held_median_ms=... held_max_ms=... particle_steps_per_s=...
 #         (scenes/bench/frames_40000.scene: a frame every 100 steps while the cell shears; the
@@ -30,7 +36,8 @@
 #         free frame plus the copy of the world; REGOLITH_FRAME_STATS in src/app_render_dl.c)
 # Progress goes to stderr. The medians are also written, one row per measurement, to
 # tests/bench/results/<cpu>-<n>cpu.csv (replaced by a full run; a QUICK run writes
-# build/bench/quick.csv instead so it never overwrites real results).
+# build/bench/quick.csv and an ONLY run build/bench/only.csv instead, so neither overwrites
+# real results).
 #
 # How each code is timed, so that the numbers compare:
 #   seconds      the time-stepping loop only: regolith's summary.json wall_seconds (from the
@@ -191,12 +198,41 @@ if [ "$FRAMES" = 1 ] && want_case frames 40000; then
     done
 fi
 
+# --- cost against size ------------------------------------------------------------------------
+# regolith alone, one thread, the benchmark law on the 4,000 set tiled n x m (the way the
+# 400,000 set is made), at least 400 steps and about 4e7 particle-steps per run, RUNS runs
+# interleaved; median nanoseconds per particle-step.
+SIZES=${SIZES:-$([ "$QUICK" = 1 ] && echo 0 || echo 1)}
+SIZE_RAW="$OUT/sizes.txt"
+: > "$SIZE_RAW"
+case " ${ONLY:-sizes} " in *" sizes "*) ;; *) SIZES=0 ;; esac
+if [ "$SIZES" = 1 ]; then
+    r=1
+    while [ $r -le "$RUNS" ]; do
+        for rep in "1 1" "2 1" "2 2" "3 3" "5 5" "10 10"; do
+            disks=$(echo "$rep" | awk '{ print 4000 * $1 * $2 }')
+            steps=$((40000000 / disks)); [ $steps -lt 400 ] && steps=400
+            dur=$(awk -v s="$steps" 'BEGIN { printf "%.10g", s * 2e-7 }')
+            dir="$OUT/sizes_$disks"
+            log "sizes run $r/$RUNS: regolith hooke-rolling disks=$disks steps=$steps"
+            ./regolith run scenes/bench/hooke_4000.scene -o "$dir" --quiet --no-render --threads 1 \
+                --set "particles.file=$D4" --set "particles.replicate=$rep" --set "run.duration=$dur" >/dev/null
+            sec=$(sed -n 's/.*"wall_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
+            n=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
+            echo "$disks $n $sec" >> "$SIZE_RAW"
+        done
+        r=$((r + 1))
+    done
+fi
+
 # --- medians, ratios, CSV ---------------------------------------------------------------------
 cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1 |
       tr 'A-Z' 'a-z' | sed -e 's/([^)]*)//g' -e 's/[^a-z0-9]\{1,\}/-/g' -e 's/^-//' -e 's/-$//')
 fam=$(sed -n 's/^cpu family[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
 name="${cpu:-cpu}-family${fam:-0}-$(getconf _NPROCESSORS_ONLN)cpu"
-if [ "$QUICK" = 1 ]; then CSV="$OUT/quick.csv"; else mkdir -p tests/bench/results; CSV="tests/bench/results/$name.csv"; fi
+if [ "$QUICK" = 1 ]; then CSV="$OUT/quick.csv"
+elif [ -n "${ONLY:-}" ]; then CSV="$OUT/only.csv" # a partial run never replaces the machine's results
+else mkdir -p tests/bench/results; CSV="tests/bench/results/$name.csv"; fi
 rev=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 when=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 
@@ -246,4 +282,20 @@ END {
     }
 }' "$RAW"
 printf "%s" "$FRAME_LINES"
+if [ -s "$SIZE_RAW" ]; then
+    awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" '
+    function median(s,   a, n, i, j, t) {
+        n = split(s, a, " ")
+        for (i = 2; i <= n; i++) { t = a[i]; for (j = i - 1; j >= 1 && a[j] > t; j--) a[j + 1] = a[j]; a[j + 1] = t }
+        return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+    }
+    { if (!($1 in steps)) { order[++nk] = $1; steps[$1] = $2 } sec[$1] = sec[$1] " " $3 }
+    END {
+        for (i = 1; i <= nk; i++) {
+            d = order[i]; s = median(sec[d])
+            printf "size code=regolith model=hooke-rolling disks=%s threads=1 steps=%s ns_per_particle_step=%.1f\n", d, steps[d], 1e9 * s / (d * steps[d])
+            printf "%s,%s,regolith,hooke-rolling-tiled,%s,1,%s,%.4f,%.0f,,%d\n", when, rev, d, steps[d], s, d * steps[d] / s, runs >> csv
+        }
+    }' "$SIZE_RAW"
+fi
 log "medians of $RUNS run(s) written to $CSV"
