@@ -29,7 +29,7 @@ static const char usage[] =
     "  .png, components.csv and .png (DIR: frames/study). --quick: the small variant (under 2 minutes,\n"
     "  what make test runs); --threads N: tests run side by side (default 2); --from-csv: no runs, redraw\n"
     "  the pictures from the CSVs already in DIR; --retime: with it, time the components again (a quiet\n"
-    "  machine gives steadier costs) and rewrite components.csv. See docs/speed_accuracy.md.\n";
+    "  machine gives steadier costs) and rewrite components.csv. See README, 'How fast can I go?'.\n";
 
 static void on_signal(int sig) {
     (void)sig;
@@ -196,7 +196,7 @@ static void chart_timestep(const app_study_gfx *g, const study_report *rep, char
     s = add_series(g, d, "q–ε curve error, mean (%)", C_ORANGE, CHART_MARKER_SQUARE, 2);
     s->x = mx, s->y = cy, s->n = nv;
     add_ref(d, 1, 0.2, "default 0.2", C_GREY, 0);
-    if (isfinite(*first_fail)) add_ref(d, 1, *first_fail, fmt(t, "blow-up detected from %g", *first_fail), C_RED, 1);
+    if (isfinite(*first_fail)) add_ref(d, 1, *first_fail, fmt(t, "tests stopped from %g", *first_fail), C_RED, 1);
     int c = 0;
     double fphi = 0, fcur = 0;
     for (int i = 0; i < rep->n_rows; i++) {
