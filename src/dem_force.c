@@ -223,6 +223,13 @@ int dem_force_plan(dem_world *w, int T) {
         free(fill);
         free(bidx);
     }
+    /* Row starts per entry, for the block loop's gather (rows_blocked). */
+    if (grow(&w->row_mk, &w->row_mk_cap, ne + 1, 1)) return -1;
+    memset(w->row_mk, 0, (size_t)ne + 1);
+    for (int i = 1; i < n; i++) {
+        unsigned char *m = &w->row_mk[w->nb_start[i]];
+        if (*m < 255) (*m)++;
+    }
     w->plan_threads = T;
     return 0;
 }
@@ -426,6 +433,7 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     const double *restrict pkB = w->pk_B, *restrict pkcn = w->pk_cn, *restrict pkct = w->pk_ct,
                            *restrict pkcr = w->pk_cr;
     const int *restrict start = w->nb_start;
+    const unsigned char *restrict mk = w->row_mk;
     const int *restrict dst = w->dst;
     const unsigned char *restrict fl = w->pflag;
     double *restrict pf = w->pair_f;
@@ -476,12 +484,22 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     } while (0)
 
     const int p_end = start[i1];
-    int gi = i0; /* phase 1's row */
+    /* Phase 1's row. Entry p's row is the previous entry's plus the rows that start at p,
+     * mk[p]: no branch that depends on the data. Walking instead (while p >= start[gi + 1])
+     * mispredicted at row ends once the step's branch pattern outgrew the predictor: from
+     * 16,000 disks up it cost 5 to 13 % of the step (docs/performance.md "Cost against
+     * size"). The walk stays as the check, never taken unless mk[p] was capped. */
+    int gi = i0;
+    if (start[i0] < p_end) {
+        while (start[i0] >= start[gi + 1]) gi++;
+        gi -= mk[start[i0]]; /* the first entry adds it back */
+    }
     for (int pa = start[i0]; pa < p_end; pa += BLK) {
         const int cnt = p_end - pa < BLK ? p_end - pa : BLK;
         /* 1. gather */
         for (int e = 0; e < cnt; e++) {
             const int p = pa + e;
+            gi += mk[p];
             while (p >= start[gi + 1]) gi++;
             const dem_body *bi = &b[gi];
             const int j = nb[p].j;

@@ -94,6 +94,7 @@ void dem_world_destroy(dem_world *w) {
     free(w->pk_ct);
     free(w->pk_cr);
     free(w->pflag);
+    free(w->row_mk);
     free(w->band);
     free(w->bt_start);
     free(w->own);

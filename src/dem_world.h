@@ -180,6 +180,10 @@ typedef struct dem_world {
     int pk_policy;          /* DEM_PK_AUTO (default), _STORED or _FORMED: REGOLITH_PAIR_CONSTANTS */
     int pk_formed;          /* this list: no arrays, the loop forms the constants from the bodies */
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
+    unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
+                             * than one when rows are empty), the pair loop's way to each
+                             * entry's row without a data-dependent branch (dem_force.c) */
+    int row_mk_cap;
     int threads;            /* requested threads */
     int min_per_thread;     /* below this many particles per thread, use one (default 1000):
                              * a step of a small world is shorter than the threads' handshakes */

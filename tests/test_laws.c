@@ -295,6 +295,46 @@ static void pair_constants_follow_radii(void **state) {
     dem_world_destroy(fresh);
 }
 
+/* The pair loop finds each entry's row from the count of rows starting there (capped at 255,
+ * dem_force.c): pairs after 300 and after 30 disks with no partner (empty rows) get their
+ * forces on the right disks, F = kn un along the line of centres, and the lone disks none. */
+static void rows_after_many_empty_rows(void **state) {
+    (void)state;
+    const int lone1 = 300, lone2 = 30, n = 2 + lone1 + 2 + lone2 + 2;
+    const double r = 3e-4, un = 1e-6, kn = 1e8;
+    dem_world *w = dem_world_create(n);
+    w->mat.density = 3100;
+    w->mat.kn = kn;
+    w->mat.ks = 5e7;
+    w->mat.mu = 0.5;
+    double x = 0.0;
+    int pair_first[3], np = 0;
+    for (int k = 0; k < n; k++) {
+        const int first = k == 0 || k == 2 + lone1 || k == 4 + lone1 + lone2;
+        if (first) pair_first[np++] = k;
+        dem_world_add(w, x, 0.0, r, 0, 0, 0);
+        x += first ? 2 * r - un : 10 * r;
+    }
+    dem_world_prepare(w);
+    w->dt = 1e-8;
+    assert_int_equal(dem_neighbor_rebuild(w), 0);
+    assert_int_equal(w->nb_n, 3);
+    memset(w->f, 0, (size_t)n * sizeof *w->f);
+    dem_force_pairs(w, 0, n, 0);
+    dem_world_index_ids(w);
+    for (int id = 0; id < n; id++) {
+        const dem_force *f = &w->f[w->slot_of_id[id]];
+        double expect = 0.0;
+        for (int q = 0; q < 3; q++) {
+            if (id == pair_first[q]) expect = -kn * un; /* pushed to -x */
+            if (id == pair_first[q] + 1) expect = kn * un;
+        }
+        assert_close(f->fx, expect, 1e-9 * kn * un);
+        assert_true(f->fy == 0.0);
+    }
+    dem_world_destroy(w);
+}
+
 /* Common radius r = 2 ri rj / (ri + rj), 2 ri against a wall; B = beta r. */
 static void contact_geometry(void **state) {
     (void)state;
@@ -316,6 +356,7 @@ int main(void) {
         cmocka_unit_test(newtons_third_law),
         cmocka_unit_test(history_reset_on_separation),
         cmocka_unit_test(pair_constants_follow_radii),
+        cmocka_unit_test(rows_after_many_empty_rows),
         cmocka_unit_test(contact_geometry),
     };
     return cmocka_run_group_tests_name("contact laws", tests, NULL, NULL);
