@@ -115,6 +115,8 @@ static int pair_consts_all(dem_world *w) {
         pk_array(&w->pk_cr, ncr, cap))
         return -1;
     w->pk_cap = cap;
+    w->pk_stale = 0;
+    if (!(nB || ncn || nct || ncr)) return 0; /* nothing stored: the loop forms them, or none */
     for (int i = 0; i < n; i++) {
         const dem_body *bi = &w->b[i];
         for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
@@ -126,7 +128,6 @@ static int pair_consts_all(dem_world *w) {
             if (ncr) w->pk_cr[p] = k.cr;
         }
     }
-    w->pk_stale = 0;
     return 0;
 }
 
@@ -614,8 +615,7 @@ static int variant(const dem_world *w) {
 double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
     (void)store;
     double worst = -INFINITY;
-    if (w->plan_threads == 0 && dem_force_plan(w, 1)) return worst;
-    if (w->pk_stale && pair_consts_all(w)) return worst;
+    if ((w->plan_threads == 0 && dem_force_plan(w, 1)) || dem_force_refresh(w)) return worst;
     table[variant(w)][MODE_FORCES](w, 0, i0, i1, NULL, NULL, &worst);
     return worst;
 }
