@@ -236,12 +236,14 @@ else mkdir -p tests/bench/results; CSV="tests/bench/results/$name.csv"; fi
 rev=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 when=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 
-awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" '
-function median(s,   a, n, i, j, t) {
+# The median of a space-separated list (insertion sort; a handful of runs), for both tables.
+AWK_MEDIAN='function median(s,   a, n, i, j, t) {
     n = split(s, a, " ")
     for (i = 2; i <= n; i++) { t = a[i]; for (j = i - 1; j >= 1 && a[j] > t; j--) a[j + 1] = a[j]; a[j + 1] = t }
     return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
 }
+'
+awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" "$AWK_MEDIAN"'
 {
     k = $1 " " $2 " " $3 " " $4
     if (!(k in steps)) { order[++nk] = k; steps[k] = $5 }
@@ -283,12 +285,7 @@ END {
 }' "$RAW"
 printf "%s" "$FRAME_LINES"
 if [ -s "$SIZE_RAW" ]; then
-    awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" '
-    function median(s,   a, n, i, j, t) {
-        n = split(s, a, " ")
-        for (i = 2; i <= n; i++) { t = a[i]; for (j = i - 1; j >= 1 && a[j] > t; j--) a[j + 1] = a[j]; a[j + 1] = t }
-        return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
-    }
+    awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" "$AWK_MEDIAN"'
     { if (!($1 in steps)) { order[++nk] = $1; steps[$1] = $2 } sec[$1] = sec[$1] " " $3 }
     END {
         for (i = 1; i <= nk; i++) {
