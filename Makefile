@@ -28,7 +28,8 @@ BUILD   ?= build
 #                        the pair loop (callgrind). No value changes: with -ffp-contract=off no
 #                        FMA is formed, and the benchmark's final state hashes the same with and
 #                        without it. Not -march=native: AVX-512 code does not run under valgrind
-#                        (profiling, make valgrind-render) and gained nothing measurable here.
+#                        (profiling, make valgrind-render); the pair loops alone are built
+#                        a second time for AVX-512 and chosen at run time (below).
 #                        `make ARCH=` builds for any x86-64.
 OPT     ?= -O2
 ifeq ($(origin ARCH),undefined)
@@ -91,7 +92,17 @@ $(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
 # compiler may evaluate both sides of the law's branches and select, which it does only when
 # told that floating-point operations do not trap (nothing here enables FP traps). This
 # changes no value: results are the same bits as the scalar loop's.
-$(BUILD)/obj/dem_force.o: CFLAGS += -fno-trapping-math
+$(BUILD)/obj/dem_rows.o: CFLAGS += -fno-trapping-math
+
+# The same loops built again for AVX-512 (x86-64-v4), used when the CPU has it (dem_world.c):
+# the same operations without FMA, so the same bits (tests/test_determinism.c), 10 to 15 %
+# faster on this machine (docs/performance.md "AVX-512"). A compiler without x86-64-v4 builds
+# them for ARCH, and dem_rows_avx512_available() says 0.
+ARCH_AVX512 := $(shell $(CC) -march=x86-64-v4 -x c -c -o /dev/null /dev/null 2>/dev/null && echo -march=x86-64-v4)
+$(BUILD)/obj/dem_rows_avx512.o: src/dem_rows.c | $(BUILD)/obj
+	$(CC) $(CFLAGS) -fno-trapping-math $(ARCH_AVX512) -DDEM_ROWS_AVX512 -DDEM_ROWS_GET=dem_rows_get_avx512 \
+	  $(CORE_CFLAGS) -c $< -o $@
+CORE_OBJ += $(BUILD)/obj/dem_rows_avx512.o
 
 $(BUILD)/obj $(BUILD)/tests $(BUILD)/pic:
 	@mkdir -p $@

@@ -1,30 +1,9 @@
-/* dem_force.c - the pair force loop, specialised per set of physics components, and the plan
- * it follows.
+/* dem_force.c - the plan the pair force loop follows, the loop chosen for a world, and the
+ * wall forces.
  *
- * One generic loop body (rows_blocked: the contact law as a vector loop over blocks of entries;
- * rows_generic is the same loop written plainly, kept as the reference: build with
- * -DROWS_BODY=rows_generic and tests/bench_core's state hash must not change) is instantiated
- * for every combination of rolling resistance, van der Waals, dashpots and periodic images (a
- * component that is off is compiled out of its variants: it costs nothing), and for three
- * modes:
- *   - FORCES: forces only, added to w->f (dem_force_pairs: the tests' entry point);
- *   - FUSED:  one thread; the force on j is added to f[j] at once, the row's sum to f[i]; and
- *             since every pair of the half list has j > i, the force on i is complete when its
- *             own row is done and no later row reads it, so i is integrated right there
- *             (dem_integrate.h) while its state is in cache: the step makes one pass over the
- *             particles, not two;
- *   - SPLIT:  several threads, each its own range of rows (slots are in cell-grid order, so a
- *             range is a band of the domain). A pair whose j lies in a later thread's range
- *             (a "band" particle: just across the boundary, or across the periodic seam) cannot
- *             be added to f[j] by this thread; it is stored, and so is every other contribution
- *             to that band particle, at positions laid out at the plan in the particle's order.
- *             After a barrier each thread sums its band particles' stored contributions in row
- *             order, then their own row: exactly the sequence of additions the one-thread loop
- *             performs on that particle, so one and several threads give the same bits
- *             (tests/test_determinism.c). Everything else is added and integrated at once, as in
- *             FUSED. Only the band (a few per cent of the particles) goes through memory twice.
- * Particles within reach of a wall wait until the wall forces are added (dem_step.c), so the
- * order of additions is pairs, then walls, whatever the thread count.
+ * The loops themselves, and the modes they run in (forces only, one thread fused with the
+ * integration, several threads with the band stored), are in dem_rows.c; this file makes their
+ * plan, picks the variant for the world's physics and instruction set, and adds the walls.
  *
  * The plan (dem_force_plan, after each rebuild or a change of thread count) also computes each
  * entry's constants (dem_contact_pair: contact width, dashpot coefficients) from the two radii
@@ -45,6 +24,8 @@
 
 #include "dem_integrate.h"
 #include "dem_mem.h"
+#include "dem_pair.h"
+#include "dem_rows.h"
 
 static int grow(void *pp, int *cap, int n, size_t size) {
     void **a = pp;
@@ -81,12 +62,6 @@ static int pk_array(double **a, int need, int cap) {
     return 0;
 }
 
-/* A pair's constants from the two bodies' radii, inverse masses and inverse moments of
- * inertia: rc = 2 ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij). */
-DEM_INLINE dem_contact_pair pair_of_bodies(const dem_contact_params *pp, double ri, double rj, double imi,
-                                           double imj, double iii, double iij) {
-    return dem_contact_pair_of(pp, law_common_radius(ri, rj), 1.0 / (imi + imj), 1.0 / (iii + iij));
-}
 
 /* When the loop forms the constants instead of reading them (DEM_PK_AUTO): three or more of
  * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and
@@ -121,7 +96,7 @@ static int pair_consts_all(dem_world *w) {
         const dem_body *bi = &w->b[i];
         for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
             const dem_body *bj = &w->b[w->nb[p].j];
-            const dem_contact_pair k = pair_of_bodies(&w->pp, bi->r, bj->r, bi->inv_m, bj->inv_m, bi->inv_i, bj->inv_i);
+            const dem_contact_pair k = dem_pair_of_bodies(&w->pp, bi->r, bj->r, bi->inv_m, bj->inv_m, bi->inv_i, bj->inv_i);
             if (nB) w->pk_B[p] = k.B;
             if (ncn) w->pk_cn[p] = k.cn;
             if (nct) w->pk_ct[p] = k.ct;
@@ -131,12 +106,6 @@ static int pair_consts_all(dem_world *w) {
     return 0;
 }
 
-/* Entry p's constants as dem_contact_pair_of gives them (the loop's reference form). */
-static inline __attribute__((always_inline)) dem_contact_pair pair_k(const dem_world *w, const dem_contact_params *pp,
-                                                                     int p) {
-    return dem_contact_pair_from(pp, w->pk_B ? w->pk_B[p] : 0.0, w->pk_cn ? w->pk_cn[p] : 0.0,
-                                 w->pk_ct ? w->pk_ct[p] : 0.0, w->pk_cr ? w->pk_cr[p] : 0.0);
-}
 
 int dem_force_plan(dem_world *w, int T) {
     const int n = w->n, ne = w->nb_n;
@@ -237,386 +206,21 @@ int dem_force_plan(dem_world *w, int T) {
 
 int dem_force_refresh(dem_world *w) { return w->pk_stale ? pair_consts_all(w) : 0; }
 
-enum { MODE_FORCES, MODE_FUSED, MODE_SPLIT };
-
-static inline __attribute__((always_inline)) void
-rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
-             const int kin) {
-    dem_body *restrict b = w->b;
-    dem_force *restrict f = w->f;
-    dem_nb *restrict nb = w->nb;
-    const int *restrict start = w->nb_start;
-    const int *restrict dst = w->dst;
-    const unsigned char *restrict fl = w->pflag;
-    double *restrict pf = w->pair_f;
-    dem_force *restrict own = w->own;
-    dem_contact_params pp = w->pp;
-    pp.rolling = roll;
-    pp.vdw = vdw;
-    pp.damping = damp;
-    const double reach = w->reach;
-    const double dt = w->dt;
-    const double lim = w->overlap_limit;
-    const double erx = w->cell.rate_x, ery = w->cell.rate_y;
-    double shx[9], shy[9]; /* periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly */
-    for (int m = 0; m < 9; m++) {
-        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
-        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
-    }
-    int band_next = mode == MODE_SPLIT ? w->band_first[t] : 0;
-    double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
-    dem_integ qq;
-    memset(&qq, 0, sizeof qq);
-    if (mode != MODE_FORCES) qq = *q;
-    double worst = -INFINITY;
-    dem_integ_acc a = {0.0, 0.0, 0.0};
-    if (mode != MODE_FORCES) a = *acc;
-
-    for (int i = i0; i < i1; i++) {
-        const dem_body bi = b[i];
-        double afx = 0.0, afy = 0.0, at = 0.0;
-        for (int p = start[i]; p < start[i + 1]; p++) {
-            const int j = nb[p].j;
-            const dem_body *bj = &b[j];
-            double dx = bj->x - bi.x, dy = bj->y - bi.y;
-            if (per) {
-                const int img = nb[p].img;
-                dx += shx[img];
-                dy += shy[img];
-            }
-            const double d2 = dx * dx + dy * dy;
-            const double rs = bi.r + bj->r;
-            const double rr = rs + reach;
-            if (d2 >= rr * rr) {
-                nb[p].ft = 0.0;
-                nb[p].mr = 0.0;
-                nb[p].flags = 0;
-                if (mode == MODE_SPLIT && dst[p] >= 0) {
-                    pf[3 * dst[p]] = 0.0;
-                    pf[3 * dst[p] + 1] = 0.0;
-                    pf[3 * dst[p] + 2] = 0.0;
-                }
-                continue;
-            }
-            const dem_contact_pair k =
-                kin ? pair_of_bodies(&pp, bi.r, bj->r, bi.inv_m, bj->inv_m, bi.inv_i, bj->inv_i) : pair_k(w, &pp, p);
-            const double d = sqrt(d2);
-            const double inv_d = 1.0 / d;
-            dem_contact_in c;
-            c.nx = dx * inv_d;
-            c.ny = dy * inv_d;
-            c.un = rs - d;
-            worst = dem_max(worst, c.un - lim * dem_min(bi.r, bj->r));
-            c.dvx = bj->vx - bi.vx;
-            c.dvy = bj->vy - bi.vy;
-            if (per) { /* affine flow of the deforming cell between the two centres */
-                c.dvx += erx * dx;
-                c.dvy += ery * dy;
-            }
-            c.wi = bi.w;
-            c.wj = bj->w;
-            c.ri = bi.r;
-            c.rj = bj->r;
-            c.dt = dt;
-            dem_contact_hist h = {nb[p].ft, nb[p].mr};
-            const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
-            nb[p].ft = h.ft;
-            nb[p].mr = h.mr;
-            nb[p].flags = (short)((c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2));
-            /* Force on j: fn n + ft t with t = (-ny, nx). */
-            const double fx = o.fn * c.nx - o.ft * c.ny;
-            const double fy = o.fn * c.ny + o.ft * c.nx;
-            const double ti = -bi.r * o.ft - o.mr;
-            const double tj = -bj->r * o.ft + o.mr;
-            afx -= fx;
-            afy -= fy;
-            at += ti;
-            if (mode == MODE_SPLIT && dst[p] >= 0) {
-                pf[3 * dst[p]] = fx;
-                pf[3 * dst[p] + 1] = fy;
-                pf[3 * dst[p] + 2] = tj;
-            } else {
-                f[j].fx += fx;
-                f[j].fy += fy;
-                f[j].t += tj;
-            }
-        }
-        if (mode == MODE_SPLIT && (fl[i] & DEM_P_BAND)) {
-            own[band_next].fx = afx;
-            own[band_next].fy = afy;
-            own[band_next].t = at;
-            band_next++;
-            continue;
-        }
-        const double fx = f[i].fx + afx, fy = f[i].fy + afy, tq = f[i].t + at;
-        f[i].fx = fx;
-        f[i].fy = fy;
-        f[i].t = tq;
-        if (mode != MODE_FORCES && !(fl[i] & DEM_P_WALL))
-            dem_integrate_body(&b[i], &x0[i], &y0[i], &th[i], &qq, fx, fy, tq, &a);
-    }
-    *worst_out = worst;
-    if (mode != MODE_FORCES) *acc = a;
-}
-
-/* The same loop in blocks of BLK entries, in three phases, so that the contact law runs as a
- * vector loop: (1) gather: each entry's geometry, relative motion, pair constants and history
- * into arrays, one per quantity; (2) compute: the contact law for every entry of the block, in
- * range or not (out of range the results are discarded), a loop without branches that the
- * compiler vectorises (#pragma omp simd); (3) scatter: in entry order, the forces added and the
- * rows finished exactly as rows_generic does. Vector lanes compute the same IEEE operations
- * as scalar code (no FMA: -ffp-contract=off), and every sum and maximum is taken in phase 3 in
- * the original order, so the results are the same bits as rows_generic's. */
-enum { BLK = 64 };
-
-typedef struct {
-    double dx[BLK], dy[BLK], rs[BLK], dvx[BLK], dvy[BLK], wi[BLK], wj[BLK], ri[BLK], rj[BLK];
-    double B[BLK], cn[BLK], ct[BLK], cr[BLK];
-    double imi[BLK], imj[BLK], iii[BLK], iij[BLK];
-    double ft[BLK], mr[BLK];
-    double fx[BLK], fy[BLK], ti[BLK], tj[BLK], wv[BLK];
-    int flags[BLK], inr[BLK], ie[BLK];
-} blk_t;
-
-static inline __attribute__((always_inline)) void
-blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach, double dt,
-            double lim, double erx, double ery, const int per, const int kin) {
-    const dem_contact_params pp = *ppp;
-#pragma omp simd
-    for (int e = 0; e < cnt; e++) {
-        const double dx = s->dx[e], dy = s->dy[e];
-        const double d2 = dx * dx + dy * dy;
-        const double rs = s->rs[e];
-        const double rr = rs + reach;
-        const int in = !(d2 >= rr * rr);
-        const double d = sqrt(d2);
-        const double inv_d = 1.0 / d;
-        dem_contact_in c;
-        c.nx = dx * inv_d;
-        c.ny = dy * inv_d;
-        c.un = rs - d;
-        s->wv[e] = c.un - lim * dem_min(s->ri[e], s->rj[e]);
-        c.dvx = s->dvx[e];
-        c.dvy = s->dvy[e];
-        if (per) {
-            c.dvx += erx * dx;
-            c.dvy += ery * dy;
-        }
-        c.wi = s->wi[e];
-        c.wj = s->wj[e];
-        c.ri = s->ri[e];
-        c.rj = s->rj[e];
-        c.dt = dt;
-        c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
-        const dem_contact_pair k = kin ? pair_of_bodies(&pp, c.ri, c.rj, s->imi[e], s->imj[e], s->iii[e], s->iij[e])
-                                       : dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
-        dem_contact_hist h = {s->ft[e], s->mr[e]};
-        const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
-        s->fx[e] = o.fn * c.nx - o.ft * c.ny;
-        s->fy[e] = o.fn * c.ny + o.ft * c.nx;
-        s->ti[e] = -c.ri * o.ft - o.mr;
-        s->tj[e] = -c.rj * o.ft + o.mr;
-        s->ft[e] = h.ft;
-        s->mr[e] = h.mr;
-        s->flags[e] = (c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2);
-        s->inr[e] = in;
-    }
-}
-
-static inline __attribute__((always_inline)) void
-rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
-             const int kin) {
-    dem_body *restrict b = w->b;
-    dem_force *restrict f = w->f;
-    dem_nb *restrict nb = w->nb;
-    const double *restrict pkB = w->pk_B, *restrict pkcn = w->pk_cn, *restrict pkct = w->pk_ct,
-                           *restrict pkcr = w->pk_cr;
-    const int *restrict start = w->nb_start;
-    const unsigned char *restrict mk = w->row_mk;
-    const int *restrict dst = w->dst;
-    const unsigned char *restrict fl = w->pflag;
-    double *restrict pf = w->pair_f;
-    dem_force *restrict own = w->own;
-    dem_contact_params pp = w->pp;
-    pp.rolling = roll;
-    pp.vdw = vdw;
-    pp.damping = damp;
-    const double reach = w->reach;
-    const double dt = w->dt;
-    const double lim = w->overlap_limit;
-    const double erx = w->cell.rate_x, ery = w->cell.rate_y;
-    double shx[9], shy[9]; /* periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly */
-    for (int m = 0; m < 9; m++) {
-        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
-        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
-    }
-    int band_next = mode == MODE_SPLIT ? w->band_first[t] : 0;
-    double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
-    dem_integ qq;
-    memset(&qq, 0, sizeof qq);
-    if (mode != MODE_FORCES) qq = *q;
-    double worst = -INFINITY;
-    dem_integ_acc a = {0.0, 0.0, 0.0};
-    if (mode != MODE_FORCES) a = *acc;
-    blk_t s;
-
-    /* Phase 3's row: the next row to finish and its sums so far. */
-    int row = i0;
-    double afx = 0.0, afy = 0.0, at = 0.0;
-#define FINISH_ROW()                                                                            \
-    do {                                                                                        \
-        if (mode == MODE_SPLIT && (fl[row] & DEM_P_BAND)) {                                     \
-            own[band_next].fx = afx;                                                            \
-            own[band_next].fy = afy;                                                            \
-            own[band_next].t = at;                                                              \
-            band_next++;                                                                        \
-        } else {                                                                                \
-            const double fx_ = f[row].fx + afx, fy_ = f[row].fy + afy, tq_ = f[row].t + at;      \
-            f[row].fx = fx_;                                                                    \
-            f[row].fy = fy_;                                                                    \
-            f[row].t = tq_;                                                                     \
-            if (mode != MODE_FORCES && !(fl[row] & DEM_P_WALL))                                 \
-                dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
-        }                                                                                       \
-        afx = afy = at = 0.0;                                                                   \
-        row++;                                                                                  \
-    } while (0)
-
-    const int p_end = start[i1];
-    /* Phase 1's row. Entry p's row is the previous entry's plus the rows that start at p,
-     * mk[p]: no branch that depends on the data. Walking instead (while p >= start[gi + 1])
-     * mispredicted at row ends once the step's branch pattern outgrew the predictor: from
-     * 16,000 disks up it cost 5 to 13 % of the step (docs/performance.md "Cost against
-     * size"). The walk stays as the check, never taken unless mk[p] was capped. */
-    int gi = i0;
-    if (start[i0] < p_end) {
-        while (start[i0] >= start[gi + 1]) gi++;
-        gi -= mk[start[i0]]; /* the first entry adds it back */
-    }
-    for (int pa = start[i0]; pa < p_end; pa += BLK) {
-        const int cnt = p_end - pa < BLK ? p_end - pa : BLK;
-        /* 1. gather */
-        for (int e = 0; e < cnt; e++) {
-            const int p = pa + e;
-            gi += mk[p];
-            while (p >= start[gi + 1]) gi++;
-            const dem_body *bi = &b[gi];
-            const int j = nb[p].j;
-            const dem_body *bj = &b[j];
-            double dx = bj->x - bi->x, dy = bj->y - bi->y;
-            if (per) {
-                const int img = nb[p].img;
-                dx += shx[img];
-                dy += shy[img];
-            }
-            const double rs = bi->r + bj->r;
-            s.ie[e] = gi;
-            s.dx[e] = dx;
-            s.dy[e] = dy;
-            s.rs[e] = rs;
-            s.dvx[e] = bj->vx - bi->vx;
-            s.dvy[e] = bj->vy - bi->vy;
-            s.wi[e] = bi->w;
-            s.wj[e] = bj->w;
-            s.ri[e] = bi->r;
-            s.rj[e] = bj->r;
-            if (kin) {
-                s.imi[e] = bi->inv_m;
-                s.imj[e] = bj->inv_m;
-                s.iii[e] = bi->inv_i;
-                s.iij[e] = bj->inv_i;
-            } else {
-                s.B[e] = pkB ? pkB[p] : 0.0;
-                s.cn[e] = pkcn ? pkcn[p] : 0.0;
-                s.ct[e] = pkct ? pkct[p] : 0.0;
-                s.cr[e] = pkcr ? pkcr[p] : 0.0;
-            }
-            s.ft[e] = nb[p].ft;
-            s.mr[e] = nb[p].mr;
-        }
-        /* 2. compute */
-        blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per, kin);
-        /* 3. scatter, in entry order */
-        for (int e = 0; e < cnt; e++) {
-            const int p = pa + e;
-            while (row < s.ie[e]) FINISH_ROW();
-            if (!s.inr[e]) {
-                nb[p].ft = 0.0;
-                nb[p].mr = 0.0;
-                nb[p].flags = 0;
-                if (mode == MODE_SPLIT && dst[p] >= 0) {
-                    pf[3 * dst[p]] = 0.0;
-                    pf[3 * dst[p] + 1] = 0.0;
-                    pf[3 * dst[p] + 2] = 0.0;
-                }
-                continue;
-            }
-            worst = dem_max(worst, s.wv[e]);
-            nb[p].ft = s.ft[e];
-            nb[p].mr = s.mr[e];
-            nb[p].flags = (short)s.flags[e];
-            const double fx = s.fx[e], fy = s.fy[e], tj = s.tj[e];
-            afx -= fx;
-            afy -= fy;
-            at += s.ti[e];
-            if (mode == MODE_SPLIT && dst[p] >= 0) {
-                pf[3 * dst[p]] = fx;
-                pf[3 * dst[p] + 1] = fy;
-                pf[3 * dst[p] + 2] = tj;
-            } else {
-                const int j = nb[p].j;
-                f[j].fx += fx;
-                f[j].fy += fy;
-                f[j].t += tj;
-            }
-        }
-    }
-    while (row < i1) FINISH_ROW();
-#undef FINISH_ROW
-    *worst_out = worst;
-    if (mode != MODE_FORCES) *acc = a;
-}
-
-typedef void (*rows_fn)(dem_world *, int, int, int, const dem_integ *, dem_integ_acc *, double *);
-
-#ifndef ROWS_BODY
-#define ROWS_BODY rows_blocked
-#endif
-#define ROWS(R, V, D, P, M)                                                                    \
-    static void rows_##R##V##D##P##M(dem_world *w, int t, int i0, int i1, const dem_integ *q,  \
-                                     dem_integ_acc *acc, double *worst) {                      \
-        if (w->pk_formed)                                                                      \
-            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 1);                          \
-        else                                                                                   \
-            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 0);                          \
-    }
-#define ROWS_M(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1) ROWS(R, V, D, P, 2)
-#define ROWS_P(R, V, D) ROWS_M(R, V, D, 0) ROWS_M(R, V, D, 1)
-#define ROWS_D(R, V) ROWS_P(R, V, 0) ROWS_P(R, V, 1)
-#define ROWS_V(R) ROWS_D(R, 0) ROWS_D(R, 1)
-ROWS_V(0)
-ROWS_V(1)
-
-#define E(R, V, D, P) {rows_##R##V##D##P##0, rows_##R##V##D##P##1, rows_##R##V##D##P##2}
-static const rows_fn table[16][3] = {
-    E(0, 0, 0, 0), E(0, 0, 0, 1), E(0, 0, 1, 0), E(0, 0, 1, 1),
-    E(0, 1, 0, 0), E(0, 1, 0, 1), E(0, 1, 1, 0), E(0, 1, 1, 1),
-    E(1, 0, 0, 0), E(1, 0, 0, 1), E(1, 0, 1, 0), E(1, 0, 1, 1),
-    E(1, 1, 0, 0), E(1, 1, 0, 1), E(1, 1, 1, 0), E(1, 1, 1, 1),
-};
-
 static int variant(const dem_world *w) {
     return (w->pp.rolling ? 8 : 0) | (w->pp.vdw ? 4 : 0) | (w->pp.damping ? 2 : 0) |
            (w->cell.on ? 1 : 0);
+}
+
+/* The loop for the world's physics and instruction set (w->simd, dem_world.c). */
+static dem_rows_fn rows_for(const dem_world *w, int mode) {
+    return w->simd == DEM_SIMD_AVX512 ? dem_rows_get_avx512(variant(w), mode) : dem_rows_get(variant(w), mode);
 }
 
 double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
     (void)store;
     double worst = -INFINITY;
     if ((w->plan_threads == 0 && dem_force_plan(w, 1)) || dem_force_refresh(w)) return worst;
-    table[variant(w)][MODE_FORCES](w, 0, i0, i1, NULL, NULL, &worst);
+    rows_for(w, DEM_MODE_FORCES)(w, 0, i0, i1, NULL, NULL, &worst);
     return worst;
 }
 
@@ -624,11 +228,11 @@ double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_ac
     double worst;
     if (t < 0) { /* all rows on this thread, whatever the plan */
         if (w->n > 0) memset(w->f, 0, (size_t)w->n * sizeof *w->f);
-        table[variant(w)][MODE_FUSED](w, 0, 0, w->n, q, acc, &worst);
+        rows_for(w, DEM_MODE_FUSED)(w, 0, 0, w->n, q, acc, &worst);
         return worst;
     }
     memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
-    table[variant(w)][w->plan_threads > 1 ? MODE_SPLIT : MODE_FUSED](w, t, w->chunk[t], w->chunk[t + 1], q, acc,
+    rows_for(w, w->plan_threads > 1 ? DEM_MODE_SPLIT : DEM_MODE_FUSED)(w, t, w->chunk[t], w->chunk[t + 1], q, acc,
                                                                      &worst);
     return worst;
 }

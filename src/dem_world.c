@@ -5,6 +5,7 @@
 
 #include "dem_mem.h"
 #include "dem_pool.h"
+#include "dem_rows.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -55,6 +56,19 @@ dem_world *dem_world_create(int cap) {
             w->pk_policy = DEM_PK_FORMED;
         else if (e && *e && strcmp(e, "auto"))
             fprintf(stderr, "regolith: REGOLITH_PAIR_CONSTANTS=%s is not stored, formed or auto: using auto\n", e);
+    }
+    {
+        /* The pair loops' AVX-512 build where the CPU runs it: 10 to 15 % faster here, the same
+         * bits (docs/performance.md "AVX-512"). REGOLITH_SIMD=base keeps the ARCH build. */
+        const char *e = getenv("REGOLITH_SIMD");
+        const int can = dem_rows_avx512_available();
+        w->simd = can ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
+        if (e && !strcmp(e, "base"))
+            w->simd = DEM_SIMD_BASE;
+        else if (e && !strcmp(e, "avx512") && !can)
+            fprintf(stderr, "regolith: REGOLITH_SIMD=avx512, but this build or CPU has no AVX-512: using base\n");
+        else if (e && *e && strcmp(e, "avx512") && strcmp(e, "auto"))
+            fprintf(stderr, "regolith: REGOLITH_SIMD=%s is not base, avx512 or auto: using auto\n", e);
     }
     w->ad_period = 1024;
     w->reorder = 1;

@@ -45,6 +45,9 @@ typedef struct {
     double ft, mr;      /* history (dem_contact_hist) */
 } dem_nb;
 
+/* Which build of the pair loops a world runs (dem_rows.h): the same bits either way. */
+enum { DEM_SIMD_BASE, DEM_SIMD_AVX512 };
+
 /* pflag bits: how the force loop treats a particle (dem_force.c). */
 enum {
     DEM_P_BAND = 1,         /* receives forces from another thread's rows: gathered */
@@ -179,6 +182,7 @@ typedef struct dem_world {
     int pk_stale;
     int pk_policy;          /* DEM_PK_AUTO (default), _STORED or _FORMED: REGOLITH_PAIR_CONSTANTS */
     int pk_formed;          /* this list: no arrays, the loop forms the constants from the bodies */
+    int simd;               /* DEM_SIMD_AVX512 when the CPU has it (default), or REGOLITH_SIMD=base */
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
                              * than one when rows are empty), the pair loop's way to each

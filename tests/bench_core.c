@@ -82,9 +82,10 @@ int main(int argc, char **argv) {
         h = fnv(h, &w->b[i], sizeof w->b[i]);
         h = fnv(h, &w->theta[i], sizeof w->theta[i]);
     }
-    printf("%s: %d disks, %ld steps, threads %d: %.3f s, %.4g particle-steps/s, %ld rebuilds, "
+    printf("%s: %d disks, %ld steps, threads %d, pair loops %s: %.3f s, %.4g particle-steps/s, %ld rebuilds, "
            "%.3f entries per disk, state hash %016llx\n",
-           s.name, w->n, steps, w->threads, sec, sec > 0 ? steps * (double)w->n / sec : 0.0, w->rebuilds,
+           s.name, w->n, steps, w->threads, w->simd == DEM_SIMD_AVX512 ? "avx512" : "base", sec,
+           sec > 0 ? steps * (double)w->n / sec : 0.0, w->rebuilds,
            (double)w->nb_n / w->n, (unsigned long long)h);
     dem_world_destroy(w);
     return 0;

@@ -1,15 +1,17 @@
 /* test_determinism.c - one thread and several give the same bits: the threaded force loop
  * stores the forces on the particles another thread's rows reach (the band) and adds them per
- * particle in exactly the order the one-thread loop does (src/dem_force.c). Checked on dense packings that compress against walls (with
+ * particle in exactly the order the one-thread loop does (src/dem_rows.c). Checked on dense packings that compress against walls (with
  * every physics component on) and that shear in a periodic cell, over enough steps for
  * neighbour rebuilds, slot reordering and history carrying to happen many times; and the pair
- * constants formed in the loop give the same bits as the stored ones. */
+ * constants formed in the loop give the same bits as the stored ones, and the AVX-512 build of
+ * the loops the same as the base build. */
 #include "test_util.h"
 
 #include <stdlib.h>
 #include <string.h>
 
 #include "dem_rng.h"
+#include "dem_rows.h"
 #include "dem_world.h"
 
 /* A dense triangular packing (every disk touching its six neighbours, overlaps under 1 %),
@@ -73,10 +75,13 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
 
 /* schedule: b's thread count at step s (NULL: always 2); b_policy: where b's pair loop takes
  * the per-entry constants from (a always reads them from the arrays). */
-static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy) {
+static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
+                         int b_simd) {
     dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
     a->pk_policy = DEM_PK_STORED;
     b->pk_policy = b_policy;
+    a->simd = a_simd;
+    b->simd = b_simd;
     for (int s = 0; s < 2000; s++) {
         if (schedule) b->threads = schedule(s);
         dem_status sa = dem_world_step(a), sb = dem_world_step(b);
@@ -104,6 +109,12 @@ static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(i
     assert_true(with_history > a->n / 4);
     dem_world_destroy(a);
     dem_world_destroy(b);
+}
+
+/* Both worlds run the pair loops the CPU is best at (AVX-512 where it has it, dem_world.c). */
+static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy) {
+    const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
+    compare_full(periodic, vdw, damping, schedule, b_policy, simd, simd);
 }
 
 static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)(int)) {
@@ -164,6 +175,24 @@ static void formed_constants_periodic(void **s) {
     compare_policy(1, 1, 1, rotate, DEM_PK_FORMED);
 }
 
+/* The AVX-512 build of the pair loops (dem_rows.c compiled for x86-64-v4) against the base
+ * build: the same operations without FMA, so the same bits, whatever the lane width. Walls
+ * with every component on, stored constants; the sheared cell with formed constants and
+ * threads switching. Skipped where the CPU (or valgrind) has no AVX-512. */
+static void avx512_walls(void **s) {
+    (void)s;
+    if (!dem_rows_avx512_available()) {
+        print_message("no AVX-512 here: only the base loops run, nothing to compare\n");
+        skip();
+    }
+    compare_full(0, 1, 1, NULL, DEM_PK_STORED, DEM_SIMD_BASE, DEM_SIMD_AVX512);
+}
+static void avx512_periodic(void **s) {
+    (void)s;
+    if (!dem_rows_avx512_available()) skip();
+    compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_AVX512);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(walls_all_physics),
@@ -175,6 +204,8 @@ int main(void) {
         cmocka_unit_test(three_threads_walls),
         cmocka_unit_test(formed_constants_walls),
         cmocka_unit_test(formed_constants_periodic),
+        cmocka_unit_test(avx512_walls),
+        cmocka_unit_test(avx512_periodic),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }
