@@ -5,7 +5,7 @@
  * caller passes the common radius 2 ri, rj = 0 in the slip velocity since a wall does not
  * spin, and m_eff = mi). It is a pure function of its inputs and the contact's history; the
  * flags in dem_contact_params are compile-time constants in each specialised force loop
- * (dem_force.c), so a component that is off costs nothing.
+ * (dem_rows.c), so a component that is off costs nothing.
  *
  * Conventions (MODEL.md "Frame and units"): n points from i to j, t = (-ny, nx); the
  * results are the force and moment ON j (i receives the opposite force); torques follow from

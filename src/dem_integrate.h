@@ -1,6 +1,6 @@
 /* dem_integrate.h - the time integration of one particle, written once and used where the
  * step needs it: by the force loop, which integrates a particle as soon as its force is
- * complete (dem_force.c), and by the step for the particles whose force completes later.
+ * complete (dem_rows.c), and by the step for the particles whose force completes later.
  *
  * Integration (MODEL.md "Time integration"): central difference,
  *     a = F / m + g,   a <- a - alpha |a| sign(v)      (Cundall's local damping, alpha)

@@ -151,7 +151,7 @@ dem_status dem_world_step(dem_world *w) {
     }
 
     /* Stages 2-4: pair forces, wall forces, integration. Each particle is integrated as soon
-     * as its force is complete (dem_force.c): in the pair loop itself for most, after the
+     * as its force is complete (dem_rows.c): in the pair loop itself for most, after the
      * threads' barrier for the band between two threads' rows, after the wall forces for the
      * particles near a wall. */
     int T = w->threads < 64 ? w->threads : 64;

@@ -186,7 +186,7 @@ typedef struct dem_world {
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
                              * than one when rows are empty), the pair loop's way to each
-                             * entry's row without a data-dependent branch (dem_force.c) */
+                             * entry's row without a data-dependent branch (dem_rows.c) */
     int row_mk_cap;
     int threads;            /* requested threads */
     int min_per_thread;     /* below this many particles per thread, use one (default 1000):

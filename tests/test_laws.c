@@ -296,7 +296,7 @@ static void pair_constants_follow_radii(void **state) {
 }
 
 /* The pair loop finds each entry's row from the count of rows starting there (capped at 255,
- * dem_force.c): pairs after 300 and after 30 disks with no partner (empty rows) get their
+ * dem_rows.c): pairs after 300 and after 30 disks with no partner (empty rows) get their
  * forces on the right disks, F = kn un along the line of centres, and the lone disks none. */
 static void rows_after_many_empty_rows(void **state) {
     (void)state;
