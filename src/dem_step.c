@@ -85,13 +85,14 @@ static void step_threads(void *ctx, int t, int nt) {
 /* Adaptive team size. One and T threads give the same bits, so the step may use whichever is
  * faster right now: on this shared machine another process often holds a core, and then two
  * threads that must meet twice per step run slower than one. Stages 2-4 are timed over
- * windows of ADAPT_WINDOW steps. A run starts with one thread (never far off the best); after
- * its first window T threads are tried for a window, the faster is kept, and the other is
- * tried again every ad_period steps (doubling, up to ADAPT_PERIOD_MAX, while the choice
- * stands). A trial that has already spent 1.5 windows' worth of the current choice's time
- * stops there as the loser, so a bad moment costs little. w->adapt_threads = 0 (or
- * REGOLITH_FIXED_THREADS=1 in the environment) always uses T. */
-enum { ADAPT_WINDOW = 32, ADAPT_PERIOD_MIN = 1024, ADAPT_PERIOD_MAX = 16384 };
+ * windows of ADAPT_WINDOW steps. A run starts with T threads (dem_world.c: what an idle
+ * machine wants); after its first window one thread is tried for a window, the faster is
+ * kept, and the other is tried again every ad_period steps (doubling, up to
+ * ADAPT_PERIOD_MAX, while the choice stands). A trial stops early as the loser once it has
+ * spent 1.5 windows' worth of the current choice's time, or after ADAPT_EARLY steps at
+ * more than 1.25 times its mean, so a trial that was never going to win costs a few steps.
+ * w->adapt_threads = 0 (or REGOLITH_FIXED_THREADS=1 in the environment) always uses T. */
+enum { ADAPT_WINDOW = 32, ADAPT_EARLY = 4, ADAPT_PERIOD_MIN = 1024, ADAPT_PERIOD_MAX = 16384 };
 
 static int choose_team(const dem_world *w, int T) {
     if (!w->adapt_threads) return T;
@@ -104,7 +105,8 @@ static void team_measured(dem_world *w, int T, int team, double seconds) {
     const int k = team == 1 ? 0 : 1;
     if (w->ad_probing) {
         const double best = w->ad_mean[w->ad_before == 1 ? 0 : 1];
-        const int losing = w->ad_sum > 1.5 * ADAPT_WINDOW * best;
+        const int losing = w->ad_sum > 1.5 * ADAPT_WINDOW * best ||
+                           (w->ad_count >= ADAPT_EARLY && w->ad_sum > 1.25 * w->ad_count * best);
         if (w->ad_count < ADAPT_WINDOW && !losing) return;
         w->ad_mean[k] = w->ad_sum / w->ad_count;
         int pick = w->ad_before;

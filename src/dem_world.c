@@ -70,6 +70,7 @@ dem_world *dem_world_create(int cap) {
         else if (e && *e && strcmp(e, "avx512") && strcmp(e, "auto"))
             fprintf(stderr, "regolith: REGOLITH_SIMD=%s is not base, avx512 or auto: using auto\n", e);
     }
+    w->ad_team = 2; /* start with the requested threads (dem_step.c, adaptive team) */
     w->ad_period = 1024;
     w->reorder = 1;
     w->force_rebuild = 1;
