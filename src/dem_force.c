@@ -107,11 +107,16 @@ static int pair_consts_all(dem_world *w) {
 }
 
 
+/* From how many rows per thread the scatter finishes rows from per-block sums (dem_rows.c,
+ * DEM_RS_AUTO): below, the per-row branch is one the predictor learns for the whole step. */
+enum { ROW_SUMS_MIN_ROWS = 12000 };
+
 int dem_force_plan(dem_world *w, int T) {
     const int n = w->n, ne = w->nb_n;
     if (T < 1) T = 1;
     if (T > 64) T = 64;
     if (pair_consts_all(w)) return -1;
+    w->row_sums = w->rs_policy == DEM_RS_ON || (w->rs_policy == DEM_RS_AUTO && n / T >= ROW_SUMS_MIN_ROWS);
 
     /* Walls: their particles are integrated after the wall forces. */
     unsigned char *fl = w->pflag;

@@ -45,7 +45,8 @@
 static inline __attribute__((always_inline)) void
 rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
              double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
-             const int kin) {
+             const int kin, const int sums) {
+    (void)sums; /* the plain loop has one way to finish rows */
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -184,7 +185,7 @@ typedef struct {
 
 static inline __attribute__((always_inline)) void
 blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach, double dt,
-            double lim, double erx, double ery, const int per, const int kin) {
+            double lim, double erx, double ery, const int per, const int kin, const int sums) {
     const dem_contact_params pp = *ppp;
 #pragma omp simd
     for (int e = 0; e < cnt; e++) {
@@ -216,13 +217,32 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
                                        : dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
         dem_contact_hist h = {s->ft[e], s->mr[e]};
         const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
-        s->fx[e] = o.fn * c.nx - o.ft * c.ny;
-        s->fy[e] = o.fn * c.ny + o.ft * c.nx;
-        s->ti[e] = -c.ri * o.ft - o.mr;
-        s->tj[e] = -c.rj * o.ft + o.mr;
-        s->ft[e] = h.ft;
-        s->mr[e] = h.mr;
-        s->flags[e] = (c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2);
+        const double fx = o.fn * c.nx - o.ft * c.ny;
+        const double fy = o.fn * c.ny + o.ft * c.nx;
+        const double ti = -c.ri * o.ft - o.mr;
+        const double tj = -c.rj * o.ft + o.mr;
+        const int flags = (c.un > 0.0) | (o.sliding << 1) | (o.rolling_cap << 2);
+        if (sums) {
+            /* Out of range: the history cleared, the forces -0.0 (x + -0.0 = x for every x,
+             * and the row sums, never -0.0, lose nothing to x - -0.0) and the overlap -inf,
+             * so the scatter can add every entry without a branch and get the same bits. */
+            s->wv[e] = in ? s->wv[e] : -INFINITY;
+            s->fx[e] = in ? fx : -0.0;
+            s->fy[e] = in ? fy : -0.0;
+            s->ti[e] = in ? ti : -0.0;
+            s->tj[e] = in ? tj : -0.0;
+            s->ft[e] = in ? h.ft : 0.0;
+            s->mr[e] = in ? h.mr : 0.0;
+            s->flags[e] = in ? flags : 0;
+        } else {
+            s->fx[e] = fx;
+            s->fy[e] = fy;
+            s->ti[e] = ti;
+            s->tj[e] = tj;
+            s->ft[e] = h.ft;
+            s->mr[e] = h.mr;
+            s->flags[e] = flags;
+        }
         s->inr[e] = in;
     }
 }
@@ -230,7 +250,7 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
 static inline __attribute__((always_inline)) void
 rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
              double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
-             const int kin) {
+             const int kin, const int sums) {
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -340,8 +360,53 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             s.mr[e] = nb[p].mr;
         }
         /* 2. compute */
-        blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per, kin);
+        blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per, kin, sums);
         /* 3. scatter, in entry order */
+        if (sums && s.ie[cnt - 1] - row < BLK) {
+            /* Without a branch per entry: each entry's forces go to its row's sum (k: the row
+             * counted from the block's first), in entry order, so each sum is the same sequence
+             * of additions as afx's; the rows the block completes are finished after it, in
+             * order, and the last one stays open for the next block. Only one data-dependent
+             * branch per block (how many rows it completes), where the loop above has one per
+             * row, which a predictor cannot learn for a large world (docs/performance.md). */
+            const int r0 = row, nr = s.ie[cnt - 1] - r0 + 1;
+            double rx[BLK], ry[BLK], rt[BLK];
+            for (int k = 0; k < nr; k++) rx[k] = ry[k] = rt[k] = 0.0;
+            rx[0] = afx;
+            ry[0] = afy;
+            rt[0] = at;
+            for (int e = 0; e < cnt; e++) {
+                const int p = pa + e, k = s.ie[e] - r0;
+                worst = dem_max(worst, s.wv[e]);
+                nb[p].ft = s.ft[e];
+                nb[p].mr = s.mr[e];
+                nb[p].flags = (short)s.flags[e];
+                const double fx = s.fx[e], fy = s.fy[e], tj = s.tj[e];
+                rx[k] -= fx;
+                ry[k] -= fy;
+                rt[k] += s.ti[e];
+                if (mode == DEM_MODE_SPLIT && dst[p] >= 0) {
+                    pf[3 * dst[p]] = fx;
+                    pf[3 * dst[p] + 1] = fy;
+                    pf[3 * dst[p] + 2] = tj;
+                } else {
+                    const int j = nb[p].j;
+                    f[j].fx += fx;
+                    f[j].fy += fy;
+                    f[j].t += tj;
+                }
+            }
+            for (int k = 0; k < nr - 1; k++) {
+                afx = rx[k];
+                afy = ry[k];
+                at = rt[k];
+                FINISH_ROW();
+            }
+            afx = rx[nr - 1];
+            afy = ry[nr - 1];
+            at = rt[nr - 1];
+            continue;
+        }
         for (int e = 0; e < cnt; e++) {
             const int p = pa + e;
             while (row < s.ie[e]) FINISH_ROW();
@@ -389,10 +454,14 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
 #define ROWS(R, V, D, P, M)                                                                    \
     static void rows_##R##V##D##P##M(dem_world *w, int t, int i0, int i1, const dem_integ *q,  \
                                      dem_integ_acc *acc, double *worst) {                      \
-        if (w->pk_formed)                                                                      \
-            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 1);                          \
+        if (w->pk_formed && w->row_sums)                                                       \
+            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 1, 1);                       \
+        else if (w->pk_formed)                                                                 \
+            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 1, 0);                       \
+        else if (w->row_sums)                                                                  \
+            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 0, 1);                       \
         else                                                                                   \
-            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 0);                          \
+            ROWS_BODY(w, t, i0, i1, q, acc, worst, R, V, D, P, M, 0, 0);                       \
     }
 #define ROWS_M(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1) ROWS(R, V, D, P, 2)
 #define ROWS_P(R, V, D) ROWS_M(R, V, D, 0) ROWS_M(R, V, D, 1)

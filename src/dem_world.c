@@ -70,6 +70,16 @@ dem_world *dem_world_create(int cap) {
         else if (e && *e && strcmp(e, "avx512") && strcmp(e, "auto"))
             fprintf(stderr, "regolith: REGOLITH_SIMD=%s is not base, avx512 or auto: using auto\n", e);
     }
+    {
+        const char *e = getenv("REGOLITH_ROW_SUMS");
+        w->rs_policy = DEM_RS_AUTO;
+        if (e && !strcmp(e, "on"))
+            w->rs_policy = DEM_RS_ON;
+        else if (e && !strcmp(e, "off"))
+            w->rs_policy = DEM_RS_OFF;
+        else if (e && *e && strcmp(e, "auto"))
+            fprintf(stderr, "regolith: REGOLITH_ROW_SUMS=%s is not on, off or auto: using auto\n", e);
+    }
     w->ad_team = 2; /* start with the requested threads (dem_step.c, adaptive team) */
     w->ad_period = 1024;
     w->reorder = 1;

@@ -58,6 +58,10 @@ enum {
  * in the loop from the two bodies by the same expressions (the same bits either way). */
 enum { DEM_PK_AUTO, DEM_PK_STORED, DEM_PK_FORMED };
 
+/* How the pair loop's scatter finishes rows (dem_rows.c): a branch per row, which a small
+ * world's predictor learns, or per-block row sums, which large worlds need (the same bits). */
+enum { DEM_RS_AUTO, DEM_RS_ON, DEM_RS_OFF };
+
 enum {
     DEM_NB_TOUCH = 1,   /* un > 0 */
     DEM_NB_SLIDING = 2, /* Coulomb cap active */
@@ -183,6 +187,8 @@ typedef struct dem_world {
     int pk_policy;          /* DEM_PK_AUTO (default), _STORED or _FORMED: REGOLITH_PAIR_CONSTANTS */
     int pk_formed;          /* this list: no arrays, the loop forms the constants from the bodies */
     int simd;               /* DEM_SIMD_AVX512 when the CPU has it (default), or REGOLITH_SIMD=base */
+    int rs_policy;          /* DEM_RS_AUTO (default), _ON or _OFF: REGOLITH_ROW_SUMS */
+    int row_sums;           /* this plan: the scatter finishes rows from per-block sums (dem_rows.c) */
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
                              * than one when rows are empty), the pair loop's way to each

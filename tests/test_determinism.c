@@ -76,12 +76,14 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
 /* schedule: b's thread count at step s (NULL: always 2); b_policy: where b's pair loop takes
  * the per-entry constants from (a always reads them from the arrays). */
 static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
-                         int b_simd) {
+                         int b_simd, int b_rs) {
     dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
     a->pk_policy = DEM_PK_STORED;
     b->pk_policy = b_policy;
     a->simd = a_simd;
     b->simd = b_simd;
+    a->rs_policy = DEM_RS_OFF;
+    b->rs_policy = b_rs;
     for (int s = 0; s < 2000; s++) {
         if (schedule) b->threads = schedule(s);
         dem_status sa = dem_world_step(a), sb = dem_world_step(b);
@@ -91,6 +93,7 @@ static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int
     }
     assert_true(a->rebuilds > 5);
     assert_int_equal(b->pk_formed, b_policy == DEM_PK_FORMED);
+    assert_int_equal(b->row_sums, b_rs == DEM_RS_ON);
     if (!schedule) assert_true(b->plan_threads == 2 && b->n_band > 0); /* the threaded path ran */
     assert_true(a->nb_n > 0);
     assert_int_equal(a->rebuilds, b->rebuilds);
@@ -114,7 +117,7 @@ static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int
 /* Both worlds run the pair loops the CPU is best at (AVX-512 where it has it, dem_world.c). */
 static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy) {
     const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
-    compare_full(periodic, vdw, damping, schedule, b_policy, simd, simd);
+    compare_full(periodic, vdw, damping, schedule, b_policy, simd, simd, DEM_RS_OFF);
 }
 
 static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)(int)) {
@@ -185,12 +188,25 @@ static void avx512_walls(void **s) {
         print_message("no AVX-512 here: only the base loops run, nothing to compare\n");
         skip();
     }
-    compare_full(0, 1, 1, NULL, DEM_PK_STORED, DEM_SIMD_BASE, DEM_SIMD_AVX512);
+    compare_full(0, 1, 1, NULL, DEM_PK_STORED, DEM_SIMD_BASE, DEM_SIMD_AVX512, DEM_RS_OFF);
 }
 static void avx512_periodic(void **s) {
     (void)s;
     if (!dem_rows_avx512_available()) skip();
-    compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_AVX512);
+    compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_AVX512, DEM_RS_OFF);
+}
+
+/* The scatter finishing rows from per-block sums (dem_rows.c, what large worlds do) against the
+ * per-row branch: the same additions in the same order, so the same bits; with walls and
+ * every component on, and in the sheared cell with formed constants and threads switching. */
+static void row_sums_walls(void **s) {
+    (void)s;
+    const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
+    compare_full(0, 1, 1, NULL, DEM_PK_STORED, simd, simd, DEM_RS_ON);
+}
+static void row_sums_periodic(void **s) {
+    (void)s;
+    compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_BASE, DEM_RS_ON);
 }
 
 int main(void) {
@@ -206,6 +222,8 @@ int main(void) {
         cmocka_unit_test(formed_constants_periodic),
         cmocka_unit_test(avx512_walls),
         cmocka_unit_test(avx512_periodic),
+        cmocka_unit_test(row_sums_walls),
+        cmocka_unit_test(row_sums_periodic),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }

@@ -296,13 +296,15 @@ static void pair_constants_follow_radii(void **state) {
 }
 
 /* The pair loop finds each entry's row from the count of rows starting there (capped at 255,
- * dem_rows.c): pairs after 300 and after 30 disks with no partner (empty rows) get their
- * forces on the right disks, F = kn un along the line of centres, and the lone disks none. */
-static void rows_after_many_empty_rows(void **state) {
-    (void)state;
-    const int lone1 = 300, lone2 = 30, n = 2 + lone1 + 2 + lone2 + 2;
+ * dem_rows.c): pairs after lone1 and after lone2 disks with no partner (empty rows) get their
+ * forces on the right disks, F = kn un along the line of centres, and the lone disks none;
+ * with the scatter's per-row branch (rs = DEM_RS_OFF) and with per-block row sums (ON: rows
+ * spanning fewer than a block's 64 take the sums, more the branch). */
+static void rows_after_empty_rows(int lone1, int lone2, int rs) {
+    const int n = 2 + lone1 + 2 + lone2 + 2;
     const double r = 3e-4, un = 1e-6, kn = 1e8;
     dem_world *w = dem_world_create(n);
+    w->rs_policy = rs;
     w->mat.density = 3100;
     w->mat.kn = kn;
     w->mat.ks = 5e7;
@@ -332,7 +334,20 @@ static void rows_after_many_empty_rows(void **state) {
         assert_close(f->fx, expect, 1e-9 * kn * un);
         assert_true(f->fy == 0.0);
     }
+    assert_int_equal(w->row_sums, rs == DEM_RS_ON);
     dem_world_destroy(w);
+}
+static void rows_after_many_empty_rows(void **state) {
+    (void)state;
+    rows_after_empty_rows(300, 30, DEM_RS_OFF);
+}
+static void rows_after_many_empty_rows_sums(void **state) {
+    (void)state;
+    rows_after_empty_rows(300, 30, DEM_RS_ON);
+}
+static void row_sums_across_empty_rows(void **state) {
+    (void)state;
+    rows_after_empty_rows(20, 30, DEM_RS_ON);
 }
 
 /* Common radius r = 2 ri rj / (ri + rj), 2 ri against a wall; B = beta r. */
@@ -357,6 +372,8 @@ int main(void) {
         cmocka_unit_test(history_reset_on_separation),
         cmocka_unit_test(pair_constants_follow_radii),
         cmocka_unit_test(rows_after_many_empty_rows),
+        cmocka_unit_test(rows_after_many_empty_rows_sums),
+        cmocka_unit_test(row_sums_across_empty_rows),
         cmocka_unit_test(contact_geometry),
     };
     return cmocka_run_group_tests_name("contact laws", tests, NULL, NULL);
