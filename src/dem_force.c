@@ -62,7 +62,6 @@ static int pk_array(double **a, int need, int cap) {
     return 0;
 }
 
-
 /* When the loop forms the constants instead of reading them (DEM_PK_AUTO): three or more of
  * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and
  * arrays that would not stay in the cache. Measured here (docs/performance.md "Formed or
@@ -105,7 +104,6 @@ static int pair_consts_all(dem_world *w) {
     }
     return 0;
 }
-
 
 /* From how many rows per thread the scatter finishes rows from per-block sums (dem_rows.c,
  * DEM_RS_AUTO): below, the per-row branch is one the predictor learns for the whole step. */

@@ -42,6 +42,38 @@
 #define DEM_ROWS_GET dem_rows_get
 #endif
 
+/* What both loop bodies set up once per call: the contact parameters with the variant's
+ * components (compile-time constants there), the periodic images' shifts, and the integrator's
+ * state and running sums (zero in FORCES mode, which integrates nothing). */
+DEM_INLINE dem_contact_params rows_params(const dem_world *w, int roll, int vdw, int damp) {
+    dem_contact_params pp = w->pp;
+    pp.rolling = roll;
+    pp.vdw = vdw;
+    pp.damping = damp;
+    return pp;
+}
+
+/* Periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly. */
+DEM_INLINE void rows_image_shifts(const dem_world *w, double shx[9], double shy[9]) {
+    for (int m = 0; m < 9; m++) {
+        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
+        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
+    }
+}
+
+DEM_INLINE dem_integ rows_integ(const dem_integ *q, int mode) {
+    dem_integ qq;
+    memset(&qq, 0, sizeof qq);
+    if (mode != DEM_MODE_FORCES) qq = *q;
+    return qq;
+}
+
+DEM_INLINE dem_integ_acc rows_acc(const dem_integ_acc *acc, int mode) {
+    dem_integ_acc a = {0.0, 0.0, 0.0};
+    if (mode != DEM_MODE_FORCES) a = *acc;
+    return a;
+}
+
 static inline __attribute__((always_inline)) void
 rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
              double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
@@ -55,27 +87,18 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     const unsigned char *restrict fl = w->pflag;
     double *restrict pf = w->pair_f;
     dem_force *restrict own = w->own;
-    dem_contact_params pp = w->pp;
-    pp.rolling = roll;
-    pp.vdw = vdw;
-    pp.damping = damp;
+    const dem_contact_params pp = rows_params(w, roll, vdw, damp);
     const double reach = w->reach;
     const double dt = w->dt;
     const double lim = w->overlap_limit;
     const double erx = w->cell.rate_x, ery = w->cell.rate_y;
-    double shx[9], shy[9]; /* periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly */
-    for (int m = 0; m < 9; m++) {
-        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
-        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
-    }
+    double shx[9], shy[9];
+    rows_image_shifts(w, shx, shy);
     int band_next = mode == DEM_MODE_SPLIT ? w->band_first[t] : 0;
     double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
-    dem_integ qq;
-    memset(&qq, 0, sizeof qq);
-    if (mode != DEM_MODE_FORCES) qq = *q;
+    const dem_integ qq = rows_integ(q, mode);
+    dem_integ_acc a = rows_acc(acc, mode);
     double worst = -INFINITY;
-    dem_integ_acc a = {0.0, 0.0, 0.0};
-    if (mode != DEM_MODE_FORCES) a = *acc;
 
     for (int i = i0; i < i1; i++) {
         const dem_body bi = b[i];
@@ -183,6 +206,26 @@ typedef struct {
     int flags[BLK], inr[BLK], ie[BLK];
 } blk_t;
 
+/* Phase 3 for in-range entry e of the block (entry p of the list): its history back to the
+ * list, its force on j added to f[j], or stored for the band when j is another thread's. */
+DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, double *restrict pf,
+                              const int *restrict dst, const blk_t *restrict s, int p, int e, const int split) {
+    nb[p].ft = s->ft[e];
+    nb[p].mr = s->mr[e];
+    nb[p].flags = (short)s->flags[e];
+    const double fx = s->fx[e], fy = s->fy[e], tj = s->tj[e];
+    if (split && dst[p] >= 0) {
+        pf[3 * dst[p]] = fx;
+        pf[3 * dst[p] + 1] = fy;
+        pf[3 * dst[p] + 2] = tj;
+    } else {
+        const int j = nb[p].j;
+        f[j].fx += fx;
+        f[j].fy += fy;
+        f[j].t += tj;
+    }
+}
+
 static inline __attribute__((always_inline)) void
 blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach, double dt,
             double lim, double erx, double ery, const int per, const int kin, const int sums) {
@@ -262,27 +305,18 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     const unsigned char *restrict fl = w->pflag;
     double *restrict pf = w->pair_f;
     dem_force *restrict own = w->own;
-    dem_contact_params pp = w->pp;
-    pp.rolling = roll;
-    pp.vdw = vdw;
-    pp.damping = damp;
+    const dem_contact_params pp = rows_params(w, roll, vdw, damp);
     const double reach = w->reach;
     const double dt = w->dt;
     const double lim = w->overlap_limit;
     const double erx = w->cell.rate_x, ery = w->cell.rate_y;
-    double shx[9], shy[9]; /* periodic image m of j: shift (m % 3 - 1) lx, (m / 3 - 1) ly */
-    for (int m = 0; m < 9; m++) {
-        shx[m] = (double)(m % 3 - 1) * w->cell.lx;
-        shy[m] = (double)(m / 3 - 1) * w->cell.ly;
-    }
+    double shx[9], shy[9];
+    rows_image_shifts(w, shx, shy);
     int band_next = mode == DEM_MODE_SPLIT ? w->band_first[t] : 0;
     double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
-    dem_integ qq;
-    memset(&qq, 0, sizeof qq);
-    if (mode != DEM_MODE_FORCES) qq = *q;
+    const dem_integ qq = rows_integ(q, mode);
+    dem_integ_acc a = rows_acc(acc, mode);
     double worst = -INFINITY;
-    dem_integ_acc a = {0.0, 0.0, 0.0};
-    if (mode != DEM_MODE_FORCES) a = *acc;
     blk_t s;
 
     /* Phase 3's row: the next row to finish and its sums so far. */
@@ -367,7 +401,7 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
              * counted from the block's first), in entry order, so each sum is the same sequence
              * of additions as afx's; the rows the block completes are finished after it, in
              * order, and the last one stays open for the next block. Only one data-dependent
-             * branch per block (how many rows it completes), where the loop above has one per
+             * branch per block (how many rows it completes), where the loop below has one per
              * row, which a predictor cannot learn for a large world (docs/performance.md). */
             const int r0 = row, nr = s.ie[cnt - 1] - r0 + 1;
             double rx[BLK], ry[BLK], rt[BLK];
@@ -378,23 +412,10 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             for (int e = 0; e < cnt; e++) {
                 const int p = pa + e, k = s.ie[e] - r0;
                 worst = dem_max(worst, s.wv[e]);
-                nb[p].ft = s.ft[e];
-                nb[p].mr = s.mr[e];
-                nb[p].flags = (short)s.flags[e];
-                const double fx = s.fx[e], fy = s.fy[e], tj = s.tj[e];
-                rx[k] -= fx;
-                ry[k] -= fy;
+                rx[k] -= s.fx[e];
+                ry[k] -= s.fy[e];
                 rt[k] += s.ti[e];
-                if (mode == DEM_MODE_SPLIT && dst[p] >= 0) {
-                    pf[3 * dst[p]] = fx;
-                    pf[3 * dst[p] + 1] = fy;
-                    pf[3 * dst[p] + 2] = tj;
-                } else {
-                    const int j = nb[p].j;
-                    f[j].fx += fx;
-                    f[j].fy += fy;
-                    f[j].t += tj;
-                }
+                scatter_entry(nb, f, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
             }
             for (int k = 0; k < nr - 1; k++) {
                 afx = rx[k];
@@ -422,23 +443,10 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 continue;
             }
             worst = dem_max(worst, s.wv[e]);
-            nb[p].ft = s.ft[e];
-            nb[p].mr = s.mr[e];
-            nb[p].flags = (short)s.flags[e];
-            const double fx = s.fx[e], fy = s.fy[e], tj = s.tj[e];
-            afx -= fx;
-            afy -= fy;
+            afx -= s.fx[e];
+            afy -= s.fy[e];
             at += s.ti[e];
-            if (mode == DEM_MODE_SPLIT && dst[p] >= 0) {
-                pf[3 * dst[p]] = fx;
-                pf[3 * dst[p] + 1] = fy;
-                pf[3 * dst[p] + 2] = tj;
-            } else {
-                const int j = nb[p].j;
-                f[j].fx += fx;
-                f[j].fy += fy;
-                f[j].t += tj;
-            }
+            scatter_entry(nb, f, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
         }
     }
     while (row < i1) FINISH_ROW();

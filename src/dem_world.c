@@ -12,6 +12,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A setting read from the environment: the index of its value among names[0..2] (names[0] the
+ * default, "auto"), 0 when unset, and 0 with a message naming the variable when the value is
+ * none of them. The enums it fills number their values in that order. */
+static int env_choice(const char *var, const char *const names[3]) {
+    const char *e = getenv(var);
+    if (!e || !*e) return 0;
+    for (int k = 0; k < 3; k++)
+        if (!strcmp(e, names[k])) return k;
+    fprintf(stderr, "regolith: %s=%s is not %s, %s or %s: using %s\n", var, e, names[1], names[2], names[0],
+            names[0]);
+    return 0;
+}
+
 dem_world *dem_world_create(int cap) {
     dem_world *w = calloc(1, sizeof *w);
     if (!w) return NULL;
@@ -47,38 +60,16 @@ dem_world *dem_world_create(int cap) {
         const char *fixed = getenv("REGOLITH_FIXED_THREADS");
         w->adapt_threads = !(fixed && *fixed && strcmp(fixed, "0"));
     }
-    {
-        const char *e = getenv("REGOLITH_PAIR_CONSTANTS");
-        w->pk_policy = DEM_PK_AUTO;
-        if (e && !strcmp(e, "stored"))
-            w->pk_policy = DEM_PK_STORED;
-        else if (e && !strcmp(e, "formed"))
-            w->pk_policy = DEM_PK_FORMED;
-        else if (e && *e && strcmp(e, "auto"))
-            fprintf(stderr, "regolith: REGOLITH_PAIR_CONSTANTS=%s is not stored, formed or auto: using auto\n", e);
-    }
+    w->pk_policy = env_choice("REGOLITH_PAIR_CONSTANTS", (const char *const[]){"auto", "stored", "formed"});
+    w->rs_policy = env_choice("REGOLITH_ROW_SUMS", (const char *const[]){"auto", "on", "off"});
     {
         /* The pair loops' AVX-512 build where the CPU runs it: 10 to 15 % faster here, the same
          * bits (docs/performance.md "AVX-512"). REGOLITH_SIMD=base keeps the ARCH build. */
-        const char *e = getenv("REGOLITH_SIMD");
+        const int pick = env_choice("REGOLITH_SIMD", (const char *const[]){"auto", "base", "avx512"});
         const int can = dem_rows_avx512_available();
-        w->simd = can ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
-        if (e && !strcmp(e, "base"))
-            w->simd = DEM_SIMD_BASE;
-        else if (e && !strcmp(e, "avx512") && !can)
+        if (pick == 2 && !can)
             fprintf(stderr, "regolith: REGOLITH_SIMD=avx512, but this build or CPU has no AVX-512: using base\n");
-        else if (e && *e && strcmp(e, "avx512") && strcmp(e, "auto"))
-            fprintf(stderr, "regolith: REGOLITH_SIMD=%s is not base, avx512 or auto: using auto\n", e);
-    }
-    {
-        const char *e = getenv("REGOLITH_ROW_SUMS");
-        w->rs_policy = DEM_RS_AUTO;
-        if (e && !strcmp(e, "on"))
-            w->rs_policy = DEM_RS_ON;
-        else if (e && !strcmp(e, "off"))
-            w->rs_policy = DEM_RS_OFF;
-        else if (e && *e && strcmp(e, "auto"))
-            fprintf(stderr, "regolith: REGOLITH_ROW_SUMS=%s is not on, off or auto: using auto\n", e);
+        w->simd = can && pick != 1 ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
     }
     w->ad_team = 2; /* start with the requested threads (dem_step.c, adaptive team) */
     w->ad_period = 1024;
