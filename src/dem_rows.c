@@ -206,6 +206,20 @@ typedef struct {
     int flags[BLK], inr[BLK], ie[BLK];
 } blk_t;
 
+/* Four doubles in one vector register (GCC vector extensions: AVX on this build), and the
+ * same width of 64-bit integers for masks. */
+typedef double rows_v4 __attribute__((vector_size(32)));
+typedef long long rows_v4i __attribute__((vector_size(32)));
+
+/* Phase 1 for a stored pair constant: entries [pa, pa + cnt) of its array, or zeros when the
+ * law does not need it (no array). */
+DEM_INLINE void blk_slice(double *restrict dst, const double *restrict src, int pa, int cnt) {
+    if (src)
+        memcpy(dst, src + pa, (size_t)cnt * sizeof *dst);
+    else
+        memset(dst, 0, (size_t)cnt * sizeof *dst);
+}
+
 /* Phase 3 for in-range entry e of the block (entry p of the list): its history back to the
  * list, its force on j added to f[j], or stored for the band when j is another thread's. */
 DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, double *restrict pf,
@@ -384,14 +398,15 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 s.imj[e] = bj->inv_m;
                 s.iii[e] = bi->inv_i;
                 s.iij[e] = bj->inv_i;
-            } else {
-                s.B[e] = pkB ? pkB[p] : 0.0;
-                s.cn[e] = pkcn ? pkcn[p] : 0.0;
-                s.ct[e] = pkct ? pkct[p] : 0.0;
-                s.cr[e] = pkcr ? pkcr[p] : 0.0;
             }
             s.ft[e] = nb[p].ft;
             s.mr[e] = nb[p].mr;
+        }
+        if (!kin) { /* stored constants: the block's slice of each array, a plain copy */
+            blk_slice(s.B, pkB, pa, cnt);
+            blk_slice(s.cn, pkcn, pa, cnt);
+            blk_slice(s.ct, pkct, pa, cnt);
+            blk_slice(s.cr, pkcr, pa, cnt);
         }
         /* 2. compute */
         blk_compute(&s, cnt, &pp, reach, dt, lim, erx, ery, per, kin, sums);
@@ -404,28 +419,35 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
              * branch per block (how many rows it completes), where the loop below has one per
              * row, which a predictor cannot learn for a large world (docs/performance.md). */
             const int r0 = row, nr = s.ie[cnt - 1] - r0 + 1;
-            double rx[BLK], ry[BLK], rt[BLK];
-            for (int k = 0; k < nr; k++) rx[k] = ry[k] = rt[k] = 0.0;
-            rx[0] = afx;
-            ry[0] = afy;
-            rt[0] = at;
+            rows_v4 rs[BLK];
+            for (int k = 0; k < nr; k++) rs[k] = (rows_v4){0.0, 0.0, 0.0, 0.0};
+            rs[0] = (rows_v4){afx, afy, at, 0.0};
+            /* The running sums (x, y, torque) stay in one vector register: an entry that
+             * starts a row clears it (a mask, not a branch), each entry subtracts (fx, fy, -ti)
+             * (x - -y is x + y, bit for bit) and stores its row's sums so far, so a row's last
+             * store is its total. Accumulating in rx[k] itself put a store-to-load forwarding
+             * delay on every entry of a row. */
+            rows_v4 run = {afx, afy, at, 0.0};
+            int open = r0;
             for (int e = 0; e < cnt; e++) {
                 const int p = pa + e, k = s.ie[e] - r0;
+                const long long keep = -(long long)(s.ie[e] == open);
+                open = s.ie[e];
                 worst = dem_max(worst, s.wv[e]);
-                rx[k] -= s.fx[e];
-                ry[k] -= s.fy[e];
-                rt[k] += s.ti[e];
+                run = (rows_v4)((rows_v4i)run & (rows_v4i){keep, keep, keep, keep});
+                run -= (rows_v4){s.fx[e], s.fy[e], -s.ti[e], 0.0};
+                rs[k] = run;
                 scatter_entry(nb, f, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
             }
             for (int k = 0; k < nr - 1; k++) {
-                afx = rx[k];
-                afy = ry[k];
-                at = rt[k];
+                afx = rs[k][0];
+                afy = rs[k][1];
+                at = rs[k][2];
                 FINISH_ROW();
             }
-            afx = rx[nr - 1];
-            afy = ry[nr - 1];
-            at = rt[nr - 1];
+            afx = rs[nr - 1][0];
+            afy = rs[nr - 1][1];
+            at = rs[nr - 1][2];
             continue;
         }
         for (int e = 0; e < cnt; e++) {
