@@ -63,11 +63,12 @@ static int pk_array(double **a, int need, int cap) {
 }
 
 /* When the loop forms the constants instead of reading them (DEM_PK_AUTO): three or more of
- * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and
- * arrays that would not stay in the cache. Measured here (docs/performance.md "Formed or
- * stored"): the benchmark law's 32 bytes per entry at 400,000 disks (30 MB), formed, 10 %
- * faster; at 40,000 (3 MB) and 4,000, stored, 7 % faster; the Jiang bench's 16 bytes, stored,
- * faster at every size. */
+ * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and a
+ * step whose data (particles, list and constants) would not stay in the cache. Measured here
+ * (docs/performance.md "Formed or stored"): the benchmark law's 32 bytes per entry at 400,000
+ * disks (step data 76 MB), formed, 10 % faster; at 100,000 (24 MB), formed, 6 % faster; at
+ * 40,000 (10 MB) and 4,000, stored, 7 % faster; the Jiang bench's 16 bytes, stored, faster at
+ * every size. */
 enum { PK_FORM_ENTRY_BYTES = 24 };
 #define PK_FORM_TOTAL_BYTES (16.0 * 1024 * 1024)
 
@@ -79,9 +80,12 @@ static int pair_consts_all(dem_world *w) {
     int nB, ncn, nct, ncr;
     pair_needs(&w->pp, &nB, &ncn, &nct, &ncr);
     const int per_entry = (int)sizeof(double) * (nB + ncn + nct + ncr);
+    /* What one step streams through: the particles' arrays, the list, the constants. */
+    const double step_bytes = (double)n * (sizeof(dem_body) + sizeof(dem_force) + 3 * sizeof(double)) +
+                              (double)ne * (sizeof(dem_nb) + per_entry);
     w->pk_formed = per_entry > 0 && (w->pk_policy == DEM_PK_FORMED ||
                                      (w->pk_policy == DEM_PK_AUTO && per_entry >= PK_FORM_ENTRY_BYTES &&
-                                      (double)ne * per_entry > PK_FORM_TOTAL_BYTES));
+                                      step_bytes > PK_FORM_TOTAL_BYTES));
     if (w->pk_formed) nB = ncn = nct = ncr = 0;
     int cap = w->pk_cap > 0 ? w->pk_cap : 256;
     while (cap < ne + 1) cap *= 2;
