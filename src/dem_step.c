@@ -134,8 +134,10 @@ static dem_status fail(dem_world *w, dem_status s) {
     return s;
 }
 
-dem_status dem_world_step(dem_world *w) {
-    if (w->status != DEM_OK) return w->status;
+/* Stage 1 and the force loop's plan: the neighbour list rebuilt if due, planned for the step's
+ * thread count (*T_out), and the thread pool for it. Returns DEM_OK or the failure, with
+ * w->err set. */
+static dem_status step_lists(dem_world *w, int *T_out) {
     const int n = w->n;
     if (w->force_rebuild) {
         if (dem_neighbor_rebuild(w)) {
@@ -152,10 +154,6 @@ dem_status dem_world_step(dem_world *w) {
         w->cell_shrink = 1.0;
     }
 
-    /* Stages 2-4: pair forces, wall forces, integration. Each particle is integrated as soon
-     * as its force is complete (dem_rows.c): in the pair loop itself for most, after the
-     * threads' barrier for the band between two threads' rows, after the wall forces for the
-     * particles near a wall. */
     int T = w->threads < 64 ? w->threads : 64;
     while (T > 1 && n < T * w->min_per_thread) T--;
     /* Inside an OpenMP team already (a biaxial scene runs one test per core): more threads
@@ -169,6 +167,27 @@ dem_status dem_world_step(dem_world *w) {
         dem_pool_destroy(w->pool);
         w->pool = dem_pool_create(T);
     }
+    *T_out = T;
+    return DEM_OK;
+}
+
+dem_status dem_world_setup(dem_world *w) {
+    if (w->status != DEM_OK) return w->status;
+    int T;
+    return step_lists(w, &T);
+}
+
+dem_status dem_world_step(dem_world *w) {
+    if (w->status != DEM_OK) return w->status;
+    const int n = w->n;
+    int T;
+    const dem_status ls = step_lists(w, &T);
+    if (ls != DEM_OK) return ls;
+
+    /* Stages 2-4: pair forces, wall forces, integration. Each particle is integrated as soon
+     * as its force is complete (dem_rows.c): in the pair loop itself for most, after the
+     * threads' barrier for the band between two threads' rows, after the wall forces for the
+     * particles near a wall. */
     const int team = T > 1 && w->pool ? choose_team(w, T) : 1;
     const double t_start = T > 1 && w->adapt_threads ? now_s() : 0.0;
     step_ctx sc;

@@ -264,6 +264,12 @@ int dem_world_add_wall(dem_world *w, double x1, double y1, double x2, double y2)
  * preparation). Returns 0 or -1 (out of memory; message in w->err). */
 int dem_world_prepare(dem_world *w);
 
+/* What the first step would otherwise do before its forces: build the neighbour list, plan
+ * the force loop and start the threads. Optional (a step does it when due); a benchmark calls
+ * it before starting the clock, as LAMMPS's "Loop time" leaves its set-up out. The results are
+ * the same bits either way. Returns DEM_OK or the failure (w->err). */
+dem_status dem_world_setup(dem_world *w);
+
 /* Advance one step. Returns DEM_OK, or the blow-up or failure found (w->err says what,
  * at which step and which particle). */
 dem_status dem_world_step(dem_world *w);

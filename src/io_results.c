@@ -127,6 +127,7 @@ int io_write_summary_free(const char *path, const scene *s, int particles, doubl
                           char *err, size_t errlen) {
     cJSON *o = cJSON_CreateObject();
     add_common(o, s, particles, dt, dt_crit, steps, wall_seconds);
+    cJSON_AddItemToObject(o, "loop_seconds", num(loop_seconds));
     cJSON_AddItemToObject(o, "particle_steps_per_second",
                           num(loop_seconds > 0 ? steps * (double)particles / loop_seconds : NAN));
     cJSON_AddItemToObject(o, "peak_rss_mb", num(io_peak_rss_mb()));

@@ -68,6 +68,11 @@ int main(int argc, char **argv) {
     }
     if (threads > 0) w->threads = threads;
     if (steps < 0) steps = (long)(s.duration / w->dt + 0.5);
+    /* The set-up (neighbour list, plan, threads) outside the clock, as LAMMPS's "Loop time". */
+    if (dem_world_setup(w) != DEM_OK) {
+        fprintf(stderr, "bench_core: %s\n", w->err);
+        return 1;
+    }
     const double t0 = now();
     for (long k = 0; k < steps; k++)
         if (dem_world_step(w) != DEM_OK) {

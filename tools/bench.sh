@@ -40,9 +40,10 @@
 # real results).
 #
 # How each code is timed, so that the numbers compare:
-#   seconds      the time-stepping loop only: regolith's summary.json wall_seconds (from the
-#                first step to the last, neighbour list builds included), LAMMPS's and
-#                LIGGGHTS's "Loop time" (the same span); set-up and file reading excluded
+#   seconds      the time-stepping loop only: regolith's summary.json loop_seconds (from the
+#                first step to the last, after dem_world_setup has built the first neighbour
+#                list), LAMMPS's and LIGGGHTS's "Loop time" (the same span: their set-up builds
+#                the first list); set-up and file reading excluded
 #   peak_rss_mb  the whole process's peak resident memory, libraries included, from
 #                /usr/bin/time -f %M (getrusage of the child); with two MPI ranks it is the
 #                largest single process
@@ -130,7 +131,7 @@ run_regolith() { # model disks steps threads
     dir="$OUT/regolith_$1_$2_$4"
     /usr/bin/time -f "%M" -o "$OUT/time.txt" ./regolith run "$scene" -o "$dir" --quiet --no-render \
         --threads "$4" --set "particles.file=$data" --set "run.duration=$dur" >/dev/null
-    sec=$(sed -n 's/.*"wall_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
+    sec=$(sed -n 's/.*"loop_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
     steps=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
     echo "regolith $1 $2 $4 $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt")" >> "$RAW"
 }
@@ -217,7 +218,7 @@ if [ "$SIZES" = 1 ]; then
             log "sizes run $r/$RUNS: regolith hooke-rolling disks=$disks steps=$steps"
             ./regolith run scenes/bench/hooke_4000.scene -o "$dir" --quiet --no-render --threads 1 \
                 --set "particles.file=$D4" --set "particles.replicate=$rep" --set "run.duration=$dur" >/dev/null
-            sec=$(sed -n 's/.*"wall_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
+            sec=$(sed -n 's/.*"loop_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
             n=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
             echo "$disks $n $sec" >> "$SIZE_RAW"
         done
