@@ -209,6 +209,30 @@ static void row_sums_periodic(void **s) {
     compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_BASE, DEM_RS_ON);
 }
 
+/* dem_world_setup builds the first list and plans the loop before the clock starts
+ * (benchmarks): the first step then has no rebuild left to do, and the results are the same
+ * bits as a world that leaves the set-up to its first step. */
+static void setup_before_the_clock(void **s) {
+    (void)s;
+    dem_world *a = packing(1, 1, 0, 1), *b = packing(1, 1, 0, 1);
+    assert_int_equal(dem_world_setup(b), DEM_OK);
+    assert_int_equal(b->rebuilds, 1);
+    assert_int_equal(b->plan_threads, 1);
+    assert_int_equal(dem_world_step(b), DEM_OK);
+    assert_int_equal(b->rebuilds, 1); /* the step found the list built */
+    assert_int_equal(dem_world_step(a), DEM_OK);
+    for (int k = 1; k < 300; k++) {
+        assert_int_equal(dem_world_step(a), DEM_OK);
+        assert_int_equal(dem_world_step(b), DEM_OK);
+    }
+    assert_true(a->rebuilds > 2);
+    assert_int_equal(a->rebuilds, b->rebuilds);
+    assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
+    assert_memory_equal(a->nb, b->nb, (size_t)a->nb_n * sizeof *a->nb);
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(walls_all_physics),
@@ -224,6 +248,7 @@ int main(void) {
         cmocka_unit_test(avx512_periodic),
         cmocka_unit_test(row_sums_walls),
         cmocka_unit_test(row_sums_periodic),
+        cmocka_unit_test(setup_before_the_clock),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }
