@@ -152,11 +152,16 @@ static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
     return 0;
 }
 
-static int ensure_ref(panel_state *ps, int n) {
+/* Room for every id's reference rotation. An id seen for the first time starts from its
+ * rotation now, so the first frame shows no increment: there is no interval before it (the
+ * rotation a grain gathered while the sample was prepared is not the test's). */
+static int ensure_ref(panel_state *ps, const dem_world *w) {
+    const int n = w->n;
     if (ps->n_ref >= n) return 0;
     double *r = realloc(ps->theta_ref, (size_t)n * sizeof *r);
     if (!r) return -1;
-    for (int i = ps->n_ref; i < n; i++) r[i] = 0.0;
+    for (int i = 0; i < n; i++)
+        if (w->id[i] >= ps->n_ref && w->id[i] < n) r[w->id[i]] = w->theta[i];
     ps->theta_ref = r;
     ps->n_ref = n;
     return 0;
@@ -248,7 +253,7 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
     queued *qd = bad ? NULL : push_queue(ps);
     pthread_mutex_unlock(&f->lock);
     if (bad) return -1;
-    if (!qd || ensure_ref(ps, st->world->n) || capture_world(st->world, &qd->p, ps->theta_ref)) {
+    if (!qd || ensure_ref(ps, st->world) || capture_world(st->world, &qd->p, ps->theta_ref)) {
         pthread_mutex_lock(&f->lock);
         fail_frames(f, "out of memory for a frame");
         pthread_mutex_unlock(&f->lock);
@@ -320,7 +325,7 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     if (w->time + 1e-15 < f->next_time) return 0;
     panel_state *ps = &f->ps[0];
     snap_frame *fr = render_pipe_acquire(f->pipe);
-    if (!fr || ensure_ref(ps, w->n)) {
+    if (!fr || ensure_ref(ps, w)) {
         fail_frames(f, fr ? "out of memory for a frame" : "the renderer stopped (see the message above)");
         return -1;
     }

@@ -212,12 +212,14 @@ static void label_texts(const snap_frame *f, const snap_panel *p, label_text *t)
              p->vdw_on ? "on" : "off");
     if (is_biaxial(f, p)) {
         fmt_stress(s3, sizeof s3, p->sigma3);
+        /* At the start of the test phi is a rounding residue either side of zero: no "-0.0". */
+        const double phi = fabs(p->phi_mobilized_deg) < 0.05 ? 0.0 : p->phi_mobilized_deg;
         snprintf(t->state[0], sizeof t->state[0],
                  "\xcf\x83_{3} = %s   \xce\xb5_{a} = %.2f %%   \xcf\x86_{mob} = %.1f\xc2\xb0", s3,
-                 100.0 * p->axial_strain, p->phi_mobilized_deg);
+                 100.0 * p->axial_strain, phi);
         snprintf(t->state[1], sizeof t->state[1],
                  "\xcf\x83_{3} %s  \xce\xb5_{a} %.2f %%  \xcf\x86 %.1f\xc2\xb0", s3,
-                 100.0 * p->axial_strain, p->phi_mobilized_deg);
+                 100.0 * p->axial_strain, phi);
     } else {
         const char *gr = p->n_disks == 1 ? "grain" : "grains";
         snprintf(t->state[0], sizeof t->state[0], "t = %.4g s   step %ld   %d %s", p->time,
@@ -472,7 +474,13 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
             if (isfinite(b)) ctx->ev_lo = fmin(ctx->ev_lo, b), ctx->ev_hi = fmax(ctx->ev_hi, b);
         }
     if (ctx->q_hi >= ctx->q_lo) {
-        chart_axis_fit(&q.y, ctx->q_lo, ctx->q_hi, 5, &q.y.min, &q.y.max);
+        /* q starts at a servo residue of a few pascals either side of zero: a dip below zero
+         * smaller than 1 % of the top is that residue, not data to make room for (it opened
+         * a -10 kPa band under a 40 kPa curve), and before the curve rises the axis spans at
+         * least 1 kPa rather than the residue's 0.0005. */
+        const double q_hi = fmax(ctx->q_hi, 1.0);
+        const double q_lo = ctx->q_lo < -0.01 * q_hi ? ctx->q_lo : 0.0;
+        chart_axis_fit(&q.y, q_lo, q_hi, 5, &q.y.min, &q.y.max);
         chart_axis_fit(&ev.y, ctx->ev_lo, ctx->ev_hi, 5, &ev.y.min, &ev.y.max);
         q.y.fixed = ev.y.fixed = 1;
     }
