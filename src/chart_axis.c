@@ -101,6 +101,11 @@ void chart_axis_fit(const chart_axis *a, double dmin, double dmax, int target, d
     *hi = ceil(h / st - 1e-9) * st;
 }
 
+void chart_axis_residue_range(double dmin, double dmax, double min_span, double frac, double *lo, double *hi) {
+    *hi = fmax(dmax, min_span);
+    *lo = dmin < -frac * *hi ? dmin : 0.0;
+}
+
 void chart_tick_label(double v, int log, double step, char *buf, size_t n) {
     char tmp[64];
     if (log) {
