@@ -86,6 +86,11 @@ void chart_axis_fit(const chart_axis *a, double dmin, double dmax, int target, d
     if (a->from_zero) {
         if (dmin > 0) dmin = 0;
         if (dmax < 0) dmax = 0;
+        /* A side of zero under 1 % of the other is a residue, not data to open the axis for
+         * (a biaxial test's q starts a few pascals below zero from the servo: it opened a
+         * -10 kPa band under a 40 kPa curve); the plot is clipped, so nothing shows there. */
+        if (dmin < 0 && -dmin < 0.01 * dmax) dmin = 0;
+        if (dmax > 0 && dmax < 0.01 * -dmin) dmax = 0;
     }
     if (dmax - dmin < 1e-12 * (fabs(dmax) + fabs(dmin)) || dmax == dmin) {
         double m = fabs(dmax) > 0 ? 0.1 * fabs(dmax) : 1;
@@ -99,11 +104,6 @@ void chart_axis_fit(const chart_axis *a, double dmin, double dmax, int target, d
     double st = nice_step(h - l, target);
     *lo = floor(l / st + 1e-9) * st;
     *hi = ceil(h / st - 1e-9) * st;
-}
-
-void chart_axis_residue_range(double dmin, double dmax, double min_span, double frac, double *lo, double *hi) {
-    *hi = fmax(dmax, min_span);
-    *lo = dmin < -frac * *hi ? dmin : 0.0;
 }
 
 void chart_tick_label(double v, int log, double step, char *buf, size_t n) {

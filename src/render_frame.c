@@ -474,12 +474,8 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
             if (isfinite(b)) ctx->ev_lo = fmin(ctx->ev_lo, b), ctx->ev_hi = fmax(ctx->ev_hi, b);
         }
     if (ctx->q_hi >= ctx->q_lo) {
-        /* q starts at a servo residue of a few pascals either side of zero: not data to make
-         * room for (it opened a -10 kPa band under a 40 kPa curve); before the curve rises
-         * the axis spans at least 1 kPa rather than the residue's 0.0005. */
-        double q_lo, q_hi;
-        chart_axis_residue_range(ctx->q_lo, ctx->q_hi, 1.0, 0.01, &q_lo, &q_hi);
-        chart_axis_fit(&q.y, q_lo, q_hi, 5, &q.y.min, &q.y.max);
+        /* Before q rises the axis spans at least 1 kPa, not the servo residue's 0.0005. */
+        chart_axis_fit(&q.y, ctx->q_lo, fmax(ctx->q_hi, 1.0), 5, &q.y.min, &q.y.max);
         chart_axis_fit(&ev.y, ctx->ev_lo, ctx->ev_hi, 5, &ev.y.min, &ev.y.max);
         q.y.fixed = ev.y.fixed = 1;
     }

@@ -128,25 +128,21 @@ static void test_axis_fit_and_labels(void **state) {
     chart_axis_fit(&la, 3e-5, 0.02, 5, &lo, &hi);
     assert_close(lo, 1e-5, 1e-20);
     assert_close(hi, 0.1, 1e-15);
-    /* The frames' q chart (render_frame.c): a servo residue of -0.5 Pa under a 35 kPa curve
-     * would open the from-zero axis down to -10 kPa; as a residue it starts at zero, a real
-     * dip is kept, and a curve that has not risen gets 1 kPa. */
+    /* A from-zero axis ignores a residue: -0.5 Pa under a 35 kPa curve (a biaxial test's q at
+     * the start) opened the axis down to -10 kPa; a real dip is kept, and so is a residue's
+     * mirror image, a small positive side above a negative curve, dropped likewise. */
     chart_axis q = {0};
     q.from_zero = 1;
     chart_axis_fit(&q, -0.0005, 35, 5, &lo, &hi);
-    assert_true(lo <= -5); /* what the residue did to the axis */
-    double rlo, rhi;
-    chart_axis_residue_range(-0.0005, 35, 1.0, 0.01, &rlo, &rhi);
-    assert_close(rlo, 0, 0);
-    assert_close(rhi, 35, 0);
-    chart_axis_fit(&q, rlo, rhi, 5, &lo, &hi);
     assert_close(lo, 0, 0);
     assert_close(hi, 40, 1e-9);
-    chart_axis_residue_range(-2, 35, 1.0, 0.01, &rlo, &rhi);
-    assert_close(rlo, -2, 0);
-    chart_axis_residue_range(-0.0005, -0.0002, 1.0, 0.01, &rlo, &rhi);
-    assert_close(rlo, 0, 0);
-    assert_close(rhi, 1, 0);
+    chart_axis_fit(&q, -2, 35, 5, &lo, &hi);
+    assert_true(lo <= -2);
+    chart_axis_fit(&q, -11.2, 0.05, 5, &lo, &hi);
+    assert_close(hi, 0, 0);
+    assert_true(lo <= -11.2);
+    chart_axis_fit(&q, -11.2, 0.5, 5, &lo, &hi);
+    assert_true(hi >= 0.5);
     char b[64];
     chart_tick_label(-0.5, 0, 0.25, b, sizeof b);
     assert_string_equal(b, "\xe2\x88\x92" "0.50");
