@@ -113,65 +113,6 @@ static int pair_consts_all(dem_world *w) {
  * DEM_RS_AUTO): below, the per-row branch is one the predictor learns for the whole step. */
 enum { ROW_SUMS_MIN_ROWS = 12000 };
 
-/* The force ring (dem_rows.c): from which ring length on, and up to which, and how many of the
- * list's entries may reach past it (their forces wait in f[]). */
-enum { RING_MIN = 256, RING_MAX = 32768, RING_FAR_SHARE = 16 };
-
-/* DEM_P_FAR on every j that the pair loop over rows [i0, i1) adds to in f[] rather than in the
- * ring of len L = R - DEM_ROWS_BLK: j at least L rows past the first row of its block. The
- * loop's blocks are DEM_ROWS_BLK entries from start[i0], and a block's first row is i0 for
- * the first, then the row of the previous block's last entry (dem_rows.c rows_blocked). */
-static void mark_far(dem_world *w, int i0, int i1, int L) {
-    const int *start = w->nb_start;
-    int r0 = i0, gi = i0;
-    for (int pa = start[i0]; pa < start[i1]; pa += DEM_ROWS_BLK) {
-        const int pe = pa + DEM_ROWS_BLK < start[i1] ? pa + DEM_ROWS_BLK : start[i1];
-        for (int p = pa; p < pe; p++) {
-            while (p >= start[gi + 1]) gi++;
-            if (w->nb[p].j - r0 >= L) w->pflag[w->nb[p].j] |= DEM_P_FAR;
-        }
-        r0 = gi;
-    }
-}
-
-/* The ring for this plan: the shortest power of two R whose half (at most L = R - DEM_ROWS_BLK)
- * all but one entry in RING_FAR_SHARE reach within (an entry (i, j) reaches j - i rows ahead), and
- * DEM_P_FAR on the particles the others reach, for the one-thread loop over all rows and for
- * each thread's rows. In slot (cell-grid) order most pairs span at most two cell rows; the
- * periodic seam's span the whole world and are the far ones. */
-static int plan_ring(dem_world *w, int T) {
-    const int n = w->n, ne = w->nb_n;
-    const int on = w->fr_policy == DEM_FR_ON || (w->fr_policy == DEM_FR_AUTO && w->row_sums);
-    w->ring_len = 0;
-    if (!on || n == 0) return 0;
-    int R = w->fr_len;
-    if (R <= 0) {
-        long hist[32] = {0};
-        for (int i = 0; i < n; i++)
-            for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
-                const unsigned span = (unsigned)(w->nb[p].j - i);
-                hist[span ? 32 - __builtin_clz(span) : 0]++; /* span < 2^k for k >= this bin */
-            }
-        for (R = RING_MIN; R < RING_MAX; R *= 2) {
-            /* entries reaching R / 2 or more (bins k and up), a bound on those past L >= R / 2 */
-            long far = 0;
-            for (int b = __builtin_ctz((unsigned)R); b < 32; b++) far += hist[b];
-            if (far * RING_FAR_SHARE <= ne) break;
-        }
-    }
-    const size_t need = (size_t)T * R;
-    if ((size_t)w->ring_cap < need) {
-        dem_force *r = realloc(w->ring, need * sizeof *r);
-        if (!r) return -1;
-        w->ring = r;
-        w->ring_cap = (int)need;
-    }
-    mark_far(w, 0, n, R - DEM_ROWS_BLK);
-    for (int t = 0; T > 1 && t < T; t++) mark_far(w, w->chunk[t], w->chunk[t + 1], R - DEM_ROWS_BLK);
-    w->ring_len = R;
-    return 0;
-}
-
 int dem_force_plan(dem_world *w, int T) {
     const int n = w->n, ne = w->nb_n;
     if (T < 1) T = 1;
@@ -259,7 +200,6 @@ int dem_force_plan(dem_world *w, int T) {
         free(fill);
         free(bidx);
     }
-    if (plan_ring(w, T)) return -1;
     /* Row starts per entry, for the block loop's gather (rows_blocked). */
     if (grow(&w->row_mk, &w->row_mk_cap, ne + 1, 1)) return -1;
     memset(w->row_mk, 0, (size_t)ne + 1);
@@ -287,22 +227,18 @@ double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
     (void)store;
     double worst = -INFINITY;
     if ((w->plan_threads == 0 && dem_force_plan(w, 1)) || dem_force_refresh(w)) return worst;
-    w->f_clean = 0;
     rows_for(w, DEM_MODE_FORCES)(w, 0, i0, i1, NULL, NULL, &worst);
     return worst;
 }
 
 double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
     double worst;
-    /* f[] starts at zero: cleared here, or left so by the last step (the ring, with the forces
-     * not kept: dem_rows.c zeroes what it used). */
-    const int clear = !(w->ring_len > 0 && !w->keep.forces && w->f_clean);
     if (t < 0) { /* all rows on this thread, whatever the plan */
-        if (w->n > 0 && clear) memset(w->f, 0, (size_t)w->n * sizeof *w->f);
+        if (w->n > 0) memset(w->f, 0, (size_t)w->n * sizeof *w->f);
         rows_for(w, DEM_MODE_FUSED)(w, 0, 0, w->n, q, acc, &worst);
         return worst;
     }
-    if (clear) memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
+    memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
     rows_for(w, w->plan_threads > 1 ? DEM_MODE_SPLIT : DEM_MODE_FUSED)(w, t, w->chunk[t], w->chunk[t + 1], q, acc,
                                                                      &worst);
     return worst;
@@ -321,11 +257,9 @@ void dem_force_gather_band(dem_world *w, int t, const dem_integ *q, dem_integ_ac
         }
         const int i = w->band[k];
         const double fx = sx + w->own[k].fx, fy = sy + w->own[k].fy, tq = st + w->own[k].t;
-        if (w->keep.forces || !w->ring_len || (w->pflag[i] & DEM_P_WALL)) {
-            w->f[i].fx = fx;
-            w->f[i].fy = fy;
-            w->f[i].t = tq;
-        }
+        w->f[i].fx = fx;
+        w->f[i].fy = fy;
+        w->f[i].t = tq;
         if (!(w->pflag[i] & DEM_P_WALL)) dem_integrate_one(w, q, i, fx, fy, tq, &a);
     }
     *acc = a;
@@ -338,7 +272,6 @@ void dem_force_integrate_walls(dem_world *w, int t, const dem_integ *q, dem_inte
         const int i = w->wdef[e];
         if (i < lo || i >= hi) continue;
         dem_integrate_one(w, q, i, w->f[i].fx, w->f[i].fy, w->f[i].t, &a);
-        if (w->ring_len && !w->keep.forces) w->f[i] = (dem_force){0.0, 0.0, 0.0};
     }
     *acc = a;
 }
@@ -348,7 +281,6 @@ void dem_force_integrate_walls(dem_world *w, int t, const dem_integ *q, dem_inte
  * Serial and in wall order, so wall forces (which drive the servo) are deterministic. */
 double dem_force_walls(dem_world *w) {
     double worst = -INFINITY;
-    w->f_clean = 0; /* a step restores it once its wall particles are integrated */
     const double lim = w->overlap_limit;
     for (int k = 0; k < w->n_walls; k++) {
         dem_wall *wl = &w->walls[k];

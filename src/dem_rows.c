@@ -32,7 +32,6 @@
  */
 #include "dem_rows.h"
 
-#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -181,10 +180,8 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
         f[i].fx = fx;
         f[i].fy = fy;
         f[i].t = tq;
-        if (mode != DEM_MODE_FORCES && !(fl[i] & DEM_P_WALL)) {
+        if (mode != DEM_MODE_FORCES && !(fl[i] & DEM_P_WALL))
             dem_integrate_body(&b[i], &x0[i], &y0[i], &th[i], &qq, fx, fy, tq, &a);
-            if (w->ring_len && !w->keep.forces) f[i] = (dem_force){0.0, 0.0, 0.0}; /* as the ring leaves f[] */
-        }
     }
     *worst_out = worst;
     if (mode != DEM_MODE_FORCES) *acc = a;
@@ -198,7 +195,7 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
  * rows finished exactly as rows_generic does. Vector lanes compute the same IEEE operations
  * as scalar code (no FMA: -ffp-contract=off), and every sum and maximum is taken in phase 3 in
  * the original order, so the results are the same bits as rows_generic's. */
-enum { BLK = DEM_ROWS_BLK };
+enum { BLK = 64 };
 
 typedef struct {
     double dx[BLK], dy[BLK], rs[BLK], dvx[BLK], dvy[BLK], wi[BLK], wj[BLK], ri[BLK], rj[BLK];
@@ -223,18 +220,9 @@ DEM_INLINE void blk_slice(double *restrict dst, const double *restrict src, int 
         memset(dst, 0, (size_t)cnt * sizeof *dst);
 }
 
-/* Where the loop adds the forces on the rows ahead: without the ring f[] itself (ring = f,
- * mask -1, len INT_MAX, base 0); with it, j's slot j & mask of the thread's ring while j is
- * fewer than len rows ahead of base (the block's first row), else f[j] (DEM_P_FAR). */
-typedef struct {
-    dem_force *ring;
-    int mask, len, base;
-} rows_ring;
-
 /* Phase 3 for in-range entry e of the block (entry p of the list): its history back to the
- * list, its force on j added to j's accumulator (rows_ring), or stored for the band when j is
- * another thread's. */
-DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, rows_ring rg, double *restrict pf,
+ * list, its force on j added to f[j], or stored for the band when j is another thread's. */
+DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, double *restrict pf,
                               const int *restrict dst, const blk_t *restrict s, int p, int e, const int split) {
     nb[p].ft = s->ft[e];
     nb[p].mr = s->mr[e];
@@ -246,10 +234,9 @@ DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, rows_r
         pf[3 * dst[p] + 2] = tj;
     } else {
         const int j = nb[p].j;
-        dem_force *acc = j - rg.base < rg.len ? &rg.ring[j & rg.mask] : &f[j];
-        acc->fx += fx;
-        acc->fy += fy;
-        acc->t += tj;
+        f[j].fx += fx;
+        f[j].fy += fy;
+        f[j].t += tj;
     }
 }
 
@@ -346,61 +333,22 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     double worst = -INFINITY;
     blk_t s;
 
-    /* The force ring (dem_force.c plan_ring). A large world's f[] would stream from memory
-     * three times a step (cleared, added to, read back); the forces on the rows just ahead
-     * are summed in a ring of R slots that stays in the cache instead. Row j owns slot
-     * j & (R - 1) from its hand-over until it finishes. A block whose first row is r0 adds to
-     * the slots of rows j < r0 + L (L = R - BLK) and to f[j] beyond; before the block, rows up
-     * to r0 + L - 1 are handed their slots, with what earlier blocks added to f[j] (only the
-     * far particles, DEM_P_FAR, can have any). The slot's previous owner, j - R <= r0 - BLK - 1,
-     * finished before r0 did; every addition to j still comes in row order from +0.0, so each
-     * sum is the same sequence of additions as f[j]'s: the same bits. A row finished before
-     * its hand-over (empty rows in a block) takes its f[j] then. f[] gets the row's total only
-     * if the forces are kept (or the particle waits for the walls), and when they are not, the
-     * ring zeroes what it takes from f[], so f[] stays zero between steps (w->f_clean). */
-    const int use_ring = mode != DEM_MODE_FORCES && w->ring_len > 0;
-    const int keep_f = !use_ring || w->keep.forces;
-    rows_ring rg = {f, -1, INT_MAX, 0};
-    int handed = i0; /* rows [i0, handed) have their slots */
-    if (use_ring) {
-        rg.ring = w->ring + (size_t)t * w->ring_len;
-        rg.mask = w->ring_len - 1;
-        rg.len = w->ring_len - BLK;
-    }
-#define HAND_OVER(upto)                                                                         \
-    do {                                                                                        \
-        const int upto_ = (upto) < i1 ? (upto) : i1;                                            \
-        for (; handed < upto_; handed++) {                                                      \
-            dem_force *sl_ = &rg.ring[handed & rg.mask];                                        \
-            if (fl[handed] & DEM_P_FAR) {                                                       \
-                *sl_ = f[handed];                                                               \
-                if (!keep_f) f[handed] = (dem_force){0.0, 0.0, 0.0};                            \
-            } else {                                                                            \
-                *sl_ = (dem_force){0.0, 0.0, 0.0};                                              \
-            }                                                                                   \
-        }                                                                                       \
-    } while (0)
-
     /* Phase 3's row: the next row to finish and its sums so far. */
     int row = i0;
     double afx = 0.0, afy = 0.0, at = 0.0;
 #define FINISH_ROW()                                                                            \
     do {                                                                                        \
-        if (use_ring && row >= handed) HAND_OVER(row + 1);                                      \
-        const dem_force *acc_ = &rg.ring[row & rg.mask];                                        \
-        if (mode == DEM_MODE_SPLIT && (fl[row] & DEM_P_BAND)) {                                 \
+        if (mode == DEM_MODE_SPLIT && (fl[row] & DEM_P_BAND)) {                                     \
             own[band_next].fx = afx;                                                            \
             own[band_next].fy = afy;                                                            \
             own[band_next].t = at;                                                              \
             band_next++;                                                                        \
         } else {                                                                                \
-            const double fx_ = acc_->fx + afx, fy_ = acc_->fy + afy, tq_ = acc_->t + at;        \
-            if (keep_f || (fl[row] & DEM_P_WALL)) {                                             \
-                f[row].fx = fx_;                                                                \
-                f[row].fy = fy_;                                                                \
-                f[row].t = tq_;                                                                 \
-            }                                                                                   \
-            if (mode != DEM_MODE_FORCES && !(fl[row] & DEM_P_WALL))                             \
+            const double fx_ = f[row].fx + afx, fy_ = f[row].fy + afy, tq_ = f[row].t + at;      \
+            f[row].fx = fx_;                                                                    \
+            f[row].fy = fy_;                                                                    \
+            f[row].t = tq_;                                                                     \
+            if (mode != DEM_MODE_FORCES && !(fl[row] & DEM_P_WALL))                                 \
                 dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
         }                                                                                       \
         afx = afy = at = 0.0;                                                                   \
@@ -420,10 +368,6 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     }
     for (int pa = start[i0]; pa < p_end; pa += BLK) {
         const int cnt = p_end - pa < BLK ? p_end - pa : BLK;
-        if (use_ring) {
-            rg.base = row;
-            HAND_OVER(row + rg.len);
-        }
         /* 1. gather */
         for (int e = 0; e < cnt; e++) {
             const int p = pa + e;
@@ -493,7 +437,7 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 run = (rows_v4)((rows_v4i)run & (rows_v4i){keep, keep, keep, keep});
                 run -= (rows_v4){s.fx[e], s.fy[e], -s.ti[e], 0.0};
                 rs[k] = run;
-                scatter_entry(nb, f, rg, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
+                scatter_entry(nb, f, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
             }
             for (int k = 0; k < nr - 1; k++) {
                 afx = rs[k][0];
@@ -524,12 +468,11 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             afx -= s.fx[e];
             afy -= s.fy[e];
             at += s.ti[e];
-            scatter_entry(nb, f, rg, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
+            scatter_entry(nb, f, pf, dst, &s, p, e, mode == DEM_MODE_SPLIT);
         }
     }
     while (row < i1) FINISH_ROW();
 #undef FINISH_ROW
-#undef HAND_OVER
     *worst_out = worst;
     if (mode != DEM_MODE_FORCES) *acc = a;
 }

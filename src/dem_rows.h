@@ -6,10 +6,6 @@
 #include "dem_integrate.h"
 #include "dem_world.h"
 
-/* Entries per block of the pair loop (dem_rows.c rows_blocked); the force ring's plan
- * (dem_force.c) follows the same blocks. */
-enum { DEM_ROWS_BLK = 64 };
-
 enum {
     DEM_MODE_FORCES, /* forces only, added to w->f */
     DEM_MODE_FUSED,  /* one thread: forces, and each particle integrated once complete */

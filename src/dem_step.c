@@ -218,9 +218,6 @@ dem_status dem_world_step(dem_world *w) {
         }
     }
     if (T > 1 && w->pool && w->adapt_threads) team_measured(w, T, team, now_s() - t_start);
-    /* With the force ring and the forces not kept, the loops and the wall stage zeroed every
-     * force they left in f[] (dem_rows.c): the next step need not clear it. */
-    w->f_clean = w->ring_len > 0 && !w->keep.forces;
     move_boundaries(w);
     w->step++;
     w->time += w->dt;

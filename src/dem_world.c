@@ -62,7 +62,6 @@ dem_world *dem_world_create(int cap) {
     }
     w->pk_policy = env_choice("REGOLITH_PAIR_CONSTANTS", (const char *const[]){"auto", "stored", "formed"});
     w->rs_policy = env_choice("REGOLITH_ROW_SUMS", (const char *const[]){"auto", "on", "off"});
-    w->fr_policy = env_choice("REGOLITH_FORCE_RING", (const char *const[]){"auto", "on", "off"});
     {
         /* The pair loops' AVX-512 build where the CPU runs it: 10 to 15 % faster here, the same
          * bits (docs/performance.md "AVX-512"). REGOLITH_SIMD=base keeps the ARCH build. */
@@ -80,7 +79,6 @@ dem_world *dem_world_create(int cap) {
     w->ke_check_every = 16;
     w->env.cut_fraction = 0.01;
     w->keep.track_rotation = 1;
-    w->keep.forces = 1;
     return w;
 }
 
@@ -113,7 +111,6 @@ void dem_world_destroy(dem_world *w) {
     free(w->pk_cr);
     free(w->pflag);
     free(w->row_mk);
-    free(w->ring);
     free(w->band);
     free(w->bt_start);
     free(w->own);

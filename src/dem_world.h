@@ -51,9 +51,7 @@ enum { DEM_SIMD_BASE, DEM_SIMD_AVX512 };
 /* pflag bits: how the force loop treats a particle (dem_force.c). */
 enum {
     DEM_P_BAND = 1,         /* receives forces from another thread's rows: gathered */
-    DEM_P_WALL = 2,         /* within reach of a wall: integrated after the wall forces */
-    DEM_P_FAR = 4           /* receives forces from a row a ring's length or more before it
-                             * (dem_force.c, the force ring): they wait in f[] */
+    DEM_P_WALL = 2          /* within reach of a wall: integrated after the wall forces */
 };
 
 /* Where the pair loop takes the per-entry constants from (dem_force.c): the arrays, or formed
@@ -63,10 +61,6 @@ enum { DEM_PK_AUTO, DEM_PK_STORED, DEM_PK_FORMED };
 /* How the pair loop's scatter finishes rows (dem_rows.c): a branch per row, which a small
  * world's predictor learns, or per-block row sums, which large worlds need (the same bits). */
 enum { DEM_RS_AUTO, DEM_RS_ON, DEM_RS_OFF };
-
-/* Where the pair loop adds the forces on the rows ahead (dem_rows.c): f[] itself, or a ring of
- * the next few thousand rows that stays in the cache (large worlds; the same bits). */
-enum { DEM_FR_AUTO, DEM_FR_ON, DEM_FR_OFF };
 
 enum {
     DEM_NB_TOUCH = 1,   /* un > 0 */
@@ -141,10 +135,6 @@ typedef struct {
 /* What the step keeps track of beyond the physics (switched per scene, issue 4). */
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
-    int forces;             /* f[] holds every particle's force after a step (default 1). 0: only
-                             * what the step itself needs (the particles near a wall), so a
-                             * large world's step need not stream f[] through memory; for
-                             * scenes where nothing reads the forces (free scenes) */
 } dem_bookkeeping;
 
 typedef enum {
@@ -199,14 +189,7 @@ typedef struct dem_world {
     int simd;               /* DEM_SIMD_AVX512 when the CPU has it (default), or REGOLITH_SIMD=base */
     int rs_policy;          /* DEM_RS_AUTO (default), _ON or _OFF: REGOLITH_ROW_SUMS */
     int row_sums;           /* this plan: the scatter finishes rows from per-block sums (dem_rows.c) */
-    int fr_policy;          /* DEM_FR_AUTO (default: with the row sums), _ON or _OFF: REGOLITH_FORCE_RING */
-    int fr_len;             /* the ring's length if > 0 (a power of two, at least 2 DEM_ROWS_BLK:
-                             * tests), else the plan's choice */
-    int ring_len;           /* this plan: the force ring's length, a power of two (0: no ring) */
-    dem_force *ring;        /* plan_threads rings of ring_len */
-    int ring_cap;
-    int f_clean;            /* f[] is all zeros (a step with the ring and keep.forces = 0 leaves it so) */
-    unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL, DEM_P_FAR */
+    unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
                              * than one when rows are empty), the pair loop's way to each
                              * entry's row without a data-dependent branch (dem_rows.c) */

@@ -112,9 +112,6 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
         w->dt = s->dt_safety * ti->dt_crit;
     }
     w->watch_rolling = w->dt > ti->dt_crit;
-    /* Nothing a free scene writes or draws reads the per-particle forces (frames draw the
-     * contacts; outputs are positions and velocities), so the step need not keep them. */
-    w->keep.forces = 0;
     return w;
 }
 

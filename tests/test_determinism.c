@@ -3,8 +3,8 @@
  * particle in exactly the order the one-thread loop does (src/dem_rows.c). Checked on dense packings that compress against walls (with
  * every physics component on) and that shear in a periodic cell, over enough steps for
  * neighbour rebuilds, slot reordering and history carrying to happen many times; and the pair
- * constants formed in the loop give the same bits as the stored ones, the AVX-512 build of
- * the loops the same as the base build, and the force ring the same as f[] itself. */
+ * constants formed in the loop give the same bits as the stored ones, and the AVX-512 build of
+ * the loops the same as the base build. */
 #include "test_util.h"
 
 #include <stdlib.h>
@@ -209,123 +209,6 @@ static void row_sums_periodic(void **s) {
     compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_BASE, DEM_RS_ON);
 }
 
-/* The force ring (dem_rows.c): b sums the forces on the rows ahead in rings of 128 slots
- * (L = 64 rows, where the packing's pairs span up to two rows of 48 and a block about 27
- * rows: slots change hands inside blocks, and many entries, the periodic seam's among them,
- * go to f[] as far ones), with 1, 2 and 3 threads in turn; a adds every force in f[] with one
- * thread. The same bits; with the forces not kept, b's f[] is left all zero (the next step
- * skips clearing it), and where the ring lost or doubled a contribution the bodies differ. */
-static void compare_ring(int periodic, int rs, int keep) {
-    dem_world *a = packing(1, periodic, 1, 1), *b = packing(2, periodic, 1, 1);
-    a->rs_policy = DEM_RS_OFF;
-    a->fr_policy = DEM_FR_OFF;
-    b->rs_policy = rs;
-    b->fr_policy = DEM_FR_ON;
-    b->fr_len = 128;
-    b->keep.forces = keep;
-    int far_seen = 0;
-    for (int s = 0; s < 2000; s++) {
-        b->threads = rotate(s);
-        assert_int_equal(dem_world_step(a), DEM_OK);
-        assert_int_equal(dem_world_step(b), DEM_OK);
-        for (int i = 0; i < b->n && !far_seen; i++) far_seen = (b->pflag[i] & DEM_P_FAR) != 0;
-    }
-    assert_true(a->rebuilds > 5);
-    assert_int_equal(a->rebuilds, b->rebuilds);
-    assert_int_equal(a->ring_len, 0);
-    assert_int_equal(b->ring_len, 128);
-    assert_true(far_seen);
-    assert_memory_equal(a->id, b->id, (size_t)a->n * sizeof *a->id);
-    assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
-    assert_memory_equal(a->theta, b->theta, (size_t)a->n * sizeof *a->theta);
-    assert_int_equal(a->nb_n, b->nb_n);
-    assert_memory_equal(a->nb, b->nb, (size_t)a->nb_n * sizeof *a->nb);
-    for (int k = 0; k < a->n_walls; k++) assert_true(a->walls[k].fx == b->walls[k].fx && a->walls[k].fy == b->walls[k].fy);
-    if (keep) {
-        assert_memory_equal(a->f, b->f, (size_t)a->n * sizeof *a->f);
-    } else {
-        assert_true(b->f_clean);
-        for (int i = 0; i < b->n; i++) assert_true(b->f[i].fx == 0.0 && b->f[i].fy == 0.0 && b->f[i].t == 0.0);
-    }
-    dem_world_destroy(a);
-    dem_world_destroy(b);
-}
-static void force_ring_walls_kept(void **s) {
-    (void)s;
-    compare_ring(0, DEM_RS_ON, 1);
-}
-static void force_ring_walls(void **s) {
-    (void)s;
-    compare_ring(0, DEM_RS_OFF, 0);
-}
-static void force_ring_periodic(void **s) {
-    (void)s;
-    compare_ring(1, DEM_RS_ON, 0);
-}
-
-/* The ring where a block spans more rows than the ring holds: a line of disks in a periodic
- * cell, three touching pairs between runs of 300 and 30 lone disks (rows without entries),
- * and the last disk touching the first across the seam (a pair spanning every slot). The
- * list's 4 entries make one block, so rows past L = 64 finish before their hand-over and
- * take it then (dem_rows.c FINISH_ROW), and the seam pair is far. Against f[] itself, with
- * one thread and with two; and the pairs did push (the velocities moved). */
-static dem_world *line_of_pairs(int ring, int threads) {
-    const int lone1 = 300, lone2 = 30, n = 2 + lone1 + 2 + lone2 + 2;
-    const double r = 3e-4, un = 1e-6;
-    dem_world *w = dem_world_create(n);
-    w->mat.density = 3100;
-    w->mat.kn = 1e8;
-    w->mat.ks = 5e7;
-    w->mat.mu = 0.5;
-    w->threads = threads;
-    w->min_per_thread = 64;
-    w->adapt_threads = 0;
-    w->fr_policy = ring ? DEM_FR_ON : DEM_FR_OFF;
-    w->fr_len = 128;
-    w->keep.forces = !ring;
-    double x = r;
-    for (int k = 0; k < n; k++) {
-        const int first = k == 0 || k == 2 + lone1 || k == 4 + lone1 + lone2;
-        dem_world_add(w, x, 5 * r, r, 0, 0, 0);
-        x += first ? 2 * r - un : 10 * r;
-    }
-    w->cell.on = 1;
-    w->cell.lx = x - 10 * r + r - un; /* the last disk 2 r - un from the first across the seam */
-    w->cell.ly = 10 * r;
-    dem_world_prepare(w);
-    w->dt = 1e-8;
-    return w;
-}
-static void force_ring_empty_rows_and_seam(void **s) {
-    (void)s;
-    dem_world *a = line_of_pairs(0, 1), *b = line_of_pairs(1, 1), *c = line_of_pairs(1, 2);
-    for (int k = 0; k < 20; k++) {
-        assert_int_equal(dem_world_step(a), DEM_OK);
-        assert_int_equal(dem_world_step(b), DEM_OK);
-        assert_int_equal(dem_world_step(c), DEM_OK);
-    }
-    assert_int_equal(a->nb_n, 4);
-    assert_int_equal(b->ring_len, 128);
-    assert_int_equal(c->plan_threads, 2);
-    int far = 0, moving = 0;
-    for (int i = 0; i < b->n; i++) {
-        far += (b->pflag[i] & DEM_P_FAR) != 0;
-        moving += b->b[i].vx != 0.0;
-    }
-    assert_true(far >= 2); /* the seam's j and the pairs past L rows */
-    assert_int_equal(moving, 6); /* the three pairs' disks (the seam joins two of them) */
-    int seam_touching = 0;
-    for (int i = 0; i < b->n; i++)
-        for (int p = b->nb_start[i]; p < b->nb_start[i + 1]; p++)
-            seam_touching += b->nb[p].j - i == b->n - 1 && (b->nb[p].flags & DEM_NB_TOUCH);
-    assert_int_equal(seam_touching, 1);
-    assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
-    assert_memory_equal(a->b, c->b, (size_t)a->n * sizeof *a->b);
-    dem_world_destroy(a);
-    dem_world_destroy(b);
-    dem_world_destroy(c);
-}
-
 /* dem_world_setup builds the first list and plans the loop before the clock starts
  * (benchmarks): the first step then has no rebuild left to do, and the results are the same
  * bits as a world that leaves the set-up to its first step. */
@@ -366,10 +249,6 @@ int main(void) {
         cmocka_unit_test(row_sums_walls),
         cmocka_unit_test(row_sums_periodic),
         cmocka_unit_test(setup_before_the_clock),
-        cmocka_unit_test(force_ring_walls_kept),
-        cmocka_unit_test(force_ring_walls),
-        cmocka_unit_test(force_ring_periodic),
-        cmocka_unit_test(force_ring_empty_rows_and_seam),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }
