@@ -449,12 +449,16 @@ static int grow(run_ctx *x, double s0) {
     if (!c->prepare_vdw) w->env.vdw = 0;
     w->mat.local_damping = fmax(c->mat.local_damping, 0.7);
     w->mat.zeta_n = fmax(c->mat.zeta_n, 0.5);
+    if (c->mat.dashpot == DEM_DASHPOT_MASS) { /* grown with the ratio dashpot alone */
+        w->mat.dashpot = DEM_DASHPOT_RATIO;
+        w->mat.zeta_t = w->mat.zeta_roll = 0.0;
+    }
     w->mat.mu = 0.0;
     dem_world_prepare(w);
     /* The growth lasts a fixed time, 3000 undamped critical steps (15000 steps at the default
      * dt_safety): a fixed number of steps would grow faster in time when a dashpot or a
      * smaller dt_safety shortens the step, and jam. */
-    const double zeta = fmax(c->mat.zeta_n, c->mat.zeta_t);
+    const double zeta = dem_timestep_zeta(&c->mat, c->mat.density * M_PI * c->radius_min * c->radius_min);
     /* Grown without adhesion, the time is the contacts' own: the van der Waals tail, which
      * can set the critical step (three times shorter at D = 7 nm than at 14 nm), is not
      * acting, and a growth timed by it ran so fast in physical time that at D = 6.5 nm two

@@ -22,6 +22,13 @@
 #include "law_tangential.h"
 #include "law_vdw.h"
 
+/* The material's dashpot form (dem_material.dashpot). */
+enum { DEM_DASHPOT_RATIO = 0, DEM_DASHPOT_MASS = 1 };
+
+/* dem_contact_params.damping: which dashpots the loops evaluate (a compile-time constant in
+ * each specialised loop, dem_rows.c). */
+enum { DEM_DAMP_OFF = 0, DEM_DAMP_RATIO = 1, DEM_DAMP_MASS = 2 };
+
 /* Parameters of a contact type (immutable during a step). */
 typedef struct {
     double kn;          /* normal stiffness, N/m per m */
@@ -32,13 +39,18 @@ typedef struct {
     double zeta_n;      /* normal dashpot damping ratio */
     double zeta_t;      /* tangential dashpot damping ratio (benchmark law; 0 in Jiang's) */
     double zeta_roll;   /* rolling dashpot damping ratio (0 by default) */
+    double eta_n;       /* DEM_DAMP_MASS: cn = eta_n m* (1/s) */
+    double xt;          /* DEM_DAMP_MASS: ct = xt cn */
+    double cr_b2;       /* DEM_DAMP_MASS: cr = cr_b2 B^2 (law_rolling_dashpot_prefactor) */
+    int damp_t;         /* the tangential dashpot is on */
+    int damp_r;         /* the rolling dashpot is on */
     double vdw_a_6pi_d3;/* A / (6 pi D^3): Fv0 = this * B */
     double vdw_D;       /* micro-separation D */
     double vdw_gcut;    /* cut-off gap */
     double vdw_f;       /* cut fraction f */
     int rolling;        /* rolling resistance on */
     int vdw;            /* van der Waals on */
-    int damping;        /* any dashpot on */
+    int damping;        /* DEM_DAMP_*: off, or the form of the dashpots that are on */
 } dem_contact_params;
 
 /* Geometry and relative motion of one contact. */
@@ -93,14 +105,26 @@ DEM_INLINE dem_contact_pair dem_contact_pair_from(const dem_contact_params *p, d
     k.ct = ct;
     k.kr = p->rolling ? law_rolling_stiffness(p->kn, B) : 0.0;
     k.cr = cr;
+    if (p->damping == DEM_DAMP_MASS) { /* formed from cn and B: ct and cr are not stored */
+        k.ct = p->damp_t ? p->xt * cn : 0.0;
+        k.cr = p->rolling && p->damp_r ? law_rolling_dashpot_of_width(p->cr_b2, B) : 0.0;
+    }
     k.fv0 = p->vdw ? p->vdw_a_6pi_d3 * B : 0.0;
     return k;
+}
+
+/* The normal dashpot coefficient of a pair of effective mass m_eff with the parameters' form
+ * (ratio: 2 zeta_n sqrt(m* kn); mass: eta_n m*), 0 when off. */
+DEM_INLINE double dem_contact_cn(const dem_contact_params *p, double m_eff) {
+    if (p->damping == DEM_DAMP_MASS) return law_normal_dashpot_mass(p->eta_n, m_eff);
+    return p->damping && p->zeta_n > 0.0 ? law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn) : 0.0;
 }
 
 DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, double rc, double m_eff,
                                                 double i_eff) {
     const double B = law_contact_width(p->beta, rc);
-    const double cn = p->damping && p->zeta_n > 0.0 ? law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn) : 0.0;
+    const double cn = dem_contact_cn(p, m_eff);
+    if (p->damping == DEM_DAMP_MASS) return dem_contact_pair_from(p, B, cn, 0.0, 0.0);
     const double ct = p->damping && p->zeta_t > 0.0 ? law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks) : 0.0;
     dem_contact_pair k = dem_contact_pair_from(p, B, cn, ct, 0.0);
     if (p->rolling && p->damping && p->zeta_roll > 0.0) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
@@ -124,7 +148,7 @@ DEM_INLINE dem_contact_out dem_contact_eval_pair(const dem_contact_params *p, co
     const double cap_t = p->mu * fs;
     h->ft = law_tangential_spring(h->ft, p->ks, vt, c->dt, cap_t, &sliding);
     double ft = h->ft;
-    if (p->damping && p->zeta_t > 0.0 && !sliding) {
+    if (p->damping && p->damp_t && !sliding) {
         ft -= k->ct * vt;
         ft = dem_clamp(ft, -cap_t, cap_t);
     }
@@ -135,7 +159,7 @@ DEM_INLINE dem_contact_out dem_contact_eval_pair(const dem_contact_params *p, co
         const double dw = c->wj - c->wi;
         h->mr = law_rolling_spring(h->mr, k->kr, dw, c->dt, law_rolling_cap(p->zeta_r, fs, B), &at_cap);
         mr = h->mr;
-        if (p->damping && p->zeta_roll > 0.0 && !at_cap) mr -= k->cr * dw;
+        if (p->damping && p->damp_r && !at_cap) mr -= k->cr * dw;
     }
     o.fn = fn;
     o.ft = ft;

@@ -40,12 +40,15 @@ static int grow(void *pp, int *cap, int n, size_t size) {
 }
 
 /* Which per-entry constants the parameters make non-zero (dem_contact_pair_of): B for rolling
- * resistance or van der Waals, each dashpot coefficient when its damping ratio is set. */
+ * resistance or van der Waals, each dashpot coefficient when its damping ratio is set. The
+ * mass-proportional dashpots keep cn alone: ct = xt cn and cr = cr_b2 B^2 are formed from it
+ * and B (dem_contact_pair_from). */
 static void pair_needs(const dem_contact_params *p, int *nB, int *ncn, int *nct, int *ncr) {
+    const int mass = p->damping == DEM_DAMP_MASS;
     *nB = p->rolling || p->vdw;
-    *ncn = p->damping && p->zeta_n > 0.0;
-    *nct = p->damping && p->zeta_t > 0.0;
-    *ncr = p->rolling && p->damping && p->zeta_roll > 0.0;
+    *ncn = mass ? p->eta_n > 0.0 : p->damping && p->zeta_n > 0.0;
+    *nct = !mass && p->damping && p->zeta_t > 0.0;
+    *ncr = !mass && p->rolling && p->damping && p->zeta_roll > 0.0;
 }
 
 /* One constants array, cap entries long when needed, freed when not. */
@@ -65,12 +68,18 @@ static int pk_array(double **a, int need, int cap) {
 /* When the loop forms the constants instead of reading them (DEM_PK_AUTO): three or more of
  * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and a
  * step whose data (particles, list and constants) would not stay in the cache. Measured here
- * (docs/performance.md "Formed or stored"): the benchmark law's 32 bytes per entry at 400,000
+ * (docs/performance.md "Formed or stored"): ratio dashpots, 32 bytes per entry, at 400,000
  * disks (step data 76 MB), formed, 10 % faster; at 100,000 (24 MB), formed, 6 % faster; at
  * 40,000 (10 MB) and 4,000, stored, 7 % faster; the Jiang bench's 16 bytes, stored, faster at
  * every size. */
 enum { PK_FORM_ENTRY_BYTES = 24 };
 #define PK_FORM_TOTAL_BYTES (16.0 * 1024 * 1024)
+/* The mass-proportional dashpots' constants form with two divisions and no square root (rc and
+ * m*), so they are formed once the step's data outgrows the L2. Measured (bench_core, one
+ * thread, medians of 5, the benchmark's disks with dashpot = mass, docs/performance.md
+ * "Mass-proportional dashpots"): stored faster at 4,000 and 8,000 disks (1.7 MB, 4 %), formed
+ * faster from 16,000 (3.3 MB, 2 %) and at 40,000 (27 against 35 ns). */
+#define PK_FORM_CHEAP_BYTES (2.0 * 1024 * 1024)
 
 /* Every entry's constants from the current radii and masses: dem_contact_pair_of, the laws'
  * own expressions (the rolling stiffness and Fv0 are formed from B in the loop, by the same
@@ -83,9 +92,11 @@ static int pair_consts_all(dem_world *w) {
     /* What one step streams through: the particles' arrays, the list, the constants. */
     const double step_bytes = (double)n * (sizeof(dem_body) + sizeof(dem_force) + 3 * sizeof(double)) +
                               (double)ne * (sizeof(dem_nb) + per_entry);
+    const int cheap = w->pp.damping == DEM_DAMP_MASS;
     w->pk_formed = per_entry > 0 && (w->pk_policy == DEM_PK_FORMED ||
-                                     (w->pk_policy == DEM_PK_AUTO && per_entry >= PK_FORM_ENTRY_BYTES &&
-                                      step_bytes > PK_FORM_TOTAL_BYTES));
+                                     (w->pk_policy == DEM_PK_AUTO &&
+                                      (cheap ? step_bytes > PK_FORM_CHEAP_BYTES
+                                             : per_entry >= PK_FORM_ENTRY_BYTES && step_bytes > PK_FORM_TOTAL_BYTES)));
     if (w->pk_formed) nB = ncn = nct = ncr = 0;
     int cap = w->pk_cap > 0 ? w->pk_cap : 256;
     while (cap < ne + 1) cap *= 2;
@@ -214,8 +225,7 @@ int dem_force_plan(dem_world *w, int T) {
 int dem_force_refresh(dem_world *w) { return w->pk_stale ? pair_consts_all(w) : 0; }
 
 static int variant(const dem_world *w) {
-    return (w->pp.rolling ? 8 : 0) | (w->pp.vdw ? 4 : 0) | (w->pp.damping ? 2 : 0) |
-           (w->cell.on ? 1 : 0);
+    return dem_rows_variant(w->pp.rolling, w->pp.vdw, w->pp.damping, w->cell.on);
 }
 
 /* The loop for the world's physics and instruction set (w->simd, dem_world.c). */
@@ -337,8 +347,7 @@ double dem_force_walls(dem_world *w) {
             /* How the force answers a wall move of v dt: kn from the spring, c / dt from the
              * dashpot (c v = c (v dt) / dt). A servo that ignored the second would chatter. */
             ksum += wl->kn;
-            if (pp.damping && pp.zeta_n > 0.0)
-                ksum += law_normal_dashpot_coef(pp.zeta_n, c.m_eff, wl->kn) / w->dt;
+            ksum += dem_contact_cn(&pp, c.m_eff) / w->dt;
             nc++;
         }
         wl->fx = wfx;

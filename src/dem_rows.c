@@ -495,18 +495,15 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     }
 #define ROWS_M(R, V, D, P) ROWS(R, V, D, P, 0) ROWS(R, V, D, P, 1) ROWS(R, V, D, P, 2)
 #define ROWS_P(R, V, D) ROWS_M(R, V, D, 0) ROWS_M(R, V, D, 1)
-#define ROWS_D(R, V) ROWS_P(R, V, 0) ROWS_P(R, V, 1)
+#define ROWS_D(R, V) ROWS_P(R, V, 0) ROWS_P(R, V, 1) ROWS_P(R, V, 2)
 #define ROWS_V(R) ROWS_D(R, 0) ROWS_D(R, 1)
 ROWS_V(0)
 ROWS_V(1)
 
 #define E(R, V, D, P) {rows_##R##V##D##P##0, rows_##R##V##D##P##1, rows_##R##V##D##P##2}
-static const dem_rows_fn table[16][3] = {
-    E(0, 0, 0, 0), E(0, 0, 0, 1), E(0, 0, 1, 0), E(0, 0, 1, 1),
-    E(0, 1, 0, 0), E(0, 1, 0, 1), E(0, 1, 1, 0), E(0, 1, 1, 1),
-    E(1, 0, 0, 0), E(1, 0, 0, 1), E(1, 0, 1, 0), E(1, 0, 1, 1),
-    E(1, 1, 0, 0), E(1, 1, 0, 1), E(1, 1, 1, 0), E(1, 1, 1, 1),
-};
+/* In dem_rows_variant's order: rolling, vdw, damping (off, ratio, mass), periodic. */
+#define E_D(R, V) E(R, V, 0, 0), E(R, V, 0, 1), E(R, V, 1, 0), E(R, V, 1, 1), E(R, V, 2, 0), E(R, V, 2, 1)
+static const dem_rows_fn table[DEM_ROWS_VARIANTS][3] = {E_D(0, 0), E_D(0, 1), E_D(1, 0), E_D(1, 1)};
 
 dem_rows_fn DEM_ROWS_GET(int variant, int mode) { return table[variant][mode]; }
 

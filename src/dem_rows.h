@@ -17,7 +17,12 @@ enum {
 typedef void (*dem_rows_fn)(dem_world *w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
                             double *worst);
 
-/* variant: (rolling ? 8 : 0) | (vdw ? 4 : 0) | (damping ? 2 : 0) | (periodic ? 1 : 0). */
+/* The loop index of a set of components: damping is DEM_DAMP_* (off, ratio or mass). */
+DEM_INLINE int dem_rows_variant(int rolling, int vdw, int damping, int periodic) {
+    return ((((rolling ? 1 : 0) * 2 + (vdw ? 1 : 0)) * 3 + damping) * 2) + (periodic ? 1 : 0);
+}
+enum { DEM_ROWS_VARIANTS = 24 };
+
 dem_rows_fn dem_rows_get(int variant, int mode);
 dem_rows_fn dem_rows_get_avx512(int variant, int mode);
 

@@ -3,6 +3,13 @@
 
 #include <math.h>
 
+double dem_timestep_zeta(const dem_material *m, double mass) {
+    if (m->dashpot != DEM_DASHPOT_MASS) return fmax(m->zeta_n, m->zeta_t);
+    const double zn = m->kn > 0.0 ? 0.5 * m->eta_n * sqrt(mass / m->kn) : 0.0;
+    const double zt = m->ks > 0.0 ? 0.5 * m->xt * m->eta_n * sqrt(mass / m->ks) : 0.0;
+    return fmax(zn, zt);
+}
+
 void dem_timestep_estimate(const dem_world *w, double coordination, double kn_walls_max,
                            int wall_rolling, dem_timestep_info *out) {
     const dem_material *m = &w->mat;
@@ -32,7 +39,7 @@ void dem_timestep_estimate(const dem_world *w, double coordination, double kn_wa
     out->dt_rotation = sqrt(inertia / (Z * (ks * r * r + kr)));
     double dt = fmin(out->dt_translation, out->dt_rotation);
     out->binding = out->dt_rotation < out->dt_translation ? "rotation" : "translation";
-    const double zeta = fmax(m->zeta_n, m->zeta_t);
+    const double zeta = dem_timestep_zeta(m, mass);
     if (zeta > 0.0) dt *= sqrt(1.0 + zeta * zeta) - zeta;
     out->dt_crit = dt;
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dem_timestep.h"
 #include "law_geometry.h"
 #include "law_rolling.h"
 #include "law_vdw.h"
@@ -30,7 +31,7 @@ void dem_watch_modes(const dem_world *w, double coordination, double kn_walls_ma
                                  w->env.cut_fraction);
     }
     const double dt = w->dt;
-    const double zeta = fmax(m->zeta_n, m->zeta_t);
+    const double zeta = dem_timestep_zeta(m, mass);
     out->limit = zeta > 0.0 ? 2.0 * (sqrt(1.0 + zeta * zeta) - zeta) : 2.0;
     const double wn = sqrt(Z * kn / mass), wv = sqrt(Z * (kn + kvdw) / mass);
     const double wr = sqrt(Z * (ks * r * r + kr) / inertia), wroll = sqrt(Z * kr / inertia);

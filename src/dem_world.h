@@ -102,6 +102,14 @@ typedef struct {
     double zeta_n;          /* normal dashpot damping ratio */
     double zeta_t;          /* tangential dashpot damping ratio */
     double zeta_roll;       /* rolling dashpot damping ratio */
+    /* dashpot = mass (DEM_DASHPOT_MASS): coefficients proportional to the pair's mass, LAMMPS's
+     * "damping mass_velocity" with its tangential xt and rolling "sds" damping (the common
+     * benchmark's law): cn = eta_n m*, ct = xt cn, cr = gamma_roll R*^2. The zeta_* ratios are
+     * then 0. */
+    int dashpot;            /* DEM_DASHPOT_RATIO (0, the default) or DEM_DASHPOT_MASS */
+    double eta_n;           /* 1/s */
+    double xt;              /* ct / cn */
+    double gamma_roll;      /* N s/m per m: rolling moment gamma_roll R*^2 (wj - wi) */
     double local_damping;   /* Cundall's non-viscous damping alpha */
     int rolling;            /* rolling resistance on (off: no moment at all) */
 } dem_material;

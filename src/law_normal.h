@@ -28,6 +28,13 @@ DEM_INLINE double law_normal_dashpot_coef(double zeta, double m_eff, double kn) 
     return 2.0 * zeta * sqrt(m_eff * kn);
 }
 
+/* Dashpot coefficient proportional to the pair's mass: c = eta m* (eta in 1/s), LAMMPS's
+ * "damping mass_velocity" and LIGGGHTS's hooke gamman (F = eta m* vn), the common
+ * benchmark's normal damping. Its damping ratio eta sqrt(m* / kn) / 2 grows with the mass. */
+DEM_INLINE double law_normal_dashpot_mass(double eta, double m_eff) {
+    return eta * m_eff;
+}
+
 /* Repulsive normal force with the dashpot: F = Fs_n - c * vn while un > 0, clipped at zero
  * so the dashpot never pulls the pair together (MODEL.md: "the total repulsive force is
  * clipped at zero (no viscous pull)"). With c = 0 this is the spring alone. */

@@ -27,6 +27,18 @@ DEM_INLINE double law_rolling_stiffness(double kn, double B) {
     return kn * B * B / 12.0;
 }
 
+/* Rolling dashpot of LAMMPS's "rolling sds": a damping force gamma v_roll with the rolling
+ * velocity v_roll = R* (wj - wi), R* = ri rj / (ri + rj), acting at the lever R*, so the moment
+ * is cr (wj - wi) with cr = gamma R*^2. R* is half the common radius, B / (2 beta), so
+ * cr = (gamma / (4 beta^2)) B^2: the prefactor once per world, then one product per pair. */
+DEM_INLINE double law_rolling_dashpot_prefactor(double gamma, double beta) {
+    return gamma / (4.0 * beta * beta);
+}
+
+DEM_INLINE double law_rolling_dashpot_of_width(double prefactor, double B) {
+    return prefactor * (B * B);
+}
+
 /* Cap on |Mr|: zeta_r Fs_n B / 6. */
 DEM_INLINE double law_rolling_cap(double zeta_r, double fs, double B) {
     return zeta_r * fs * B / 6.0;

@@ -27,7 +27,7 @@ static const char *const section_names[S_COUNT] = {
     "render", "cell", "sweep"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -64,6 +64,10 @@ static const keydef keys[] = {
     {S_MATERIAL, "zeta_n", K_DOUBLE, SO(zeta_n), GE, 0, 10, ""},
     {S_MATERIAL, "zeta_t", K_DOUBLE, SO(zeta_t), GE, 0, 10, ""},
     {S_MATERIAL, "rolling_damping", K_DOUBLE, SO(rolling_damping), GE, 0, 10, ""},
+    {S_MATERIAL, "dashpot", K_DASHPOT, SO(dashpot), GE, 0, 0, ""},
+    {S_MATERIAL, "eta_n", K_DOUBLE, SO(eta_n), GE, 0, 1e9, "1/s"},
+    {S_MATERIAL, "eta_t_over_n", K_DOUBLE, SO(eta_t_over_n), GE, 0, 10, ""},
+    {S_MATERIAL, "gamma_roll", K_DOUBLE, SO(gamma_roll), GE, 0, 1e9, "N s/m per m"},
     {S_MATERIAL, "local_damping", K_DOUBLE, SO(local_damping), GE, 0, 0.99, ""},
     {S_MATERIAL, "rolling", K_ONOFF, SO(rolling), GE, 0, 0, ""},
     {S_WALLS, "kn", K_DOUBLE, SO(walls_kn), GT, 0, 1e15, "N/m per m"},
@@ -120,6 +124,8 @@ void scene_defaults(scene *s) {
     s->zeta_n = 0.0;
     s->zeta_t = 0.0;
     s->rolling_damping = 0.0;
+    s->dashpot = SCENE_DASHPOT_RATIO;
+    s->eta_n = s->eta_t_over_n = s->gamma_roll = 0.0;
     s->local_damping = 0.1;
     s->rolling = 1;
     s->walls_kn = 1e8;
@@ -444,6 +450,12 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         s->n_compare = n;
         break;
     }
+    case K_DASHPOT:
+        if (!strcmp(value, "ratio")) s->dashpot = SCENE_DASHPOT_RATIO;
+        else if (!strcmp(value, "mass")) s->dashpot = SCENE_DASHPOT_MASS;
+        else fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
+                     section_names[sec], name, value);
+        break;
     case K_FORMAT:
         if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
         else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;
@@ -609,6 +621,12 @@ static int validate(const scene *s, const char *file, char *err, size_t n) {
         if (s->type == SCENE_BIAXIAL && (fre & bit))
             return snprintf(err, n, "%s: [%s] is for free scenes, but [scene] type = biaxial", file, section_names[sec]), -1;
     }
+    if (s->dashpot == SCENE_DASHPOT_MASS && (s->zeta_n > 0 || s->zeta_t > 0 || s->rolling_damping > 0))
+        return snprintf(err, n, "%s: [material] zeta_n, zeta_t and rolling_damping are damping ratios, for "
+                        "dashpot = ratio; dashpot = mass takes eta_n, eta_t_over_n and gamma_roll", file), -1;
+    if (s->dashpot == SCENE_DASHPOT_RATIO && (s->eta_n > 0 || s->eta_t_over_n > 0 || s->gamma_roll > 0))
+        return snprintf(err, n, "%s: [material] eta_n, eta_t_over_n and gamma_roll need dashpot = mass "
+                        "(the default, dashpot = ratio, takes zeta_n, zeta_t and rolling_damping)", file), -1;
     if (s->vdw && !(s->hamaker > 0))
         return snprintf(err, n, "%s: [environment] vdw = on needs hamaker > 0", file), -1;
     if (s->type == SCENE_BIAXIAL) {

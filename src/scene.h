@@ -21,6 +21,7 @@
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
 enum { SCENE_CSV = 0, SCENE_LAMMPS = 1 };
+enum { SCENE_DASHPOT_RATIO = 0, SCENE_DASHPOT_MASS = 1 };
 
 /* One [wall] section of a free scene. */
 typedef struct {
@@ -57,6 +58,9 @@ typedef struct {
     double vdw_cut_fraction;
     /* [material] */
     double density, kn, ks_over_kn, mu, beta, zeta_r, zeta_n, zeta_t, rolling_damping;
+    int dashpot;            /* SCENE_DASHPOT_RATIO (zeta_n, zeta_t, rolling_damping) or _MASS */
+    double eta_n, eta_t_over_n, gamma_roll; /* dashpot = mass: cn = eta_n m*, ct = eta_t_over_n cn,
+                                             * cr = gamma_roll R*^2 */
     double local_damping;
     int rolling;
     /* [walls] (biaxial) */

@@ -16,6 +16,10 @@ void scene_material(const scene *s, dem_material *m) {
     m->zeta_n = s->zeta_n;
     m->zeta_t = s->zeta_t;
     m->zeta_roll = s->rolling_damping;
+    m->dashpot = s->dashpot == SCENE_DASHPOT_MASS ? DEM_DASHPOT_MASS : DEM_DASHPOT_RATIO;
+    m->eta_n = s->eta_n;
+    m->xt = s->eta_t_over_n;
+    m->gamma_roll = s->gamma_roll;
     m->local_damping = s->local_damping;
     m->rolling = s->rolling;
 }

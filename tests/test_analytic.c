@@ -95,6 +95,37 @@ static void damped_impact_clipped_dashpot(void **state) {
     }
 }
 
+/* The mass-proportional dashpot (dashpot = mass, c = eta_n m*): a pair's damping ratio is
+ * zeta = c / (2 sqrt(m* kn)) = (eta_n / 2) sqrt(m* / kn), so one eta_n damps heavier pairs
+ * more. Three head-on impacts with the same eta_n (radii R-R, R-2R, 2R-2R: m* = m/2, 0.8 m,
+ * 2 m with m = mass(R)) must each give the clipped restitution of their own zeta (0.2, 0.253,
+ * 0.4), within omega dt as above; the three differ from each other by many times that. */
+static void damped_impact_mass_dashpot(void **state) {
+    (void)state;
+    const double scale[3][2] = {{1, 1}, {1, 2}, {2, 2}};
+    const double m_rr = 0.5 * mass(R), eta = 2 * 0.2 * sqrt(KN / m_rr); /* zeta 0.2 for R-R */
+    double e_prev = 2.0;
+    for (int k = 0; k < 3; k++) {
+        const double ri = scale[k][0] * R, rj = scale[k][1] * R;
+        dem_world *w = world(2);
+        w->mat.dashpot = DEM_DASHPOT_MASS;
+        w->mat.eta_n = eta;
+        const double v = 0.1;
+        dem_world_add(w, 0, 0, ri, v, 0, 0);
+        dem_world_add(w, ri + rj + 1e-6, 0, rj, -v, 0, 0);
+        dem_world_prepare(w);
+        const double meff = mass(ri) * mass(rj) / (mass(ri) + mass(rj)), omega = sqrt(KN / meff);
+        const double zeta = 0.5 * eta * sqrt(meff / KN);
+        w->dt = 0.002 / omega;
+        for (int s = 0; s < 5000; s++) assert_int_equal(dem_world_step(w), DEM_OK);
+        const double e = (w->b[1].vx - w->b[0].vx) / (2 * v);
+        assert_close(e, clipped_restitution(zeta), omega * w->dt);
+        assert_true(e < e_prev - 10 * omega * w->dt);
+        e_prev = e;
+        dem_world_destroy(w);
+    }
+}
+
 /* Oblique impact of a disk on a wall, sliding throughout (2D, I = m R^2 / 2):
  *   Vt' = Vt - mu (1 + e) Vn,   w' R = -2 mu (1 + e) Vn   (e = 1 here).
  * Sliding throughout needs Vt > 3 mu (1 + e) Vn; the spring reaches the cap in the first
@@ -365,6 +396,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(head_on_elastic_impact),
         cmocka_unit_test(damped_impact_clipped_dashpot),
+        cmocka_unit_test(damped_impact_mass_dashpot),
         cmocka_unit_test(oblique_impact_sliding),
         cmocka_unit_test(slide_then_roll),
         cmocka_unit_test(incline_rolling_resistance),

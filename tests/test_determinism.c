@@ -33,9 +33,17 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
     w->mat.zeta_r = 1.0;
     w->mat.rolling = 1;
     w->mat.local_damping = damping ? 0.3 : 0.0;
-    w->mat.zeta_n = damping ? 0.2 : 0.0;
-    w->mat.zeta_t = damping ? 0.1 : 0.0;
-    w->mat.zeta_roll = damping ? 0.1 : 0.0;
+    /* damping 1: ratio dashpots; 2: mass-proportional ones of about the same ratios for these
+     * grains (cn = eta_n m*, ct = 0.5 cn, cr = gamma_roll R*^2) */
+    w->mat.zeta_n = damping == 1 ? 0.2 : 0.0;
+    w->mat.zeta_t = damping == 1 ? 0.1 : 0.0;
+    w->mat.zeta_roll = damping == 1 ? 0.1 : 0.0;
+    if (damping == 2) {
+        w->mat.dashpot = DEM_DASHPOT_MASS;
+        w->mat.eta_n = 3.1e5;
+        w->mat.xt = 0.5;
+        w->mat.gamma_roll = 17.0;
+    }
     w->env.vdw = vdw;
     w->env.hamaker = 4.3e-20;
     w->env.micro_separation = 5e-9;
@@ -178,6 +186,23 @@ static void formed_constants_periodic(void **s) {
     compare_policy(1, 1, 1, rotate, DEM_PK_FORMED);
 }
 
+/* The mass-proportional dashpots (dem_contact.h: the loop stores B and cn, forms ct and cr from
+ * them): one thread against two, stored against formed constants, with walls and every
+ * component on, and in the sheared cell with threads switching and the row sums. */
+static void mass_dashpots_walls(void **s) {
+    (void)s;
+    compare(0, 1, 2);
+}
+static void mass_dashpots_formed_periodic(void **s) {
+    (void)s;
+    compare_policy(1, 0, 2, rotate, DEM_PK_FORMED);
+}
+static void mass_dashpots_row_sums(void **s) {
+    (void)s;
+    const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
+    compare_full(1, 1, 2, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, simd, DEM_RS_ON);
+}
+
 /* The AVX-512 build of the pair loops (dem_rows.c compiled for x86-64-v4) against the base
  * build: the same operations without FMA, so the same bits, whatever the lane width. Walls
  * with every component on, stored constants; the sheared cell with formed constants and
@@ -244,6 +269,9 @@ int main(void) {
         cmocka_unit_test(three_threads_walls),
         cmocka_unit_test(formed_constants_walls),
         cmocka_unit_test(formed_constants_periodic),
+        cmocka_unit_test(mass_dashpots_walls),
+        cmocka_unit_test(mass_dashpots_formed_periodic),
+        cmocka_unit_test(mass_dashpots_row_sums),
         cmocka_unit_test(avx512_walls),
         cmocka_unit_test(avx512_periodic),
         cmocka_unit_test(row_sums_walls),

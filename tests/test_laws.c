@@ -35,6 +35,54 @@ static void dashpot_is_clipped(void **state) {
     assert_true(law_normal_repulsion(0.0, c, -1.0, -1e-9) == 0.0);
 }
 
+/* The mass-proportional dashpots (dashpot = mass: LAMMPS's damping mass_velocity, its
+ * tangential xt and its rolling sds damping):
+ *   cn = eta_n m*,  m* = mi mj / (mi + mj);   ct = xt cn;   cr = gamma R*^2,  R* = ri rj / (ri + rj)
+ * formed from the bodies (dem_contact_pair_of) and from the stored B and cn alone
+ * (dem_contact_pair_from, what the loop reads), the same bits either way. Compared with the
+ * formulas written out independently, within a few ulp (the loop forms R*^2 as B^2 / (4 beta^2)). */
+static void mass_dashpots_follow_the_pair(void **state) {
+    (void)state;
+    dem_contact_params p;
+    memset(&p, 0, sizeof p);
+    p.kn = 1e6;
+    p.ks = 5e5;
+    p.beta = 1.2247;
+    p.rolling = 1;
+    p.damping = DEM_DAMP_MASS;
+    p.eta_n = 7906.0;
+    p.xt = 0.5;
+    p.damp_t = p.damp_r = 1;
+    const double gamma = 10.6;
+    p.cr_b2 = law_rolling_dashpot_prefactor(gamma, p.beta);
+    const double rho = 2500.0, radii[3][2] = {{5e-4, 5e-4}, {5e-4, 1e-3}, {1e-3, 1e-3}};
+    double cn_prev = 0.0;
+    for (int k = 0; k < 3; k++) {
+        const double ri = radii[k][0], rj = radii[k][1];
+        const double mi = rho * M_PI * ri * ri, mj = rho * M_PI * rj * rj;
+        const double Ii = 0.5 * mi * ri * ri, Ij = 0.5 * mj * rj * rj;
+        const double m_star = mi * mj / (mi + mj), r_star = ri * rj / (ri + rj);
+        const dem_contact_pair k1 = dem_contact_pair_of(&p, law_common_radius(ri, rj), 1.0 / (1.0 / mi + 1.0 / mj),
+                                                        1.0 / (1.0 / Ii + 1.0 / Ij));
+        assert_close(k1.cn, 7906.0 * m_star, 1e-14 * k1.cn);
+        assert_true(k1.ct == 0.5 * k1.cn);
+        assert_close(k1.cr, gamma * r_star * r_star, 1e-14 * k1.cr);
+        assert_true(k1.kr == law_rolling_stiffness(p.kn, k1.B));
+        /* what the loop rebuilds from the stored B and cn: the same bits */
+        const dem_contact_pair k2 = dem_contact_pair_from(&p, k1.B, k1.cn, 0.0, 0.0);
+        assert_memory_equal(&k1, &k2, sizeof k1);
+        /* the damping ratio grows with the pair's mass, unlike dashpot = ratio's */
+        assert_true(k1.cn > cn_prev);
+        cn_prev = k1.cn;
+        /* the tangential and rolling dashpots follow their switches */
+        dem_contact_params q = p;
+        q.damp_t = q.damp_r = 0;
+        const dem_contact_pair k3 = dem_contact_pair_from(&q, k1.B, k1.cn, 0.0, 0.0);
+        assert_true(k3.ct == 0.0 && k3.cr == 0.0 && k3.cn == k1.cn);
+    }
+    assert_close(law_normal_dashpot_mass(2.0, 3e-3), 6e-3, 1e-18);
+}
+
 /* Fv0 = A B / (6 pi D^3); in contact the attraction is constant = Fv0. */
 static void vdw_plate_law_in_contact(void **state) {
     (void)state;
@@ -363,6 +411,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(normal_spring_at_known_overlap),
         cmocka_unit_test(dashpot_is_clipped),
+        cmocka_unit_test(mass_dashpots_follow_the_pair),
         cmocka_unit_test(vdw_plate_law_in_contact),
         cmocka_unit_test(vdw_tail_continuity_and_cut),
         cmocka_unit_test(coulomb_cap_uses_fn_plus_fv),

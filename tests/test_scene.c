@@ -99,6 +99,23 @@ static void bad_preset_and_type(void **st) {
     expect_error("[scene]\ntype = triaxial\n", NULL, 0, "t.scene:2:", "expected biaxial or free");
 }
 
+/* The dashpot form: its name checked, and each form's parameters refused with the other form
+ * (a ratio given where a rate is read would damp thousands of times too much or too little). */
+static void dashpot_forms(void **st) {
+    (void)st;
+    expect_error("[material]\ndashpot = viscous\n", NULL, 0, "t.scene:2:", "expected ratio");
+    expect_error("[material]\ndashpot = mass\nzeta_n = 0.2\n", NULL, 0, "t.scene:",
+                 "dashpot = mass takes eta_n, eta_t_over_n and gamma_roll");
+    expect_error("[material]\neta_n = 8000\n", NULL, 0, "t.scene:", "need dashpot = mass");
+    const char *sets[] = {"material.gamma_roll=10"};
+    expect_error("[material]\nrolling_damping = 0.1\n", sets, 1, "t.scene:", "need dashpot = mass");
+    loads("[material]\ndashpot = mass\neta_n = 7906\neta_t_over_n = 0.5\ngamma_roll = 10.6\n", NULL, 0);
+    assert_int_equal(S.dashpot, SCENE_DASHPOT_MASS);
+    assert_true(S.eta_n == 7906 && S.eta_t_over_n == 0.5 && S.gamma_roll == 10.6);
+    loads("[material]\nzeta_n = 0.2\n", NULL, 0);
+    assert_int_equal(S.dashpot, SCENE_DASHPOT_RATIO);
+}
+
 static void bad_name(void **st) {
     (void)st;
     expect_error("[scene]\nname = a/b\n", NULL, 0, "t.scene:2:", "names the output folder");
@@ -245,6 +262,7 @@ int main(void) {
         cmocka_unit_test(bad_number),           cmocka_unit_test(out_of_range),
         cmocka_unit_test(not_a_whole_number),   cmocka_unit_test(bad_on_off),
         cmocka_unit_test(bad_preset_and_type),  cmocka_unit_test(bad_name),
+        cmocka_unit_test(dashpot_forms),
         cmocka_unit_test(missing_file),         cmocka_unit_test(syntax_error),
         cmocka_unit_test(key_before_section),   cmocka_unit_test(radius_min_above_max),
         cmocka_unit_test(impossible_void_ratio), cmocka_unit_test(section_for_the_other_type),
