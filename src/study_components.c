@@ -36,6 +36,8 @@ static dem_world *variant_world(const scene *s, const scene_particles *p, int c,
     w->env.vdw = 0;
     w->env.gx = w->env.gy = 0.0;
     w->mat.zeta_n = w->mat.zeta_t = w->mat.zeta_roll = 0.0;
+    w->mat.dashpot = DEM_DASHPOT_RATIO; /* the component measured is the ratio dashpot */
+    w->mat.eta_n = w->mat.xt = w->mat.gamma_roll = 0.0;
     w->mat.local_damping = 0.0;
     const int all = c == STUDY_COMP_ALL;
     if (c == STUDY_COMP_ROLLING || all) {
