@@ -77,7 +77,7 @@ enum { PK_FORM_ENTRY_BYTES = 24 };
 /* The mass-proportional dashpots' constants form with two divisions and no square root (rc and
  * m*), so they are formed once the step's data outgrows the L2. Measured (bench_core, one
  * thread, medians of 5, the benchmark's disks with dashpot = mass, docs/performance.md
- * "Mass-proportional dashpots"): stored faster at 4,000 and 8,000 disks (1.7 MB, 4 %), formed
+ * "The benchmark's own damping law"): stored faster at 4,000 and 8,000 disks (1.7 MB, 4 %), formed
  * faster from 16,000 (3.3 MB, 2 %) and at 40,000 (27 against 35 ns). */
 #define PK_FORM_CHEAP_BYTES (2.0 * 1024 * 1024)
 
