@@ -42,8 +42,9 @@ typedef struct {
     double eta_n;       /* DEM_DAMP_MASS: cn = eta_n m* (1/s) */
     double xt;          /* DEM_DAMP_MASS: ct = xt cn */
     double cr_b2;       /* DEM_DAMP_MASS: cr = cr_b2 B^2 (law_rolling_dashpot_prefactor) */
+    int damp_n;         /* the normal dashpot is on */
     int damp_t;         /* the tangential dashpot is on */
-    int damp_r;         /* the rolling dashpot is on */
+    int damp_r;         /* the rolling dashpot is on (rolling resistance on) */
     double vdw_a_6pi_d3;/* A / (6 pi D^3): Fv0 = this * B */
     double vdw_D;       /* micro-separation D */
     double vdw_gcut;    /* cut-off gap */
@@ -116,8 +117,9 @@ DEM_INLINE dem_contact_pair dem_contact_pair_from(const dem_contact_params *p, d
 /* The normal dashpot coefficient of a pair of effective mass m_eff with the parameters' form
  * (ratio: 2 zeta_n sqrt(m* kn); mass: eta_n m*), 0 when off. */
 DEM_INLINE double dem_contact_cn(const dem_contact_params *p, double m_eff) {
-    if (p->damping == DEM_DAMP_MASS) return law_normal_dashpot_mass(p->eta_n, m_eff);
-    return p->damping && p->zeta_n > 0.0 ? law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn) : 0.0;
+    if (!p->damping || !p->damp_n) return 0.0;
+    return p->damping == DEM_DAMP_MASS ? law_normal_dashpot_mass(p->eta_n, m_eff)
+                                       : law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn);
 }
 
 DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, double rc, double m_eff,
@@ -125,9 +127,9 @@ DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, dou
     const double B = law_contact_width(p->beta, rc);
     const double cn = dem_contact_cn(p, m_eff);
     if (p->damping == DEM_DAMP_MASS) return dem_contact_pair_from(p, B, cn, 0.0, 0.0);
-    const double ct = p->damping && p->zeta_t > 0.0 ? law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks) : 0.0;
+    const double ct = p->damping && p->damp_t ? law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks) : 0.0;
     dem_contact_pair k = dem_contact_pair_from(p, B, cn, ct, 0.0);
-    if (p->rolling && p->damping && p->zeta_roll > 0.0) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
+    if (p->rolling && p->damping && p->damp_r) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
     return k;
 }
 

@@ -40,15 +40,15 @@ static int grow(void *pp, int *cap, int n, size_t size) {
 }
 
 /* Which per-entry constants the parameters make non-zero (dem_contact_pair_of): B for rolling
- * resistance or van der Waals, each dashpot coefficient when its damping ratio is set. The
+ * resistance or van der Waals, each dashpot coefficient when its dashpot is on. The
  * mass-proportional dashpots keep cn alone: ct = xt cn and cr = cr_b2 B^2 are formed from it
  * and B (dem_contact_pair_from). */
 static void pair_needs(const dem_contact_params *p, int *nB, int *ncn, int *nct, int *ncr) {
-    const int mass = p->damping == DEM_DAMP_MASS;
+    const int ratio = p->damping == DEM_DAMP_RATIO;
     *nB = p->rolling || p->vdw;
-    *ncn = mass ? p->eta_n > 0.0 : p->damping && p->zeta_n > 0.0;
-    *nct = !mass && p->damping && p->zeta_t > 0.0;
-    *ncr = !mass && p->rolling && p->damping && p->zeta_roll > 0.0;
+    *ncn = p->damping && p->damp_n;
+    *nct = ratio && p->damp_t;
+    *ncr = ratio && p->damp_r;
 }
 
 /* One constants array, cap entries long when needed, freed when not. */

@@ -191,14 +191,18 @@ int dem_world_prepare(dem_world *w) {
         p->eta_n = m->eta_n;
         p->xt = m->xt;
         p->cr_b2 = p->rolling ? law_rolling_dashpot_prefactor(m->gamma_roll, m->beta) : 0.0;
+        p->damp_n = m->eta_n > 0.0;
         p->damp_t = m->eta_n > 0.0 && m->xt > 0.0;
         p->damp_r = p->rolling && m->gamma_roll > 0.0;
-        p->damping = m->eta_n > 0.0 || p->damp_r ? DEM_DAMP_MASS : DEM_DAMP_OFF;
     } else {
+        p->damp_n = m->zeta_n > 0.0;
         p->damp_t = m->zeta_t > 0.0;
         p->damp_r = p->rolling && m->zeta_roll > 0.0;
-        p->damping = m->zeta_n > 0.0 || p->damp_t || p->damp_r ? DEM_DAMP_RATIO : DEM_DAMP_OFF;
     }
+    /* The one place that decides which dashpots are on: the constants (dem_force.c) and the
+     * laws (dem_contact.h) read these flags. */
+    if (p->damp_n || p->damp_t || p->damp_r)
+        p->damping = m->dashpot == DEM_DASHPOT_MASS ? DEM_DAMP_MASS : DEM_DAMP_RATIO;
     p->vdw = w->env.vdw && w->env.hamaker > 0.0 && m->beta > 0.0;
     w->reach = 0.0;
     if (p->vdw) {

@@ -52,7 +52,7 @@ static void mass_dashpots_follow_the_pair(void **state) {
     p.damping = DEM_DAMP_MASS;
     p.eta_n = 7906.0;
     p.xt = 0.5;
-    p.damp_t = p.damp_r = 1;
+    p.damp_n = p.damp_t = p.damp_r = 1;
     const double gamma = 10.6;
     p.cr_b2 = law_rolling_dashpot_prefactor(gamma, p.beta);
     const double rho = 2500.0, radii[3][2] = {{5e-4, 5e-4}, {5e-4, 1e-3}, {1e-3, 1e-3}};
