@@ -11,4 +11,9 @@
  * system does not offer huge pages nothing changes. */
 void dem_mem_hint_huge(void *p, size_t bytes);
 
+/* count zeroed elements of size bytes starting on a 64-byte cache line (free with free()), or
+ * NULL when out of memory. calloc returns blocks 16 bytes past a line (glibc, any size), so a
+ * 64-byte dem_body read from it spans two lines; from here it is one. */
+void *dem_mem_calloc_lines(size_t count, size_t size);
+
 #endif

@@ -30,7 +30,7 @@ dem_world *dem_world_create(int cap) {
     if (!w) return NULL;
     if (cap < 1) cap = 1;
     w->cap = cap;
-    w->b = calloc((size_t)cap, sizeof *w->b);
+    w->b = dem_mem_calloc_lines((size_t)cap, sizeof *w->b); /* a body per cache line */
     w->f = calloc((size_t)cap, sizeof *w->f);
     w->id = calloc((size_t)cap, sizeof *w->id);
     w->theta = calloc((size_t)cap, sizeof *w->theta);

@@ -23,7 +23,7 @@
 
 #include "dem_contact.h"
 
-/* Hot per-particle state (one cache line). */
+/* Hot per-particle state: one cache line (64 bytes; dem_world_create aligns the array). */
 typedef struct {
     double x, y;        /* position (m) */
     double vx, vy;      /* velocity at the half step (m/s); peculiar velocity in a deforming cell */

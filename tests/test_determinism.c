@@ -7,6 +7,7 @@
  * the loops the same as the base build. */
 #include "test_util.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -258,6 +259,21 @@ static void setup_before_the_clock(void **s) {
     dem_world_destroy(b);
 }
 
+/* A body is one cache line (dem_world.h): the array starts on a line boundary at every size,
+ * where calloc's blocks start 16 bytes past one and every body would span two. */
+static void bodies_start_on_a_cache_line(void **s) {
+    (void)s;
+    const int caps[] = {1, 3, 4000, 40000, 400000};
+    for (size_t k = 0; k < sizeof caps / sizeof caps[0]; k++) {
+        dem_world *w = dem_world_create(caps[k]);
+        assert_non_null(w);
+        assert_int_equal(sizeof *w->b, 64);
+        assert_int_equal((uintptr_t)w->b % 64, 0);
+        assert_true(w->b[w->cap - 1].x == 0.0 && w->b[0].inv_m == 0.0); /* zeroed */
+        dem_world_destroy(w);
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(walls_all_physics),
@@ -277,6 +293,7 @@ int main(void) {
         cmocka_unit_test(row_sums_walls),
         cmocka_unit_test(row_sums_periodic),
         cmocka_unit_test(setup_before_the_clock),
+        cmocka_unit_test(bodies_start_on_a_cache_line),
     };
     return cmocka_run_group_tests_name("determinism across thread counts", tests, NULL, NULL);
 }
