@@ -194,8 +194,17 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
  * compiler vectorises (#pragma omp simd); (3) scatter: in entry order, the forces added and the
  * rows finished exactly as rows_generic does. Vector lanes compute the same IEEE operations
  * as scalar code (no FMA: -ffp-contract=off), and every sum and maximum is taken in phase 3 in
- * the original order, so the results are the same bits as rows_generic's. */
-enum { BLK = 64 };
+ * the original order, so the results are the same bits as rows_generic's.
+ *
+ * How many entries a block takes depends on the path (the same bits either way): 64 where a
+ * world finishes rows with a branch per row (small worlds, the step in the L2), 32 where it
+ * finishes them from per-block sums (large worlds, the step streaming from memory). A large
+ * world's gather waits for the partners' lines; in shorter blocks the out-of-order core
+ * overlaps one block's waits with the previous block's arithmetic. Measured (bench_core, one
+ * thread, minima of 7 interleaved runs, docs/performance.md "Shorter blocks for large
+ * worlds"): 400,000 disks 34.9 -> 32.0 ns, 40,000 28.3 -> 27.3, while 4,000 disks with 32
+ * took 28.5 against 26.2 with 64. */
+enum { BLK = 64, BLK_SUMS = 32 };
 
 typedef struct {
     double dx[BLK], dy[BLK], rs[BLK], dvx[BLK], dvy[BLK], wi[BLK], wj[BLK], ri[BLK], rj[BLK];
@@ -366,8 +375,9 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
         while (start[i0] >= start[gi + 1]) gi++;
         gi -= mk[start[i0]]; /* the first entry adds it back */
     }
-    for (int pa = start[i0]; pa < p_end; pa += BLK) {
-        const int cnt = p_end - pa < BLK ? p_end - pa : BLK;
+    const int blk = sums ? BLK_SUMS : BLK; /* a compile-time constant in each variant */
+    for (int pa = start[i0]; pa < p_end; pa += blk) {
+        const int cnt = p_end - pa < blk ? p_end - pa : blk;
         /* 1. gather */
         for (int e = 0; e < cnt; e++) {
             const int p = pa + e;
