@@ -200,10 +200,10 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
  * world finishes rows with a branch per row (small worlds, the step in the L2), 32 where it
  * finishes them from per-block sums (large worlds, the step streaming from memory). A large
  * world's gather waits for the partners' lines; in shorter blocks the out-of-order core
- * overlaps one block's waits with the previous block's arithmetic. Measured (bench_core, one
- * thread, minima of 7 interleaved runs, docs/performance.md "Shorter blocks for large
- * worlds"): 400,000 disks 34.9 -> 32.0 ns, 40,000 28.3 -> 27.3, while 4,000 disks with 32
- * took 28.5 against 26.2 with 64. */
+ * overlaps one block's waits with the previous block's arithmetic. Measured (bench_core,
+ * pinned to one vCPU, medians of 5 interleaved runs, docs/performance.md "Shorter blocks for
+ * large worlds"): 400,000 disks 35.0 -> 33.6 ns with one thread and 18.4 -> 17.3 with two,
+ * 40,000 29.2 -> 29.1; 4,000 disks with 32 took 28.5 against 26.2 with 64 (minima of 7). */
 enum { BLK = 64, BLK_SUMS = 32 };
 
 typedef struct {
