@@ -237,18 +237,24 @@ double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
     (void)store;
     double worst = -INFINITY;
     if ((w->plan_threads == 0 && dem_force_plan(w, 1)) || dem_force_refresh(w)) return worst;
+    w->f_zero = 0;
     rows_for(w, DEM_MODE_FORCES)(w, 0, i0, i1, NULL, NULL, &worst);
     return worst;
 }
 
+/* The clear the pair loop's sums start from, unless the last step left w->f zero itself
+ * (w->f_consume: the integration consumed each force). */
+static int forces_need_clear(const dem_world *w) { return !w->f_zero; }
+
 double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
     double worst;
+    const int clear = forces_need_clear(w);
     if (t < 0) { /* all rows on this thread, whatever the plan */
-        if (w->n > 0) memset(w->f, 0, (size_t)w->n * sizeof *w->f);
+        if (w->n > 0 && clear) memset(w->f, 0, (size_t)w->n * sizeof *w->f);
         rows_for(w, DEM_MODE_FUSED)(w, 0, 0, w->n, q, acc, &worst);
         return worst;
     }
-    memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
+    if (clear) memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
     rows_for(w, w->plan_threads > 1 ? DEM_MODE_SPLIT : DEM_MODE_FUSED)(w, t, w->chunk[t], w->chunk[t + 1], q, acc,
                                                                      &worst);
     return worst;
@@ -257,6 +263,7 @@ double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_ac
 void dem_force_gather_band(dem_world *w, int t, const dem_integ *q, dem_integ_acc *acc) {
     const double *pf = w->pair_f;
     const int *bt = w->bt_start;
+    const int consume = w->f_consume;
     dem_integ_acc a = *acc;
     for (int k = w->band_first[t]; k < w->band_first[t + 1]; k++) {
         double sx = 0.0, sy = 0.0, st = 0.0;
@@ -267,10 +274,11 @@ void dem_force_gather_band(dem_world *w, int t, const dem_integ *q, dem_integ_ac
         }
         const int i = w->band[k];
         const double fx = sx + w->own[k].fx, fy = sy + w->own[k].fy, tq = st + w->own[k].t;
-        w->f[i].fx = fx;
-        w->f[i].fy = fy;
-        w->f[i].t = tq;
-        if (!(w->pflag[i] & DEM_P_WALL)) dem_integrate_one(w, q, i, fx, fy, tq, &a);
+        const int now = !(w->pflag[i] & DEM_P_WALL); /* else after the wall forces */
+        w->f[i].fx = consume && now ? 0.0 : fx;
+        w->f[i].fy = consume && now ? 0.0 : fy;
+        w->f[i].t = consume && now ? 0.0 : tq;
+        if (now) dem_integrate_one(w, q, i, fx, fy, tq, &a);
     }
     *acc = a;
 }
@@ -282,6 +290,7 @@ void dem_force_integrate_walls(dem_world *w, int t, const dem_integ *q, dem_inte
         const int i = w->wdef[e];
         if (i < lo || i >= hi) continue;
         dem_integrate_one(w, q, i, w->f[i].fx, w->f[i].fy, w->f[i].t, &a);
+        if (w->f_consume) w->f[i] = (dem_force){0.0, 0.0, 0.0};
     }
     *acc = a;
 }

@@ -78,7 +78,6 @@ static inline __attribute__((always_inline)) void
 rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
              double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
              const int kin, const int sums) {
-    (void)sums; /* the plain loop has one way to finish rows */
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -98,6 +97,7 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
     const dem_integ qq = rows_integ(q, mode);
     dem_integ_acc a = rows_acc(acc, mode);
+    const int consume = sums && mode != DEM_MODE_FORCES && w->f_consume; /* as rows_blocked's */
     double worst = -INFINITY;
 
     for (int i = i0; i < i1; i++) {
@@ -177,11 +177,11 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             continue;
         }
         const double fx = f[i].fx + afx, fy = f[i].fy + afy, tq = f[i].t + at;
-        f[i].fx = fx;
-        f[i].fy = fy;
-        f[i].t = tq;
-        if (mode != DEM_MODE_FORCES && !(fl[i] & DEM_P_WALL))
-            dem_integrate_body(&b[i], &x0[i], &y0[i], &th[i], &qq, fx, fy, tq, &a);
+        const int now = mode != DEM_MODE_FORCES && !(fl[i] & DEM_P_WALL);
+        f[i].fx = consume && now ? 0.0 : fx;
+        f[i].fy = consume && now ? 0.0 : fy;
+        f[i].t = consume && now ? 0.0 : tq;
+        if (now) dem_integrate_body(&b[i], &x0[i], &y0[i], &th[i], &qq, fx, fy, tq, &a);
     }
     *worst_out = worst;
     if (mode != DEM_MODE_FORCES) *acc = a;
@@ -339,6 +339,11 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     double *restrict x0 = w->x0, *restrict y0 = w->y0, *restrict th = w->theta;
     const dem_integ qq = rows_integ(q, mode);
     dem_integ_acc a = rows_acc(acc, mode);
+    /* w->f_consume (large worlds with keep.forces = 0): each force is consumed where it is
+     * integrated, and w->f left zero for the next step's sums, so dem_force.c skips the clear.
+     * Only the row-sum variants test it (sums is a compile-time constant): in the per-row ones,
+     * small worlds whose clear costs nothing, the test measured 1 ns per particle-step. */
+    const int consume = sums && mode != DEM_MODE_FORCES && w->f_consume;
     double worst = -INFINITY;
     blk_t s;
 
@@ -354,11 +359,11 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             band_next++;                                                                        \
         } else {                                                                                \
             const double fx_ = f[row].fx + afx, fy_ = f[row].fy + afy, tq_ = f[row].t + at;      \
-            f[row].fx = fx_;                                                                    \
-            f[row].fy = fy_;                                                                    \
-            f[row].t = tq_;                                                                     \
-            if (mode != DEM_MODE_FORCES && !(fl[row] & DEM_P_WALL))                                 \
-                dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
+            const int now_ = mode != DEM_MODE_FORCES && !(fl[row] & DEM_P_WALL);                  \
+            f[row].fx = consume && now_ ? 0.0 : fx_;                                            \
+            f[row].fy = consume && now_ ? 0.0 : fy_;                                            \
+            f[row].t = consume && now_ ? 0.0 : tq_;                                             \
+            if (now_) dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
         }                                                                                       \
         afx = afy = at = 0.0;                                                                   \
         row++;                                                                                  \

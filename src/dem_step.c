@@ -188,6 +188,10 @@ dem_status dem_world_step(dem_world *w) {
      * as its force is complete (dem_rows.c): in the pair loop itself for most, after the
      * threads' barrier for the band between two threads' rows, after the wall forces for the
      * particles near a wall. */
+    /* Forces consumed as they are integrated (w->f left zero: the next step skips its clear)
+     * where nothing reads them after the step and the clear would cost: large worlds, which
+     * run the row-sum loops (docs/performance.md "Forces left zero"). */
+    w->f_consume = !w->keep.forces && w->row_sums;
     const int team = T > 1 && w->pool ? choose_team(w, T) : 1;
     const double t_start = T > 1 && w->adapt_threads ? now_s() : 0.0;
     step_ctx sc;
@@ -218,6 +222,7 @@ dem_status dem_world_step(dem_world *w) {
         }
     }
     if (T > 1 && w->pool && w->adapt_threads) team_measured(w, T, team, now_s() - t_start);
+    w->f_zero = w->f_consume; /* then every force was consumed where it was integrated */
     move_boundaries(w);
     w->step++;
     w->time += w->dt;

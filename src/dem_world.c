@@ -79,6 +79,8 @@ dem_world *dem_world_create(int cap) {
     w->ke_check_every = 16;
     w->env.cut_fraction = 0.01;
     w->keep.track_rotation = 1;
+    w->keep.forces = 1;
+    w->f_zero = 1; /* calloc */
     return w;
 }
 

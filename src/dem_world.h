@@ -143,6 +143,11 @@ typedef struct {
 /* What the step keeps track of beyond the physics (switched per scene, issue 4). */
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
+    int forces;             /* 1 (default): w->f holds each particle's total force after the
+                             * step (the biaxial test's unbalanced force reads it); 0: the step
+                             * consumes w->f as it integrates and leaves it zero, so the next
+                             * step need not clear it (a pass over 24 bytes per particle, from
+                             * memory in a large world: docs/performance.md "Forces left zero") */
 } dem_bookkeeping;
 
 typedef enum {
@@ -161,6 +166,10 @@ typedef struct dem_world {
     int n, cap;
     dem_body *b;
     dem_force *f;
+    int f_zero;             /* every w->f is zero: the last step left it so (f_consume);
+                             * anything else that writes w->f clears this flag */
+    int f_consume;          /* this step: forces consumed where integrated, w->f left zero
+                             * (keep.forces = 0 and the row-sum loops: dem_step.c) */
     int *id;                /* stable id of the particle in each slot */
     double *theta;          /* accumulated rotation (rad) */
     double *theta_ref;      /* theta at the last frame (rotation increments) */

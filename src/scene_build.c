@@ -75,6 +75,7 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     scene_env(s, &w->env);
     w->threads = s->threads;
     w->overlap_limit = s->overlap_limit;
+    w->keep.forces = 0; /* nothing a free scene writes or draws reads the particles' forces */
     for (int i = 0; i < p->n; i++) dem_world_add(w, p->x[i], p->y[i], p->r[i], p->vx[i], p->vy[i], p->omega[i]);
     int wall_rolling = 0;
     for (int k = 0; k < s->n_walls; k++) {

@@ -83,9 +83,10 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
 }
 
 /* schedule: b's thread count at step s (NULL: always 2); b_policy: where b's pair loop takes
- * the per-entry constants from (a always reads them from the arrays). */
-static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
-                         int b_simd, int b_rs) {
+ * the per-entry constants from (a always reads them from the arrays); b_keep: b's
+ * keep.forces (0: b consumes its forces where it integrates them, a keeps them). */
+static void compare_keep(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
+                         int b_simd, int b_rs, int b_keep) {
     dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
     a->pk_policy = DEM_PK_STORED;
     b->pk_policy = b_policy;
@@ -93,6 +94,7 @@ static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int
     b->simd = b_simd;
     a->rs_policy = DEM_RS_OFF;
     b->rs_policy = b_rs;
+    b->keep.forces = b_keep;
     for (int s = 0; s < 2000; s++) {
         if (schedule) b->threads = schedule(s);
         dem_status sa = dem_world_step(a), sb = dem_world_step(b);
@@ -108,7 +110,19 @@ static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int
     assert_int_equal(a->rebuilds, b->rebuilds);
     assert_memory_equal(a->id, b->id, (size_t)a->n * sizeof *a->id);
     assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
-    assert_memory_equal(a->f, b->f, (size_t)a->n * sizeof *a->f);
+    if (b_keep) {
+        assert_memory_equal(a->f, b->f, (size_t)a->n * sizeof *a->f);
+    } else {
+        /* b consumed its forces (the row-sum loops do: dem_step.c), a kept them */
+        assert_int_equal(b->f_consume, b_rs == DEM_RS_ON);
+        int a_nonzero = 0, b_nonzero = 0;
+        for (int i = 0; i < a->n; i++) {
+            a_nonzero += a->f[i].fx != 0.0 || a->f[i].fy != 0.0 || a->f[i].t != 0.0;
+            b_nonzero += b->f[i].fx != 0.0 || b->f[i].fy != 0.0 || b->f[i].t != 0.0;
+        }
+        assert_true(a_nonzero > a->n / 2);
+        assert_int_equal(b_nonzero, b->f_consume ? 0 : a_nonzero);
+    }
     assert_memory_equal(a->theta, b->theta, (size_t)a->n * sizeof *a->theta);
     assert_int_equal(a->nb_n, b->nb_n);
     assert_memory_equal(a->nb, b->nb, (size_t)a->nb_n * sizeof *a->nb);
@@ -124,6 +138,11 @@ static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int
 }
 
 /* Both worlds run the pair loops the CPU is best at (AVX-512 where it has it, dem_world.c). */
+static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
+                         int b_simd, int b_rs) {
+    compare_keep(periodic, vdw, damping, schedule, b_policy, a_simd, b_simd, b_rs, 1);
+}
+
 static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy) {
     const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
     compare_full(periodic, vdw, damping, schedule, b_policy, simd, simd, DEM_RS_OFF);
@@ -235,6 +254,26 @@ static void row_sums_periodic(void **s) {
     compare_full(1, 1, 1, rotate, DEM_PK_FORMED, DEM_SIMD_BASE, DEM_SIMD_BASE, DEM_RS_ON);
 }
 
+/* keep.forces = 0 (free scenes): the row-sum loops consume each force where they integrate
+ * it and leave w->f zero, so the next step skips its clear. The same bits as a world that
+ * keeps its forces: with walls (whose particles are integrated after the wall forces) and two
+ * threads (whose band particles are integrated after the barrier), and in the sheared cell
+ * with threads switching. Without row sums nothing is consumed and the forces stay. */
+static void forces_left_zero_walls(void **s) {
+    (void)s;
+    const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
+    compare_keep(0, 1, 1, NULL, DEM_PK_STORED, simd, simd, DEM_RS_ON, 0);
+}
+static void forces_left_zero_periodic(void **s) {
+    (void)s;
+    const int simd = dem_rows_avx512_available() ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
+    compare_keep(1, 1, 2, rotate, DEM_PK_FORMED, simd, simd, DEM_RS_ON, 0);
+}
+static void forces_kept_without_row_sums(void **s) {
+    (void)s;
+    compare_keep(1, 0, 2, NULL, DEM_PK_STORED, DEM_SIMD_BASE, DEM_SIMD_BASE, DEM_RS_OFF, 0);
+}
+
 /* dem_world_setup builds the first list and plans the loop before the clock starts
  * (benchmarks): the first step then has no rebuild left to do, and the results are the same
  * bits as a world that leaves the set-up to its first step. */
@@ -292,6 +331,9 @@ int main(void) {
         cmocka_unit_test(avx512_periodic),
         cmocka_unit_test(row_sums_walls),
         cmocka_unit_test(row_sums_periodic),
+        cmocka_unit_test(forces_left_zero_walls),
+        cmocka_unit_test(forces_left_zero_periodic),
+        cmocka_unit_test(forces_kept_without_row_sums),
         cmocka_unit_test(setup_before_the_clock),
         cmocka_unit_test(bodies_start_on_a_cache_line),
     };
