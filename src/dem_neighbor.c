@@ -42,18 +42,39 @@ static int push_nb(dem_world *w, dem_nb e) {
     return 0;
 }
 
-/* Apply the permutation perm (new slot -> old slot) to every per-particle array. */
-static void permute_particles(dem_world *w, dem_body *tmp_b, double *tmp_d, int *tmp_i) {
+/* Apply the permutation perm (new slot -> old slot) to every per-particle array: each is
+ * gathered into its spare (dem_world.h), which then takes its place. The spares are made at
+ * the first reordering with the arrays' own capacity, alignment and page hint. A fresh
+ * block per rebuild and a copy back took 64 to 66 ms of a 400,000-disk rebuild (the pages
+ * of 26 MB faulted in again each time, and the copy); the swap takes 5 to 12 ms
+ * (docs/performance.md "Rebuilds"). Returns -1 when a spare cannot be made. */
+static int permute_particles(dem_world *w) {
     const int n = w->n;
     const int *perm = w->perm;
-    for (int i = 0; i < n; i++) tmp_b[i] = w->b[perm[i]];
-    memcpy(w->b, tmp_b, (size_t)n * sizeof *w->b);
-    for (int i = 0; i < n; i++) tmp_i[i] = w->id[perm[i]];
-    memcpy(w->id, tmp_i, (size_t)n * sizeof *w->id);
-    for (int i = 0; i < n; i++) tmp_d[i] = w->theta[perm[i]];
-    memcpy(w->theta, tmp_d, (size_t)n * sizeof *w->theta);
-    for (int i = 0; i < n; i++) tmp_d[i] = w->theta_ref[perm[i]];
-    memcpy(w->theta_ref, tmp_d, (size_t)n * sizeof *w->theta_ref);
+    if (!w->b_spare) {
+        w->b_spare = dem_mem_calloc_lines((size_t)w->cap, sizeof *w->b_spare);
+        w->id_spare = calloc((size_t)w->cap, sizeof *w->id_spare);
+        w->d_spare = calloc((size_t)w->cap, sizeof *w->d_spare);
+        if (!w->b_spare || !w->id_spare || !w->d_spare) return -1;
+        dem_mem_hint_huge(w->b_spare, (size_t)w->cap * sizeof *w->b_spare);
+    }
+    dem_body *tb = w->b_spare;
+    for (int i = 0; i < n; i++) tb[i] = w->b[perm[i]];
+    w->b_spare = w->b;
+    w->b = tb;
+    int *ti = w->id_spare;
+    for (int i = 0; i < n; i++) ti[i] = w->id[perm[i]];
+    w->id_spare = w->id;
+    w->id = ti;
+    double *td = w->d_spare;
+    for (int i = 0; i < n; i++) td[i] = w->theta[perm[i]];
+    w->d_spare = w->theta;
+    w->theta = td;
+    td = w->d_spare;
+    for (int i = 0; i < n; i++) td[i] = w->theta_ref[perm[i]];
+    w->d_spare = w->theta_ref;
+    w->theta_ref = td;
+    return 0;
 }
 
 /* Squared distance from (px, py) to the segment of wall wl. */
@@ -203,21 +224,7 @@ int dem_neighbor_rebuild(dem_world *w) {
     if (w->reorder) {
         int identity = 1;
         for (int i = 0; i < n && identity; i++) identity = w->perm[i] == i;
-        if (!identity) {
-            dem_body *tb = malloc((size_t)n * sizeof *tb);
-            double *td = malloc((size_t)n * sizeof *td);
-            int *ti = malloc((size_t)n * sizeof *ti);
-            if (!tb || !td || !ti) {
-                free(tb);
-                free(td);
-                free(ti);
-                return -1;
-            }
-            permute_particles(w, tb, td, ti);
-            free(tb);
-            free(td);
-            free(ti);
-        }
+        if (!identity && permute_particles(w)) return -1;
         for (int i = 0; i < n; i++) w->cell_of[i] = -1; /* recomputed below */
     } else {
         cell_list = malloc((size_t)(n ? n : 1) * sizeof *cell_list);

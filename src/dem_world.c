@@ -104,6 +104,9 @@ void dem_world_destroy(dem_world *w) {
     free(w->nb_old_start);
     free(w->perm);
     free(w->inv_perm);
+    free(w->b_spare);
+    free(w->id_spare);
+    free(w->d_spare);
     free(w->cell_of);
     free(w->cell_start);
     free(w->cell_count);

@@ -184,6 +184,11 @@ typedef struct dem_world {
     int *nb_old_start;
     int nb_old_cap;
     int *perm;              /* scratch: new slot -> old slot at a rebuild */
+    /* The reordering's targets, swapped with b, id, theta and theta_ref (dem_neighbor.c):
+     * made at the first reordering and kept, so a rebuild neither allocates nor copies back. */
+    dem_body *b_spare;
+    int *id_spare;
+    double *d_spare;
     int *inv_perm;          /* old slot -> new slot */
     int *cell_of, *cell_start, *cell_count;
     int n_cells_cap;
