@@ -24,6 +24,9 @@
 #   speedup code=regolith model=... disks=... threads=2 value=...   (over its own one thread)
 #   scale code=regolith model=hooke-rolling threads=... disks=400000/4000 value=...
 #                                            (cost per particle-step, 400k over 4k)
+#   (ratio, speedup and scale: value= is the median over the runs of the ratio within each
+#   run, both cases measured minutes apart; of_medians= the ratio of the two medians, which
+#   can pair one case's fast window with the other's slow one on this machine)
 #   size code=regolith model=hooke-rolling disks=... threads=1 steps=... ns_per_particle_step=...
 #         (the 4,000 set replicated 1x1, 2x1, 2x2, 3x3, 5x5, 10x10: where the cost per
 #         particle-step changes with size; the step from 8,000 to 16,000 disks is the 1 MB L2
@@ -120,7 +123,7 @@ want_case() {
 }
 qsteps() { if [ "$QUICK" = 1 ]; then echo $(($1 / 10)); else echo "$1"; fi; }
 
-RAW="$OUT/raw.txt"      # code model disks threads steps seconds rss_mb, one line per run
+RAW="$OUT/raw.txt"      # code model disks threads steps seconds rss_mb round, one line per run
 : > "$RAW"
 
 # One run of regolith: seconds and peak RSS into $RAW.
@@ -133,7 +136,7 @@ run_regolith() { # model disks steps threads
         --threads "$4" --set "particles.file=$data" --set "run.duration=$dur" >/dev/null
     sec=$(sed -n 's/.*"loop_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
     steps=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
-    echo "regolith $1 $2 $4 $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt")" >> "$RAW"
+    echo "regolith $1 $2 $4 $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt") $r" >> "$RAW"
 }
 
 # One run of a peer from ../shared/bench exactly as its README says.
@@ -153,7 +156,7 @@ run_peer() { # code model disks steps threads
         log "$code failed (disks=$disks np=$np): see $OUT/peer.log"; return 0; }
     sec=$(sed -n 's/^Loop time of \([0-9.eE+-]*\) on .*/\1/p' "$OUT/peer.log" | tail -n 1)
     [ -n "$sec" ] || { log "$code printed no Loop time: see $OUT/peer.log"; return 0; }
-    echo "$code $2 $disks $np $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt")" >> "$RAW"
+    echo "$code $2 $disks $np $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt") $r" >> "$RAW"
 }
 
 r=1
@@ -248,7 +251,20 @@ awk -v csv="$CSV" -v rev="$rev" -v when="$when" -v runs="$RUNS" "$AWK_MEDIAN"'
 {
     k = $1 " " $2 " " $3 " " $4
     if (!(k in steps)) { order[++nk] = k; steps[k] = $5 }
-    sec[k] = sec[k] " " $6; rss[k] = rss[k] " " $7
+    sec[k] = sec[k] " " $6; rss[k] = rss[k] " " $7; at[k, $8] = $6; rounds[$8] = 1
+}
+# The median over the rounds of the ratio of two measurements taken in the same round:
+# a / b of cost per particle-step (seconds / (disks * steps)). This machine changes speed
+# between rounds (its two vCPUs differ, and so do windows), so a ratio of two medians can
+# set a fast round of one case against a slow round of the other; a ratio within a round
+# cannot. The ratio of the medians is printed beside it (of_medians).
+function round_ratio(a, b,   s, r, fa, fb) {
+    s = ""
+    split(a, fa, " "); split(b, fb, " ")
+    for (r in rounds)
+        if ((a, r) in at && (b, r) in at)
+            s = s " " (at[a, r] / (fa[3] * steps[a])) / (at[b, r] / (fb[3] * steps[b]))
+    return s == "" ? -1 : median(s)
 }
 END {
     print "date,commit,code,model,disks,threads,steps,seconds,particle_steps_per_s,peak_rss_mb,runs" > csv
@@ -266,7 +282,8 @@ END {
             peer = p == 1 ? "lammps" : "liggghts"
             pk = peer " hooke-rolling " f[3] " " f[4]
             if (pk in rate)
-                printf "ratio regolith/%s model=%s disks=%s threads=%s value=%.2f\n", peer, f[2], f[3], f[4], rate[k] / rate[pk]
+                printf "ratio regolith/%s model=%s disks=%s threads=%s value=%.2f of_medians=%.2f\n", peer, f[2], f[3], f[4],
+                       round_ratio(pk, k), rate[k] / rate[pk]
         }
     }
     for (i = 1; i <= nk; i++) {
@@ -274,14 +291,16 @@ END {
         if (f[4] == 1) continue
         one = f[1] " " f[2] " " f[3] " 1"
         if (one in rate)
-            printf "speedup code=%s model=%s disks=%s threads=%s value=%.2f\n", f[1], f[2], f[3], f[4], rate[k] / rate[one]
+            printf "speedup code=%s model=%s disks=%s threads=%s value=%.2f of_medians=%.2f\n", f[1], f[2], f[3], f[4],
+                   round_ratio(one, k), rate[k] / rate[one]
     }
     for (i = 1; i <= nk; i++) {
         k = order[i]; split(k, f, " ")
         if (f[1] != "regolith" || f[3] != 400000) continue
         small = f[1] " " f[2] " 4000 " f[4]
         if (small in rate)
-            printf "scale code=%s model=%s threads=%s disks=400000/4000 value=%.2f\n", f[1], f[2], f[4], rate[small] / rate[k]
+            printf "scale code=%s model=%s threads=%s disks=400000/4000 value=%.2f of_medians=%.2f\n", f[1], f[2], f[4],
+                   round_ratio(k, small), rate[small] / rate[k]
     }
 }' "$RAW"
 printf "%s" "$FRAME_LINES"
