@@ -13,6 +13,7 @@
 #   FRAMES=0                       skip the frames measurement (default: on, off in QUICK)
 #   SIZES=0                        skip the cost-against-size sweep (default: on, off in QUICK;
 #                                  with ONLY, run when ONLY names "sizes")
+#   PIN=0                          do not pin one-thread runs (default: round r's on CPU r mod n)
 #
 # Output on stdout, one line per measurement (medians of the runs):
 #   bench code=regolith model=hooke-rolling disks=40000 threads=1 steps=5000 seconds=... \
@@ -113,6 +114,20 @@ if [ $HAVE_LIGG = 1 ]; then
 fi
 export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
+# One-thread runs of round r go to CPU r mod the CPU count (PIN=1, the default where taskset
+# exists): every one-thread case of a round, regolith's and the peers', then runs on the same
+# CPU, and the rounds alternate CPUs. This machine's two vCPUs differ by up to a third in
+# speed and swap which is faster within minutes (docs/performance.md "The two vCPUs are not
+# alike"); unpinned, a one-thread run lands on either, so a ratio of two one-thread runs
+# (the scale, regolith/LAMMPS) measured the vCPUs as much as the code. Runs on more threads
+# are not pinned. PIN=0 leaves every run to the scheduler.
+NCPU=$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)
+PIN=${PIN:-$(command -v taskset >/dev/null 2>&1 && [ "$NCPU" -gt 1 ] && echo 1 || echo 0)}
+pin_for() { # threads: the taskset prefix for a run of round $r, or nothing
+    [ "$PIN" = 1 ] && [ "$1" = 1 ] && echo "taskset -c $((r % NCPU))"
+    return 0
+}
+
 # --- the measurements -------------------------------------------------------------------------
 # model:disks:steps. The 400,000 set is the 4,000 one replicated 10 x 10.
 CASES="hooke-rolling:4000:20000 hooke-rolling:40000:5000 hooke-rolling:400000:1000 jiang:4000:20000 jiang:40000:5000"
@@ -132,7 +147,7 @@ run_regolith() { # model disks steps threads
     data="$D4"; [ "$2" = 40000 ] && data="$D40"
     dur=$(awk -v s="$3" 'BEGIN { printf "%.10g", s * 2e-7 }')
     dir="$OUT/regolith_$1_$2_$4"
-    /usr/bin/time -f "%M" -o "$OUT/time.txt" ./regolith run "$scene" -o "$dir" --quiet --no-render \
+    /usr/bin/time -f "%M" -o "$OUT/time.txt" $(pin_for "$4") ./regolith run "$scene" -o "$dir" --quiet --no-render \
         --threads "$4" --set "particles.file=$data" --set "run.duration=$dur" >/dev/null
     sec=$(sed -n 's/.*"loop_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
     steps=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
@@ -150,7 +165,7 @@ run_peer() { # code model disks steps threads
         [ "$disks" = 40000 ] && data="$OUT/pack_40000.ligg.data"
     fi
     [ "$disks" = 400000 ] && rep="-var rx 10 -var ry 10"
-    mpi=""; [ "$np" -gt 1 ] && mpi="mpirun -np $np"
+    mpi=$(pin_for "$np"); [ "$np" -gt 1 ] && mpi="mpirun -np $np"
     (cd "$dir" && /usr/bin/time -f "%M" -o "$OUT/time.txt" $mpi $exe -in in.bench -var data "$data" \
         -var nsteps "$steps" $rep -log none > "$OUT/peer.log" 2>&1) || {
         log "$code failed (disks=$disks np=$np): see $OUT/peer.log"; return 0; }
@@ -219,7 +234,7 @@ if [ "$SIZES" = 1 ]; then
             dur=$(awk -v s="$steps" 'BEGIN { printf "%.10g", s * 2e-7 }')
             dir="$OUT/sizes_$disks"
             log "sizes run $r/$RUNS: regolith hooke-rolling disks=$disks steps=$steps"
-            ./regolith run scenes/bench/hooke_4000.scene -o "$dir" --quiet --no-render --threads 1 \
+            $(pin_for 1) ./regolith run scenes/bench/hooke_4000.scene -o "$dir" --quiet --no-render --threads 1 \
                 --set "particles.file=$D4" --set "particles.replicate=$rep" --set "run.duration=$dur" >/dev/null
             sec=$(sed -n 's/.*"loop_seconds":[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/summary.json")
             n=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' "$dir/summary.json")
