@@ -144,10 +144,11 @@ typedef struct {
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
     int forces;             /* 1 (default): w->f holds each particle's total force after the
-                             * step (the biaxial test's unbalanced force reads it); 0: the step
-                             * consumes w->f as it integrates and leaves it zero, so the next
-                             * step need not clear it (a pass over 24 bytes per particle, from
-                             * memory in a large world: docs/performance.md "Forces left zero") */
+                             * step (the biaxial test's unbalanced force reads it); 0: w->f may
+                             * be left zero instead. Large worlds (the row-sum loops) then
+                             * consume each force as they integrate it, so the next step need
+                             * not clear w->f (24 bytes per particle, from memory at that size:
+                             * docs/performance.md "Forces left zero") */
 } dem_bookkeeping;
 
 typedef enum {
