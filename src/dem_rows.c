@@ -279,7 +279,9 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
         c.rj = s->rj[e];
         c.dt = dt;
         c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
-        const dem_contact_pair k = kin ? dem_pair_of_bodies(&pp, c.ri, c.rj, s->imi[e], s->imj[e], s->iii[e], s->iij[e])
+        const int ine = pp.damping != DEM_DAMP_MASS; /* the gather left iii, iij unset otherwise */
+        const dem_contact_pair k = kin ? dem_pair_of_bodies(&pp, c.ri, c.rj, s->imi[e], s->imj[e], ine ? s->iii[e] : 1.0,
+                                                            ine ? s->iij[e] : 1.0)
                                        : dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
         dem_contact_hist h = {s->ft[e], s->mr[e]};
         const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
@@ -411,8 +413,10 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
             if (kin) {
                 s.imi[e] = bi->inv_m;
                 s.imj[e] = bj->inv_m;
-                s.iii[e] = bi->inv_i;
-                s.iij[e] = bj->inv_i;
+                if (damp != DEM_DAMP_MASS) { /* the mass law's constants need no inertia */
+                    s.iii[e] = bi->inv_i;
+                    s.iij[e] = bj->inv_i;
+                }
             }
             s.ft[e] = nb[p].ft;
             s.mr[e] = nb[p].mr;
