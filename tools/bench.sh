@@ -279,7 +279,7 @@ function round_ratio(a, b,   s, r, fa, fb) {
     for (r in rounds)
         if ((a, r) in at && (b, r) in at)
             s = s " " (at[a, r] / (fa[3] * steps[a])) / (at[b, r] / (fb[3] * steps[b]))
-    return s == "" ? -1 : median(s)
+    return s == "" ? "na" : sprintf("%.2f", median(s)) # na: no run has both (a peer failed)
 }
 END {
     print "date,commit,code,model,disks,threads,steps,seconds,particle_steps_per_s,peak_rss_mb,runs" > csv
@@ -297,7 +297,7 @@ END {
             peer = p == 1 ? "lammps" : "liggghts"
             pk = peer " hooke-rolling " f[3] " " f[4]
             if (pk in rate)
-                printf "ratio regolith/%s model=%s disks=%s threads=%s value=%.2f of_medians=%.2f\n", peer, f[2], f[3], f[4],
+                printf "ratio regolith/%s model=%s disks=%s threads=%s value=%s of_medians=%.2f\n", peer, f[2], f[3], f[4],
                        round_ratio(pk, k), rate[k] / rate[pk]
         }
     }
@@ -306,7 +306,7 @@ END {
         if (f[4] == 1) continue
         one = f[1] " " f[2] " " f[3] " 1"
         if (one in rate)
-            printf "speedup code=%s model=%s disks=%s threads=%s value=%.2f of_medians=%.2f\n", f[1], f[2], f[3], f[4],
+            printf "speedup code=%s model=%s disks=%s threads=%s value=%s of_medians=%.2f\n", f[1], f[2], f[3], f[4],
                    round_ratio(one, k), rate[k] / rate[one]
     }
     for (i = 1; i <= nk; i++) {
@@ -314,7 +314,7 @@ END {
         if (f[1] != "regolith" || f[3] != 400000) continue
         small = f[1] " " f[2] " 4000 " f[4]
         if (small in rate)
-            printf "scale code=%s model=%s threads=%s disks=400000/4000 value=%.2f of_medians=%.2f\n", f[1], f[2], f[4],
+            printf "scale code=%s model=%s threads=%s disks=400000/4000 value=%s of_medians=%.2f\n", f[1], f[2], f[4],
                    round_ratio(k, small), rate[small] / rate[k]
     }
 }' "$RAW"
