@@ -5,13 +5,8 @@
 #   make bench   speed benchmarks (particle-steps per second; peers when installed)
 #   make asan    the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #
-# Layout: src/ holds flat modules, one concern per file, one prefix per module.
-#   Core (no graphics): law_* (contact laws), dem_* (world, broad phase, step), bx_* (biaxial
-#   protocol), scene_* (scene files), io_* (atomic output), snap.c (frame snapshots).
-#   Renderer (OSMesa, libpng, FreeType): render_*, png_*, text_*, chart_*.
-#   Program: app_*.c.
-# tests/test_*.c are cmocka programs; tests/test_render_* link the renderer, all others link
-# the core alone, which is how we know the physics builds and runs without GL.
+# Layout: src/<module>/ (below), one concern per file, one prefix per module; tests/test_*.c
+# are cmocka programs; bench/ holds the benchmark programs, peers' inputs and results.
 
 CC      ?= cc
 BUILD   ?= build
@@ -59,14 +54,33 @@ RENDER_LIBS   = $(call pc_libs,$(PKG_RENDER))
 TEST_CFLAGS   = $(call pc_cflags,$(PKG_TEST))
 TEST_LIBS     = $(call pc_libs,$(PKG_TEST))
 
-ALL_SRC    := $(wildcard src/*.c)
-RENDER_SRC := $(filter src/render_% src/png_% src/text_% src/chart_%,$(ALL_SRC))
-APP_SRC    := $(filter src/app_%,$(ALL_SRC))
-CORE_SRC   := $(filter-out $(RENDER_SRC) $(APP_SRC),$(ALL_SRC))
+# The architecture is the folder layout; each module sees only the headers below it, so an
+# include that points back up (core -> render, say) fails to compile:
+#   src/core    contact laws, world, neighbours, step, biaxial protocol, scenes, output
+#   src/render  OSMesa, shaders, PNG, text, charts (a plugin: see PLUGIN below)
+#   src/study   the speed-accuracy study drivers (regolith chart)
+#   src/sweep   the parameter-study drivers (regolith sweep)
+#   src/app     the commands, progress, frames and the plugin loader
+MODULES    := core render study sweep app
+INC_core   := -Isrc/core
+INC_render := -Isrc/core -Isrc/render
+INC_study  := -Isrc/core -Isrc/study
+INC_sweep  := -Isrc/core -Isrc/sweep
+INC_app    := $(foreach m,$(MODULES),-Isrc/$(m))
+INC_all    := $(INC_app)
 
-CORE_OBJ   := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(CORE_SRC))
-RENDER_OBJ := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(RENDER_SRC))
-APP_OBJ    := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(APP_SRC))
+CORE_SRC   := $(wildcard src/core/*.c)
+RENDER_SRC := $(wildcard src/render/*.c)
+STUDY_SRC  := $(wildcard src/study/*.c)
+SWEEP_SRC  := $(wildcard src/sweep/*.c)
+APP_SRC    := $(wildcard src/app/*.c)
+
+obj_of = $(patsubst src/%.c,$(BUILD)/obj/%.o,$(1))
+CORE_OBJ   := $(call obj_of,$(CORE_SRC))
+RENDER_OBJ := $(call obj_of,$(RENDER_SRC))
+STUDY_OBJ  := $(call obj_of,$(STUDY_SRC))
+SWEEP_OBJ  := $(call obj_of,$(SWEEP_SRC))
+APP_OBJ    := $(call obj_of,$(APP_SRC))
 
 TEST_SRC        := $(wildcard tests/test_*.c)
 TEST_RENDER_SRC := $(filter tests/test_render%,$(TEST_SRC))
@@ -76,6 +90,10 @@ TEST_RENDER_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_RENDER_SRC))
 
 LIBCORE   := $(BUILD)/libregolith_core.a
 LIBRENDER := $(BUILD)/libregolith_render.a
+LIBSTUDY  := $(BUILD)/libregolith_study.a
+LIBSWEEP  := $(BUILD)/libregolith_sweep.a
+# The drivers link the core; the core holds nothing else.
+LIBDRIVERS := $(LIBSTUDY) $(LIBSWEEP)
 
 .PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper
 .DEFAULT_GOAL := all
@@ -85,61 +103,74 @@ all: regolith
 deps:
 	@tools/deps.sh
 
-$(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
-	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(if $(filter $<,$(RENDER_SRC) $(APP_SRC)),$(RENDER_CFLAGS)) -c $< -o $@
+# The module of a source file (src/MODULE/name.c) picks its include path; the renderer and
+# the program also see the renderer's packages.
+mod_of = $(word 2,$(subst /, ,$(1)))
+$(BUILD)/obj/%.o: src/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_$(call mod_of,$<)) $(CORE_CFLAGS) $(if $(filter render app,$(call mod_of,$<)),$(RENDER_CFLAGS)) -c $< -o $@
 
-# The pair loop's contact law runs as a vector loop (src/dem_force.c, blk_compute): the
+# The pair loop's contact law runs as a vector loop (src/core/dem_force.c, blk_compute): the
 # compiler may evaluate both sides of the law's branches and select, which it does only when
 # told that floating-point operations do not trap (nothing here enables FP traps). This
 # changes no value: results are the same bits as the scalar loop's.
-$(BUILD)/obj/dem_rows.o: CFLAGS += -fno-trapping-math
+$(BUILD)/obj/core/dem_rows.o: CFLAGS += -fno-trapping-math
 
 # The same loops built again for AVX-512 (x86-64-v4), used when the CPU has it (dem_world.c):
-# the same operations without FMA, so the same bits (tests/test_determinism.c), 10 to 15 %
-# faster on this machine (docs/performance.md "AVX-512"). A compiler without x86-64-v4 builds
+# the same operations without FMA, so the same bits (tests/test_determinism.c), and faster
+# where the CPU has the wider units (docs/performance.md). A compiler without x86-64-v4 builds
 # them for ARCH, and dem_rows_avx512_available() says 0.
 ARCH_AVX512 := $(shell $(CC) -march=x86-64-v4 -x c -c -o /dev/null /dev/null 2>/dev/null && echo -march=x86-64-v4)
-$(BUILD)/obj/dem_rows_avx512.o: src/dem_rows.c | $(BUILD)/obj
+$(BUILD)/obj/core/dem_rows_avx512.o: src/core/dem_rows.c
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -fno-trapping-math $(ARCH_AVX512) -DDEM_ROWS_AVX512 -DDEM_ROWS_GET=dem_rows_get_avx512 \
-	  $(CORE_CFLAGS) -c $< -o $@
-CORE_OBJ += $(BUILD)/obj/dem_rows_avx512.o
+	  $(INC_core) $(CORE_CFLAGS) -c $< -o $@
+CORE_OBJ += $(BUILD)/obj/core/dem_rows_avx512.o
 
-$(BUILD)/obj $(BUILD)/tests $(BUILD)/pic:
+$(BUILD)/tests $(BUILD)/bench:
 	@mkdir -p $@
 
 $(LIBCORE): $(CORE_OBJ)
-	@rm -f $@
-	ar rcs $@ $^
-
 $(LIBRENDER): $(RENDER_OBJ)
+$(LIBSTUDY): $(STUDY_OBJ)
+$(LIBSWEEP): $(SWEEP_OBJ)
+$(LIBCORE) $(LIBRENDER) $(LIBSTUDY) $(LIBSWEEP):
 	@rm -f $@
 	ar rcs $@ $^
 
 # The renderer is a plugin that `regolith` loads only when a run draws frames
-# (src/app_render_dl.c): OSMesa's LLVM makes a process about 50 MB resident as soon as it is
-# loaded, more than a 40,000-disk simulation needs. Its objects are built again with -fPIC
+# (src/app/app_render_dl.c): OSMesa's LLVM makes a process about 50 MB resident as soon as it
+# is loaded, more than a 40,000-disk simulation needs. Its objects are built again with -fPIC
 # (with snap.c, the one core file it uses); the tests link the static libraries as before.
 PLUGIN     := $(BUILD)/regolith_render.so
-PLUGIN_OBJ := $(patsubst src/%.c,$(BUILD)/pic/%.o,$(RENDER_SRC) src/snap.c)
+PLUGIN_OBJ := $(patsubst src/%.c,$(BUILD)/pic/%.o,$(RENDER_SRC) src/core/snap.c)
 
-$(BUILD)/obj/app_render_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+$(BUILD)/obj/app/app_render_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
 
-$(BUILD)/pic/%.o: src/%.c | $(BUILD)/pic
-	$(CC) $(CFLAGS) -fPIC $(CORE_CFLAGS) $(RENDER_CFLAGS) -c $< -o $@
+$(BUILD)/pic/%.o: src/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fPIC $(INC_render) $(CORE_CFLAGS) $(RENDER_CFLAGS) -c $< -o $@
 
 $(PLUGIN): $(PLUGIN_OBJ)
 	$(CC) -shared -Wl,-Bsymbolic $(LDFLAGS) -o $@ $(PLUGIN_OBJ) $(RENDER_LIBS) -lm
 
-regolith: $(APP_OBJ) $(LIBCORE) $(PLUGIN)
-	$(CC) $(LDFLAGS) -o $@ $(APP_OBJ) $(LIBCORE) $(CORE_LIBS) -ldl
+regolith: $(APP_OBJ) $(LIBDRIVERS) $(LIBCORE) $(PLUGIN)
+	$(CC) $(LDFLAGS) -o $@ $(APP_OBJ) $(LIBDRIVERS) $(LIBCORE) $(CORE_LIBS) -ldl
 
-# Core tests: the core library only (no GL, no PNG, no FreeType).
-$(BUILD)/tests/%: tests/%.c tests/test_util.h $(LIBCORE) | $(BUILD)/tests
-	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(TEST_CFLAGS) -Isrc -Itests $(if $(filter $<,$(TEST_RENDER_SRC)),$(RENDER_CFLAGS)) \
-	  $< -o $@ $(LDFLAGS) $(if $(filter $<,$(TEST_RENDER_SRC)),$(LIBRENDER)) $(LIBCORE) \
-	  $(TEST_LIBS) $(if $(filter $<,$(TEST_RENDER_SRC)),$(RENDER_LIBS)) $(CORE_LIBS)
+# Tests: the core and the drivers only (no GL, no PNG, no FreeType), except tests/test_render_*,
+# which link the renderer too: that is how we know the physics builds and runs without GL.
+is_render_test = $(filter $(1),$(TEST_RENDER_SRC))
+$(BUILD)/tests/%: tests/%.c tests/test_util.h $(LIBDRIVERS) $(LIBCORE) | $(BUILD)/tests
+	$(CC) $(CFLAGS) $(INC_all) -Itests $(CORE_CFLAGS) $(TEST_CFLAGS) $(if $(call is_render_test,$<),$(RENDER_CFLAGS)) \
+	  $< -o $@ $(LDFLAGS) $(if $(call is_render_test,$<),$(LIBRENDER)) $(LIBDRIVERS) $(LIBCORE) \
+	  $(TEST_LIBS) $(if $(call is_render_test,$<),$(RENDER_LIBS)) $(CORE_LIBS)
 
 $(TEST_RENDER_BIN): $(LIBRENDER)
+
+# Benchmark programs (bench/bench_*.c): the core alone, so a profile shows the step and not
+# OSMesa's start-up. bench_render is built in render.mk.
+$(BUILD)/bench/bench_core $(BUILD)/bench/bench_components: $(BUILD)/bench/%: bench/%.c $(LIBDRIVERS) $(LIBCORE) | $(BUILD)/bench
+	$(CC) $(CFLAGS) $(INC_all) $(CORE_CFLAGS) $< -o $@ $(LDFLAGS) $(LIBDRIVERS) $(LIBCORE) $(CORE_LIBS)
 
 demo: deps
 	@$(MAKE) --no-print-directory regolith
@@ -166,7 +197,7 @@ asan:
 clean:
 	rm -rf $(BUILD) build-asan regolith
 
--include $(wildcard $(BUILD)/obj/*.d $(BUILD)/tests/*.d $(BUILD)/pic/*.d)
+-include $(wildcard $(BUILD)/obj/*/*.d $(BUILD)/tests/*.d $(BUILD)/bench/*.d $(BUILD)/pic/*/*.d)
 
 # Renderer targets (snapshots, movie) live beside the renderer.
 -include render.mk

@@ -13,16 +13,16 @@
 .PHONY: paper paper-quick paper-table1
 
 # The sweep draws its charts through the renderer plugin, like app_render_dl.c.
-$(BUILD)/obj/app_sweep_charts.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+$(BUILD)/obj/app/app_sweep_charts.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
 
 # The cache of a sweep is keyed by every parameter of a test and by the code that runs it:
 # SWEEP_CODE_ID hashes the sources of the physics and of the biaxial protocol (not
 # bx_strength.c: peaks and envelopes are recomputed from the stored rows), so a change there
 # recomputes the tests instead of reading back results of the old code (unless --any-code).
-SWEEP_CODE_SRC := $(sort $(wildcard src/bx_test.c src/bx_test.h src/dem_*.c src/dem_*.h src/law_*.h))
+SWEEP_CODE_SRC := $(sort $(wildcard src/core/bx_test.c src/core/bx_test.h src/core/dem_*.c src/core/dem_*.h src/core/law_*.h))
 SWEEP_CODE_ID  := $(shell cat $(SWEEP_CODE_SRC) 2>/dev/null | cksum | tr ' ' '-')
-$(BUILD)/obj/sweep_cache.o: CFLAGS += -DSWEEP_CODE_ID='"$(SWEEP_CODE_ID)"'
-$(BUILD)/obj/sweep_cache.o: $(SWEEP_CODE_SRC)
+$(BUILD)/obj/sweep/sweep_cache.o: CFLAGS += -DSWEEP_CODE_ID='"$(SWEEP_CODE_ID)"'
+$(BUILD)/obj/sweep/sweep_cache.o: $(SWEEP_CODE_SRC)
 
 paper: deps
 	@$(MAKE) --no-print-directory regolith

@@ -11,13 +11,13 @@
 #   make test-render            the renderer's tests only
 #   make valgrind-render        the same under valgrind (Mesa's own leaks suppressed)
 
-RENDER_BENCH := $(BUILD)/tests/bench_render
+RENDER_BENCH := $(BUILD)/bench/bench_render
 GOLDEN_TESTS := $(BUILD)/tests/test_render_snapshot
 
 .PHONY: bench-render test-render valgrind-render
 
-$(RENDER_BENCH): tests/bench_render.c $(LIBRENDER) $(LIBCORE) | $(BUILD)/tests
-	$(CC) $(CFLAGS) $(CORE_CFLAGS) $(RENDER_CFLAGS) -Isrc -Itests $< -o $@ $(LDFLAGS) \
+$(RENDER_BENCH): bench/bench_render.c $(LIBRENDER) $(LIBCORE) | $(BUILD)/bench
+	$(CC) $(CFLAGS) $(INC_render) $(CORE_CFLAGS) $(RENDER_CFLAGS) $< -o $@ $(LDFLAGS) \
 	  $(LIBRENDER) $(LIBCORE) $(RENDER_LIBS) $(CORE_LIBS)
 
 BENCH_DISKS ?= 4000 40000

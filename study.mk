@@ -11,7 +11,7 @@
 .PHONY: chart chart-quick bench-components
 
 # The chart command draws through the renderer plugin, like app_render_dl.c.
-$(BUILD)/obj/app_study_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+$(BUILD)/obj/app/app_study_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
 
 chart: deps
 	@$(MAKE) --no-print-directory regolith
@@ -21,10 +21,7 @@ chart-quick: deps
 	@$(MAKE) --no-print-directory regolith
 	./regolith chart --quick -o build/study_quick
 
-BENCH_COMPONENTS := $(BUILD)/tests/bench_components
-
-$(BENCH_COMPONENTS): tests/bench_components.c $(LIBCORE) | $(BUILD)/tests
-	$(CC) $(CFLAGS) $(CORE_CFLAGS) -Isrc -Itests $< -o $@ $(LDFLAGS) $(LIBCORE) $(CORE_LIBS)
+BENCH_COMPONENTS := $(BUILD)/bench/bench_components
 
 bench-components: $(BENCH_COMPONENTS)
 	@tools/bench_components.sh

@@ -1,6 +1,6 @@
 /* test_determinism.c - one thread and several give the same bits: the threaded force loop
  * stores the forces on the particles another thread's rows reach (the band) and adds them per
- * particle in exactly the order the one-thread loop does (src/dem_rows.c). Checked on dense packings that compress against walls (with
+ * particle in exactly the order the one-thread loop does (src/core/dem_rows.c). Checked on dense packings that compress against walls (with
  * every physics component on) and that shear in a periodic cell, over enough steps for
  * neighbour rebuilds, slot reordering and history carrying to happen many times; and the pair
  * constants formed in the loop give the same bits as the stored ones, and the AVX-512 build of

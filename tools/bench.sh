@@ -37,9 +37,9 @@
 #         (scenes/bench/frames_40000.scene: a frame every 100 steps while the cell shears; the
 #         renderer's median draw and PNG encode times per frame, the mean time between frames,
 #         and how long the simulation was held up per frame, median and worst: the wait for a
-#         free frame plus the copy of the world; REGOLITH_FRAME_STATS in src/app_render_dl.c)
+#         free frame plus the copy of the world; REGOLITH_FRAME_STATS in src/app/app_render_dl.c)
 # Progress goes to stderr. The medians are also written, one row per measurement, to
-# tests/bench/results/<cpu>-<n>cpu.csv (replaced by a full run; a QUICK run writes
+# bench/results/<cpu>-<n>cpu.csv (replaced by a full run; a QUICK run writes
 # build/bench/quick.csv and an ONLY run build/bench/only.csv instead, so neither overwrites
 # real results).
 #
@@ -72,10 +72,10 @@ if [ -f "$SHARED/pack_4000.data" ] && [ -f "$SHARED/pack_40000.data" ]; then
     D40="$SHARED/pack_40000.data"
 else
     SHARED=""
-    D4="$ROOT/tests/bench/data/pack_4000.data"
+    D4="$ROOT/bench/data/pack_4000.data"
     D40="$OUT/pack_40000.data"
-    if [ ! -f "$D40" ] || [ "$ROOT/tests/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
-        gunzip -c "$ROOT/tests/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
+    if [ ! -f "$D40" ] || [ "$ROOT/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
+        gunzip -c "$ROOT/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
     fi
 fi
 
@@ -251,7 +251,7 @@ fam=$(sed -n 's/^cpu family[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n
 name="${cpu:-cpu}-family${fam:-0}-$(getconf _NPROCESSORS_ONLN)cpu"
 if [ "$QUICK" = 1 ]; then CSV="$OUT/quick.csv"
 elif [ -n "${ONLY:-}" ]; then CSV="$OUT/only.csv" # a partial run never replaces the machine's results
-else mkdir -p tests/bench/results; CSV="tests/bench/results/$name.csv"; fi
+else mkdir -p bench/results; CSV="bench/results/$name.csv"; fi
 rev=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 when=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 

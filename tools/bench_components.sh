@@ -17,5 +17,5 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 cd "$ROOT"
 STEPS=${STEPS:-5000}
 RUNS=${RUNS:-3}
-make -s --no-print-directory build/tests/bench_components >&2
-exec build/tests/bench_components scenes/study/components_4000.scene "$STEPS" "$RUNS"
+make -s --no-print-directory build/bench/bench_components >&2
+exec build/bench/bench_components scenes/study/components_4000.scene "$STEPS" "$RUNS"

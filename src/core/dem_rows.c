@@ -2,7 +2,7 @@
  *
  * One generic loop body (rows_blocked: the contact law as a vector loop over blocks of entries;
  * rows_generic is the same loop written plainly, kept as the reference: build with
- * -DROWS_BODY=rows_generic and tests/bench_core's state hash must not change) is instantiated
+ * -DROWS_BODY=rows_generic and bench/bench_core's state hash must not change) is instantiated
  * for every combination of rolling resistance, van der Waals, dashpots and periodic images (a
  * component that is off is compiled out of its variants: it costs nothing), and for three
  * modes:

@@ -4,8 +4,8 @@
  * to run under `perf record` or `valgrind --tool=callgrind` when tuning the step, and the
  * hash tells whether a change kept the results to the bit.
  *
- *   make build/tests/bench_core
- *   build/tests/bench_core SCENE [steps] [threads] [--set section.key=value ...]
+ *   make build/bench/bench_core
+ *   build/bench/bench_core SCENE [steps] [threads] [--set section.key=value ...]
  *
  * Not part of `make test` (no timing assertion anywhere in the suite). */
 #include <stdint.h>

@@ -3,7 +3,7 @@
  * packing of scenes/study/components_4000.scene with every component off, then each switched
  * on alone (study_components.h says which values), runs interleaved, medians.
  *
- *   build/tests/bench_components [SCENE] [steps] [repeats]
+ *   build/bench/bench_components [SCENE] [steps] [repeats]
  *
  * Prints, per component, the median with it off (the all-off packing) and on:
  *   bench component=rolling state=off disks=4000 steps=5000 particle_steps_per_s=...

@@ -211,7 +211,7 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
         return snprintf(err, n, "%s: [scene] compare does not apply to a sweep: list the environments in [sweep] "
                         "environments", s->path), -1;
     if (s->n_sweep == 0)
-        return snprintf(err, n, "%s: no [sweep] section: a sweep needs one (see src/sweep_grid.h or "
+        return snprintf(err, n, "%s: no [sweep] section: a sweep needs one (see src/sweep/sweep_grid.h or "
                         "docs/paper_study.md)", s->path), -1;
     /* Last occurrence of each key (a key twice in the file is an error; --set replaces). */
     int last[K_COUNT];

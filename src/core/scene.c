@@ -271,7 +271,7 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
     scene *s = p->s;
     if (sec == S_SWEEP) {
         /* Raw, every line in order (a key may repeat): `regolith sweep` validates them
-         * (src/sweep_grid.c); other commands ignore the section. */
+         * (src/sweep/sweep_grid.c); other commands ignore the section. */
         if (s->n_sweep >= SCENE_MAX_SWEEP) {
             fail_at(p, "too many lines in [sweep] (at most %d)", SCENE_MAX_SWEEP);
             return;
