@@ -1,0 +1,379 @@
+/* probe.c - the measurements of probe.h and the sampled set. */
+#include "probe.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define VX(v, i) ((v)->x[(size_t)(i) * (v)->stride])
+#define VY(v, i) ((v)->y[(size_t)(i) * (v)->stride])
+#define VR(v, i) ((v)->r[(size_t)(i) * (v)->stride])
+
+/* --- pure measurements ---------------------------------------------------------------- */
+
+/* Which side of the line through a -> b the point p lies on: the z of (b - a) x (p - a). */
+static double side(double ax, double ay, double bx, double by, double px, double py) {
+    return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+}
+
+double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double ax, double ay, double bx,
+                          double by) {
+    double m = 0.0;
+    const int n = prev->n < cur->n ? prev->n : cur->n;
+    for (int i = 0; i < n; i++) {
+        const double px = VX(prev, i), py = VY(prev, i), qx = VX(cur, i), qy = VY(cur, i);
+        const double s0 = side(ax, ay, bx, by, px, py), s1 = side(ax, ay, bx, by, qx, qy);
+        if ((s0 > 0) == (s1 > 0)) continue; /* same side of the line (s = 0 counts as right) */
+        /* the path p -> q crosses the line; it crosses the segment if a and b lie on
+         * opposite sides of the path (or one is on it) */
+        const double t0 = side(px, py, qx, qy, ax, ay), t1 = side(px, py, qx, qy, bx, by);
+        if ((t0 > 0 && t1 > 0) || (t0 < 0 && t1 < 0)) continue;
+        const double r = VR(cur, i), mass = cur->density * M_PI * r * r;
+        m += s1 > 0 ? mass : -mass; /* towards the left-hand normal is positive */
+    }
+    return m;
+}
+
+double probe_front(const probe_view *v, int axis, double above) {
+    double best = -INFINITY;
+    for (int i = 0; i < v->n; i++) {
+        if (!isnan(above) && !(VY(v, i) > above)) continue;
+        const double c = axis < 2 ? VX(v, i) : VY(v, i);
+        const double e = (axis % 2 == 0 ? c : -c) + VR(v, i);
+        if (e > best) best = e;
+    }
+    if (best == -INFINITY) return NAN;
+    return axis % 2 == 0 ? best : -best;
+}
+
+double probe_height_at(const probe_view *v, double at) {
+    double best = -INFINITY;
+    for (int i = 0; i < v->n; i++) {
+        const double dx = VX(v, i) - at, r = VR(v, i);
+        if (fabs(dx) > r) continue;
+        const double top = VY(v, i) + sqrt(r * r - dx * dx); /* the circle over the vertical */
+        if (top > best) best = top;
+    }
+    return best == -INFINITY ? NAN : best;
+}
+
+double probe_height_band(const probe_view *v, double x0, double x1) {
+    double best = -INFINITY;
+    for (int i = 0; i < v->n; i++) {
+        const double x = VX(v, i);
+        if (x < x0 || x >= x1) continue;
+        const double top = VY(v, i) + VR(v, i);
+        if (top > best) best = top;
+    }
+    return best == -INFINITY ? NAN : best;
+}
+
+void probe_profile(const probe_view *v, double x0, double x1, int nb, double *top, double *xs) {
+    for (int k = 0; k < nb; k++) {
+        top[k] = NAN;
+        if (xs) xs[k] = NAN;
+    }
+    const double w = (x1 - x0) / nb;
+    for (int i = 0; i < v->n; i++) {
+        const double x = VX(v, i);
+        if (x < x0 || x >= x1) continue;
+        int k = (int)((x - x0) / w);
+        if (k >= nb) k = nb - 1;
+        const double t = VY(v, i) + VR(v, i);
+        if (isnan(top[k]) || t > top[k]) {
+            top[k] = t;
+            if (xs) xs[k] = x;
+        }
+    }
+}
+
+double probe_angle(const probe_view *v, double x0, double x1, int nb, double *scratch) {
+    double *top = scratch, *xs = scratch + nb;
+    probe_profile(v, x0, x1, nb, top, xs);
+    /* least squares y = a + b x: b = sum (x - xm)(y - ym) / sum (x - xm)^2 */
+    double sx = 0, sy = 0;
+    int m = 0;
+    for (int k = 0; k < nb; k++)
+        if (!isnan(top[k])) sx += xs[k], sy += top[k], m++;
+    if (m < 2) return NAN;
+    const double xm = sx / m, ym = sy / m;
+    double sxy = 0, sxx = 0;
+    for (int k = 0; k < nb; k++)
+        if (!isnan(top[k])) {
+            sxy += (xs[k] - xm) * (top[k] - ym);
+            sxx += (xs[k] - xm) * (xs[k] - xm);
+        }
+    if (!(sxx > 0)) return NAN;
+    return atan(fabs(sxy / sxx)) * 180.0 / M_PI;
+}
+
+void probe_crater(const double *top0, const double *top, int nb, double x0, double x1, double min_drop,
+                  double *depth, double *width) {
+    double d = 0.0;
+    int first = -1, last = -1;
+    for (int k = 0; k < nb; k++) {
+        if (isnan(top0[k])) continue;
+        /* a bin emptied of grains has dropped by an unknown amount: it counts in the width,
+         * not in the depth */
+        const double drop = isnan(top[k]) ? INFINITY : top0[k] - top[k];
+        if (isfinite(drop) && drop > d) d = drop;
+        if (drop > min_drop) {
+            if (first < 0) first = k;
+            last = k;
+        }
+    }
+    *depth = d;
+    *width = first < 0 ? 0.0 : (last - first + 1) * (x1 - x0) / nb;
+}
+
+double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
+                    double above) {
+    const double w = (x1 - x0) / nb;
+    double best = -1.0;
+    for (int i = 0; i < v->n; i++) {
+        const double x = VX(v, i);
+        int k = (int)floor((x - x0) / w);
+        if (k < 0) k = 0;
+        if (k >= nb) k = nb - 1;
+        /* the nearest bin that had grains */
+        int kk = -1;
+        for (int d = 0; d < nb && kk < 0; d++) {
+            if (k - d >= 0 && !isnan(top0[k - d])) kk = k - d;
+            else if (k + d < nb && !isnan(top0[k + d])) kk = k + d;
+        }
+        if (kk < 0) return -1.0;
+        if (!(VY(v, i) - VR(v, i) > top0[kk] + above)) continue;
+        const double dist = fabs(x - origin);
+        if (dist > best) best = dist;
+    }
+    return best;
+}
+
+/* --- the sampled set ------------------------------------------------------------------- */
+
+typedef struct {
+    scene_probe cfg;
+    double *values;          /* one per row */
+    double *top0;            /* crater, ejecta: the initial profile (bins) */
+    double *scratch;         /* angle, crater: 2 x bins */
+    double reach;            /* ejecta: the farthest so far */
+    /* flow: the last positions by grain id, and the crossings of the recent samples */
+    double *px, *py, *pr;
+    int n_prev;
+    double *cross_t, *cross_m;
+    int n_cross, cap_cross, head_cross;
+} probe;
+
+struct probe_set {
+    int n;
+    probe p[SCENE_MAX_PROBES];
+    long every;              /* steps; 0: interval */
+    double interval, next_time;
+    int rows, cap;
+    double *times;
+};
+
+probe_set *probe_set_create(const scene *s, double interval, char *err, size_t errlen) {
+    probe_set *ps = calloc(1, sizeof *ps);
+    if (!ps) return snprintf(err, errlen, "out of memory for the probes"), NULL;
+    ps->n = s->n_probes;
+    ps->interval = interval;
+    for (int k = 0; k < ps->n; k++) {
+        probe *p = &ps->p[k];
+        p->cfg = s->probes[k];
+        if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every)) ps->every = p->cfg.every;
+        p->reach = -1.0;
+        const int nb = p->cfg.bins;
+        if (p->cfg.type == PROBE_ANGLE || p->cfg.type == PROBE_CRATER || p->cfg.type == PROBE_EJECTA) {
+            p->scratch = malloc(2 * (size_t)nb * sizeof(double));
+            p->top0 = malloc((size_t)nb * sizeof(double));
+            if (!p->scratch || !p->top0) {
+                probe_set_destroy(ps);
+                return snprintf(err, errlen, "out of memory for the probes"), NULL;
+            }
+        }
+    }
+    return ps;
+}
+
+void probe_set_destroy(probe_set *ps) {
+    if (!ps) return;
+    for (int k = 0; k < ps->n; k++) {
+        probe *p = &ps->p[k];
+        free(p->values);
+        free(p->top0);
+        free(p->scratch);
+        free(p->px);
+        free(p->py);
+        free(p->pr);
+        free(p->cross_t);
+        free(p->cross_m);
+    }
+    free(ps->times);
+    free(ps);
+}
+
+int probe_set_count(const probe_set *ps) { return ps->n; }
+
+int probe_set_due(const probe_set *ps, long step, double time) {
+    if (ps->n == 0) return 0;
+    if (ps->every > 0) return step % ps->every == 0;
+    return time + 1e-15 >= ps->next_time;
+}
+
+/* The mean mean-grain diameter: crater's default drop threshold. */
+static double mean_diameter(const probe_view *v) {
+    double s = 0;
+    for (int i = 0; i < v->n; i++) s += 2 * VR(v, i);
+    return v->n ? s / v->n : 0.0;
+}
+
+/* The flow probe: crossings since the last sample (grains followed by id), then the mass of
+ * the crossings within the window over the window. */
+static int sample_flow(probe *p, const probe_view *v, const int *ids, double time, double *out) {
+    const scene_probe *c = &p->cfg;
+    double crossed = 0.0;
+    for (int i = 0; i < v->n; i++)
+        if (ids[i] < 0 || ids[i] >= v->n) return -1; /* identities are 0..n-1 */
+    if (p->n_prev == v->n) {
+        /* this sample's positions in id order, beside the last ones */
+        double *cx = malloc((size_t)v->n * 3 * sizeof(double));
+        if (!cx) return -1;
+        for (int i = 0; i < v->n; i++) {
+            const int id = ids[i];
+            cx[3 * (size_t)id] = VX(v, i);
+            cx[3 * (size_t)id + 1] = VY(v, i);
+            cx[3 * (size_t)id + 2] = VR(v, i);
+        }
+        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density};
+        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density};
+        crossed = probe_flow_crossed(&prev, &cur, c->from[0], c->from[1], c->to[0], c->to[1]);
+        for (int i = 0; i < v->n; i++) {
+            p->px[i] = cx[3 * (size_t)i];
+            p->py[i] = cx[3 * (size_t)i + 1];
+            p->pr[i] = cx[3 * (size_t)i + 2];
+        }
+        free(cx);
+    } else {
+        free(p->px);
+        free(p->py);
+        free(p->pr);
+        p->px = malloc((size_t)v->n * sizeof(double));
+        p->py = malloc((size_t)v->n * sizeof(double));
+        p->pr = malloc((size_t)v->n * sizeof(double));
+        if (!p->px || !p->py || !p->pr) return -1;
+        for (int i = 0; i < v->n; i++) {
+            p->px[ids[i]] = VX(v, i);
+            p->py[ids[i]] = VY(v, i);
+            p->pr[ids[i]] = VR(v, i);
+        }
+        p->n_prev = v->n;
+    }
+    /* the window: drop crossings older than time - window, keep this one */
+    while (p->n_cross > 0 && p->cross_t[p->head_cross] <= time - c->window) {
+        p->head_cross++;
+        p->n_cross--;
+    }
+    if (p->head_cross > 0 && p->head_cross + p->n_cross == p->cap_cross) {
+        memmove(p->cross_t, p->cross_t + p->head_cross, (size_t)p->n_cross * sizeof(double));
+        memmove(p->cross_m, p->cross_m + p->head_cross, (size_t)p->n_cross * sizeof(double));
+        p->head_cross = 0;
+    }
+    if (p->head_cross + p->n_cross == p->cap_cross) {
+        int cap = p->cap_cross ? 2 * p->cap_cross : 64;
+        double *a = realloc(p->cross_t, (size_t)cap * sizeof(double));
+        if (!a) return -1;
+        p->cross_t = a;
+        double *b = realloc(p->cross_m, (size_t)cap * sizeof(double));
+        if (!b) return -1;
+        p->cross_m = b;
+        p->cap_cross = cap;
+    }
+    p->cross_t[p->head_cross + p->n_cross] = time;
+    p->cross_m[p->head_cross + p->n_cross] = crossed;
+    p->n_cross++;
+    double m = 0.0;
+    for (int i = 0; i < p->n_cross; i++) m += p->cross_m[p->head_cross + i];
+    /* before a whole window has passed, the mass over the time so far (none at the start) */
+    const double span = time < c->window ? time : c->window;
+    *out = span > 0 ? m / span : 0.0;
+    return 0;
+}
+
+static int sample_one(probe *p, const probe_view *v, const int *ids, double time, double *out) {
+    const scene_probe *c = &p->cfg;
+    const int nb = c->bins;
+    switch (c->type) {
+    case PROBE_FLOW:
+        return sample_flow(p, v, ids, time, out);
+    case PROBE_FRONT:
+        *out = probe_front(v, c->axis, c->above) - c->origin;
+        return 0;
+    case PROBE_HEIGHT:
+        *out = isnan(c->at) ? probe_height_band(v, c->range[0], c->range[1]) : probe_height_at(v, c->at);
+        return 0;
+    case PROBE_ANGLE:
+        *out = probe_angle(v, c->range[0], c->range[1], nb, p->scratch);
+        return 0;
+    default:
+        break;
+    }
+    /* crater, ejecta: measured against the profile of the first sample */
+    if (p->n_prev == 0) {
+        probe_profile(v, c->range[0], c->range[1], nb, p->top0, NULL);
+        p->n_prev = 1;
+    }
+    if (c->type == PROBE_CRATER) {
+        double depth, width;
+        probe_profile(v, c->range[0], c->range[1], nb, p->scratch, NULL);
+        const double drop = isnan(c->above) ? mean_diameter(v) : c->above;
+        probe_crater(p->top0, p->scratch, nb, c->range[0], c->range[1], drop, &depth, &width);
+        *out = c->measure == 1 ? width : depth;
+        return 0;
+    }
+    const double e = probe_ejecta(v, p->top0, nb, c->range[0], c->range[1], c->origin, c->above);
+    if (e > p->reach) p->reach = e;
+    *out = p->reach < 0 ? 0.0 : p->reach; /* the range reached so far */
+    return 0;
+}
+
+int probe_set_sample(probe_set *ps, const probe_view *v, const int *ids, double time) {
+    if (ps->rows == ps->cap) {
+        int cap = ps->cap ? 2 * ps->cap : 256;
+        double *t = realloc(ps->times, (size_t)cap * sizeof(double));
+        if (!t) return -1;
+        ps->times = t;
+        for (int k = 0; k < ps->n; k++) {
+            double *a = realloc(ps->p[k].values, (size_t)cap * sizeof(double));
+            if (!a) return -1;
+            ps->p[k].values = a;
+        }
+        ps->cap = cap;
+    }
+    for (int k = 0; k < ps->n; k++)
+        if (sample_one(&ps->p[k], v, ids, time, &ps->p[k].values[ps->rows])) return -1;
+    ps->times[ps->rows++] = time;
+    if (ps->interval > 0)
+        while (ps->next_time <= time + 1e-15) ps->next_time += ps->interval;
+    return 0;
+}
+
+int probe_set_rows(const probe_set *ps) { return ps->rows; }
+const double *probe_set_times(const probe_set *ps) { return ps->times; }
+const double *probe_set_values(const probe_set *ps, int k) { return ps->p[k].values; }
+const char *probe_set_name(const probe_set *ps, int k) { return ps->p[k].cfg.name; }
+
+const char *probe_set_unit(const probe_set *ps, int k) {
+    switch (ps->p[k].cfg.type) {
+    case PROBE_FLOW: return "kg/s/m";
+    case PROBE_ANGLE: return "deg";
+    default: return "m";
+    }
+}
+
+int probe_set_find(const probe_set *ps, const char *name) {
+    for (int k = 0; k < ps->n; k++)
+        if (!strcmp(ps->p[k].cfg.name, name)) return k;
+    return -1;
+}

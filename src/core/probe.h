@@ -1,0 +1,97 @@
+/* probe.h - named measurements of a free scene, sampled while it runs.
+ *
+ * A scene declares probes in repeatable [probe] sections (scene.c parses them into
+ * scene_probe); a probe_set samples each one at its cadence and keeps the series, which the
+ * run writes to probes.csv, draws in the frame's plot panel and evaluates [check]s against.
+ *
+ * The measurements themselves are pure functions of a const view of the grains (positions,
+ * radii; masses are rho pi r^2 per metre of thickness, as in the world), so a test places
+ * grains by hand and checks the number. probe_set_sample returns -1 for an identity outside
+ * 0..n-1 or no memory; the run reports it. Lengths are metres, angles degrees, flows kg/s per
+ * metre of thickness (the world is 2D).
+ *
+ *   flow    mass crossing the segment from -> to per unit time, signed: positive when grains
+ *           cross towards the segment's left-hand normal (rotate to - from by +90 deg), the
+ *           mass of the last `window` seconds over window
+ *   front   the farthest grain edge along axis (x, -x, y or -y), of the grains whose centre
+ *           is above `above` (default: all), minus origin
+ *   height  the top of the bed: at x = at (the highest disk surface over that vertical), or
+ *           the highest disk top in range = x0 x1
+ *   angle   the surface slope over range = x0 x1: the top grain of each of `bins` bins, a
+ *           least-squares line through their tops, atan |slope| in degrees
+ *   crater  depth (measure = depth) or width (measure = width) of a depression below the
+ *           initial surface (the first sample's top profile, `bins` bins over range): depth
+ *           is the largest drop, width the span of the bins that dropped by more than `above`
+ *           (default one mean grain diameter)
+ *   ejecta  the farthest distance |x - origin| reached so far by a grain whose bottom is more
+ *           than `above` above the initial surface at its x (range and bins as crater)
+ */
+#ifndef PROBE_H
+#define PROBE_H
+
+#include <stddef.h>
+
+#include "scene.h"
+
+/* A const view of the grains: x[i * stride], y[i * stride], r[i * stride] (stride in doubles,
+ * so a dem_body array is viewed in place with stride 8 and plain arrays with stride 1). */
+typedef struct {
+    int n;
+    size_t stride;
+    const double *x, *y, *r;
+    double density;          /* kg/m^3: mass = density pi r^2 per metre */
+} probe_view;
+
+/* --- pure measurements ---------------------------------------------------------------- */
+
+/* Mass that crossed the segment (ax, ay) -> (bx, by) between two positions of the same grains
+ * (prev and cur in the same order, same n), signed as above. */
+double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double ax, double ay, double bx,
+                          double by);
+/* axis: 0 = +x, 1 = -x, 2 = +y, 3 = -y. Only grains with y > above. NAN if none. */
+double probe_front(const probe_view *v, int axis, double above);
+/* The highest disk surface over the vertical x = at; NAN if none reaches it. */
+double probe_height_at(const probe_view *v, double at);
+/* The highest disk top (y + r) of the grains with x0 <= x < x1; NAN if none. */
+double probe_height_band(const probe_view *v, double x0, double x1);
+/* The top (y + r) of the highest grain in each of nb bins over [x0, x1); top[k] = NAN where a
+ * bin is empty. xs[k] receives that grain's x (NULL: not wanted). */
+void probe_profile(const probe_view *v, double x0, double x1, int nb, double *top, double *xs);
+/* atan |slope| (deg) of the least-squares line through the profile's points; NAN with fewer
+ * than two bins holding grains. */
+double probe_angle(const probe_view *v, double x0, double x1, int nb, double *scratch);
+/* Depth and width of the drop of top below top0 (nb bins over [x0, x1)); width spans the
+ * first to the last bin that dropped by more than min_drop (or was emptied), depth is the
+ * largest drop of a bin still holding grains. */
+void probe_crater(const double *top0, const double *top, int nb, double x0, double x1, double min_drop,
+                  double *depth, double *width);
+/* Farthest |x - origin| of a grain whose bottom is above top0 (nearest bin) + above. -1 if none. */
+double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
+                    double above);
+
+/* --- the sampled set ------------------------------------------------------------------- */
+
+typedef struct probe_set probe_set;
+
+/* The probes of s; NULL with err (out of memory). A scene without probes gives a set of 0.
+ * The set samples every probe at one cadence: every N steps, N the smallest [probe] every
+ * given, or (none given) every `interval` seconds of simulated time (the frame interval). */
+probe_set *probe_set_create(const scene *s, double interval, char *err, size_t errlen);
+void probe_set_destroy(probe_set *p);
+int probe_set_count(const probe_set *p);
+/* Is a sample due at this step (every = N steps, or every `interval` seconds of time)? */
+int probe_set_due(const probe_set *p, long step, double time);
+/* Take one sample of every probe. ids[i] is grain i's stable identity (0..n-1): flow follows
+ * each grain across samples by it. Returns 0 or -1 (out of memory). */
+int probe_set_sample(probe_set *p, const probe_view *v, const int *ids, double time);
+/* The series so far. */
+int probe_set_rows(const probe_set *p);
+const double *probe_set_times(const probe_set *p);
+const double *probe_set_values(const probe_set *p, int k);
+const char *probe_set_name(const probe_set *p, int k);
+/* The unit of the values ("m", "deg", "kg/s/m"). */
+const char *probe_set_unit(const probe_set *p, int k);
+/* Index of the probe named name, or -1. */
+int probe_set_find(const probe_set *p, const char *name);
+
+#endif

@@ -1,0 +1,129 @@
+/* probe_out.c - probes.csv and checks.json (see probe_out.h). */
+#include "probe_out.h"
+
+#include <cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io_atomic.h"
+
+int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out) {
+    double acc = c->stat == CHECK_MAX ? -INFINITY : c->stat == CHECK_MIN ? INFINITY : 0.0;
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        if (t[i] < c->t_from || t[i] > c->t_to || isnan(v[i])) continue;
+        if (c->stat == CHECK_MAX) acc = fmax(acc, v[i]);
+        else if (c->stat == CHECK_MIN) acc = fmin(acc, v[i]);
+        else if (c->stat == CHECK_MEAN) acc += v[i];
+        else acc = v[i]; /* final: the last in the window */
+        m++;
+    }
+    if (m == 0) return -1;
+    *out = c->stat == CHECK_MEAN ? acc / m : acc;
+    return 0;
+}
+
+int probe_out_csv(const char *path, const probe_set *const *sets, const char *const *env, int n_env, char *err,
+                  size_t errlen) {
+    io_file f;
+    if (io_open(&f, path, err, errlen)) return -1;
+    const int np = probe_set_count(sets[0]);
+    fputs("time,environment", f.fp);
+    for (int k = 0; k < np; k++) fprintf(f.fp, ",%s", probe_set_name(sets[0], k));
+    fputc('\n', f.fp);
+    for (int e = 0; e < n_env; e++) {
+        const probe_set *ps = sets[e];
+        const double *t = probe_set_times(ps);
+        for (int i = 0; i < probe_set_rows(ps); i++) {
+            fprintf(f.fp, "%.17g,%s", t[i], env[e]);
+            for (int k = 0; k < np; k++) {
+                const double v = probe_set_values(ps, k)[i];
+                if (isfinite(v)) fprintf(f.fp, ",%.17g", v);
+                else fputc(',', f.fp);
+            }
+            fputc('\n', f.fp);
+        }
+    }
+    return io_commit(&f, err, errlen);
+}
+
+static int env_index(const char *const *env, int n_env, const char *name) {
+    for (int e = 0; e < n_env; e++)
+        if (!strcmp(env[e], name)) return e;
+    return -1;
+}
+
+/* The check's statistic in environment e; NAN when it cannot be taken. */
+static double stat_in(const scene_check *c, const probe_set *ps, int e) {
+    (void)e;
+    const int k = probe_set_find(ps, c->probe);
+    double v;
+    if (k < 0 || probe_check_stat(c, probe_set_times(ps), probe_set_values(ps, k), probe_set_rows(ps), &v))
+        return NAN;
+    return v;
+}
+
+static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
+
+static void add_result(cJSON *arr, const scene_check *c, const char *env, double value, const char *unit,
+                       int *n_failed) {
+    static const char *const stat[] = {"final", "max", "min", "mean"};
+    const int pass = isfinite(value) && fabs(value - c->expect) <= c->tolerance;
+    if (!pass) (*n_failed)++;
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "name", c->name[0] ? c->name : c->probe);
+    cJSON_AddStringToObject(o, "probe", c->probe);
+    cJSON_AddStringToObject(o, "stat", stat[c->stat]);
+    cJSON_AddStringToObject(o, "env", env);
+    cJSON_AddItemToObject(o, "from", num(c->t_from));
+    cJSON_AddItemToObject(o, "to", num(c->t_to));
+    cJSON_AddItemToObject(o, "value", num(value));
+    cJSON_AddItemToObject(o, "expect", num(c->expect));
+    cJSON_AddItemToObject(o, "tolerance", num(c->tolerance));
+    cJSON_AddStringToObject(o, "formula", c->formula);
+    cJSON_AddStringToObject(o, "unit", unit);
+    cJSON_AddBoolToObject(o, "pass", pass);
+    cJSON_AddItemToArray(arr, o);
+}
+
+int probe_out_checks(const char *path, const scene *s, const probe_set *const *sets, const char *const *env,
+                     int n_env, int *n_failed, char *err, size_t errlen) {
+    *n_failed = 0;
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "scene", s->name);
+    cJSON *arr = cJSON_AddArrayToObject(root, "checks");
+    int total = 0;
+    for (int i = 0; i < s->n_checks; i++) {
+        const scene_check *c = &s->checks[i];
+        const int k = probe_set_find(sets[0], c->probe);
+        const char *unit = k >= 0 ? probe_set_unit(sets[0], k) : "";
+        if (!strcmp(c->env, "ratio")) {
+            const int ie = env_index(env, n_env, "earth"), im = env_index(env, n_env, "moon");
+            const double v = ie < 0 || im < 0 ? NAN : stat_in(c, sets[im], im) / stat_in(c, sets[ie], ie);
+            add_result(arr, c, "ratio", v, "", n_failed);
+            total++;
+        } else if (c->env[0]) {
+            const int e = env_index(env, n_env, c->env);
+            add_result(arr, c, c->env, e < 0 ? NAN : stat_in(c, sets[e], e), unit, n_failed);
+            total++;
+        } else {
+            for (int e = 0; e < n_env; e++, total++) add_result(arr, c, env[e], stat_in(c, sets[e], e), unit, n_failed);
+        }
+    }
+    cJSON_AddNumberToObject(root, "passed", total - *n_failed);
+    cJSON_AddNumberToObject(root, "failed", *n_failed);
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (!text) return snprintf(err, errlen, "%s: out of memory", path), -1;
+    io_file f;
+    if (io_open(&f, path, err, errlen)) {
+        free(text);
+        return -1;
+    }
+    fputs(text, f.fp);
+    fputc('\n', f.fp);
+    free(text);
+    return io_commit(&f, err, errlen);
+}

@@ -1,0 +1,346 @@
+/* test_probe.c - the probes' measurements on grains placed by hand, the sampled set, the
+ * [probe] and [check] keys, and the checks' evaluation. */
+#include "test_util.h"
+
+#include <string.h>
+#include <unistd.h>
+
+#include "probe.h"
+#include "probe_out.h"
+#include "scene.h"
+
+static scene S;
+
+#define NMAX 400
+typedef struct {
+    double x[NMAX], y[NMAX], r[NMAX];
+    int n;
+} grains;
+
+static probe_view view_of(const grains *g, double density) {
+    return (probe_view){g->n, 1, g->x, g->y, g->r, density};
+}
+
+static void add(grains *g, double x, double y, double r) {
+    g->x[g->n] = x;
+    g->y[g->n] = y;
+    g->r[g->n] = r;
+    g->n++;
+}
+
+/* Grains crossing a segment: the signed mass is the sum of rho pi r^2 of those whose path
+ * cuts the segment, positive towards the left-hand normal of from -> to. */
+static void flow_counts_mass_crossing(void **st) {
+    (void)st;
+    static grains a, b;
+    a.n = b.n = 0;
+    /* the segment (0,0) -> (1,0): left-hand normal is +y */
+    add(&a, 0.5, -0.1, 0.01), add(&b, 0.5, 0.1, 0.01);   /* up through it: + */
+    add(&a, 0.2, 0.1, 0.02), add(&b, 0.2, -0.1, 0.02);   /* down through it: - */
+    add(&a, 1.5, -0.1, 0.03), add(&b, 1.5, 0.1, 0.03);   /* crosses the line beyond b: 0 */
+    add(&a, 0.7, 0.2, 0.04), add(&b, 0.7, 0.3, 0.04);    /* stays above: 0 */
+    add(&a, 0.9, -0.2, 0.05), add(&b, 0.95, 0.05, 0.05); /* up through it: + */
+    probe_view pa = view_of(&a, 2000), pb = view_of(&b, 2000);
+    const double m = 2000 * M_PI * (0.01 * 0.01 - 0.02 * 0.02 + 0.05 * 0.05);
+    assert_close(probe_flow_crossed(&pa, &pb, 0, 0, 1, 0), m, 1e-12);
+    /* the segment reversed: the same mass, the other sign */
+    assert_close(probe_flow_crossed(&pa, &pb, 1, 0, 0, 0), -m, 1e-12);
+}
+
+/* The front: the farthest grain edge along the axis, of the grains above a height. */
+static void front_is_the_farthest_edge(void **st) {
+    (void)st;
+    static grains g;
+    g.n = 0;
+    add(&g, 0.10, 0.01, 0.01);
+    add(&g, 0.35, 0.005, 0.005); /* the farthest in x, but low */
+    add(&g, 0.30, 0.05, 0.01);
+    add(&g, -0.2, 0.02, 0.01);
+    probe_view v = view_of(&g, 1000);
+    assert_close(probe_front(&v, 0, NAN), 0.355, 1e-15);
+    assert_close(probe_front(&v, 0, 0.008), 0.31, 1e-15); /* only centres above 8 mm */
+    assert_close(probe_front(&v, 1, NAN), -0.21, 1e-15);
+    assert_close(probe_front(&v, 2, NAN), 0.06, 1e-15);
+    assert_true(isnan(probe_front(&v, 0, 1.0)));
+}
+
+/* The height over a vertical: y + sqrt(r^2 - dx^2) of the highest circle over it. */
+static void height_at_and_in_a_band(void **st) {
+    (void)st;
+    static grains g;
+    g.n = 0;
+    add(&g, 0.0, 1.0, 0.5);
+    add(&g, 0.6, 1.2, 0.5);
+    probe_view v = view_of(&g, 1000);
+    /* at x = 0.3 both circles reach: 1 + sqrt(0.25 - 0.09) = 1.4, 1.2 + 0.4 = 1.6 */
+    assert_close(probe_height_at(&v, 0.3), 1.6, 1e-12);
+    assert_close(probe_height_at(&v, -0.3), 1.4, 1e-12);
+    assert_true(isnan(probe_height_at(&v, 2.0)));
+    assert_close(probe_height_band(&v, -1, 0.5), 1.5, 1e-15);
+    assert_close(probe_height_band(&v, -1, 1), 1.7, 1e-15);
+}
+
+/* Grains laid along a surface of known slope give that angle (tan 30 deg = 0.577). */
+static void angle_of_a_laid_slope(void **st) {
+    (void)st;
+    static grains g;
+    g.n = 0;
+    const double slope = tan(30.0 * M_PI / 180.0), r = 0.5e-3;
+    for (int i = 0; i < 100; i++) {
+        const double x = 1e-3 * i;
+        add(&g, x, slope * x - r, r);            /* the surface grains: tops on the line */
+        add(&g, x + 0.5e-3, slope * x - 5e-3, r); /* buried grains below them */
+    }
+    probe_view v = view_of(&g, 1000);
+    double scratch[40];
+    assert_close(probe_angle(&v, 0.0, 0.1, 20, scratch), 30.0, 0.5);
+    /* mirrored (a pile's other flank): the same angle */
+    for (int i = 0; i < g.n; i++) g.x[i] = -g.x[i];
+    assert_close(probe_angle(&v, -0.1, 0.0, 20, scratch), 30.0, 0.5);
+    /* a level bed */
+    for (int i = 0; i < g.n; i++) g.y[i] = i % 2 ? 0.0 : 1e-3;
+    assert_close(probe_angle(&v, -0.1, 0.0, 20, scratch), 0.0, 0.5);
+    /* one bin with grains is no line */
+    g.n = 1;
+    assert_true(isnan(probe_angle(&v, -0.1, 0.0, 20, scratch)));
+}
+
+/* A level bed with a V-shaped notch: its depth and width against the initial profile. */
+static void crater_depth_and_width(void **st) {
+    (void)st;
+    enum { NB = 10 };
+    double top0[NB], top[NB];
+    for (int k = 0; k < NB; k++) top0[k] = top[k] = 1.0;
+    top[4] = 0.7, top[5] = 0.6, top[6] = 0.95; /* bin 6's drop is below the threshold */
+    top[3] = NAN;                             /* emptied: in the width, not the depth */
+    double depth, width;
+    probe_crater(top0, top, NB, 0.0, 2.0, 0.1, &depth, &width);
+    assert_close(depth, 0.4, 1e-12);
+    assert_close(width, 3 * 0.2, 1e-12); /* bins 3 to 5 */
+    probe_crater(top0, top0, NB, 0.0, 2.0, 0.1, &depth, &width);
+    assert_close(depth, 0.0, 0);
+    assert_close(width, 0.0, 0);
+}
+
+/* Ejecta: the farthest |x - origin| of a grain whose bottom is above the initial surface plus
+ * the height; grains on or in the bed do not count. */
+static void ejecta_counts_only_airborne_grains(void **st) {
+    (void)st;
+    enum { NB = 4 };
+    double top0[NB] = {1.0, 1.0, NAN, 1.0}; /* bins of 1 m over [0, 4) */
+    static grains g;
+    g.n = 0;
+    add(&g, 3.5, 1.0, 0.1);  /* in the surface: no */
+    add(&g, 0.5, 1.5, 0.1);  /* 0.4 above: yes, 1.5 from the origin */
+    add(&g, 2.5, 1.25, 0.1); /* 0.15 above, over the empty bin (nearest: bin 1 or 3): no */
+    add(&g, 9.0, 2.0, 0.1);  /* beyond the range (nearest bin 3): yes, 7 */
+    probe_view v = view_of(&g, 1000);
+    assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), 7.0, 1e-15);
+    g.n = 3;
+    assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), 1.5, 1e-15);
+    g.n = 1;
+    assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), -1.0, 0);
+}
+
+static void write_file(const char *path, const char *text) {
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static int load_text(const char *text, char *err, size_t n) {
+    const char *path = "build/tests/probe_test.scene";
+    write_file(path, text);
+    return scene_load(path, NULL, 0, &S, err, n);
+}
+
+#define FREE_HEAD "[scene]\ntype = free\n[particles]\nfile = ../../scenes/free/slope.csv\n"
+
+/* The keys parse into scene_probe and scene_check; wrong ones are named with their line. */
+static void probe_and_check_keys(void **st) {
+    (void)st;
+    char err[2048];
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = out\ntype = flow\nfrom = 0 0\nto = 1 0\nwindow = 0.1\n"
+                               "[probe]\nname = runout\ntype = front\naxis = -x\nabove = 0.002\nevery = 50\n"
+                               "[check]\nprobe = runout\nstat = max\nexpect = 1.5\ntolerance = 0.1\n"
+                               "env = ratio\nformula = sqrt(9.81 / 1.62)\n", err, sizeof err), 0);
+    assert_int_equal(S.n_probes, 2);
+    assert_int_equal(S.probes[0].type, PROBE_FLOW);
+    assert_close(S.probes[0].to[0], 1.0, 0);
+    assert_int_equal(S.probes[1].axis, 1);
+    assert_int_equal(S.probes[1].every, 50);
+    assert_int_equal(S.n_checks, 1);
+    assert_int_equal(S.checks[0].stat, CHECK_MAX);
+    assert_string_equal(S.checks[0].env, "ratio");
+    assert_string_equal(S.checks[0].formula, "sqrt(9.81 / 1.62)");
+    /* an override of the second probe */
+    const char *sets[] = {"probe.2.above=0.004"};
+    assert_int_equal(scene_load("build/tests/probe_test.scene", sets, 1, &S, err, sizeof err), 0);
+    assert_close(S.probes[1].above, 0.004, 0);
+    /* errors */
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = slope\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "probe_test.scene:6"));
+    assert_non_null(strstr(err, "flow front height angle crater ejecta"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = flow\nfrom = 0 0\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "needs from"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = angle\nrange = 0 1\nwindow = 2\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "for type = flow"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "at = x or range"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a b\ntype = height\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "CSV column"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[probe]\nname = a\ntype = front\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "used twice"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[check]\nprobe = b\nexpect = 1\n"
+                               "tolerance = 1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "not a [probe]"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[check]\nprobe = a\nexpect = 1\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "tolerance"));
+    /* a biaxial scene has no probes */
+    assert_int_equal(load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "for free scenes"));
+}
+
+/* The set: samples at its cadence; flow follows grains by id across a reordering; the
+ * window averages the crossings of its last seconds. */
+static void set_samples_flow_by_id(void **st) {
+    (void)st;
+    char err[2048];
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = q\ntype = flow\nfrom = 0 0\nto = 1 0\nwindow = 0.2\n"
+                               "[probe]\nname = top\ntype = height\nrange = -5 5\n", err, sizeof err), 0);
+    probe_set *ps = probe_set_create(&S, 0.1, err, sizeof err);
+    assert_non_null(ps);
+    assert_int_equal(probe_set_count(ps), 2);
+    assert_true(probe_set_due(ps, 0, 0.0));
+    /* two grains of mass rho pi r^2 = 1 (r = 1 / sqrt(pi), rho = 1); grain 0 falls through the
+     * segment between the samples at 0.2 and 0.3, grain 1 between 0.3 and 0.4 */
+    const double r = 1.0 / sqrt(M_PI);
+    static grains g;
+    g.n = 2;
+    int ids[2] = {0, 1};
+    const double y0[4] = {1, 1, -1, -1}, y1[4] = {2, 2, 2, -1};
+    for (int s = 0; s < 4; s++) {
+        /* from the third sample on the slots are swapped: ids say who is who */
+        const int swap = s >= 2;
+        g.x[swap] = 0.5, g.y[swap] = y0[s], g.r[swap] = r, ids[swap] = 0;
+        g.x[!swap] = 0.3, g.y[!swap] = y1[s], g.r[!swap] = r, ids[!swap] = 1;
+        probe_view v = view_of(&g, 1.0);
+        assert_int_equal(probe_set_sample(ps, &v, ids, 0.1 * (s + 1)), 0);
+    }
+    assert_int_equal(probe_set_rows(ps), 4);
+    const double *q = probe_set_values(ps, probe_set_find(ps, "q"));
+    /* downwards through (0,0)->(1,0) is negative; the window is 0.2 s */
+    assert_close(q[0], 0.0, 0);
+    assert_close(q[1], 0.0, 0);
+    assert_close(q[2], -1.0 / 0.2, 1e-12);
+    assert_close(q[3], -2.0 / 0.2, 1e-12); /* both crossings within the last 0.2 s */
+    const double *top = probe_set_values(ps, 1);
+    assert_close(top[0], 2.0 + r, 1e-15);
+    assert_close(top[3], -1.0 + r, 1e-15);
+    assert_string_equal(probe_set_unit(ps, 0), "kg/s/m");
+    assert_string_equal(probe_set_unit(ps, 1), "m");
+    assert_int_equal(probe_set_find(ps, "nope"), -1);
+    /* the time cadence: not due again before 0.1 s after the last sample */
+    assert_false(probe_set_due(ps, 5, 0.45));
+    assert_true(probe_set_due(ps, 6, 0.5));
+    /* a bad identity is refused, not followed out of bounds */
+    ids[0] = 7;
+    probe_view v = view_of(&g, 1.0);
+    assert_int_equal(probe_set_sample(ps, &v, ids, 0.5), -1);
+    probe_set_destroy(ps);
+}
+
+/* Checks: the statistic over the window, per environment or as the ratio moon / earth, and
+ * the pass mark |value - expect| <= tolerance. */
+static void checks_evaluate(void **st) {
+    (void)st;
+    const double t[5] = {0, 1, 2, 3, 4};
+    const double e[5] = {0, 2, 4, 4, 4}, m[5] = {0, 1, 1, 1.5, 1.7};
+    scene_check c;
+    memset(&c, 0, sizeof c);
+    c.stat = CHECK_MEAN;
+    c.t_from = 2;
+    c.t_to = 4;
+    double v;
+    assert_int_equal(probe_check_stat(&c, t, e, 5, &v), 0);
+    assert_close(v, 4.0, 1e-15);
+    c.stat = CHECK_MAX;
+    c.t_from = 0;
+    assert_int_equal(probe_check_stat(&c, t, m, 5, &v), 0);
+    assert_close(v, 1.7, 0);
+    c.stat = CHECK_MIN;
+    c.t_from = 1;
+    assert_int_equal(probe_check_stat(&c, t, m, 5, &v), 0);
+    assert_close(v, 1.0, 0);
+    c.stat = CHECK_FINAL;
+    c.t_to = 3;
+    assert_int_equal(probe_check_stat(&c, t, m, 5, &v), 0);
+    assert_close(v, 1.5, 0);
+    c.t_from = 10, c.t_to = 20; /* no sample in the window */
+    assert_int_equal(probe_check_stat(&c, t, m, 5, &v), -1);
+}
+
+/* probes.csv and checks.json from two sets (Earth and Moon), read back. */
+static void outputs_written(void **st) {
+    (void)st;
+    char err[2048];
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = top\ntype = height\nrange = -5 5\n"
+                               "[check]\nname = ratio of tops\nprobe = top\nenv = ratio\nexpect = 0.5\n"
+                               "tolerance = 0.01\nformula = 1 / 2\n"
+                               "[check]\nprobe = top\nenv = earth\nexpect = 3\ntolerance = 0.1\n", err, sizeof err),
+                     0);
+    probe_set *ps[2] = {probe_set_create(&S, 0, err, sizeof err), probe_set_create(&S, 0, err, sizeof err)};
+    assert_non_null(ps[0]);
+    assert_non_null(ps[1]);
+    static grains g;
+    g.n = 1;
+    int id = 0;
+    for (int s = 0; s < 3; s++) {
+        g.x[0] = 0, g.r[0] = 0.5;
+        g.y[0] = 1.5 + s; /* tops 2, 3, 4 (Earth) and 1, 1.5, 2 (Moon) */
+        probe_view v = view_of(&g, 1.0);
+        assert_int_equal(probe_set_sample(ps[0], &v, &id, s), 0);
+        g.y[0] = 0.5 + 0.5 * s;
+        assert_int_equal(probe_set_sample(ps[1], &v, &id, s), 0);
+    }
+    const char *envs[2] = {"earth", "moon"};
+    const char *dir = "build/tests/probe_out";
+    assert_int_equal(system("mkdir -p build/tests/probe_out"), 0);
+    assert_int_equal(probe_out_csv("build/tests/probe_out/probes.csv", (const probe_set *const *)ps, envs, 2, err,
+                                   sizeof err), 0);
+    char *csv = test_read_file("build/tests/probe_out/probes.csv", NULL);
+    assert_non_null(csv);
+    assert_string_equal(csv, "time,environment,top\n0,earth,2\n1,earth,3\n2,earth,4\n"
+                             "0,moon,1\n1,moon,1.5\n2,moon,2\n");
+    free(csv);
+    int n_fail = -1;
+    assert_int_equal(probe_out_checks("build/tests/probe_out/checks.json", &S, (const probe_set *const *)ps, envs, 2,
+                                      &n_fail, err, sizeof err), 0);
+    (void)dir;
+    assert_int_equal(n_fail, 1); /* final Earth top 4, expected 3 +- 0.1 */
+    char *js = test_read_file("build/tests/probe_out/checks.json", NULL);
+    assert_non_null(js);
+    assert_non_null(strstr(js, "\"name\":\t\"ratio of tops\""));
+    assert_non_null(strstr(js, "\"value\":\t0.5"));
+    assert_non_null(strstr(js, "\"pass\":\ttrue"));
+    assert_non_null(strstr(js, "\"pass\":\tfalse"));
+    assert_non_null(strstr(js, "\"formula\":\t\"1 / 2\""));
+    free(js);
+    probe_set_destroy(ps[0]);
+    probe_set_destroy(ps[1]);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(flow_counts_mass_crossing), cmocka_unit_test(front_is_the_farthest_edge),
+        cmocka_unit_test(height_at_and_in_a_band),   cmocka_unit_test(angle_of_a_laid_slope),
+        cmocka_unit_test(crater_depth_and_width),    cmocka_unit_test(ejecta_counts_only_airborne_grains),
+        cmocka_unit_test(probe_and_check_keys),      cmocka_unit_test(set_samples_flow_by_id),
+        cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
