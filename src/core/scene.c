@@ -21,13 +21,14 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_SWEEP, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_PROBE, S_CHECK, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell", "sweep"};
+    "render", "cell", "sweep", "probe", "check"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_WORD, K_TEXT, K_CHOICE } ktype;
+
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -39,11 +40,13 @@ typedef struct {
     size_t off;
     int lo_kind;
     double lo, hi;
-    const char *unit;
+    const char *unit;       /* K_CHOICE: its words, space-separated; K_WORD, K_TEXT: the size in lo */
 } keydef;
 
 #define SO(f) offsetof(scene, f)
 #define WO(f) offsetof(scene_wall, f)
+#define PO(f) offsetof(scene_probe, f)
+#define CO(f) offsetof(scene_check, f)
 static const keydef keys[] = {
     {S_SCENE, "name", K_NAME, SO(name), GE, 0, 0, ""},
     {S_SCENE, "type", K_TYPE, SO(type), GE, 0, 0, ""},
@@ -101,6 +104,28 @@ static const keydef keys[] = {
     {S_WALL, "velocity", K_VEC2, WO(velocity), GE, -1e6, 1e6, "m/s"},
     {S_WALL, "mu", K_DOUBLE, WO(mu), GE, 0, 10, ""},
     {S_WALL, "rolling", K_ONOFF, WO(rolling), GE, 0, 0, ""},
+    {S_PROBE, "name", K_WORD, PO(name), GE, sizeof(((scene_probe *)0)->name), 0, ""},
+    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0, "flow front height angle crater ejecta"},
+    {S_PROBE, "from", K_VEC2, PO(from), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "to", K_VEC2, PO(to), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "axis", K_CHOICE, PO(axis), GE, 0, 0, "x -x y -y"},
+    {S_PROBE, "above", K_DOUBLE, PO(above), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "at", K_DOUBLE, PO(at), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "range", K_VEC2, PO(range), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "bins", K_INT, PO(bins), GE, 2, 10000, ""},
+    {S_PROBE, "window", K_DOUBLE, PO(window), GT, 0, 1e6, "s"},
+    {S_PROBE, "origin", K_DOUBLE, PO(origin), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "every", K_LONG, PO(every), GE, 1, 1e12, "steps"},
+    {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width"},
+    {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
+    {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
+    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean"},
+    {S_CHECK, "from", K_DOUBLE, CO(t_from), GE, 0, 1e6, "s"},
+    {S_CHECK, "to", K_DOUBLE, CO(t_to), GE, 0, 1e6, "s"},
+    {S_CHECK, "env", K_WORD, CO(env), GE, sizeof(((scene_check *)0)->env), 0, ""},
+    {S_CHECK, "expect", K_DOUBLE, CO(expect), GE, -1e12, 1e12, ""},
+    {S_CHECK, "tolerance", K_DOUBLE, CO(tolerance), GE, 0, 1e12, ""},
+    {S_CHECK, "formula", K_TEXT, CO(formula), GE, sizeof(((scene_check *)0)->formula), 0, ""},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
 
@@ -183,6 +208,7 @@ typedef struct {
     FILE *fp;
     int line;               /* line the reader last returned */
     int wall_index;         /* index of the current [wall] section, -1 before any */
+    int probe_index, check_index; /* the same for [probe] and [check] */
     char where[SCENE_PATH + 64];
     char err[1024];
     int failed;
@@ -315,7 +341,10 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
                 sug, section_names[sec], all);
         return;
     }
-    char *base = sec == S_WALL ? (char *)&s->walls[p->wall_index] : (char *)s;
+    char *base = sec == S_WALL    ? (char *)&s->walls[p->wall_index]
+                 : sec == S_PROBE ? (char *)&s->probes[p->probe_index]
+                 : sec == S_CHECK ? (char *)&s->checks[p->check_index]
+                                  : (char *)s;
     void *dst = base + k->off;
     char rt[160];
     double d;
@@ -450,6 +479,42 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         s->n_compare = n;
         break;
     }
+    case K_CHOICE: {
+        /* the value stored is the word's index in the list */
+        int i = 0;
+        const char *w = k->unit;
+        size_t len = strlen(value);
+        while (*w) {
+            size_t wl = strcspn(w, " ");
+            if (wl == len && !strncmp(w, value, len)) break;
+            w += wl;
+            while (*w == ' ') w++;
+            i++;
+        }
+        if (!*w) {
+            fail_at(p, "[%s] %s = '%s': expected one of: %s", section_names[sec], name, value, k->unit);
+            return;
+        }
+        *(int *)dst = i;
+        break;
+    }
+    case K_WORD:
+    case K_TEXT: {
+        size_t len = strlen(value), cap = (size_t)k->lo;
+        if (len == 0 || len >= cap) {
+            fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, cap - 1);
+            return;
+        }
+        if (k->type == K_WORD)
+            for (const char *c = value; *c; c++)
+                if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-') {
+                    fail_at(p, "[%s] %s = '%s': use letters, digits, '_' and '-' only (it names a CSV column)",
+                            section_names[sec], name, value);
+                    return;
+                }
+        memcpy(dst, value, len + 1);
+        break;
+    }
     case K_DASHPOT:
         if (!strcmp(value, "ratio")) s->dashpot = SCENE_DASHPOT_RATIO;
         else if (!strcmp(value, "mass")) s->dashpot = SCENE_DASHPOT_MASS;
@@ -505,6 +570,37 @@ static int on_key(void *user, const char *section, const char *name, const char 
     return 1;
 }
 
+/* A new [probe] or [check] section, with its defaults (NAN: not given). */
+static void new_probe_or_check(parse_ctx *p, int sec) {
+    scene *s = p->s;
+    if (sec == S_PROBE) {
+        if (s->n_probes >= SCENE_MAX_PROBES) {
+            fail_at(p, "too many [probe] sections (at most %d)", SCENE_MAX_PROBES);
+            return;
+        }
+        p->probe_index = s->n_probes++;
+        scene_probe *q = &s->probes[p->probe_index];
+        memset(q, 0, sizeof *q);
+        q->type = -1;
+        q->from[0] = q->to[0] = q->at = q->range[0] = q->above = NAN;
+        q->bins = 20;
+        q->window = 0;
+        q->line = p->line;
+        return;
+    }
+    if (s->n_checks >= SCENE_MAX_CHECKS) {
+        fail_at(p, "too many [check] sections (at most %d)", SCENE_MAX_CHECKS);
+        return;
+    }
+    p->check_index = s->n_checks++;
+    scene_check *c = &s->checks[p->check_index];
+    memset(c, 0, sizeof *c);
+    c->stat = CHECK_FINAL;
+    c->t_to = 1e6;
+    c->expect = c->tolerance = NAN;
+    c->line = p->line;
+}
+
 /* The line reader: counts lines, strips '#' comments and leading blanks, and checks each
  * section header (so an unknown or empty section is reported, and [wall] sections count). */
 static char *reader(char *str, int num, void *stream) {
@@ -557,6 +653,7 @@ static char *reader(char *str, int num, void *stream) {
             w->to[0] = NAN;
             w->line = p->line;
         }
+        if (sec == S_PROBE || sec == S_CHECK) new_probe_or_check(p, sec);
     }
     return str;
 }
@@ -583,18 +680,22 @@ static void apply_set(parse_ctx *p, const char *set) {
         fail_at(p, "unknown section '%s'%s", sec_name, sug);
         return;
     }
-    if (sec == S_WALL) {
+    if (sec == S_WALL || sec == S_PROBE || sec == S_CHECK) {
+        const int count = sec == S_WALL ? p->s->n_walls : sec == S_PROBE ? p->s->n_probes : p->s->n_checks;
         char *end;
         long idx = strtol(k0, &end, 10);
         if (end == k0 || *end != '.') {
-            fail_at(p, "a wall override names the wall: wall.N.key=value (N from 1)");
+            fail_at(p, "an override of a repeated section names it: %s.N.key=value (N from 1)", section_names[sec]);
             return;
         }
-        if (idx < 1 || idx > p->s->n_walls) {
-            fail_at(p, "there is no wall %ld (the scene has %d [wall] sections)", idx, p->s->n_walls);
+        if (idx < 1 || idx > count) {
+            fail_at(p, "there is no %s %ld (the scene has %d [%s] sections)", section_names[sec], idx, count,
+                    section_names[sec]);
             return;
         }
-        p->wall_index = (int)idx - 1;
+        if (sec == S_WALL) p->wall_index = (int)idx - 1;
+        else if (sec == S_PROBE) p->probe_index = (int)idx - 1;
+        else p->check_index = (int)idx - 1;
         k0 = end + 1;
     }
     size_t lk = (size_t)(eq - k0);
@@ -609,10 +710,71 @@ static void apply_set(parse_ctx *p, const char *set) {
     set_value(p, sec, key, value);
 }
 
+/* Each [probe] has a unique name, a type and the keys its type needs, and no key it ignores;
+ * each [check] names a probe and an expected value with a tolerance. */
+static int validate_probes(const scene *s, const char *file, char *err, size_t n) {
+    static const char *const tname[] = {"flow", "front", "height", "angle", "crater", "ejecta"};
+    for (int i = 0; i < s->n_probes; i++) {
+        const scene_probe *q = &s->probes[i];
+        const int L = q->line;
+        if (!q->name[0]) return snprintf(err, n, "%s:%d: [probe] needs name = a column name", file, L), -1;
+        for (int j = 0; j < i; j++)
+            if (!strcmp(s->probes[j].name, q->name))
+                return snprintf(err, n, "%s:%d: [probe] name = %s is used twice", file, L, q->name), -1;
+        if (q->type < 0)
+            return snprintf(err, n, "%s:%d: [probe] %s needs type = flow, front, height, angle, crater or ejecta",
+                            file, L, q->name), -1;
+        const int t = q->type;
+        const int has_seg = !isnan(q->from[0]) || !isnan(q->to[0]), has_range = !isnan(q->range[0]);
+        if (t == PROBE_FLOW && (isnan(q->from[0]) || isnan(q->to[0]) || !(q->window > 0)))
+            return snprintf(err, n, "%s:%d: [probe] %s: type = flow needs from = x y, to = x y and window = "
+                            "seconds", file, L, q->name), -1;
+        if (t == PROBE_FLOW && q->from[0] == q->to[0] && q->from[1] == q->to[1])
+            return snprintf(err, n, "%s:%d: [probe] %s: from and to are the same point", file, L, q->name), -1;
+        if (t != PROBE_FLOW && (has_seg || q->window > 0))
+            return snprintf(err, n, "%s:%d: [probe] %s: from, to and window are for type = flow, not %s", file, L,
+                            q->name, tname[t]), -1;
+        if (t == PROBE_HEIGHT && isnan(q->at) == !has_range)
+            return snprintf(err, n, "%s:%d: [probe] %s: type = height needs either at = x or range = x0 x1", file,
+                            L, q->name), -1;
+        if ((t == PROBE_ANGLE || t == PROBE_CRATER || t == PROBE_EJECTA) && !has_range)
+            return snprintf(err, n, "%s:%d: [probe] %s: type = %s needs range = x0 x1", file, L, q->name,
+                            tname[t]), -1;
+        if (has_range && !(q->range[1] > q->range[0]))
+            return snprintf(err, n, "%s:%d: [probe] %s: range = %g %g must increase", file, L, q->name,
+                            q->range[0], q->range[1]), -1;
+        if (t != PROBE_HEIGHT && !isnan(q->at))
+            return snprintf(err, n, "%s:%d: [probe] %s: at is for type = height", file, L, q->name), -1;
+        if (t == PROBE_EJECTA && isnan(q->above))
+            return snprintf(err, n, "%s:%d: [probe] %s: type = ejecta needs above = the height (m) a grain "
+                            "must rise above the initial surface", file, L, q->name), -1;
+        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE) && !isnan(q->above))
+            return snprintf(err, n, "%s:%d: [probe] %s: above is for front, crater and ejecta", file, L,
+                            q->name), -1;
+    }
+    for (int i = 0; i < s->n_checks; i++) {
+        const scene_check *c = &s->checks[i];
+        int found = 0;
+        for (int j = 0; j < s->n_probes; j++) found |= !strcmp(s->probes[j].name, c->probe);
+        if (!found)
+            return snprintf(err, n, "%s:%d: [check] probe = '%s' is not a [probe] of this scene", file, c->line,
+                            c->probe), -1;
+        if (isnan(c->expect) || isnan(c->tolerance))
+            return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value", file, c->line), -1;
+        if (c->env[0] && strcmp(c->env, "earth") && strcmp(c->env, "moon") && strcmp(c->env, "ratio"))
+            return snprintf(err, n, "%s:%d: [check] env = '%s': expected earth, moon or ratio (moon over earth)",
+                            file, c->line, c->env), -1;
+        if (!(c->t_to > c->t_from))
+            return snprintf(err, n, "%s:%d: [check] from = %g s must be before to = %g s", file, c->line,
+                            c->t_from, c->t_to), -1;
+    }
+    return 0;
+}
+
 /* Checks that involve several keys, or the scene type. */
 static int validate(const scene *s, const char *file, char *err, size_t n) {
     const unsigned biax = (1u << S_WALLS) | (1u << S_SAMPLE) | (1u << S_BIAXIAL);
-    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL);
+    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL) | (1u << S_PROBE) | (1u << S_CHECK);
     for (int sec = 0; sec < S_COUNT; sec++) {
         unsigned bit = 1u << sec;
         if (!(s->sections_seen & bit)) continue;
@@ -663,6 +825,7 @@ static int validate(const scene *s, const char *file, char *err, size_t n) {
             if (w->from[0] == w->to[0] && w->from[1] == w->to[1])
                 return snprintf(err, n, "%s:%d: [wall] from and to are the same point", file, w->line), -1;
         }
+        if (validate_probes(s, file, err, n)) return -1;
     }
     return 0;
 }

@@ -18,6 +18,8 @@
 #define SCENE_MAX_RENDER 48
 #define SCENE_MAX_SWEEP 64
 #define SCENE_PATH 1024
+#define SCENE_MAX_PROBES 8
+#define SCENE_MAX_CHECKS 16
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
 enum { SCENE_CSV = 0, SCENE_LAMMPS = 1 };
@@ -31,6 +33,37 @@ typedef struct {
     int rolling;
     int line;               /* where it was declared */
 } scene_wall;
+
+/* One [probe] section (probe.h says what each type measures). */
+enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA };
+typedef struct {
+    char name[32];
+    int type;               /* PROBE_* */
+    double from[2], to[2];  /* flow: the segment */
+    int axis;               /* front: 0 +x, 1 -x, 2 +y, 3 -y */
+    double above;           /* front: centres above this y; crater, ejecta: drop or rise (m) */
+    double at;              /* height: x of the vertical (NAN: use range) */
+    double range[2];        /* height band, angle, crater, ejecta: x0 x1 */
+    int bins;
+    double window;          /* flow: smoothing window (s) */
+    double origin;          /* front, ejecta: measured from */
+    long every;             /* steps between samples (0: the frame cadence) */
+    int measure;            /* crater: 0 depth, 1 width */
+    int line;
+} scene_probe;
+
+/* One [check]: a statistic of a probe's series compared with an expected value after the run. */
+enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN };
+typedef struct {
+    char name[64];
+    char probe[32];
+    int stat;               /* CHECK_* over [t_from, t_to] */
+    double t_from, t_to;
+    char env[16];           /* the environment: earth, moon, or "ratio" (moon over earth) */
+    double expect, tolerance;   /* pass when |value - expect| <= tolerance */
+    char formula[128];      /* where expect comes from, shown beside it */
+    int line;
+} scene_check;
 
 /* A raw key of the [render] section, validated by the renderer (which the core does not
  * link). where: "file:line" or "--set render.key". */
@@ -92,6 +125,11 @@ typedef struct {
     /* [wall] (free, repeatable) */
     scene_wall walls[SCENE_MAX_WALLS];
     int n_walls;
+    /* [probe], [check] (free, repeatable) */
+    scene_probe probes[SCENE_MAX_PROBES];
+    int n_probes;
+    scene_check checks[SCENE_MAX_CHECKS];
+    int n_checks;
     /* [render] */
     scene_kv render[SCENE_MAX_RENDER];
     int n_render;
