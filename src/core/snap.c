@@ -23,6 +23,10 @@ void snap_frame_destroy(snap_frame *f) {
     for (int i = 0; i < SNAP_MAX_PANELS; i++) {
         panel_free(&f->panel[i]);
         curve_free(&f->curve[i]);
+        for (int k = 0; k < SNAP_MAX_SERIES; k++) {
+            free(f->series[k][i].t);
+            free(f->series[k][i].v);
+        }
     }
     free(f);
 }
@@ -56,6 +60,26 @@ int snap_curve_reserve(snap_curve *c, int n) {
     cap = cap2;
     if (grow((void **)&c->volumetric_strain, &cap, n, sizeof(float))) return -1;
     c->cap = cap;
+    return 0;
+}
+
+int snap_series_reserve(snap_series *s, int n) {
+    if (n <= s->cap) return 0;
+    int cap = s->cap;
+    if (grow((void **)&s->t, &cap, n, sizeof(float))) return -1;
+    cap = s->cap;
+    if (grow((void **)&s->v, &cap, n, sizeof(float))) return -1;
+    s->cap = cap;
+    return 0;
+}
+
+int snap_series_copy(snap_series *d, const snap_series *s) {
+    if (snap_series_reserve(d, s->n)) return -1;
+    d->n = s->n;
+    if (s->n) {
+        memcpy(d->t, s->t, (size_t)s->n * sizeof(float));
+        memcpy(d->v, s->v, (size_t)s->n * sizeof(float));
+    }
     return 0;
 }
 
@@ -96,9 +120,14 @@ int snap_frame_copy(snap_frame *dst, const snap_frame *src) {
     dst->n_panels = src->n_panels;
     dst->has_plot = src->has_plot;
     dst->plot_strain_max = src->plot_strain_max;
+    dst->n_series = src->n_series;
+    dst->plot_time_max = src->plot_time_max;
+    memcpy(dst->series_label, src->series_label, sizeof dst->series_label);
     for (int i = 0; i < SNAP_MAX_PANELS; i++) {
         if (snap_panel_copy(&dst->panel[i], &src->panel[i])) return -1;
         if (snap_curve_copy(&dst->curve[i], &src->curve[i])) return -1;
+        for (int k = 0; k < SNAP_MAX_SERIES; k++)
+            if (snap_series_copy(&dst->series[k][i], &src->series[k][i])) return -1;
     }
     return 0;
 }

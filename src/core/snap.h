@@ -69,6 +69,15 @@ typedef struct {
 } snap_curve;
 
 #define SNAP_MAX_PANELS 2
+#define SNAP_MAX_SERIES 3
+
+/* A free scene's measurement over time for the plot panel (a probe, probe.h): one per
+ * environment, values already in the unit the label names. */
+typedef struct {
+    int n, cap;
+    float *t;                /* s */
+    float *v;
+} snap_series;
 
 typedef struct {
     long frame_index;
@@ -79,6 +88,12 @@ typedef struct {
     int has_plot;
     snap_curve curve[SNAP_MAX_PANELS];
     double plot_strain_max;  /* x-axis end: the test's max_axial_strain */
+    /* Live plot (free scenes, has_plot = 0): n_series charts stacked, each with one curve per
+     * panel (series[s][panel]) against time; 0: no plot. */
+    int n_series;
+    char series_label[SNAP_MAX_SERIES][96];   /* the y axis: the probe and its unit */
+    snap_series series[SNAP_MAX_SERIES][SNAP_MAX_PANELS];
+    double plot_time_max;    /* x-axis end (s): the scene's duration */
 } snap_frame;
 
 /* Memory management: capacities grow as needed; a frame is reused from one draw to the next. */
@@ -87,9 +102,11 @@ void snap_frame_destroy(snap_frame *f);
 /* Ensure capacity in panel p (returns 0 on success, -1 if out of memory). */
 int snap_panel_reserve(snap_panel *p, int n_disks, int n_chains, int n_walls);
 int snap_curve_reserve(snap_curve *c, int n);
+int snap_series_reserve(snap_series *s, int n);
 /* Deep copies (dst keeps and grows its own buffers). Return 0 or -1 (out of memory). */
 int snap_panel_copy(snap_panel *dst, const snap_panel *src);
 int snap_curve_copy(snap_curve *dst, const snap_curve *src);
+int snap_series_copy(snap_series *dst, const snap_series *src);
 int snap_frame_copy(snap_frame *dst, const snap_frame *src);
 
 #endif

@@ -498,6 +498,85 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     return 0;
 }
 
+/* The live plot of a free scene: its probes (snap_frame series), one chart each, stacked,
+ * one curve per panel in the panel's colour, against time. The axes only grow during a run,
+ * as the biaxial plot's do. */
+static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x, float y,
+                            float w, float h, float fp) {
+    const int ns = f->n_series < SNAP_MAX_SERIES ? f->n_series : SNAP_MAX_SERIES;
+    size_t need = 0;
+    for (int k = 0; k < ns; k++)
+        for (int i = 0; i < f->n_panels; i++) need += 2 * (size_t)(f->series[k][i].n > 0 ? f->series[k][i].n : 0);
+    if (need > ctx->scratch_cap) {
+        double *nb = realloc(ctx->scratch, need * sizeof(double));
+        if (!nb) return -1;
+        ctx->scratch = nb;
+        ctx->scratch_cap = need;
+    }
+    if (!ctx->plot_valid || f->frame_index <= ctx->plot_last_index) {
+        ctx->plot_valid = 1;
+        for (int k = 0; k < SNAP_MAX_SERIES; k++) ctx->s_lo[k] = INFINITY, ctx->s_hi[k] = -INFINITY;
+    }
+    ctx->plot_last_index = f->frame_index;
+    chart_desc d[SNAP_MAX_SERIES];
+    double *sp = ctx->scratch;
+    for (int k = 0; k < ns; k++) {
+        chart_desc_init(&d[k]);
+        d[k].y.label = f->series_label[k];
+        d[k].x.label = k == ns - 1 ? "time (s)" : "";
+        d[k].legend = k == 0 ? CHART_LEGEND_ABOVE : CHART_LEGEND_NONE;
+        if (f->plot_time_max > 0) {
+            d[k].x.fixed = 1;
+            d[k].x.min = 0;
+            d[k].x.max = f->plot_time_max;
+        }
+        for (int i = 0; i < f->n_panels; i++) {
+            const snap_series *c = &f->series[k][i];
+            const int n = c->n > 0 ? c->n : 0;
+            double *xs = sp, *ys = sp + n;
+            sp += 2 * n;
+            for (int j = 0; j < n; j++) {
+                xs[j] = c->t[j];
+                ys[j] = c->v[j];
+                if (isfinite(ys[j])) ctx->s_lo[k] = fmin(ctx->s_lo[k], ys[j]), ctx->s_hi[k] = fmax(ctx->s_hi[k], ys[j]);
+            }
+            unsigned col = ((unsigned)lroundf(views[i].colour.r * 255) << 16) |
+                           ((unsigned)lroundf(views[i].colour.g * 255) << 8) |
+                           (unsigned)lroundf(views[i].colour.b * 255);
+            chart_series *a = &d[k].series[d[k].n_series++];
+            a->label = f->panel[i].env_name;
+            a->colour = col;
+            a->x = xs;
+            a->y = ys;
+            a->n = n;
+            a->mark_last = 1;
+            a->line_width = 2.2f;
+        }
+        if (ctx->s_hi[k] >= ctx->s_lo[k]) {
+            double lo = ctx->s_lo[k], hi = ctx->s_hi[k];
+            if (hi - lo < 1e-9 * fmax(1.0, fabs(hi))) lo -= 0.5, hi += 0.5; /* a flat curve */
+            chart_axis_fit(&d[k].y, lo, hi, 5, &d[k].y.min, &d[k].y.max);
+            d[k].y.fixed = 1;
+        }
+    }
+    const float gap = 0.3f * fp, hk = (h - gap * (ns - 1)) / ns;
+    /* Measure all, roll back, draw all with the widest left margin: aligned y axes. */
+    render_mark_t mk;
+    render_mark(ctx, &mk);
+    float left = 0;
+    int fits = 1;
+    for (int k = 0; k < ns && fits; k++) {
+        float l = 0;
+        fits = !chart_draw_aligned(ctx, &d[k], x, y + k * (hk + gap), w, hk, fp, &l);
+        left = fmaxf(left, l);
+    }
+    render_rollback(ctx, &mk);
+    if (!fits) return 0; /* too small a picture for the plot: leave it out, draw the rest */
+    for (int k = 0; k < ns; k++)
+        if (chart_draw_aligned(ctx, &d[k], x, y + k * (hk + gap), w, hk, fp, &left)) return -1;
+    return 0;
+}
+
 /* ---- the frame ---- */
 
 static float base_font(int w, int h) {
@@ -552,7 +631,7 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
             if ((L & RENDER_LAYER_ROTATION) && (L & RENDER_LAYER_DISKS) && p->n_disks) it.marks = 1;
         }
     }
-    int want_plot = (L & RENDER_LAYER_PLOT) && f->has_plot;
+    int want_plot = (L & RENDER_LAYER_PLOT) && (f->has_plot || f->n_series > 0);
     int want_bar = (L & RENDER_LAYER_COLORBAR) && cfg->colouring != RENDER_COLOUR_PLAIN &&
                    (L & RENDER_LAYER_DISKS);
     int n_leg = legend_rows(&it);
@@ -674,7 +753,8 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
         if (want_bar) bar_h = colourbar_height(ctx, sp) + 0.5f * fp;
         float plot_h = sh - leg_h - bar_h;
         if (want_plot && plot_h > 6 * fp) {
-            if (draw_plot(ctx, f, views, sx, sy, side_w, plot_h, fp)) {
+            if (f->has_plot ? draw_plot(ctx, f, views, sx, sy, side_w, plot_h, fp)
+                            : draw_series_plot(ctx, f, views, sx, sy, side_w, plot_h, fp)) {
                 if (err && errlen) snprintf(err, errlen, "render: plot panel does not fit (%dx%d)", W, H);
                 return -1;
             }

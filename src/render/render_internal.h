@@ -74,6 +74,7 @@ struct render_ctx {
     int plot_valid;
     long plot_last_index;
     double q_lo, q_hi, ev_lo, ev_hi;
+    double s_lo[SNAP_MAX_SERIES], s_hi[SNAP_MAX_SERIES]; /* a free scene's probe charts */
 };
 
 /* Target size w x h (<= 8192), cleared to bg. 0 or -1 (err: out of memory, GL refused). */

@@ -1,0 +1,146 @@
+/* test_render_probes.c - the plot panel of a free scene: its probes over time, one chart per
+ * probe, one curve per environment in the environment's colour (Earth blue, Moon vermillion,
+ * as the biaxial panel draws them). */
+#include "render_demo.h"
+#include "test_render_util.h"
+
+#define W 640
+#define H 360
+
+typedef struct {
+    render_ctx *ctx;
+    snap_frame *f;
+} fixture;
+
+static int setup(void **state) {
+    static fixture fx;
+    render_config cfg;
+    char err[512];
+    trt_config(&cfg, W, H);
+    fx.ctx = render_create(&cfg, err, sizeof err);
+    if (!fx.ctx) {
+        fprintf(stderr, "render_create: %s\n", err);
+        return -1;
+    }
+    fx.f = snap_frame_create();
+    *state = &fx;
+    return fx.f ? 0 : -1;
+}
+
+static int teardown(void **state) {
+    fixture *fx = *state;
+    snap_frame_destroy(fx->f);
+    render_destroy(fx->ctx);
+    return 0;
+}
+
+/* Pixels within 40 levels of colour rgb in the columns x >= x0. */
+static long count_colour(render_ctx *ctx, int x0, unsigned rgb) {
+    int stride;
+    const unsigned char *px = render_pixels(ctx, &stride);
+    const int r = (rgb >> 16) & 255, g = (rgb >> 8) & 255, b = rgb & 255;
+    long n = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = x0; x < W; x++) {
+            const unsigned char *p = px + (size_t)y * stride + 3 * (size_t)x;
+            if (abs(p[0] - r) < 40 && abs(p[1] - g) < 40 && abs(p[2] - b) < 40) n++;
+        }
+    return n;
+}
+
+/* A rising curve per panel and probe: v = (k + 1) (panel + 1) t. */
+static void fill(snap_frame *f, int n_series) {
+    f->n_series = n_series;
+    f->plot_time_max = 1.0;
+    for (int k = 0; k < n_series; k++) {
+        snprintf(f->series_label[k], sizeof f->series_label[k], "probe %d (mm)", k);
+        for (int i = 0; i < f->n_panels; i++) {
+            snap_series *s = &f->series[k][i];
+            assert_int_equal(snap_series_reserve(s, 50), 0);
+            for (int j = 0; j < 50; j++) {
+                s->t[j] = (float)(j / 49.0);
+                s->v[j] = (float)((k + 1) * (i + 1) * s->t[j]);
+            }
+            s->n = 50;
+        }
+    }
+}
+
+static void draw(fixture *fx) {
+    char err[512];
+    if (render_frame(fx->ctx, fx->f, err, sizeof err)) {
+        print_error("render_frame: %s\n", err);
+        fail();
+    }
+}
+
+/* A free frame without probes has no plot column; with them the right part of the frame
+ * holds the Earth's curves in its blue. */
+static void probes_make_a_plot(void **state) {
+    fixture *fx = *state;
+    assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_FREE, 0, 0.6), 0);
+    snprintf(fx->f->panel[0].env_name, sizeof fx->f->panel[0].env_name, "Earth");
+    fx->f->n_series = 0;
+    draw(fx);
+    const long none = count_colour(fx->ctx, W * 2 / 3, 0x0072B2);
+    fill(fx->f, 2);
+    draw(fx);
+    const long with = count_colour(fx->ctx, W * 2 / 3, 0x0072B2);
+    if (!(with > none + 400)) {
+        print_error("Earth-blue pixels in the plot column: %ld without probes, %ld with\n", none, with);
+        fail();
+    }
+    const char *keep = getenv("REGOLITH_KEEP_PROBE_FRAME");
+    if (keep && *keep) {
+        char err[256];
+        render_write_png(fx->ctx, keep, err, sizeof err);
+    }
+}
+
+/* Two environments: both colours in the plot column, one curve each per chart. */
+static void both_environments_drawn(void **state) {
+    fixture *fx = *state;
+    assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_SIDE_BY_SIDE, 120, 0.6), 0);
+    fx->f->has_plot = 0; /* a free scene's frame: the probes, not the biaxial curves */
+    for (int i = 0; i < fx->f->n_panels; i++) fx->f->panel[i].sigma3 = 0;
+    fill(fx->f, 3);
+    draw(fx);
+    const long earth = count_colour(fx->ctx, W * 2 / 3, 0x0072B2), moon = count_colour(fx->ctx, W * 2 / 3, 0xD55E00);
+    if (!(earth > 300 && moon > 300)) {
+        print_error("plot column: %ld Earth-blue and %ld Moon-vermillion pixels\n", earth, moon);
+        fail();
+    }
+    /* the same frame again draws the same pixels (the axes are kept per run, not per call) */
+    int stride;
+    const unsigned char *p = render_pixels(fx->ctx, &stride);
+    unsigned char *first = malloc((size_t)stride * H);
+    assert_non_null(first);
+    memcpy(first, p, (size_t)stride * H);
+    draw(fx);
+    p = render_pixels(fx->ctx, &stride);
+    assert_int_equal(memcmp(first, p, (size_t)stride * H), 0);
+    free(first);
+}
+
+/* A frame that copies another carries its series (snap_frame_copy). */
+static void series_copied(void **state) {
+    fixture *fx = *state;
+    snap_frame *c = snap_frame_create();
+    assert_non_null(c);
+    assert_int_equal(snap_frame_copy(c, fx->f), 0);
+    assert_int_equal(c->n_series, fx->f->n_series);
+    assert_string_equal(c->series_label[2], "probe 2 (mm)");
+    assert_int_equal(c->series[2][1].n, 50);
+    assert_true(c->series[2][1].v != fx->f->series[2][1].v);
+    assert_true(c->series[2][1].v[49] == fx->f->series[2][1].v[49]);
+    snap_frame_destroy(c);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(probes_make_a_plot),
+        cmocka_unit_test(both_environments_drawn),
+        cmocka_unit_test(series_copied),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
