@@ -102,6 +102,7 @@ static void angle_of_a_laid_slope(void **st) {
     assert_close(probe_angle(&v, -0.1, 0.0, 20, scratch), 0.0, 0.5);
     /* one bin with grains is no line */
     g.n = 1;
+    v = view_of(&g, 1000);
     assert_true(isnan(probe_angle(&v, -0.1, 0.0, 20, scratch)));
 }
 
@@ -137,8 +138,10 @@ static void ejecta_counts_only_airborne_grains(void **st) {
     probe_view v = view_of(&g, 1000);
     assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), 7.0, 1e-15);
     g.n = 3;
+    v = view_of(&g, 1000);
     assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), 1.5, 1e-15);
     g.n = 1;
+    v = view_of(&g, 1000);
     assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), -1.0, 0);
 }
 
@@ -150,7 +153,8 @@ static void write_file(const char *path, const char *text) {
 }
 
 static int load_text(const char *text, char *err, size_t n) {
-    const char *path = "build/tests/probe_test.scene";
+    const char *path = "build/tests/probe_test.scene"; /* the tests run from the top folder */
+    assert_int_equal(system("mkdir -p build/tests"), 0);
     write_file(path, text);
     return scene_load(path, NULL, 0, &S, err, n);
 }
@@ -180,7 +184,7 @@ static void probe_and_check_keys(void **st) {
     assert_close(S.probes[1].above, 0.004, 0);
     /* errors */
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = slope\n", err, sizeof err), -1);
-    assert_non_null(strstr(err, "probe_test.scene:6"));
+    assert_non_null(strstr(err, "probe_test.scene:7"));
     assert_non_null(strstr(err, "flow front height angle crater ejecta"));
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = flow\nfrom = 0 0\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "needs from"));
