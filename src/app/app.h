@@ -15,6 +15,7 @@ typedef struct {
     int unsafe;
     int no_render;
     int threads;                /* --threads N: 0 = automatic */
+    int movie;                  /* --movie: movie.mp4 beside the frames ([render] movie = mp4) */
 } app_options;
 
 /* Set by the SIGINT handler; read by the run loops. A signal handler can only talk to the
@@ -22,6 +23,8 @@ typedef struct {
 extern volatile sig_atomic_t app_interrupted;
 
 int app_run(const app_options *o, const scene *s);
+/* regolith gallery [-o DIR] SCENE...: DIR/index.html from the scenes' outputs (app_gallery.c). */
+int app_gallery_main(int argc, char **argv);
 int app_check(const app_options *o, const scene *s);
 
 /* The output folder: -o DIR, else frames/<scene name>. */

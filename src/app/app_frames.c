@@ -52,6 +52,8 @@ struct app_frames {
     panel_state ps[SNAP_MAX_PANELS];
     double view_w, view_h;  /* common view size (biaxial), set at the first frame */
     scene env;              /* free scenes: the environment for the labels */
+    const probe_set *probes[SNAP_MAX_PANELS]; /* free scenes: drawn in the plot panel */
+    int n_probe_sets;
     pthread_mutex_t lock;
     int error;
     char err[512];
@@ -320,6 +322,49 @@ void app_frames_panel_failed(app_frames *f, int panel) {
     pthread_mutex_unlock(&f->lock);
 }
 
+void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_sets) {
+    f->n_probe_sets = n_sets < SNAP_MAX_PANELS ? n_sets : SNAP_MAX_PANELS;
+    for (int i = 0; i < f->n_probe_sets; i++) f->probes[i] = sets[i];
+}
+
+void app_frames_get_info(const app_frames *f, app_frames_info *out) {
+    out->movie = f->cfg.movie;
+    out->fps = f->cfg.fps;
+    out->poster = f->cfg.poster;
+    out->interval = f->biaxial ? f->strain_interval : f->time_interval;
+    out->frames = f->next_frame;
+}
+
+/* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
+ * (the grains are millimetres), angles in degrees. */
+static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
+    fr->n_series = 0;
+    if (f->n_probe_sets == 0) return 0;
+    const probe_set *p0 = f->probes[0];
+    const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
+    for (int k = 0; k < ns; k++) {
+        const char *u = probe_set_unit(p0, k);
+        const double scale = !strcmp(u, "deg") ? 1.0 : 1e3;
+        const char *shown = !strcmp(u, "deg") ? "Â°" : !strcmp(u, "m") ? "mm" : "g/s per m";
+        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
+        for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
+            const probe_set *ps = f->probes[i];
+            const int n = probe_set_rows(ps);
+            snap_series *se = &fr->series[k][i];
+            if (snap_series_reserve(se, n)) return -1;
+            const double *t = probe_set_times(ps), *v = probe_set_values(ps, k);
+            for (int j = 0; j < n; j++) {
+                se->t[j] = (float)t[j];
+                se->v[j] = (float)(v[j] * scale);
+            }
+            se->n = n;
+        }
+    }
+    fr->n_series = ns;
+    fr->plot_time_max = duration;
+    return 0;
+}
+
 int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     (void)total_steps;
     if (w->time + 1e-15 < f->next_time) return 0;
@@ -343,6 +388,10 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     fr->frame_index = f->next_frame;
     fr->n_panels = 1;
     fr->has_plot = 0;
+    if (fill_series(f, fr, f->env.duration)) {
+        fail_frames(f, "out of memory for a frame");
+        return -1;
+    }
     snprintf(fr->title, sizeof fr->title, "%s", f->title);
     char path[1200];
     snprintf(path, sizeof path, "%s/frame_%05ld.png", f->dir, f->next_frame);

@@ -7,6 +7,7 @@
 #include "app.h"
 #include "bx_test.h"
 #include "dem_world.h"
+#include "probe.h"
 
 typedef struct app_frames app_frames;
 
@@ -24,6 +25,18 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
 void app_frames_panel_failed(app_frames *f, int panel);
 /* Called every step of a free scene; renders at each time interval. */
 int app_frames_free(app_frames *f, const dem_world *w, long total_steps);
+/* The probes to draw in the plot panel of free scenes' frames, one set per panel (kept, not
+ * copied: they must live until app_frames_finish). */
+void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_sets);
+/* What the run asked of its frames ([render] movie, fps, poster, the frame interval) and how
+ * many were submitted; call before app_frames_finish. */
+typedef struct {
+    int movie, fps;
+    double poster;          /* -1: auto */
+    double interval;        /* s (free) or axial strain (biaxial) between frames */
+    long frames;
+} app_frames_info;
+void app_frames_get_info(const app_frames *f, app_frames_info *out);
 /* Wait for the frames in flight (complete = 1: the run finished, so stale frames of an earlier,
  * longer run beyond the last one written are removed; 0: keep everything, abort the queue),
  * print the per-frame cost unless quiet, free everything. Returns 0 or -1 with err. */

@@ -17,6 +17,7 @@ static const char usage[] =
     "  regolith check SCENE [options]   validate a scene and print what it implies, without running it\n"
     "  regolith chart [--quick] [-o DIR]  the speed-accuracy study: frames/study/*.csv, *.png\n"
     "  regolith sweep SCENE [--quick] [-o DIR]  a parameter study (scenes/paper_study.scene; sweep --help)\n"
+    "  regolith gallery [-o DIR] SCENE...  DIR/index.html from scenes already run into DIR/<name>/\n"
     "  regolith --help                  this text\n"
     "\n"
     "options:\n"
@@ -24,6 +25,7 @@ static const char usage[] =
     "  --set SECTION.KEY=VAL  override a key of the scene; repeated sections by number: wall.2.mu=0.3\n"
     "  --quiet                no progress line and no summary table\n"
     "  --no-render            no frames, even if the scene has a [render] section\n"
+    "  --movie                also movie.mp4 beside the frames (ffmpeg; [render] movie = mp4)\n"
     "  --unsafe               allow [run] dt_safety above 1 (stability studies)\n"
     "  --threads N            threads per simulated world (default: the scene's [run] threads)\n"
     "\n"
@@ -45,6 +47,7 @@ int main(int argc, char **argv) {
     const char *cmd = argv[1];
     if (!strcmp(cmd, "chart")) return app_study_main(argc - 1, argv + 1); /* issue 4: app_study.c */
     if (!strcmp(cmd, "sweep")) return app_sweep_main(argc - 1, argv + 1); /* issue 6: app_sweep.c */
+    if (!strcmp(cmd, "gallery")) return app_gallery_main(argc - 1, argv + 1);
     if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
         fprintf(stderr, "regolith: unknown command '%s' (try: regolith --help)\n", cmd);
         return 2;
@@ -77,6 +80,8 @@ int main(int argc, char **argv) {
             o.unsafe = 1;
         } else if (!strcmp(a, "--no-render")) {
             o.no_render = 1;
+        } else if (!strcmp(a, "--movie")) {
+            o.movie = 1;
         } else if (!strcmp(a, "--threads")) {
             char *end;
             if (++i >= argc || (o.threads = (int)strtol(argv[i], &end, 10)) < 1 || *end || o.threads > 64) {

@@ -9,6 +9,7 @@
 
 #include "app.h"
 #include "app_frames.h"
+#include "app_movie.h"
 #include "app_progress.h"
 #include "bx_strength.h"
 #include "bx_test.h"
@@ -16,6 +17,8 @@
 #include "dem_watch.h"
 #include "io_atomic.h"
 #include "io_results.h"
+#include "probe.h"
+#include "probe_out.h"
 #include "scene_build.h"
 #include "snap.h"
 
@@ -26,6 +29,52 @@ void app_out_dir(const app_options *o, const scene *s, char *buf, size_t n) {
         snprintf(buf, n, "%s", o->out_dir);
     else
         snprintf(buf, n, "frames/%s", s->name);
+}
+
+/* After the frames: poster.png always, movie.mp4 when asked (--movie or [render] movie = mp4).
+ * A movie that cannot be made for want of ffmpeg is skipped with a message; the run still
+ * succeeds. 0 or -1 (an error already printed). */
+static int movie_and_poster(const app_options *o, const app_frames_info *fi, const probe_set *ps, const char *dir) {
+    char err[1400];
+    if (fi->frames <= 0) return 0;
+    const long k = app_poster_frame(ps, fi->poster, fi->interval, fi->frames);
+    if (app_poster_write(dir, k, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return -1;
+    }
+    if (!o->quiet) printf("  poster: %s/poster.png (frame %ld)\n", dir, k);
+    if (!o->movie && !fi->movie) return 0;
+    const int rc = app_movie_write(dir, fi->fps, err, sizeof err);
+    if (rc < 0) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return -1;
+    }
+    if (rc > 0) fprintf(stderr, "regolith: %s\n", err);
+    else if (!o->quiet) printf("  movie: %s/movie.mp4 (%ld frames at %d fps)\n", dir, fi->frames, fi->fps);
+    return 0;
+}
+
+/* probes.csv and checks.json of a free scene's probes (one set per environment), and each
+ * check's verdict. 0 or -1 (printed). */
+static int write_probes(const app_options *o, const scene *s, const probe_set *const *sets, const char *const *env,
+                        int n_env, const char *dir) {
+    char err[1400], path[1200];
+    snprintf(path, sizeof path, "%s/probes.csv", dir);
+    if (probe_out_csv(path, sets, env, n_env, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return -1;
+    }
+    if (s->n_checks == 0) return 0;
+    int failed = 0;
+    snprintf(path, sizeof path, "%s/checks.json", dir);
+    if (probe_out_checks(path, s, sets, env, n_env, &failed, err, sizeof err)) {
+        fprintf(stderr, "regolith: %s\n", err);
+        return -1;
+    }
+    if (!o->quiet)
+        printf("  checks: %d of %d pass (%s)\n", s->n_checks - failed < 0 ? 0 : s->n_checks - failed, s->n_checks,
+               path);
+    return 0;
 }
 
 /* --- biaxial ---------------------------------------------------------------------------- */
@@ -156,9 +205,11 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     app_progress_finish(&prog);
     char ferr[1024] = "";
     int frames_failed = 0;
+    app_frames_info finfo = {0};
     if (frames) {
         int ok = 1;
         for (int t = 0; t < nt; t++) ok &= rc[t] == 0;
+        app_frames_get_info(frames, &finfo);
         frames_failed = app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
         frames = NULL;
     }
@@ -218,6 +269,7 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                        env[e].cohesion / 1e3, env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
         printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
     }
+    if (movie_and_poster(o, &finfo, NULL, dir)) goto done;
     status = 0;
 done:
     if (frames) {
@@ -262,6 +314,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     int status = 1;
     io_file traj = {0};
     app_frames *frames = NULL;
+    probe_set *probes = NULL;
+    app_frames_info finfo = {0};
     if (io_mkdirs(dir, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
@@ -277,6 +331,16 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
         }
+        app_frames_get_info(frames, &finfo);
+    }
+    if (s->n_probes > 0) {
+        /* sampled at the frame cadence unless a [probe] every says otherwise */
+        probes = probe_set_create(s, frames ? finfo.interval : s->duration / 200.0, err, sizeof err);
+        if (!probes) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+        if (frames) app_frames_set_probes(frames, (const probe_set *const *)&probes, 1);
     }
     if (traj.fp) fputs(io_particle_header, traj.fp);
     const long nsteps = (long)ceil(s->duration / w->dt - 1e-9);
@@ -296,6 +360,14 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             dem_world_index_ids(w);
             io_write_particles(traj.fp, w);
         }
+        if (probes && probe_set_due(probes, w->step, w->time)) {
+            const probe_view pv = {w->n, sizeof(dem_body) / sizeof(double), &w->b[0].x, &w->b[0].y, &w->b[0].r,
+                                   w->mat.density};
+            if (probe_set_sample(probes, &pv, w->id, w->time)) {
+                fprintf(stderr, "regolith: %s: out of memory for the probes\n", s->path);
+                goto done;
+            }
+        }
         if (frames && app_frames_free(frames, w, nsteps)) goto done;
         if (k == nsteps) break;
         if (app_interrupted) {
@@ -313,6 +385,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     const double wall = app_now() - t0;
     const double loop = app_now() - t_loop; /* the step loop, outputs included, set-up not */
     if (frames) {
+        app_frames_get_info(frames, &finfo);
         int bad = app_frames_finish(frames, 1, o->quiet, err, sizeof err);
         frames = NULL;
         if (bad) {
@@ -320,6 +393,11 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
     }
+    if (probes) {
+        const char *env = s->preset;
+        if (write_probes(o, s, (const probe_set *const *)&probes, &env, 1, dir)) goto done;
+    }
+    if (movie_and_poster(o, &finfo, probes, dir)) goto done;
     if (traj.fp && io_commit(&traj, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
@@ -355,6 +433,7 @@ done:
         app_frames_finish(frames, 0, 1, e2, sizeof e2);
     }
     io_abort(&traj);
+    probe_set_destroy(probes);
     dem_world_destroy(w);
     return status;
 }

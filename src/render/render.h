@@ -58,6 +58,7 @@
  *   nice = 0                          priority of the render threads (0..19)
  *   gl_threads = 0                    llvmpipe threads (0: its default, the core count)
  *   strain_interval, time_interval    frame spacing, stored for the caller
+ *   movie = mp4 | none, fps = 30, poster = T    the movie and poster, stored for the caller
  *
  * ---- Usage --------------------------------------------------------------------------------
  *   render_config cfg;
@@ -143,6 +144,13 @@ typedef struct {
      * scenes). 0 = not set. */
     double strain_interval;
     double time_interval;
+    /* The run's movie and poster, stored for the caller: movie = mp4 (1) or none (0), its
+     * frame rate fps, poster = the time (s, or axial strain for biaxial scenes) of the frame
+     * copied to poster.png, or -1 (auto: where the first probe changes fastest, else the
+     * last frame). */
+    int movie;
+    int fps;
+    double poster;
 } render_config;
 
 void render_config_defaults(render_config *cfg);

@@ -35,6 +35,8 @@ void render_config_defaults(render_config *cfg) {
     cfg->gl_threads = 0;
     cfg->nice = 0; /* measured: at 10 the render threads starve on a busy machine and the
                      * simulation waits for them (56 ms a frame against 1.5 ms at 0) */
+    cfg->fps = 30;
+    cfg->poster = -1;
     copy_path(cfg->font_path, DEFAULT_FONT);
     const char *sd = getenv("REGOLITH_SHADERS");
     if (!sd || !*sd || copy_path(cfg->shader_dir, sd)) copy_path(cfg->shader_dir, "shaders");
@@ -206,10 +208,35 @@ int render_config_set(render_config *cfg, const char *key, const char *value, ch
         else cfg->time_interval = d;
         return 0;
     }
+    if (!strcmp(key, "movie")) {
+        if (strcmp(value, "mp4") && strcmp(value, "none")) {
+            set_err(err, errlen, "%s: '%s': expected mp4 or none", key, value);
+            return -1;
+        }
+        cfg->movie = value[0] == 'm';
+        return 0;
+    }
+    if (!strcmp(key, "fps")) {
+        long v;
+        if (parse_int(value, 1, 120, &v)) {
+            set_err(err, errlen, "%s: '%s' is not a frame rate in 1..120", key, value);
+            return -1;
+        }
+        cfg->fps = (int)v;
+        return 0;
+    }
+    if (!strcmp(key, "poster")) {
+        if (parse_double(value, 0, 1e12, &d)) {
+            set_err(err, errlen, "%s: '%s' is not a time (s) or axial strain >= 0", key, value);
+            return -1;
+        }
+        cfg->poster = d;
+        return 0;
+    }
     set_err(err, errlen,
             "unknown [render] key '%s' (value '%s'; known: width height layers colouring "
             "rotation_range increment_range png_level font shaders gl_threads chain_scale "
-            "nice strain_interval time_interval)",
+            "nice strain_interval time_interval movie fps poster)",
             key, value);
     return -1;
 }
