@@ -6,6 +6,9 @@
 #   make movie FRAMES=DIR       DIR/frame_%05d.png -> DIR.mp4 (H.264, crf 20, veryfast);
 #                               installs ffmpeg from Debian first if it is missing
 #                               (FPS=30 frames per second, MOVIE=path.mp4 to choose the output)
+#   make gallery                every scene of scenes/gallery/ (not _*.scene) into
+#                               frames/gallery/<scene>/ (frames, CSVs, movie.mp4, poster.png)
+#                               and frames/gallery/index.html (tools/gallery.sh; JOBS=N)
 #   make bench-render           ms per frame (draw, read-back, encode) at 1280x720 for
 #                               4,000 and 40,000 disks (BENCH_DISKS="4000 40000")
 #   make test-render            the renderer's tests only
@@ -14,7 +17,11 @@
 RENDER_BENCH := $(BUILD)/bench/bench_render
 GOLDEN_TESTS := $(BUILD)/tests/test_render_snapshot
 
-.PHONY: bench-render test-render valgrind-render
+.PHONY: bench-render test-render valgrind-render gallery
+
+gallery: deps
+	@$(MAKE) --no-print-directory regolith
+	@tools/gallery.sh
 
 $(RENDER_BENCH): bench/bench_render.c $(LIBRENDER) $(LIBCORE) | $(BUILD)/bench
 	$(CC) $(CFLAGS) $(INC_render) $(CORE_CFLAGS) $(RENDER_CFLAGS) $< -o $@ $(LDFLAGS) \

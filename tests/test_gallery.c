@@ -1,0 +1,161 @@
+/* test_gallery.c - a free scene's probes, checks, poster and movie as a user runs them
+ * (./regolith from the top folder), and the gallery page built from them. */
+#include "test_util.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char tmp[256];
+static char out[65536];
+
+static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static int run(const char *fmt, ...) {
+    char cmd[4096], full[4200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    snprintf(full, sizeof full, "{ %s; } 2>&1", cmd);
+    FILE *p = popen(full, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, sizeof out - 1, p);
+    out[n] = 0;
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void expect_in(const char *hay, const char *needle) {
+    if (!hay || !strstr(hay, needle)) {
+        print_error("'%s' not found in:\n%s\n", needle, hay ? hay : "(no file)");
+        fail();
+    }
+}
+
+/* The slope grain (scenes/free/slope) with probes: it rolls down and along the flat, so its
+ * front moves to +x and its height falls; two checks: the highest top is the start, y + r = 29.4656 + 3 mm, and one that cannot hold. */
+static const char scene_text[] =
+    "# A grain rolls down a slope and along the flat.\n"
+    "# (the gallery page's caption is this first paragraph)\n"
+    "#\n"
+    "# Not part of the caption.\n"
+    "[scene]\nname = probed\ntype = free\n"
+    "[environment]\npreset = custom\ngravity = 0 -1.62\nvdw = off\n"
+    "[material]\ndensity = 3100\nkn = 1e6\nmu = 0.6\nbeta = 0.6\nzeta_n = 0.3\nlocal_damping = 0\n"
+    "[particles]\nfile = %s/scenes/free/slope.csv\n"
+    "[wall]\nfrom = 0 0.02886751\nto = 0.05 0\nmu = 0.6\n"
+    "[wall]\nfrom = 0.05 0\nto = 0.12 0\nmu = 0.6\n"
+    "[probe]\nname = front\ntype = front\naxis = x\n"
+    "[probe]\nname = top\ntype = height\nrange = -1 1\n"
+    "[check]\nname = it starts highest\nprobe = top\nstat = max\nexpect = 0.0324656\ntolerance = 1e-6\n"
+    "[check]\nname = impossible\nprobe = front\nexpect = 10\ntolerance = 0.001\nformula = 5 + 5\n"
+    "[run]\nduration = 0.1\noutput_every = 2000\n"
+    "[render]\nwidth = 320\nheight = 180\ntime_interval = 0.01\n";
+
+static void write_scene(const char *path) {
+    char cwd[1024];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, scene_text, cwd);
+    fclose(f);
+}
+
+static int setup(void **state) {
+    (void)state;
+    snprintf(tmp, sizeof tmp, "/tmp/regolith_gallery_XXXXXX");
+    return mkdtemp(tmp) ? 0 : -1;
+}
+
+static int teardown(void **state) {
+    (void)state;
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* probes.csv, checks.json and the poster; --movie without ffmpeg is skipped with a message
+ * and the run still succeeds. */
+static void probes_checks_poster_no_ffmpeg(void **st) {
+    (void)st;
+    char scn[400], p[600];
+    snprintf(scn, sizeof scn, "%s/probed.scene", tmp);
+    write_scene(scn);
+    assert_int_equal(run("REGOLITH_FFMPEG=/nonexistent/ffmpeg ./regolith run %s -o %s/probed --movie", scn, tmp), 0);
+    expect_in(out, "movie: skipped: no ffmpeg");
+    expect_in(out, "checks: 1 of 2 pass");
+    snprintf(p, sizeof p, "%s/probed/probes.csv", tmp);
+    char *csv = test_read_file(p, NULL);
+    expect_in(csv, "time,environment,front,top\n0,custom,");
+    /* one row per frame interval: 0, 0.01, ..., 0.1 */
+    int rows = 0;
+    for (char *c = csv; c && *c; c++) rows += *c == '\n';
+    assert_int_equal(rows, 1 + 11);
+    free(csv);
+    snprintf(p, sizeof p, "%s/probed/checks.json", tmp);
+    char *js = test_read_file(p, NULL);
+    expect_in(js, "\"name\":\t\"it starts highest\"");
+    expect_in(js, "\"failed\":\t1");
+    free(js);
+    snprintf(p, sizeof p, "%s/probed/poster.png", tmp);
+    assert_int_equal(access(p, R_OK), 0);
+    snprintf(p, sizeof p, "%s/probed/movie.mp4", tmp);
+    assert_int_equal(access(p, F_OK), -1);
+}
+
+/* With ffmpeg on the machine the same run writes movie.mp4 (skipped where there is none). */
+static void movie_with_ffmpeg(void **st) {
+    (void)st;
+    if (run("command -v ffmpeg") != 0) {
+        fprintf(stderr, "(no ffmpeg on this machine: the movie is not tested here)\n");
+        skip();
+    }
+    char scn[400], p[600];
+    snprintf(scn, sizeof scn, "%s/probed.scene", tmp);
+    assert_int_equal(run("./regolith run %s -o %s/probed --movie --quiet", scn, tmp), 0);
+    snprintf(p, sizeof p, "%s/probed/movie.mp4", tmp);
+    size_t n = 0;
+    char *mp4 = test_read_file(p, &n);
+    assert_non_null(mp4);
+    assert_true(n > 1000);
+    assert_memory_equal(mp4 + 4, "ftyp", 4); /* an MP4 starts with its ftyp box */
+    free(mp4);
+}
+
+/* The page: the poster (or clip), the caption from the scene's opening comment, each check's
+ * value against its expectation, and the verdicts. */
+static void gallery_index(void **st) {
+    (void)st;
+    char scn[400], p[600];
+    snprintf(scn, sizeof scn, "%s/probed.scene", tmp);
+    assert_int_equal(run("./regolith gallery -o %s %s", tmp, scn), 0);
+    expect_in(out, "gallery: wrote");
+    snprintf(p, sizeof p, "%s/index.html", tmp);
+    char *h = test_read_file(p, NULL);
+    expect_in(h, "<h2>probed</h2>");
+    expect_in(h, "probed/poster.png");
+    expect_in(h, "A grain rolls down a slope and along the flat. (the gallery page&#39;s caption");
+    expect_in(h, "it starts highest");
+    expect_in(h, "&#10003; pass");
+    expect_in(h, "&#10007; fail");
+    expect_in(h, "= 5 + 5");
+    assert_null(strstr(h, "Not part of the caption"));
+    free(h);
+    /* a scene that has not run is named */
+    char scn2[400];
+    snprintf(scn2, sizeof scn2, "%s/notrun.scene", tmp);
+    write_scene(scn2);
+    assert_int_equal(run("./regolith gallery -o %s %s %s", tmp, scn, scn2), 1);
+    expect_in(out, "notrun/poster.png is missing");
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(probes_checks_poster_no_ffmpeg),
+        cmocka_unit_test(movie_with_ffmpeg),
+        cmocka_unit_test(gallery_index),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
