@@ -204,6 +204,14 @@ static void probe_and_check_keys(void **st) {
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[check]\nprobe = a\nexpect = 1\n", err,
                                sizeof err), -1);
     assert_non_null(strstr(err, "tolerance"));
+    /* a key the type does not use is refused, not ignored */
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\nat = 0\naxis = y\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "axis is for type = front"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\nbins = 5\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "bins is for"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = angle\nrange = 0 1\nmeasure = width\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "measure is for type = crater"));
     /* a biaxial scene has no probes */
     assert_int_equal(load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "for free scenes"));

@@ -182,6 +182,11 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
     for (int k = 0; k < ps->n; k++) {
         probe *p = &ps->p[k];
         p->cfg = s->probes[k];
+        /* the defaults of the keys not given (scene.c leaves them -1, 0 or NAN) */
+        if (p->cfg.axis < 0) p->cfg.axis = 0;
+        if (p->cfg.measure < 0) p->cfg.measure = 0;
+        if (isnan(p->cfg.origin)) p->cfg.origin = 0;
+        if (p->cfg.bins <= 0) p->cfg.bins = 20;
         if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every)) ps->every = p->cfg.every;
         p->reach = -1.0;
         const int nb = p->cfg.bins;

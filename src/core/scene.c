@@ -581,9 +581,11 @@ static void new_probe_or_check(parse_ctx *p, int sec) {
         p->probe_index = s->n_probes++;
         scene_probe *q = &s->probes[p->probe_index];
         memset(q, 0, sizeof *q);
-        q->type = -1;
-        q->from[0] = q->to[0] = q->at = q->range[0] = q->above = NAN;
-        q->bins = 20;
+        /* -1, 0 and NAN mean "not given": a key the type does not use is refused, and
+         * probe.c fills the defaults (axis x, bins 20, origin 0, measure depth) */
+        q->type = q->axis = q->measure = -1;
+        q->from[0] = q->to[0] = q->at = q->range[0] = q->above = q->origin = NAN;
+        q->bins = 0;
         q->window = 0;
         q->line = p->line;
         return;
@@ -751,6 +753,16 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
         if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE) && !isnan(q->above))
             return snprintf(err, n, "%s:%d: [probe] %s: above is for front, crater and ejecta", file, L,
                             q->name), -1;
+        if (t != PROBE_FRONT && q->axis >= 0)
+            return snprintf(err, n, "%s:%d: [probe] %s: axis is for type = front", file, L, q->name), -1;
+        if (t != PROBE_CRATER && q->measure >= 0)
+            return snprintf(err, n, "%s:%d: [probe] %s: measure is for type = crater", file, L, q->name), -1;
+        if (t != PROBE_FRONT && t != PROBE_EJECTA && !isnan(q->origin))
+            return snprintf(err, n, "%s:%d: [probe] %s: origin is for front and ejecta", file, L, q->name), -1;
+        if (t != PROBE_ANGLE && t != PROBE_CRATER && t != PROBE_EJECTA && q->bins > 0)
+            return snprintf(err, n, "%s:%d: [probe] %s: bins is for angle, crater and ejecta", file, L, q->name), -1;
+        if (t == PROBE_HEIGHT && has_range && !isnan(q->at))
+            return snprintf(err, n, "%s:%d: [probe] %s: give at or range, not both", file, L, q->name), -1;
     }
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
