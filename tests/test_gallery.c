@@ -151,11 +151,27 @@ static void gallery_index(void **st) {
     expect_in(out, "notrun/poster.png is missing");
 }
 
+/* A biaxial scene has no [check]: its card shows the measured strength from summary.json. */
+static void gallery_biaxial_card(void **st) {
+    (void)st;
+    assert_int_equal(run("mkdir -p %s/bx && printf x > %s/bx/poster.png && printf '%%s' '{\"tests\": "
+                         "[{\"environment\": \"moon\", \"sigma3\": 5000, \"peak_q\": 31270, "
+                         "\"peak_phi_deg\": 49.2, \"residual_phi_deg\": 37.21}]}' > %s/bx/summary.json && "
+                         "printf '[scene]\\nname = bx\\n' > %s/bx.scene", tmp, tmp, tmp, tmp), 0);
+    assert_int_equal(run("./regolith gallery -o %s %s/bx.scene", tmp, tmp), 0);
+    char p[600];
+    snprintf(p, sizeof p, "%s/index.html", tmp);
+    char *h = test_read_file(p, NULL);
+    expect_in(h, "<td>biaxial test</td><td>moon</td><td>5</td><td>31.3</td><td>49.2</td><td>37.21</td>");
+    free(h);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(probes_checks_poster_no_ffmpeg),
         cmocka_unit_test(movie_with_ffmpeg),
         cmocka_unit_test(gallery_index),
+        cmocka_unit_test(gallery_biaxial_card),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -74,15 +74,12 @@ static void num(FILE *f, const cJSON *v) {
     else fputs("&mdash;", f);
 }
 
-/* The checks table of one scene from its checks.json; a note when there is none. */
-static void checks_table(FILE *f, const char *dir, const char *name) {
+/* DIR/NAME/FILE parsed as JSON, or NULL (missing or unreadable). */
+static cJSON *read_json(const char *dir, const char *name, const char *file) {
     char p[1400];
-    snprintf(p, sizeof p, "%s/%s/checks.json", dir, name);
+    snprintf(p, sizeof p, "%s/%s/%s", dir, name, file);
     FILE *in = fopen(p, "rb");
-    if (!in) {
-        fputs("<p class=\"none\">No checks were recorded for this scene.</p>\n", f);
-        return;
-    }
+    if (!in) return NULL;
     char *text = NULL;
     size_t n = 0, cap = 0;
     for (;;) {
@@ -99,6 +96,48 @@ static void checks_table(FILE *f, const char *dir, const char *name) {
     fclose(in);
     cJSON *root = text ? (text[n] = 0, cJSON_Parse(text)) : NULL;
     free(text);
+    return root;
+}
+
+/* A biaxial scene's measurements from its summary.json: per test, the environment, the
+ * peak and residual friction angles and the peak deviator stress. 1 if written. */
+static int biaxial_table(FILE *f, const char *dir, const char *name) {
+    cJSON *root = read_json(dir, name, "summary.json");
+    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(root, "tests");
+    if (!cJSON_IsArray(arr)) {
+        cJSON_Delete(root);
+        return 0;
+    }
+    fputs("<table><tr><th>measured</th><th>environment</th><th>&sigma;<sub>3</sub> (kPa)</th>"
+          "<th>peak q (kPa)</th><th>peak &phi; (&deg;)</th><th>residual &phi; (&deg;)</th></tr>\n", f);
+    const cJSON *t;
+    cJSON_ArrayForEach(t, arr) {
+        const cJSON *env = cJSON_GetObjectItemCaseSensitive(t, "environment");
+        const cJSON *s3 = cJSON_GetObjectItemCaseSensitive(t, "sigma3"), *q = cJSON_GetObjectItemCaseSensitive(t, "peak_q");
+        fputs("<tr><td>biaxial test</td><td>", f);
+        html(f, cJSON_IsString(env) ? env->valuestring : "");
+        fputs("</td><td>", f);
+        if (cJSON_IsNumber(s3)) fprintf(f, "%.3g", s3->valuedouble / 1e3);
+        fputs("</td><td>", f);
+        if (cJSON_IsNumber(q)) fprintf(f, "%.3g", q->valuedouble / 1e3);
+        fputs("</td><td>", f);
+        num(f, cJSON_GetObjectItemCaseSensitive(t, "peak_phi_deg"));
+        fputs("</td><td>", f);
+        num(f, cJSON_GetObjectItemCaseSensitive(t, "residual_phi_deg"));
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
+    cJSON_Delete(root);
+    return 1;
+}
+
+/* The checks table of one scene from its checks.json; a note when there is none. */
+static void checks_table(FILE *f, const char *dir, const char *name) {
+    cJSON *root = read_json(dir, name, "checks.json");
+    if (!root) {
+        if (!biaxial_table(f, dir, name)) fputs("<p class=\"none\">No checks were recorded for this scene.</p>\n", f);
+        return;
+    }
     const cJSON *arr = cJSON_GetObjectItemCaseSensitive(root, "checks");
     if (!cJSON_IsArray(arr)) {
         fputs("<p class=\"none\">checks.json could not be read.</p>\n", f);
