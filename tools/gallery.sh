@@ -30,14 +30,20 @@ run_one() {
 }
 status=0
 if [ "$jobs" -gt 1 ]; then
-    # in batches of JOBS; each scene's messages go to its own log, shown after its batch
+    # in batches of JOBS; each scene's messages go to DIR/<scene>.log, shown after the runs
+    pids=""
     n=0
     for s in "$@"; do
-        (run_one "$s" "$out" > "$out/$(basename "$s" .scene).log" 2>&1) &
+        run_one "$s" "$out" > "$out/$(basename "$s" .scene).log" 2>&1 &
+        pids="$pids $!"
         n=$((n + 1))
-        if [ "$n" -ge "$jobs" ]; then wait || status=1; n=0; fi
+        if [ "$n" -ge "$jobs" ]; then
+            for p in $pids; do wait "$p" || status=1; done
+            pids=""
+            n=0
+        fi
     done
-    wait || status=1
+    for p in $pids; do wait "$p" || status=1; done
     for s in "$@"; do cat "$out/$(basename "$s" .scene).log"; done
 else
     for s in "$@"; do run_one "$s" "$out" || status=1; done
