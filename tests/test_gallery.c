@@ -105,6 +105,16 @@ static void probes_checks_poster_no_ffmpeg(void **st) {
     assert_int_equal(access(p, F_OK), -1);
 }
 
+/* The same scene twice: byte-identical probes.csv and checks.json (the project's rule for CSVs). */
+static void probes_deterministic(void **st) {
+    (void)st;
+    char scn[400];
+    snprintf(scn, sizeof scn, "%s/probed.scene", tmp);
+    assert_int_equal(run("./regolith run %s -o %s/again --quiet", scn, tmp), 0);
+    assert_int_equal(run("cmp %s/probed/probes.csv %s/again/probes.csv && cmp %s/probed/checks.json %s/again/checks.json",
+                         tmp, tmp, tmp, tmp), 0);
+}
+
 /* With ffmpeg on the machine the same run writes movie.mp4 (skipped where there is none). */
 static void movie_with_ffmpeg(void **st) {
     (void)st;
@@ -169,6 +179,7 @@ static void gallery_biaxial_card(void **st) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(probes_checks_poster_no_ffmpeg),
+        cmocka_unit_test(probes_deterministic),
         cmocka_unit_test(movie_with_ffmpeg),
         cmocka_unit_test(gallery_index),
         cmocka_unit_test(gallery_biaxial_card),
