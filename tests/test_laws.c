@@ -1,5 +1,5 @@
 /* test_laws.c - each contact law called directly, against the equation it implements
- * (MODEL.md; the equations are quoted in src/core/law_*.h). */
+ * (docs/model.md; the equations are quoted in src/core/law_*.h). */
 #include "test_util.h"
 
 #include <string.h>

@@ -1,6 +1,6 @@
 /* test_render_util.h - helpers shared by the renderer's tests: a config that finds the
  * shaders from the source tree, temporary folders, reading PNGs back, and comparing images
- * within a tolerance (llvmpipe differs by a level or two between CPUs: FACTS.md). */
+ * within a tolerance (llvmpipe differs by a level or two between CPUs with other vector units). */
 #ifndef TEST_RENDER_UTIL_H
 #define TEST_RENDER_UTIL_H
 

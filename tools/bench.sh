@@ -1,6 +1,7 @@
 #!/bin/sh
-# bench.sh - regolith's speed on the common 2D DEM benchmark (../shared/bench/README.md), side
-# by side with LAMMPS and LIGGGHTS when they are installed, in one invocation.
+# bench.sh - regolith's speed on the common 2D DEM benchmark (bench/peers/README.md), side
+# by side with LAMMPS and LIGGGHTS when they are installed, in one invocation. Everything it
+# reads is in the repository: the particle sets in bench/data, the peers' inputs in bench/peers.
 #
 # Usage (make bench calls this after building ./regolith):
 #   tools/bench.sh                 every measurement, medians of RUNS=3 runs
@@ -66,25 +67,19 @@ mkdir -p "$OUT"
 log() { echo "bench: $*" >&2; }
 
 # --- data -----------------------------------------------------------------------------------
-SHARED=${BENCH_SHARED:-$ROOT/../shared/bench}
-if [ -f "$SHARED/pack_4000.data" ] && [ -f "$SHARED/pack_40000.data" ]; then
-    D4="$SHARED/pack_4000.data"
-    D40="$SHARED/pack_40000.data"
-else
-    SHARED=""
-    D4="$ROOT/bench/data/pack_4000.data"
-    D40="$OUT/pack_40000.data"
-    if [ ! -f "$D40" ] || [ "$ROOT/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
-        gunzip -c "$ROOT/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
-    fi
+PEERS_DIR="$ROOT/bench/peers"
+D4="$ROOT/bench/data/pack_4000.data"
+D40="$OUT/pack_40000.data"
+if [ ! -f "$D40" ] || [ "$ROOT/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
+    gunzip -c "$ROOT/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
 fi
 
 # --- tools ----------------------------------------------------------------------------------
 apt_install() {
     log "installing Debian packages: $*"
     export DEBIAN_FRONTEND=noninteractive
-    apt-get install -y --no-install-recommends "$@" >/dev/null 2>&1 ||
-        { apt-get update -qq && apt-get install -y --no-install-recommends "$@" >/dev/null; }
+    apt-get -o DPkg::Lock::Timeout=300 install -y --no-install-recommends "$@" >/dev/null 2>&1 ||
+        { apt-get update -qq && apt-get -o DPkg::Lock::Timeout=300 install -y --no-install-recommends "$@" >/dev/null; }
 }
 if [ ! -x /usr/bin/time ]; then
     if [ "$(id -u)" = 0 ]; then apt_install time; else log "/usr/bin/time missing (apt-get install time)"; exit 1; fi
@@ -98,19 +93,14 @@ if [ "$PEERS" != 0 ]; then
         command -v liggghts >/dev/null 2>&1 || want="$want liggghts"
         [ -n "$want" ] && apt_install $want
     fi
-    if [ -z "$SHARED" ]; then
-        log "no ../shared/bench inputs: the peers are skipped"
-    else
-        command -v lmp >/dev/null 2>&1 && HAVE_LMP=1
-        command -v liggghts >/dev/null 2>&1 && HAVE_LIGG=1
-        [ $HAVE_LMP = 1 ] || log "lmp not installed: LAMMPS skipped (PEERS=1 installs it)"
-        [ $HAVE_LIGG = 1 ] || log "liggghts not installed: LIGGGHTS skipped (PEERS=1 installs it)"
-    fi
+    command -v lmp >/dev/null 2>&1 && HAVE_LMP=1
+    command -v liggghts >/dev/null 2>&1 && HAVE_LIGG=1
+    [ $HAVE_LMP = 1 ] || log "lmp not installed: LAMMPS skipped (PEERS=1 installs it)"
+    [ $HAVE_LIGG = 1 ] || log "liggghts not installed: LIGGGHTS skipped (PEERS=1 installs it)"
 fi
 if [ $HAVE_LIGG = 1 ]; then
-    for d in 4000 40000; do
-        sed -e 's/^Atoms # sphere/Atoms/' "$SHARED/pack_$d.data" > "$OUT/pack_$d.ligg.data"
-    done
+    sed -e 's/^Atoms # sphere/Atoms/' "$D4" > "$OUT/pack_4000.ligg.data"
+    sed -e 's/^Atoms # sphere/Atoms/' "$D40" > "$OUT/pack_40000.ligg.data"
 fi
 export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
@@ -154,14 +144,14 @@ run_regolith() { # model disks steps threads
     echo "regolith $1 $2 $4 $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt") $r" >> "$RAW"
 }
 
-# One run of a peer from ../shared/bench exactly as its README says.
+# One run of a peer from bench/peers exactly as its README says.
 run_peer() { # code model disks steps threads
     code=$1 disks=$3 steps=$4 np=$5
     rep=""
     if [ "$code" = lammps ]; then
-        dir="$SHARED/lammps" exe=lmp data="$D4"; [ "$disks" = 40000 ] && data="$D40"
+        dir="$PEERS_DIR/lammps" exe=lmp data="$D4"; [ "$disks" = 40000 ] && data="$D40"
     else
-        dir="$SHARED/liggghts" exe=liggghts data="$OUT/pack_4000.ligg.data"
+        dir="$PEERS_DIR/liggghts" exe=liggghts data="$OUT/pack_4000.ligg.data"
         [ "$disks" = 40000 ] && data="$OUT/pack_40000.ligg.data"
     fi
     [ "$disks" = 400000 ] && rep="-var rx 10 -var ry 10"

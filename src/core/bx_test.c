@@ -199,7 +199,7 @@ static box_state measure(const dem_world *w) {
  *
  *   v = G (F - F_target) + v_i,   G = a / (K dt),   v_i += (G (F - F_target)) / n_i
  *
- * The first term is MODEL.md's proportional servo. Alone it lags a sample that dilates (or
+ * The first term is docs/model.md's proportional servo. Alone it lags a sample that dilates (or
  * contracts) steadily during shearing: the walls must keep moving, which a proportional law
  * can only do with a standing error, several per cent here. The slow integral term v_i
  * (time constant n_i = 400 steps, far slower than the proportional response) supplies that

@@ -1,5 +1,5 @@
 /* bx_test.h - one biaxial compression test: sample generation at a target void ratio,
- * servo-controlled isotropic consolidation, strain-controlled shearing (MODEL.md "The
+ * servo-controlled isotropic consolidation, strain-controlled shearing (docs/model.md "The
  * biaxial test").
  *
  * Procedure (bx_test.c has the details and the reasons):
@@ -12,7 +12,7 @@
  *   4. shear:       platens move at a constant axial strain rate (engineering, from the
  *                   consolidated height H0), lateral walls keep sigma3 by servo, rows recorded
  *                   every output_every steps until max_axial_strain.
- * Servo (MODEL.md): wall velocity v = G (F_measured - F_target), G = a / (K dt), K the summed
+ * Servo (docs/model.md): wall velocity v = G (F_measured - F_target), G = a / (K dt), K the summed
  * normal stiffness of the wall's contacts, a the gain (default 0.5). Opposite walls move as a
  * pair, symmetrically, on their mean force, so sigma3 is exactly what is controlled.
  */

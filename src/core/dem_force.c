@@ -296,7 +296,7 @@ void dem_force_integrate_walls(dem_world *w, int t, const dem_integ *q, dem_inte
 }
 
 /* Disk-wall contacts: the same composed law with rj -> infinity (r = 2 ri), the wall's own
- * kn, ks and mu, rolling only if the wall has it, never van der Waals (MODEL.md "Walls").
+ * kn, ks and mu, rolling only if the wall has it, never van der Waals (docs/model.md "Walls").
  * Serial and in wall order, so wall forces (which drive the servo) are deterministic. */
 double dem_force_walls(dem_world *w) {
     double worst = -INFINITY;

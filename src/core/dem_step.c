@@ -11,7 +11,7 @@
  *   6. checks       NaN, overlap above the limit, a particle outrunning the skin,
  *                   kinetic energy growing geometrically: stop and say where
  *
- * Integration (MODEL.md "Time integration"): central difference,
+ * Integration (docs/model.md "Time integration"): central difference,
  *     a = F / m + g,   a <- a - alpha |a| sign(v)      (Cundall's local damping, alpha)
  *     v(t + dt/2) = v(t - dt/2) + a dt,   x(t + dt) = x(t) + v(t + dt/2) dt,
  * and likewise for the spin with the torque and I. In a deforming periodic cell v is the

@@ -91,7 +91,7 @@ typedef struct {
     double moved;           /* distance moved since the last rebuild (m) */
 } dem_wall;
 
-/* Material of the grains (MODEL.md). */
+/* Material of the grains (docs/model.md). */
 typedef struct {
     double density;         /* kg/m^3 */
     double kn;              /* N/m per m */

@@ -1,13 +1,13 @@
 /* law_vdw.h - van der Waals attraction between two flat faces of width B.
  *
- * Source: ../shared/MODEL.md "van der Waals attraction" [reconstructed; the paper states the
+ * Source: docs/model.md "van der Waals attraction" [reconstructed; the paper states the
  * micro-separation D and the name]: Hamaker's law for two plates of width B (unit length out
  * of plane) at spacing D + g attract, per metre of thickness, with
  *
  *     Fv(g) = A B / (6 pi (D + g)^3)                                   (plate law)
  *     Fv0   = Fv(0) = A B / (6 pi D^3)    held constant while in contact (un >= 0).
  *
- * The cut-off. MODEL.md sets g_cut = D (100^(1/3) - 1), where the plate law has fallen to
+ * The cut-off. docs/model.md sets g_cut = D (100^(1/3) - 1), where the plate law has fallen to
  * 1 % of Fv0, and asks that the force not jump by more than that 1 % there. We remove the
  * jump altogether with a shifted and rescaled tail (parameter vdw_cut_fraction f, default
  * 0.01):
