@@ -2,7 +2,9 @@
 # deps.sh - install the Debian packages regolith needs, but only those that are missing.
 # Each dependency is checked first (pkg-config, or the file it provides); apt-get runs only
 # when something is absent, so a machine that has everything is not touched.
-# Usage: tools/deps.sh [render]   ("render" adds what frames and movies need)
+# Usage: tools/deps.sh [movie|install]   ("movie" adds ffmpeg, "install" help2man, which
+# writes the man page). Another apt or dpkg holding the lock (unattended-upgrades, a second
+# make) is waited for, up to five minutes, instead of failing at once.
 set -eu
 missing=""
 need_pc() { pkg-config --exists "$1" 2>/dev/null || missing="$missing $2"; }
@@ -18,20 +20,23 @@ need_pc osmesa libosmesa6-dev
 need_file /usr/include/GL/glcorearb.h libgl-dev
 need_pc libpng libpng-dev
 need_pc freetype2 libfreetype-dev
+need_pc fontconfig libfontconfig-dev
 need_file /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf fonts-dejavu-core
-if [ "${1:-}" = "movie" ]; then
-    command -v ffmpeg >/dev/null 2>&1 || missing="$missing ffmpeg"
-fi
+case "${1:-}" in
+movie) command -v ffmpeg >/dev/null 2>&1 || missing="$missing ffmpeg" ;;
+install) command -v help2man >/dev/null 2>&1 || missing="$missing help2man" ;;
+esac
 
 [ -z "$missing" ] && exit 0
 echo "deps: installing missing Debian packages:$missing" >&2
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then
     if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
-        echo "deps: need root (or sudo) to apt-get install:$missing" >&2; exit 1; fi
+        echo "deps: missing; as root run: apt-get install -y$missing" >&2; exit 1; fi
 fi
 export DEBIAN_FRONTEND=noninteractive
+LOCK="-o DPkg::Lock::Timeout=300"
 # Refresh the package index only if the first attempt cannot find a package.
-$SUDO apt-get install -y --no-install-recommends $missing >/dev/null 2>&1 || {
-    $SUDO apt-get update -qq && $SUDO apt-get install -y --no-install-recommends $missing; }
+$SUDO apt-get $LOCK install -y --no-install-recommends $missing >/dev/null 2>&1 || {
+    $SUDO apt-get $LOCK update -qq && $SUDO apt-get $LOCK install -y --no-install-recommends $missing; }
 echo "deps: done" >&2
