@@ -4,6 +4,7 @@
 #   make test    install what is missing, build, run the whole cmocka suite
 #   make bench   speed benchmarks (particle-steps per second; peers when installed)
 #   make asan    the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make install PREFIX=/usr/local DESTDIR=   and make uninstall (layout below)
 #
 # Layout: src/<module>/ (below), one concern per file, one prefix per module; tests/test_*.c
 # are cmocka programs; bench/ holds the benchmark programs, peers' inputs and results.
@@ -40,7 +41,7 @@ CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
 LDFLAGS += -fopenmp -pthread
 
 PKG_CORE   := inih libcjson
-PKG_RENDER := osmesa libpng freetype2
+PKG_RENDER := osmesa libpng freetype2 fontconfig
 PKG_TEST   := cmocka
 
 pc_cflags = $(shell pkg-config --cflags $(1) 2>/dev/null)
@@ -48,7 +49,8 @@ pc_libs   = $(shell pkg-config --libs $(1) 2>/dev/null)
 
 CORE_CFLAGS   = $(call pc_cflags,$(PKG_CORE))
 CORE_LIBS     = $(call pc_libs,$(PKG_CORE)) -lm
-# FACTS.md: libOSMesa exports the GL entry points itself; link it alone (never with -lGL).
+# libOSMesa exports the GL entry points itself; link it alone: with -lGL as well, glGetString
+# returns NULL and draws do nothing, silently.
 RENDER_CFLAGS = $(call pc_cflags,$(PKG_RENDER)) -DGL_GLEXT_PROTOTYPES
 RENDER_LIBS   = $(call pc_libs,$(PKG_RENDER))
 TEST_CFLAGS   = $(call pc_cflags,$(PKG_TEST))
@@ -95,10 +97,14 @@ LIBSWEEP  := $(BUILD)/libregolith_sweep.a
 # The drivers link the core; the core holds nothing else.
 LIBDRIVERS := $(LIBSTUDY) $(LIBSWEEP)
 
-.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper
+.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper install uninstall man test-install FORCE
 .DEFAULT_GOAL := all
 
-all: regolith
+# Plain `make` on a fresh machine: install what is missing first (tools/deps.sh: a few
+# pkg-config checks when everything is there), then build in a second make that sees the
+# packages' flags.
+all: deps
+	@$(MAKE) --no-print-directory regolith
 
 deps:
 	@tools/deps.sh
@@ -145,7 +151,9 @@ $(LIBCORE) $(LIBRENDER) $(LIBSTUDY) $(LIBSWEEP):
 PLUGIN     := $(BUILD)/regolith_render.so
 PLUGIN_OBJ := $(patsubst src/%.c,$(BUILD)/pic/%.o,$(RENDER_SRC) src/core/snap.c)
 
-$(BUILD)/obj/app/app_render_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
+# The program finds the plugin beside itself (src/app/app_paths.c): in the build tree, this
+# path relative to the program's folder; installed, ../lib/regolith.
+$(BUILD)/obj/app/app_paths.o: CFLAGS += -DREGOLITH_BUILD_PLUGIN='"$(PLUGIN)"'
 
 $(BUILD)/pic/%.o: src/%.c
 	@mkdir -p $(@D)
@@ -153,6 +161,18 @@ $(BUILD)/pic/%.o: src/%.c
 
 $(PLUGIN): $(PLUGIN_OBJ)
 	$(CC) -shared -Wl,-Bsymbolic $(LDFLAGS) -o $@ $(PLUGIN_OBJ) $(RENDER_LIBS) -lm
+
+# The version: the VERSION file and `git describe` ("unknown" outside a git checkout), written
+# to version.h only when either changes, so a build that changes nothing relinks nothing.
+VERSION_NUMBER := $(shell cat VERSION 2>/dev/null || echo 0)
+GIT_DESCRIBE   := $(shell [ -e .git ] && git describe --always --dirty 2>/dev/null || echo unknown)
+$(BUILD)/gen/version.h: FORCE
+	@mkdir -p $(@D)
+	@printf '#define REGOLITH_VERSION "%s"\n#define REGOLITH_GIT "%s"\n' '$(VERSION_NUMBER)' '$(GIT_DESCRIBE)' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+$(BUILD)/obj/app/app_version.o: $(BUILD)/gen/version.h
+$(BUILD)/obj/app/app_version.o: CFLAGS += -I$(BUILD)/gen
+FORCE:
 
 regolith: $(APP_OBJ) $(LIBDRIVERS) $(LIBCORE) $(PLUGIN)
 	$(CC) $(LDFLAGS) -o $@ $(APP_OBJ) $(LIBDRIVERS) $(LIBCORE) $(CORE_LIBS) -ldl
@@ -180,7 +200,7 @@ demo: deps
 # prints each one's cmocka report and a summary, and fails if any test fails.
 test: deps
 	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
-	@tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
+	@tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) tests/test_install.sh
 
 test-core: $(TEST_CORE_BIN)
 	@tools/run_tests.sh $(TEST_CORE_BIN)
@@ -196,6 +216,58 @@ asan:
 
 clean:
 	rm -rf $(BUILD) build-asan regolith
+
+# Installation, as a Debian package would lay it out (DESTDIR for staging):
+#   $(PREFIX)/bin/regolith                      the program
+#   $(PREFIX)/lib/regolith/regolith_render.so   the renderer plugin (found from the program's
+#                                               own location: src/app/app_paths.h)
+#   $(PREFIX)/share/regolith/shaders/           the renderer's shaders
+#   $(PREFIX)/share/regolith/scenes/            the example scenes
+#   $(PREFIX)/share/man/man1/regolith.1         the man page (help2man, from --help)
+#   $(PREFIX)/share/doc/regolith/               README, docs
+PREFIX  ?= /usr/local
+DESTDIR ?=
+INSTALL ?= install
+BINDIR   = $(DESTDIR)$(PREFIX)/bin
+PKGLIB   = $(DESTDIR)$(PREFIX)/lib/regolith
+PKGSHARE = $(DESTDIR)$(PREFIX)/share/regolith
+MAN1DIR  = $(DESTDIR)$(PREFIX)/share/man/man1
+DOCDIR   = $(DESTDIR)$(PREFIX)/share/doc/regolith
+MANPAGE  = $(BUILD)/regolith.1
+
+# The man page from the program's own --help and --version, with the sections help2man cannot
+# know (tools/regolith.h2m); help2man runs the program it documents.
+# Each command's own --help goes in as a section of its own.
+$(MANPAGE): regolith tools/regolith.h2m VERSION
+	@tools/deps.sh install
+	@{ cat tools/regolith.h2m; for c in run check chart sweep; do \
+	     printf '[COMMAND: %s]\n.nf\n' "$$c"; ./regolith help $$c | sed -e 's/\\/\\\\/g' -e 's/^\./\\\&./' -e 's/-/\\-/g'; \
+	     printf '.fi\n\n'; done; } > $(BUILD)/regolith.h2m
+	help2man --no-info --section=1 --name="2D DEM of lunar and terrestrial soil" \
+	  --include=$(BUILD)/regolith.h2m --output=$@ ./regolith
+
+man: $(MANPAGE)
+
+install: deps
+	@$(MAKE) --no-print-directory regolith $(MANPAGE)
+	$(INSTALL) -d $(BINDIR) $(PKGLIB) $(PKGSHARE)/shaders $(PKGSHARE)/scenes $(MAN1DIR) $(DOCDIR)
+	$(INSTALL) -m 755 regolith $(BINDIR)/regolith
+	$(INSTALL) -m 644 $(PLUGIN) $(PKGLIB)/regolith_render.so
+	$(INSTALL) -m 644 shaders/*.vert shaders/*.frag $(PKGSHARE)/shaders/
+	$(INSTALL) -m 644 scenes/*.scene $(PKGSHARE)/scenes/
+	$(INSTALL) -m 644 $(MANPAGE) $(MAN1DIR)/regolith.1
+	$(INSTALL) -m 644 README.md VERSION $(DOCDIR)/
+	if [ -d docs ]; then $(INSTALL) -m 644 docs/*.md $(DOCDIR)/; fi
+
+uninstall:
+	rm -f $(BINDIR)/regolith $(PKGLIB)/regolith_render.so $(MAN1DIR)/regolith.1
+	rm -rf $(PKGSHARE) $(DOCDIR)
+	-rmdir $(PKGLIB) 2>/dev/null
+
+# make install into a temporary DESTDIR, then run the installed program from another folder
+# (make test runs it too).
+test-install: regolith
+	@tests/test_install.sh
 
 -include $(wildcard $(BUILD)/obj/*/*.d $(BUILD)/tests/*.d $(BUILD)/bench/*.d $(BUILD)/pic/*/*.d)
 

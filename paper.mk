@@ -12,9 +12,6 @@
 
 .PHONY: paper paper-quick paper-table1
 
-# The sweep draws its charts through the renderer plugin, like app_render_dl.c.
-$(BUILD)/obj/app/app_sweep_charts.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
-
 # The cache of a sweep is keyed by every parameter of a test and by the code that runs it:
 # SWEEP_CODE_ID hashes the sources of the physics and of the biaxial protocol (not
 # bx_strength.c: peaks and envelopes are recomputed from the stored rows), so a change there

@@ -10,9 +10,6 @@
 
 .PHONY: chart chart-quick bench-components
 
-# The chart command draws through the renderer plugin, like app_render_dl.c.
-$(BUILD)/obj/app/app_study_dl.o: CFLAGS += -DREGOLITH_RENDER_SO_PATH='"$(abspath $(PLUGIN))"'
-
 chart: deps
 	@$(MAKE) --no-print-directory regolith
 	./regolith chart

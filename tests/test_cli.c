@@ -18,12 +18,12 @@ static char out[65536];
 /* Run a shell command, capture stdout+stderr in out, return the exit status. */
 static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int run(const char *fmt, ...) {
-    char cmd[4096];
+    char cmd[16384];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(cmd, sizeof cmd, fmt, ap);
     va_end(ap);
-    char full[4200];
+    char full[16500];
     snprintf(full, sizeof full, "{ %s; } 2>&1", cmd);
     FILE *p = popen(full, "r");
     assert_non_null(p);
@@ -75,14 +75,110 @@ static int teardown(void **state) {
 static void help_and_usage_errors(void **st) {
     (void)st;
     assert_int_equal(run("./regolith --help"), 0);
-    expect_in("regolith run SCENE");
-    expect_in("--set SECTION.KEY=VAL");
+    expect_in("regolith COMMAND");
+    expect_in("Exit status:");
+    expect_in("130");
+    assert_int_equal(run("./regolith run --help"), 0);
+    expect_in("--set=SECTION.KEY=VALUE");
     assert_int_equal(run("./regolith run"), 2);
     expect_in("needs a scene file");
     assert_int_equal(run("./regolith frobnicate x"), 2);
     expect_in("unknown command 'frobnicate'");
     assert_int_equal(run("./regolith run scenes/small.scene --bogus"), 2);
     expect_in("unknown option '--bogus'");
+    assert_int_equal(run("./regolith run scenes/small.scene --threads"), 2);
+    expect_in("'--threads' needs a value");
+    assert_int_equal(run("./regolith run scenes/small.scene --threads=0"), 2);
+    expect_in("--threads needs a whole number from 1 to 64");
+}
+
+/* --version: the VERSION file's number and the git revision, baked in at build time. */
+static void version(void **st) {
+    (void)st;
+    assert_int_equal(run("./regolith --version"), 0);
+    char *v = test_read_file("VERSION", NULL);
+    assert_non_null(v);
+    v[strcspn(v, "\n")] = 0;
+    char want[128];
+    snprintf(want, sizeof want, "regolith %s (git ", v);
+    free(v);
+    assert_int_equal(strncmp(out, want, strlen(want)), 0);
+    assert_int_equal(run("./regolith -V"), 0);
+    assert_int_equal(strncmp(out, want, strlen(want)), 0);
+}
+
+/* Every command answers `regolith help COMMAND` and `regolith COMMAND --help` with the same
+ * text, its usage line first, and exit 0. */
+static void help_for_every_command(void **st) {
+    (void)st;
+    const char *cmds[] = {"run", "check", "chart", "sweep", "help"};
+    for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++) {
+        assert_int_equal(run("./regolith help %s", cmds[k]), 0);
+        char a[8192];
+        snprintf(a, sizeof a, "%s", out);
+        char want[64];
+        snprintf(want, sizeof want, "Usage: regolith %s", cmds[k]);
+        if (strncmp(a, want, strlen(want))) {
+            print_error("regolith help %s does not start with '%s':\n%s\n", cmds[k], want, a);
+            fail();
+        }
+        assert_int_equal(run("./regolith %s --help", cmds[k]), 0);
+        assert_string_equal(out, a);
+        assert_int_equal(run("./regolith %s -h", cmds[k]), 0);
+        assert_string_equal(out, a);
+    }
+    assert_int_equal(run("./regolith help frobnicate"), 2);
+    expect_in("unknown command 'frobnicate'");
+}
+
+/* --opt=value and --opt value are the same: the same scene with either spelling gives the
+ * same history, byte for byte. */
+static void option_spellings(void **st) {
+    (void)st;
+    char a[400], b[400], p[500];
+    snprintf(a, sizeof a, "%s/eq", tmp);
+    snprintf(b, sizeof b, "%s/sp", tmp);
+    const char small[] = "sample.particles=100 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 "
+                         "--set biaxial.strain_rate=3";
+    assert_int_equal(run("./regolith run scenes/small.scene --output=%s --quiet --threads=1 --set=%s", a, small), 0);
+    assert_int_equal(run("./regolith run scenes/small.scene -o %s -q --threads 1 --set %s", b, small), 0);
+    size_t la, lb;
+    snprintf(p, sizeof p, "%s/history.csv", a);
+    char *ha = test_read_file(p, &la);
+    snprintf(p, sizeof p, "%s/history.csv", b);
+    char *hb = test_read_file(p, &lb);
+    assert_non_null(ha);
+    assert_non_null(hb);
+    assert_int_equal(la, lb);
+    assert_memory_equal(ha, hb, la);
+    free(ha);
+    free(hb);
+}
+
+/* The output folder and the overrides are checked before any work: an empty -o, a name
+ * longer than the program's buffers, and a 257th --set are refused with exit 2 and a message
+ * that names the limit, never silently cut or dropped. */
+static void refused_before_the_run(void **st) {
+    (void)st;
+    assert_int_equal(run("./regolith run scenes/small.scene -o ''"), 2);
+    expect_in("needs a folder name, not an empty one");
+    assert_int_equal(run("./regolith run scenes/small.scene --output="), 2);
+    expect_in("needs a folder name, not an empty one");
+    char longdir[1100];
+    memset(longdir, 'd', 1001);
+    longdir[1001] = 0;
+    assert_int_equal(run("./regolith run scenes/small.scene -o %s/%s", tmp, longdir), 2);
+    expect_in("at most 1000");
+    char cmd[8192] = "./regolith check scenes/small.scene";
+    size_t u = strlen(cmd);
+    for (int k = 0; k < 256 && u < sizeof cmd - 64; k++) u += (size_t)snprintf(cmd + u, sizeof cmd - u, " -s run.threads=1");
+    assert_true(u < sizeof cmd - 64);
+    assert_int_equal(run("%s", cmd), 0); /* 256 overrides: taken */
+    snprintf(cmd + u, sizeof cmd - u, " --set run.threads=2");
+    assert_int_equal(run("%s", cmd), 2);
+    expect_in("at most 256 --set overrides; 'run.threads=2' is one too many");
+    assert_int_equal(run("./regolith sweep scenes/paper_study.scene -o ''"), 2);
+    assert_int_equal(run("./regolith chart --output="), 2);
 }
 
 /* A bad scene: the message names file and line, the exit is non-zero, and what the output
@@ -96,14 +192,14 @@ static void bad_scene_keeps_earlier_output(void **st) {
     write_file(path, "earlier results\n");
     snprintf(scn, sizeof scn, "%s/bad.scene", tmp);
     write_file(scn, "[scene]\nname = x\n[material]\nkn = abc\n");
-    assert_int_equal(run("./regolith run %s -o %s", scn, dir), 1);
+    assert_int_equal(run("./regolith run %s -o %s", scn, dir), 2); /* bad input */
     expect_in("bad.scene:4:");
     expect_in("kn = 'abc' is not a number");
     char *kept = test_read_file(path, NULL);
     assert_string_equal(kept, "earlier results\n");
     free(kept);
     no_temporaries(dir);
-    assert_int_equal(run("./regolith run %s/missing.scene", tmp), 1);
+    assert_int_equal(run("./regolith run %s/missing.scene", tmp), 2);
     expect_in("missing.scene: cannot open the scene file");
 }
 
@@ -138,9 +234,16 @@ static void outputs_and_determinism(void **st) {
     assert_non_null(hb);
     assert_int_equal(la, lb);
     assert_memory_equal(ha, hb, la);
+    /* today's columns, in order, then the test's environment and target confining stress */
     const char header[] = "test,step,time,axial_strain,volumetric_strain,sigma1,sigma3,q,p,phi_mobilized_deg,"
-                          "void_ratio,coordination,sliding_fraction,kinetic_energy\n";
+                          "void_ratio,coordination,sliding_fraction,kinetic_energy,environment,sigma3_target\n";
     assert_int_equal(strncmp(ha, header, strlen(header)), 0);
+    {
+        const char *end_row = strchr(strchr(ha, '\n') + 1, '\n');
+        assert_non_null(end_row);
+        const char tail[] = ",earth,10000";  /* small.scene: earth, confining = 10e3 Pa */
+        assert_memory_equal(end_row - strlen(tail), tail, strlen(tail));
+    }
     /* numbers round-trip: printed with 17 significant digits, each reads back exactly */
     const char *row = strchr(ha, '\n') + 1;
     for (const char *c = row; *c && *c != '\n';) {
@@ -159,8 +262,23 @@ static void outputs_and_determinism(void **st) {
     cJSON *j = cJSON_Parse(js);
     free(js);
     assert_non_null(j);
-    const char *keys[] = {"scene", "type", "environment", "particles", "dt", "dt_critical", "steps", "wall_seconds", "tests"};
+    const char *keys[] = {"scene", "type", "environment", "particles", "dt", "dt_critical", "steps", "wall_seconds", "tests",
+                          "regolith_version", "seed", "command_line", "scene_resolved"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) assert_non_null(cJSON_GetObjectItem(j, keys[k]));
+    /* where it came from: the version --version prints, the seed, the command line as typed */
+    run("./regolith --version");
+    out[strcspn(out, "\n")] = 0;
+    assert_string_equal(out + strlen("regolith "), cJSON_GetStringValue(cJSON_GetObjectItem(j, "regolith_version")));
+    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItem(j, "seed")) == 3.0); /* small.scene: seed = 3 */
+    const char *cl = cJSON_GetStringValue(cJSON_GetObjectItem(j, "command_line"));
+    assert_non_null(cl);
+    assert_non_null(strstr(cl, "./regolith run scenes/small.scene -o "));
+    assert_non_null(strstr(cl, "--set sample.particles=200"));
+    /* the scene as resolved: a key set on the command line, and one left at its default */
+    cJSON *sr = cJSON_GetObjectItem(j, "scene_resolved");
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "sample"), "particles")), "200");
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "run"), "dt_safety")), "0.20000000000000001");
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "environment"), "gravity")), "0 -9.8100000000000005");
     cJSON *t0 = cJSON_GetArrayItem(cJSON_GetObjectItem(j, "tests"), 0);
     const char *tk[] = {"sigma3", "void_ratio_initial", "peak_q", "peak_axial_strain", "peak_phi_deg", "residual_phi_deg", "max_dilatancy_deg"};
     for (size_t k = 0; k < sizeof tk / sizeof tk[0]; k++) assert_non_null(cJSON_GetObjectItem(t0, tk[k]));
@@ -178,7 +296,7 @@ static void unsafe_time_step(void **st) {
     run("mkdir -p %s", dir);
     snprintf(path, sizeof path, "%s/history.csv", dir);
     write_file(path, "earlier\n");
-    assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=1.5", dir, quick), 1);
+    assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=1.5", dir, quick), 2);
     expect_in("dt_safety = 1.5 is above 1");
     expect_in("--unsafe");
     assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=3 --unsafe --quiet", dir, quick), 1);
@@ -190,7 +308,8 @@ static void unsafe_time_step(void **st) {
     no_temporaries(dir);
 }
 
-/* Ctrl-C: the run stops, says so, exits non-zero, and leaves earlier results in place. */
+/* Ctrl-C: the run stops, says so, exits 130 (128 + SIGINT; SIGTERM: 143), and leaves earlier
+ * results in place. */
 static void interrupted_run(void **st) {
     (void)st;
     char dir[400], path[500];
@@ -199,7 +318,10 @@ static void interrupted_run(void **st) {
     snprintf(path, sizeof path, "%s/history.csv", dir);
     write_file(path, "earlier\n");
     int rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -INT $pid; wait $pid", dir);
-    assert_true(rc != 0);
+    assert_int_equal(rc, 130);
+    expect_in("interrupted");
+    rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -TERM $pid; wait $pid", dir);
+    assert_int_equal(rc, 143);
     expect_in("interrupted");
     char *kept = test_read_file(path, NULL);
     assert_string_equal(kept, "earlier\n");
@@ -222,7 +344,7 @@ static void free_scene_outputs(void **st) {
     snprintf(p, sizeof p, "%s/trajectory.csv", dir);
     char *t = test_read_file(p, NULL);
     assert_non_null(t);
-    assert_int_equal(strncmp(t, "step,time,id,x,y,vx,vy,omega,theta\n", 35), 0);
+    assert_int_equal(strncmp(t, "step,time,id,x,y,vx,vy,omega,theta,r\n", 37), 0);
     free(t);
     snprintf(p, sizeof p, "%s/final_particles.csv", dir);
     char *f = test_read_file(p, NULL);
@@ -235,9 +357,36 @@ static void free_scene_outputs(void **st) {
     assert_int_equal(sscanf(line, "%ld,%lf,%d,%lf,%lf,%lf", &step, &time, &id, &x, &y, &vx), 6);
     assert_int_equal(id, 0);
     assert_close(vx, -0.1, 1e-3);
-    free(f);
     snprintf(p, sizeof p, "%s/summary.json", dir);
     assert_int_equal(access(p, R_OK), 0);
+
+    /* the final state fed back as a [particles] file: the next run starts from exactly those
+     * positions, radii, velocities and spins (trajectory.csv's step-0 rows) */
+    snprintf(scn, sizeof scn, "%s/again.scene", tmp);
+    char text[1200];
+    snprintf(text, sizeof text, "[scene]\nname = again\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\n"
+             "[material]\nlocal_damping = 0\nkn = 1e7\n[particles]\nfile = %s/final_particles.csv\n"
+             "[run]\nduration = 1e-5\noutput_every = 1000000\n", dir);
+    write_file(scn, text);
+    assert_int_equal(run("./regolith run %s -o %s/again --quiet", scn, tmp), 0);
+    snprintf(p, sizeof p, "%s/again/trajectory.csv", tmp);
+    char *t2 = test_read_file(p, NULL);
+    assert_non_null(t2);
+    const char *a = strchr(f, '\n') + 1, *b = strchr(t2, '\n') + 1;
+    for (int row = 0; row < 2; row++) {
+        double va[10], vb[10];
+        for (int c = 0; c < 10; c++) {
+            va[c] = strtod(a, (char **)&a);
+            vb[c] = strtod(b, (char **)&b);
+            a += *a == ',' || *a == '\n';
+            b += *b == ',' || *b == '\n';
+        }
+        const int same[] = {2, 3, 4, 5, 6, 7, 9}; /* id, x, y, vx, vy, omega, r: bit for bit */
+        for (size_t c = 0; c < sizeof same / sizeof same[0]; c++) assert_true(va[same[c]] == vb[same[c]]);
+        assert_true(vb[0] == 0 && vb[8] == 0); /* a new run: step 0, no rotation yet */
+    }
+    free(t2);
+    free(f);
 }
 
 /* An output folder that cannot be made: a clear error naming it, non-zero exit. */
@@ -288,7 +437,7 @@ static void frames_written(void **st) {
     char scn[400];
     snprintf(scn, sizeof scn, "%s/badrender.scene", tmp);
     write_file(scn, "[scene]\nname = br\n[render]\nwidth = 640\ncolouring = sepia\n");
-    assert_int_equal(run("./regolith run %s -o %s/br", scn, tmp), 1);
+    assert_int_equal(run("./regolith run %s -o %s/br", scn, tmp), 2); /* bad input, before any work */
     expect_in("badrender.scene:5: [render]");
     expect_in("sepia");
 }
@@ -296,6 +445,10 @@ static void frames_written(void **st) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(help_and_usage_errors),
+        cmocka_unit_test(version),
+        cmocka_unit_test(help_for_every_command),
+        cmocka_unit_test(option_spellings),
+        cmocka_unit_test(refused_before_the_run),
         cmocka_unit_test(bad_scene_keeps_earlier_output),
         cmocka_unit_test(check_prints_what_it_derives),
         cmocka_unit_test(outputs_and_determinism),

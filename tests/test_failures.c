@@ -91,7 +91,7 @@ static void time_step_above_critical(void **st) {
     (void)st;
     char dir[400], p[600];
     snprintf(dir, sizeof dir, "%s/drop", tmp);
-    assert_int_equal(run("./regolith run scenes/study/drop.scene -o %s --quiet --set run.dt_safety=3", dir), 1);
+    assert_int_equal(run("./regolith run scenes/study/drop.scene -o %s --quiet --set run.dt_safety=3", dir), 2); /* refused before any work: bad input */
     expect_in("dt_safety = 3 is above 1");
     expect_in("--unsafe");
     snprintf(p, sizeof p, "%s/frame_00000.png", dir);
@@ -238,7 +238,7 @@ static void rolling_spring_too_stiff(void **st) {
                     "[material]\ndensity = 2650\nkn = 1e7\nmu = 0.5\nbeta = 1.5\nlocal_damping = 0\n"
                     "[particles]\nfile = one.csv\n[wall]\nfrom = -1 0\nto = 1 0\nmu = 0.5\nrolling = on\n"
                     "[run]\ndt = 4e-5\nduration = 0.01\ntrajectory = off\n");
-    assert_int_equal(run("./regolith run %s -o %s/roll --quiet", scn, tmp), 1);
+    assert_int_equal(run("./regolith run %s -o %s/roll --quiet", scn, tmp), 2); /* refused before any work */
     expect_in("[run] dt = 4e-05 s is above the critical time step estimate");
     expect_in("--unsafe");
     assert_int_equal(run("./regolith check %s --unsafe", scn), 0);

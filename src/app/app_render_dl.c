@@ -7,10 +7,10 @@
  * defined here: the first one loads the plugin (dlopen) and each forwards to the plugin's own.
  * A run without a [render] section (or with --no-render) never loads it.
  *
- * Where the plugin is: $REGOLITH_RENDER_SO if set, else the path the Makefile baked in
- * (REGOLITH_RENDER_SO_PATH, the build folder's absolute path). If it cannot be loaded,
- * render_config_set and render_pipe_create fail with a message that names the file, so the
- * run stops before any work, as for any other renderer error.
+ * app_plugin.c finds and loads it. If it cannot be loaded, render_config_set and
+ * render_pipe_create fail with a message that names the file, so the run stops before any
+ * work, as for any other renderer error. The default shader folder is the program's own
+ * (app_paths.h), whatever the working directory.
  *
  * REGOLITH_FRAME_STATS=1 also prints, when the pipe finishes, how long the simulation was held
  * up per frame: the wait in render_pipe_acquire (the renderer a full frame behind) plus the
@@ -18,29 +18,16 @@
  * between frames (what the issue's "never stalls the simulation longer than one frame" is
  * measured against).
  */
-#include <dlfcn.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "app_plugin.h"
 #include "render.h"
 
-#ifndef REGOLITH_RENDER_SO_PATH
-#define REGOLITH_RENDER_SO_PATH "build/regolith_render.so"
-#endif
-
 static struct {
-    void (*config_defaults)(render_config *);
-    int (*config_set)(render_config *, const char *, const char *, char *, size_t);
-    render_pipe *(*pipe_create)(const render_config *, char *, size_t);
-    snap_frame *(*pipe_acquire)(render_pipe *);
-    int (*pipe_submit)(render_pipe *, snap_frame *, const char *);
-    void (*pipe_abort)(render_pipe *);
-    int (*pipe_finish)(render_pipe *, render_stats *, char *, size_t);
-    int ok;
-    char err[512];
+    const app_plugin *fn;
     /* REGOLITH_FRAME_STATS: per frame, ms held up (acquire wait + capture) */
     int stats;
     double t_acquire, t_got, t_first, t_last;
@@ -58,66 +45,36 @@ static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
-static pthread_once_t plugin_once = PTHREAD_ONCE_INIT;
-
-static void plugin_load(void) {
-    const char *path = getenv("REGOLITH_RENDER_SO");
-    if (!path || !*path) path = REGOLITH_RENDER_SO_PATH;
-    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!h) {
-        snprintf(plugin.err, sizeof plugin.err, "cannot load the renderer %s (make builds it): %s", path,
-                 dlerror());
-        return;
-    }
-    /* POSIX: a function pointer is read from dlsym's object pointer through memcpy. */
-#define SYM(field, name)                                                                        \
-    do {                                                                                        \
-        void *s = dlsym(h, name);                                                               \
-        if (!s) {                                                                               \
-            snprintf(plugin.err, sizeof plugin.err, "the renderer %s has no %s", path, name);   \
-            return;                                                                             \
-        }                                                                                       \
-        memcpy(&plugin.field, &s, sizeof plugin.field);                                         \
-    } while (0)
-    SYM(config_defaults, "render_config_defaults");
-    SYM(config_set, "render_config_set");
-    SYM(pipe_create, "render_pipe_create");
-    SYM(pipe_acquire, "render_pipe_acquire");
-    SYM(pipe_submit, "render_pipe_submit");
-    SYM(pipe_abort, "render_pipe_abort");
-    SYM(pipe_finish, "render_pipe_finish");
-#undef SYM
-    plugin.ok = 1; /* the handle stays open for the life of the process */
-    const char *st = getenv("REGOLITH_FRAME_STATS");
-    plugin.stats = st && *st && strcmp(st, "0");
-}
-
 static int loaded(char *err, size_t errlen) {
-    pthread_once(&plugin_once, plugin_load);
-    if (!plugin.ok && err && errlen) snprintf(err, errlen, "%s", plugin.err);
-    return plugin.ok;
+    if (plugin.fn) return 1;
+    plugin.fn = app_plugin_get(err, errlen);
+    if (plugin.fn) {
+        const char *st = getenv("REGOLITH_FRAME_STATS");
+        plugin.stats = st && *st && strcmp(st, "0");
+    }
+    return plugin.fn != NULL;
 }
 
 void render_config_defaults(render_config *cfg) {
     if (loaded(NULL, 0))
-        plugin.config_defaults(cfg);
+        app_plugin_config_defaults(plugin.fn, cfg);
     else
         memset(cfg, 0, sizeof *cfg);
 }
 
 int render_config_set(render_config *cfg, const char *key, const char *value, char *err, size_t errlen) {
-    return loaded(err, errlen) ? plugin.config_set(cfg, key, value, err, errlen) : -1;
+    return loaded(err, errlen) ? plugin.fn->config_set(cfg, key, value, err, errlen) : -1;
 }
 
 render_pipe *render_pipe_create(const render_config *cfg, char *err, size_t errlen) {
-    return loaded(err, errlen) ? plugin.pipe_create(cfg, err, errlen) : NULL;
+    return loaded(err, errlen) ? plugin.fn->pipe_create(cfg, err, errlen) : NULL;
 }
 
 /* The rest are only reached with a pipe, hence with the plugin loaded. */
 snap_frame *render_pipe_acquire(render_pipe *rp) {
-    if (!plugin.stats) return plugin.pipe_acquire(rp);
+    if (!plugin.stats) return plugin.fn->pipe_acquire(rp);
     plugin.t_acquire = now_ms();
-    snap_frame *f = plugin.pipe_acquire(rp);
+    snap_frame *f = plugin.fn->pipe_acquire(rp);
     plugin.t_got = now_ms();
     return f;
 }
@@ -141,13 +98,13 @@ int render_pipe_submit(render_pipe *rp, snap_frame *frame, const char *path) {
         if (plugin.n == 1) plugin.t_first = t;
         plugin.t_last = t;
     }
-    return plugin.pipe_submit(rp, frame, path);
+    return plugin.fn->pipe_submit(rp, frame, path);
 }
 
-void render_pipe_abort(render_pipe *rp) { plugin.pipe_abort(rp); }
+void render_pipe_abort(render_pipe *rp) { plugin.fn->pipe_abort(rp); }
 
 int render_pipe_finish(render_pipe *rp, render_stats *st, char *err, size_t errlen) {
-    const int rc = plugin.pipe_finish(rp, st, err, errlen);
+    const int rc = plugin.fn->pipe_finish(rp, st, err, errlen);
     if (plugin.stats && plugin.n > 0) {
         const int n = plugin.n;
         double maxw = 0.0;

@@ -113,6 +113,7 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         char err[512];
         if (bx_estimate(&cfg[t], &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
             fprintf(stderr, "regolith: %s: %s\n", s->path, err);
+            status = APP_EXIT_USAGE; /* a setting refused before any work */
             goto done;
         }
         double I = cfg[t].strain_rate * (s->radius_min + s->radius_max) * sqrt(s->density / cfg[t].sigma3);
@@ -122,7 +123,7 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                     t, cfg[t].sigma3, I);
         else if (I > 1e-3)
             fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                    "1e-3, MODEL.md's bound for a quasi-static test; the summary marks it so\n",
+                    "1e-3, the bound for a quasi-static test (docs/model.md); the summary marks it so\n",
                     t, cfg[t].sigma3, I);
         watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
     }
@@ -192,12 +193,13 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     }
     char err[1024], path[1200];
     snprintf(path, sizeof path, "%s/history.csv", dir);
-    if (io_write_history(path, res, nt, err, sizeof err)) {
+    if (io_write_history(path, res, cfg, env_name, nt, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, env_ols, have_env, wall,
+    const io_provenance prov = {app_version(), o->command_line};
+    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, env_ols, have_env, wall, &prov,
                                  err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
@@ -243,7 +245,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
     if (!w) {
         fprintf(stderr, "regolith: %s\n", err);
-        return 1;
+        return APP_EXIT_USAGE; /* the particle file or a setting refused before any work */
     }
     if (o->threads > 0) w->threads = o->threads;
     if (w->dt > ti.dt_crit) {
@@ -340,7 +342,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         }
     }
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (io_write_summary_free(path, s, w->n, w->dt, ti.dt_crit, w->step, wall, loop, err, sizeof err)) {
+    const io_provenance prov = {app_version(), o->command_line};
+    if (io_write_summary_free(path, s, w->n, w->dt, ti.dt_crit, w->step, wall, loop, &prov, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }

@@ -9,6 +9,7 @@
 
 #include <math.h>
 #include <signal.h>
+#include <getopt.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -17,24 +18,22 @@
 #include <time.h>
 
 #include "app.h"
-#include "app_study_dl.h"
+#include "app_plugin.h"
 #include "io_atomic.h"
 #include "study_stability.h"
 #include "study_sweep.h"
 
 static const char usage[] =
-    "usage: regolith chart [--quick] [-o DIR] [--threads N] [--from-csv [--retime]]\n"
+    "Usage: regolith chart [--quick] [-o DIR] [--threads=N] [--from-csv [--retime]]\n"
     "  Runs the speed-accuracy study (time step, loading rate, sample size, shortcuts, components,\n"
     "  restitution, stability map) and writes DIR/speed_accuracy.csv and .png, stability_map.csv and\n"
     "  .png, components.csv and .png (DIR: frames/study). --quick: the small variant (under 2 minutes,\n"
     "  what make test runs); --threads N: tests run side by side (default 2); --from-csv: no runs, redraw\n"
     "  the pictures from the CSVs already in DIR; --retime: with it, time the components again (a quiet\n"
-    "  machine gives steadier costs) and rewrite components.csv. See README, 'How fast can I go?'.\n";
+    "  machine gives steadier costs) and rewrite components.csv. See README, 'How fast can I go?'.\n"
+    "  Options take --opt=value or --opt value; -o is --output.\n"
+    "Exit status: 0 done, 1 a run or a picture failed, 2 bad usage, 130 interrupted (143 SIGTERM).\n";
 
-static void on_signal(int sig) {
-    (void)sig;
-    app_interrupted = 1;
-}
 
 static double now_s(void) {
     struct timespec t;
@@ -95,7 +94,7 @@ static int sel_timestep(const study_row *r) { return is(r, "timestep") && !is_fl
 static int sel_rate(const study_row *r) { return is(r, "rate") && !is_floor(r); }
 static int sel_size(const study_row *r) { return is(r, "size"); }
 
-static chart_series *add_series(const app_study_gfx *g, chart_desc *d, const char *label, unsigned colour,
+static chart_series *add_series(const app_plugin *g, chart_desc *d, const char *label, unsigned colour,
                                 chart_marker mk, int line) {
     if (d->n_series >= CHART_MAX_SERIES) return NULL;
     chart_series *s = &d->series[d->n_series++];
@@ -154,7 +153,7 @@ static double mean_at(const study_report *rep, row_sel sel, double v, size_t off
 #define OFF(f) offsetof(study_row, f)
 
 /* Panel: time step. */
-static void chart_timestep(const app_study_gfx *g, const study_report *rep, chart_desc *d, pool *p, texts *t,
+static void chart_timestep(const app_plugin *g, const study_report *rep, chart_desc *d, pool *p, texts *t,
                            double *first_fail) {
     g->desc_init(d);
     d->title = "Time step: error against the smallest step";
@@ -216,7 +215,7 @@ static void chart_timestep(const app_study_gfx *g, const study_report *rep, char
 }
 
 /* Panel: loading rate (and mass scaling at its inertial number). */
-static void chart_rate(const app_study_gfx *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
+static void chart_rate(const app_plugin *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
     g->desc_init(d);
     d->title = "Loading rate: error against the slowest loading";
     d->x.label = "inertial number I = ε̇ d (ρ/σ_{3})^{1/2}";
@@ -276,7 +275,7 @@ static void chart_rate(const app_study_gfx *g, const study_report *rep, chart_de
 }
 
 /* Panel: sample size. */
-static void chart_size(const app_study_gfx *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
+static void chart_size(const app_plugin *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
     g->desc_init(d);
     d->title = "Sample size: peak friction angle and its scatter";
     d->x.label = "disks in the sample";
@@ -326,7 +325,7 @@ static void chart_size(const app_study_gfx *g, const study_report *rep, chart_de
 }
 
 /* Panel: every run, cost against error. */
-static void chart_cost(const app_study_gfx *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
+static void chart_cost(const app_plugin *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
     g->desc_init(d);
     d->title = "Speed against accuracy: every run";
     d->x.label = "cost of the shear (particle-steps)";
@@ -359,7 +358,7 @@ static void chart_cost(const app_study_gfx *g, const study_report *rep, chart_de
 }
 
 /* Panel: restitution convergence. */
-static void chart_restitution(const app_study_gfx *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
+static void chart_restitution(const app_plugin *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
     g->desc_init(d);
     d->title = "Analytic: restitution of a head-on impact";
     d->x.label = "steps per contact t_{c} / dt";
@@ -400,7 +399,7 @@ static void chart_restitution(const app_study_gfx *g, const study_report *rep, c
 }
 
 /* Panel: shortcuts, speed-up against error. */
-static void chart_shortcuts(const app_study_gfx *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
+static void chart_shortcuts(const app_plugin *g, const study_report *rep, chart_desc *d, pool *p, texts *t) {
     g->desc_init(d);
     d->title = "Shortcuts: speed-up paid for in accuracy";
     d->x.label = "speed-up over the slowest loading (cost ratio)";
@@ -456,7 +455,7 @@ static void chart_shortcuts(const app_study_gfx *g, const study_report *rep, cha
     d->note = fmt(t, "same sample and reference as the loading-rate panel (I = %.0e); damping and dashpot at I = 10^{-3} and 10^{-2}", Imin);
 }
 
-static int draw_speed_accuracy(const app_study_gfx *g, render_ctx *ctx, const study_report *rep, const char *path,
+static int draw_speed_accuracy(const app_plugin *g, render_ctx *ctx, const study_report *rep, const char *path,
                                int w, int h, double *first_fail, char *err, size_t errlen) {
     pool p = {0};
     static texts t;
@@ -478,7 +477,7 @@ static int draw_speed_accuracy(const app_study_gfx *g, render_ctx *ctx, const st
 
 /* --- stability map ------------------------------------------------------------------------ */
 
-static int draw_stability(const app_study_gfx *g, render_ctx *ctx, const study_report *rep, const char *path,
+static int draw_stability(const app_plugin *g, render_ctx *ctx, const study_report *rep, const char *path,
                           char *err, size_t errlen) {
     pool p = {0};
     static texts t;
@@ -582,7 +581,7 @@ static int draw_stability(const app_study_gfx *g, render_ctx *ctx, const study_r
 
 /* --- components ---------------------------------------------------------------------------- */
 
-static int draw_components(const app_study_gfx *g, render_ctx *ctx, const study_report *rep, const char *path,
+static int draw_components(const app_plugin *g, render_ctx *ctx, const study_report *rep, const char *path,
                            char *err, size_t errlen) {
     pool p = {0};
     static texts t;
@@ -686,49 +685,60 @@ int app_study_main(int argc, char **argv) {
     study_options_defaults(&o);
     const char *dir = "frames/study";
     int from_csv = 0, retime = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--quick")) {
-            o.quick = 1;
-        } else if (!strcmp(a, "--from-csv")) {
-            from_csv = 1;
-        } else if (!strcmp(a, "--retime")) {
-            retime = 1;
-        } else if (!strcmp(a, "-o")) {
-            if (++i >= argc) {
-                fprintf(stderr, "regolith: chart: -o needs a folder\n");
-                return 2;
+    static const struct option longs[] = {
+        {"quick", no_argument, NULL, 'Q'},  {"from-csv", no_argument, NULL, 'C'},
+        {"retime", no_argument, NULL, 'R'}, {"output", required_argument, NULL, 'o'},
+        {"threads", required_argument, NULL, 'j'}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    opterr = 0;
+    optind = 1;
+    int c;
+    char *end;
+    while ((c = getopt_long(argc, argv, ":o:j:h", longs, NULL)) != -1) {
+        switch (c) {
+        case 'Q': o.quick = 1; break;
+        case 'C': from_csv = 1; break;
+        case 'R': retime = 1; break;
+        case 'o':
+            if (!*optarg || strlen(optarg) > APP_OUT_DIR_MAX) {
+                fprintf(stderr, "regolith: chart: -o/--output needs a folder name of 1 to %d characters\n",
+                        APP_OUT_DIR_MAX);
+                return APP_EXIT_USAGE;
             }
-            dir = argv[i];
-        } else if (!strcmp(a, "--threads")) {
-            char *end;
-            if (++i >= argc || (o.threads = (int)strtol(argv[i], &end, 10)) < 1 || *end || o.threads > 64) {
+            dir = optarg;
+            break;
+        case 'j':
+            if ((o.threads = (int)strtol(optarg, &end, 10)) < 1 || *end || o.threads > 64) {
                 fprintf(stderr, "regolith: chart: --threads needs a number from 1 to 64\n");
-                return 2;
+                return APP_EXIT_USAGE;
             }
-        } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            fputs(usage, stdout);
-            return 0;
-        } else {
-            fprintf(stderr, "regolith: chart: unknown option '%s'\n%s", a, usage);
-            return 2;
+            break;
+        case 'h': fputs(usage, stdout); return APP_EXIT_OK;
+        case ':':
+            fprintf(stderr, "regolith: chart: option '%s' needs a value\n%s", argv[optind - 1], usage);
+            return APP_EXIT_USAGE;
+        default:
+            fprintf(stderr, "regolith: chart: unknown option '%s'\n%s", argv[optind - 1], usage);
+            return APP_EXIT_USAGE;
         }
     }
+    if (optind < argc) {
+        fprintf(stderr, "regolith: chart: takes no scene ('%s')\n%s", argv[optind], usage);
+        return APP_EXIT_USAGE;
+    }
     char err[2048];
-    app_study_gfx g;
-    if (app_study_gfx_load(&g, err, sizeof err)) { /* before any work, not after it */
+    const app_plugin *gp = app_plugin_get(err, sizeof err); /* before any work, not after it */
+    if (!gp) {
         fprintf(stderr, "regolith: chart: %s\n", err);
         return 1;
     }
+    const app_plugin g = *gp;
     if (io_mkdirs(dir, err, sizeof err)) {
         fprintf(stderr, "regolith: chart: %s\n", err);
         return 1;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    app_catch_signals();
     double t0 = now_s();
     o.stop = &app_interrupted;
     o.progress = progress;
@@ -757,7 +767,7 @@ int app_study_main(int argc, char **argv) {
         return 1;
     }
     render_config cfg;
-    g.config_defaults(&cfg);
+    app_plugin_config_defaults(&g, &cfg);
     cfg.width = 640;
     cfg.height = 360;
     cfg.png_level = 9; /* three pictures: the smallest files (the README shows one) */

@@ -3,6 +3,7 @@
  * one per core with a progress line over the whole grid, reads back what the cache already
  * holds (sweep_cache.h: an interrupted sweep continues where it stopped), and writes
  * strength.csv, tests.csv and the charts. */
+#include <getopt.h>
 #include <math.h>
 #include <omp.h>
 #include <signal.h>
@@ -17,7 +18,7 @@
 #include "io_atomic.h"
 
 static const char usage[] =
-    "usage: regolith sweep SCENE [options]\n"
+    "Usage: regolith sweep SCENE [OPTION]...\n"
     "  Runs the parameter study of the scene's [sweep] section: one Mohr-Coulomb envelope per point\n"
     "  (one biaxial test per confining stress), tests one per core. Writes strength.csv, tests.csv and\n"
     "  the charts into the output folder; every test's result is kept in DIR/cache, so an interrupted\n"
@@ -32,12 +33,12 @@ static const char usage[] =
     "  --jobs N               tests at once (default: one per core)\n"
     "  --no-charts            CSV files only\n"
     "  --dry-run              print the grid and the estimated time, run nothing\n"
-    "  --quiet                no progress line and no table\n";
+    "  --quiet                no progress line and no table\n"
+    "  -h, --help             this text\n"
+    "  Options take --opt=value or --opt value; -o is --output, -s --set, -j --jobs, -q --quiet.\n"
+    "Exit status: 0 done, 1 a test or a chart failed, 2 bad input or usage, 130 interrupted\n"
+    "(143 SIGTERM; run it again to continue from the cache).\n";
 
-static void on_signal(int sig) {
-    (void)sig;
-    app_interrupted = 1;
-}
 
 static double now_s(void) {
     struct timespec t;
@@ -110,41 +111,57 @@ int app_sweep_main(int argc, char **argv) {
     app_options o;
     memset(&o, 0, sizeof o);
     int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            fputs(usage, stdout);
-            return 0;
-        } else if (!strcmp(a, "-o")) {
-            if (++i >= argc) return fprintf(stderr, "regolith: -o needs a folder\n"), 2;
-            o.out_dir = argv[i];
-        } else if (!strcmp(a, "--set")) {
-            if (++i >= argc) return fprintf(stderr, "regolith: --set needs section.key=value\n"), 2;
-            if (o.n_sets >= 256) return fprintf(stderr, "regolith: at most 256 --set overrides\n"), 2;
-            o.sets[o.n_sets++] = argv[i];
-        } else if (!strcmp(a, "--quick")) {
-            quick = 1;
-        } else if (!strcmp(a, "--fresh")) {
-            fresh = 1;
-        } else if (!strcmp(a, "--any-code")) {
-            any_code = 1;
-        } else if (!strcmp(a, "--no-charts")) {
-            charts = 0;
-        } else if (!strcmp(a, "--dry-run")) {
-            dry = 1;
-        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-            o.quiet = 1;
-        } else if (!strcmp(a, "--jobs")) {
-            char *end;
-            if (++i >= argc || (jobs = (int)strtol(argv[i], &end, 10)) < 1 || *end || jobs > SWEEP_MAX_RUNNING)
-                return fprintf(stderr, "regolith: --jobs needs a number from 1 to %d\n", SWEEP_MAX_RUNNING), 2;
-        } else if (a[0] == '-') {
-            return fprintf(stderr, "regolith: sweep: unknown option '%s' (try: regolith sweep --help)\n", a), 2;
-        } else if (!o.scene_path) {
-            o.scene_path = a;
-        } else {
-            return fprintf(stderr, "regolith: one scene at a time ('%s' and '%s')\n", o.scene_path, a), 2;
+    static const struct option longs[] = {
+        {"output", required_argument, NULL, 'o'}, {"set", required_argument, NULL, 's'},
+        {"quick", no_argument, NULL, 'Q'},         {"fresh", no_argument, NULL, 'F'},
+        {"any-code", no_argument, NULL, 'A'},      {"no-charts", no_argument, NULL, 'N'},
+        {"dry-run", no_argument, NULL, 'D'},       {"quiet", no_argument, NULL, 'q'},
+        {"jobs", required_argument, NULL, 'j'},    {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    opterr = 0;
+    optind = 1;
+    int c;
+    char *end;
+    while ((c = getopt_long(argc, argv, ":o:s:qj:h", longs, NULL)) != -1) {
+        switch (c) {
+        case 'h': fputs(usage, stdout); return APP_EXIT_OK;
+        case 'o':
+            if (!*optarg || strlen(optarg) > APP_OUT_DIR_MAX)
+                return fprintf(stderr, "regolith: sweep: -o/--output needs a folder name of 1 to %d characters\n",
+                               APP_OUT_DIR_MAX), APP_EXIT_USAGE;
+            o.out_dir = optarg;
+            break;
+        case 's':
+            if (o.n_sets >= APP_MAX_SETS)
+                return fprintf(stderr, "regolith: sweep: at most %d --set overrides; '%s' is one too many\n",
+                               APP_MAX_SETS, optarg), APP_EXIT_USAGE;
+            o.sets[o.n_sets++] = optarg;
+            break;
+        case 'Q': quick = 1; break;
+        case 'F': fresh = 1; break;
+        case 'A': any_code = 1; break;
+        case 'N': charts = 0; break;
+        case 'D': dry = 1; break;
+        case 'q': o.quiet = 1; break;
+        case 'j':
+            if ((jobs = (int)strtol(optarg, &end, 10)) < 1 || *end || jobs > SWEEP_MAX_RUNNING)
+                return fprintf(stderr, "regolith: sweep: --jobs needs a number from 1 to %d\n", SWEEP_MAX_RUNNING),
+                       APP_EXIT_USAGE;
+            break;
+        case ':':
+            return fprintf(stderr, "regolith: sweep: option '%s' needs a value (try: regolith sweep --help)\n",
+                           argv[optind - 1]), APP_EXIT_USAGE;
+        default:
+            return fprintf(stderr, "regolith: sweep: unknown option '%s' (try: regolith sweep --help)\n",
+                           argv[optind - 1]), APP_EXIT_USAGE;
         }
+    }
+    for (int i = optind; i < argc; i++) {
+        if (o.scene_path)
+            return fprintf(stderr, "regolith: one scene at a time ('%s' and '%s')\n", o.scene_path, argv[i]),
+                   APP_EXIT_USAGE;
+        o.scene_path = argv[i];
     }
     if (!o.scene_path) return fprintf(stderr, "regolith: sweep needs a scene file (try: regolith sweep --help)\n"), 2;
     static scene s;
@@ -153,12 +170,12 @@ int app_sweep_main(int argc, char **argv) {
     if (scene_load(o.scene_path, o.sets, o.n_sets, &s, err, sizeof err) ||
         sweep_spec_read(&s, quick, &sp, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
-        return 1;
+        return APP_EXIT_USAGE;
     }
     sweep_plan pl;
     if (sweep_plan_make(&sp, &pl, err, sizeof err)) {
         fprintf(stderr, "regolith: %s: %s\n", o.scene_path, err);
-        return 1;
+        return APP_EXIT_USAGE;
     }
     char dir[1024], cache[1100];
     if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
@@ -199,11 +216,7 @@ int app_sweep_main(int argc, char **argv) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    app_catch_signals();
     progress_ctx pc;
     memset(&pc, 0, sizeof pc);
     pc.pl = &pl;

@@ -1,53 +1,25 @@
 /* app_sweep_charts.c - the charts of `regolith sweep`, drawn by regolith's own renderer
- * (chart.h). The renderer is the plugin $(BUILD)/regolith_render.so, loaded here only when
- * the charts are drawn (app_render_dl.c explains why regolith does not link it). */
-#include <dlfcn.h>
+ * (chart.h). The renderer is the plugin regolith_render.so, loaded here only when the charts
+ * are drawn (app_plugin.h explains why regolith does not link it). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_plugin.h"
 #include "app_sweep.h"
 #include "chart.h"
 #include "render.h"
 
-#ifndef REGOLITH_RENDER_SO_PATH
-#define REGOLITH_RENDER_SO_PATH "build/regolith_render.so"
-#endif
-
-typedef struct {
-    void (*config_defaults)(render_config *);
-    int (*config_set)(render_config *, const char *, const char *, char *, size_t);
-    render_ctx *(*create)(const render_config *, char *, size_t);
-    void (*destroy)(render_ctx *);
-    void (*desc_init)(chart_desc *);
-    void (*series_init)(chart_series *);
-    int (*figure_png)(render_ctx *, const chart_figure *, int, int, const char *, char *, size_t);
-} gfx;
+/* The plugin's functions (app_plugin.h), copied into the drawer. */
+typedef app_plugin gfx;
 
 static int gfx_load(gfx *g, char *err, size_t n) {
-    memset(g, 0, sizeof *g);
-    const char *path = getenv("REGOLITH_RENDER_SO");
-    if (!path || !*path) path = REGOLITH_RENDER_SO_PATH;
-    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!h) return snprintf(err, n, "cannot load the renderer %s (make builds it): %s", path, dlerror()), -1;
-    /* POSIX: a function pointer is read from dlsym's object pointer through memcpy. */
-#define SYM(field, name)                                                                     \
-    do {                                                                                     \
-        void *s = dlsym(h, name);                                                            \
-        if (!s) return snprintf(err, n, "the renderer %s has no %s", path, name), -1;        \
-        memcpy(&g->field, &s, sizeof g->field);                                              \
-    } while (0)
-    SYM(config_defaults, "render_config_defaults");
-    SYM(config_set, "render_config_set");
-    SYM(create, "render_create");
-    SYM(destroy, "render_destroy");
-    SYM(desc_init, "chart_desc_init");
-    SYM(series_init, "chart_series_init");
-    SYM(figure_png, "chart_figure_render_png");
-#undef SYM
-    return 0; /* the handle stays open for the life of the process */
+    const app_plugin *p = app_plugin_get(err, n);
+    if (!p) return -1;
+    *g = *p;
+    return 0;
 }
 
 /* One colour and marker per environment, the same in every chart. */
@@ -446,7 +418,7 @@ int app_sweep_charts(const sweep_spec *sp, const sweep_plan *pl, const sweep_tes
     written[0] = 0;
     if (gfx_load(&d.g, err, n)) return -1;
     render_config cfg;
-    d.g.config_defaults(&cfg);
+    app_plugin_config_defaults(&d.g, &cfg);
     cfg.width = 1200;
     cfg.height = 640;
     cfg.png_level = 9; /* charts are small flat pictures: the smallest files (README) */

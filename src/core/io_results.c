@@ -6,20 +6,21 @@
 #include <string.h>
 #include <sys/resource.h>
 
-const char io_particle_header[] = "step,time,id,x,y,vx,vy,omega,theta\n";
+const char io_particle_header[] = "step,time,id,x,y,vx,vy,omega,theta,r\n";
 
-int io_write_history(const char *path, const bx_result *res, int n_tests, char *err, size_t errlen) {
+int io_write_history(const char *path, const bx_result *res, const bx_config *cfg,
+                     const char *const *env_name, int n_tests, char *err, size_t errlen) {
     io_file f;
     if (io_open(&f, path, err, errlen)) return -1;
     fputs("test,step,time,axial_strain,volumetric_strain,sigma1,sigma3,q,p,phi_mobilized_deg,"
-          "void_ratio,coordination,sliding_fraction,kinetic_energy\n", f.fp);
+          "void_ratio,coordination,sliding_fraction,kinetic_energy,environment,sigma3_target\n", f.fp);
     for (int t = 0; t < n_tests; t++) {
         for (int i = 0; i < res[t].n_rows; i++) {
             const bx_row *r = &res[t].rows[i];
-            fprintf(f.fp, "%d,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+            fprintf(f.fp, "%d,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g\n",
                     t, r->step, r->time, r->axial_strain, r->volumetric_strain, r->sigma1, r->sigma3, r->q,
                     r->p, r->phi_mobilized_deg, r->void_ratio, r->coordination, r->sliding_fraction,
-                    r->kinetic_energy);
+                    r->kinetic_energy, env_name[t], cfg[t].sigma3);
         }
     }
     return io_commit(&f, err, errlen);
@@ -29,8 +30,49 @@ static cJSON *num(double v) {
     return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull();
 }
 
+static cJSON *str_or_null(const char *v) { return v ? cJSON_CreateString(v) : cJSON_CreateNull(); }
+
+/* "scene_resolved": {section: {key: value}}, [wall] as an array of such objects, [render] as
+ * given (the renderer's defaults are its own). Values are strings, as in a scene file. */
+static cJSON *scene_resolved(const scene *s) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON *walls = NULL;
+    for (int w = 0; w < s->n_walls; w++) {
+        if (!walls) walls = cJSON_AddArrayToObject(o, "wall");
+        cJSON_AddItemToArray(walls, cJSON_CreateObject());
+    }
+    char v[4200];
+    const char *sec, *key;
+    for (size_t k = 0; k < scene_key_count(); k++) {
+        if (scene_key_resolved(s, k, 0, &sec, &key, v, sizeof v)) continue; /* [wall] keys, no walls */
+        if (!strcmp(sec, "wall")) {
+            for (int w = 0; w < s->n_walls; w++)
+                if (scene_key_resolved(s, k, w, &sec, &key, v, sizeof v) == 0)
+                    cJSON_AddStringToObject(cJSON_GetArrayItem(walls, w), key, v);
+            continue;
+        }
+        cJSON *so = cJSON_GetObjectItemCaseSensitive(o, sec);
+        if (!so) so = cJSON_AddObjectToObject(o, sec);
+        cJSON_AddStringToObject(so, key, v);
+    }
+    if (s->n_render > 0) {
+        cJSON *r = cJSON_AddObjectToObject(o, "render");
+        for (int i = 0; i < s->n_render; i++) cJSON_AddStringToObject(r, s->render[i].key, s->render[i].value);
+    }
+    return o;
+}
+
 static void add_common(cJSON *o, const scene *s, int particles, double dt, double dt_crit,
-                       long steps, double wall_seconds) {
+                       long steps, double wall_seconds, const io_provenance *prov) {
+    cJSON_AddItemToObject(o, "regolith_version", str_or_null(prov ? prov->version : NULL));
+    cJSON_AddItemToObject(o, "command_line", str_or_null(prov ? prov->command_line : NULL));
+    if (s->seed <= (1ul << 53)) { /* exact as a JSON number (a double) */
+        cJSON_AddNumberToObject(o, "seed", (double)s->seed);
+    } else {
+        char seed[32];
+        snprintf(seed, sizeof seed, "%lu", s->seed);
+        cJSON_AddStringToObject(o, "seed", seed);
+    }
     cJSON_AddStringToObject(o, "scene", s->name);
     cJSON_AddStringToObject(o, "type", s->type == SCENE_BIAXIAL ? "biaxial" : "free");
     cJSON_AddStringToObject(o, "environment", s->preset);
@@ -46,6 +88,7 @@ static void add_common(cJSON *o, const scene *s, int particles, double dt, doubl
     cJSON_AddItemToObject(o, "dt_critical", num(dt_crit));
     cJSON_AddNumberToObject(o, "steps", (double)steps);
     cJSON_AddItemToObject(o, "wall_seconds", num(wall_seconds));
+    cJSON_AddItemToObject(o, "scene_resolved", scene_resolved(s));
 }
 
 static int write_json(const char *path, cJSON *root, char *err, size_t errlen) {
@@ -74,12 +117,13 @@ static cJSON *envelope_json(const bx_envelope *env) {
 int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *res,
                              const bx_summary *sum, const char *const *env_name, int n_tests,
                              int n_env, const bx_envelope *env, const bx_envelope *env_ols,
-                             const int *have_env, double wall_seconds, char *err, size_t errlen) {
+                             const int *have_env, double wall_seconds, const io_provenance *prov,
+                             char *err, size_t errlen) {
     cJSON *o = cJSON_CreateObject();
     long steps = 0;
     double dt = n_tests ? res[0].dt : 0, dtc = n_tests ? res[0].dt_crit : 0;
     for (int t = 0; t < n_tests; t++) steps += res[t].steps;
-    add_common(o, s, s->particles, dt, dtc, steps, wall_seconds);
+    add_common(o, s, s->particles, dt, dtc, steps, wall_seconds, prov);
     cJSON *tests = cJSON_AddArrayToObject(o, "tests");
     for (int t = 0; t < n_tests; t++) {
         const bx_summary *m = &sum[t];
@@ -124,9 +168,9 @@ double io_peak_rss_mb(void) {
 
 int io_write_summary_free(const char *path, const scene *s, int particles, double dt,
                           double dt_crit, long steps, double wall_seconds, double loop_seconds,
-                          char *err, size_t errlen) {
+                          const io_provenance *prov, char *err, size_t errlen) {
     cJSON *o = cJSON_CreateObject();
-    add_common(o, s, particles, dt, dt_crit, steps, wall_seconds);
+    add_common(o, s, particles, dt, dt_crit, steps, wall_seconds, prov);
     cJSON_AddItemToObject(o, "loop_seconds", num(loop_seconds));
     cJSON_AddItemToObject(o, "particle_steps_per_second",
                           num(loop_seconds > 0 ? steps * (double)particles / loop_seconds : NAN));
@@ -138,7 +182,7 @@ void io_write_particles(FILE *fp, const dem_world *w) {
     for (int id = 0; id < w->n; id++) {
         int i = w->slot_of_id[id];
         const dem_body *b = &w->b[i];
-        fprintf(fp, "%ld,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w->step, w->time, id, b->x,
-                b->y, b->vx, b->vy, b->w, w->theta[i]);
+        fprintf(fp, "%ld,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w->step, w->time, id, b->x,
+                b->y, b->vx, b->vy, b->w, w->theta[i], b->r);
     }
 }

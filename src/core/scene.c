@@ -151,7 +151,7 @@ void scene_defaults(scene *s) {
     s->overlap_limit = 0.05;
 }
 
-/* Environment presets (MODEL.md "Environments"). Keys given after a preset override it. */
+/* Environment presets (docs/model.md "Environments"). Keys given after a preset override it. */
 static int apply_preset(scene *s, const char *v) {
     if (!strcmp(v, "earth")) {
         s->gravity[0] = 0.0;
@@ -722,12 +722,40 @@ void scene_particles_free(scene_particles *p) {
     memset(p, 0, sizeof *p);
 }
 
+/* The columns of a particle file's header: col[c] the index of x, y, r, vx, vy, omega (c = 0..5)
+ * among *ncol named columns. A file regolith wrote (final_particles.csv, step,time,id,...,r)
+ * reads back as it is. -1 if one of the six is missing or named twice, or there are too many. */
+#define PCOL_MAX 16
+static int header_columns(const char *header, int col[6], int *ncol) {
+    static const char *const want[6] = {"x", "y", "r", "vx", "vy", "omega"};
+    char tmp[1024];
+    snprintf(tmp, sizeof tmp, "%s", header);
+    for (int c = 0; c < 6; c++) col[c] = -1;
+    int n = 0;
+    char *save = NULL;
+    for (char *t = strtok_r(tmp, ",", &save); t; t = strtok_r(NULL, ",", &save), n++) {
+        while (*t == ' ') t++;
+        size_t l = strlen(t);
+        while (l && t[l - 1] == ' ') t[--l] = 0;
+        if (n >= PCOL_MAX) return -1;
+        for (int c = 0; c < 6; c++)
+            if (!strcmp(t, want[c])) {
+                if (col[c] >= 0) return -1;
+                col[c] = n;
+            }
+    }
+    for (int c = 0; c < 6; c++)
+        if (col[c] < 0) return -1;
+    *ncol = n;
+    return 0;
+}
+
 int scene_particles_load(const char *path, scene_particles *p, char *err, size_t errlen) {
     memset(p, 0, sizeof *p);
     FILE *f = fopen(path, "r");
     if (!f) return snprintf(err, errlen, "%s: cannot open the particles file: %s", path, strerror(errno)), -1;
-    char line[1024];
-    int ln = 0, cap = 0, rc = -1;
+    char line[1024], header[1024];
+    int ln = 0, cap = 0, rc = -1, col[6], ncol = 0;
     if (!fgets(line, sizeof line, f)) {
         snprintf(err, errlen, "%s: empty file; expected the header x,y,r,vx,vy,omega", path);
         goto done;
@@ -738,21 +766,23 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
         while (*q == ' ') q++;
         size_t l = strlen(q);
         while (l && (q[l - 1] == '\n' || q[l - 1] == '\r' || q[l - 1] == ' ')) q[--l] = 0;
-        if (strcmp(q, "x,y,r,vx,vy,omega")) {
-            snprintf(err, errlen, "%s:1: the header must be x,y,r,vx,vy,omega (got '%s')", path, q);
+        if (header_columns(q, col, &ncol)) {
+            snprintf(err, errlen, "%s:1: the header must be x,y,r,vx,vy,omega, or name those six among at most %d "
+                     "columns, as final_particles.csv does (got '%s')", path, PCOL_MAX, q);
             goto done;
         }
+        snprintf(header, sizeof header, "%s", q);
     }
     while (fgets(line, sizeof line, f)) {
         ln++;
         char *q = line;
         while (*q == ' ' || *q == '\t') q++;
         if (*q == '\n' || *q == '\r' || *q == 0 || *q == '#') continue;
-        double v[6];
+        double v[PCOL_MAX];
         int k = 0;
         char *save = NULL;
         for (char *t = strtok_r(q, ",\r\n", &save); t; t = strtok_r(NULL, ",\r\n", &save)) {
-            if (k >= 6) break;
+            if (k >= ncol) break;
             while (*t == ' ') t++;
             if (parse_double(t, &v[k])) {
                 snprintf(err, errlen, "%s:%d: column %d: '%s' is not a number", path, ln, k + 1, t);
@@ -760,10 +790,13 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
             }
             k++;
         }
-        if (k != 6) {
-            snprintf(err, errlen, "%s:%d: expected 6 numbers (x,y,r,vx,vy,omega), found %d", path, ln, k);
+        if (k != ncol) {
+            snprintf(err, errlen, "%s:%d: expected %d numbers (%s), found %d", path, ln, ncol, header, k);
             goto done;
         }
+        double picked[6];
+        for (int c = 0; c < 6; c++) picked[c] = v[col[c]];
+        memcpy(v, picked, sizeof picked);
         if (!(v[2] > 0)) {
             snprintf(err, errlen, "%s:%d: radius r = %g must be positive", path, ln, v[2]);
             goto done;
@@ -945,6 +978,47 @@ int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t er
         p->box[1] = lx;
         p->box[2] = 0;
         p->box[3] = ly;
+    }
+    return 0;
+}
+
+/* --- the scene as resolved ------------------------------------------------------------------ */
+
+size_t scene_key_count(void) { return N_KEYS; }
+
+int scene_key_resolved(const scene *s, size_t k, int wall, const char **section, const char **key, char *buf,
+                       size_t n) {
+    if (k >= N_KEYS || (keys[k].sec == S_WALL && (wall < 0 || wall >= s->n_walls))) return -1;
+    const keydef *d = &keys[k];
+    *section = section_names[d->sec];
+    *key = d->key;
+    const char *base = d->sec == S_WALL ? (const char *)&s->walls[wall] : (const char *)s;
+    const void *src = base + d->off;
+    const double *v = src;
+    size_t u = 0;
+    buf[0] = 0;
+    switch (d->type) {
+    case K_DOUBLE: snprintf(buf, n, "%.17g", *v); break;
+    case K_INT: snprintf(buf, n, "%d", *(const int *)src); break;
+    case K_LONG: snprintf(buf, n, "%ld", *(const long *)src); break;
+    case K_ULONG: snprintf(buf, n, "%lu", *(const unsigned long *)src); break;
+    case K_ONOFF: snprintf(buf, n, "%s", *(const int *)src ? "on" : "off"); break;
+    case K_NAME: snprintf(buf, n, "%s", s->name); break;
+    case K_TYPE: snprintf(buf, n, "%s", s->type == SCENE_BIAXIAL ? "biaxial" : "free"); break;
+    case K_PRESET: snprintf(buf, n, "%s", s->preset); break;
+    case K_VEC2: snprintf(buf, n, "%.17g %.17g", v[0], v[1]); break;
+    case K_IVEC2: snprintf(buf, n, "%d %d", ((const int *)src)[0], ((const int *)src)[1]); break;
+    case K_LIST:
+        for (int i = 0; i < s->n_confining && u < n; i++)
+            u += (size_t)snprintf(buf + u, n - u, "%s%.17g", i ? " " : "", s->confining[i]);
+        break;
+    case K_COMPARE:
+        for (int i = 0; i < s->n_compare && u < n; i++)
+            u += (size_t)snprintf(buf + u, n - u, "%s%s", i ? " " : "", s->compare[i]);
+        break;
+    case K_PATH: snprintf(buf, n, "%s", s->particles_file); break;
+    case K_FORMAT: snprintf(buf, n, "%s", s->particles_format == SCENE_LAMMPS ? "lammps" : "csv"); break;
+    case K_DASHPOT: snprintf(buf, n, "%s", s->dashpot == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
     }
     return 0;
 }

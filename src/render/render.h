@@ -52,7 +52,8 @@
  *   rotation_range = 0.5              rad, colour scale +-range for accumulated rotation
  *   increment_range = 0.02            rad, colour scale for the rotation over one interval
  *   png_level = 2                     zlib level 0..9
- *   font = /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
+ *   font = FILE                       default: fontconfig's match for "DejaVu Sans", else
+ *                                     /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
  *   shaders = shaders                 folder with seg/disk/text .vert/.frag
  *   chain_scale = 1                   force-chain width factor
  *   nice = 0                          priority of the render threads (0..19)
@@ -93,7 +94,7 @@
  * frames for tests and benchmarks), png_write.h (the atomic PNG writer on its own).
  *
  * Environment: REGOLITH_SHADERS overrides the default shader folder ("shaders", relative to
- * the working directory); LP_NUM_THREADS sets llvmpipe's worker threads (cfg.gl_threads sets
+ * the working directory; the program sets its own, beside itself: src/app/app_paths.h); LP_NUM_THREADS sets llvmpipe's worker threads (cfg.gl_threads sets
  * it if it is unset, before the first context).
  */
 #ifndef RENDER_H
@@ -130,7 +131,7 @@ typedef struct {
     render_colouring colouring;
     double rotation_range;      /* rad: the colour scale is [-range, +range] (default 0.5) */
     double increment_range;     /* rad per frame interval (default 0.02) */
-    int png_level;              /* zlib level 0..9 (default 2; FACTS.md: 1-3 is fastest) */
+    int png_level;              /* zlib level 0..9 (default 2; measured: 1-3 is the fastest) */
     char font_path[RENDER_PATH_MAX];
     char shader_dir[RENDER_PATH_MAX];
     int gl_threads;             /* >0: LP_NUM_THREADS if unset; 0: leave llvmpipe's default */

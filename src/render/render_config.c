@@ -9,6 +9,9 @@
 #include <string.h>
 #include <strings.h>
 
+#include "text_font.h"
+
+/* Where Debian's fonts-dejavu-core puts the face, if fontconfig cannot say. */
 #define DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
 
 static void set_err(char *err, size_t errlen, const char *fmt, const char *a, const char *b) {
@@ -35,7 +38,7 @@ void render_config_defaults(render_config *cfg) {
     cfg->gl_threads = 0;
     cfg->nice = 0; /* measured: at 10 the render threads starve on a busy machine and the
                      * simulation waits for them (56 ms a frame against 1.5 ms at 0) */
-    copy_path(cfg->font_path, DEFAULT_FONT);
+    if (text_font_find("DejaVu Sans", cfg->font_path, sizeof cfg->font_path)) copy_path(cfg->font_path, DEFAULT_FONT);
     const char *sd = getenv("REGOLITH_SHADERS");
     if (!sd || !*sd || copy_path(cfg->shader_dir, sd)) copy_path(cfg->shader_dir, "shaders");
 }

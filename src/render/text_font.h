@@ -19,6 +19,10 @@ typedef struct {
     float advance;        /* pen advance (pixels) */
 } text_glyph;
 
+/* The font file fontconfig picks for a family name ("DejaVu Sans") into buf (n bytes).
+ * Returns 0, or -1 if fontconfig has no match or the path does not fit. */
+int text_font_find(const char *family, char *buf, size_t n);
+
 /* Opens the font file; NULL with a message naming the path if it is missing or unreadable. */
 text_font *text_font_open(const char *path, char *err, size_t errlen);
 void text_font_close(text_font *f);
