@@ -38,6 +38,7 @@ check "the installed program runs a scene with frames from another folder" \
     --set sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 \
     --set biaxial.strain_rate=3 --set render.strain_interval=0.001 --set render.width=320 --set render.height=180
 check "it wrote PNG frames" sh -c "head -c 8 out/frame_00000.png | od -An -c | grep -q 'P   N   G'"
+check "and summary.json names the version it was made by" grep -q '"regolith_version":' out/summary.json
 # A plugin named by REGOLITH_PLUGIN that does not exist is reported by name.
 check "REGOLITH_PLUGIN overrides the plugin's place (exit 1, the file named)" sh -c "REGOLITH_PLUGIN=/nonexistent/x.so \
     '$P/bin/regolith' run '$P/share/regolith/scenes/earth_vs_moon.scene' -o out2 --quiet > log 2>&1; \

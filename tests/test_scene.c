@@ -241,6 +241,63 @@ static void particles_csv(void **st) {
 }
 
 /* Every scene that ships in scenes/ loads. */
+/* A particle file may name its columns in any order among others, as the files regolith
+ * writes do (final_particles.csv: step,time,id,x,y,vx,vy,omega,theta,r): the six are picked by
+ * name; a header that lacks one or names one twice is refused. */
+static void particles_csv_by_column_name(void **st) {
+    (void)st;
+    char err[1024];
+    scene_particles p;
+    const char *path = write_file("f.csv", "step,time,id,x,y,vx,vy,omega,theta,r\n7,0.5,0,1,2,3,4,5,6,1e-3\n");
+    assert_int_equal(scene_particles_load(path, &p, err, sizeof err), 0);
+    assert_int_equal(p.n, 1);
+    assert_true(p.x[0] == 1 && p.y[0] == 2 && p.vx[0] == 3 && p.vy[0] == 4 && p.omega[0] == 5 && p.r[0] == 1e-3);
+    scene_particles_free(&p);
+    path = write_file("g.csv", "omega,vy,vx,r,y,x\n6,5,4,1e-3,2,1\n");
+    assert_int_equal(scene_particles_load(path, &p, err, sizeof err), 0);
+    assert_true(p.x[0] == 1 && p.y[0] == 2 && p.vx[0] == 4 && p.vy[0] == 5 && p.omega[0] == 6 && p.r[0] == 1e-3);
+    scene_particles_free(&p);
+    path = write_file("h.csv", "x,y,r,vx,vy,omega,x\n");
+    assert_int_equal(scene_particles_load(path, &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "h.csv:1: the header must be x,y,r,vx,vy,omega"));
+    path = write_file("i.csv", "step,x,y,r,vx,vy,omega\n1,0,0,1e-3,0,0\n");
+    assert_int_equal(scene_particles_load(path, &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "i.csv:2: expected 7 numbers (step,x,y,r,vx,vy,omega), found 6"));
+}
+
+/* scene_key_resolved: every key of the table has a value; a default is the default, a key
+ * given is its value (printed so that it reads back exactly), [wall] keys per wall. */
+static void keys_resolved(void **st) {
+    (void)st;
+    loads("[scene]\nname = kr\ntype = free\n[material]\nmu = 0.3\n[particles]\nfile = p.csv\n"
+          "[wall]\nfrom = 0 0\nto = 1 0\n[wall]\nfrom = 0 1\nto = 1 1\nmu = 0.25\n", NULL, 0);
+    scene d;
+    scene_defaults(&d);
+    char v[512];
+    const char *sec, *key;
+    int found_mu = 0, found_beta = 0, walls_mu = 0;
+    assert_true(scene_key_count() > 40);
+    for (size_t k = 0; k < scene_key_count(); k++) {
+        if (scene_key_resolved(&S, k, 0, &sec, &key, v, sizeof v) != 0) fail();
+        assert_true(strlen(sec) > 0 && strlen(key) > 0);
+        if (!strcmp(sec, "material") && !strcmp(key, "mu")) found_mu = !strcmp(v, "0.29999999999999999");
+        if (!strcmp(sec, "material") && !strcmp(key, "beta")) {
+            char want[64];
+            snprintf(want, sizeof want, "%.17g", d.beta);
+            found_beta = !strcmp(v, want);
+        }
+        if (!strcmp(sec, "wall") && !strcmp(key, "mu")) {
+            assert_int_equal(scene_key_resolved(&S, k, 1, &sec, &key, v, sizeof v), 0);
+            walls_mu = !strcmp(v, "0.25");
+            assert_int_equal(scene_key_resolved(&S, k, 2, &sec, &key, v, sizeof v), -1); /* two walls */
+        }
+    }
+    assert_true(found_mu);
+    assert_true(found_beta);
+    assert_true(walls_mu);
+    assert_int_equal(scene_key_resolved(&S, scene_key_count(), 0, &sec, &key, v, sizeof v), -1);
+}
+
 static void shipped_scenes_load(void **st) {
     (void)st;
     const char *names[] = {"../scenes/moon.scene", "../scenes/earth.scene", "../scenes/earth_vs_moon.scene",
@@ -269,6 +326,7 @@ int main(void) {
         cmocka_unit_test(free_scene_needs_particles), cmocka_unit_test(wall_needs_both_ends),
         cmocka_unit_test(duplicate_confining),  cmocka_unit_test(overrides),
         cmocka_unit_test(presets),              cmocka_unit_test(particles_csv),
+        cmocka_unit_test(particles_csv_by_column_name), cmocka_unit_test(keys_resolved),
         cmocka_unit_test(shipped_scenes_load),
     };
     return cmocka_run_group_tests_name("scene files", tests, setup, teardown);
