@@ -200,7 +200,7 @@ demo: deps
 # prints each one's cmocka report and a summary, and fails if any test fails.
 test: deps
 	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
-	@tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) tests/test_install.sh
+	@BUILD=$(BUILD) tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) tests/test_install.sh
 
 test-core: $(TEST_CORE_BIN)
 	@tools/run_tests.sh $(TEST_CORE_BIN)
@@ -267,7 +267,7 @@ uninstall:
 # make install into a temporary DESTDIR, then run the installed program from another folder
 # (make test runs it too).
 test-install: regolith
-	@tests/test_install.sh
+	@BUILD=$(BUILD) tests/test_install.sh
 
 -include $(wildcard $(BUILD)/obj/*/*.d $(BUILD)/tests/*.d $(BUILD)/bench/*.d $(BUILD)/pic/*/*.d)
 

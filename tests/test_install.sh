@@ -19,7 +19,8 @@ check() { # description command...
 STAGE="$tmp/stage"
 P="$STAGE/usr/local"
 cd "$ROOT"
-check "make install DESTDIR=... PREFIX=/usr/local" make --no-print-directory install DESTDIR="$STAGE" PREFIX=/usr/local
+B=${BUILD:-build}
+check "make install DESTDIR=... PREFIX=/usr/local" make --no-print-directory install BUILD="$B" DESTDIR="$STAGE" PREFIX=/usr/local
 for f in bin/regolith lib/regolith/regolith_render.so share/regolith/shaders/seg.vert \
          share/regolith/shaders/disk.frag share/regolith/scenes/small.scene \
          share/regolith/scenes/earth_vs_moon.scene share/man/man1/regolith.1 share/doc/regolith/README.md; do
@@ -45,7 +46,7 @@ check "REGOLITH_PLUGIN overrides the plugin's place (exit 1, the file named)" sh
     [ \$? = 1 ] && grep -q /nonexistent/x.so log"
 
 cd "$ROOT"
-check "make uninstall" make --no-print-directory uninstall DESTDIR="$STAGE" PREFIX=/usr/local
+check "make uninstall" make --no-print-directory uninstall BUILD="$B" DESTDIR="$STAGE" PREFIX=/usr/local
 check "nothing is left but empty folders" sh -c "[ -z \"\$(find '$STAGE' -type f)\" ]"
 echo "[==========] install: $fails failed"
 [ "$fails" = 0 ]
