@@ -60,7 +60,7 @@ int app_check(const app_options *o, const scene *s) {
         const char *bind;
         if (bx_estimate(&c, &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
             fprintf(stderr, "regolith: %s: %s\n", s->path, err);
-            return 1;
+            return APP_EXIT_USAGE; /* the scene is refused */
         }
         const double rmean = 0.5 * (s->radius_min + s->radius_max);
         /* Mean disk area for radii uniform in [a, b]: pi (a^2 + ab + b^2) / 3. */
@@ -100,7 +100,7 @@ int app_check(const app_options *o, const scene *s) {
         dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
         if (!w) {
             fprintf(stderr, "regolith: %s\n", err);
-            return 1;
+            return APP_EXIT_USAGE; /* the scene is refused */
         }
         double mmin = INFINITY, mmax = 0, mt = 0;
         for (int i = 0; i < w->n; i++) {

@@ -224,18 +224,25 @@ static int cmd_run(int argc, char **argv, const char *command_line) {
     return app_run(&o, &s);
 }
 
-static int cmd_help(int argc, char **argv);
+static int cmd_help(int argc, char **argv, const char *command_line);
+static int cmd_chart(int argc, char **argv, const char *command_line) {
+    (void)command_line;
+    return app_study_main(argc, argv);
+}
+static int cmd_sweep(int argc, char **argv, const char *command_line) {
+    (void)command_line;
+    return app_sweep_main(argc, argv);
+}
 
+/* A command: argv[0] is its name; command_line the whole line, for the summaries. */
 typedef struct {
     const char *name;
-    int (*main)(int argc, char **argv);
+    int (*main)(int argc, char **argv, const char *command_line);
 } command;
 
-static int run_main(int argc, char **argv) { return cmd_run(argc, argv, ""); }
-
 static const command commands[] = {
-    {"run", run_main},          {"check", run_main},          {"chart", app_study_main},
-    {"sweep", app_sweep_main},  {"help", cmd_help},
+    {"run", cmd_run},         {"check", cmd_run}, {"chart", cmd_chart},
+    {"sweep", cmd_sweep},     {"help", cmd_help},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 
@@ -246,7 +253,7 @@ static const command *find_command(const char *name) {
 }
 
 /* regolith help [COMMAND]: a command's own --help. */
-static int cmd_help(int argc, char **argv) {
+static int cmd_help(int argc, char **argv, const char *command_line) {
     if (argc < 2) {
         fputs(usage_main, stdout);
         return APP_EXIT_OK;
@@ -274,7 +281,7 @@ static int cmd_help(int argc, char **argv) {
         return APP_EXIT_USAGE;
     }
     char *args[] = {argv[1], "--help", NULL};
-    return c->main(2, args);
+    return c->main(2, args, command_line);
 }
 
 int main(int argc, char **argv) {
@@ -298,7 +305,6 @@ int main(int argc, char **argv) {
         return APP_EXIT_USAGE;
     }
     char line[8192];
-    const int rc = c->main == run_main ? cmd_run(argc - 1, argv + 1, join_args(argc, argv, line, sizeof line))
-                                       : c->main(argc - 1, argv + 1);
+    const int rc = c->main(argc - 1, argv + 1, join_args(argc, argv, line, sizeof line));
     return app_interrupted ? APP_EXIT_SIGNAL + app_interrupted : rc;
 }
