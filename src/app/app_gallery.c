@@ -198,12 +198,27 @@ static const char page_head[] =
     "<p>Each experiment runs in both environments at once, from the same grains, and measures the quantity it "
     "is about; the table under it compares the measurement with the physics a textbook gives.</p>\n";
 
+static const char usage_gallery[] =
+    "Usage: regolith gallery [-o DIR] SCENE...\n"
+    "Write DIR/index.html (default frames/gallery): each scene's poster, clip, caption and checks,\n"
+    "from the outputs the scenes have already written into DIR/<name>/ (make gallery runs them).\n"
+    "\n"
+    "  -o, --output=DIR  the gallery folder\n"
+    "  -h, --help        this text\n"
+    "\n"
+    "Exit status: 0 done, 1 an output is missing or could not be written, 2 usage.\n";
+
 int app_gallery_main(int argc, char **argv) {
     const char *dir = "frames/gallery";
     int first = 1;
+    if (argc > 1 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+        fputs(usage_gallery, stdout);
+        return 0;
+    }
     if (argc > 2 && !strcmp(argv[1], "-o")) dir = argv[2], first = 3;
+    else if (argc > 1 && !strncmp(argv[1], "--output=", 9)) dir = argv[1] + 9, first = 2;
     if (first >= argc) {
-        fprintf(stderr, "usage: regolith gallery [-o DIR] SCENE...   (the scenes have run into DIR/<name>/)\n");
+        fputs(usage_gallery, stderr);
         return 2;
     }
     char path[1200], err[2048];
