@@ -32,28 +32,29 @@ static cJSON *num(double v) {
 
 static cJSON *str_or_null(const char *v) { return v ? cJSON_CreateString(v) : cJSON_CreateNull(); }
 
-/* "scene_resolved": {section: {key: value}}, [wall] as an array of such objects, [render] as
- * given (the renderer's defaults are its own). Values are strings, as in a scene file. */
+/* "scene_resolved": {section: {key: value}}, each repeated section ([wall], [probe], [check])
+ * as an array of such objects, [render] as given (the renderer's defaults are its own). Values
+ * are strings, as in a scene file. */
 static cJSON *scene_resolved(const scene *s) {
     cJSON *o = cJSON_CreateObject();
-    cJSON *walls = NULL;
-    for (int w = 0; w < s->n_walls; w++) {
-        if (!walls) walls = cJSON_AddArrayToObject(o, "wall");
-        cJSON_AddItemToArray(walls, cJSON_CreateObject());
-    }
     char v[4200];
     const char *sec, *key;
     for (size_t k = 0; k < scene_key_count(); k++) {
-        if (scene_key_resolved(s, k, 0, &sec, &key, v, sizeof v)) continue; /* [wall] keys, no walls */
-        if (!strcmp(sec, "wall")) {
-            for (int w = 0; w < s->n_walls; w++)
-                if (scene_key_resolved(s, k, w, &sec, &key, v, sizeof v) == 0)
-                    cJSON_AddStringToObject(cJSON_GetArrayItem(walls, w), key, v);
-            continue;
+        const int n = scene_key_instances(s, k);
+        for (int i = 0; i < n; i++) {
+            if (scene_key_resolved(s, k, i, &sec, &key, v, sizeof v)) continue;
+            cJSON *so;
+            if (scene_key_repeated(k)) {
+                cJSON *arr = cJSON_GetObjectItemCaseSensitive(o, sec);
+                if (!arr) arr = cJSON_AddArrayToObject(o, sec);
+                while (cJSON_GetArraySize(arr) <= i) cJSON_AddItemToArray(arr, cJSON_CreateObject());
+                so = cJSON_GetArrayItem(arr, i);
+            } else {
+                so = cJSON_GetObjectItemCaseSensitive(o, sec);
+                if (!so) so = cJSON_AddObjectToObject(o, sec);
+            }
+            cJSON_AddStringToObject(so, key, v);
         }
-        cJSON *so = cJSON_GetObjectItemCaseSensitive(o, sec);
-        if (!so) so = cJSON_AddObjectToObject(o, sec);
-        cJSON_AddStringToObject(so, key, v);
     }
     if (s->n_render > 0) {
         cJSON *r = cJSON_AddObjectToObject(o, "render");

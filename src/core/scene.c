@@ -1161,13 +1161,47 @@ int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t er
 
 size_t scene_key_count(void) { return N_KEYS; }
 
-int scene_key_resolved(const scene *s, size_t k, int wall, const char **section, const char **key, char *buf,
+/* The i-th word of a K_CHOICE list ("flow front height": 1 -> "front"). */
+static void choice_word(const char *list, int i, char *buf, size_t n) {
+    const char *w = list;
+    for (; i > 0 && *w; i--) {
+        w += strcspn(w, " ");
+        while (*w == ' ') w++;
+    }
+    const size_t len = strcspn(w, " ");
+    snprintf(buf, n, "%.*s", (int)len, w);
+}
+
+/* The instances of key k's section: 1 for a plain section, the count for a repeated one. */
+int scene_key_instances(const scene *s, size_t k) {
+    if (k >= N_KEYS) return 0;
+    switch (keys[k].sec) {
+    case S_WALL: return s->n_walls;
+    case S_PROBE: return s->n_probes;
+    case S_CHECK: return s->n_checks;
+    default: return 1;
+    }
+}
+
+int scene_key_repeated(size_t k) {
+    return k < N_KEYS && (keys[k].sec == S_WALL || keys[k].sec == S_PROBE || keys[k].sec == S_CHECK);
+}
+
+/* Where instance i of a section's struct starts. */
+static const char *section_base(const scene *s, int sec, int i) {
+    return sec == S_WALL    ? (const char *)&s->walls[i]
+           : sec == S_PROBE ? (const char *)&s->probes[i]
+           : sec == S_CHECK ? (const char *)&s->checks[i]
+                            : (const char *)s;
+}
+
+int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key, char *buf,
                        size_t n) {
-    if (k >= N_KEYS || (keys[k].sec == S_WALL && (wall < 0 || wall >= s->n_walls))) return -1;
+    if (k >= N_KEYS || index < 0 || index >= scene_key_instances(s, k)) return -1;
     const keydef *d = &keys[k];
     *section = section_names[d->sec];
     *key = d->key;
-    const char *base = d->sec == S_WALL ? (const char *)&s->walls[wall] : (const char *)s;
+    const char *base = section_base(s, d->sec, index);
     const void *src = base + d->off;
     const double *v = src;
     size_t u = 0;
@@ -1194,6 +1228,9 @@ int scene_key_resolved(const scene *s, size_t k, int wall, const char **section,
     case K_PATH: snprintf(buf, n, "%s", s->particles_file); break;
     case K_FORMAT: snprintf(buf, n, "%s", s->particles_format == SCENE_LAMMPS ? "lammps" : "csv"); break;
     case K_DASHPOT: snprintf(buf, n, "%s", s->dashpot == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
+    case K_WORD:
+    case K_TEXT: snprintf(buf, n, "%s", (const char *)src); break;
+    case K_CHOICE: choice_word(d->unit, *(const int *)src, buf, n); break;
     }
     return 0;
 }

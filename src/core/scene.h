@@ -151,10 +151,13 @@ void scene_defaults(scene *s);
 
 /* The scene as resolved, key by key (summary.json "scene_resolved"): key k of the key table
  * (k < scene_key_count()) into section, key and buf (n bytes), its value in s as a scene file
- * would give it, the default where the file said nothing. Keys of [wall] are read from wall
- * number `wall` (0 .. s->n_walls - 1); -1 for a k or wall out of range. */
+ * would give it, the default where the file said nothing. Keys of a repeated section ([wall],
+ * [probe], [check]: scene_key_repeated) are read from its instance `index`
+ * (0 .. scene_key_instances - 1); -1 for a k or index out of range. */
 size_t scene_key_count(void);
-int scene_key_resolved(const scene *s, size_t k, int wall, const char **section, const char **key, char *buf,
+int scene_key_repeated(size_t k);
+int scene_key_instances(const scene *s, size_t k);
+int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key, char *buf,
                        size_t n);
 
 /* A copy of s with the environment preset p applied (for [scene] compare). */
