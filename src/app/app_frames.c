@@ -51,6 +51,7 @@ struct app_frames {
     double next_time;       /* free scenes */
     panel_state ps[SNAP_MAX_PANELS];
     double view_w, view_h;  /* common view size (biaxial), set at the first frame */
+    double view[4];         /* free scenes with several panels: xmin ymin xmax ymax of every panel */
     scene env;              /* free scenes: the environment for the labels */
     pthread_mutex_t lock;
     int error;
@@ -88,6 +89,7 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
     } else {
         snprintf(f->title, sizeof f->title, "%s", s->name);
     }
+    if (f->cfg.title[0]) snprintf(f->title, sizeof f->title, "%s", f->cfg.title);
     f->env = *s;
     pthread_mutex_init(&f->lock, NULL);
     f->pipe = render_pipe_create(&f->cfg, err, errlen);
@@ -353,6 +355,43 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     f->next_frame++;
     while (f->next_time <= w->time + 1e-15) f->next_time += f->time_interval;
     return 0;
+}
+
+void app_frames_set_view(app_frames *f, const double view[4]) { memcpy(f->view, view, sizeof f->view); }
+
+int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w) {
+    if (panel >= f->n_panels) return 0;
+    panel_state *ps = &f->ps[panel];
+    if (w->time + 1e-15 < ps->next_mark * f->time_interval) return 0;
+    /* The simulation thread owns its world: capture here, outside the lock. */
+    pthread_mutex_lock(&f->lock);
+    int bad = f->error;
+    queued *qd = bad ? NULL : push_queue(ps);
+    pthread_mutex_unlock(&f->lock);
+    if (bad) return -1;
+    if (!qd || ensure_ref(ps, w) || capture_world(w, &qd->p, ps->theta_ref)) {
+        pthread_mutex_lock(&f->lock);
+        fail_frames(f, "out of memory for a frame");
+        pthread_mutex_unlock(&f->lock);
+        return -1;
+    }
+    snap_panel *p = &qd->p;
+    env_label(env, p);
+    /* the same window in every panel: one scale for both worlds */
+    p->view_xmin = f->view[0];
+    p->view_ymin = f->view[1];
+    p->view_xmax = f->view[2];
+    p->view_ymax = f->view[3];
+    p->sigma3 = 0;
+    p->axial_strain = 0;
+    p->phi_mobilized_deg = 0;
+    qd->c.n = 0;
+    qd->mark = ps->next_mark;
+    while (ps->next_mark * f->time_interval <= w->time + 1e-15) ps->next_mark++;
+    pthread_mutex_lock(&f->lock);
+    int rc = flush_ready(f);
+    pthread_mutex_unlock(&f->lock);
+    return rc;
 }
 
 /* Frames of an earlier, longer run beyond the last one written now would mix into a movie. */

@@ -24,6 +24,12 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
 void app_frames_panel_failed(app_frames *f, int panel);
 /* Called every step of a free scene; renders at each time interval. */
 int app_frames_free(app_frames *f, const dem_world *w, long total_steps);
+/* Free scenes with [scene] compare: one panel per environment, each world on its own thread.
+ * set_view fixes the window (xmin ymin xmax ymax, m) that every panel shows, before the first
+ * frame; free_panel is called every step of panel's world and queues a capture at each time
+ * interval; a frame is drawn when every panel has passed the mark. */
+void app_frames_set_view(app_frames *f, const double view[4]);
+int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w);
 /* Wait for the frames in flight (complete = 1: the run finished, so stale frames of an earlier,
  * longer run beyond the last one written are removed; 0: keep everything, abort the queue),
  * print the per-frame cost unless quiet, free everything. Returns 0 or -1 with err. */

@@ -16,6 +16,7 @@
 #include "dem_watch.h"
 #include "io_atomic.h"
 #include "io_results.h"
+#include "scene_bed.h"
 #include "scene_build.h"
 #include "snap.h"
 
@@ -237,81 +238,261 @@ done:
 
 /* --- free scenes ------------------------------------------------------------------------ */
 
+/* One world of a free scene: the scene itself, or one environment of [scene] compare. */
+typedef struct {
+    scene env;              /* the scene with its environment applied */
+    char suffix[24];        /* "" or "_earth": the output files' names */
+    dem_world *w;
+    dem_timestep_info ti;
+    scene_gates gates;
+    scene_bed_info bed;
+    int has_bed;
+    io_file traj;
+    long nsteps;
+    double wall, loop;
+    int rc;
+    char err[1024];
+} free_env;
+
+typedef struct {
+    int n;
+    free_env *e;            /* n of them */
+    scene_particles shared; /* [bed] settle = shared: the bed every environment starts from */
+} free_plan;
+
+/* The worlds: one per environment, each bed settled under its own environment (or once,
+ * settle = shared), the environments in parallel. 0 or -1 (message printed). */
+static int free_build(const app_options *o, const scene *s, free_plan *pl) {
+    const int multi = s->n_compare > 1;
+    pl->n = s->n_compare > 0 ? s->n_compare : 1;
+    pl->e = calloc((size_t)pl->n, sizeof *pl->e);
+    if (!pl->e) return fprintf(stderr, "regolith: out of memory\n"), -1;
+    for (int k = 0; k < pl->n; k++) {
+        free_env *fe = &pl->e[k];
+        if (s->n_compare > 0) scene_with_preset(s, s->compare[k], &fe->env);
+        else fe->env = *s;
+        if (multi) snprintf(fe->suffix, sizeof fe->suffix, "_%s", s->compare[k]);
+        fe->has_bed = s->bed.on;
+    }
+    const int shared = s->bed.on && multi && s->bed.settle == SCENE_SETTLE_SHARED;
+    if (shared && scene_bed_particles(&pl->e[0].env, o->unsafe, &pl->shared, &pl->e[0].bed, pl->e[0].err,
+                                      sizeof pl->e[0].err)) {
+        fprintf(stderr, "regolith: %s\n", pl->e[0].err);
+        return -1;
+    }
+    int procs = omp_get_num_procs(), par = pl->n < procs ? pl->n : procs;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(par < 1 ? 1 : par)
+    for (int k = 0; k < pl->n; k++) {
+        free_env *fe = &pl->e[k];
+        if (shared) {
+            if (k > 0) fe->bed = pl->e[0].bed;
+            fe->w = scene_free_world(&fe->env, &pl->shared, o->unsafe, &fe->ti, fe->err, sizeof fe->err);
+        } else if (s->bed.on) {
+            scene_particles p;
+            fe->w = NULL;
+            if (scene_bed_particles(&fe->env, o->unsafe, &p, &fe->bed, fe->err, sizeof fe->err) == 0) {
+                fe->w = scene_free_world(&fe->env, &p, o->unsafe, &fe->ti, fe->err, sizeof fe->err);
+                scene_particles_free(&p);
+            }
+        } else {
+            fe->w = scene_free_world_load(&fe->env, o->unsafe, &fe->ti, fe->err, sizeof fe->err);
+        }
+    }
+    for (int k = 0; k < pl->n; k++) {
+        free_env *fe = &pl->e[k];
+        if (!fe->w) return fprintf(stderr, "regolith: %s\n", fe->err), -1;
+        if (o->threads > 0) fe->w->threads = o->threads;
+        scene_gates_init(&fe->env, &fe->gates);
+        fe->nsteps = (long)ceil(s->duration / fe->w->dt - 1e-9);
+        if (fe->has_bed && !o->quiet)
+            printf("%s%s: bed of %d grains (%d cut) settled in %.3g s simulated, %ld steps, %.2f s%s\n", s->name,
+                   fe->suffix, fe->bed.n_generated, fe->bed.n_removed, fe->bed.sim_time, fe->bed.steps,
+                   fe->bed.wall_seconds, fe->bed.at_rest ? "" : " (settle_time reached before rest)");
+    }
+    return 0;
+}
+
+static void free_plan_free(free_plan *pl) {
+    for (int k = 0; k < pl->n && pl->e; k++) {
+        io_abort(&pl->e[k].traj);
+        dem_world_destroy(pl->e[k].w);
+    }
+    free(pl->e);
+    scene_particles_free(&pl->shared);
+}
+
+/* Before the first step: a step above the estimate (--unsafe or a fixed [run] dt) names the
+ * modes it cannot resolve (dem_watch_modes), so a blow-up or chatter that follows has a cause. */
+static void free_warn_step(const scene *s, const free_env *fe) {
+    if (fe->w->dt <= fe->ti.dt_crit) return;
+    int wall_rolling = 0;
+    for (int k = 0; k < s->n_walls; k++) wall_rolling |= s->walls[k].rolling;
+    dem_watch_modes_t m;
+    dem_watch_modes(fe->w, s->coordination, 0.0, wall_rolling, &m);
+    char msg[1024];
+    if (dem_watch_modes_message(&m, fe->w->dt, msg, sizeof msg))
+        fprintf(stderr, "regolith: warning: %s: the step is %.3g x the critical estimate; %s\n", s->path,
+                fe->w->dt / fe->ti.dt_crit, msg);
+}
+
+/* The window every panel shows when several worlds are drawn: all grains and walls of every
+ * world at the start, with a margin, so the panels share one scale. */
+static void free_view(const free_plan *pl, double v[4]) {
+    v[0] = v[1] = INFINITY;
+    v[2] = v[3] = -INFINITY;
+    for (int k = 0; k < pl->n; k++) {
+        const dem_world *w = pl->e[k].w;
+        for (int i = 0; i < w->n; i++) {
+            v[0] = fmin(v[0], w->b[i].x - w->b[i].r);
+            v[1] = fmin(v[1], w->b[i].y - w->b[i].r);
+            v[2] = fmax(v[2], w->b[i].x + w->b[i].r);
+            v[3] = fmax(v[3], w->b[i].y + w->b[i].r);
+        }
+        for (int j = 0; j < w->n_walls; j++) {
+            const dem_wall *wl = &w->walls[j];
+            v[0] = fmin(v[0], fmin(wl->x1, wl->x2));
+            v[1] = fmin(v[1], fmin(wl->y1, wl->y2));
+            v[2] = fmax(v[2], fmax(wl->x1, wl->x2));
+            v[3] = fmax(v[3], fmax(wl->y1, wl->y2));
+        }
+    }
+    const double mx = 0.04 * (v[2] - v[0]), my = 0.04 * (v[3] - v[1]);
+    v[0] -= mx;
+    v[2] += mx;
+    v[1] -= my;
+    v[3] += my;
+}
+
+/* One world's run: gates, steps, trajectory, frames (panel k of several, or the only one).
+ * Runs on its own thread with [scene] compare. */
+static void free_loop(const app_options *o, const scene *s, free_env *fe, int k, int multi, app_frames *frames,
+                      app_progress *prog) {
+    dem_world *w = fe->w;
+    const double t0 = app_now();
+    fe->rc = -1;
+    /* The neighbour list, plan and threads before the step clock starts (LAMMPS's "Loop
+     * time" leaves its set-up out the same way); the results are the same bits. */
+    if (dem_world_setup(w) != DEM_OK) {
+        snprintf(fe->err, sizeof fe->err, "%s: %s", s->path, w->err);
+        return;
+    }
+    const double t_loop = app_now();
+    for (long st = 0;; st++) {
+        if (fe->traj.fp && (st % s->output_every == 0 || st == fe->nsteps)) {
+            dem_world_index_ids(w);
+            io_write_particles(fe->traj.fp, w);
+        }
+        if (frames && (multi ? app_frames_free_panel(frames, k, &fe->env, w) : app_frames_free(frames, w, fe->nsteps))) {
+            snprintf(fe->err, sizeof fe->err, "frames stopped");
+            return;
+        }
+        if (st == fe->nsteps) break;
+        if (app_interrupted) {
+            snprintf(fe->err, sizeof fe->err, "interrupted");
+            return;
+        }
+        scene_gates_apply(&fe->env, &fe->gates, w);
+        if (dem_world_step(w) != DEM_OK) {
+            snprintf(fe->err, sizeof fe->err, "%s%s: %s", s->path, fe->suffix, w->err);
+            return;
+        }
+        if (st % 1000 == 0) app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps, w->step);
+    }
+    app_progress_update(prog, k, "done", 1.0, 1.0, w->step);
+    fe->wall = app_now() - t0;
+    fe->loop = app_now() - t_loop; /* the step loop, outputs included, set-up not */
+    fe->rc = 0;
+}
+
+static int free_write(const scene *s, const char *dir, free_plan *pl, double wall) {
+    char err[1024], path[1200];
+    for (int k = 0; k < pl->n; k++) {
+        free_env *fe = &pl->e[k];
+        if (fe->traj.fp && io_commit(&fe->traj, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), -1;
+        io_file fin;
+        snprintf(path, sizeof path, "%s/final_particles%s.csv", dir, fe->suffix);
+        if (io_open(&fin, path, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), -1;
+        fputs(io_particle_header, fin.fp);
+        dem_world_index_ids(fe->w);
+        io_write_particles(fin.fp, fe->w);
+        if (io_commit(&fin, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), -1;
+    }
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if (pl->n == 1) {
+        const free_env *fe = &pl->e[0];
+        if (io_write_summary_free(path, s, fe->w->n, fe->w->dt, fe->ti.dt_crit, fe->w->step, fe->wall, fe->loop, err,
+                                  sizeof err))
+            return fprintf(stderr, "regolith: %s\n", err), -1;
+        return 0;
+    }
+    io_free_env ie[4];
+    for (int k = 0; k < pl->n && k < 4; k++) {
+        const free_env *fe = &pl->e[k];
+        ie[k] = (io_free_env){&fe->env, fe->suffix, fe->w->n, fe->w->dt, fe->ti.dt_crit, fe->w->step, fe->wall,
+                              fe->loop, fe->has_bed, fe->bed.n_generated, fe->bed.n_removed, fe->bed.steps,
+                              fe->bed.sim_time, fe->bed.wall_seconds, fe->bed.at_rest};
+    }
+    if (io_write_summary_free_compare(path, s, ie, pl->n, wall, err, sizeof err))
+        return fprintf(stderr, "regolith: %s\n", err), -1;
+    return 0;
+}
+
 static int run_free(const app_options *o, const scene *s, const char *dir) {
     char err[1024], path[1200];
-    dem_timestep_info ti;
-    dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
-    if (!w) {
-        fprintf(stderr, "regolith: %s\n", err);
-        return 1;
-    }
-    if (o->threads > 0) w->threads = o->threads;
-    if (w->dt > ti.dt_crit) {
-        /* --unsafe (or a fixed [run] dt) above the estimate: say which modes the step cannot
-         * resolve before the first step (dem_watch_modes), so a blow-up or chatter that
-         * follows has a named cause */
-        int wall_rolling = 0;
-        for (int k = 0; k < s->n_walls; k++) wall_rolling |= s->walls[k].rolling;
-        dem_watch_modes_t m;
-        dem_watch_modes(w, s->coordination, 0.0, wall_rolling, &m);
-        char msg[1024];
-        if (dem_watch_modes_message(&m, w->dt, msg, sizeof msg))
-            fprintf(stderr, "regolith: warning: %s: the step is %.3g x the critical estimate; %s\n", s->path,
-                    w->dt / ti.dt_crit, msg);
-    }
+    static free_plan pl; /* one run per process; static keeps the scene copies off the stack */
+    memset(&pl, 0, sizeof pl);
     int status = 1;
-    io_file traj = {0};
     app_frames *frames = NULL;
+    if (free_build(o, s, &pl)) goto done;
+    const int multi = pl.n > 1;
+    for (int k = 0; k < pl.n; k++) free_warn_step(s, &pl.e[k]);
     if (io_mkdirs(dir, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-    if (s->trajectory && io_open(&traj, path, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        goto done;
+    for (int k = 0; k < pl.n && s->trajectory; k++) {
+        snprintf(path, sizeof path, "%s/trajectory%s.csv", dir, pl.e[k].suffix);
+        if (io_open(&pl.e[k].traj, path, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+        fputs(io_particle_header, pl.e[k].traj.fp);
     }
     if (!o->no_render && app_frames_wanted(s)) {
-        frames = app_frames_create(o, s, dir, 1, err, sizeof err);
+        if (pl.n > SNAP_MAX_PANELS) {
+            fprintf(stderr, "regolith: %s: frames show at most %d environments side by side; [scene] compare "
+                    "lists %d\n", s->path, SNAP_MAX_PANELS, pl.n);
+            goto done;
+        }
+        frames = app_frames_create(o, s, dir, pl.n, err, sizeof err);
         if (!frames) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
         }
+        if (multi) {
+            double v[4];
+            free_view(&pl, v);
+            app_frames_set_view(frames, v);
+        }
     }
-    if (traj.fp) fputs(io_particle_header, traj.fp);
-    const long nsteps = (long)ceil(s->duration / w->dt - 1e-9);
     app_progress prog;
-    app_progress_init(&prog, s->name, 1, w->n, o->quiet);
+    app_progress_init(&prog, s->name, pl.n, pl.e[0].w->n, o->quiet);
     const double t0 = app_now();
-    /* The neighbour list, plan and threads before the step clock starts (LAMMPS's "Loop
-     * time" leaves its set-up out the same way); the results are the same bits. */
-    if (dem_world_setup(w) != DEM_OK) {
-        app_progress_finish(&prog);
-        fprintf(stderr, "regolith: %s: %s\n", s->path, w->err);
-        goto done;
-    }
-    const double t_loop = app_now();
-    for (long k = 0;; k++) {
-        if (traj.fp && (k % s->output_every == 0 || k == nsteps)) {
-            dem_world_index_ids(w);
-            io_write_particles(traj.fp, w);
-        }
-        if (frames && app_frames_free(frames, w, nsteps)) goto done;
-        if (k == nsteps) break;
-        if (app_interrupted) {
-            fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
-            goto done;
-        }
-        if (dem_world_step(w) != DEM_OK) {
-            app_progress_finish(&prog);
-            fprintf(stderr, "regolith: %s: %s\n", s->path, w->err);
-            goto done;
-        }
-        if (k % 1000 == 0) app_progress_update(&prog, 0, "run", (double)k / nsteps, (double)k / nsteps, w->step);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(pl.n)
+    for (int k = 0; k < pl.n; k++) {
+        free_loop(o, s, &pl.e[k], k, multi, frames, &prog);
+        if (pl.e[k].rc && frames && multi) app_frames_panel_failed(frames, k);
     }
     app_progress_finish(&prog);
     const double wall = app_now() - t0;
-    const double loop = app_now() - t_loop; /* the step loop, outputs included, set-up not */
+    for (int k = 0; k < pl.n; k++)
+        if (pl.e[k].rc) {
+            if (app_interrupted)
+                fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
+            else
+                fprintf(stderr, "regolith: %s\n", pl.e[k].err);
+            goto done;
+        }
     if (frames) {
         int bad = app_frames_finish(frames, 1, o->quiet, err, sizeof err);
         frames = NULL;
@@ -320,42 +501,21 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
     }
-    if (traj.fp && io_commit(&traj, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        goto done;
+    if (free_write(s, dir, &pl, wall)) goto done;
+    for (int k = 0; k < pl.n && !o->quiet; k++) {
+        const free_env *fe = &pl.e[k];
+        const dem_world *w = fe->w;
+        printf("%s%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g particle-steps/s; "
+               "wrote %s/\n", s->name, fe->suffix, w->n, w->step, w->dt, fe->ti.dt_crit, fe->ti.binding, fe->wall,
+               fe->wall > 0 ? w->step * (double)w->n / fe->wall : 0.0, dir);
     }
-    {
-        io_file fin;
-        snprintf(path, sizeof path, "%s/final_particles.csv", dir);
-        if (io_open(&fin, path, err, sizeof err)) {
-            fprintf(stderr, "regolith: %s\n", err);
-            goto done;
-        }
-        fputs(io_particle_header, fin.fp);
-        dem_world_index_ids(w);
-        io_write_particles(fin.fp, w);
-        if (io_commit(&fin, err, sizeof err)) {
-            fprintf(stderr, "regolith: %s\n", err);
-            goto done;
-        }
-    }
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (io_write_summary_free(path, s, w->n, w->dt, ti.dt_crit, w->step, wall, loop, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        goto done;
-    }
-    if (!o->quiet)
-        printf("%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g particle-steps/s; "
-               "wrote %s/\n", s->name, w->n, w->step, w->dt, ti.dt_crit, ti.binding, wall,
-               wall > 0 ? w->step * (double)w->n / wall : 0.0, dir);
     status = 0;
 done:
     if (frames) {
         char e2[256];
         app_frames_finish(frames, 0, 1, e2, sizeof e2);
     }
-    io_abort(&traj);
-    dem_world_destroy(w);
+    free_plan_free(&pl);
     return status;
 }
 

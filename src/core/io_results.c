@@ -134,6 +134,44 @@ int io_write_summary_free(const char *path, const scene *s, int particles, doubl
     return write_json(path, o, err, errlen);
 }
 
+int io_write_summary_free_compare(const char *path, const scene *s, const io_free_env *e, int n,
+                                  double wall_seconds, char *err, size_t errlen) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "scene", s->name);
+    cJSON_AddStringToObject(o, "type", "free");
+    cJSON *cmp = cJSON_AddArrayToObject(o, "compare");
+    for (int k = 0; k < n; k++) cJSON_AddItemToArray(cmp, cJSON_CreateString(e[k].env->preset));
+    if (s->bed.on)
+        cJSON_AddStringToObject(o, "bed_settle", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each");
+    cJSON_AddItemToObject(o, "wall_seconds", num(wall_seconds));
+    cJSON *arr = cJSON_AddArrayToObject(o, "environments");
+    for (int k = 0; k < n; k++) {
+        const io_free_env *f = &e[k];
+        cJSON *x = cJSON_CreateObject();
+        add_common(x, f->env, f->particles, f->dt, f->dt_crit, f->steps, f->wall_seconds);
+        cJSON_DeleteItemFromObject(x, "scene");
+        cJSON_DeleteItemFromObject(x, "type");
+        cJSON_AddItemToObject(x, "loop_seconds", num(f->loop_seconds));
+        char name[96];
+        snprintf(name, sizeof name, "final_particles%s.csv", f->suffix);
+        cJSON_AddStringToObject(x, "final_particles", name);
+        snprintf(name, sizeof name, "trajectory%s.csv", f->suffix);
+        cJSON_AddStringToObject(x, "trajectory", s->trajectory ? name : "");
+        if (f->has_bed) {
+            cJSON *b = cJSON_AddObjectToObject(x, "bed");
+            cJSON_AddNumberToObject(b, "generated", f->bed_generated);
+            cJSON_AddNumberToObject(b, "removed", f->bed_removed);
+            cJSON_AddNumberToObject(b, "settle_steps", (double)f->bed_steps);
+            cJSON_AddItemToObject(b, "settle_time", num(f->bed_sim_time));
+            cJSON_AddItemToObject(b, "settle_wall_seconds", num(f->bed_seconds));
+            cJSON_AddBoolToObject(b, "at_rest", f->bed_at_rest);
+        }
+        cJSON_AddItemToArray(arr, x);
+    }
+    cJSON_AddItemToObject(o, "peak_rss_mb", num(io_peak_rss_mb()));
+    return write_json(path, o, err, errlen);
+}
+
 void io_write_particles(FILE *fp, const dem_world *w) {
     for (int id = 0; id < w->n; id++) {
         int i = w->slot_of_id[id];

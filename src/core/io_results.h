@@ -23,6 +23,24 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
                              int n_env, const bx_envelope *env, const bx_envelope *env_ols,
                              const int *have_env, double wall_seconds, char *err, size_t errlen);
 
+/* One environment of a free scene run with [scene] compare. */
+typedef struct {
+    const scene *env;
+    const char *suffix;     /* of its files: final_particles<suffix>.csv, trajectory<suffix>.csv */
+    int particles;
+    double dt, dt_crit;
+    long steps;
+    double wall_seconds, loop_seconds;
+    int has_bed, bed_generated, bed_removed;
+    long bed_steps;
+    double bed_sim_time, bed_seconds;
+    int bed_at_rest;
+} io_free_env;
+
+/* summary.json of a free scene with [scene] compare: one entry per environment. */
+int io_write_summary_free_compare(const char *path, const scene *s, const io_free_env *e, int n,
+                                  double wall_seconds, char *err, size_t errlen);
+
 /* summary.json of a free scene. */
 int io_write_summary_free(const char *path, const scene *s, int particles, double dt,
                           double dt_crit, long steps, double wall_seconds, double loop_seconds,

@@ -21,13 +21,14 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_SWEEP, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_BED, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell", "sweep"};
+    "render", "cell", "sweep", "bed"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_VEC4, K_POINTS, K_DIST,
+               K_METHOD, K_SETTLE } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -101,6 +102,25 @@ static const keydef keys[] = {
     {S_WALL, "velocity", K_VEC2, WO(velocity), GE, -1e6, 1e6, "m/s"},
     {S_WALL, "mu", K_DOUBLE, WO(mu), GE, 0, 10, ""},
     {S_WALL, "rolling", K_ONOFF, WO(rolling), GE, 0, 0, ""},
+    {S_WALL, "points", K_POINTS, WO(points), GE, -1e9, 1e9, "m"},
+    {S_WALL, "remove_at", K_DOUBLE, WO(remove_at), GE, 0, 1e6, "s"},
+    {S_WALL, "lift_at", K_DOUBLE, WO(lift_at), GE, 0, 1e6, "s"},
+    {S_WALL, "lift_velocity", K_VEC2, WO(lift_velocity), GE, -1e6, 1e6, "m/s"},
+    {S_BED, "region", K_VEC4, SO(bed.region), GE, -1e9, 1e9, "m"},
+    {S_BED, "polygon", K_POINTS, SO(bed.polygon), GE, -1e9, 1e9, "m"},
+    {S_BED, "distribution", K_DIST, SO(bed.distribution), GE, 0, 0, ""},
+    {S_BED, "radius_min", K_DOUBLE, SO(bed.radius_min), GT, 0, 10, "m"},
+    {S_BED, "radius_max", K_DOUBLE, SO(bed.radius_max), GT, 0, 10, "m"},
+    {S_BED, "radius_median", K_DOUBLE, SO(bed.radius_median), GT, 0, 10, "m"},
+    {S_BED, "radius_sigma", K_DOUBLE, SO(bed.radius_sigma), GT, 0, 3, ""},
+    {S_BED, "count", K_INT, SO(bed.count), GE, 1, 5e6, ""},
+    {S_BED, "fill", K_DOUBLE, SO(bed.fill), GT, 0, 0.9, ""},
+    {S_BED, "method", K_METHOD, 0, GE, 0, 0, ""},
+    {S_BED, "settle_time", K_DOUBLE, SO(bed.settle_time), GE, 0, 1e4, "s"},
+    {S_BED, "rest", K_DOUBLE, SO(bed.rest), GT, 0, 1, ""},
+    {S_BED, "settle_damping", K_DOUBLE, SO(bed.settle_damping), GE, 0, 0.99, ""},
+    {S_BED, "remove", K_VEC4, SO(bed.remove), GE, -1e9, 1e9, "m"},
+    {S_BED, "settle", K_SETTLE, SO(bed.settle), GE, 0, 0, ""},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
 
@@ -149,6 +169,13 @@ void scene_defaults(scene *s) {
     s->replicate[0] = s->replicate[1] = 1;
     s->trajectory = 1;
     s->overlap_limit = 0.05;
+    s->bed.region[0] = NAN;
+    s->bed.remove[0] = NAN;
+    s->bed.radius_min = 0.2e-3;
+    s->bed.radius_max = 0.4e-3;
+    s->bed.settle_time = 1.0;
+    s->bed.rest = 1e-4;
+    s->bed.settle_damping = 0.5;
 }
 
 /* Environment presets (MODEL.md "Environments"). Keys given after a preset override it. */
@@ -184,6 +211,11 @@ typedef struct {
     int line;               /* line the reader last returned */
     int wall_index;         /* index of the current [wall] section, -1 before any */
     char where[SCENE_PATH + 64];
+    /* Where each section first appeared, and its first key (for the errors that refuse a
+     * section or key the scene type does not use), and where each key was last set. */
+    char sec_where[S_COUNT][SCENE_PATH + 64];
+    char sec_key[S_COUNT][64];
+    char key_where[N_KEYS][SCENE_PATH + 64];
     char err[1024];
     int failed;
 } parse_ctx;
@@ -315,6 +347,11 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
                 sug, section_names[sec], all);
         return;
     }
+    if (!p->sec_key[sec][0]) {
+        snprintf(p->sec_where[sec], sizeof p->sec_where[sec], "%s", p->where);
+        snprintf(p->sec_key[sec], sizeof p->sec_key[sec], "%s", name);
+    }
+    snprintf(p->key_where[k - keys], sizeof p->key_where[0], "%s", p->where);
     char *base = sec == S_WALL ? (char *)&s->walls[p->wall_index] : (char *)s;
     void *dst = base + k->off;
     char rt[160];
@@ -473,6 +510,64 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         ((int *)dst)[1] = (int)b;
         break;
     }
+    case K_VEC4:
+    case K_POINTS: {
+        /* K_VEC4: exactly four numbers; K_POINTS: pairs, at least two points */
+        char tmp[256];
+        snprintf(tmp, sizeof tmp, "%s", value);
+        double v[2 * SCENE_MAX_POINTS];
+        int n = 0;
+        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+            if (n >= 2 * SCENE_MAX_POINTS) {
+                fail_at(p, "[%s] %s: at most %d points", section_names[sec], name, SCENE_MAX_POINTS);
+                return;
+            }
+            if (parse_double(t, &v[n]) || !in_range(k, v[n])) {
+                fail_at(p, "[%s] %s: '%s' is not a number or out of range: %s", section_names[sec], name, t,
+                        range_text(k, rt, sizeof rt));
+                return;
+            }
+            n++;
+        }
+        if (k->type == K_VEC4) {
+            if (n != 4) {
+                fail_at(p, "[%s] %s = '%s': expected four numbers (xmin ymin xmax ymax)", section_names[sec], name, value);
+                return;
+            }
+            if (!(v[2] > v[0] && v[3] > v[1])) {
+                fail_at(p, "[%s] %s = '%s': xmax must exceed xmin and ymax ymin", section_names[sec], name, value);
+                return;
+            }
+            memcpy(dst, v, 4 * sizeof v[0]);
+        } else {
+            if (n % 2 || n < 4) {
+                fail_at(p, "[%s] %s = '%s': expected x y pairs, at least two points", section_names[sec], name, value);
+                return;
+            }
+            scene_points *pt = dst;
+            pt->n = n / 2;
+            memcpy(pt->xy, v, (size_t)n * sizeof v[0]);
+        }
+        break;
+    }
+    case K_DIST:
+        if (!strcmp(value, "uniform")) s->bed.distribution = SCENE_BED_UNIFORM;
+        else if (!strcmp(value, "lognormal")) s->bed.distribution = SCENE_BED_LOGNORMAL;
+        else fail_at(p, "[bed] distribution = '%s': expected uniform or lognormal", value);
+        break;
+    case K_METHOD:
+        /* Isotropic growth to a void ratio (the biaxial protocol) is not offered for beds:
+         * it needs a closed box, which a bed under gravity does not have. */
+        if (strcmp(value, "deposit"))
+            fail_at(p, "[bed] method = '%s': expected deposit (grains placed on a loose lattice, then "
+                    "settled under the environment's gravity)", value);
+        break;
+    case K_SETTLE:
+        if (!strcmp(value, "each")) s->bed.settle = SCENE_SETTLE_EACH;
+        else if (!strcmp(value, "shared")) s->bed.settle = SCENE_SETTLE_SHARED;
+        else fail_at(p, "[bed] settle = '%s': expected each (every environment settles its own bed) or "
+                     "shared (settled once, under the first environment of compare)", value);
+        break;
     case K_PATH:
         if (!*value) {
             fail_at(p, "[%s] %s is empty", section_names[sec], name);
@@ -543,6 +638,9 @@ static char *reader(char *str, int num, void *stream) {
             return str;
         }
         p->s->sections_seen |= 1u << sec;
+        if (sec == S_BED) p->s->bed.on = 1;
+        if (!p->sec_where[sec][0])
+            snprintf(p->sec_where[sec], sizeof p->sec_where[sec], "%s", p->where);
         if (sec == S_WALL) {
             if (p->s->n_walls >= SCENE_MAX_WALLS) {
                 fail_at(p, "too many [wall] sections (at most %d)", SCENE_MAX_WALLS);
@@ -555,6 +653,8 @@ static char *reader(char *str, int num, void *stream) {
             w->rolling = 1;
             w->from[0] = NAN;
             w->to[0] = NAN;
+            w->remove_at = -1;
+            w->lift_at = -1;
             w->line = p->line;
         }
     }
@@ -606,21 +706,117 @@ static void apply_set(parse_ctx *p, const char *set) {
     key[lk] = 0;
     snprintf(value, sizeof value, "%s", eq + 1);
     p->s->sections_seen |= 1u << sec;
+    if (sec == S_BED) p->s->bed.on = 1;
     set_value(p, sec, key, value);
 }
 
-/* Checks that involve several keys, or the scene type. */
-static int validate(const scene *s, const char *file, char *err, size_t n) {
+/* Where a key was set ("file:line" or "--set ..."), or NULL when it was not. */
+static const char *key_at(const parse_ctx *p, int sec, const char *name) {
+    for (size_t k = 0; k < N_KEYS; k++)
+        if (keys[k].sec == sec && !strcmp(keys[k].key, name)) return p->key_where[k][0] ? p->key_where[k] : NULL;
+    return NULL;
+}
+
+/* A section or key that the scene's type does not use is an error, never ignored. */
+static int validate_type(const scene *s, const parse_ctx *p, char *err, size_t n) {
     const unsigned biax = (1u << S_WALLS) | (1u << S_SAMPLE) | (1u << S_BIAXIAL);
-    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL);
+    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL) | (1u << S_BED);
     for (int sec = 0; sec < S_COUNT; sec++) {
         unsigned bit = 1u << sec;
         if (!(s->sections_seen & bit)) continue;
-        if (s->type == SCENE_FREE && (biax & bit))
-            return snprintf(err, n, "%s: [%s] is for biaxial scenes, but [scene] type = free", file, section_names[sec]), -1;
-        if (s->type == SCENE_BIAXIAL && (fre & bit))
-            return snprintf(err, n, "%s: [%s] is for free scenes, but [scene] type = biaxial", file, section_names[sec]), -1;
+        const char *kind = NULL;
+        if (s->type == SCENE_FREE && (biax & bit)) kind = "biaxial";
+        if (s->type == SCENE_BIAXIAL && (fre & bit)) kind = "free";
+        if (!kind) continue;
+        if (p->sec_key[sec][0])
+            return snprintf(err, n, "%s: [%s] %s: [%s] is for %s scenes, but [scene] type = %s", p->sec_where[sec],
+                            section_names[sec], p->sec_key[sec], section_names[sec], kind,
+                            s->type == SCENE_FREE ? "free" : "biaxial"), -1;
+        return snprintf(err, n, "%s: [%s] is for %s scenes, but [scene] type = %s", p->sec_where[sec],
+                        section_names[sec], kind, s->type == SCENE_FREE ? "free" : "biaxial"), -1;
     }
+    /* keys of shared sections that only free scenes read */
+    static const char *const free_run_keys[] = {"dt", "trajectory"};
+    if (s->type == SCENE_BIAXIAL)
+        for (size_t i = 0; i < sizeof free_run_keys / sizeof free_run_keys[0]; i++) {
+            const char *at = key_at(p, S_RUN, free_run_keys[i]);
+            if (at)
+                return snprintf(err, n, "%s: [run] %s is for free scenes, but [scene] type = biaxial", at,
+                                free_run_keys[i]), -1;
+        }
+    return 0;
+}
+
+/* [bed]: one region, one size law, one amount, and nothing the law does not read. */
+static int validate_bed(const scene *s, const parse_ctx *p, char *err, size_t n) {
+    const scene_bed *b = &s->bed;
+    const char *at;
+    if (*s->particles_file)
+        return snprintf(err, n, "%s: [particles] file and a [bed] are two sources of grains; give one (the bed "
+                        "is at %s)", key_at(p, S_PARTICLES, "file") ? key_at(p, S_PARTICLES, "file") : s->path,
+                        p->sec_where[S_BED]), -1;
+    int has_rect = !isnan(b->region[0]), has_poly = b->polygon.n > 0;
+    if (has_rect == has_poly)
+        return snprintf(err, n, "%s: [bed] needs one of region = xmin ymin xmax ymax or polygon = x1 y1 x2 y2 ...",
+                        has_rect ? key_at(p, S_BED, "polygon") : p->sec_where[S_BED]), -1;
+    if (has_poly && b->polygon.n < 3)
+        return snprintf(err, n, "%s: [bed] polygon needs at least three points", key_at(p, S_BED, "polygon")), -1;
+    if (b->radius_min > b->radius_max)
+        return snprintf(err, n, "%s: [bed] radius_min = %g is larger than radius_max = %g", p->sec_where[S_BED],
+                        b->radius_min, b->radius_max), -1;
+    if (b->distribution == SCENE_BED_UNIFORM) {
+        if ((at = key_at(p, S_BED, "radius_median")) || (at = key_at(p, S_BED, "radius_sigma")))
+            return snprintf(err, n, "%s: [bed] radius_median and radius_sigma are for distribution = lognormal "
+                            "(the default, uniform, takes radius_min and radius_max)", at), -1;
+    } else {
+        if (!(b->radius_median > 0) || !(b->radius_sigma > 0))
+            return snprintf(err, n, "%s: [bed] distribution = lognormal needs radius_median and radius_sigma",
+                            key_at(p, S_BED, "distribution")), -1;
+        if (b->radius_median < b->radius_min || b->radius_median > b->radius_max)
+            return snprintf(err, n, "%s: [bed] radius_median = %g lies outside [radius_min, radius_max] = [%g, %g]",
+                            key_at(p, S_BED, "radius_median"), b->radius_median, b->radius_min, b->radius_max), -1;
+    }
+    if ((b->count > 0) == (b->fill > 0))
+        return snprintf(err, n, "%s: [bed] needs one of count = N or fill = area fraction", p->sec_where[S_BED]), -1;
+    if ((at = key_at(p, S_BED, "settle")) && s->n_compare < 2)
+        return snprintf(err, n, "%s: [bed] settle chooses how the environments of [scene] compare share the bed; "
+                        "this scene compares none", at), -1;
+    return 0;
+}
+
+static int validate_walls(const scene *s, const char *file, char *err, size_t n) {
+    for (int i = 0; i < s->n_walls; i++) {
+        const scene_wall *w = &s->walls[i];
+        int seg = !isnan(w->from[0]) || !isnan(w->to[0]);
+        if (seg && w->points.n > 0)
+            return snprintf(err, n, "%s:%d: [wall] takes from/to (a segment) or points (a polyline), not both",
+                            file, w->line), -1;
+        if (w->points.n > 0) {
+            for (int k = 1; k < w->points.n; k++)
+                if (w->points.xy[2 * k] == w->points.xy[2 * k - 2] && w->points.xy[2 * k + 1] == w->points.xy[2 * k - 1])
+                    return snprintf(err, n, "%s:%d: [wall] points: point %d repeats point %d", file, w->line, k + 1,
+                                    k), -1;
+        } else {
+            if (isnan(w->from[0]) || isnan(w->to[0]))
+                return snprintf(err, n, "%s:%d: [wall] needs both from = x y and to = x y (or points = x1 y1 x2 y2 ...)",
+                                file, w->line), -1;
+            if (w->from[0] == w->to[0] && w->from[1] == w->to[1])
+                return snprintf(err, n, "%s:%d: [wall] from and to are the same point", file, w->line), -1;
+        }
+        if ((w->lift_velocity[0] != 0 || w->lift_velocity[1] != 0) && w->lift_at < 0)
+            return snprintf(err, n, "%s:%d: [wall] lift_velocity needs lift_at = t (when the wall starts moving)",
+                            file, w->line), -1;
+        if (w->lift_at >= 0 && w->remove_at >= 0 && w->remove_at <= w->lift_at)
+            return snprintf(err, n, "%s:%d: [wall] remove_at = %g comes before lift_at = %g: the wall would never move",
+                            file, w->line, w->remove_at, w->lift_at), -1;
+    }
+    return 0;
+}
+
+/* Checks that involve several keys, or the scene type. */
+static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
+    const char *file = p->file;
+    if (validate_type(s, p, err, n)) return -1;
     if (s->dashpot == SCENE_DASHPOT_MASS && (s->zeta_n > 0 || s->zeta_t > 0 || s->rolling_damping > 0))
         return snprintf(err, n, "%s: [material] zeta_n, zeta_t and rolling_damping are damping ratios, for "
                         "dashpot = ratio; dashpot = mass takes eta_n, eta_t_over_n and gamma_roll", file), -1;
@@ -648,21 +844,22 @@ static int validate(const scene *s, const char *file, char *err, size_t n) {
                 if (s->confining[i] == s->confining[j])
                     return snprintf(err, n, "%s: [biaxial] confining lists %g Pa twice", file, s->confining[i]), -1;
     } else {
-        if (!*s->particles_file)
-            return snprintf(err, n, "%s: a free scene needs [particles] file = a CSV of x,y,r,vx,vy,omega", file), -1;
+        if (s->bed.on) {
+            if (validate_bed(s, p, err, n)) return -1;
+        } else if (!*s->particles_file) {
+            return snprintf(err, n, "%s: a free scene needs [particles] file = a CSV of x,y,r,vx,vy,omega, or a "
+                            "[bed]", file), -1;
+        }
+        if (s->bed.on && (s->periodic || s->replicate[0] > 1 || s->replicate[1] > 1))
+            return snprintf(err, n, "%s: a [bed] is deposited under gravity between walls; [cell] periodic and "
+                            "[particles] replicate are for particle files", file), -1;
         if ((s->replicate[0] > 1 || s->replicate[1] > 1) && !s->periodic)
             return snprintf(err, n, "%s: [particles] replicate needs a periodic cell ([cell] periodic = on)", file), -1;
         if (s->periodic && s->particles_format != SCENE_LAMMPS && !(s->cell_size[0] > 0 && s->cell_size[1] > 0))
             return snprintf(err, n, "%s: [cell] periodic = on needs size = lx ly (or a LAMMPS data file's box)", file), -1;
         if (!s->periodic && (s->cell_rate[0] != 0 || s->cell_rate[1] != 0))
             return snprintf(err, n, "%s: [cell] strain_rate needs periodic = on", file), -1;
-        for (int i = 0; i < s->n_walls; i++) {
-            const scene_wall *w = &s->walls[i];
-            if (isnan(w->from[0]) || isnan(w->to[0]))
-                return snprintf(err, n, "%s:%d: [wall] needs both from = x y and to = x y", file, w->line), -1;
-            if (w->from[0] == w->to[0] && w->from[1] == w->to[1])
-                return snprintf(err, n, "%s:%d: [wall] from and to are the same point", file, w->line), -1;
-        }
+        if (validate_walls(s, file, err, n)) return -1;
     }
     return 0;
 }
@@ -676,38 +873,43 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
         snprintf(s->dir, sizeof s->dir, "%.*s", (int)(slash - path), path);
     else
         snprintf(s->dir, sizeof s->dir, ".");
-    parse_ctx p;
-    memset(&p, 0, sizeof p);
-    p.s = s;
-    p.file = path;
-    p.wall_index = -1;
-    p.fp = fopen(path, "r");
-    if (!p.fp) {
+    /* the context keeps where every key was set: too large for a thread's stack */
+    parse_ctx *p = calloc(1, sizeof *p);
+    if (!p) return snprintf(err, errlen, "%s: out of memory", path), -1;
+    p->s = s;
+    p->file = path;
+    p->wall_index = -1;
+    int rc = -1;
+    p->fp = fopen(path, "r");
+    if (!p->fp) {
         snprintf(err, errlen, "%s: cannot open the scene file: %s", path, strerror(errno));
-        return -1;
+        goto done;
     }
-    int rc = ini_parse_stream(reader, &p, on_key, &p);
-    fclose(p.fp);
-    if (p.failed) {
-        snprintf(err, errlen, "%s", p.err);
-        return -1;
+    int prc = ini_parse_stream(reader, p, on_key, p);
+    fclose(p->fp);
+    if (p->failed) {
+        snprintf(err, errlen, "%s", p->err);
+        goto done;
     }
-    if (rc > 0) {
-        snprintf(err, errlen, "%s:%d: syntax error: expected 'key = value', '[section]' or a # comment", path, rc);
-        return -1;
+    if (prc > 0) {
+        snprintf(err, errlen, "%s:%d: syntax error: expected 'key = value', '[section]' or a # comment", path, prc);
+        goto done;
     }
-    if (rc < 0) {
+    if (prc < 0) {
         snprintf(err, errlen, "%s: could not read the scene file", path);
-        return -1;
+        goto done;
     }
     for (int i = 0; i < n_sets; i++) {
-        apply_set(&p, sets[i]);
-        if (p.failed) {
-            snprintf(err, errlen, "%s", p.err);
-            return -1;
+        apply_set(p, sets[i]);
+        if (p->failed) {
+            snprintf(err, errlen, "%s", p->err);
+            goto done;
         }
     }
-    return validate(s, path, err, errlen);
+    rc = validate(s, p, err, errlen);
+done:
+    free(p);
+    return rc;
 }
 
 /* --- particles CSV ----------------------------------------------------------------------- */

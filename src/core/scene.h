@@ -18,19 +18,54 @@
 #define SCENE_MAX_RENDER 48
 #define SCENE_MAX_SWEEP 64
 #define SCENE_PATH 1024
+#define SCENE_MAX_POINTS 32     /* vertices of a [wall] points polyline or a [bed] polygon */
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
 enum { SCENE_CSV = 0, SCENE_LAMMPS = 1 };
 enum { SCENE_DASHPOT_RATIO = 0, SCENE_DASHPOT_MASS = 1 };
 
-/* One [wall] section of a free scene. */
+/* A list of points x1 y1 x2 y2 ... ([wall] points, [bed] polygon). */
+typedef struct {
+    int n;                  /* points (pairs) */
+    double xy[2 * SCENE_MAX_POINTS];
+} scene_points;
+
+/* One [wall] section of a free scene: a segment (from, to) or a polyline (points), expanded
+ * into segments that share its mu and rolling, its velocity and its gates. */
 typedef struct {
     double from[2], to[2];
+    scene_points points;
     double velocity[2];
     double mu;
     int rolling;
+    double remove_at;       /* s of simulated time at which the wall vanishes (-1: never) */
+    double lift_at;         /* s at which the wall starts moving at lift_velocity (-1: never) */
+    double lift_velocity[2];
     int line;               /* where it was declared */
 } scene_wall;
+
+enum { SCENE_BED_UNIFORM = 0, SCENE_BED_LOGNORMAL = 1 };
+enum { SCENE_SETTLE_EACH = 0, SCENE_SETTLE_SHARED = 1 };
+
+/* [bed] (free scenes): grains generated in a region and deposited under gravity until at rest
+ * (scene_bed.h). */
+typedef struct {
+    int on;                 /* a [bed] section was given */
+    double region[4];       /* xmin ymin xmax ymax (NAN: not given) */
+    scene_points polygon;   /* or a polygon (n = 0: not given) */
+    int distribution;       /* SCENE_BED_UNIFORM or _LOGNORMAL */
+    double radius_min, radius_max;      /* m */
+    double radius_median, radius_sigma; /* lognormal: median (m) and sigma of ln r */
+    int count;              /* grains (0: from fill) */
+    double fill;            /* or the grains' area over the region's (0: from count) */
+    double settle_time;     /* s: cap on the deposition */
+    double rest;            /* at rest when the mean kinetic energy per grain is below
+                             * rest x m g r of the mean grain */
+    double settle_damping;  /* local (Cundall) damping during the deposition only */
+    double remove[4];       /* grains with centres in xmin ymin xmax ymax are removed after
+                             * settling (NAN: none) */
+    int settle;             /* SCENE_SETTLE_EACH or _SHARED (with [scene] compare) */
+} scene_bed;
 
 /* A raw key of the [render] section, validated by the renderer (which the core does not
  * link). where: "file:line" or "--set render.key". */
@@ -92,6 +127,8 @@ typedef struct {
     /* [wall] (free, repeatable) */
     scene_wall walls[SCENE_MAX_WALLS];
     int n_walls;
+    /* [bed] (free) */
+    scene_bed bed;
     /* [render] */
     scene_kv render[SCENE_MAX_RENDER];
     int n_render;

@@ -1,8 +1,11 @@
 /* scene_build.c - see scene_build.h. */
 #include "scene_build.h"
 
+#include "scene_bed.h"
+
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void scene_material(const scene *s, dem_material *m) {
@@ -80,20 +83,26 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     int wall_rolling = 0;
     for (int k = 0; k < s->n_walls; k++) {
         const scene_wall *sw = &s->walls[k];
-        int i = dem_world_add_wall(w, sw->from[0], sw->from[1], sw->to[0], sw->to[1]);
-        if (i < 0) {
-            dem_world_destroy(w);
-            snprintf(err, errlen, "out of memory for the walls");
-            return NULL;
+        /* a polyline is its segments, in order, each with the wall's own properties */
+        const int nseg = scene_wall_segments(sw);
+        for (int q = 0; q < nseg; q++) {
+            double a[2], b[2];
+            scene_wall_segment(sw, q, a, b);
+            int i = dem_world_add_wall(w, a[0], a[1], b[0], b[1]);
+            if (i < 0) {
+                dem_world_destroy(w);
+                snprintf(err, errlen, "out of memory for the walls");
+                return NULL;
+            }
+            /* MODEL.md: a disk-wall contact uses the particle material's kn, ks, beta, zeta_r and
+             * zeta_n with the wall's own mu. */
+            w->walls[i].kn = w->mat.kn;
+            w->walls[i].ks = w->mat.ks;
+            w->walls[i].mu = sw->mu;
+            w->walls[i].rolling = sw->rolling;
+            w->walls[i].vx = sw->velocity[0];
+            w->walls[i].vy = sw->velocity[1];
         }
-        /* MODEL.md: a disk-wall contact uses the particle material's kn, ks, beta, zeta_r and
-         * zeta_n with the wall's own mu. */
-        w->walls[i].kn = w->mat.kn;
-        w->walls[i].ks = w->mat.ks;
-        w->walls[i].mu = sw->mu;
-        w->walls[i].rolling = sw->rolling;
-        w->walls[i].vx = sw->velocity[0];
-        w->walls[i].vy = sw->velocity[1];
         wall_rolling |= sw->rolling;
     }
     if (s->periodic) {
@@ -120,10 +129,74 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     return w;
 }
 
+int scene_wall_segments(const scene_wall *sw) { return sw->points.n > 1 ? sw->points.n - 1 : 1; }
+
+void scene_wall_segment(const scene_wall *sw, int q, double a[2], double b[2]) {
+    if (sw->points.n > 1) {
+        a[0] = sw->points.xy[2 * q];
+        a[1] = sw->points.xy[2 * q + 1];
+        b[0] = sw->points.xy[2 * q + 2];
+        b[1] = sw->points.xy[2 * q + 3];
+    } else {
+        a[0] = sw->from[0];
+        a[1] = sw->from[1];
+        b[0] = sw->to[0];
+        b[1] = sw->to[1];
+    }
+}
+
+void scene_gates_init(const scene *s, scene_gates *g) {
+    memset(g, 0, sizeof *g);
+    int first = 0;
+    for (int k = 0; k < s->n_walls; k++) {
+        g->first[k] = first;
+        g->count[k] = scene_wall_segments(&s->walls[k]);
+        first += g->count[k];
+    }
+}
+
+/* Take wall k's segments out of the world; the later walls' segments move down. The
+ * neighbour lists are rebuilt before the next step (force_rebuild). */
+static void remove_wall(const scene *s, scene_gates *g, dem_world *w, int k) {
+    const int f = g->first[k], c = g->count[k];
+    for (int q = f; q < f + c; q++) free(w->walls[q].nb);
+    memmove(&w->walls[f], &w->walls[f + c], (size_t)(w->n_walls - f - c) * sizeof w->walls[0]);
+    w->n_walls -= c;
+    for (int j = k + 1; j < s->n_walls; j++) g->first[j] -= c;
+    g->removed[k] = 1;
+    w->force_rebuild = 1;
+}
+
+int scene_gates_apply(const scene *s, scene_gates *g, dem_world *w) {
+    int changed = 0;
+    /* due when the step about to start begins at or after t (half a step of tolerance
+     * so that t = k dt is met at step k whatever the rounding of the summed time) */
+    const double now = w->time + 0.5 * w->dt;
+    for (int k = 0; k < s->n_walls; k++) {
+        const scene_wall *sw = &s->walls[k];
+        if (g->removed[k]) continue;
+        if (sw->lift_at >= 0 && !g->lifted[k] && now >= sw->lift_at) {
+            for (int q = g->first[k]; q < g->first[k] + g->count[k]; q++) {
+                w->walls[q].vx = sw->lift_velocity[0];
+                w->walls[q].vy = sw->lift_velocity[1];
+            }
+            g->lifted[k] = 1;
+            changed = 1;
+        }
+        if (sw->remove_at >= 0 && now >= sw->remove_at) {
+            remove_wall(s, g, w, k);
+            changed = 1;
+        }
+    }
+    return changed;
+}
+
 dem_world *scene_free_world_load(const scene *s, int unsafe, dem_timestep_info *ti, char *err,
                                  size_t errlen) {
     scene_particles p;
-    if (scene_particles_for(s, &p, err, errlen)) return NULL;
+    if (s->bed.on ? scene_bed_particles(s, unsafe, &p, NULL, err, errlen)
+                  : scene_particles_for(s, &p, err, errlen))
+        return NULL;
     dem_world *w = scene_free_world(s, &p, unsafe, ti, err, errlen);
     scene_particles_free(&p);
     return w;

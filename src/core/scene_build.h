@@ -18,7 +18,24 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c);
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,
                             dem_timestep_info *ti, char *err, size_t errlen);
 
-/* Load a free scene's particles (scene_particles_for) and build its world; NULL with err. */
+/* A [wall]'s segments: one for from/to, n - 1 for a polyline of n points; segment q from a
+ * to b. scene_free_world adds them in wall order. */
+int scene_wall_segments(const scene_wall *sw);
+void scene_wall_segment(const scene_wall *sw, int q, double a[2], double b[2]);
+
+/* The gates of a free scene's walls ([wall] remove_at, lift_at), applied between steps:
+ * where each wall's segments sit in the world's walls, and what has happened to them. */
+typedef struct {
+    int first[SCENE_MAX_WALLS], count[SCENE_MAX_WALLS];
+    unsigned char removed[SCENE_MAX_WALLS], lifted[SCENE_MAX_WALLS];
+} scene_gates;
+
+void scene_gates_init(const scene *s, scene_gates *g);
+/* Before each step: open the gates due by the time the step starts (a removed wall leaves the
+ * world; a lifted one takes lift_velocity). Returns 1 when a wall changed. */
+int scene_gates_apply(const scene *s, scene_gates *g, dem_world *w);
+
+/* Load a free scene's particles (a [bed] generated and settled, or the particles file) and build its world; NULL with err. */
 dem_world *scene_free_world_load(const scene *s, int unsafe, dem_timestep_info *ti, char *err,
                                  size_t errlen);
 

@@ -143,6 +143,10 @@ typedef struct {
      * scenes). 0 = not set. */
     double strain_interval;
     double time_interval;
+    /* [render] title (replaces the frame's own title; the caller reads it) and caption (a
+     * line of smaller text under the title band). "" = not set: the frame is as before. */
+    char title[160];
+    char caption[256];
 } render_config;
 
 void render_config_defaults(render_config *cfg);

@@ -206,10 +206,23 @@ int render_config_set(render_config *cfg, const char *key, const char *value, ch
         else cfg->time_interval = d;
         return 0;
     }
+    if (!strcmp(key, "title") || !strcmp(key, "caption")) {
+        char *dst = key[0] == 't' ? cfg->title : cfg->caption;
+        size_t cap = key[0] == 't' ? sizeof cfg->title : sizeof cfg->caption;
+        size_t n = strlen(value);
+        if (n == 0 || n >= cap) {
+            char lim[32];
+            snprintf(lim, sizeof lim, "1 to %zu", cap - 1);
+            set_err(err, errlen, "%s: give %s characters of text", key, lim);
+            return -1;
+        }
+        memcpy(dst, value, n + 1);
+        return 0;
+    }
     set_err(err, errlen,
             "unknown [render] key '%s' (value '%s'; known: width height layers colouring "
             "rotation_range increment_range png_level font shaders gl_threads chain_scale "
-            "nice strain_interval time_interval)",
+            "nice strain_interval time_interval title caption)",
             key, value);
     return -1;
 }

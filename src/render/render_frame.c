@@ -535,6 +535,14 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
         render_text(ctx, 0.5f * W, top + ta, tp, 1, 0, 0, render_hex(0x111111, 1), f->title);
         top += (ta + td) * 1.15f;
     }
+    if ((L & RENDER_LAYER_LABELS) && cfg->caption[0]) {
+        /* the scene's caption: a line under the title, in the label size */
+        float cp = fmt_px(fp, 0.6f * fp, W - 2 * m, ctx, cfg->caption);
+        float ca, cd;
+        render_text_metrics(ctx, cp, &ca, &cd);
+        render_text(ctx, 0.5f * W, top + ca, cp, 1, 0, 0, render_hex(0x444444, 1), cfg->caption);
+        top += (ca + cd) * 1.2f;
+    }
 
     /* What the legend needs. */
     legend_items it = {0};
