@@ -301,6 +301,16 @@ static void compare_runs_two_worlds(void **st) {
     assert_non_null(strstr(text[4], "\"environments\""));
     assert_non_null(strstr(text[4], "\"moon\""));
     assert_non_null(strstr(text[4], "\"bed_settle\":\t\"shared\""));
+    /* run again: the same bytes (seeded bed, deterministic deposition and run) */
+    snprintf(cmd, sizeof cmd, "./regolith run %s/c.scene -o %s/again -q --no-render", dir, dir);
+    assert_int_equal(system(cmd), 0);
+    for (int k = 0; k < 2; k++) {
+        snprintf(path, sizeof path, "%s/again/%s", dir, names[k]);
+        char *t2 = test_read_file(path, NULL);
+        assert_non_null(t2);
+        assert_string_equal(t2, text[k]);
+        free(t2);
+    }
     for (int k = 0; k < 5; k++) free(text[k]);
 }
 
