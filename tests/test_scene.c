@@ -278,6 +278,11 @@ static void keys_resolved(void **st) {
     int found_mu = 0, found_beta = 0, walls_mu = 0;
     assert_true(scene_key_count() > 40);
     for (size_t k = 0; k < scene_key_count(); k++) {
+        if (scene_key_instances(&S, k) == 0) { /* a repeated section this scene does not have */
+            assert_true(scene_key_repeated(k));
+            assert_int_equal(scene_key_resolved(&S, k, 0, &sec, &key, v, sizeof v), -1);
+            continue;
+        }
         if (scene_key_resolved(&S, k, 0, &sec, &key, v, sizeof v) != 0) fail();
         assert_true(strlen(sec) > 0 && strlen(key) > 0);
         if (!strcmp(sec, "material") && !strcmp(key, "mu")) found_mu = !strcmp(v, "0.29999999999999999");

@@ -152,6 +152,10 @@ typedef struct {
     int movie;
     int fps;
     double poster;
+    /* [render] title (replaces the frame's own title; the caller reads it) and caption (a
+     * line of smaller text under the title band). "" = not set: the frame is as before. */
+    char title[160];
+    char caption[256];
 } render_config;
 
 void render_config_defaults(render_config *cfg);
