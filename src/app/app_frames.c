@@ -20,6 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dem_body.h"
 #include "dem_diag.h"
 #include "render.h"
 
@@ -106,6 +107,21 @@ static void env_label(const scene *env, snap_panel *p) {
     p->vdw_on = env->vdw;
 }
 
+/* The world's rigid bodies as the frame draws them (at most SNAP_MAX_BODIES, each with at most
+ * SNAP_BODY_MAX_PTS vertices: the scene's own limits are the same). */
+static void capture_bodies(const dem_world *w, snap_panel *p) {
+    p->n_bodies = w->n_bodies < SNAP_MAX_BODIES ? w->n_bodies : SNAP_MAX_BODIES;
+    for (int k = 0; k < p->n_bodies; k++) {
+        const dem_body_rigid *b = &w->bodies[k];
+        snap_rbody *o = &p->bodies[k];
+        o->shape = b->shape == DEM_BODY_DISK ? 0 : 1;
+        o->x = (float)b->x, o->y = (float)b->y, o->r = (float)b->radius, o->theta = (float)b->theta;
+        o->n_pts = b->n_pts < SNAP_BODY_MAX_PTS ? b->n_pts : SNAP_BODY_MAX_PTS;
+        o->closed = b->n_edges == b->n_pts;
+        for (int i = 0; i < o->n_pts; i++) o->px[i] = (float)b->wx[i], o->py[i] = (float)b->wy[i];
+    }
+}
+
 /* Copy what a frame shows of a world into p (own memory). theta_ref (by id) gives the
  * rotation increments and is updated. */
 static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
@@ -142,6 +158,7 @@ static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
         p->walls[j] = (snap_wall){(float)wl->x1, (float)wl->y1, (float)wl->x2, (float)wl->y2};
     }
     p->n_walls = w->n_walls;
+    capture_bodies(w, p);
     p->periodic = w->cell.on;
     p->cell_xmin = 0;
     p->cell_ymin = 0;
@@ -198,7 +215,7 @@ static int flush_ready(app_frames *f) {
         for (int k = 0; k < f->n_panels; k++) {
             panel_state *ps = &f->ps[k];
             if (ps->failed || ps->n == 0) {
-                fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls = 0;
+                fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls = fr->panel[k].n_bodies = 0;
                 fr->curve[k].n = 0;
                 continue;
             }

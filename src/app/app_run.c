@@ -252,6 +252,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
          * follows has a named cause */
         int wall_rolling = 0;
         for (int k = 0; k < s->n_walls; k++) wall_rolling |= s->walls[k].rolling;
+        for (int k = 0; k < s->n_bodies; k++) wall_rolling |= s->bodies[k].rolling;
         dem_watch_modes_t m;
         dem_watch_modes(w, s->coordination, 0.0, wall_rolling, &m);
         char msg[1024];

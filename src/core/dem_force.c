@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dem_body.h"
 #include "dem_integrate.h"
 #include "dem_mem.h"
 #include "dem_pair.h"
@@ -136,6 +137,7 @@ int dem_force_plan(dem_world *w, int T) {
     if (n > 0) memset(fl, 0, (size_t)n);
     for (int k = 0; k < w->n_walls; k++)
         for (int e = 0; e < w->walls[k].n_nb; e++) fl[w->walls[k].nb[e].i] |= DEM_P_WALL;
+    dem_body_flag(w, fl); /* and the bodies' */
     int nw = 0;
     for (int i = 0; i < n; i++) nw += (fl[i] & DEM_P_WALL) != 0;
     if (grow(&w->wdef, &w->wdef_cap, nw + 1, sizeof *w->wdef)) return -1;

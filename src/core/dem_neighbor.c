@@ -19,6 +19,7 @@
  */
 #include "dem_neighbor.h"
 
+#include "dem_body.h"
 #include "dem_mem.h"
 
 #include <math.h>
@@ -305,7 +306,7 @@ int dem_neighbor_rebuild(dem_world *w) {
         w->x0[i] = w->b[i].x;
         w->y0[i] = w->b[i].y;
     }
-    if (rebuild_walls(w)) return -1;
+    if (rebuild_walls(w) || dem_body_rebuild(w)) return -1;
 
     w->plan_threads = 0; /* the force loop's plan follows the list (dem_force_plan) */
     w->rebuilds++;

@@ -2,12 +2,12 @@
  *
  *   1. neighbours   rebuild the list when some particle has moved half the skin
  *   2. pair forces  dem_force_step_rows (and dem_force_gather_band with several threads)
- *   3. wall forces  dem_force_walls
+ *   3. wall forces  dem_force_walls, then the rigid bodies' (dem_body_forces)
  *   4. integrate    local damping, leapfrog velocity and position update, rotation
  *                   (dem_integrate.h), done for each particle as soon as its force is
  *                   complete: inside stage 2 for all but the few that wait for stage 3 or
  *                   for another thread's rows
- *   5. boundaries   move the walls, deform the periodic cell (affine remap)
+ *   5. boundaries   move the walls and the bodies, deform the periodic cell (affine remap)
  *   6. checks       NaN, overlap above the limit, a particle outrunning the skin,
  *                   kinetic energy growing geometrically: stop and say where
  *
@@ -24,6 +24,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "dem_body.h"
 #include "dem_diag.h"
 #include "dem_force.h"
 #include "dem_neighbor.h"
@@ -31,7 +32,8 @@
 #include "dem_watch.h"
 #include "dem_world.h"
 
-static void move_boundaries(dem_world *w) {
+/* Returns the largest surface speed of a body (0 without bodies). */
+static double move_boundaries(dem_world *w) {
     const double dt = w->dt;
     for (int k = 0; k < w->n_walls; k++) {
         dem_wall *wl = &w->walls[k];
@@ -48,6 +50,13 @@ static void move_boundaries(dem_world *w) {
         const double s = sx < sy ? sx : sy;
         if (s < 1.0) w->cell_shrink *= s;
     }
+    return w->n_bodies > 0 ? dem_body_advance(w) : 0.0;
+}
+
+/* Wall forces, then the bodies' (in this order: both add to the grains' w->f). */
+static double boundary_forces(dem_world *w) {
+    const double worst = dem_force_walls(w);
+    return w->n_bodies > 0 ? fmax(worst, dem_body_forces(w)) : worst;
 }
 
 static double now_s(void) {
@@ -74,9 +83,9 @@ static void step_threads(void *ctx, int t, int nt) {
     for (int c = t; c < T; c += nt) sc->worst_t[c] = dem_force_step_rows(w, c, &sc->q, &sc->acc_t[c]);
     dem_pool_barrier(w->pool);
     for (int c = t; c < T; c += nt) dem_force_gather_band(w, c, &sc->q, &sc->acc_t[c]);
-    if (w->n_walls > 0) {
+    if (w->n_walls > 0 || w->n_bodies > 0) {
         dem_pool_barrier(w->pool);
-        if (t == 0) sc->worst_wall = dem_force_walls(w);
+        if (t == 0) sc->worst_wall = boundary_forces(w);
         dem_pool_barrier(w->pool);
         for (int c = t; c < T; c += nt) dem_force_integrate_walls(w, c, &sc->q, &sc->acc_t[c]);
     }
@@ -203,8 +212,8 @@ dem_status dem_world_step(dem_world *w) {
     if (team == 1) {
         /* One thread: FUSED for any plan (its bands are simply not needed). */
         worst = dem_force_step_rows(w, -1, &sc.q, &res);
-        if (w->n_walls > 0) {
-            worst = fmax(worst, dem_force_walls(w));
+        if (w->n_walls > 0 || w->n_bodies > 0) {
+            worst = fmax(worst, boundary_forces(w));
             for (int c = 0; c < w->plan_threads; c++) dem_force_integrate_walls(w, c, &sc.q, &res);
         }
     } else {
@@ -223,7 +232,7 @@ dem_status dem_world_step(dem_world *w) {
     }
     if (T > 1 && w->pool && w->adapt_threads) team_measured(w, T, team, now_s() - t_start);
     w->f_zero = w->f_consume; /* then every force was consumed where it was integrated */
-    move_boundaries(w);
+    const double v_body = move_boundaries(w);
     w->step++;
     w->time += w->dt;
 
@@ -239,9 +248,16 @@ dem_status dem_world_step(dem_world *w) {
     if (worst > 0.0) {
         /* The force loop saw an overlap above the limit; the positions have moved on by a
          * step since, so the pair named is the one overlapping most now. */
-        int a, c;
+        int a, c, bk, bs;
         double frac = dem_diag_worst_overlap(w, &a, &c);
-        if (a < 0)
+        const double bfrac = w->n_bodies > 0 ? dem_body_worst_overlap(w, &bk, &bs) : -INFINITY;
+        if (bfrac > frac || (a < 0 && bk >= 0))
+            snprintf(w->err, sizeof w->err,
+                     "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius "
+                     "(particle %d and body %d overlap most now: %.1f %%); the time step "
+                     "(dt = %.3g s) is too large or the body too fast",
+                     w->step, 100.0 * w->overlap_limit, w->id[bs], bk + 1, 100.0 * bfrac, w->dt);
+        else if (a < 0)
             snprintf(w->err, sizeof w->err,
                      "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius; the "
                      "time step (dt = %.3g s) is too large or the loading too fast",
@@ -268,8 +284,18 @@ dem_status dem_world_step(dem_world *w) {
                  w->step, w->id[i], sqrt(res.maxv2) * w->dt, w->skin);
         return fail(w, DEM_ERR_SPEED);
     }
+    if (n > 0 && v_body * w->dt > 0.5 * w->skin) {
+        snprintf(w->err, sizeof w->err,
+                 "numerical blow-up at step %ld: a rigid body moves %.3g m in one step, more than "
+                 "half the neighbour skin (%.3g m): lower its speed or the time step",
+                 w->step, v_body * w->dt, w->skin);
+        return fail(w, DEM_ERR_SPEED);
+    }
     if (w->ke_check_every > 0 && w->step % w->ke_check_every == 0) {
         double ke = dem_world_kinetic_energy(w);
+        /* A projectile hands its energy to grains at rest: counted with the bodies', the
+         * transfer is no growth. */
+        if (w->n_bodies > 0) ke += dem_body_kinetic_energy(w);
         double floor = n * w->mat.kn * (1e-6 * w->r_min) * (1e-6 * w->r_min);
         if (ke > 2.0 * w->ke_last && ke > floor)
             w->ke_growth_checks++;
@@ -324,6 +350,7 @@ dem_status dem_world_step(dem_world *w) {
      * shrinking the gap, would break that. */
     double dmax = sqrt(res.maxd2), wmax = 0.0;
     for (int k = 0; k < w->n_walls; k++) wmax = fmax(wmax, w->walls[k].moved);
+    if (w->n_bodies > 0) wmax = fmax(wmax, dem_body_moved(w));
     double shrink = w->cell.on ? (1.0 - w->cell_shrink) * (2.0 * w->r_max + w->reach + w->skin) : 0.0;
     if (2.0 * dmax + shrink >= w->skin || dmax + wmax >= w->skin) w->force_rebuild = 1;
     return DEM_OK;

@@ -1,6 +1,7 @@
 /* dem_world.c - creating a world, adding disks and walls, deriving contact parameters. */
 #include "dem_world.h"
 
+#include "dem_body.h"
 #include "dem_watch.h"
 
 #include "dem_mem.h"
@@ -125,6 +126,7 @@ void dem_world_destroy(dem_world *w) {
     dem_pool_destroy(w->pool);
     for (int k = 0; k < w->n_walls; k++) free(w->walls[k].nb);
     free(w->walls);
+    dem_body_free_all(w);
     free(w);
 }
 

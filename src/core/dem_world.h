@@ -243,6 +243,9 @@ typedef struct dem_world {
     /* Walls. */
     int n_walls;
     dem_wall *walls;
+    /* Rigid bodies (dem_body.h); none: the step is the same as without them, to the bit. */
+    int n_bodies;
+    struct dem_body_rigid *bodies;
 
     dem_cell cell;
     dem_material mat;

@@ -21,13 +21,13 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_SWEEP, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_BODY, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell", "sweep"};
+    "render", "cell", "sweep", "body"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_SHAPE, K_DRIVE, K_POINTS } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -44,6 +44,7 @@ typedef struct {
 
 #define SO(f) offsetof(scene, f)
 #define WO(f) offsetof(scene_wall, f)
+#define BO(f) offsetof(scene_body, f)
 static const keydef keys[] = {
     {S_SCENE, "name", K_NAME, SO(name), GE, 0, 0, ""},
     {S_SCENE, "type", K_TYPE, SO(type), GE, 0, 0, ""},
@@ -101,6 +102,25 @@ static const keydef keys[] = {
     {S_WALL, "velocity", K_VEC2, WO(velocity), GE, -1e6, 1e6, "m/s"},
     {S_WALL, "mu", K_DOUBLE, WO(mu), GE, 0, 10, ""},
     {S_WALL, "rolling", K_ONOFF, WO(rolling), GE, 0, 0, ""},
+    /* [body]: defaults in body_defaults (below). */
+    {S_BODY, "shape", K_SHAPE, BO(shape), GE, 0, 0, ""},
+    {S_BODY, "center", K_VEC2, BO(center), GE, -1e9, 1e9, "m"},
+    {S_BODY, "radius", K_DOUBLE, BO(radius), GT, 0, 1e6, "m"},
+    {S_BODY, "points", K_POINTS, BO(points), GE, -1e9, 1e9, "m"},
+    {S_BODY, "density", K_DOUBLE, BO(density), GT, 0, 1e6, "kg/m^3"},
+    {S_BODY, "mass", K_DOUBLE, BO(mass), GT, 0, 1e12, "kg per m of depth"},
+    {S_BODY, "rotation", K_ONOFF, BO(rotation), GE, 0, 0, ""},
+    {S_BODY, "drive", K_DRIVE, BO(drive), GE, 0, 0, ""},
+    {S_BODY, "velocity", K_VEC2, BO(velocity), GE, -1e4, 1e4, "m/s"},
+    {S_BODY, "spin", K_DOUBLE, BO(spin), GE, -1e6, 1e6, "rad/s"},
+    {S_BODY, "start", K_DOUBLE, BO(start), GE, 0, 1e6, "s"},
+    {S_BODY, "load", K_DOUBLE, BO(load), GT, 0, 1e12, "N/m"},
+    {S_BODY, "pressure", K_DOUBLE, BO(pressure), GT, 0, 1e12, "Pa"},
+    {S_BODY, "gain", K_DOUBLE, BO(gain), GT, 0, 2, ""},
+    {S_BODY, "max_speed", K_DOUBLE, BO(max_speed), GT, 0, 1e4, "m/s"},
+    {S_BODY, "mu", K_DOUBLE, BO(mu), GE, 0, 10, ""},
+    {S_BODY, "rolling", K_ONOFF, BO(rolling), GE, 0, 0, ""},
+    {S_BODY, "vdw", K_ONOFF, BO(vdw), GE, 0, 0, ""},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
 
@@ -183,6 +203,7 @@ typedef struct {
     FILE *fp;
     int line;               /* line the reader last returned */
     int wall_index;         /* index of the current [wall] section, -1 before any */
+    int body_index;         /* index of the current [body] section, -1 before any */
     char where[SCENE_PATH + 64];
     char err[1024];
     int failed;
@@ -267,6 +288,37 @@ static int in_range(const keydef *k, double d) {
     return d <= k->hi;
 }
 
+/* [body] points = x1 y1 x2 y2 ...: pairs of numbers; a repeated points line in the file
+ * appends (a line holds at most 200 characters), an override replaces. */
+static void set_points(parse_ctx *p, const keydef *k, scene_body *b, const char *value) {
+    char tmp[256], rt[160];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    if (!strncmp(p->where, "--set", 5)) b->n_points = 0;
+    double v[2 * SCENE_MAX_BODY_POINTS];
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (2 * b->n_points + n >= 2 * SCENE_MAX_BODY_POINTS) {
+            fail_at(p, "[body] points: at most %d points", SCENE_MAX_BODY_POINTS);
+            return;
+        }
+        if (parse_double(t, &v[n])) {
+            fail_at(p, "[body] points: '%s' is not a number", t);
+            return;
+        }
+        if (!in_range(k, v[n])) {
+            fail_at(p, "[body] points: %g is out of range: %s", v[n], range_text(k, rt, sizeof rt));
+            return;
+        }
+        n++;
+    }
+    if (n == 0 || n % 2) {
+        fail_at(p, "[body] points = '%s': expected pairs of numbers x1 y1 x2 y2 ...", value);
+        return;
+    }
+    memcpy(b->points + 2 * b->n_points, v, (size_t)n * sizeof *v);
+    b->n_points += n / 2;
+}
+
 static void set_value(parse_ctx *p, int sec, const char *name, const char *value) {
     scene *s = p->s;
     if (sec == S_SWEEP) {
@@ -315,7 +367,8 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
                 sug, section_names[sec], all);
         return;
     }
-    char *base = sec == S_WALL ? (char *)&s->walls[p->wall_index] : (char *)s;
+    char *base = sec == S_WALL ? (char *)&s->walls[p->wall_index]
+                 : sec == S_BODY ? (char *)&s->bodies[p->body_index] : (char *)s;
     void *dst = base + k->off;
     char rt[160];
     double d;
@@ -456,6 +509,20 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         else fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
                      section_names[sec], name, value);
         break;
+    case K_SHAPE:
+        if (!strcmp(value, "disk")) *(int *)dst = SCENE_BODY_DISK;
+        else if (!strcmp(value, "polyline")) *(int *)dst = SCENE_BODY_POLYLINE;
+        else fail_at(p, "[%s] %s = '%s': expected disk or polyline", section_names[sec], name, value);
+        break;
+    case K_DRIVE:
+        if (!strcmp(value, "velocity")) *(int *)dst = SCENE_DRIVE_VELOCITY;
+        else if (!strcmp(value, "force")) *(int *)dst = SCENE_DRIVE_FORCE;
+        else if (!strcmp(value, "free")) *(int *)dst = SCENE_DRIVE_FREE;
+        else fail_at(p, "[%s] %s = '%s': expected velocity, force or free", section_names[sec], name, value);
+        break;
+    case K_POINTS:
+        set_points(p, k, &s->bodies[p->body_index], value);
+        break;
     case K_FORMAT:
         if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
         else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;
@@ -503,6 +570,21 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (sec < 0) return 1;
     set_value(p, sec, name, value);
     return 1;
+}
+
+static void body_defaults(scene_body *b, int line) {
+    memset(b, 0, sizeof *b);
+    b->shape = -1;
+    b->center[0] = b->center[1] = NAN;
+    b->radius = NAN;
+    b->rotation = -1;
+    b->drive = SCENE_DRIVE_FREE;
+    b->gain = 0.5;
+    b->max_speed = 0.05;
+    b->mu = 0.5;     /* the walls' default */
+    b->rolling = 1;
+    b->vdw = 0;      /* no attraction against a boundary unless asked (MODEL.md "Walls") */
+    b->line = line;
 }
 
 /* The line reader: counts lines, strips '#' comments and leading blanks, and checks each
@@ -557,6 +639,14 @@ static char *reader(char *str, int num, void *stream) {
             w->to[0] = NAN;
             w->line = p->line;
         }
+        if (sec == S_BODY) {
+            if (p->s->n_bodies >= SCENE_MAX_BODIES) {
+                fail_at(p, "too many [body] sections (at most %d)", SCENE_MAX_BODIES);
+                return str;
+            }
+            p->body_index = p->s->n_bodies++;
+            body_defaults(&p->s->bodies[p->body_index], p->line);
+        }
     }
     return str;
 }
@@ -597,6 +687,20 @@ static void apply_set(parse_ctx *p, const char *set) {
         p->wall_index = (int)idx - 1;
         k0 = end + 1;
     }
+    if (sec == S_BODY) {
+        char *end;
+        long idx = strtol(k0, &end, 10);
+        if (end == k0 || *end != '.') {
+            fail_at(p, "a body override names the body: body.N.key=value (N from 1)");
+            return;
+        }
+        if (idx < 1 || idx > p->s->n_bodies) {
+            fail_at(p, "there is no body %ld (the scene has %d [body] sections)", idx, p->s->n_bodies);
+            return;
+        }
+        p->body_index = (int)idx - 1;
+        k0 = end + 1;
+    }
     size_t lk = (size_t)(eq - k0);
     if (lk == 0 || lk >= sizeof key) {
         fail_at(p, "expected section.key=value");
@@ -609,10 +713,49 @@ static void apply_set(parse_ctx *p, const char *set) {
     set_value(p, sec, key, value);
 }
 
+/* A [body]'s keys together: its shape's keys and no other's, one way to its mass and load. */
+static int validate_body(const scene_body *b, const char *file, char *err, size_t n) {
+    const int ln = b->line;
+    if (b->shape < 0)
+        return snprintf(err, n, "%s:%d: [body] needs shape = disk (with center and radius) or polyline "
+                        "(with points)", file, ln), -1;
+    if (b->shape == SCENE_BODY_DISK) {
+        if (isnan(b->center[0]) || isnan(b->radius))
+            return snprintf(err, n, "%s:%d: [body] shape = disk needs center = x y and radius", file, ln), -1;
+        if (b->n_points)
+            return snprintf(err, n, "%s:%d: [body] points is for shape = polyline, not disk", file, ln), -1;
+    } else {
+        if (b->n_points < 2)
+            return snprintf(err, n, "%s:%d: [body] shape = polyline needs points = x1 y1 x2 y2 ... (two "
+                            "points or more)", file, ln), -1;
+        if (!isnan(b->center[0]) || !isnan(b->radius))
+            return snprintf(err, n, "%s:%d: [body] center and radius are for shape = disk; a polyline's "
+                            "points place it", file, ln), -1;
+    }
+    if (b->density > 0 && b->mass > 0)
+        return snprintf(err, n, "%s:%d: [body] give density or mass, not both", file, ln), -1;
+    if (b->drive == SCENE_DRIVE_FORCE) {
+        if (b->load > 0 && b->pressure > 0)
+            return snprintf(err, n, "%s:%d: [body] give load (N/m) or pressure (Pa), not both", file, ln), -1;
+        if (!(b->load > 0 || b->pressure > 0))
+            return snprintf(err, n, "%s:%d: [body] drive = force needs load = F (N/m) or pressure = p (Pa)",
+                            file, ln), -1;
+        if (b->velocity[1] != 0)
+            return snprintf(err, n, "%s:%d: [body] drive = force servos the vertical velocity: velocity "
+                            "gives vx only (velocity = vx 0)", file, ln), -1;
+    } else if (b->load > 0 || b->pressure > 0) {
+        return snprintf(err, n, "%s:%d: [body] load and pressure are for drive = force", file, ln), -1;
+    }
+    return 0;
+}
+
 /* Checks that involve several keys, or the scene type. */
 static int validate(const scene *s, const char *file, char *err, size_t n) {
     const unsigned biax = (1u << S_WALLS) | (1u << S_SAMPLE) | (1u << S_BIAXIAL);
-    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL);
+    const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL) | (1u << S_BODY);
+    if (s->type == SCENE_BIAXIAL && s->n_bodies > 0)
+        return snprintf(err, n, "%s:%d: [body] is for free scenes, but [scene] type = biaxial", file,
+                        s->bodies[0].line), -1;
     for (int sec = 0; sec < S_COUNT; sec++) {
         unsigned bit = 1u << sec;
         if (!(s->sections_seen & bit)) continue;
@@ -663,6 +806,8 @@ static int validate(const scene *s, const char *file, char *err, size_t n) {
             if (w->from[0] == w->to[0] && w->from[1] == w->to[1])
                 return snprintf(err, n, "%s:%d: [wall] from and to are the same point", file, w->line), -1;
         }
+        for (int i = 0; i < s->n_bodies; i++)
+            if (validate_body(&s->bodies[i], file, err, n)) return -1;
     }
     return 0;
 }
@@ -681,6 +826,7 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
     p.s = s;
     p.file = path;
     p.wall_index = -1;
+    p.body_index = -1;
     p.fp = fopen(path, "r");
     if (!p.fp) {
         snprintf(err, errlen, "%s: cannot open the scene file: %s", path, strerror(errno));

@@ -32,6 +32,27 @@ typedef struct {
     int line;               /* where it was declared */
 } scene_wall;
 
+/* One [body] section of a free scene: a rigid body acting on the grains (dem_body.h,
+ * docs/gallery.md "Bodies"). NAN / 0 / -1 mark what was not given. */
+#define SCENE_MAX_BODIES 16
+#define SCENE_MAX_BODY_POINTS 64
+enum { SCENE_BODY_DISK = 0, SCENE_BODY_POLYLINE = 1 };
+enum { SCENE_DRIVE_VELOCITY = 0, SCENE_DRIVE_FORCE = 1, SCENE_DRIVE_FREE = 2 };
+typedef struct {
+    int shape;              /* -1 until given */
+    double center[2], radius;
+    double points[2 * SCENE_MAX_BODY_POINTS];
+    int n_points;           /* vertices; repeated points lines append */
+    double density, mass;   /* 0: not given (density then the grains') */
+    int rotation;           /* -1: the shape's default (disk on, polyline off) */
+    int drive;
+    double velocity[2], spin, start;
+    double load, pressure, gain, max_speed;
+    double mu;
+    int rolling, vdw;
+    int line;
+} scene_body;
+
 /* A raw key of the [render] section, validated by the renderer (which the core does not
  * link). where: "file:line" or "--set render.key". */
 typedef struct {
@@ -92,6 +113,9 @@ typedef struct {
     /* [wall] (free, repeatable) */
     scene_wall walls[SCENE_MAX_WALLS];
     int n_walls;
+    /* [body] (free, repeatable) */
+    scene_body bodies[SCENE_MAX_BODIES];
+    int n_bodies;
     /* [render] */
     scene_kv render[SCENE_MAX_RENDER];
     int n_render;

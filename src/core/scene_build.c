@@ -1,6 +1,8 @@
 /* scene_build.c - see scene_build.h. */
 #include "scene_build.h"
 
+#include "dem_body.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -59,6 +61,42 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c) {
     c->overlap_limit = s->overlap_limit;
 }
 
+int scene_add_body(const scene *s, int k, dem_world *w, char *err, size_t errlen) {
+    const scene_body *sb = &s->bodies[k];
+    dem_body_spec sp;
+    memset(&sp, 0, sizeof sp);
+    sp.shape = sb->shape == SCENE_BODY_DISK ? DEM_BODY_DISK : DEM_BODY_POLYLINE;
+    sp.center[0] = sb->center[0];
+    sp.center[1] = sb->center[1];
+    sp.radius = sb->radius;
+    sp.n_points = sb->n_points;
+    sp.points = sb->points;
+    /* Neither density nor mass: the body is made of the grains' own material. */
+    sp.density = sb->mass > 0 ? 0.0 : sb->density > 0 ? sb->density : s->density;
+    sp.mass = sb->mass;
+    /* A projectile spins as it rolls off the grains; a footing is guided, not tipped. */
+    sp.rotation = sb->rotation >= 0 ? sb->rotation : sb->shape == SCENE_BODY_DISK;
+    sp.drive = sb->drive == SCENE_DRIVE_VELOCITY ? DEM_DRIVE_VELOCITY
+               : sb->drive == SCENE_DRIVE_FORCE  ? DEM_DRIVE_FORCE
+                                                 : DEM_DRIVE_FREE;
+    sp.velocity[0] = sb->velocity[0];
+    sp.velocity[1] = sb->velocity[1];
+    sp.spin = sb->spin;
+    sp.start = sb->start;
+    sp.load = sb->load;
+    sp.pressure = sb->pressure;
+    sp.gain = sb->gain;
+    sp.vmax = sb->max_speed;
+    sp.mu = sb->mu;
+    sp.rolling = sb->rolling;
+    sp.vdw = sb->vdw;
+    if (dem_body_add(w, &sp) < 0) {
+        snprintf(err, errlen, "%s:%d: [body] %s", s->path, sb->line, w->err);
+        return -1;
+    }
+    return 0;
+}
+
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,
                             dem_timestep_info *ti, char *err, size_t errlen) {
     if (s->dt_safety > 1.0 && !unsafe) {
@@ -95,6 +133,13 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
         w->walls[i].vx = sw->velocity[0];
         w->walls[i].vy = sw->velocity[1];
         wall_rolling |= sw->rolling;
+    }
+    for (int k = 0; k < s->n_bodies; k++) {
+        if (scene_add_body(s, k, w, err, errlen)) {
+            dem_world_destroy(w);
+            return NULL;
+        }
+        wall_rolling |= s->bodies[k].rolling;
     }
     if (s->periodic) {
         w->cell.on = 1;

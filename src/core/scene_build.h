@@ -13,6 +13,10 @@ void scene_env(const scene *s, dem_env *e);
 /* The test at confining[test]. */
 void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c);
 
+/* Add [body] k of s to w (after its material is set); -1 with err naming the section's
+ * line. scene_free_world calls it for every body. */
+int scene_add_body(const scene *s, int k, dem_world *w, char *err, size_t errlen);
+
 /* A free scene's world: particles (ids in file order), walls, dt = dt_safety x dt_crit.
  * Returns NULL with err (out of memory, or dt_safety > 1 without unsafe). */
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,

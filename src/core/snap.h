@@ -33,6 +33,18 @@ typedef struct {
     float x1, y1, x2, y2;
 } snap_wall;
 
+/* A rigid body of a free scene ([body]): a disk (shape 0: centre x, y, radius r, rotation
+ * theta) or a polyline (shape 1: n_pts vertices, an outline when closed). Fixed-size, so a
+ * panel copies its bodies with itself. */
+#define SNAP_MAX_BODIES 16
+#define SNAP_BODY_MAX_PTS 64
+typedef struct {
+    int shape;
+    float x, y, r, theta;
+    int n_pts, closed;
+    float px[SNAP_BODY_MAX_PTS], py[SNAP_BODY_MAX_PTS];
+} snap_rbody;
+
 /* One simulated world as seen in a frame. */
 typedef struct {
     int n_disks, cap_disks;
@@ -41,6 +53,8 @@ typedef struct {
     snap_chain *chains;
     int n_walls, cap_walls;
     snap_wall *walls;
+    int n_bodies;            /* rigid bodies (0: none, and nothing of them is drawn) */
+    snap_rbody bodies[SNAP_MAX_BODIES];
     /* The world window to draw (m). Kept fixed over a run so every frame has the same scale;
      * side-by-side panels use the same window size. */
     double view_xmin, view_ymin, view_xmax, view_ymax;

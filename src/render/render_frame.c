@@ -33,6 +33,8 @@
 #define CHAIN_STRONG 0x151515u
 #define CHAIN_WEAK 0x555555u
 #define CHAIN_TENSION 0x009E73u /* Okabe-Ito bluish green: apart from the red-blue map */
+#define BODY 0x56606Bu          /* rigid bodies: steel grey, apart from sand, walls and the map */
+#define BODY_EDGE 0x1F252Bu
 
 typedef struct {
     double x0, y0, x1, y1; /* world window */
@@ -79,6 +81,15 @@ static void world_window(const snap_panel *p, double *x0, double *y0, double *x1
         a = fmin(a, fmin(w->x1, w->x2)), b = fmin(b, fmin(w->y1, w->y2));
         c = fmax(c, fmax(w->x1, w->x2)), d = fmax(d, fmax(w->y1, w->y2));
     }
+    for (int i = 0; i < p->n_bodies; i++) {
+        const snap_rbody *o = &p->bodies[i];
+        if (o->shape == 0) {
+            a = fmin(a, o->x - o->r), b = fmin(b, o->y - o->r);
+            c = fmax(c, o->x + o->r), d = fmax(d, o->y + o->r);
+        }
+        for (int k = 0; k < o->n_pts; k++)
+            a = fmin(a, o->px[k]), b = fmin(b, o->py[k]), c = fmax(c, o->px[k]), d = fmax(d, o->py[k]);
+    }
     if (p->periodic) {
         a = fmin(a, p->cell_xmin), b = fmin(b, p->cell_ymin);
         c = fmax(c, p->cell_xmax), d = fmax(d, p->cell_ymax);
@@ -107,6 +118,33 @@ static int is_biaxial(const snap_frame *f, const snap_panel *p) {
 }
 
 /* ---- world panel ---- */
+
+/* Rigid bodies, over the grains: a disk filled (with the grains' rotation mark when those are
+ * drawn), a polyline as thick segments with round joints, drawn in the body's colour over a
+ * darker rim so a body reads apart from the walls. */
+static void draw_bodies(render_ctx *ctx, const snap_panel *p, const panel_view *v, int mark) {
+    const double s = v->s;
+    const render_rgba fill = render_hex(BODY, 1), edge = render_hex(BODY_EDGE, 1);
+    const float rim = 0.8f + 0.0015f * ctx->h;
+    for (int i = 0; i < p->n_bodies; i++) {
+        const snap_rbody *o = &p->bodies[i];
+        if (o->shape == 0) {
+            const float X = (float)(v->ox + (o->x - v->x0) * s), Y = (float)(v->oy + (v->y1 - o->y) * s);
+            render_disk(ctx, X, Y, (float)(o->r * s) + rim, 0, edge, 0);
+            render_disk(ctx, X, Y, (float)(o->r * s), o->theta, fill, mark);
+            continue;
+        }
+        const float hw = fmaxf(0.35f * v->r_mean, 1.2f + 0.002f * ctx->h);
+        const int ne = o->closed ? o->n_pts : o->n_pts - 1;
+        for (int pass = 0; pass < 2; pass++)
+            for (int k = 0; k < ne; k++) {
+                const int l = (k + 1) % o->n_pts;
+                render_seg(ctx, (float)(v->ox + (o->px[k] - v->x0) * s), (float)(v->oy + (v->y1 - o->py[k]) * s),
+                           (float)(v->ox + (o->px[l] - v->x0) * s), (float)(v->oy + (v->y1 - o->py[l]) * s),
+                           pass == 0 ? hw + rim : hw, pass == 0 ? edge : fill, RENDER_CAP_ROUND, 0, 0);
+            }
+    }
+}
 
 static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p,
                        const panel_view *v) {
@@ -186,6 +224,7 @@ static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p
                        RENDER_CAP_ROUND, 0, 0);
         }
     }
+    if ((L & RENDER_LAYER_WALLS) && p->n_bodies) draw_bodies(ctx, p, v, (L & RENDER_LAYER_ROTATION) != 0);
 #undef WX
 #undef WY
     render_noclip(ctx);
@@ -282,11 +321,11 @@ static void draw_panel_labels(render_ctx *ctx, const label_text *t, int form, co
 /* ---- legend and colour bar ---- */
 
 typedef struct {
-    int chains, weak, tension, walls, periodic, marks;
+    int chains, weak, tension, walls, periodic, marks, bodies;
 } legend_items;
 
 static int legend_rows(const legend_items *it) {
-    return it->chains * (1 + it->weak) + it->tension + it->walls + it->periodic + it->marks;
+    return it->chains * (1 + it->weak) + it->tension + it->walls + it->periodic + it->marks + it->bodies;
 }
 
 static float legend_width(render_ctx *ctx, const legend_items *it, float sp) {
@@ -341,6 +380,12 @@ static float draw_legend(render_ctx *ctx, const legend_items *it, float x, float
         render_seg(ctx, sx, cy, sx + sl, cy, 0.1f * sp + 0.5f, render_hex(0x666666, 0.9f),
                    RENDER_CAP_BUTT, 0, 0.45f * sp + 2);
         render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "periodic cell");
+        cy += row;
+    }
+    if (it->bodies) {
+        render_disk(ctx, sx + 0.5f * sl, cy, 0.42f * sp + 1, 0, render_hex(BODY_EDGE, 1), 0);
+        render_disk(ctx, sx + 0.5f * sl, cy, 0.42f * sp, 0, render_hex(BODY, 1), 0);
+        render_text(ctx, tx, cy, sp, 0, 2, 0, ink, "rigid body");
         cy += row;
     }
     if (it->marks) {
@@ -549,6 +594,7 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
             }
             if ((L & RENDER_LAYER_WALLS) && p->n_walls) it.walls = 1;
             if ((L & RENDER_LAYER_WALLS) && p->periodic) it.periodic = 1;
+            if ((L & RENDER_LAYER_WALLS) && p->n_bodies) it.bodies = 1;
             if ((L & RENDER_LAYER_ROTATION) && (L & RENDER_LAYER_DISKS) && p->n_disks) it.marks = 1;
         }
     }

@@ -1,0 +1,372 @@
+/* test_body.c - rigid bodies against grains (src/core/dem_body.c) and the ballistic range the
+ * crater scene's ejecta follow. Each test names the law it checks and why its tolerance is
+ * what it is. */
+#include "test_util.h"
+
+#include <string.h>
+#include <unistd.h>
+
+#include "dem_body.h"
+#include "dem_world.h"
+#include "scene.h"
+#include "scene_build.h"
+
+static const double RHO = 2650.0, KN = 1e7, R = 1e-3;
+
+static dem_world *world(int cap, double gy) {
+    dem_world *w = dem_world_create(cap);
+    w->mat.density = RHO;
+    w->mat.kn = KN;
+    w->mat.ks = 0.5 * KN;
+    w->mat.mu = 0.5;
+    w->mat.beta = 0.0;
+    w->mat.zeta_r = 1.0;
+    w->mat.rolling = 0;
+    w->env.gy = gy;
+    return w;
+}
+
+static double mass(double r) { return RHO * M_PI * r * r; }
+
+static dem_body_spec disk_spec(double x, double y, double r, int drive) {
+    dem_body_spec s;
+    memset(&s, 0, sizeof s);
+    s.shape = DEM_BODY_DISK;
+    s.center[0] = x;
+    s.center[1] = y;
+    s.radius = r;
+    s.density = RHO;
+    s.rotation = 1;
+    s.drive = drive;
+    s.mu = 0.5;
+    s.gain = 0.5;
+    s.vmax = 0.05;
+    return s;
+}
+
+/* A free body under gravity alone follows the parabola y = y0 + v0 t - g t^2 / 2, x = x0 +
+ * vx t. The leapfrog takes the given velocity as v(-dt/2), which puts it exactly g t dt / 2
+ * below the parabola at every step (a constant force is integrated without error otherwise):
+ * the signed offset is checked to rounding, so an explicit Euler (+g t dt / 2) would fail. */
+static void free_body_parabola(void **state) {
+    (void)state;
+    const double g = 9.81, vx = 0.3, vy = 2.0, x0 = 0.01, y0 = 0.02;
+    dem_world *w = world(1, -g);
+    dem_world_prepare(w);
+    dem_body_spec s = disk_spec(x0, y0, 0.01, DEM_DRIVE_FREE);
+    s.velocity[0] = vx;
+    s.velocity[1] = vy;
+    assert_int_equal(dem_body_add(w, &s), 0);
+    w->dt = 1e-4;
+    for (int k = 0; k < 3000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
+    dem_body_state b;
+    dem_world_body_state(w, 0, &b);
+    const double t = 3000 * w->dt;
+    assert_close(b.x, x0 + vx * t, 1e-12);
+    assert_close(b.y - (y0 + vy * t - 0.5 * g * t * t), -0.5 * g * t * w->dt, 1e-11);
+    assert_close(b.vy, vy - g * t, 1e-11);
+    assert_close(b.lowest, b.y - 0.01, 1e-15);
+    dem_world_destroy(w);
+}
+
+/* The clipped dashpot's restitution (tests/test_analytic.c explains it): the overlap follows
+ * the damped oscillator until its force reaches zero, e = -d'(t_s) / v0. */
+static double clipped_restitution(double zeta) {
+    const double wn = 1.0, wd = sqrt(1 - zeta * zeta);
+#define DD(t) (exp(-zeta * wn * (t)) * sin(wd * (t)) / wd)
+#define DV(t) (exp(-zeta * wn * (t)) * (cos(wd * (t)) - zeta * wn / wd * sin(wd * (t))))
+    double lo = 0.25 * M_PI / wd, hi = M_PI / wd;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (wn * wn * DD(mid) + 2 * zeta * wn * DV(mid) > 0) lo = mid;
+        else hi = mid;
+    }
+    return -DV(0.5 * (lo + hi));
+#undef DD
+#undef DV
+}
+
+/* A free disk body (radius 5 R, 25 times a grain's mass) hits a grain at rest head-on:
+ * momentum m1 v1 + m2 v2 is conserved (the contact's equal and opposite forces act in the
+ * same step on both: to rounding), and the restitution (v2 - v1) / v0 is the normal law's,
+ * with the pair's reduced mass m* = m1 m2 / (m1 + m2): 1 without a dashpot (within the
+ * leapfrog's O((omega dt)^2) = 1e-4 at the contact's ends, as for two grains), the clipped
+ * dashpot's e(zeta) within omega dt (its half-step lag) with zeta_n = 0.3. */
+static void body_grain_impact(void **state) {
+    (void)state;
+    const double zetas[2] = {0.0, 0.3};
+    for (int z = 0; z < 2; z++) {
+        dem_world *w = world(1, 0.0);
+        w->mat.zeta_n = zetas[z];
+        w->mat.local_damping = 0.0;
+        const double Rb = 5 * R, v0 = 0.1;
+        dem_world_add(w, Rb + R + 1e-6, 0, R, 0, 0, 0);
+        dem_world_prepare(w);
+        dem_body_spec s = disk_spec(0, 0, Rb, DEM_DRIVE_FREE);
+        s.velocity[0] = v0;
+        assert_int_equal(dem_body_add(w, &s), 0);
+        const double m1 = mass(Rb), m2 = mass(R), ms = m1 * m2 / (m1 + m2), omega = sqrt(KN / ms);
+        w->dt = 0.002 / omega;
+        for (int k = 0; k < 5000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
+        dem_body_state b;
+        dem_world_body_state(w, 0, &b);
+        assert_close(m1 * b.vx + m2 * w->b[0].vx, m1 * v0, 1e-12 * m1 * v0);
+        const double e = (w->b[0].vx - b.vx) / v0;
+        assert_true(w->b[0].vx > b.vx); /* separated */
+        if (z == 0) assert_close(e, 1.0, 2e-4);
+        else assert_close(e, clipped_restitution(zetas[z]), omega * w->dt);
+        dem_world_destroy(w);
+    }
+}
+
+/* A small bed: nx x ny grains on a square lattice of pitch 2 R (radii alternating 1 and 0.9 R
+ * so the lattice can rearrange), a floor and two side walls. */
+static dem_world *bed(int nx, int ny) {
+    dem_world *w = world(nx * ny, -9.81);
+    w->mat.local_damping = 0.3;
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++)
+            dem_world_add(w, (2 * i + 1) * R, (2 * j + 1) * R, (i + j) % 2 ? 0.9 * R : R, 0, 0, 0);
+    const double W = 2 * nx * R;
+    int a = dem_world_add_wall(w, 0, 0, W, 0), b = dem_world_add_wall(w, 0, 0, 0, 4 * ny * R),
+        c = dem_world_add_wall(w, W, 0, W, 4 * ny * R);
+    for (int k = 0; k < 3; k++) {
+        const int i = k == 0 ? a : k == 1 ? b : c;
+        w->walls[i].kn = KN;
+        w->walls[i].ks = 0.5 * KN;
+        w->walls[i].mu = 0.5;
+    }
+    dem_world_prepare(w);
+    w->dt = 2e-6;
+    for (int k = 0; k < 20000; k++) assert_int_equal(dem_world_step(w), DEM_OK); /* settle */
+    return w;
+}
+
+static double bed_top(const dem_world *w) {
+    double t = -INFINITY;
+    for (int i = 0; i < w->n; i++) t = fmax(t, w->b[i].y + w->b[i].r);
+    return t;
+}
+
+/* A flat footing (a closed rectangle, rotation locked) 10 R wide.  */
+static dem_body_spec footing(double xc, double y_bottom, int drive) {
+    static double pts[10];
+    const double hw = 5 * R, h = 2 * R;
+    const double p[10] = {xc - hw, y_bottom, xc + hw, y_bottom, xc + hw, y_bottom + h, xc - hw, y_bottom + h,
+                          xc - hw, y_bottom};
+    memcpy(pts, p, sizeof p);
+    dem_body_spec s;
+    memset(&s, 0, sizeof s);
+    s.shape = DEM_BODY_POLYLINE;
+    s.n_points = 5;
+    s.points = pts;
+    s.density = RHO;
+    s.drive = drive;
+    s.mu = 0.5;
+    s.gain = 0.5;
+    s.vmax = 0.05;
+    return s;
+}
+
+/* A footing pushed down at constant speed into a bed: the grains' reaction grows with the
+ * sinkage (bearing resistance rises with depth: more grains are pushed aside and the
+ * overburden beside the footing grows). Compared at three sinkages, each well above the
+ * one before; the footing's mass and area come from its outline (A = 10 R x 2 R). */
+static void velocity_footing_reaction_grows(void **state) {
+    (void)state;
+    dem_world *w = bed(20, 8);
+    const double top = bed_top(w);
+    dem_body_spec s = footing(20 * R, top + 0.2 * R, DEM_DRIVE_VELOCITY);
+    s.velocity[1] = -0.02;
+    assert_int_equal(dem_body_add(w, &s), 0);
+    assert_close(w->bodies[0].mass, RHO * 10 * R * 2 * R, 1e-12);
+    double f[3] = {0, 0, 0};
+    const double depth[3] = {0.3 * R, 0.8 * R, 1.6 * R};
+    int got = 0;
+    for (int k = 0; k < 200000 && got < 3; k++) {
+        assert_int_equal(dem_world_step(w), DEM_OK);
+        dem_body_state b;
+        dem_world_body_state(w, 0, &b);
+        if (b.sinkage >= depth[got]) {
+            /* mean over 200 steps: the reaction of a granular bed is noisy */
+            double sum = 0;
+            for (int m = 0; m < 200; m++) {
+                assert_int_equal(dem_world_step(w), DEM_OK);
+                dem_world_body_state(w, 0, &b);
+                sum += b.fy;
+            }
+            f[got++] = sum / 200;
+        }
+    }
+    assert_int_equal(got, 3);
+    assert_true(f[0] > 0);
+    assert_lt(1.2 * f[0], f[1]);
+    assert_lt(1.2 * f[1], f[2]);
+    dem_world_destroy(w);
+}
+
+/* A force-driven footing (the servo) starting above the bed reaches its target load: the mean
+ * reaction over the last 5000 steps within 2 % of it, after approaching at the speed cap and
+ * sinking until the bed carries it. */
+static void force_footing_reaches_load(void **state) {
+    (void)state;
+    dem_world *w = bed(20, 8);
+    const double top = bed_top(w), L = 3.0; /* N/m: about 40 grains' weight */
+    dem_body_spec s = footing(20 * R, top + 0.5 * R, DEM_DRIVE_FORCE);
+    s.load = L;
+    assert_int_equal(dem_body_add(w, &s), 0);
+    double sum = 0;
+    int n = 0;
+    const int steps = 60000;
+    for (int k = 0; k < steps; k++) {
+        assert_int_equal(dem_world_step(w), DEM_OK);
+        if (k >= steps - 5000) {
+            dem_body_state b;
+            dem_world_body_state(w, 0, &b);
+            sum += b.fy;
+            n++;
+        }
+    }
+    dem_body_state b;
+    dem_world_body_state(w, 0, &b);
+    assert_true(b.contacts > 0);
+    assert_true(b.sinkage > 0);
+    assert_close(sum / n, L, 0.02 * L);
+    dem_world_destroy(w);
+}
+
+/* The crater scene's ejecta: a grain launched from a flat floor at speed v and angle theta
+ * lands at the range v^2 sin(2 theta) / g (drag-free ballistics). Measured by the world itself:
+ * the first step at which the grain touches the floor wall again, its travel then against the
+ * formula within 1 % (the step's v dt is 1e-4 of it), at Earth's and the Moon's gravity; the
+ * two ranges' ratio is g_earth / g_moon = 9.81 / 1.62 within 1 %. */
+static double ballistic_range(double g, double v, double theta) {
+    dem_world *w = world(1, -g);
+    const double x0 = 0.0;
+    dem_world_add(w, x0, R, R, v * cos(theta), v * sin(theta), 0);
+    int fl = dem_world_add_wall(w, -1.0, 0.0, 10.0, 0.0);
+    w->walls[fl].kn = KN;
+    w->walls[fl].ks = 0.5 * KN;
+    dem_world_prepare(w);
+    w->dt = 1e-5;
+    int left = 0;
+    for (long k = 0; k < 10000000; k++) {
+        assert_int_equal(dem_world_step(w), DEM_OK);
+        if (w->b[0].y > 2 * R) left = 1;
+        if (left && w->walls[fl].n_contacts > 0) break;
+    }
+    assert_true(left);
+    const double range = w->b[0].x - x0;
+    dem_world_destroy(w);
+    return range;
+}
+
+static void ballistic_range_earth_and_moon(void **state) {
+    (void)state;
+    const double v = 1.0, theta = 50.0 * M_PI / 180.0;
+    const double re = ballistic_range(9.81, v, theta), rm = ballistic_range(1.62, v, theta);
+    assert_rel(re, v * v * sin(2 * theta) / 9.81, 0.01);
+    assert_rel(rm, v * v * sin(2 * theta) / 1.62, 0.01);
+    assert_rel(rm / re, 9.81 / 1.62, 0.01);
+}
+
+/* --- scene files ----------------------------------------------------------------------- */
+
+static int load_text(const char *text, scene *s, char *err, size_t n) {
+    char path[] = "/tmp/test_body_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(text, f);
+    fclose(f);
+    int rc = scene_load(path, NULL, 0, s, err, n);
+    unlink(path);
+    return rc;
+}
+
+static scene sc; /* large: not on the stack */
+
+/* A [body] in a biaxial scene is refused with its file and line. */
+static void body_in_biaxial_refused(void **state) {
+    (void)state;
+    char err[1024];
+    assert_int_equal(load_text("[scene]\ntype = biaxial\n\n[body]\nshape = disk\n", &sc, err, sizeof err), -1);
+    assert_non_null(strstr(err, ":4: [body] is for free scenes"));
+}
+
+/* Every key parses into the section; repeated points lines append; the checks name the line. */
+static void body_keys_parse(void **state) {
+    (void)state;
+    char err[1024];
+    const char *ok = "[scene]\ntype = free\n[particles]\nfile = x.csv\n"
+                     "[body]\nshape = polyline\npoints = 0 0 1 0\npoints = 1 1 0 1 0 0\ndrive = force\n"
+                     "pressure = 2000\ngain = 0.3\nmax_speed = 0.1\nmu = 0.4\nrotation = on\nstart = 0.5\n"
+                     "[body]\nshape = disk\ncenter = 0.5 2\nradius = 0.1\nmass = 3\ndrive = free\n"
+                     "velocity = 1 -2\nspin = 3\nvdw = on\nrolling = off\n";
+    assert_int_equal(load_text(ok, &sc, err, sizeof err), 0);
+    assert_int_equal(sc.n_bodies, 2);
+    assert_int_equal(sc.bodies[0].n_points, 5);
+    assert_int_equal(sc.bodies[0].drive, SCENE_DRIVE_FORCE);
+    assert_close(sc.bodies[0].pressure, 2000, 0);
+    assert_close(sc.bodies[0].points[6], 0, 0);
+    assert_close(sc.bodies[0].points[7], 1, 0);
+    assert_int_equal(sc.bodies[0].rotation, 1);
+    assert_close(sc.bodies[1].velocity[1], -2, 0);
+    assert_int_equal(sc.bodies[1].vdw, 1);
+    assert_int_equal(sc.bodies[1].rolling, 0);
+    const char *bad[][2] = {
+        {"[body]\ndrive = force\nshape = disk\ncenter = 0 0\nradius = 1\n", ":5: [body] drive = force needs load"},
+        {"[body]\nshape = disk\nradius = 1\n", ":5: [body] shape = disk needs center"},
+        {"[body]\nshape = polyline\npoints = 0 0 1\n", "expected pairs of numbers"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nmass = 2\ndensity = 3\n", "density or mass, not both"},
+        {"[body]\nshape = cube\n", "expected disk or polyline"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nload = 3\n", "load and pressure are for drive = force"},
+        {"[body]\nshape = disk\nradus = 1\n", "did you mean 'radius'"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        char text[512];
+        snprintf(text, sizeof text, "[scene]\ntype = free\n[particles]\nfile = x.csv\n%s", bad[k][0]);
+        assert_int_equal(load_text(text, &sc, err, sizeof err), -1);
+        if (!strstr(err, bad[k][1])) {
+            print_error("case %zu: '%s' does not contain '%s'\n", k, err, bad[k][1]);
+            fail();
+        }
+    }
+}
+
+/* The scene builder: an open polyline needs a mass; a pressure becomes a load over the width. */
+static void body_build(void **state) {
+    (void)state;
+    char err[1024];
+    dem_world *w = world(1, -9.81);
+    dem_world_prepare(w);
+    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
+                               "points = 0 0 1 0 1 0.2\n", &sc, err, sizeof err), 0);
+    assert_int_equal(scene_add_body(&sc, 0, w, err, sizeof err), -1);
+    assert_non_null(strstr(err, ":5: [body] an open polyline body has no area"));
+    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
+                               "points = 0 0 0.2 0 0.2 0.1 0 0.1 0 0\ndrive = force\npressure = 1000\n",
+                               &sc, err, sizeof err), 0);
+    assert_int_equal(scene_add_body(&sc, 0, w, err, sizeof err), 0);
+    assert_close(w->bodies[0].load, 1000 * 0.2, 1e-12);
+    assert_close(w->bodies[0].mass, sc.density * 0.02, 1e-12); /* the grains' density by default */
+    assert_close(w->bodies[0].x, 0.1, 1e-15);
+    assert_close(w->bodies[0].y, 0.05, 1e-15);
+    /* a rectangle's polar moment about its centroid: m (a^2 + b^2) / 12 */
+    assert_close(w->bodies[0].inertia, w->bodies[0].mass * (0.04 + 0.01) / 12, 1e-15);
+    dem_world_destroy(w);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(free_body_parabola),
+        cmocka_unit_test(body_grain_impact),
+        cmocka_unit_test(velocity_footing_reaction_grows),
+        cmocka_unit_test(force_footing_reaches_load),
+        cmocka_unit_test(ballistic_range_earth_and_moon),
+        cmocka_unit_test(body_in_biaxial_refused),
+        cmocka_unit_test(body_keys_parse),
+        cmocka_unit_test(body_build),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
