@@ -119,15 +119,20 @@ static void body_grain_impact(void **state) {
     }
 }
 
-/* A small bed: nx x ny grains on a square lattice of pitch 2 R (radii alternating 1 and 0.9 R
- * so the lattice can rearrange), a floor and two side walls. */
+/* A small bed: nx x ny grains dropped from a lattice of pitch 2.1 R (radii 0.8 to 1 R from a
+ * fixed sequence, so the packing settles disordered, not as a crystal that jams), between a
+ * floor and two side walls, settled under gravity. */
 static dem_world *bed(int nx, int ny) {
     dem_world *w = world(nx * ny, -9.81);
     w->mat.local_damping = 0.3;
+    unsigned long q = 12345;
     for (int j = 0; j < ny; j++)
-        for (int i = 0; i < nx; i++)
-            dem_world_add(w, (2 * i + 1) * R, (2 * j + 1) * R, (i + j) % 2 ? 0.9 * R : R, 0, 0, 0);
-    const double W = 2 * nx * R;
+        for (int i = 0; i < nx; i++) {
+            q = (1103515245ul * q + 12345ul) % 2147483648ul;
+            const double r = (0.8 + 0.2 * (double)q / 2147483648.0) * R;
+            dem_world_add(w, (2.1 * i + 1.05 + (j % 2) * 0.5) * R, (2.1 * j + 1.05) * R, r, 0, 0, 0);
+        }
+    const double W = (2.1 * nx + 0.6) * R;
     int a = dem_world_add_wall(w, 0, 0, W, 0), b = dem_world_add_wall(w, 0, 0, 0, 4 * ny * R),
         c = dem_world_add_wall(w, W, 0, W, 4 * ny * R);
     for (int k = 0; k < 3; k++) {
@@ -138,7 +143,7 @@ static dem_world *bed(int nx, int ny) {
     }
     dem_world_prepare(w);
     w->dt = 2e-6;
-    for (int k = 0; k < 20000; k++) assert_int_equal(dem_world_step(w), DEM_OK); /* settle */
+    for (int k = 0; k < 30000; k++) assert_int_equal(dem_world_step(w), DEM_OK); /* settle */
     return w;
 }
 
@@ -169,19 +174,22 @@ static dem_body_spec footing(double xc, double y_bottom, int drive) {
 }
 
 /* A footing pushed down at constant speed into a bed: the grains' reaction grows with the
- * sinkage (bearing resistance rises with depth: more grains are pushed aside and the
- * overburden beside the footing grows). Compared at three sinkages, each well above the
- * one before; the footing's mass and area come from its outline (A = 10 R x 2 R). */
+ * sinkage. It rises steeply while the grains under the footing are loaded (the bed's
+ * stiffness), then slowly once the bed yields at its bearing capacity, where only the
+ * overburden beside the footing adds (Terzaghi's gamma D N_q term). Means over 1000 steps
+ * (0.1 R of travel: the reaction of a granular bed is noisy) at sinkages 0.1, 1.5 and 4 R: the
+ * second more than twice the first, the third above the second. The footing's mass comes from
+ * its outline (A = 10 R x 2 R). */
 static void velocity_footing_reaction_grows(void **state) {
     (void)state;
-    dem_world *w = bed(20, 8);
+    dem_world *w = bed(30, 12);
     const double top = bed_top(w);
-    dem_body_spec s = footing(20 * R, top + 0.2 * R, DEM_DRIVE_VELOCITY);
-    s.velocity[1] = -0.02;
+    dem_body_spec s = footing(31.8 * R, top + 0.2 * R, DEM_DRIVE_VELOCITY);
+    s.velocity[1] = -0.05;
     assert_int_equal(dem_body_add(w, &s), 0);
     assert_close(w->bodies[0].mass, RHO * 10 * R * 2 * R, 1e-12);
     double f[3] = {0, 0, 0};
-    const double depth[3] = {0.3 * R, 0.8 * R, 1.6 * R};
+    const double depth[3] = {0.1 * R, 1.5 * R, 4.0 * R};
     int got = 0;
     for (int k = 0; k < 200000 && got < 3; k++) {
         assert_int_equal(dem_world_step(w), DEM_OK);
@@ -190,18 +198,18 @@ static void velocity_footing_reaction_grows(void **state) {
         if (b.sinkage >= depth[got]) {
             /* mean over 200 steps: the reaction of a granular bed is noisy */
             double sum = 0;
-            for (int m = 0; m < 200; m++) {
+            for (int m = 0; m < 1000; m++) {
                 assert_int_equal(dem_world_step(w), DEM_OK);
                 dem_world_body_state(w, 0, &b);
                 sum += b.fy;
             }
-            f[got++] = sum / 200;
+            f[got++] = sum / 1000;
         }
     }
     assert_int_equal(got, 3);
     assert_true(f[0] > 0);
-    assert_lt(1.2 * f[0], f[1]);
-    assert_lt(1.2 * f[1], f[2]);
+    assert_lt(2 * f[0], f[1]);
+    assert_lt(f[1], f[2]);
     dem_world_destroy(w);
 }
 
@@ -210,9 +218,9 @@ static void velocity_footing_reaction_grows(void **state) {
  * sinking until the bed carries it. */
 static void force_footing_reaches_load(void **state) {
     (void)state;
-    dem_world *w = bed(20, 8);
+    dem_world *w = bed(30, 8);
     const double top = bed_top(w), L = 3.0; /* N/m: about 40 grains' weight */
-    dem_body_spec s = footing(20 * R, top + 0.5 * R, DEM_DRIVE_FORCE);
+    dem_body_spec s = footing(31.8 * R, top + 0.5 * R, DEM_DRIVE_FORCE);
     s.load = L;
     assert_int_equal(dem_body_add(w, &s), 0);
     double sum = 0;

@@ -400,7 +400,6 @@ static double body_forces(dem_world *w, dem_body_rigid *b) {
 
 double dem_body_forces(dem_world *w) {
     double worst = -INFINITY;
-    if (w->n_bodies > 0) w->f_zero = 0;
     for (int k = 0; k < w->n_bodies; k++) worst = fmax(worst, body_forces(w, &w->bodies[k]));
     return worst;
 }
