@@ -278,6 +278,38 @@ static void ballistic_range_earth_and_moon(void **state) {
     assert_rel(rm / re, 9.81 / 1.62, 0.01);
 }
 
+/* The bodies' forces are summed by one thread between the threads' barriers (dem_step.c), so
+ * one and two threads give the same bits: a projectile and a footing on the same bed, their
+ * states and every grain compared bit for bit after 4000 steps. */
+static void bodies_same_bits_any_threads(void **state) {
+    (void)state;
+    dem_world *ws[2];
+    for (int t = 0; t < 2; t++) {
+        dem_world *w = ws[t] = bed(30, 12);
+        w->threads = t + 1;
+        w->min_per_thread = 50;
+        w->adapt_threads = 0;
+        dem_body_spec d = disk_spec(15 * R, bed_top(w) + 5 * R, 4 * R, DEM_DRIVE_FREE);
+        d.velocity[1] = -0.5;
+        dem_body_spec f = footing(48 * R, bed_top(w) + 0.2 * R, DEM_DRIVE_FORCE);
+        f.load = 3.0;
+        assert_int_equal(dem_body_add(w, &d), 0);
+        assert_int_equal(dem_body_add(w, &f), 1);
+        for (int k = 0; k < 4000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
+    }
+    assert_true(ws[0]->bodies[0].n_contacts > 0);
+    assert_int_equal(ws[0]->n, ws[1]->n);
+    assert_memory_equal(ws[0]->b, ws[1]->b, (size_t)ws[0]->n * sizeof *ws[0]->b);
+    for (int k = 0; k < 2; k++) {
+        dem_body_state a, b;
+        dem_world_body_state(ws[0], k, &a);
+        dem_world_body_state(ws[1], k, &b);
+        assert_memory_equal(&a, &b, sizeof a);
+    }
+    dem_world_destroy(ws[0]);
+    dem_world_destroy(ws[1]);
+}
+
 /* --- scene files ----------------------------------------------------------------------- */
 
 static int load_text(const char *text, scene *s, char *err, size_t n) {
@@ -372,6 +404,7 @@ int main(void) {
         cmocka_unit_test(velocity_footing_reaction_grows),
         cmocka_unit_test(force_footing_reaches_load),
         cmocka_unit_test(ballistic_range_earth_and_moon),
+        cmocka_unit_test(bodies_same_bits_any_threads),
         cmocka_unit_test(body_in_biaxial_refused),
         cmocka_unit_test(body_keys_parse),
         cmocka_unit_test(body_build),
