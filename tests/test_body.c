@@ -214,12 +214,13 @@ static void velocity_footing_reaction_grows(void **state) {
 }
 
 /* A force-driven footing (the servo) starting above the bed reaches its target load: the mean
- * reaction over the last 5000 steps within 2 % of it, after approaching at the speed cap and
- * sinking until the bed carries it. */
+ * reaction over the last 5000 steps within 2 % of it (a single grain rearranging under the
+ * footing moves the reaction by several per cent for a few hundred steps), after approaching
+ * at the speed cap and sinking, still sinking slowly as the bed creeps under it. */
 static void force_footing_reaches_load(void **state) {
     (void)state;
     dem_world *w = bed(30, 8);
-    const double top = bed_top(w), L = 3.0; /* N/m: about 40 grains' weight */
+    const double top = bed_top(w), L = 15.0; /* N/m: about the bed's own weight, on 3-5 grains */
     dem_body_spec s = footing(31.8 * R, top + 0.5 * R, DEM_DRIVE_FORCE);
     s.load = L;
     assert_int_equal(dem_body_add(w, &s), 0);
