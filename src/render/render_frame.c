@@ -119,9 +119,32 @@ static int is_biaxial(const snap_frame *f, const snap_panel *p) {
 
 /* ---- world panel ---- */
 
+/* Fill the closed outline (x, y)[0..n) (pixels) by horizontal strokes every 1.5 px between
+ * the even-odd crossings of each row (the canvas has segments and disks, no polygons). */
+static void fill_outline(render_ctx *ctx, const float *x, const float *y, int n, render_rgba c) {
+    float y0 = y[0], y1 = y[0];
+    for (int k = 1; k < n; k++) y0 = fminf(y0, y[k]), y1 = fmaxf(y1, y[k]);
+    float xs[SNAP_BODY_MAX_PTS];
+    for (float yy = y0 + 0.75f; yy < y1; yy += 1.5f) {
+        int m = 0;
+        for (int k = 0; k < n; k++) {
+            const int l = (k + 1) % n;
+            if ((y[k] <= yy) == (y[l] <= yy)) continue;
+            xs[m++] = x[k] + (yy - y[k]) * (x[l] - x[k]) / (y[l] - y[k]);
+        }
+        for (int a = 1; a < m; a++) /* insertion sort: a handful of crossings */
+            for (int b = a; b > 0 && xs[b - 1] > xs[b]; b--) {
+                const float t = xs[b];
+                xs[b] = xs[b - 1];
+                xs[b - 1] = t;
+            }
+        for (int a = 0; a + 1 < m; a += 2) render_seg(ctx, xs[a], yy, xs[a + 1], yy, 1.0f, c, RENDER_CAP_BUTT, 0, 0);
+    }
+}
+
 /* Rigid bodies, over the grains: a disk filled (with the grains' rotation mark when those are
- * drawn), a polyline as thick segments with round joints, drawn in the body's colour over a
- * darker rim so a body reads apart from the walls. */
+ * drawn), a closed outline filled, an open polyline as thick segments with round joints, each
+ * in the body's colour with a darker rim so a body reads apart from the walls. */
 static void draw_bodies(render_ctx *ctx, const snap_panel *p, const panel_view *v, int mark) {
     const double s = v->s;
     const render_rgba fill = render_hex(BODY, 1), edge = render_hex(BODY_EDGE, 1);
@@ -134,14 +157,20 @@ static void draw_bodies(render_ctx *ctx, const snap_panel *p, const panel_view *
             render_disk(ctx, X, Y, (float)(o->r * s), o->theta, fill, mark);
             continue;
         }
-        const float hw = fmaxf(0.35f * v->r_mean, 1.2f + 0.002f * ctx->h);
+        float X[SNAP_BODY_MAX_PTS], Y[SNAP_BODY_MAX_PTS];
+        for (int k = 0; k < o->n_pts; k++) {
+            X[k] = (float)(v->ox + (o->px[k] - v->x0) * s);
+            Y[k] = (float)(v->oy + (v->y1 - o->py[k]) * s);
+        }
+        /* closed: filled, a thin rim; open: a thick stroke over a wider rim */
+        const float hw = o->closed ? 0.5f * rim : fmaxf(0.35f * v->r_mean, 1.2f + 0.002f * ctx->h);
+        if (o->closed) fill_outline(ctx, X, Y, o->n_pts, fill);
         const int ne = o->closed ? o->n_pts : o->n_pts - 1;
-        for (int pass = 0; pass < 2; pass++)
+        for (int pass = o->closed; pass < 2; pass++)
             for (int k = 0; k < ne; k++) {
                 const int l = (k + 1) % o->n_pts;
-                render_seg(ctx, (float)(v->ox + (o->px[k] - v->x0) * s), (float)(v->oy + (v->y1 - o->py[k]) * s),
-                           (float)(v->ox + (o->px[l] - v->x0) * s), (float)(v->oy + (v->y1 - o->py[l]) * s),
-                           pass == 0 ? hw + rim : hw, pass == 0 ? edge : fill, RENDER_CAP_ROUND, 0, 0);
+                render_seg(ctx, X[k], Y[k], X[l], Y[l], pass == 0 ? hw + rim : hw, pass == 0 || o->closed ? edge : fill,
+                           RENDER_CAP_ROUND, 0, 0);
             }
     }
 }
