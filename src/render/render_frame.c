@@ -119,13 +119,15 @@ static int is_biaxial(const snap_frame *f, const snap_panel *p) {
 
 /* ---- world panel ---- */
 
-/* Fill the closed outline (x, y)[0..n) (pixels) by horizontal strokes every 1.5 px between
- * the even-odd crossings of each row (the canvas has segments and disks, no polygons). */
+/* Fill the closed outline (x, y)[0..n) (pixels) by a horizontal stroke along each pixel row's
+ * centre between the row's even-odd crossings (the canvas has segments and disks, no
+ * polygons); 1.25 px half-width, so the antialiased edges of one row's stroke fall on its
+ * neighbours, which are covered by their own. */
 static void fill_outline(render_ctx *ctx, const float *x, const float *y, int n, render_rgba c) {
     float y0 = y[0], y1 = y[0];
     for (int k = 1; k < n; k++) y0 = fminf(y0, y[k]), y1 = fmaxf(y1, y[k]);
     float xs[SNAP_BODY_MAX_PTS];
-    for (float yy = y0 + 0.75f; yy < y1; yy += 1.5f) {
+    for (float yy = floorf(y0) + 0.5f; yy < y1; yy += 1.0f) {
         int m = 0;
         for (int k = 0; k < n; k++) {
             const int l = (k + 1) % n;
@@ -138,7 +140,7 @@ static void fill_outline(render_ctx *ctx, const float *x, const float *y, int n,
                 xs[b] = xs[b - 1];
                 xs[b - 1] = t;
             }
-        for (int a = 0; a + 1 < m; a += 2) render_seg(ctx, xs[a], yy, xs[a + 1], yy, 1.0f, c, RENDER_CAP_BUTT, 0, 0);
+        for (int a = 0; a + 1 < m; a += 2) render_seg(ctx, xs[a], yy, xs[a + 1], yy, 1.25f, c, RENDER_CAP_BUTT, 0, 0);
     }
 }
 
