@@ -398,6 +398,25 @@ static void body_build(void **state) {
     dem_world_destroy(w);
 }
 
+/* A free body lighter than the lightest grain is refused with its line: the time step is
+ * estimated for the grains. */
+static void light_free_body_refused(void **state) {
+    (void)state;
+    char err[1024];
+    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = disk\n"
+                               "center = 0 0.01\nradius = 0.0001\n", &sc, err, sizeof err), 0);
+    double x = 0, y = 0, r = 1e-3, z = 0;
+    scene_particles p = {1, &x, &y, &r, &z, &z, &z, 0, {0, 0, 0, 0}};
+    dem_timestep_info ti;
+    assert_null(scene_free_world(&sc, &p, 0, &ti, err, sizeof err));
+    assert_non_null(strstr(err, ":5: [body] its mass"));
+    sc.bodies[0].radius = 0.002; /* heavier than the grain: built */
+    dem_world *w = scene_free_world(&sc, &p, 0, &ti, err, sizeof err);
+    assert_non_null(w);
+    assert_int_equal(dem_world_body_count(w), 1);
+    dem_world_destroy(w);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(free_body_parabola),
@@ -409,6 +428,7 @@ int main(void) {
         cmocka_unit_test(body_in_biaxial_refused),
         cmocka_unit_test(body_keys_parse),
         cmocka_unit_test(body_build),
+        cmocka_unit_test(light_free_body_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -149,6 +149,18 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
         w->cell.rate_y = s->cell_rate[1];
     }
     dem_world_prepare(w);
+    /* The step's estimate takes the lightest grain as the lightest thing in contact; a free
+     * body lighter than it would oscillate faster on its contacts than the step resolves. */
+    for (int k = 0; k < w->n_bodies; k++) {
+        const double m_min = w->mat.density * M_PI * w->r_min * w->r_min;
+        if (w->bodies[k].drive == DEM_DRIVE_FREE && w->n > 0 && w->bodies[k].mass < m_min) {
+            snprintf(err, errlen, "%s:%d: [body] its mass %g kg/m is below the lightest grain's %g kg/m: the "
+                     "time step is estimated for the grains; make it heavier or larger", s->path,
+                     s->bodies[k].line, w->bodies[k].mass, m_min);
+            dem_world_destroy(w);
+            return NULL;
+        }
+    }
     dem_timestep_estimate(w, s->coordination, 0.0, wall_rolling, ti);
     if (s->dt_fixed > 0) {
         if (s->dt_fixed > ti->dt_crit && !unsafe) {
