@@ -9,6 +9,7 @@
 #include "app.h"
 #include "app_progress.h"
 #include "bx_test.h"
+#include "dem_body.h"
 #include "dem_rng.h"
 #include "dem_timestep.h"
 #include "scene_build.h"
@@ -111,6 +112,14 @@ int app_check(const app_options *o, const scene *s) {
         }
         printf("  particles       %d from %s, %d walls\n", w->n, s->particles_file, s->n_walls);
         printf("  masses          %.4g to %.4g kg/m, total %.4g kg/m\n", mmin, mmax, mt);
+        for (int k = 0; k < w->n_bodies; k++) {
+            static const char *const drives[3] = {"velocity", "force", "free"};
+            const dem_body_rigid *b = &w->bodies[k];
+            char load[64] = "";
+            if (b->drive == DEM_DRIVE_FORCE) snprintf(load, sizeof load, ", load %.4g N/m", b->load);
+            printf("  body %-2d         %s, %s drive, mass %.4g kg/m, width %.4g m%s\n", k + 1,
+                   b->shape == DEM_BODY_DISK ? "disk" : "polyline", drives[b->drive], b->mass, b->width, load);
+        }
         printf("  time step       critical %.4g s (%s binds), chosen %.4g s = %.2f x critical\n", ti.dt_crit,
                ti.binding, w->dt, s->dt_safety);
         if (s->vdw) printf("  van der Waals   Fv0 = %.4g N/m for a typical contact\n", ti.fv0_typical);
