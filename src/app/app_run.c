@@ -383,6 +383,7 @@ static void free_warn_step(const scene *s, const free_env *fe) {
     if (fe->w->dt <= fe->ti.dt_crit) return;
     int wall_rolling = 0;
     for (int k = 0; k < s->n_walls; k++) wall_rolling |= s->walls[k].rolling;
+    for (int k = 0; k < s->n_bodies; k++) wall_rolling |= s->bodies[k].rolling;
     dem_watch_modes_t m;
     dem_watch_modes(fe->w, s->coordination, 0.0, wall_rolling, &m);
     char msg[1024];

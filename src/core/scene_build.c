@@ -2,6 +2,7 @@
 #include "scene_build.h"
 
 #include "scene_bed.h"
+#include "dem_body.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -62,6 +63,42 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c) {
     c->overlap_limit = s->overlap_limit;
 }
 
+int scene_add_body(const scene *s, int k, dem_world *w, char *err, size_t errlen) {
+    const scene_body *sb = &s->bodies[k];
+    dem_body_spec sp;
+    memset(&sp, 0, sizeof sp);
+    sp.shape = sb->shape == SCENE_BODY_DISK ? DEM_BODY_DISK : DEM_BODY_POLYLINE;
+    sp.center[0] = sb->center[0];
+    sp.center[1] = sb->center[1];
+    sp.radius = sb->radius;
+    sp.n_points = sb->n_points;
+    sp.points = sb->points;
+    /* Neither density nor mass: the body is made of the grains' own material. */
+    sp.density = sb->mass > 0 ? 0.0 : sb->density > 0 ? sb->density : s->density;
+    sp.mass = sb->mass;
+    /* A projectile spins as it rolls off the grains; a footing is guided, not tipped. */
+    sp.rotation = sb->rotation >= 0 ? sb->rotation : sb->shape == SCENE_BODY_DISK;
+    sp.drive = sb->drive == SCENE_DRIVE_VELOCITY ? DEM_DRIVE_VELOCITY
+               : sb->drive == SCENE_DRIVE_FORCE  ? DEM_DRIVE_FORCE
+                                                 : DEM_DRIVE_FREE;
+    sp.velocity[0] = sb->velocity[0];
+    sp.velocity[1] = sb->velocity[1];
+    sp.spin = sb->spin;
+    sp.start = sb->start;
+    sp.load = sb->load;
+    sp.pressure = sb->pressure;
+    sp.gain = sb->gain;
+    sp.vmax = sb->max_speed;
+    sp.mu = sb->mu;
+    sp.rolling = sb->rolling;
+    sp.vdw = sb->vdw;
+    if (dem_body_add(w, &sp) < 0) {
+        snprintf(err, errlen, "%s:%d: [body] %s", s->path, sb->line, w->err);
+        return -1;
+    }
+    return 0;
+}
+
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,
                             dem_timestep_info *ti, char *err, size_t errlen) {
     if (s->dt_safety > 1.0 && !unsafe) {
@@ -105,6 +142,13 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
         }
         wall_rolling |= sw->rolling;
     }
+    for (int k = 0; k < s->n_bodies; k++) {
+        if (scene_add_body(s, k, w, err, errlen)) {
+            dem_world_destroy(w);
+            return NULL;
+        }
+        wall_rolling |= s->bodies[k].rolling;
+    }
     if (s->periodic) {
         w->cell.on = 1;
         w->cell.lx = p->box[1] - p->box[0];
@@ -113,6 +157,18 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
         w->cell.rate_y = s->cell_rate[1];
     }
     dem_world_prepare(w);
+    /* The step's estimate takes the lightest grain as the lightest thing in contact; a free
+     * body lighter than it would oscillate faster on its contacts than the step resolves. */
+    for (int k = 0; k < w->n_bodies; k++) {
+        const double m_min = w->mat.density * M_PI * w->r_min * w->r_min;
+        if (w->bodies[k].drive == DEM_DRIVE_FREE && w->n > 0 && w->bodies[k].mass < m_min) {
+            snprintf(err, errlen, "%s:%d: [body] its mass %g kg/m is below the lightest grain's %g kg/m: the "
+                     "time step is estimated for the grains; make it heavier or larger", s->path,
+                     s->bodies[k].line, w->bodies[k].mass, m_min);
+            dem_world_destroy(w);
+            return NULL;
+        }
+    }
     dem_timestep_estimate(w, s->coordination, 0.0, wall_rolling, ti);
     if (s->dt_fixed > 0) {
         if (s->dt_fixed > ti->dt_crit && !unsafe) {
