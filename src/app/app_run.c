@@ -16,6 +16,8 @@
 #include "dem_watch.h"
 #include "io_atomic.h"
 #include "io_results.h"
+#include "app_vtk.h"
+#include "io_vtk.h"
 #include "scene_build.h"
 #include "snap.h"
 
@@ -36,6 +38,8 @@ typedef struct {
     double expected_shear;   /* steps */
     app_frames *frames;      /* NULL: no frames */
     const scene *env;        /* the test's environment */
+    io_vtk *vtk;             /* [output] vtk = on: the test's ParaView series */
+    long vtk_every;
 } bx_watch;
 
 static int bx_watch_fn(void *user, const bx_state *st) {
@@ -54,6 +58,10 @@ static int bx_watch_fn(void *user, const bx_state *st) {
     }
     app_progress_update(wt->prog, wt->k, bx_phase_name(st->phase), frac, st->axial_strain, steps);
     if (wt->frames && wt->k < SNAP_MAX_PANELS && app_frames_biaxial(wt->frames, wt->k, wt->env, st)) return 1;
+    if (wt->vtk && (st->new_row ? st->axial_strain >= st->cfg->max_axial_strain : steps % wt->vtk_every == 0)) {
+        char err[1024];
+        if (io_vtk_write(wt->vtk, st->world, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), 1;
+    }
     return 0;
 }
 
@@ -145,10 +153,13 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         watch[t].k = t;
         watch[t].frames = frames;
         watch[t].env = &plan.env[t / plan.n_conf];
+        if (app_vtk_open(s, dir, watch[t].env->preset, t / plan.n_conf, cfg[t].sigma3, &watch[t].vtk,
+                         &watch[t].vtk_every))
+            goto done;
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
-        rc[t] = bx_run(&cfg[t], &res[t], bx_watch_fn, &watch[t], 2000);
+        rc[t] = bx_run(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000));
         if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
         else if (frames) app_frames_panel_failed(frames, t);
     }
@@ -226,6 +237,8 @@ done:
     }
     if (res)
         for (int t = 0; t < nt; t++) bx_result_free(&res[t]);
+    if (watch)
+        for (int t = 0; t < nt; t++) io_vtk_close(watch[t].vtk);
     free(cfg);
     free(res);
     free(watch);
@@ -262,6 +275,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     int status = 1;
     io_file traj = {0};
     app_frames *frames = NULL;
+    io_vtk *vtk = NULL;
+    long vtk_every = 0;
     if (io_mkdirs(dir, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
@@ -278,6 +293,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
     }
+    if (app_vtk_open(s, dir, s->preset, 0, 0.0, &vtk, &vtk_every)) goto done;
     if (traj.fp) fputs(io_particle_header, traj.fp);
     const long nsteps = (long)ceil(s->duration / w->dt - 1e-9);
     app_progress prog;
@@ -297,6 +313,10 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             io_write_particles(traj.fp, w);
         }
         if (frames && app_frames_free(frames, w, nsteps)) goto done;
+        if (vtk && (k % vtk_every == 0 || k == nsteps) && io_vtk_write(vtk, w, err, sizeof err)) {
+            fprintf(stderr, "\nregolith: %s\n", err);
+            goto done;
+        }
         if (k == nsteps) break;
         if (app_interrupted) {
             fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
@@ -355,6 +375,7 @@ done:
         app_frames_finish(frames, 0, 1, e2, sizeof e2);
     }
     io_abort(&traj);
+    io_vtk_close(vtk);
     dem_world_destroy(w);
     return status;
 }

@@ -21,10 +21,10 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_SWEEP, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_OUTPUT, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell", "sweep"};
+    "render", "cell", "sweep", "output"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
                K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT } ktype;
@@ -96,6 +96,8 @@ static const keydef keys[] = {
     {S_RUN, "dt", K_DOUBLE, SO(dt_fixed), GT, 0, 1, "s"},
     {S_RUN, "trajectory", K_ONOFF, SO(trajectory), GE, 0, 0, ""},
     {S_RUN, "overlap_limit", K_DOUBLE, SO(overlap_limit), GT, 0, 1, ""},
+    {S_OUTPUT, "vtk", K_ONOFF, SO(vtk), GE, 0, 0, ""},
+    {S_OUTPUT, "vtk_every", K_LONG, SO(vtk_every), GE, 0, 1e12, "steps"},
     {S_WALL, "from", K_VEC2, WO(from), GE, -1e9, 1e9, "m"},
     {S_WALL, "to", K_VEC2, WO(to), GE, -1e9, 1e9, "m"},
     {S_WALL, "velocity", K_VEC2, WO(velocity), GE, -1e6, 1e6, "m/s"},

@@ -98,6 +98,10 @@ typedef struct {
     /* [sweep] (regolith sweep): every line, raw and in order, validated by sweep_grid.c */
     scene_kv sweep[SCENE_MAX_SWEEP];
     int n_sweep;
+    /* [output] (any scene): the ParaView series (io_vtk.h) every vtk_every steps
+     * (0: output_every) */
+    int vtk;
+    long vtk_every;
     /* Which sections appeared (bit per section id), for type checks. */
     unsigned sections_seen;
 } scene;
