@@ -1,0 +1,231 @@
+/* test_state.c - state files (src/core/io_state.c) continue a run to the same bits: a world
+ * stepped N times straight, and one stepped N/2 times, saved, loaded into a fresh world built
+ * the same way and stepped N/2 more, end with identical particles (memcmp of every array),
+ * neighbour list with its history, and walls; checked on a packing squeezed by moving walls
+ * (gravity, van der Waals, dashpots) and one sheared in a periodic cell, over enough steps for
+ * rebuilds and slot reordering to happen on both sides of the save. A truncated, corrupted or
+ * foreign file, and a world with another parameter, are refused, naming what is wrong. */
+#include "test_util.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dem_rng.h"
+#include "dem_world.h"
+#include "io_state.h"
+
+static char path[256];
+
+static dem_world *packing(int periodic, double mu) {
+    const int nx = 24, ny = 24, n = nx * ny;
+    const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
+    const double Lx = nx * h, Ly = ny * hy;
+    dem_world *w = dem_world_create(n);
+    w->mat.density = 2650;
+    w->mat.kn = 1e8;
+    w->mat.ks = 5e7;
+    w->mat.mu = mu;
+    w->mat.beta = 0.8;
+    w->mat.zeta_r = 1.0;
+    w->mat.rolling = 1;
+    w->mat.local_damping = 0.1;
+    w->mat.zeta_n = 0.2;
+    w->mat.zeta_t = 0.1;
+    w->env.vdw = 1;
+    w->env.hamaker = 4.3e-20;
+    w->env.micro_separation = 5e-9;
+    w->env.cut_fraction = 0.01;
+    w->env.gy = periodic ? 0.0 : -9.81;
+    dem_rng g;
+    dem_rng_seed(&g, 7);
+    for (int i = 0; i < n; i++) {
+        int ix = i % nx, iy = i / nx;
+        double rr = r * (1.0 + 0.004 * (dem_rng_uniform(&g) - 0.5));
+        double x = (ix + 0.5 + 0.5 * (iy % 2)) * h, y = (iy + 0.5) * hy;
+        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5), 0.4 * (dem_rng_uniform(&g) - 0.5),
+                      100 * (dem_rng_uniform(&g) - 0.5));
+    }
+    if (periodic) {
+        w->cell.on = 1;
+        w->cell.lx = Lx;
+        w->cell.ly = Ly;
+        w->cell.rate_x = -50.0;
+        w->cell.rate_y = 50.0;
+    } else {
+        const double x0 = 0.5 * h - r, x1 = nx * h + r, y0 = 0.5 * hy - r, y1 = (ny - 0.5) * hy + r;
+        dem_world_add_wall(w, -Lx, y0, 2 * Lx, y0);
+        dem_world_add_wall(w, 2 * Lx, y1, -Lx, y1);
+        dem_world_add_wall(w, x0, 2 * Ly, x0, -Ly);
+        dem_world_add_wall(w, x1, -Ly, x1, 2 * Ly);
+        w->walls[2].vx = 0.02;
+        w->walls[3].vx = -0.02;
+        for (int k = 0; k < 4; k++) w->walls[k].mu = 0.3;
+    }
+    w->skin = 0.02 * r;
+    dem_world_prepare(w);
+    w->dt = 2e-7;
+    return w;
+}
+
+static void steps(dem_world *w, int k) {
+    for (int s = 0; s < k; s++) {
+        dem_status st = dem_world_step(w);
+        if (st != DEM_OK) print_error("%s\n", w->err);
+        assert_int_equal(st, DEM_OK);
+    }
+}
+
+static void same_world(const dem_world *a, const dem_world *b) {
+    assert_int_equal(a->step, b->step);
+    assert_memory_equal(&a->time, &b->time, sizeof a->time);
+    assert_int_equal(a->n, b->n);
+    assert_memory_equal(a->id, b->id, (size_t)a->n * sizeof *a->id);
+    assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
+    assert_memory_equal(a->theta, b->theta, (size_t)a->n * sizeof *a->theta);
+    assert_int_equal(a->nb_n, b->nb_n);
+    assert_memory_equal(a->nb_start, b->nb_start, (size_t)(a->n + 1) * sizeof *a->nb_start);
+    for (int p = 0; p < a->nb_n; p++) {
+        assert_int_equal(a->nb[p].j, b->nb[p].j);
+        assert_memory_equal(&a->nb[p].ft, &b->nb[p].ft, sizeof(double));
+        assert_memory_equal(&a->nb[p].mr, &b->nb[p].mr, sizeof(double));
+    }
+    assert_memory_equal(&a->cell.lx, &b->cell.lx, sizeof(double));
+    for (int k = 0; k < a->n_walls; k++) {
+        assert_memory_equal(&a->walls[k].x1, &b->walls[k].x1, sizeof(double));
+        assert_memory_equal(&a->walls[k].fx, &b->walls[k].fx, sizeof(double));
+        assert_int_equal(a->walls[k].n_nb, b->walls[k].n_nb);
+    }
+}
+
+static void restart_same_bits(int periodic) {
+    const int N = 2000;
+    dem_world *a = packing(periodic, 0.5), *b = packing(periodic, 0.5);
+    steps(a, N);
+    steps(b, N / 2);
+    const long rebuilds_half = b->rebuilds;
+    char err[1024];
+    io_state_out *o = io_state_begin("test");
+    io_state_put_param(o, "test.periodic", periodic);
+    if (io_state_commit(o, b, path, err, sizeof err)) print_error("%s\n", err);
+    dem_world_destroy(b);
+    io_state *s = io_state_read(path, err, sizeof err);
+    if (!s) print_error("%s\n", err);
+    assert_non_null(s);
+    assert_string_equal(io_state_kind(s), "test");
+    assert_int_equal(io_state_step(s), N / 2);
+    double v;
+    assert_int_equal(io_state_param(s, "test.periodic", &v), 0);
+    assert_true(v == periodic);
+    dem_world *c = packing(periodic, 0.5);
+    if (io_state_apply(s, c, err, sizeof err)) print_error("%s\n", err);
+    assert_int_equal(io_state_apply(s, c, err, sizeof err), 0);
+    io_state_free(s);
+    steps(c, N / 2);
+    /* rebuilds (and reorderings) before the save and after it */
+    if (!(rebuilds_half >= 3 && a->rebuilds >= rebuilds_half + 2))
+        print_error("rebuilds: %ld before the save, %ld at the end\n", rebuilds_half, a->rebuilds);
+    assert_true(rebuilds_half >= 3 && a->rebuilds >= rebuilds_half + 2);
+    same_world(a, c);
+    /* and the run goes on to the same bits after that */
+    steps(a, 200);
+    steps(c, 200);
+    same_world(a, c);
+    dem_world_destroy(a);
+    dem_world_destroy(c);
+}
+
+static void restart_walls(void **st) {
+    (void)st;
+    restart_same_bits(0);
+}
+
+static void restart_periodic_shear(void **st) {
+    (void)st;
+    restart_same_bits(1);
+}
+
+/* Write a state of a stepped packing; return the file's bytes. */
+static unsigned char *saved(size_t *len) {
+    dem_world *w = packing(0, 0.5);
+    steps(w, 300);
+    char err[1024];
+    assert_int_equal(io_state_commit(io_state_begin("test"), w, path, err, sizeof err), 0);
+    dem_world_destroy(w);
+    return (unsigned char *)test_read_file(path, len);
+}
+
+static void rewrite(const unsigned char *d, size_t n) {
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(d, 1, n, f), n);
+    fclose(f);
+}
+
+static void refused(const char *needle) {
+    char err[1024] = "";
+    io_state *s = io_state_read(path, err, sizeof err);
+    if (s || !strstr(err, needle)) print_error("expected a refusal with '%s', got '%s'\n", needle, err);
+    assert_null(s);
+    assert_non_null(strstr(err, path));
+}
+
+static void bad_files_refused(void **st) {
+    (void)st;
+    size_t n;
+    unsigned char *d = saved(&n);
+    assert_non_null(d);
+    assert_true(n > 1000);
+    rewrite(d, n / 2);
+    refused("truncated");
+    rewrite(d, 10);
+    refused("shorter than its header");
+    d[n / 3] ^= 0x10;
+    rewrite(d, n);
+    refused("checksum");
+    d[n / 3] ^= 0x10;
+    d[0] = 'X';
+    rewrite(d, n);
+    refused("RGLSTATE");
+    d[0] = 'R';
+    d[8] = 99; /* format version */
+    rewrite(d, n);
+    refused("format version 99");
+    free(d);
+}
+
+static void other_parameters_refused(void **st) {
+    (void)st;
+    size_t n;
+    free(saved(&n));
+    char err[1024];
+    io_state *s = io_state_read(path, err, sizeof err);
+    assert_non_null(s);
+    dem_world *w = packing(0, 0.6); /* another friction */
+    const double x = w->b[5].x;
+    assert_int_equal(io_state_apply(s, w, err, sizeof err), -1);
+    assert_non_null(strstr(err, "material.mu = 0.5"));
+    assert_non_null(strstr(err, "0.59999999999999998"));
+    assert_true(w->b[5].x == x); /* untouched */
+    assert_int_equal(w->step, 0);
+    dem_world_destroy(w);
+    w = packing(1, 0.5); /* no walls, a periodic cell */
+    assert_int_equal(io_state_apply(s, w, err, sizeof err), -1);
+    assert_non_null(strstr(err, "walls"));
+    dem_world_destroy(w);
+    io_state_free(s);
+}
+
+int main(void) {
+    snprintf(path, sizeof path, "/tmp/regolith_test_state_%ld.state", (long)getpid());
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(restart_walls),
+        cmocka_unit_test(restart_periodic_shear),
+        cmocka_unit_test(bad_files_refused),
+        cmocka_unit_test(other_parameters_refused),
+    };
+    int rc = cmocka_run_group_tests(tests, NULL, NULL);
+    unlink(path);
+    return rc;
+}
