@@ -15,6 +15,7 @@ typedef struct {
     int unsafe;
     int no_render;
     int threads;                /* --threads N: 0 = automatic */
+    const char *resume;         /* --resume DIR: go on from DIR/checkpoint.state (app_checkpoint.h) */
 } app_options;
 
 /* Set by the SIGINT handler; read by the run loops. A signal handler can only talk to the

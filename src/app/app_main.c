@@ -26,6 +26,8 @@ static const char usage[] =
     "  --no-render            no frames, even if the scene has a [render] section\n"
     "  --unsafe               allow [run] dt_safety above 1 (stability studies)\n"
     "  --threads N            threads per simulated world (default: the scene's [run] threads)\n"
+    "  --resume DIR           go on from DIR/checkpoint.state (free scenes; [run] checkpoint_every\n"
+    "                         or Ctrl-C writes it) to the same bits as the run not interrupted\n"
     "\n"
     "Outputs: history.csv and summary.json (biaxial), trajectory.csv, final_particles.csv and\n"
     "summary.json (free), frame_NNNNN.png when the scene has a [render] section. Every file is\n"
@@ -77,6 +79,13 @@ int main(int argc, char **argv) {
             o.unsafe = 1;
         } else if (!strcmp(a, "--no-render")) {
             o.no_render = 1;
+        } else if (!strcmp(a, "--resume")) {
+            if (++i >= argc) {
+                fprintf(stderr, "regolith: --resume needs the run's folder (it holds checkpoint.state)\n");
+                return 2;
+            }
+            o.resume = argv[i];
+            if (!o.out_dir) o.out_dir = argv[i];
         } else if (!strcmp(a, "--threads")) {
             char *end;
             if (++i >= argc || (o.threads = (int)strtol(argv[i], &end, 10)) < 1 || *end || o.threads > 64) {

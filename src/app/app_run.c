@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_checkpoint.h"
 #include "app_frames.h"
 #include "app_progress.h"
 #include "bx_strength.h"
@@ -296,6 +297,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     if (app_vtk_open(s, dir, s->preset, 0, 0.0, &vtk, &vtk_every)) goto done;
     if (traj.fp) fputs(io_particle_header, traj.fp);
     const long nsteps = (long)ceil(s->duration / w->dt - 1e-9);
+    long k0 = 0;
+    if (o->resume && app_ckpt_resume_free(s, dir, w, nsteps, &traj, vtk, &k0)) goto done;
     app_progress prog;
     app_progress_init(&prog, s->name, 1, w->n, o->quiet);
     const double t0 = app_now();
@@ -307,7 +310,18 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         goto done;
     }
     const double t_loop = app_now();
-    for (long k = 0;; k++) {
+    for (long k = k0;; k++) {
+        if (k > k0 && (app_interrupted || app_ckpt_due(s, w)) && app_ckpt_save_free(s, dir, w, k, &traj, vtk)) {
+            app_progress_finish(&prog);
+            goto done;
+        }
+        if (k > k0 && app_interrupted) {
+            app_progress_finish(&prog);
+            fprintf(stderr, "\nregolith: interrupted at step %ld; earlier results in %s are left as they were, and "
+                    "%s/checkpoint.state goes on from here: regolith run %s --resume %s\n", w->step, dir, dir,
+                    s->path, dir);
+            goto done;
+        }
         if (traj.fp && (k % s->output_every == 0 || k == nsteps)) {
             dem_world_index_ids(w);
             io_write_particles(traj.fp, w);
@@ -318,10 +332,6 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
         if (k == nsteps) break;
-        if (app_interrupted) {
-            fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
-            goto done;
-        }
         if (dem_world_step(w) != DEM_OK) {
             app_progress_finish(&prog);
             fprintf(stderr, "regolith: %s: %s\n", s->path, w->err);

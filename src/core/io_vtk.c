@@ -397,6 +397,60 @@ int io_vtk_write(io_vtk *v, const dem_world *w, char *err, size_t errlen) {
 
 int io_vtk_steps(const io_vtk *v) { return v->n_steps; }
 
+size_t io_vtk_state_size(const io_vtk *v) {
+    return 16 + (size_t)v->n_steps * 16 + (size_t)v->n_prev * 8;
+}
+
+void io_vtk_state_get(const io_vtk *v, void *out) {
+    unsigned char *p = out;
+    const int64_t h[2] = {v->n_steps, v->n_prev};
+    memcpy(p, h, 16);
+    p += 16;
+    for (int s = 0; s < v->n_steps; s++) {
+        const int64_t st = v->step[s];
+        memcpy(p, &st, 8);
+        memcpy(p + 8, &v->time[s], 8);
+        p += 16;
+    }
+    if (v->n_prev) memcpy(p, v->theta_prev, (size_t)v->n_prev * 8);
+}
+
+int io_vtk_state_set(io_vtk *v, const void *in, size_t len) {
+    const unsigned char *p = in;
+    int64_t h[2];
+    if (len < 16) return -1;
+    memcpy(h, p, 16);
+    if (h[0] < 0 || h[1] < 0 || h[0] > INT32_MAX || h[1] > INT32_MAX ||
+        (uint64_t)len != 16 + (uint64_t)h[0] * 16 + (uint64_t)h[1] * 8)
+        return -1;
+    const int ns = (int)h[0], np = (int)h[1];
+    long *st = malloc(((size_t)ns + 1) * sizeof *st);
+    double *t = malloc(((size_t)ns + 1) * sizeof *t), *th = malloc(((size_t)np + 1) * sizeof *th);
+    if (!st || !t || !th) {
+        free(st);
+        free(t);
+        free(th);
+        return -1;
+    }
+    p += 16;
+    for (int s = 0; s < ns; s++, p += 16) {
+        int64_t x;
+        memcpy(&x, p, 8);
+        st[s] = (long)x;
+        memcpy(&t[s], p + 8, 8);
+    }
+    if (np) memcpy(th, p, (size_t)np * 8);
+    free(v->step);
+    free(v->time);
+    free(v->theta_prev);
+    v->step = st;
+    v->time = t;
+    v->theta_prev = th;
+    v->n_steps = v->cap_steps = ns;
+    v->n_prev = np;
+    return 0;
+}
+
 void io_vtk_close(io_vtk *v) {
     if (!v) return;
     free(v->step);

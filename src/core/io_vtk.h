@@ -32,6 +32,14 @@ int io_vtk_write(io_vtk *v, const dem_world *w, char *err, size_t errlen);
 /* Steps written so far. */
 int io_vtk_steps(const io_vtk *v);
 
+/* The series' own state (the steps written and their times, the rotations the next increment
+ * is measured from), for a state file (io_state.h): io_vtk_state_size bytes, written by
+ * io_vtk_state_get, read back by io_vtk_state_set (0, or -1 when len does not fit). A series
+ * resumed this way rewrites its collection with the earlier steps at its next step. */
+size_t io_vtk_state_size(const io_vtk *v);
+void io_vtk_state_get(const io_vtk *v, void *out);
+int io_vtk_state_set(io_vtk *v, const void *in, size_t len);
+
 void io_vtk_close(io_vtk *v);
 
 #endif

@@ -27,7 +27,7 @@ static const char *const section_names[S_COUNT] = {
     "render", "cell", "sweep", "output"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_EVERY } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -96,6 +96,7 @@ static const keydef keys[] = {
     {S_RUN, "dt", K_DOUBLE, SO(dt_fixed), GT, 0, 1, "s"},
     {S_RUN, "trajectory", K_ONOFF, SO(trajectory), GE, 0, 0, ""},
     {S_RUN, "overlap_limit", K_DOUBLE, SO(overlap_limit), GT, 0, 1, ""},
+    {S_RUN, "checkpoint_every", K_EVERY, SO(checkpoint_steps), GT, 0, 1e12, "steps, or T s"},
     {S_OUTPUT, "vtk", K_ONOFF, SO(vtk), GE, 0, 0, ""},
     {S_OUTPUT, "vtk_every", K_LONG, SO(vtk_every), GE, 0, 1e12, "steps"},
     {S_WALL, "from", K_VEC2, WO(from), GE, -1e9, 1e9, "m"},
@@ -458,6 +459,20 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         else fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
                      section_names[sec], name, value);
         break;
+    case K_EVERY: { /* N (steps) or "T s" (simulated seconds); 0: none */
+        char unit[8] = "";
+        char extra[2];
+        int got = sscanf(value, "%lf %7s %1s", &d, unit, extra);
+        if (got < 1 || got > 2 || !isfinite(d) || d < 0 || (got == 2 && strcmp(unit, "s")) ||
+            (got == 1 && (d != floor(d) || d > k->hi))) {
+            fail_at(p, "[%s] %s = '%s': expected a number of steps (N) or of simulated seconds (T s)",
+                    section_names[sec], name, value);
+            return;
+        }
+        s->checkpoint_steps = got == 1 ? (long)d : 0;
+        s->checkpoint_seconds = got == 2 ? d : 0.0;
+        break;
+    }
     case K_FORMAT:
         if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
         else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;

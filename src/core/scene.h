@@ -98,6 +98,10 @@ typedef struct {
     /* [sweep] (regolith sweep): every line, raw and in order, validated by sweep_grid.c */
     scene_kv sweep[SCENE_MAX_SWEEP];
     int n_sweep;
+    /* [run] checkpoint_every: a state file (io_state.h) every checkpoint_steps steps, or every
+     * checkpoint_seconds of simulated time ("T s"); 0: only on Ctrl-C */
+    long checkpoint_steps;
+    double checkpoint_seconds;
     /* [output] (any scene): the ParaView series (io_vtk.h) every vtk_every steps
      * (0: output_every) */
     int vtk;
