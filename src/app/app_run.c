@@ -41,6 +41,7 @@ typedef struct {
     const scene *env;        /* the test's environment */
     io_vtk *vtk;             /* [output] vtk = on: the test's ParaView series */
     long vtk_every;
+    char sample[1200];       /* where its consolidated sample is saved (bx_sample.h) */
 } bx_watch;
 
 static int bx_watch_fn(void *user, const bx_state *st) {
@@ -157,10 +158,13 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         if (app_vtk_open(s, dir, watch[t].env->preset, t / plan.n_conf, cfg[t].sigma3, &watch[t].vtk,
                          &watch[t].vtk_every))
             goto done;
+        snprintf(watch[t].sample, sizeof watch[t].sample, "%s/sample_%s_%gkPa.state", dir, watch[t].env->preset,
+                 cfg[t].sigma3 / 1e3);
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
-        rc[t] = bx_run(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000));
+        rc[t] = bx_run_sample(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000),
+                              watch[t].sample, s->sample_from[0] ? s->sample_from : NULL);
         if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
         else if (frames) app_frames_panel_failed(frames, t);
     }

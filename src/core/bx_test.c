@@ -18,6 +18,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bx_sample.h"
 #include "bx_servo_watch.h"
 #include "dem_diag.h"
 #include "dem_rng.h"
@@ -381,6 +382,21 @@ static int step(run_ctx *x) {
     return 0;
 }
 
+/* Walls long enough to close a W0 x H0 box whatever it does: bottom, top, left, right. */
+static int add_box(dem_world *w, const bx_config *c, double W0, double H0) {
+    const double ext = W0 + H0;
+    if (dem_world_add_wall(w, -ext, 0.0, W0 + ext, 0.0) < 0 || dem_world_add_wall(w, W0 + ext, H0, -ext, H0) < 0 ||
+        dem_world_add_wall(w, 0.0, H0 + ext, 0.0, -ext) < 0 || dem_world_add_wall(w, W0, -ext, W0, H0 + ext) < 0)
+        return -1;
+    for (int k = 0; k < 4; k++) {
+        w->walls[k].kn = c->wall_kn;
+        w->walls[k].ks = c->wall_kn * (c->mat.kn > 0 ? c->mat.ks / c->mat.kn : 0.5);
+        w->walls[k].mu = c->wall_mu;
+        w->walls[k].rolling = 0;
+    }
+    return 0;
+}
+
 /* A box of area solid (1 + e_g) with the disks placed at random at a fraction of their size. */
 static int build_sample(run_ctx *x, double e_g, double *s0_out) {
     const bx_config *c = x->c;
@@ -410,17 +426,10 @@ static int build_sample(run_ctx *x, double e_g, double *s0_out) {
     }
     free(px);
     free(py);
-    /* Walls long enough to close the box whatever it does: bottom, top, left, right. */
-    const double ext = W0 + H0;
-    dem_world_add_wall(w, -ext, 0.0, W0 + ext, 0.0);
-    dem_world_add_wall(w, W0 + ext, H0, -ext, H0);
-    dem_world_add_wall(w, 0.0, H0 + ext, 0.0, -ext);
-    dem_world_add_wall(w, W0, -ext, W0, H0 + ext);
-    for (int k = 0; k < 4; k++) {
-        w->walls[k].kn = c->wall_kn;
-        w->walls[k].ks = c->wall_kn * (c->mat.kn > 0 ? c->mat.ks / c->mat.kn : 0.5);
-        w->walls[k].mu = c->wall_mu;
-        w->walls[k].rolling = 0;
+    if (add_box(w, c, W0, H0)) {
+        dem_world_destroy(w);
+        snprintf(x->res->err, sizeof x->res->err, "out of memory for the walls");
+        return -1;
     }
     x->w = w;
     *s0_out = s0;
@@ -691,8 +700,72 @@ static int shear(run_ctx *x) {
     return 0;
 }
 
+/* The consolidated sample's size, void ratio and Love-Weber stress (the test's own state). */
+static void record_consolidated(run_ctx *x) {
+    bx_result *res = x->res;
+    box_state b0 = measure(x->w);
+    res->width0 = b0.W;
+    res->height0 = b0.H;
+    res->void_ratio_initial = void_ratio(b0.W, b0.H, res->solid_area);
+    double sxx, syy, sxy;
+    dem_diag_stress(x->w, b0.W * b0.H, &sxx, &syy, &sxy);
+    res->love_weber_sigma1 = syy;
+    res->love_weber_sigma3 = sxx;
+}
+
+static int save_sample(run_ctx *x, const char *path, long steps_before) {
+    const bx_result *res = x->res;
+    bx_sample_info info = {res->dt, res->dt_crit, steps_before + x->w->step, steps_before,
+                           res->void_ratio_initial, res->grown_void_ratio, res->width0, res->height0,
+                           res->love_weber_sigma1, res->love_weber_sigma3, x->c->sigma3};
+    char err[600];
+    if (!bx_sample_save(path, x->w, x->c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, err, sizeof err))
+        return 0;
+    snprintf(x->res->err, sizeof x->res->err, "%s", err);
+    return -1;
+}
+
+/* The sample at path in place of a preparation (bx_sample.h): the same loading goes on to the
+ * same bits; another one consolidates it again first. *steps_before: the preparation's steps
+ * outside the world's count. */
+static int load_sample(run_ctx *x, const char *path, long *steps_before) {
+    const bx_config *c = x->c;
+    bx_result *res = x->res;
+    dem_world *w = make_world(c, x->r, res->err, sizeof res->err);
+    if (!w) return -1;
+    w->dt = res->dt;
+    x->w = w;
+    if (add_box(w, c, 1.0, 1.0)) return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
+    w->mat.local_damping = fmax(c->mat.local_damping, 0.7); /* as the consolidation leaves it */
+    bx_sample_info info;
+    int same = 0;
+    if (bx_sample_load(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &same, res->err,
+                       sizeof res->err))
+        return -1;
+    *steps_before = info.steps_before;
+    res->grown_void_ratio = info.grown_void_ratio;
+    x->phase = BX_CONSOLIDATE;
+    if (same) {
+        res->void_ratio_initial = info.void_ratio_initial;
+        res->width0 = info.width0;
+        res->height0 = info.height0;
+        res->love_weber_sigma1 = info.love_weber_sigma1;
+        res->love_weber_sigma3 = info.love_weber_sigma3;
+        return 0;
+    }
+    dem_world_prepare(w); /* the new environment's contact parameters */
+    if (settle(x, 2000, 400000)) return -1;
+    record_consolidated(x);
+    return 0;
+}
+
 int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
            long observe_every) {
+    return bx_run_sample(c, res, observe, user, observe_every, NULL, NULL);
+}
+
+int bx_run_sample(const bx_config *c, bx_result *res, bx_observer observe, void *user, long observe_every,
+                  const char *save, const char *from) {
     memset(res, 0, sizeof *res);
     const double t_start = now_s();
     if (check_config(c, res->err, sizeof res->err)) return -1;
@@ -740,6 +813,10 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
     long steps_before = 0;
     int rc = -1;
     double tau = 10000.0;
+    if (from) {
+        if (load_sample(&x, from, &steps_before)) goto out;
+        goto sheared;
+    }
     for (int attempt = 0;; attempt++) {
         double s0, e_loose;
         if (x.w) {
@@ -770,23 +847,15 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
         }
         tau *= 2.5;
     }
-    /* Consolidate under gravity with the material (the test's own state). */
-    {
-        box_state b0 = measure(x.w);
-        res->width0 = b0.W;
-        res->height0 = b0.H;
-        res->void_ratio_initial = void_ratio(b0.W, b0.H, solid);
-        double sxx, syy, sxy;
-        dem_diag_stress(x.w, b0.W * b0.H, &sxx, &syy, &sxy);
-        res->love_weber_sigma1 = syy;
-        res->love_weber_sigma3 = sxx;
-    }
+    record_consolidated(&x);
     if (fabs(res->void_ratio_initial - e0) > tol) {
         snprintf(res->err, sizeof res->err,
                  "the consolidated sample has e = %.4f, outside the target %.4f +- %.4f",
                  res->void_ratio_initial, e0, tol);
         goto out;
     }
+sheared:
+    if (save && save_sample(&x, save, steps_before)) goto out;
     if (c->prep_only) {
         rc = 0;
         goto out;

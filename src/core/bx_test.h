@@ -113,6 +113,13 @@ typedef int (*bx_observer)(void *user, const bx_state *s);
 int bx_run(const bx_config *cfg, bx_result *res, bx_observer observe, void *user,
            long observe_every);
 
+/* bx_run, and the consolidated sample written to save (NULL: not) before shearing; or, with
+ * from (NULL: prepare one), the sample there sheared in place of a preparation (bx_sample.h:
+ * the same configuration shears to the same bits as the test that saved it; another
+ * environment or confining stress consolidates it again first). */
+int bx_run_sample(const bx_config *cfg, bx_result *res, bx_observer observe, void *user, long observe_every,
+                  const char *save, const char *from);
+
 /* The time step this configuration will use (dt_crit and the chosen dt), without running.
  * Builds the grains to know r_min and masses. Returns 0 or -1 with err. */
 int bx_estimate(const bx_config *cfg, double *dt_crit, double *dt, double *fv0_typical,

@@ -529,12 +529,16 @@ void io_state_free(io_state *s) {
 
 /* Every parameter the world has must be in the state with the same bits, and the other way
  * round for the world's own (caller parameters are checked by the caller). */
-static int check_params(const io_state *s, const dem_world *w, char *err, size_t errlen) {
+static int check_params(const io_state *s, const dem_world *w, const char *const *skip, int n_skip, char *err,
+                        size_t errlen) {
     named_list wp = {0};
     if (world_params(w, &wp)) return snprintf(err, errlen, "out of memory"), -1;
     int rc = 0;
     for (int k = 0; k < wp.n && !rc; k++) {
         double v;
+        int skipped = 0;
+        for (int q = 0; q < n_skip; q++) skipped |= !strncmp(wp.e[k].name, skip[q], strlen(skip[q]));
+        if (skipped) continue;
         if (named_get(&s->params, wp.e[k].name, &v)) {
             snprintf(err, errlen, "%s: the state has no %s (the scene has %.17g)", s->path, wp.e[k].name, wp.e[k].v);
             rc = -1;
@@ -642,7 +646,12 @@ static int clock_get(const io_state *s, const char *name, double *v, char *err, 
 }
 
 int io_state_apply(const io_state *s, dem_world *w, char *err, size_t errlen) {
-    if (check_params(s, w, err, errlen)) return -1;
+    return io_state_apply_except(s, w, NULL, 0, err, errlen);
+}
+
+int io_state_apply_except(const io_state *s, dem_world *w, const char *const *prefixes, int n_prefixes, char *err,
+                          size_t errlen) {
+    if (check_params(s, w, prefixes, n_prefixes, err, errlen)) return -1;
     static const char *const names[] = {"step", "time", "rebuilds", "force_rebuild", "cell_shrink", "skin",
                                         "reorder", "f_zero", "r_max", "r_min", "ke_last", "ke_growth_checks",
                                         "ke_check_every", "cell.lx", "cell.ly", "damp.on", "damp.cx", "damp.cy",

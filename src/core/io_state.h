@@ -52,6 +52,11 @@ const void *io_state_blob(const io_state *s, const char *tag, size_t *len);
  * count and walls, then restore the state into it. Returns 0, or -1 with err naming the
  * first difference ("material.mu: the state has 0.5, the scene 0.6"); w is then unchanged. */
 int io_state_apply(const io_state *s, dem_world *w, char *err, size_t errlen);
+/* io_state_apply without comparing the parameters whose names start with one of the n
+ * prefixes (e.g. "environment." to take a sample prepared under one environment into
+ * another): w keeps its own values of those. */
+int io_state_apply_except(const io_state *s, dem_world *w, const char *const *prefixes, int n, char *err,
+                          size_t errlen);
 void io_state_free(io_state *s);
 
 /* The code id states are stamped with: a hash of the physics' sources (the build sets it),

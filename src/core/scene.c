@@ -27,7 +27,7 @@ static const char *const section_names[S_COUNT] = {
     "render", "cell", "sweep", "output"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
-               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_EVERY } ktype;
+               K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_EVERY, K_FILE } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -78,6 +78,7 @@ static const keydef keys[] = {
     {S_SAMPLE, "void_ratio", K_DOUBLE, SO(void_ratio), GT, 0, 5, ""},
     {S_SAMPLE, "aspect", K_DOUBLE, SO(aspect), GT, 0.1, 10, ""},
     {S_SAMPLE, "prepare_vdw", K_ONOFF, SO(prepare_vdw), GE, 0, 0, ""},
+    {S_SAMPLE, "from", K_FILE, SO(sample_from), GE, 0, 0, ""},
     {S_BIAXIAL, "confining", K_LIST, SO(confining), GT, 0, 1e9, "Pa"},
     {S_BIAXIAL, "strain_rate", K_DOUBLE, SO(strain_rate), GT, 0, 1e6, "1/s"},
     {S_BIAXIAL, "max_axial_strain", K_DOUBLE, SO(max_axial_strain), GT, 0, 0.6, ""},
@@ -458,6 +459,16 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         else if (!strcmp(value, "mass")) s->dashpot = SCENE_DASHPOT_MASS;
         else fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
                      section_names[sec], name, value);
+        break;
+    case K_FILE: /* a path, relative to the scene file's folder */
+        if (!*value) {
+            fail_at(p, "[%s] %s is empty", section_names[sec], name);
+            return;
+        }
+        if (value[0] == '/')
+            snprintf((char *)dst, SCENE_PATH, "%s", value);
+        else
+            snprintf((char *)dst, SCENE_PATH, "%s/%s", s->dir, value);
         break;
     case K_EVERY: { /* N (steps) or "T s" (simulated seconds); 0: none */
         char unit[8] = "";

@@ -69,6 +69,8 @@ typedef struct {
     int particles;
     double radius_min, radius_max, void_ratio, aspect;
     int prepare_vdw;          /* van der Waals during growth and compaction (on) */
+    char sample_from[SCENE_PATH]; /* [sample] from: a saved sample (bx_sample.h) in place of a
+                                   * preparation, resolved against dir ("": prepare) */
     /* [biaxial] */
     double confining[SCENE_MAX_CONFINING];
     int n_confining;

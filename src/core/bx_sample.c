@@ -1,0 +1,78 @@
+/* bx_sample.c - see bx_sample.h. */
+#include "bx_sample.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "io_state.h"
+
+/* The configuration a sample is made of: the same grains (count, radii from the seed, the void
+ * ratio aimed at) in the same box. */
+static void sample_params(const bx_config *c, double v[6]) {
+    v[0] = c->particles;
+    v[1] = (double)c->seed;
+    v[2] = c->radius_min;
+    v[3] = c->radius_max;
+    v[4] = c->void_ratio;
+    v[5] = c->aspect;
+}
+static const char *const sample_names[6] = {"sample.particles", "sample.seed", "sample.radius_min",
+                                            "sample.radius_max", "sample.void_ratio", "sample.aspect"};
+
+int bx_sample_save(const char *path, const dem_world *w, const bx_config *c, const bx_sample_info *info,
+                   const void *servo_v, const void *servo_h, size_t servo_len, char *err, size_t errlen) {
+    io_state_out *o = io_state_begin("biaxial-sample");
+    double v[6];
+    sample_params(c, v);
+    for (int k = 0; k < 6; k++) io_state_put_param(o, sample_names[k], v[k]);
+    io_state_put_blob(o, "BXSI", info, sizeof *info);
+    io_state_put_blob(o, "BXSV", servo_v, servo_len);
+    io_state_put_blob(o, "BXSH", servo_h, servo_len);
+    return io_state_commit(o, w, path, err, errlen);
+}
+
+int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
+                   void *servo_h, size_t servo_len, int *same, char *err, size_t errlen) {
+    io_state *s = io_state_read(path, err, errlen);
+    if (!s) return -1;
+    int rc = -1;
+    size_t li = 0, lv = 0, lh = 0;
+    const void *bi = io_state_blob(s, "BXSI", &li), *bv = io_state_blob(s, "BXSV", &lv),
+               *bh = io_state_blob(s, "BXSH", &lh);
+    if (strcmp(io_state_kind(s), "biaxial-sample") || !bi || li != sizeof *info || !bv || lv != servo_len || !bh ||
+        lh != servo_len) {
+        snprintf(err, errlen, "%s: not a biaxial sample (a state of kind '%s')", path, io_state_kind(s));
+        goto out;
+    }
+    double v[6];
+    sample_params(c, v);
+    for (int k = 0; k < 6; k++) {
+        double had;
+        if (io_state_param(s, sample_names[k], &had) || had != v[k]) {
+            snprintf(err, errlen, "%s: the sample was prepared with %s = %.17g, this test has %.17g", path,
+                     sample_names[k], had, v[k]);
+            goto out;
+        }
+    }
+    memcpy(info, bi, sizeof *info);
+    /* The loading may differ (environment, confining stress, and with them the time step):
+     * the grains, material and walls may not. */
+    static const char *const loading[] = {"environment.", "run.dt"};
+    if (io_state_apply_except(s, w, loading, 2, err, errlen)) goto out;
+    double gx, gy, vdw, ham, D, f;
+    io_state_param(s, "environment.gx", &gx);
+    io_state_param(s, "environment.gy", &gy);
+    io_state_param(s, "environment.vdw", &vdw);
+    io_state_param(s, "environment.hamaker", &ham);
+    io_state_param(s, "environment.micro_separation", &D);
+    io_state_param(s, "environment.cut_fraction", &f);
+    const dem_env *e = &w->env;
+    *same = gx == e->gx && gy == e->gy && vdw == e->vdw && ham == e->hamaker && D == e->micro_separation &&
+            f == e->cut_fraction && info->dt == w->dt && info->sigma3 == c->sigma3;
+    memcpy(servo_v, bv, servo_len);
+    memcpy(servo_h, bh, servo_len);
+    rc = 0;
+out:
+    io_state_free(s);
+    return rc;
+}
