@@ -14,6 +14,7 @@
 
 #include "app.h"
 #include "app_sweep.h"
+#include "app_sweep_shard.h"
 #include "io_atomic.h"
 
 static const char usage[] =
@@ -32,7 +33,11 @@ static const char usage[] =
     "  --jobs N               tests at once (default: one per core)\n"
     "  --no-charts            CSV files only\n"
     "  --dry-run              print the grid and the estimated time, run nothing\n"
-    "  --quiet                no progress line and no table\n";
+    "  --quiet                no progress line and no table\n"
+    "  --list                 print one self-contained command per test (for GNU parallel, a Slurm job\n"
+    "                         array or any scheduler: docs/interop.md), run nothing\n"
+    "  --shard I/N            run only the I-th of N shares of the tests into the cache (no CSV, no\n"
+    "                         charts); a final run without --shard gathers them and draws\n";
 
 static void on_signal(int sig) {
     (void)sig;
@@ -109,7 +114,7 @@ static void on_progress(void *user, const sweep_progress *p) {
 int app_sweep_main(int argc, char **argv) {
     app_options o;
     memset(&o, 0, sizeof o);
-    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0;
+    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0, list = 0, shard = 0, n_shards = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -130,6 +135,10 @@ int app_sweep_main(int argc, char **argv) {
             any_code = 1;
         } else if (!strcmp(a, "--no-charts")) {
             charts = 0;
+        } else if (!strcmp(a, "--list")) {
+            list = 1;
+        } else if (!strcmp(a, "--shard")) {
+            if (++i >= argc || app_sweep_shard_parse(argv[i], &shard, &n_shards)) return 2;
         } else if (!strcmp(a, "--dry-run")) {
             dry = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
@@ -164,6 +173,11 @@ int app_sweep_main(int argc, char **argv) {
     if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
     else snprintf(dir, sizeof dir, "frames/%s%s", s.name, quick ? "_quick" : "");
     snprintf(cache, sizeof cache, "%s/cache", dir);
+    if (list) {
+        const int lrc = app_sweep_list(stdout, o.scene_path, dir, quick, any_code, o.sets, o.n_sets, pl.n_tests);
+        sweep_plan_free(&pl);
+        return lrc ? 1 : 0;
+    }
     int status = 1;
     sweep_test_result *res = calloc((size_t)pl.n_tests, sizeof *res);
     sweep_point_result *pr = calloc((size_t)pl.n_points, sizeof *pr);
@@ -218,6 +232,8 @@ int app_sweep_main(int argc, char **argv) {
     ro.threads = cores;
     ro.fresh = fresh;
     ro.any_code = any_code;
+    ro.shard = shard;
+    ro.n_shards = n_shards;
     ro.stop = &app_interrupted;
     ro.progress = on_progress;
     ro.user = &pc;
@@ -234,6 +250,19 @@ int app_sweep_main(int argc, char **argv) {
         computed += !res[t].cached;
         failed += !res[t].ok;
         other += res[t].other_code;
+    }
+    if (n_shards > 0) { /* its tests are in the cache: the final run without --shard gathers them */
+        int mine = 0, bad = 0, ran = 0;
+        for (int t = shard; t < pl.n_tests; t += n_shards) {
+            mine++;
+            bad += !res[t].ok;
+            ran += !res[t].cached;
+        }
+        if (!o.quiet)
+            printf("  shard %d/%d: %d test%s (%d computed, %d failed) in %s\n", shard + 1, n_shards, mine,
+                   mine == 1 ? "" : "s", ran, bad, cache);
+        status = bad ? 1 : 0;
+        goto done;
     }
     if (other)
         fprintf(stderr, "regolith: warning: %d of the %d tests were read back from results of another version of the "

@@ -9,7 +9,14 @@
 int io_open(io_file *f, const char *path, char *err, size_t errlen) {
     memset(f, 0, sizeof *f);
     snprintf(f->path, sizeof f->path, "%s", path);
-    snprintf(f->tmp, sizeof f->tmp, "%s.tmp.%ld", path, (long)getpid());
+    /* Unique among every machine and process that may write into a shared folder at once (a
+     * sweep's shards on many machines): the host's name and the process id. */
+    char host[64] = "";
+    if (gethostname(host, sizeof host - 1) != 0) host[0] = 0;
+    host[sizeof host - 1] = 0;
+    for (char *c = host; *c; c++)
+        if (*c == '/') *c = '_';
+    snprintf(f->tmp, sizeof f->tmp, "%s.tmp.%s.%ld", path, host, (long)getpid());
     f->fp = fopen(f->tmp, "w");
     if (!f->fp) {
         snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));

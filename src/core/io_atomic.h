@@ -1,6 +1,6 @@
 /* io_atomic.h - output files that appear whole or not at all.
  *
- * A file is written to "<path>.tmp.<pid>" in the same folder and renamed over <path> only
+ * A file is written to "<path>.tmp.<host>.<pid>" in the same folder and renamed over <path> only
  * when complete (rename within one file system is atomic), so a failed or interrupted run
  * leaves the earlier file in place and never a half-written one. */
 #ifndef IO_ATOMIC_H

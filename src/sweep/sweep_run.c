@@ -98,6 +98,10 @@ int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test
     }
     int ntodo = 0;
     for (int t = 0; t < nt; t++) {
+        if (o->n_shards > 0 && t % o->n_shards != o->shard) {
+            snprintf(res[t].err, sizeof res[t].err, "another shard");
+            continue;
+        }
         sweep_cache_key(&pl->tests[t].cfg, keys[t], sizeof keys[t]);
         if (o->cache_dir && !o->fresh) {
             char path[1200];

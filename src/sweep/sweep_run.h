@@ -34,6 +34,8 @@ typedef struct {
     int threads;                /* tests at once; 0: one per core */
     int fresh;                  /* recompute every test (and overwrite the cache) */
     int any_code;               /* use results of another version of the physics code */
+    int shard, n_shards;        /* n_shards > 0: run only the tests t with t % n_shards == shard
+                                 * (the others are left not run: ok = 0, err "another shard") */
     volatile sig_atomic_t *stop;/* set: running tests stop, no new ones start (may be NULL) */
     /* Called under a lock from the threads that run tests, at most every `every` seconds
      * and when a test ends (may be NULL). */
