@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <unistd.h>
+
 #include "io_state.h"
 
 /* The loop's own state beside the world's: where it stands and how much of the trajectory is
@@ -156,4 +158,19 @@ int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nst
 out:
     io_state_free(st);
     return rc;
+}
+
+void app_ckpt_biaxial_files(const app_options *o, const scene *s, const char *sample, const char *ckpt,
+                            bx_files *f) {
+    memset(f, 0, sizeof *f);
+    f->save_sample = sample;
+    f->from_sample = s->sample_from[0] ? s->sample_from : NULL;
+    f->checkpoint = ckpt;
+    f->checkpoint_steps = s->checkpoint_steps;
+    f->checkpoint_seconds = s->checkpoint_seconds;
+    if (!o->resume) return;
+    if (access(ckpt, R_OK) == 0)
+        f->resume = ckpt;
+    else if (access(sample, R_OK) == 0)
+        f->from_sample = sample;
 }

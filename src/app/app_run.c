@@ -42,6 +42,8 @@ typedef struct {
     io_vtk *vtk;             /* [output] vtk = on: the test's ParaView series */
     long vtk_every;
     char sample[1200];       /* where its consolidated sample is saved (bx_sample.h) */
+    char ckpt[1200];         /* its checkpoint while shearing */
+    bx_files files;
 } bx_watch;
 
 static int bx_watch_fn(void *user, const bx_state *st) {
@@ -160,11 +162,14 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
             goto done;
         snprintf(watch[t].sample, sizeof watch[t].sample, "%s/sample_%s_%gkPa.state", dir, watch[t].env->preset,
                  cfg[t].sigma3 / 1e3);
+        snprintf(watch[t].ckpt, sizeof watch[t].ckpt, "%s/checkpoint_%s_%gkPa.state", dir, watch[t].env->preset,
+                 cfg[t].sigma3 / 1e3);
+        app_ckpt_biaxial_files(o, s, watch[t].sample, watch[t].ckpt, &watch[t].files);
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
-        rc[t] = bx_run_sample(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000),
-                              watch[t].sample, s->sample_from[0] ? s->sample_from : NULL);
+        rc[t] = bx_run_files(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000),
+                             &watch[t].files);
         if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
         else if (frames) app_frames_panel_failed(frames, t);
     }
@@ -181,7 +186,9 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     for (int t = 0; t < nt; t++) {
         if (rc[t]) {
             if (app_interrupted)
-                fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were\n", dir);
+                fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were; the tests "
+                        "go on from their checkpoints and samples there: regolith run %s --resume %s\n", dir, s->path,
+                        dir);
             else
                 fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t, env_name[t],
                         cfg[t].sigma3, res[t].err);

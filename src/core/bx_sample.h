@@ -38,4 +38,18 @@ int bx_sample_save(const char *path, const dem_world *w, const bx_config *c, con
 int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
                    void *servo_h, size_t servo_len, int *same, char *err, size_t errlen);
 
+/* The same file with another kind, extra blobs (the shear loop's state, its rows so far) and the
+ * loading's parameters, for a checkpoint of the shear phase (bx_files.checkpoint). */
+int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, const bx_config *c,
+                        const bx_sample_info *info, const void *servo_v, const void *servo_h, size_t servo_len,
+                        const void *shear, size_t shear_len, const void *rows, size_t rows_len, char *err,
+                        size_t errlen);
+
+/* Restore a checkpoint of the shear phase into w: everything must be the same (grains,
+ * material, walls, environment, time step, loading), else refused naming the difference.
+ * *rows: the rows so far (malloc'ed, the caller frees; *rows_len bytes). */
+int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
+                         void *servo_h, size_t servo_len, void *shear, size_t shear_len, void **rows,
+                         size_t *rows_len, char *err, size_t errlen);
+
 #endif

@@ -328,6 +328,16 @@ static int call_observer(bx_observer obs, void *user, const dem_world *w, bx_pha
     return obs(user, &s);
 }
 
+/* The shear phase's own state (shear): kept here, not in locals, so a checkpoint can hold it. */
+typedef struct {
+    int on;                 /* the fields below hold */
+    long start, ramp;       /* first step; steps of the platens' ramp */
+    double vplat, H0, A0;   /* platen speed; consolidated height and area */
+    double sum1, sum3;      /* stresses summed since the last row */
+    long nsum;
+    double max_servo_error;
+} shear_state;
+
 /* Everything one test run carries around. */
 typedef struct {
     const bx_config *c;
@@ -342,6 +352,10 @@ typedef struct {
     double vcap;            /* largest servo wall speed */
     double prep_damping;    /* local damping while compacting */
     servo_state servo_v, servo_h; /* platens, lateral walls */
+    const bx_files *files;  /* samples and checkpoints (never NULL inside bx_run_files) */
+    long steps_before;      /* steps of earlier preparation attempts */
+    int stop_requested;     /* the observer asked to stop at a row: checkpoint after the step */
+    shear_state sh;
 } run_ctx;
 
 #define KMIN(x, len) ((x)->c->wall_kn * 0.5 * (len) / (x)->d_mean)
@@ -355,6 +369,15 @@ static void set_damp_frame(dem_world *w) {
     w->damp_frame.cy = 0.5 * (b->y1 + t->y1);
     w->damp_frame.rate_x = W > 0 ? (r->vx - l->vx) / W : 0.0;
     w->damp_frame.rate_y = H > 0 ? (t->vy - b->vy) / H : 0.0;
+}
+
+static int save_checkpoint(run_ctx *x);
+
+static int checkpoint_due(const bx_files *f, const dem_world *w) {
+    if (f->checkpoint_steps > 0) return w->step % f->checkpoint_steps == 0;
+    if (f->checkpoint_seconds > 0)
+        return floor(w->time / f->checkpoint_seconds) != floor((w->time - w->dt) / f->checkpoint_seconds);
+    return 0;
 }
 
 static int step(run_ctx *x) {
@@ -373,10 +396,19 @@ static int step(run_ctx *x) {
                  bx_phase_name(x->phase));
         return -1;
     }
+    int stop = x->stop_requested;
     if (x->observe && x->observe_every > 0 && w->step % x->observe_every == 0 &&
         call_observer(x->observe, x->user, w, x->phase, x->c, x->res,
-                      x->phase == BX_SHEAR ? (x->res->height0 - measure(w).H) / x->res->height0 : 0.0, 0)) {
-        snprintf(x->res->err, sizeof x->res->err, "interrupted during %s", bx_phase_name(x->phase));
+                      x->phase == BX_SHEAR ? (x->res->height0 - measure(w).H) / x->res->height0 : 0.0, 0))
+        stop = 1;
+    /* After the step the shear loop stands where its next iteration starts: a checkpoint here
+     * goes on from there (bx_files). */
+    if (x->phase == BX_SHEAR && x->files->checkpoint && (stop || checkpoint_due(x->files, w)) &&
+        save_checkpoint(x))
+        return -1;
+    if (stop) {
+        snprintf(x->res->err, sizeof x->res->err, "interrupted during %s%s", bx_phase_name(x->phase),
+                 x->phase == BX_SHEAR && x->files->checkpoint ? " (checkpoint written)" : "");
         return -1;
     }
     return 0;
@@ -634,45 +666,51 @@ static int shear(run_ctx *x) {
     const bx_config *c = x->c;
     bx_result *res = x->res;
     dem_world *w = x->w;
-    box_state b0 = measure(w);
-    const double vplat = 0.5 * c->strain_rate * b0.H;
-    /* The platens start smoothly, reaching full speed at 0.2 % axial strain: started at full
-     * speed they jolt the sample, and the lateral stress overshoots by more than 1 % before
-     * the servo's integral term has learnt how fast the walls must give way (measured:
-     * 1.6 % at 2.5 kPa on Earth with a 0.05 % ramp). */
-    const long ramp = (long)(0.002 / (c->strain_rate * w->dt)) + 1;
-    const double A0 = b0.W * b0.H;
-    const long start = w->step;
-    /* Each row's stresses are the mean over the steps since the previous row: the wall forces
-     * ring with the elastic waves of every rearrangement, and one step's value says less about
-     * the sample's state than their mean over the interval (as LAMMPS's fix ave/time). */
-    double sum1 = 0.0, sum3 = 0.0;
-    long nsum = 0;
+    shear_state *sh = &x->sh;
+    if (!sh->on) { /* a fresh start (a checkpoint brings its own) */
+        box_state b0 = measure(w);
+        sh->on = 1;
+        sh->vplat = 0.5 * c->strain_rate * b0.H;
+        /* The platens start smoothly, reaching full speed at 0.2 % axial strain: started at full
+         * speed they jolt the sample, and the lateral stress overshoots by more than 1 % before
+         * the servo's integral term has learnt how fast the walls must give way (measured:
+         * 1.6 % at 2.5 kPa on Earth with a 0.05 % ramp). */
+        sh->ramp = (long)(0.002 / (c->strain_rate * w->dt)) + 1;
+        sh->H0 = b0.H;
+        sh->A0 = b0.W * b0.H;
+        sh->start = w->step;
+        /* Each row's stresses are the mean over the steps since the previous row: the wall
+         * forces ring with the elastic waves of every rearrangement, and one step's value says
+         * less about the sample's state than their mean over the interval (as LAMMPS's fix
+         * ave/time). */
+        sh->sum1 = sh->sum3 = 0.0;
+        sh->nsum = 0;
+    }
     for (;;) {
-        const long ks = w->step - start;
-        const double v = ks < ramp ? vplat * (double)ks / ramp : vplat;
+        const long ks = w->step - sh->start;
+        const double v = ks < sh->ramp ? sh->vplat * (double)ks / sh->ramp : sh->vplat;
         w->walls[WB].vy = v;
         w->walls[WT].vy = -v;
         box_state b = measure(w);
         servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
-        const double eps = (b0.H - b.H) / b0.H;
+        const double eps = (sh->H0 - b.H) / sh->H0;
         const int last = eps >= c->max_axial_strain;
-        const long k = w->step - start;
-        sum1 += b.s1;
-        sum3 += b.s3;
-        nsum++;
+        const long k = w->step - sh->start;
+        sh->sum1 += b.s1;
+        sh->sum3 += b.s3;
+        sh->nsum++;
         if (k % c->output_every == 0 || last) {
-            b.s1 = sum1 / nsum;
-            b.s3 = sum3 / nsum;
-            sum1 = sum3 = 0.0;
-            nsum = 0;
+            b.s1 = sh->sum1 / sh->nsum;
+            b.s3 = sh->sum3 / sh->nsum;
+            sh->sum1 = sh->sum3 = 0.0;
+            sh->nsum = 0;
             dem_contact_stats cs;
             dem_diag_contacts(w, &cs);
             bx_row row;
             row.step = k;
             row.time = k * w->dt;
             row.axial_strain = eps;
-            row.volumetric_strain = (A0 - b.W * b.H) / A0;
+            row.volumetric_strain = (sh->A0 - b.W * b.H) / sh->A0;
             row.sigma1 = b.s1;
             row.sigma3 = b.s3;
             row.q = b.s1 - b.s3;
@@ -687,16 +725,20 @@ static int shear(run_ctx *x) {
                 return -1;
             }
             const double se = fabs(b.s3 - c->sigma3) / c->sigma3;
-            if (se > res->max_servo_error) res->max_servo_error = se;
+            if (se > sh->max_servo_error) sh->max_servo_error = se;
+            res->max_servo_error = sh->max_servo_error;
             if (call_observer(x->observe, x->user, w, x->phase, c, res, eps, 1)) {
-                snprintf(res->err, sizeof res->err, "interrupted during shear");
-                return -1;
+                if (!x->files->checkpoint) {
+                    snprintf(res->err, sizeof res->err, "interrupted during shear");
+                    return -1;
+                }
+                x->stop_requested = 1; /* checkpointed after the step, where the loop stands whole */
             }
         }
         if (last) break;
         if (step(x)) return -1;
     }
-    res->shear_steps = w->step - start;
+    res->shear_steps = w->step - sh->start;
     return 0;
 }
 
@@ -759,13 +801,61 @@ static int load_sample(run_ctx *x, const char *path, long *steps_before) {
     return 0;
 }
 
-int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
-           long observe_every) {
-    return bx_run_sample(c, res, observe, user, observe_every, NULL, NULL);
+/* A checkpoint of the shear phase: the sample's contents, the shear loop's state and the rows
+ * so far, under kind "biaxial-shear". */
+static int save_checkpoint(run_ctx *x) {
+    const bx_result *res = x->res;
+    bx_sample_info info = {res->dt, res->dt_crit, x->steps_before + x->w->step, x->steps_before,
+                           res->void_ratio_initial, res->grown_void_ratio, res->width0, res->height0,
+                           res->love_weber_sigma1, res->love_weber_sigma3, x->c->sigma3};
+    char err[600];
+    if (!bx_sample_save_kind(x->files->checkpoint, "biaxial-shear", x->w, x->c, &info, &x->servo_v, &x->servo_h,
+                             sizeof x->servo_v, &x->sh, sizeof x->sh, res->rows,
+                             (size_t)res->n_rows * sizeof *res->rows, err, sizeof err))
+        return 0;
+    snprintf(x->res->err, sizeof x->res->err, "%s", err);
+    return -1;
 }
 
-int bx_run_sample(const bx_config *c, bx_result *res, bx_observer observe, void *user, long observe_every,
-                  const char *save, const char *from) {
+/* Go on from a checkpoint of the shear phase (the same configuration). */
+static int resume_checkpoint(run_ctx *x, const char *path) {
+    const bx_config *c = x->c;
+    bx_result *res = x->res;
+    dem_world *w = make_world(c, x->r, res->err, sizeof res->err);
+    if (!w) return -1;
+    w->dt = res->dt;
+    x->w = w;
+    if (add_box(w, c, 1.0, 1.0)) return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
+    w->mat.local_damping = c->mat.local_damping; /* as the shear phase runs */
+    bx_sample_info info;
+    void *rows = NULL;
+    size_t rows_len = 0;
+    if (bx_sample_load_shear(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &x->sh, sizeof x->sh,
+                             &rows, &rows_len, res->err, sizeof res->err))
+        return -1;
+    const int n_rows = (int)(rows_len / sizeof *res->rows);
+    res->rows = rows;
+    res->n_rows = res->cap_rows = n_rows;
+    x->steps_before = info.steps_before;
+    res->grown_void_ratio = info.grown_void_ratio;
+    res->void_ratio_initial = info.void_ratio_initial;
+    res->width0 = info.width0;
+    res->height0 = info.height0;
+    res->love_weber_sigma1 = info.love_weber_sigma1;
+    res->love_weber_sigma3 = info.love_weber_sigma3;
+    res->max_servo_error = x->sh.max_servo_error;
+    return 0;
+}
+
+int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
+           long observe_every) {
+    const bx_files none = {0};
+    return bx_run_files(c, res, observe, user, observe_every, &none);
+}
+
+int bx_run_files(const bx_config *c, bx_result *res, bx_observer observe, void *user, long observe_every,
+                 const bx_files *files) {
+    const char *save = files->save_sample, *from = files->from_sample;
     memset(res, 0, sizeof *res);
     const double t_start = now_s();
     if (check_config(c, res->err, sizeof res->err)) return -1;
@@ -791,6 +881,7 @@ int bx_run_sample(const bx_config *c, bx_result *res, bx_observer observe, void 
     x.r = r;
     x.d_mean = dsum / n;
     x.phase = BX_GROW;
+    x.files = files;
     res->solid_area = solid;
     res->inertial_number = c->strain_rate * x.d_mean * sqrt(c->mat.density / c->sigma3);
     {
@@ -813,6 +904,11 @@ int bx_run_sample(const bx_config *c, bx_result *res, bx_observer observe, void 
     long steps_before = 0;
     int rc = -1;
     double tau = 10000.0;
+    if (files->resume) {
+        if (resume_checkpoint(&x, files->resume)) goto out;
+        steps_before = x.steps_before;
+        goto shearing;
+    }
     if (from) {
         if (load_sample(&x, from, &steps_before)) goto out;
         goto sheared;
@@ -862,8 +958,12 @@ sheared:
     }
     x.phase = BX_SHEAR;
     x.w->mat.local_damping = c->mat.local_damping;
+    x.steps_before = steps_before;
+shearing:
+    x.phase = BX_SHEAR;
     if (shear(&x)) goto out;
     x.phase = BX_DONE;
+    if (files->checkpoint) remove(files->checkpoint); /* done: nothing to go on from */
     rc = 0;
 out:
     res->steps = steps_before + (x.w ? x.w->step : 0);

@@ -113,12 +113,26 @@ typedef int (*bx_observer)(void *user, const bx_state *s);
 int bx_run(const bx_config *cfg, bx_result *res, bx_observer observe, void *user,
            long observe_every);
 
-/* bx_run, and the consolidated sample written to save (NULL: not) before shearing; or, with
- * from (NULL: prepare one), the sample there sheared in place of a preparation (bx_sample.h:
- * the same configuration shears to the same bits as the test that saved it; another
- * environment or confining stress consolidates it again first). */
-int bx_run_sample(const bx_config *cfg, bx_result *res, bx_observer observe, void *user, long observe_every,
-                  const char *save, const char *from);
+/* The files a test reads and writes beside its results (all may be NULL / 0). */
+typedef struct {
+    const char *save_sample;    /* the consolidated sample is written here before shearing */
+    const char *from_sample;    /* this sample is sheared in place of a preparation (bx_sample.h:
+                                 * the same loading shears to the same bits as the test that
+                                 * saved it; another environment or confining stress
+                                 * consolidates it again first) */
+    const char *checkpoint;     /* while shearing, the test's state is written here every
+                                 * checkpoint_steps steps or checkpoint_seconds of simulated
+                                 * time, and when the observer stops the test; removed when the
+                                 * test ends */
+    long checkpoint_steps;
+    double checkpoint_seconds;
+    const char *resume;         /* go on from this checkpoint (the same configuration only) to
+                                 * the same bits as the test never stopped */
+} bx_files;
+
+/* bx_run with samples and checkpoints. */
+int bx_run_files(const bx_config *cfg, bx_result *res, bx_observer observe, void *user, long observe_every,
+                 const bx_files *files);
 
 /* The time step this configuration will use (dt_crit and the chosen dt), without running.
  * Builds the grains to know r_min and masses. Returns 0 or -1 with err. */
