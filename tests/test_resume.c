@@ -2,8 +2,9 @@
  * free scene's run stopped early (a shorter duration: its last checkpoint is halfway), or by
  * Ctrl-C (SIGINT) at whatever step, goes on from DIR/checkpoint.state to trajectory.csv,
  * final_particles.csv and a ParaView series byte-identical to the run that was never stopped;
- * a state of another scene (friction), other outputs (output_every), a corrupted state, or no
- * state at all are refused with the difference named and a non-zero exit. */
+ * so does a biaxial test stopped while shearing (its history.csv and series); a state of another
+ * scene (friction), other outputs (output_every), a corrupted state, or no state at all are
+ * refused with the difference named and a non-zero exit. */
 #include "test_util.h"
 
 #include <stdarg.h>
@@ -125,6 +126,38 @@ static void resumed_after_ctrl_c(void **st) {
     same_outputs("long", "int");
 }
 
+/* A biaxial test sheared from a sample, stopped by SIGINT once it has written a checkpoint, goes
+ * on to the history.csv and ParaView series of the same test never stopped. */
+static void biaxial_resumed_after_ctrl_c(void **st) {
+    (void)st;
+    const char *q = "--quiet --no-render --set sample.particles=200 --set sample.void_ratio=0.26 "
+                    "--set biaxial.max_axial_strain=0.03 --set biaxial.strain_rate=3 --set run.output_every=500 "
+                    "--set biaxial.confining=5e3 --set output.vtk=on --set output.vtk_every=1000";
+    assert_int_equal(run("./regolith run scenes/small.scene -o %s/prep %s --set biaxial.max_axial_strain=0.001", tmp, q),
+                     0);
+    char from[600];
+    snprintf(from, sizeof from, "--set sample.from=%s/prep/sample_earth_5kPa.state", tmp);
+    assert_int_equal(run("./regolith run scenes/small.scene -o %s/bx_straight %s %s", tmp, q, from), 0);
+    int rc = run("./regolith run scenes/small.scene -o %s/bx_int %s %s --set run.checkpoint_every=2000 & p=$!; "
+                 "while [ ! -e %s/bx_int/checkpoint_earth_5kPa.state ] && kill -0 $p 2>/dev/null; do sleep 0.05; "
+                 "done; kill -INT $p; wait $p",
+                 tmp, q, from, tmp);
+    if (rc == 0) {
+        printf("test_resume: the biaxial test finished before SIGINT reached it; resuming all the same\n");
+    } else {
+        assert_int_equal(rc, 1);
+        expect_in("--resume");
+    }
+    rc = run("./regolith run scenes/small.scene --resume %s/bx_int %s %s --set run.checkpoint_every=2000", tmp, q, from);
+    if (rc) print_error("%s\n", out);
+    assert_int_equal(rc, 0);
+    rc = run("cd %s && cmp bx_straight/history.csv bx_int/history.csv && diff -r bx_straight/vtk bx_int/vtk", tmp);
+    if (rc) print_error("%s\n", out);
+    assert_int_equal(rc, 0);
+    assert_int_equal(run("ls %s/bx_int | grep -c checkpoint || true", tmp), 0);
+    assert_int_equal(atoi(out), 0); /* removed once the test ended */
+}
+
 static void refused_states(void **st) {
     (void)st;
     assert_int_equal(run("./regolith run %s/pile.scene -o %s/ref --quiet --no-render --set run.duration=1.5e-4", tmp,
@@ -151,6 +184,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(resumed_from_halfway),
         cmocka_unit_test(resumed_after_ctrl_c),
+        cmocka_unit_test(biaxial_resumed_after_ctrl_c),
         cmocka_unit_test(refused_states),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

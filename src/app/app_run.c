@@ -48,7 +48,6 @@ typedef struct {
 
 static int bx_watch_fn(void *user, const bx_state *st) {
     bx_watch *wt = user;
-    if (app_interrupted) return 1;
     const double prep_guess = 130000.0;
     double frac;
     long steps = st->world->step;
@@ -66,7 +65,8 @@ static int bx_watch_fn(void *user, const bx_state *st) {
         char err[1024];
         if (io_vtk_write(wt->vtk, st->world, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), 1;
     }
-    return 0;
+    /* Last: a checkpoint taken on this stop then holds this step's outputs. */
+    return app_interrupted ? 1 : 0;
 }
 
 /* The tests of a biaxial scene: every confining stress, in every environment of
@@ -165,6 +165,12 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         snprintf(watch[t].ckpt, sizeof watch[t].ckpt, "%s/checkpoint_%s_%gkPa.state", dir, watch[t].env->preset,
                  cfg[t].sigma3 / 1e3);
         app_ckpt_biaxial_files(o, s, watch[t].sample, watch[t].ckpt, &watch[t].files);
+        if (watch[t].vtk) { /* the series goes on with a resumed test */
+            watch[t].files.extra = watch[t].vtk;
+            watch[t].files.extra_size = app_vtk_extra_size;
+            watch[t].files.extra_get = app_vtk_extra_get;
+            watch[t].files.extra_set = app_vtk_extra_set;
+        }
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {

@@ -29,3 +29,7 @@ long app_vtk_observe_every(long vtk_every, long fallback) {
     while (vtk_every % d) d--;
     return d;
 }
+
+size_t app_vtk_extra_size(const void *vtk) { return io_vtk_state_size(vtk); }
+void app_vtk_extra_get(const void *vtk, void *out) { io_vtk_state_get(vtk, out); }
+int app_vtk_extra_set(void *vtk, const void *in, size_t len) { return io_vtk_state_set(vtk, in, len); }

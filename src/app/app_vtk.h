@@ -17,4 +17,9 @@ int app_vtk_open(const scene *s, const char *dir, const char *env, int env_id, d
  * multiple of vtk_every is observed), or fallback when there is no series (vtk_every = 0). */
 long app_vtk_observe_every(long vtk_every, long fallback);
 
+/* io_vtk's state functions in the form bx_files.extra_* takes (extra: an io_vtk). */
+size_t app_vtk_extra_size(const void *vtk);
+void app_vtk_extra_get(const void *vtk, void *out);
+int app_vtk_extra_set(void *vtk, const void *in, size_t len);
+
 #endif

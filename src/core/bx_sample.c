@@ -34,8 +34,8 @@ static const char *const loading_names[6] = {"biaxial.sigma3", "biaxial.strain_r
 
 int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, const bx_config *c,
                         const bx_sample_info *info, const void *servo_v, const void *servo_h, size_t servo_len,
-                        const void *shear, size_t shear_len, const void *rows, size_t rows_len, char *err,
-                        size_t errlen) {
+                        const void *shear, size_t shear_len, const void *rows, size_t rows_len,
+                        const void *extra, size_t extra_len, char *err, size_t errlen) {
     io_state_out *o = io_state_begin(kind);
     double v[6];
     sample_params(c, v);
@@ -45,6 +45,7 @@ int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, 
         for (int k = 0; k < 6; k++) io_state_put_param(o, loading_names[k], v[k]);
         io_state_put_blob(o, "BXSS", shear, shear_len);
         io_state_put_blob(o, "BXRW", rows, rows_len);
+        if (extra) io_state_put_blob(o, "XTRA", extra, extra_len);
     }
     io_state_put_blob(o, "BXSI", info, sizeof *info);
     io_state_put_blob(o, "BXSV", servo_v, servo_len);
@@ -54,13 +55,13 @@ int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, 
 
 int bx_sample_save(const char *path, const dem_world *w, const bx_config *c, const bx_sample_info *info,
                    const void *servo_v, const void *servo_h, size_t servo_len, char *err, size_t errlen) {
-    return bx_sample_save_kind(path, "biaxial-sample", w, c, info, servo_v, servo_h, servo_len, NULL, 0, NULL, 0, err,
-                               errlen);
+    return bx_sample_save_kind(path, "biaxial-sample", w, c, info, servo_v, servo_h, servo_len, NULL, 0, NULL, 0,
+                               NULL, 0, err, errlen);
 }
 
 int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
                          void *servo_h, size_t servo_len, void *shear, size_t shear_len, void **rows,
-                         size_t *rows_len, char *err, size_t errlen) {
+                         size_t *rows_len, void **extra, size_t *extra_len, char *err, size_t errlen) {
     io_state *s = io_state_read(path, err, errlen);
     if (!s) return -1;
     int rc = -1;
@@ -87,16 +88,24 @@ int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_
             goto out;
         }
     }
-    void *r = malloc(lr + 1);
-    if (!r) {
+    size_t lx = 0;
+    const void *bx = io_state_blob(s, "XTRA", &lx);
+    void *r = malloc(lr + 1), *xr = bx ? malloc(lx + 1) : NULL;
+    if (!r || (bx && !xr)) {
+        free(r);
+        free(xr);
         snprintf(err, errlen, "out of memory");
         goto out;
     }
     if (io_state_apply(s, w, err, errlen)) {
         free(r);
+        free(xr);
         goto out;
     }
     memcpy(r, br, lr);
+    if (xr) memcpy(xr, bx, lx);
+    *extra = xr;
+    *extra_len = lx;
     *rows = r;
     *rows_len = lr;
     memcpy(info, bi, sizeof *info);

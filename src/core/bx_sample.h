@@ -42,14 +42,15 @@ int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample
  * loading's parameters, for a checkpoint of the shear phase (bx_files.checkpoint). */
 int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, const bx_config *c,
                         const bx_sample_info *info, const void *servo_v, const void *servo_h, size_t servo_len,
-                        const void *shear, size_t shear_len, const void *rows, size_t rows_len, char *err,
-                        size_t errlen);
+                        const void *shear, size_t shear_len, const void *rows, size_t rows_len,
+                        const void *extra, size_t extra_len, char *err, size_t errlen);
 
 /* Restore a checkpoint of the shear phase into w: everything must be the same (grains,
  * material, walls, environment, time step, loading), else refused naming the difference.
- * *rows: the rows so far (malloc'ed, the caller frees; *rows_len bytes). */
+ * *rows: the rows so far (malloc'ed, the caller frees; *rows_len bytes); *extra (the same, NULL
+ * when the checkpoint has none) the caller's own state. */
 int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
                          void *servo_h, size_t servo_len, void *shear, size_t shear_len, void **rows,
-                         size_t *rows_len, char *err, size_t errlen);
+                         size_t *rows_len, void **extra, size_t *extra_len, char *err, size_t errlen);
 
 #endif

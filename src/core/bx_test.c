@@ -809,10 +809,16 @@ static int save_checkpoint(run_ctx *x) {
                            res->void_ratio_initial, res->grown_void_ratio, res->width0, res->height0,
                            res->love_weber_sigma1, res->love_weber_sigma3, x->c->sigma3};
     char err[600];
-    if (!bx_sample_save_kind(x->files->checkpoint, "biaxial-shear", x->w, x->c, &info, &x->servo_v, &x->servo_h,
-                             sizeof x->servo_v, &x->sh, sizeof x->sh, res->rows,
-                             (size_t)res->n_rows * sizeof *res->rows, err, sizeof err))
-        return 0;
+    const bx_files *f = x->files;
+    const size_t nx = f->extra_size ? f->extra_size(f->extra) : 0;
+    void *xb = f->extra_size ? malloc(nx + 1) : NULL;
+    if (f->extra_size && !xb) return snprintf(x->res->err, sizeof x->res->err, "out of memory"), -1;
+    if (xb) f->extra_get(f->extra, xb);
+    const int rc = bx_sample_save_kind(f->checkpoint, "biaxial-shear", x->w, x->c, &info, &x->servo_v, &x->servo_h,
+                                       sizeof x->servo_v, &x->sh, sizeof x->sh, res->rows,
+                                       (size_t)res->n_rows * sizeof *res->rows, xb, nx, err, sizeof err);
+    free(xb);
+    if (!rc) return 0;
     snprintf(x->res->err, sizeof x->res->err, "%s", err);
     return -1;
 }
@@ -828,11 +834,18 @@ static int resume_checkpoint(run_ctx *x, const char *path) {
     if (add_box(w, c, 1.0, 1.0)) return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
     w->mat.local_damping = c->mat.local_damping; /* as the shear phase runs */
     bx_sample_info info;
-    void *rows = NULL;
-    size_t rows_len = 0;
+    void *rows = NULL, *extra = NULL;
+    size_t rows_len = 0, extra_len = 0;
     if (bx_sample_load_shear(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &x->sh, sizeof x->sh,
-                             &rows, &rows_len, res->err, sizeof res->err))
+                             &rows, &rows_len, &extra, &extra_len, res->err, sizeof res->err))
         return -1;
+    const bx_files *f = x->files;
+    const int bad_extra = f->extra_set && (!extra || f->extra_set(f->extra, extra, extra_len));
+    free(extra);
+    if (bad_extra) {
+        free(rows);
+        return snprintf(res->err, sizeof res->err, "%s holds no usable state of this run's outputs", path), -1;
+    }
     const int n_rows = (int)(rows_len / sizeof *res->rows);
     res->rows = rows;
     res->n_rows = res->cap_rows = n_rows;

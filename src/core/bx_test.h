@@ -128,6 +128,12 @@ typedef struct {
     double checkpoint_seconds;
     const char *resume;         /* go on from this checkpoint (the same configuration only) to
                                  * the same bits as the test never stopped */
+    /* The caller's own state kept with each checkpoint and given back on resume (an output
+     * series the observer writes); extra_size NULL: none. */
+    void *extra;
+    size_t (*extra_size)(const void *extra);
+    void (*extra_get)(const void *extra, void *out);
+    int (*extra_set)(void *extra, const void *in, size_t len);
 } bx_files;
 
 /* bx_run with samples and checkpoints. */
