@@ -4,7 +4,8 @@
  * neighbour list with its history, and walls; checked on a packing squeezed by moving walls
  * (gravity, van der Waals, dashpots) and one sheared in a periodic cell, over enough steps for
  * rebuilds and slot reordering to happen on both sides of the save. A truncated, corrupted or
- * foreign file, and a world with another parameter, are refused, naming what is wrong. */
+ * foreign file, one whose checksum holds but whose counts lie, and a world with another
+ * parameter, are refused, naming what is wrong, with the world untouched. */
 #include "test_util.h"
 
 #include <stdint.h>
@@ -163,6 +164,29 @@ static void rewrite(const unsigned char *d, size_t n) {
     fclose(f);
 }
 
+/* FNV-1a 64 of the file's bytes before its last 8, written there: a file whose checksum holds
+ * but whose contents lie. */
+static void reseal(unsigned char *d, size_t n) {
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i + 8 < n; i++) {
+        h ^= d[i];
+        h *= 0x100000001b3ULL;
+    }
+    memcpy(d + n - 8, &h, 8);
+}
+
+/* The offset of section tag's contents in a state file. */
+static size_t section_at(const unsigned char *d, size_t n, const char *tag) {
+    size_t p = 24;
+    while (p + 12 <= n - 8) {
+        uint64_t len;
+        memcpy(&len, d + p + 4, 8);
+        if (!memcmp(d + p, tag, 4)) return p + 12;
+        p += 12 + (size_t)len;
+    }
+    return 0;
+}
+
 static void refused(const char *needle) {
     char err[1024] = "";
     io_state *s = io_state_read(path, err, sizeof err);
@@ -192,6 +216,51 @@ static void bad_files_refused(void **st) {
     d[8] = 99; /* format version */
     rewrite(d, n);
     refused("format version 99");
+    d[8] = 1;
+    free(d);
+}
+
+/* Sealed with a valid checksum, counts that do not fit their bytes are refused before anything
+ * is allocated from them, and an inconsistent neighbour list before the world is touched. */
+static void lying_counts_refused(void **st) {
+    (void)st;
+    size_t n;
+    unsigned char *d = saved(&n);
+    assert_non_null(d);
+    const size_t part = section_at(d, n, "PART"), nbrs = section_at(d, n, "NBRS"), wall = section_at(d, n, "WALL");
+    assert_true(part > 0 && nbrs > 0 && wall > 0);
+    char err[1024];
+    static const struct {
+        const char *tag;
+        size_t off;
+        uint32_t v;
+        const char *needle;
+    } lies[] = {{"PART", 0, 0x7fffffff, "particle section"},
+                {"NBRS", 4, 0x7fffffff, "neighbour section"},
+                {"NBRS", 8 + 4 * 10, 0x40000000, "neighbour list is inconsistent"}, /* nb_start[10] */
+                {"WALL", 0, 3, "wall count differs"},
+                {"WALL", 4 + 88, 0xffffffff, "wall's contact list"}};
+    for (size_t k = 0; k < sizeof lies / sizeof lies[0]; k++) {
+        unsigned char *e = malloc(n);
+        assert_non_null(e);
+        memcpy(e, d, n);
+        const size_t at = section_at(e, n, lies[k].tag) + lies[k].off;
+        memcpy(e + at, &lies[k].v, 4);
+        reseal(e, n);
+        rewrite(e, n);
+        io_state *s = io_state_read(path, err, sizeof err);
+        assert_non_null(s); /* the envelope is sound */
+        dem_world *w = packing(0, 0.5);
+        const double x = w->b[7].x;
+        if (io_state_apply(s, w, err, sizeof err) != -1 || !strstr(err, lies[k].needle))
+            print_error("lie %zu: expected '%s', got '%s'\n", k, lies[k].needle, err);
+        assert_int_equal(io_state_apply(s, w, err, sizeof err), -1);
+        assert_non_null(strstr(err, lies[k].needle));
+        assert_true(w->b[7].x == x && w->step == 0); /* untouched */
+        dem_world_destroy(w);
+        io_state_free(s);
+        free(e);
+    }
     free(d);
 }
 
@@ -223,6 +292,7 @@ int main(void) {
         cmocka_unit_test(restart_walls),
         cmocka_unit_test(restart_periodic_shear),
         cmocka_unit_test(bad_files_refused),
+        cmocka_unit_test(lying_counts_refused),
         cmocka_unit_test(other_parameters_refused),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
