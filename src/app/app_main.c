@@ -60,6 +60,8 @@ static const char usage_run[] =
     "      --unsafe           allow [run] dt_safety above 1 (stability studies)\n"
     "  -j, --threads=N        threads per simulated world, 1 to 64 (default: [run] threads)\n"
     "      --movie            also make a movie of the frames\n"
+    "      --resume=DIR       go on from DIR/checkpoint.state ([run] checkpoint_every or Ctrl-C writes\n"
+    "                         it) to the same bits as the run not interrupted; DIR is the output folder\n"
     "      --force            run even what the estimates say this machine cannot do\n"
     "  -h, --help             this text\n"
     "\n"
@@ -125,7 +127,7 @@ static int parse_count(const char *cmd, const char *opt, const char *v, int lo, 
     return 0;
 }
 
-enum { OPT_NO_RENDER = 256, OPT_UNSAFE, OPT_MOVIE, OPT_FORCE };
+enum { OPT_NO_RENDER = 256, OPT_UNSAFE, OPT_MOVIE, OPT_FORCE, OPT_RESUME };
 
 /* The options of run and check into o. Returns 0, 1 after --help, or -1 after a usage
  * message (exit 2). */
@@ -135,6 +137,7 @@ static int parse_run(const char *cmd, int argc, char **argv, app_options *o) {
         {"quiet", no_argument, NULL, 'q'},         {"threads", required_argument, NULL, 'j'},
         {"no-render", no_argument, NULL, OPT_NO_RENDER}, {"unsafe", no_argument, NULL, OPT_UNSAFE},
         {"movie", no_argument, NULL, OPT_MOVIE},   {"force", no_argument, NULL, OPT_FORCE},
+        {"resume", required_argument, NULL, OPT_RESUME},
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0},
     };
     opterr = 0;
@@ -170,6 +173,10 @@ static int parse_run(const char *cmd, int argc, char **argv, app_options *o) {
         case OPT_UNSAFE: o->unsafe = 1; break;
         case OPT_MOVIE: o->movie = 1; break;
         case OPT_FORCE: o->force = 1; break;
+        case OPT_RESUME:
+            o->resume = optarg;
+            if (!o->out_dir) o->out_dir = optarg;
+            break;
         case 'h': return 1;
         case ':':
             fprintf(stderr, "regolith: %s: option '%s' needs a value (try: regolith %s --help)\n", cmd,

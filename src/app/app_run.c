@@ -8,9 +8,11 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_checkpoint.h"
 #include "app_frames.h"
 #include "app_movie.h"
 #include "app_progress.h"
+#include "app_vtk.h"
 #include "bx_strength.h"
 #include "bx_test.h"
 #include "dem_timestep.h"
@@ -20,6 +22,7 @@
 #include "probe.h"
 #include "probe_out.h"
 #include "scene_bed.h"
+#include "io_vtk.h"
 #include "scene_build.h"
 #include "snap.h"
 
@@ -86,11 +89,15 @@ typedef struct {
     double expected_shear;   /* steps */
     app_frames *frames;      /* NULL: no frames */
     const scene *env;        /* the test's environment */
+    io_vtk *vtk;             /* [output] vtk = on: the test's ParaView series */
+    long vtk_every;
+    char sample[1200];       /* where its consolidated sample is saved (bx_sample.h) */
+    char ckpt[1200];         /* its checkpoint while shearing */
+    bx_files files;
 } bx_watch;
 
 static int bx_watch_fn(void *user, const bx_state *st) {
     bx_watch *wt = user;
-    if (app_interrupted) return 1;
     const double prep_guess = 130000.0;
     double frac;
     long steps = st->world->step;
@@ -104,7 +111,12 @@ static int bx_watch_fn(void *user, const bx_state *st) {
     }
     app_progress_update(wt->prog, wt->k, bx_phase_name(st->phase), frac, st->axial_strain, steps);
     if (wt->frames && wt->k < SNAP_MAX_PANELS && app_frames_biaxial(wt->frames, wt->k, wt->env, st)) return 1;
-    return 0;
+    if (wt->vtk && (st->new_row ? st->axial_strain >= st->cfg->max_axial_strain : steps % wt->vtk_every == 0)) {
+        char err[1024];
+        if (io_vtk_write(wt->vtk, st->world, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), 1;
+    }
+    /* Last: a checkpoint taken on this stop then holds this step's outputs. */
+    return app_interrupted ? 1 : 0;
 }
 
 /* The tests of a biaxial scene: every confining stress, in every environment of
@@ -196,10 +208,25 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         watch[t].k = t;
         watch[t].frames = frames;
         watch[t].env = &plan.env[t / plan.n_conf];
+        if (app_vtk_open(s, dir, watch[t].env->preset, t / plan.n_conf, cfg[t].sigma3, &watch[t].vtk,
+                         &watch[t].vtk_every))
+            goto done;
+        snprintf(watch[t].sample, sizeof watch[t].sample, "%s/sample_%s_%gkPa.state", dir, watch[t].env->preset,
+                 cfg[t].sigma3 / 1e3);
+        snprintf(watch[t].ckpt, sizeof watch[t].ckpt, "%s/checkpoint_%s_%gkPa.state", dir, watch[t].env->preset,
+                 cfg[t].sigma3 / 1e3);
+        app_ckpt_biaxial_files(o, s, watch[t].sample, watch[t].ckpt, &watch[t].files);
+        if (watch[t].vtk) { /* the series goes on with a resumed test */
+            watch[t].files.extra = watch[t].vtk;
+            watch[t].files.extra_size = app_vtk_extra_size;
+            watch[t].files.extra_get = app_vtk_extra_get;
+            watch[t].files.extra_set = app_vtk_extra_set;
+        }
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
-        rc[t] = bx_run(&cfg[t], &res[t], bx_watch_fn, &watch[t], 2000);
+        rc[t] = bx_run_files(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000),
+                             &watch[t].files);
         if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
         else if (frames) app_frames_panel_failed(frames, t);
     }
@@ -218,7 +245,9 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     for (int t = 0; t < nt; t++) {
         if (rc[t]) {
             if (app_interrupted)
-                fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were\n", dir);
+                fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were; the tests "
+                        "go on from their checkpoints and samples there: regolith run %s --resume %s\n", dir, s->path,
+                        dir);
             else
                 fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t, env_name[t],
                         cfg[t].sigma3, res[t].err);
@@ -281,6 +310,8 @@ done:
     }
     if (res)
         for (int t = 0; t < nt; t++) bx_result_free(&res[t]);
+    if (watch)
+        for (int t = 0; t < nt; t++) io_vtk_close(watch[t].vtk);
     free(cfg);
     free(res);
     free(watch);
@@ -303,9 +334,14 @@ typedef struct {
     int has_bed;
     io_file traj;
     probe_set *probes;      /* NULL: the scene has no [probe] */
+    io_vtk *vtk;            /* NULL: no ParaView series */
+    long vtk_every;
+    int ckpt;               /* checkpoints written (free_ckpt_supported) */
+    long k0;                /* the loop counter to start from (--resume) */
     long nsteps;
     double wall, loop;
     int rc;
+    const char *dir;        /* the run's folder (checkpoints) */
     char err[1024];
 } free_env;
 
@@ -371,6 +407,7 @@ static void free_plan_free(free_plan *pl) {
     for (int k = 0; k < pl->n && pl->e; k++) {
         io_abort(&pl->e[k].traj);
         probe_set_destroy(pl->e[k].probes);
+        io_vtk_close(pl->e[k].vtk);
         dem_world_destroy(pl->e[k].w);
     }
     free(pl->e);
@@ -434,7 +471,21 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
         return;
     }
     const double t_loop = app_now();
-    for (long st = 0;; st++) {
+    char err[1024];
+    for (long st = fe->k0;; st++) {
+        if (fe->ckpt && st > fe->k0 && (app_interrupted || app_ckpt_due(&fe->env, w)) &&
+            app_ckpt_save_free(&fe->env, fe->dir, w, st, &fe->traj, fe->vtk)) {
+            snprintf(fe->err, sizeof fe->err, "%s: the checkpoint could not be written", s->path);
+            return;
+        }
+        if (st > fe->k0 && app_interrupted) {
+            if (fe->ckpt)
+                snprintf(fe->err, sizeof fe->err, "interrupted at step %ld; %s/checkpoint.state goes on from here: "
+                         "regolith run %s --resume %s", w->step, fe->dir, s->path, fe->dir);
+            else
+                snprintf(fe->err, sizeof fe->err, "interrupted");
+            return;
+        }
         if (fe->traj.fp && (st % s->output_every == 0 || st == fe->nsteps)) {
             dem_world_index_ids(w);
             io_write_particles(fe->traj.fp, w);
@@ -451,11 +502,11 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             snprintf(fe->err, sizeof fe->err, "frames stopped");
             return;
         }
-        if (st == fe->nsteps) break;
-        if (app_interrupted) {
-            snprintf(fe->err, sizeof fe->err, "interrupted");
+        if (fe->vtk && (st % fe->vtk_every == 0 || st == fe->nsteps) && io_vtk_write(fe->vtk, w, err, sizeof err)) {
+            snprintf(fe->err, sizeof fe->err, "%s", err);
             return;
         }
+        if (st == fe->nsteps) break;
         scene_gates_apply(&fe->env, &fe->gates, w);
         if (dem_world_step(w) != DEM_OK) {
             snprintf(fe->err, sizeof fe->err, "%s%s: %s", s->path, fe->suffix, w->err);
@@ -503,6 +554,21 @@ static int free_write(const app_options *o, const scene *s, const char *dir, fre
     return 0;
 }
 
+/* Whether a checkpoint of this free scene holds all of its state: io_state keeps one world's
+ * particles, contacts and walls, not a second environment's world, bodies, probe series or
+ * the gates' schedule. 1, or 0 with the reason in why. */
+static int free_ckpt_supported(const scene *s, char *why, size_t n) {
+    const char *no = s->n_compare > 1 ? "not with [scene] compare (a checkpoint holds one world)"
+                     : s->n_bodies > 0 ? "not with [body] sections (a checkpoint holds no rigid body)"
+                     : s->n_probes > 0 ? "not with [probe] sections (a checkpoint holds no probe series)"
+                                       : NULL;
+    for (int i = 0; !no && i < s->n_walls; i++)
+        if (s->walls[i].remove_at >= 0 || s->walls[i].lift_at >= 0)
+            no = "not with a gate ([wall] remove_at or lift_at: a checkpoint holds no gate schedule)";
+    if (no) snprintf(why, n, "%s", no);
+    return no == NULL;
+}
+
 static int run_free(const app_options *o, const scene *s, const char *dir) {
     char err[1024], path[1200];
     static free_plan pl; /* one run per process; static keeps the scene copies off the stack */
@@ -516,6 +582,19 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     }
     const int multi = pl.n > 1;
     for (int k = 0; k < pl.n; k++) free_warn_step(s, &pl.e[k]);
+    /* A checkpoint holds one world's particles, contacts and walls: a run with several worlds,
+     * bodies, probes or gates would resume without part of its state, so none is written. */
+    const int ckpt_ok = free_ckpt_supported(s, err, sizeof err);
+    if (o->resume && !ckpt_ok) {
+        fprintf(stderr, "regolith: %s: --resume: %s\n", s->path, err);
+        status = APP_EXIT_USAGE;
+        goto done;
+    }
+    if (!ckpt_ok && (s->checkpoint_steps > 0 || s->checkpoint_seconds > 0)) {
+        fprintf(stderr, "regolith: %s: [run] checkpoint_every: %s\n", s->path, err);
+        status = APP_EXIT_USAGE;
+        goto done;
+    }
     if (io_mkdirs(dir, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
@@ -560,6 +639,14 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         env_names[k] = pl.e[k].env.preset;
     }
     if (frames && s->n_probes > 0) app_frames_set_probes(frames, sets, pl.n);
+    for (int k = 0; k < pl.n; k++) {
+        free_env *fe = &pl.e[k];
+        if (app_vtk_open(&fe->env, dir, fe->env.preset, k, 0.0, &fe->vtk, &fe->vtk_every)) goto done;
+        fe->ckpt = ckpt_ok;
+        fe->dir = dir;
+        if (o->resume && app_ckpt_resume_free(&fe->env, dir, fe->w, fe->nsteps, &fe->traj, fe->vtk, &fe->k0))
+            goto done;
+    }
     app_progress prog;
     app_progress_init(&prog, s->name, pl.n, pl.e[0].w->n, o->quiet);
     const double t0 = app_now();
@@ -572,7 +659,9 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     const double wall = app_now() - t0;
     for (int k = 0; k < pl.n; k++)
         if (pl.e[k].rc) {
-            if (app_interrupted)
+            if (app_interrupted && pl.e[k].ckpt)
+                fprintf(stderr, "\nregolith: %s; earlier results in %s are left as they were\n", pl.e[k].err, dir);
+            else if (app_interrupted)
                 fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
             else
                 fprintf(stderr, "regolith: %s\n", pl.e[k].err);

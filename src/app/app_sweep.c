@@ -15,6 +15,7 @@
 
 #include "app.h"
 #include "app_sweep.h"
+#include "app_sweep_shard.h"
 #include "io_atomic.h"
 
 static const char usage[] =
@@ -34,6 +35,10 @@ static const char usage[] =
     "  --no-charts            CSV files only\n"
     "  --dry-run              print the grid and the estimated time, run nothing\n"
     "  --quiet                no progress line and no table\n"
+    "  --list                 print one self-contained command per test (for GNU parallel, a Slurm job\n"
+    "                         array or any scheduler: docs/interop.md), run nothing\n"
+    "  --shard=I/N            run only the I-th of N shares of the tests into the cache (no CSV, no\n"
+    "                         charts); a final run without --shard gathers them and draws\n"
     "  -h, --help             this text\n"
     "  Options take --opt=value or --opt value; -o is --output, -s --set, -j --jobs, -q --quiet.\n"
     "Exit status: 0 done, 1 a test or a chart failed, 2 bad input or usage, 130 interrupted\n"
@@ -110,13 +115,14 @@ static void on_progress(void *user, const sweep_progress *p) {
 int app_sweep_main(int argc, char **argv) {
     app_options o;
     memset(&o, 0, sizeof o);
-    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0;
+    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0, list = 0, shard = 0, n_shards = 0;
     static const struct option longs[] = {
         {"output", required_argument, NULL, 'o'}, {"set", required_argument, NULL, 's'},
         {"quick", no_argument, NULL, 'Q'},         {"fresh", no_argument, NULL, 'F'},
         {"any-code", no_argument, NULL, 'A'},      {"no-charts", no_argument, NULL, 'N'},
         {"dry-run", no_argument, NULL, 'D'},       {"quiet", no_argument, NULL, 'q'},
         {"jobs", required_argument, NULL, 'j'},    {"help", no_argument, NULL, 'h'},
+        {"list", no_argument, NULL, 'L'},          {"shard", required_argument, NULL, 'S'},
         {NULL, 0, NULL, 0},
     };
     opterr = 0;
@@ -143,6 +149,10 @@ int app_sweep_main(int argc, char **argv) {
         case 'A': any_code = 1; break;
         case 'N': charts = 0; break;
         case 'D': dry = 1; break;
+        case 'L': list = 1; break;
+        case 'S':
+            if (app_sweep_shard_parse(optarg, &shard, &n_shards)) return APP_EXIT_USAGE;
+            break;
         case 'q': o.quiet = 1; break;
         case 'j':
             if ((jobs = (int)strtol(optarg, &end, 10)) < 1 || *end || jobs > SWEEP_MAX_RUNNING)
@@ -181,6 +191,11 @@ int app_sweep_main(int argc, char **argv) {
     if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
     else snprintf(dir, sizeof dir, "frames/%s%s", s.name, quick ? "_quick" : "");
     snprintf(cache, sizeof cache, "%s/cache", dir);
+    if (list) {
+        const int lrc = app_sweep_list(stdout, o.scene_path, dir, quick, any_code, o.sets, o.n_sets, pl.n_tests);
+        sweep_plan_free(&pl);
+        return lrc ? 1 : 0;
+    }
     int status = 1;
     sweep_test_result *res = calloc((size_t)pl.n_tests, sizeof *res);
     sweep_point_result *pr = calloc((size_t)pl.n_points, sizeof *pr);
@@ -231,6 +246,8 @@ int app_sweep_main(int argc, char **argv) {
     ro.threads = cores;
     ro.fresh = fresh;
     ro.any_code = any_code;
+    ro.shard = shard;
+    ro.n_shards = n_shards;
     ro.stop = &app_interrupted;
     ro.progress = on_progress;
     ro.user = &pc;
@@ -247,6 +264,19 @@ int app_sweep_main(int argc, char **argv) {
         computed += !res[t].cached;
         failed += !res[t].ok;
         other += res[t].other_code;
+    }
+    if (n_shards > 0) { /* its tests are in the cache: the final run without --shard gathers them */
+        int mine = 0, bad = 0, ran = 0;
+        for (int t = shard; t < pl.n_tests; t += n_shards) {
+            mine++;
+            bad += !res[t].ok;
+            ran += !res[t].cached;
+        }
+        if (!o.quiet)
+            printf("  shard %d/%d: %d test%s (%d computed, %d failed) in %s\n", shard + 1, n_shards, mine,
+                   mine == 1 ? "" : "s", ran, bad, cache);
+        status = bad ? 1 : 0;
+        goto done;
     }
     if (other)
         fprintf(stderr, "regolith: warning: %d of the %d tests were read back from results of another version of the "

@@ -113,6 +113,33 @@ typedef int (*bx_observer)(void *user, const bx_state *s);
 int bx_run(const bx_config *cfg, bx_result *res, bx_observer observe, void *user,
            long observe_every);
 
+/* The files a test reads and writes beside its results (all may be NULL / 0). */
+typedef struct {
+    const char *save_sample;    /* the consolidated sample is written here before shearing */
+    const char *from_sample;    /* this sample is sheared in place of a preparation (bx_sample.h:
+                                 * the same loading shears to the same bits as the test that
+                                 * saved it; another environment or confining stress
+                                 * consolidates it again first) */
+    const char *checkpoint;     /* while shearing, the test's state is written here every
+                                 * checkpoint_steps steps or checkpoint_seconds of simulated
+                                 * time, and when the observer stops the test; removed when the
+                                 * test ends */
+    long checkpoint_steps;
+    double checkpoint_seconds;
+    const char *resume;         /* go on from this checkpoint (the same configuration only) to
+                                 * the same bits as the test never stopped */
+    /* The caller's own state kept with each checkpoint and given back on resume (an output
+     * series the observer writes); extra_size NULL: none. */
+    void *extra;
+    size_t (*extra_size)(const void *extra);
+    void (*extra_get)(const void *extra, void *out);
+    int (*extra_set)(void *extra, const void *in, size_t len);
+} bx_files;
+
+/* bx_run with samples and checkpoints. */
+int bx_run_files(const bx_config *cfg, bx_result *res, bx_observer observe, void *user, long observe_every,
+                 const bx_files *files);
+
 /* The time step this configuration will use (dt_crit and the chosen dt), without running.
  * Builds the grains to know r_min and masses. Returns 0 or -1 with err. */
 int bx_estimate(const bx_config *cfg, double *dt_crit, double *dt, double *fv0_typical,

@@ -21,14 +21,15 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_SWEEP, S_PROBE, S_CHECK, S_BED, S_BODY, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_PROBE, S_CHECK, S_BED, S_BODY, S_OUTPUT, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell", "sweep", "probe", "check", "bed", "body"};
+    "render", "cell", "sweep", "probe", "check", "bed", "body", "output"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
                K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_WORD, K_TEXT, K_CHOICE,
-               K_VEC4, K_POINTS, K_DIST, K_METHOD, K_SETTLE, K_SHAPE, K_DRIVE, K_BPOINTS } ktype;
+               K_VEC4, K_POINTS, K_DIST, K_METHOD, K_SETTLE, K_SHAPE, K_DRIVE, K_BPOINTS, K_EVERY,
+               K_FILE } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -82,6 +83,7 @@ static const keydef keys[] = {
     {S_SAMPLE, "void_ratio", K_DOUBLE, SO(void_ratio), GT, 0, 5, ""},
     {S_SAMPLE, "aspect", K_DOUBLE, SO(aspect), GT, 0.1, 10, ""},
     {S_SAMPLE, "prepare_vdw", K_ONOFF, SO(prepare_vdw), GE, 0, 0, ""},
+    {S_SAMPLE, "from", K_FILE, SO(sample_from), GE, 0, 0, ""},
     {S_BIAXIAL, "confining", K_LIST, SO(confining), GT, 0, 1e9, "Pa"},
     {S_BIAXIAL, "strain_rate", K_DOUBLE, SO(strain_rate), GT, 0, 1e6, "1/s"},
     {S_BIAXIAL, "max_axial_strain", K_DOUBLE, SO(max_axial_strain), GT, 0, 0.6, ""},
@@ -100,6 +102,9 @@ static const keydef keys[] = {
     {S_RUN, "dt", K_DOUBLE, SO(dt_fixed), GT, 0, 1, "s"},
     {S_RUN, "trajectory", K_ONOFF, SO(trajectory), GE, 0, 0, ""},
     {S_RUN, "overlap_limit", K_DOUBLE, SO(overlap_limit), GT, 0, 1, ""},
+    {S_RUN, "checkpoint_every", K_EVERY, SO(checkpoint_steps), GT, 0, 1e12, "steps, or T s"},
+    {S_OUTPUT, "vtk", K_ONOFF, SO(vtk), GE, 0, 0, ""},
+    {S_OUTPUT, "vtk_every", K_LONG, SO(vtk_every), GE, 0, 1e12, "steps"},
     {S_WALL, "from", K_VEC2, WO(from), GE, -1e9, 1e9, "m"},
     {S_WALL, "to", K_VEC2, WO(to), GE, -1e9, 1e9, "m"},
     {S_WALL, "velocity", K_VEC2, WO(velocity), GE, -1e6, 1e6, "m/s"},
@@ -624,6 +629,30 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
     case K_BPOINTS:
         set_points(p, k, &s->bodies[p->body_index], value);
         break;
+    case K_FILE: /* a path, relative to the scene file's folder */
+        if (!*value) {
+            fail_at(p, "[%s] %s is empty", section_names[sec], name);
+            return;
+        }
+        if (value[0] == '/')
+            snprintf((char *)dst, SCENE_PATH, "%s", value);
+        else
+            snprintf((char *)dst, SCENE_PATH, "%s/%s", s->dir, value);
+        break;
+    case K_EVERY: { /* N (steps) or "T s" (simulated seconds); 0: none */
+        char unit[8] = "";
+        char extra[2];
+        int got = sscanf(value, "%lf %7s %1s", &d, unit, extra);
+        if (got < 1 || got > 2 || !isfinite(d) || d < 0 || (got == 2 && strcmp(unit, "s")) ||
+            (got == 1 && (d != floor(d) || d > k->hi))) {
+            fail_at(p, "[%s] %s = '%s': expected a number of steps (N) or of simulated seconds (T s)",
+                    section_names[sec], name, value);
+            return;
+        }
+        s->checkpoint_steps = got == 1 ? (long)d : 0;
+        s->checkpoint_seconds = got == 2 ? d : 0.0;
+        break;
+    }
     case K_FORMAT:
         if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
         else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;
@@ -1592,6 +1621,11 @@ int scene_key_resolved(const scene *s, size_t k, int index, const char **section
     case K_DIST: snprintf(buf, n, "%s", s->bed.distribution == SCENE_BED_LOGNORMAL ? "lognormal" : "uniform"); break;
     case K_METHOD: snprintf(buf, n, "deposit"); break;
     case K_SETTLE: snprintf(buf, n, "%s", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each"); break;
+    case K_FILE: snprintf(buf, n, "%s", (const char *)src); break;
+    case K_EVERY:
+        if (s->checkpoint_seconds > 0) snprintf(buf, n, "%.17g s", s->checkpoint_seconds);
+        else snprintf(buf, n, "%ld", s->checkpoint_steps);
+        break;
     case K_SHAPE: snprintf(buf, n, "%s", *(const int *)src == SCENE_BODY_POLYLINE ? "polyline" : "disk"); break;
     case K_DRIVE: {
         const int dv = *(const int *)src;

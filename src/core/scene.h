@@ -156,6 +156,8 @@ typedef struct {
     int particles;
     double radius_min, radius_max, void_ratio, aspect;
     int prepare_vdw;          /* van der Waals during growth and compaction (on) */
+    char sample_from[SCENE_PATH]; /* [sample] from: a saved sample (bx_sample.h) in place of a
+                                   * preparation, resolved against dir ("": prepare) */
     /* [biaxial] */
     double confining[SCENE_MAX_CONFINING];
     int n_confining;
@@ -195,6 +197,14 @@ typedef struct {
     /* [sweep] (regolith sweep): every line, raw and in order, validated by sweep_grid.c */
     scene_kv sweep[SCENE_MAX_SWEEP];
     int n_sweep;
+    /* [run] checkpoint_every: a state file (io_state.h) every checkpoint_steps steps, or every
+     * checkpoint_seconds of simulated time ("T s"); 0: only on Ctrl-C */
+    long checkpoint_steps;
+    double checkpoint_seconds;
+    /* [output] (any scene): the ParaView series (io_vtk.h) every vtk_every steps
+     * (0: output_every) */
+    int vtk;
+    long vtk_every;
     /* Which sections appeared (bit per section id), for type checks. */
     unsigned sections_seen;
 } scene;
