@@ -132,6 +132,13 @@ static int rebuild_walls(dem_world *w) {
     return 0;
 }
 
+/* The cell of offset d along an axis of n cells of width h, clamped to [0, n) before the
+ * conversion (a double beyond int's range converts to an undefined value). */
+static int cell_index(double d, double h, int n) {
+    const double c = floor(d / h);
+    return c >= 0 ? (c < n ? (int)c : n - 1) : 0;
+}
+
 int dem_neighbor_rebuild(dem_world *w) {
     const int n = w->n;
     const double range_max = 2.0 * w->r_max + w->reach + w->skin;
@@ -148,18 +155,24 @@ int dem_neighbor_rebuild(dem_world *w) {
         }
     }
 
-    /* Grid. */
+    /* Grid. Its size is worked out in doubles and capped before any conversion to int: a
+     * particle far away (x = 5e6 m with millimetre grains) or a long periodic cell would
+     * otherwise overflow nx * ny. */
     double x0, y0, hx, hy;
     int nx, ny;
+    const double cap = 4.0 * n + 64.0;
     if (periodic) {
-        nx = (int)floor(lx / range_max);
-        ny = (int)floor(ly / range_max);
-        if (nx < 3 || ny < 3) {
+        const double fx = floor(lx / range_max), fy = floor(ly / range_max);
+        if (!(fx >= 3 && fy >= 3)) {
             w->status = DEM_ERR_CELL;
             return -1;
         }
-        if (nx > 4 * n + 16) nx = 4 * n + 16;
-        if (ny > 4 * n + 16) ny = 4 * n + 16;
+        nx = (int)fmin(fx, 4.0 * n + 16);
+        ny = (int)fmin(fy, 4.0 * n + 16);
+        while ((double)nx * ny > 1e8) { /* ncell + 1 must fit an int, and its arrays memory */
+            nx = nx / 2 < 3 ? 3 : nx / 2;
+            ny = ny / 2 < 3 ? 3 : ny / 2;
+        }
         x0 = 0.0;
         y0 = 0.0;
         hx = lx / nx;
@@ -174,16 +187,21 @@ int dem_neighbor_rebuild(dem_world *w) {
             ymax = fmax(ymax, b->y);
         }
         if (n == 0) xmin = xmax = ymin = ymax = 0.0;
+        if (!isfinite(xmax - xmin) || !isfinite(ymax - ymin)) {
+            w->status = DEM_ERR_NAN; /* no grid spans an infinite extent */
+            return -1;
+        }
         hx = hy = range_max;
-        nx = (int)((xmax - xmin) / hx) + 1;
-        ny = (int)((ymax - ymin) / hy) + 1;
+        double fx = floor((xmax - xmin) / hx) + 1, fy = floor((ymax - ymin) / hy) + 1;
         /* A particle far away must not make the grid huge: widen the cells instead. */
-        while ((double)nx * ny > 4.0 * n + 64.0) {
+        while (fx * fy > cap) {
             hx *= 2.0;
             hy *= 2.0;
-            nx = (int)((xmax - xmin) / hx) + 1;
-            ny = (int)((ymax - ymin) / hy) + 1;
+            fx = floor((xmax - xmin) / hx) + 1;
+            fy = floor((ymax - ymin) / hy) + 1;
         }
+        nx = (int)fx;
+        ny = (int)fy;
         x0 = xmin;
         y0 = ymin;
     }
@@ -203,10 +221,7 @@ int dem_neighbor_rebuild(dem_world *w) {
     int *count = w->cell_count;
     memset(count, 0, (size_t)(ncell + 1) * sizeof *count);
     for (int i = 0; i < n; i++) {
-        int cx = (int)((w->b[i].x - x0) / hx);
-        int cy = (int)((w->b[i].y - y0) / hy);
-        cx = cx < 0 ? 0 : (cx >= nx ? nx - 1 : cx);
-        cy = cy < 0 ? 0 : (cy >= ny ? ny - 1 : cy);
+        const int cx = cell_index(w->b[i].x - x0, hx, nx), cy = cell_index(w->b[i].y - y0, hy, ny);
         w->cell_of[i] = cx + nx * cy;
         count[w->cell_of[i] + 1]++;
     }
@@ -250,10 +265,7 @@ int dem_neighbor_rebuild(dem_world *w) {
 
     for (int i = 0; i < n; i++) {
         const dem_body bi = w->b[i];
-        int cx = (int)((bi.x - x0) / hx);
-        int cy = (int)((bi.y - y0) / hy);
-        cx = cx < 0 ? 0 : (cx >= nx ? nx - 1 : cx);
-        cy = cy < 0 ? 0 : (cy >= ny ? ny - 1 : cy);
+        const int cx = cell_index(bi.x - x0, hx, nx), cy = cell_index(bi.y - y0, hy, ny);
         w->nb_start[i] = w->nb_n;
         const int oi = w->perm[i];
         for (int dy = -1; dy <= 1; dy++) {

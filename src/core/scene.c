@@ -4,8 +4,16 @@
  * line reader we hand it: counting lines (so a bad key or value is reported with its line)
  * and noticing each "[wall]" header (so repeated sections are told apart). The reader also
  * strips "#" comments, which this build of inih only recognises at the start of a line.
+ *
+ * The reader and inih must agree on which lines are section headers, or a key would land in
+ * a section the reader never opened. So the reader hands inih each line already normalised
+ * the way inih would see it: byte-order marks and every leading isspace() byte (\f, \v, \r
+ * as well as blanks) removed, so that the first byte inih looks at is the one the reader
+ * judged. on_key then checks that the section inih names is the one the reader opened.
  */
 #include "scene.h"
+
+#include "io_input.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -84,7 +92,8 @@ static const keydef keys[] = {
     {S_BIAXIAL, "servo_gain", K_DOUBLE, SO(servo_gain), GT, 0, 2, ""},
     {S_RUN, "dt_safety", K_DOUBLE, SO(dt_safety), GT, 0, 100, ""},
     {S_RUN, "duration", K_DOUBLE, SO(duration), GT, 0, 1e6, "s"},
-    {S_RUN, "output_every", K_LONG, SO(output_every), GE, 1, 1e12, "steps"},
+    /* at most INT_MAX: it lands in bx_config's int output_every */
+    {S_RUN, "output_every", K_LONG, SO(output_every), GE, 1, 2147483647, "steps"},
     {S_RUN, "threads", K_INT, SO(threads), GE, 1, 64, ""},
     {S_RUN, "coordination", K_DOUBLE, SO(coordination), GE, 1, 12, ""},
     {S_PARTICLES, "file", K_PATH, SO(particles_file), GE, 0, 0, ""},
@@ -183,6 +192,8 @@ typedef struct {
     FILE *fp;
     int line;               /* line the reader last returned */
     int wall_index;         /* index of the current [wall] section, -1 before any */
+    int cur_sec;            /* the section the reader last opened, -1 before any */
+    int n_keys;             /* key = value lines inih handed on */
     char where[SCENE_PATH + 64];
     char err[1024];
     int failed;
@@ -198,6 +209,7 @@ static void fail_at(parse_ctx *p, const char *fmt, ...) {
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     snprintf(p->err, sizeof p->err, "%s: %s", p->where, msg);
+    io_escape_inplace(p->err, sizeof p->err); /* it may quote the file's bytes */
 }
 
 static int find_section(const char *name) {
@@ -315,6 +327,10 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
                 sug, section_names[sec], all);
         return;
     }
+    if (sec == S_WALL && (p->wall_index < 0 || p->wall_index >= s->n_walls)) {
+        fail_at(p, "a [wall] key outside a [wall] section");
+        return;
+    }
     char *base = sec == S_WALL ? (char *)&s->walls[p->wall_index] : (char *)s;
     void *dst = base + k->off;
     char rt[160];
@@ -340,6 +356,13 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         while (isspace((unsigned char)*end)) end++;
         if (end == value || *end || errno == ERANGE) {
             fail_at(p, "[%s] %s = '%s' is not a whole number", section_names[sec], name, value);
+            return;
+        }
+        /* Whatever the table's range says, the value must fit the field it lands in. */
+        const long long tmin = k->type == K_INT ? INT_MIN : k->type == K_LONG ? LONG_MIN : 0;
+        const long long tmax = k->type == K_INT ? INT_MAX : LONG_MAX;
+        if (k->type != K_ULONG && (v < tmin || v > tmax)) {
+            fail_at(p, "[%s] %s = %lld does not fit: %s", section_names[sec], name, v, range_text(k, rt, sizeof rt));
             return;
         }
         if (k->type != K_ULONG && !in_range(k, (double)v)) {
@@ -462,9 +485,18 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         else fail_at(p, "[%s] %s = '%s': expected csv or lammps", section_names[sec], name, value);
         break;
     case K_IVEC2: {
-        long a, b;
-        char extra[2];
-        if (sscanf(value, "%ld %ld %1s", &a, &b, extra) != 2 || !in_range(k, (double)a) || !in_range(k, (double)b)) {
+        /* strtol, not sscanf: sscanf's %ld is undefined for a number that does not fit */
+        char *e1, *e2;
+        errno = 0;
+        long a = strtol(value, &e1, 10);
+        long b = e1 == value ? 0 : strtol(e1, &e2, 10);
+        int bad = e1 == value || errno == ERANGE;
+        if (!bad) {
+            bad = e2 == e1;
+            while (!bad && isspace((unsigned char)*e2)) e2++;
+            bad = bad || *e2;
+        }
+        if (bad || !in_range(k, (double)a) || !in_range(k, (double)b)) {
             fail_at(p, "[%s] %s = '%s': expected two whole numbers from %g to %g", section_names[sec], name,
                     value, k->lo, k->hi);
             return;
@@ -495,40 +527,55 @@ static int on_key(void *user, const char *section, const char *name, const char 
     parse_ctx *p = user;
     if (p->failed) return 1;
     snprintf(p->where, sizeof p->where, "%s:%d", p->file, p->line);
+    p->n_keys++;
     if (!*section) {
         fail_at(p, "'%s' comes before any [section]", name);
         return 1;
     }
-    int sec = find_section(section); /* known: the reader checked every header */
-    if (sec < 0) return 1;
+    /* The section is the one the reader opened (it checked every header); inih's name for it
+     * must be the same, or the two disagree about a line and nothing here can be trusted. */
+    const int sec = p->cur_sec;
+    if (sec < 0 || strcmp(section, section_names[sec])) {
+        fail_at(p, "the section of '%s' is unclear (the line reader saw [%s], the INI parser [%s])", name,
+                sec < 0 ? "" : section_names[sec], section);
+        return 1;
+    }
     set_value(p, sec, name, value);
     return 1;
+}
+
+/* Remove what inih would skip before judging a line: byte-order marks (inih drops one at
+ * the start of the file) and isspace() bytes, in any order, so both see the same first byte. */
+static void strip_lead(char *str) {
+    char *q = str;
+    for (;;) {
+        if ((unsigned char)q[0] == 0xEF && (unsigned char)q[1] == 0xBB && (unsigned char)q[2] == 0xBF) q += 3;
+        else if (*q && isspace((unsigned char)*q)) q++;
+        else break;
+    }
+    if (q != str) memmove(str, q, strlen(q) + 1);
 }
 
 /* The line reader: counts lines, strips '#' comments and leading blanks, and checks each
  * section header (so an unknown or empty section is reported, and [wall] sections count). */
 static char *reader(char *str, int num, void *stream) {
     parse_ctx *p = stream;
-    if (!fgets(str, num, p->fp)) return NULL;
+    int flags;
+    if (io_input_line(p->fp, str, num, &flags) == 0) return NULL;
     p->line++;
-    size_t len = strlen(str);
-    if (len == (size_t)num - 1 && str[len - 1] != '\n' && !p->failed) {
-        snprintf(p->where, sizeof p->where, "%s:%d", p->file, p->line);
-        fail_at(p, "line too long (at most %d characters)", num - 2);
-    }
+    if (!p->failed) snprintf(p->where, sizeof p->where, "%s:%d", p->file, p->line);
+    if (flags & IO_LINE_NUL) fail_at(p, "a NUL byte in the line (a scene file is text)");
+    if (flags & IO_LINE_LONG) fail_at(p, "line too long (at most %d characters)", num - 2);
     char *hash = strchr(str, '#');
     if (hash) {
         hash[0] = '\n';
         hash[1] = 0;
     }
-    char *q = str;
-    while (*q == ' ' || *q == '\t') q++;
-    if (q != str) memmove(str, q, strlen(q) + 1);
+    strip_lead(str);
     if (str[0] == '[' && !p->failed) {
         char name[64];
         const char *close = strchr(str, ']');
         size_t n = close ? (size_t)(close - str - 1) : 0;
-        snprintf(p->where, sizeof p->where, "%s:%d", p->file, p->line);
         if (!close || n == 0 || n >= sizeof name) {
             fail_at(p, "a section header looks like [name]");
             return str;
@@ -542,6 +589,7 @@ static char *reader(char *str, int num, void *stream) {
             fail_at(p, "unknown section [%s]%s", name, sug);
             return str;
         }
+        p->cur_sec = sec;
         p->s->sections_seen |= 1u << sec;
         if (sec == S_WALL) {
             if (p->s->n_walls >= SCENE_MAX_WALLS) {
@@ -604,6 +652,10 @@ static void apply_set(parse_ctx *p, const char *set) {
     }
     memcpy(key, k0, lk);
     key[lk] = 0;
+    if (strlen(eq + 1) >= sizeof value) {
+        fail_at(p, "the value is too long (at most %zu characters)", sizeof value - 1);
+        return;
+    }
     snprintf(value, sizeof value, "%s", eq + 1);
     p->s->sections_seen |= 1u << sec;
     set_value(p, sec, key, value);
@@ -681,12 +733,14 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
     p.s = s;
     p.file = path;
     p.wall_index = -1;
-    p.fp = fopen(path, "r");
+    p.cur_sec = -1;
+    p.fp = io_input_open(path, "scene file", SCENE_MAX_FILE_BYTES, NULL, err, errlen);
     if (!p.fp) {
-        snprintf(err, errlen, "%s: cannot open the scene file: %s", path, strerror(errno));
+        io_escape_inplace(err, errlen);
         return -1;
     }
     int rc = ini_parse_stream(reader, &p, on_key, &p);
+    const int read_error = ferror(p.fp);
     fclose(p.fp);
     if (p.failed) {
         snprintf(err, errlen, "%s", p.err);
@@ -694,10 +748,19 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
     }
     if (rc > 0) {
         snprintf(err, errlen, "%s:%d: syntax error: expected 'key = value', '[section]' or a # comment", path, rc);
+        io_escape_inplace(err, errlen);
         return -1;
     }
-    if (rc < 0) {
+    if (rc < 0 || read_error) {
         snprintf(err, errlen, "%s: could not read the scene file", path);
+        io_escape_inplace(err, errlen);
+        return -1;
+    }
+    if (p.n_keys == 0 && s->sections_seen == 0) {
+        /* An empty file is a mistake (a wrong path, a truncated copy), not a request for the
+         * defaults: those would start a full biaxial test nobody asked for. */
+        snprintf(err, errlen, "%s: the scene file is empty (no [section] and no key = value)", path);
+        io_escape_inplace(err, errlen);
         return -1;
     }
     for (int i = 0; i < n_sets; i++) {
@@ -707,7 +770,11 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
             return -1;
         }
     }
-    return validate(s, path, err, errlen);
+    if (validate(s, path, err, errlen)) {
+        io_escape_inplace(err, errlen);
+        return -1;
+    }
+    return 0;
 }
 
 /* --- particles CSV ----------------------------------------------------------------------- */
@@ -722,17 +789,84 @@ void scene_particles_free(scene_particles *p) {
     memset(p, 0, sizeof *p);
 }
 
+/* Bounds for one disk of a particles file. Beyond them a mass, the time step or the cell
+ * grid stops being a finite number (radius 1e300 m: m = rho pi r^2 = inf, dt = 0), so they
+ * are refused where they are read, with the line. Generous: grains of 1 nm to 1 km, a domain
+ * of 1e9 m (the [wall] coordinates' range), speeds below 1e6 m/s. */
+#define DISK_R_MIN 1e-9
+#define DISK_R_MAX 1e3
+#define DISK_X_MAX 1e9
+#define DISK_V_MAX 1e6
+#define DISK_W_MAX 1e12
+
+static int check_disk(const char *path, int ln, double x, double y, double r, double vx, double vy,
+                      double om, char *err, size_t errlen) {
+    if (!(r > 0))
+        return snprintf(err, errlen, "%s:%d: radius r = %g must be positive", path, ln, r), -1;
+    if (r < DISK_R_MIN || r > DISK_R_MAX)
+        return snprintf(err, errlen, "%s:%d: radius r = %g m is outside %g to %g m (its mass or the time "
+                        "step would not be a finite number)", path, ln, r, DISK_R_MIN, DISK_R_MAX), -1;
+    if (!(fabs(x) <= DISK_X_MAX && fabs(y) <= DISK_X_MAX))
+        return snprintf(err, errlen, "%s:%d: position %g %g m is beyond %g m", path, ln, x, y, DISK_X_MAX), -1;
+    if (!(fabs(vx) <= DISK_V_MAX && fabs(vy) <= DISK_V_MAX && fabs(om) <= DISK_W_MAX))
+        return snprintf(err, errlen, "%s:%d: velocity %g %g m/s or spin %g rad/s is beyond %g m/s or %g rad/s",
+                        path, ln, vx, vy, om, DISK_V_MAX, DISK_W_MAX), -1;
+    return 0;
+}
+
+/* Room for n + 1 disks in every array (grown by doubling), at most SCENE_MAX_PARTICLES. */
+static int grow_particles(scene_particles *p, int *cap, const char *path, char *err, size_t errlen) {
+    if (p->n < *cap) return 0;
+    if (p->n >= SCENE_MAX_PARTICLES)
+        return snprintf(err, errlen, "%s: more than %d particles", path, SCENE_MAX_PARTICLES), -1;
+    int c = *cap ? 2 * *cap : 64;
+    if (c > SCENE_MAX_PARTICLES) c = SCENE_MAX_PARTICLES;
+    double **arr[6] = {&p->x, &p->y, &p->r, &p->vx, &p->vy, &p->omega};
+    for (int a = 0; a < 6; a++) {
+        double *nb = realloc(*arr[a], (size_t)c * sizeof(double));
+        if (!nb) return snprintf(err, errlen, "%s: out of memory for %d particles", path, c), -1;
+        *arr[a] = nb;
+    }
+    *cap = c;
+    return 0;
+}
+
+/* A line of a particles file that cannot be read as text: NUL bytes, or too long. */
+static int line_flags_error(const char *path, int ln, int flags, int max, char *err, size_t errlen) {
+    if (flags & IO_LINE_NUL) return snprintf(err, errlen, "%s:%d: a NUL byte in the line (the file is text)", path, ln), -1;
+    if (flags & IO_LINE_LONG) return snprintf(err, errlen, "%s:%d: line too long (at most %d characters)", path, ln, max), -1;
+    return 0;
+}
+
+/* One data line of a particles CSV: exactly six numbers. Extra columns are an error, not
+ * ignored: a file with more columns is another layout (x,y,z,r,... say), and reading its
+ * first six would give wrong disks without a word. */
+static int csv_disk(const char *path, int ln, char *q, double v[6], char *err, size_t errlen) {
+    int k = 0;
+    char *save = NULL;
+    for (char *t = strtok_r(q, ",\r\n", &save); t; t = strtok_r(NULL, ",\r\n", &save)) {
+        if (k >= 6)
+            return snprintf(err, errlen, "%s:%d: more than 6 columns (x,y,r,vx,vy,omega)", path, ln), -1;
+        while (*t == ' ') t++;
+        if (parse_double(t, &v[k]))
+            return snprintf(err, errlen, "%s:%d: column %d: '%s' is not a number", path, ln, k + 1, t), -1;
+        k++;
+    }
+    if (k != 6) return snprintf(err, errlen, "%s:%d: expected 6 numbers (x,y,r,vx,vy,omega), found %d", path, ln, k), -1;
+    return check_disk(path, ln, v[0], v[1], v[2], v[3], v[4], v[5], err, errlen);
+}
+
 int scene_particles_load(const char *path, scene_particles *p, char *err, size_t errlen) {
     memset(p, 0, sizeof *p);
-    FILE *f = fopen(path, "r");
-    if (!f) return snprintf(err, errlen, "%s: cannot open the particles file: %s", path, strerror(errno)), -1;
+    FILE *f = io_input_open(path, "particles file", SCENE_MAX_PARTICLES_FILE_BYTES, NULL, err, errlen);
+    if (!f) return io_escape_inplace(err, errlen), -1;
     char line[1024];
-    int ln = 0, cap = 0, rc = -1;
-    if (!fgets(line, sizeof line, f)) {
+    int ln = 1, cap = 0, rc = -1, flags;
+    if (!io_input_line(f, line, sizeof line, &flags)) {
         snprintf(err, errlen, "%s: empty file; expected the header x,y,r,vx,vy,omega", path);
         goto done;
     }
-    ln = 1;
+    if (line_flags_error(path, ln, flags, (int)sizeof line - 2, err, errlen)) goto done;
     {
         char *q = line;
         while (*q == ' ') q++;
@@ -743,43 +877,14 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
             goto done;
         }
     }
-    while (fgets(line, sizeof line, f)) {
+    while (io_input_line(f, line, sizeof line, &flags)) {
         ln++;
+        if (line_flags_error(path, ln, flags, (int)sizeof line - 2, err, errlen)) goto done;
         char *q = line;
         while (*q == ' ' || *q == '\t') q++;
         if (*q == '\n' || *q == '\r' || *q == 0 || *q == '#') continue;
         double v[6];
-        int k = 0;
-        char *save = NULL;
-        for (char *t = strtok_r(q, ",\r\n", &save); t; t = strtok_r(NULL, ",\r\n", &save)) {
-            if (k >= 6) break;
-            while (*t == ' ') t++;
-            if (parse_double(t, &v[k])) {
-                snprintf(err, errlen, "%s:%d: column %d: '%s' is not a number", path, ln, k + 1, t);
-                goto done;
-            }
-            k++;
-        }
-        if (k != 6) {
-            snprintf(err, errlen, "%s:%d: expected 6 numbers (x,y,r,vx,vy,omega), found %d", path, ln, k);
-            goto done;
-        }
-        if (!(v[2] > 0)) {
-            snprintf(err, errlen, "%s:%d: radius r = %g must be positive", path, ln, v[2]);
-            goto done;
-        }
-        if (p->n >= cap) {
-            cap = cap ? 2 * cap : 64;
-            double **arr[6] = {&p->x, &p->y, &p->r, &p->vx, &p->vy, &p->omega};
-            for (int a = 0; a < 6; a++) {
-                double *nb = realloc(*arr[a], (size_t)cap * sizeof(double));
-                if (!nb) {
-                    snprintf(err, errlen, "%s: out of memory", path);
-                    goto done;
-                }
-                *arr[a] = nb;
-            }
-        }
+        if (csv_disk(path, ln, q, v, err, errlen) || grow_particles(p, &cap, path, err, errlen)) goto done;
         p->x[p->n] = v[0];
         p->y[p->n] = v[1];
         p->r[p->n] = v[2];
@@ -788,6 +893,10 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
         p->omega[p->n] = v[5];
         p->n++;
     }
+    if (ferror(f)) {
+        snprintf(err, errlen, "%s: could not read the particles file", path);
+        goto done;
+    }
     if (p->n == 0) {
         snprintf(err, errlen, "%s: no particles (only the header)", path);
         goto done;
@@ -795,81 +904,136 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
     rc = 0;
 done:
     fclose(f);
-    if (rc) scene_particles_free(p);
+    if (rc) {
+        scene_particles_free(p);
+        io_escape_inplace(err, errlen);
+    }
     return rc;
 }
 
 /* --- LAMMPS data files ----------------------------------------------------------------- */
 
+/* The shortest line an atom can take ("1 1 1 1 0 0 0\n"): a count the file cannot hold is
+ * refused before memory follows it. */
+#define LAMMPS_MIN_ATOM_LINE 14
+
+/* "N atoms" in the header: the count, 0 when the line is not one, -1 when it is bad. */
+static long long lammps_count(const char *q) {
+    char *end;
+    errno = 0;
+    long long n = strtoll(q, &end, 10);
+    if (end == q) return 0;
+    while (*end == ' ' || *end == '\t') end++;
+    if (strncmp(end, "atoms", 5) || (end[5] && !isspace((unsigned char)end[5]))) return 0;
+    return errno == ERANGE || n < 1 ? -1 : n;
+}
+
+/* One atom line (atom_style sphere): id type diameter density x y z, every number finite. */
+static int lammps_atom(const char *path, int ln, const char *q, long long natoms, scene_particles *p,
+                       char *err, size_t errlen) {
+    char *end;
+    errno = 0;
+    long long id = strtoll(q, &end, 10);
+    if (end == q || errno == ERANGE || !isspace((unsigned char)*end))
+        return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln), -1;
+    const char *t = end;
+    strtol(t, &end, 10); /* the type, unused */
+    if (end == t) return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln), -1;
+    double v[5];
+    for (int k = 0; k < 5; k++) {
+        t = end;
+        v[k] = strtod(t, &end);
+        if (end == t) return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln), -1;
+        if (!isfinite(v[k]))
+            return snprintf(err, errlen, "%s:%d: column %d is not a finite number", path, ln, k + 3), -1;
+    }
+    if (id < 1 || id > natoms || p->r[id - 1] >= 0 || !(v[0] > 0))
+        return snprintf(err, errlen, "%s:%d: atom id %lld is out of range, repeated, or has no diameter", path, ln, id), -1;
+    if (check_disk(path, ln, v[2], v[3], 0.5 * v[0], 0, 0, 0, err, errlen)) return -1;
+    p->x[id - 1] = v[2];
+    p->y[id - 1] = v[3];
+    p->r[id - 1] = 0.5 * v[0];
+    return 0;
+}
+
+/* "lo hi xlo xhi" (or y): both finite. Returns 1 when the line is one, -1 when it is bad. */
+static int lammps_bounds(const char *q, const char *tag, double *lo, double *hi) {
+    if (!strstr(q, tag)) return 0;
+    char *e1, *e2;
+    double a = strtod(q, &e1), b = strtod(e1, &e2);
+    if (e1 == q || e2 == e1) return 0; /* a title line that mentions them */
+    if (!isfinite(a) || !isfinite(b)) return -1;
+    *lo = a;
+    *hi = b;
+    return 1;
+}
+
 int scene_particles_load_lammps(const char *path, scene_particles *p, char *err, size_t errlen) {
     memset(p, 0, sizeof *p);
-    FILE *f = fopen(path, "r");
-    if (!f) return snprintf(err, errlen, "%s: cannot open the LAMMPS data file: %s", path, strerror(errno)), -1;
+    long long fsize = 0;
+    FILE *f = io_input_open(path, "LAMMPS data file", SCENE_MAX_PARTICLES_FILE_BYTES, &fsize, err, errlen);
+    if (!f) return io_escape_inplace(err, errlen), -1;
     char line[1024];
-    int ln = 0, rc = -1;
-    long natoms = -1;
+    int ln = 0, rc = -1, flags;
+    long long natoms = -1, got = 0;
     double xlo = NAN, xhi = NAN, ylo = NAN, yhi = NAN;
-    int in_atoms = 0, got = 0;
-    while (fgets(line, sizeof line, f)) {
+    int in_atoms = 0;
+    while (io_input_line(f, line, sizeof line, &flags)) {
         ln++;
+        if (line_flags_error(path, ln, flags, (int)sizeof line - 2, err, errlen)) goto done;
         char *q = line;
         while (*q == ' ' || *q == '\t') q++;
         if (!in_atoms) {
-            double a, b;
-            long na;
-            if (strstr(q, " atoms") && sscanf(q, "%ld", &na) == 1 && !strstr(q, "types")) natoms = na;
-            else if (strstr(q, "xlo xhi") && sscanf(q, "%lf %lf", &a, &b) == 2) { xlo = a; xhi = b; }
-            else if (strstr(q, "ylo yhi") && sscanf(q, "%lf %lf", &a, &b) == 2) { ylo = a; yhi = b; }
-            else if (!strncmp(q, "Atoms", 5)) {
-                if (natoms <= 0) {
-                    snprintf(err, errlen, "%s:%d: Atoms section before the atom count", path, ln);
-                    goto done;
-                }
-                if (!strstr(q, "sphere") && strstr(q, "#")) {
-                    snprintf(err, errlen, "%s:%d: expected 'Atoms # sphere' (id type diameter density x y z)", path, ln);
-                    goto done;
-                }
-                p->x = malloc((size_t)natoms * sizeof(double));
-                p->y = malloc((size_t)natoms * sizeof(double));
-                p->r = malloc((size_t)natoms * sizeof(double));
-                p->vx = calloc((size_t)natoms, sizeof(double));
-                p->vy = calloc((size_t)natoms, sizeof(double));
-                p->omega = calloc((size_t)natoms, sizeof(double));
-                if (!p->x || !p->y || !p->r || !p->vx || !p->vy || !p->omega) {
-                    snprintf(err, errlen, "%s: out of memory for %ld atoms", path, natoms);
-                    goto done;
-                }
-                for (long i = 0; i < natoms; i++) p->r[i] = -1;
-                in_atoms = 1;
+            long long na = lammps_count(q);
+            int bx = lammps_bounds(q, "xlo xhi", &xlo, &xhi), by = lammps_bounds(q, "ylo yhi", &ylo, &yhi);
+            if (na < 0 || bx < 0 || by < 0) {
+                snprintf(err, errlen, "%s:%d: %s", path, ln, na < 0 ? "the atom count must be a whole number from 1"
+                                                                   : "expected two finite numbers before 'xlo xhi' / 'ylo yhi'");
+                goto done;
             }
+            if (na > 0) natoms = na;
+            if (strncmp(q, "Atoms", 5)) continue;
+            if (natoms <= 0) {
+                snprintf(err, errlen, "%s:%d: Atoms section before the atom count", path, ln);
+                goto done;
+            }
+            if (!strstr(q, "sphere") && strstr(q, "#")) {
+                snprintf(err, errlen, "%s:%d: expected 'Atoms # sphere' (id type diameter density x y z)", path, ln);
+                goto done;
+            }
+            if (natoms > SCENE_MAX_PARTICLES || natoms > fsize / LAMMPS_MIN_ATOM_LINE) {
+                snprintf(err, errlen, "%s: the header claims %lld atoms, but %s", path, natoms,
+                         natoms > SCENE_MAX_PARTICLES ? "at most 50000000 are read"
+                                                      : "the file is too small to hold them");
+                goto done;
+            }
+            p->x = malloc((size_t)natoms * sizeof(double));
+            p->y = malloc((size_t)natoms * sizeof(double));
+            p->r = malloc((size_t)natoms * sizeof(double));
+            p->vx = calloc((size_t)natoms, sizeof(double));
+            p->vy = calloc((size_t)natoms, sizeof(double));
+            p->omega = calloc((size_t)natoms, sizeof(double));
+            if (!p->x || !p->y || !p->r || !p->vx || !p->vy || !p->omega) {
+                snprintf(err, errlen, "%s: out of memory for %lld atoms", path, natoms);
+                goto done;
+            }
+            for (long long i = 0; i < natoms; i++) p->r[i] = -1;
+            in_atoms = 1;
             continue;
         }
-        if (*q == '\n' || *q == 0) {
+        if (*q == '\n' || *q == '\r' || *q == 0) {
             if (got) break; /* the blank line after the atoms */
             continue;
         }
-        long id;
-        int type;
-        double dia, dens, x, y, z;
-        if (sscanf(q, "%ld %d %lf %lf %lf %lf %lf", &id, &type, &dia, &dens, &x, &y, &z) != 7) {
-            snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln);
-            goto done;
-        }
-        if (id < 1 || id > natoms || p->r[id - 1] >= 0 || !(dia > 0)) {
-            snprintf(err, errlen, "%s:%d: atom id %ld is out of range, repeated, or has no diameter", path, ln, id);
-            goto done;
-        }
-        p->x[id - 1] = x;
-        p->y[id - 1] = y;
-        p->r[id - 1] = 0.5 * dia;
-        got++;
-        if (got == natoms) break;
+        if (lammps_atom(path, ln, q, natoms, p, err, errlen)) goto done;
+        if (++got == natoms) break;
     }
     if (!in_atoms || got != natoms) {
-        snprintf(err, errlen, "%s: expected %ld atoms in an 'Atoms # sphere' section, found %d", path, natoms, got);
+        snprintf(err, errlen, "%s: expected %lld atoms in an 'Atoms # sphere' section, found %lld", path, natoms, got);
         goto done;
     }
-    if (!isfinite(xlo) || !isfinite(xhi) || !isfinite(ylo) || !isfinite(yhi) || !(xhi > xlo) || !(yhi > ylo)) {
+    if (!isfinite(xlo) || !isfinite(xhi) || !isfinite(ylo) || !isfinite(yhi) || !(xhi > xlo) || !(yhi > ylo) ||
+        xhi - xlo > 2 * DISK_X_MAX || yhi - ylo > 2 * DISK_X_MAX) {
         snprintf(err, errlen, "%s: no valid 'xlo xhi' and 'ylo yhi' box lines", path);
         goto done;
     }
@@ -882,7 +1046,10 @@ int scene_particles_load_lammps(const char *path, scene_particles *p, char *err,
     rc = 0;
 done:
     fclose(f);
-    if (rc) scene_particles_free(p);
+    if (rc) {
+        scene_particles_free(p);
+        io_escape_inplace(err, errlen);
+    }
     return rc;
 }
 
@@ -904,6 +1071,11 @@ int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t er
     const int rx = s->replicate[0], ry = s->replicate[1];
     if (rx * ry > 1) {
         long n2 = (long)p->n * rx * ry;
+        if (n2 > SCENE_MAX_PARTICLES) {
+            scene_particles_free(p);
+            return snprintf(err, errlen, "%s: replicate %d %d makes %ld particles, more than %d", s->path, rx, ry,
+                            n2, SCENE_MAX_PARTICLES), -1;
+        }
         scene_particles q;
         memset(&q, 0, sizeof q);
         double **dst[6] = {&q.x, &q.y, &q.r, &q.vx, &q.vy, &q.omega};

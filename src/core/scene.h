@@ -18,6 +18,11 @@
 #define SCENE_MAX_RENDER 48
 #define SCENE_MAX_SWEEP 64
 #define SCENE_PATH 1024
+/* Input limits: a scene file is a page of text; a particles file holds at most
+ * SCENE_MAX_PARTICLES disks (the [sample] particles maximum), each line at most 1023 bytes. */
+#define SCENE_MAX_FILE_BYTES (1LL << 20)
+#define SCENE_MAX_PARTICLES 50000000
+#define SCENE_MAX_PARTICLES_FILE_BYTES (64LL << 30)
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
 enum { SCENE_CSV = 0, SCENE_LAMMPS = 1 };
