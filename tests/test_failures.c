@@ -118,7 +118,8 @@ static void time_step_above_critical(void **st) {
     assert_true(t_blow > 0.025 && t_blow < 0.045);
     int frames = 0, last = -1;
     for (int k = 0; k < 40; k++) {
-        snprintf(p, sizeof p, "%s/frame_%05d.png", dir, k);
+        /* a run that did not complete keeps its frames apart from the folder's results */
+        snprintf(p, sizeof p, "%s/incomplete/frame_%05d.png", dir, k);
         if (access(p, F_OK)) continue;
         frames++;
         last = k;

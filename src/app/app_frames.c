@@ -13,14 +13,17 @@
 #include "app_frames.h"
 
 #include <dirent.h>
+#include <errno.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "dem_diag.h"
+#include "io_atomic.h"
 #include "render.h"
 
 typedef struct {
@@ -42,7 +45,8 @@ typedef struct {
 struct app_frames {
     render_pipe *pipe;
     render_config cfg;
-    char dir[1024];
+    char dir[1100];         /* where frames are written: final_dir/.frames.new.PID */
+    char final_dir[1024];
     char title[160];
     int n_panels;
     int biaxial;
@@ -73,7 +77,13 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
             return NULL;
         }
     }
-    snprintf(f->dir, sizeof f->dir, "%s", dir);
+    snprintf(f->final_dir, sizeof f->final_dir, "%s", dir);
+    snprintf(f->dir, sizeof f->dir, "%s/.frames.new.%ld", dir, (long)getpid());
+    if (mkdir(f->dir, 0777) != 0 && errno != EEXIST) {
+        snprintf(err, errlen, "cannot create %s for the frames: %s", f->dir, strerror(errno));
+        free(f);
+        return NULL;
+    }
     f->n_panels = n_panels < 1 ? 1 : (n_panels > SNAP_MAX_PANELS ? SNAP_MAX_PANELS : n_panels);
     f->biaxial = s->type == SCENE_BIAXIAL;
     f->strain_max = s->max_axial_strain;
@@ -92,6 +102,7 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
     pthread_mutex_init(&f->lock, NULL);
     f->pipe = render_pipe_create(&f->cfg, err, errlen);
     if (!f->pipe) {
+        io_remove_flat_dir(f->dir);
         pthread_mutex_destroy(&f->lock);
         free(f);
         return NULL;
@@ -355,21 +366,88 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     return 0;
 }
 
+/* The index of a frame file name ("frame_00042.png"), or -1. */
+static long frame_index(const char *name) {
+    long k;
+    char tail[8];
+    return sscanf(name, "frame_%ld.%4s", &k, tail) == 2 && !strcmp(tail, "png") && k >= 0 ? k : -1;
+}
+
 /* Frames of an earlier, longer run beyond the last one written now would mix into a movie. */
-static void remove_stale(const app_frames *f) {
-    DIR *d = opendir(f->dir);
+static void remove_stale(const char *dir, long next_frame) {
+    DIR *d = opendir(dir);
     if (!d) return;
     struct dirent *e;
     while ((e = readdir(d))) {
-        long k;
-        char tail[8];
-        if (sscanf(e->d_name, "frame_%ld.%4s", &k, tail) == 2 && !strcmp(tail, "png") && k >= f->next_frame) {
+        if (frame_index(e->d_name) >= next_frame) {
             char path[1400];
-            snprintf(path, sizeof path, "%s/%s", f->dir, e->d_name);
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
             unlink(path);
         }
     }
     closedir(d);
+}
+
+/* Move every staged frame into dir; *next gets one past the highest index moved. */
+static int move_frames(const char *stage, const char *dir, long *next, char *err, size_t errlen) {
+    DIR *d = opendir(stage);
+    if (!d) return snprintf(err, errlen, "cannot read %s: %s", stage, strerror(errno)), -1;
+    struct dirent *e;
+    int rc = 0;
+    *next = 0;
+    while ((e = readdir(d))) {
+        long k = frame_index(e->d_name);
+        if (k < 0) continue;
+        char from[2400], to[1400];
+        snprintf(from, sizeof from, "%s/%s", stage, e->d_name);
+        snprintf(to, sizeof to, "%s/%s", dir, e->d_name);
+        if (rename(from, to) != 0) {
+            snprintf(err, errlen, "cannot move %s into %s: %s", e->d_name, dir, strerror(errno));
+            rc = -1;
+            break;
+        }
+        if (k + 1 > *next) *next = k + 1;
+    }
+    closedir(d);
+    return rc;
+}
+
+int app_frames_commit(const char *dir, int ok, char *err, size_t errlen) {
+    char stage[1100], mark[1100];
+    snprintf(stage, sizeof stage, "%s/.frames.new.%ld", dir, (long)getpid());
+    struct stat st;
+    if (stat(stage, &st) != 0) return 0; /* no frames this run */
+    if (!ok) {
+        /* A run that did not complete: its frames (those before a blow-up show it) go to
+         * DIR/incomplete/, in place of an earlier incomplete run's, never among the complete
+         * run's in DIR. */
+        char inc[1100];
+        snprintf(inc, sizeof inc, "%s/incomplete", dir);
+        long next = 0;
+        DIR *d = opendir(stage);
+        struct dirent *e;
+        while (d && (e = readdir(d)))
+            if (frame_index(e->d_name) >= 0) next = 1;
+        if (d) closedir(d);
+        if (!next) return io_remove_flat_dir(stage), 0;
+        io_remove_flat_dir(inc);
+        if (rename(stage, inc) != 0) {
+            snprintf(err, errlen, "cannot keep the frames in %s: %s", inc, strerror(errno));
+            io_remove_flat_dir(stage);
+            return -1;
+        }
+        fprintf(stderr, "regolith: the frames drawn before the run stopped are in %s/\n", inc);
+        return 0;
+    }
+    snprintf(mark, sizeof mark, "%s/.commit.%ld", dir, (long)getpid());
+    FILE *m = fopen(mark, "w");
+    if (m) fclose(m);
+    long next = 0;
+    int rc = move_frames(stage, dir, &next, err, errlen);
+    if (rc == 0) remove_stale(dir, next);
+    io_remove_flat_dir(stage);
+    if (rc == 0) unlink(mark); /* a failed move keeps the marker: the folder mixes two runs */
+    return rc;
 }
 
 int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t errlen) {
@@ -380,10 +458,9 @@ int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t 
     int rc = render_pipe_finish(f->pipe, &st, perr, sizeof perr);
     int failed = f->error || rc;
     if (failed) snprintf(err, errlen, "%s", rc ? perr : f->err);
-    if (!failed && complete) remove_stale(f);
     if (!failed && !quiet && st.frames > 0)
         printf("  frames: %ld in %s/ (%dx%d); per frame (median): draw %.1f ms, read-back %.1f ms, encode %.1f ms\n",
-               st.frames, f->dir, f->cfg.width, f->cfg.height, st.draw_median_ms, st.readback_median_ms,
+               st.frames, f->final_dir, f->cfg.width, f->cfg.height, st.draw_median_ms, st.readback_median_ms,
                st.encode_median_ms);
     for (int k = 0; k < SNAP_MAX_PANELS; k++) {
         panel_state *ps = &f->ps[k];

@@ -24,9 +24,17 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
 void app_frames_panel_failed(app_frames *f, int panel);
 /* Called every step of a free scene; renders at each time interval. */
 int app_frames_free(app_frames *f, const dem_world *w, long total_steps);
-/* Wait for the frames in flight (complete = 1: the run finished, so stale frames of an earlier,
- * longer run beyond the last one written are removed; 0: keep everything, abort the queue),
- * print the per-frame cost unless quiet, free everything. Returns 0 or -1 with err. */
+/* Wait for the frames in flight (complete = 1: the run finished, its frames stay staged for
+ * app_frames_commit; 0: abort the queue and discard them), print the per-frame cost unless
+ * quiet, free everything. Returns 0 or -1 with err (the cause: ENOSPC, EROFS ... named).
+ *
+ * Frames are written into DIR/.frames.new.PID, not DIR: an interrupted or failed run leaves
+ * the earlier run's frames, history and summary together as they were. */
 int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t errlen);
+/* After the run (ok = 1: every other output is in place): move the staged frames into dir,
+ * remove the earlier run's frames beyond the last new one, remove the staging folder (ok = 0:
+ * the run did not complete: its frames, if any, replace DIR/incomplete/). While the frames move, DIR/.commit.PID marks the folder (io_clean_stale).
+ * Returns 0 or -1 with err. */
+int app_frames_commit(const char *dir, int ok, char *err, size_t errlen);
 
 #endif

@@ -162,6 +162,10 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         frames_failed = app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
         frames = NULL;
     }
+    if (frames_failed) { /* first: a frame error stops the tests, whose message would hide it */
+        fprintf(stderr, "regolith: frames: %s\n", ferr);
+        goto done;
+    }
     for (int t = 0; t < nt; t++) {
         if (rc[t]) {
             if (app_interrupted)
@@ -171,10 +175,6 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                         cfg[t].sigma3, res[t].err);
             goto done;
         }
-    }
-    if (frames_failed) {
-        fprintf(stderr, "regolith: frames: %s\n", ferr);
-        goto done;
     }
 
     bx_envelope env[4], env_ols[4];
@@ -351,8 +351,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     status = 0;
 done:
     if (frames) {
-        char e2[256];
-        app_frames_finish(frames, 0, 1, e2, sizeof e2);
+        char e2[512];
+        if (app_frames_finish(frames, 0, 1, e2, sizeof e2)) fprintf(stderr, "regolith: frames: %s\n", e2);
     }
     io_abort(&traj);
     dem_world_destroy(w);
@@ -360,7 +360,18 @@ done:
 }
 
 int app_run(const app_options *o, const scene *s) {
-    char dir[1024];
+    char dir[1024], err[1024];
     app_out_dir(o, s, dir, sizeof dir);
-    return s->type == SCENE_BIAXIAL ? run_biaxial(o, s, dir) : run_free(o, s, dir);
+    /* what killed runs left: their temporaries and staged frames */
+    if (io_clean_stale(dir))
+        fprintf(stderr, "regolith: warning: an earlier run was killed while moving its frames into %s; "
+                "its frames may be mixed with an older run's until this run replaces them\n", dir);
+    int rc = s->type == SCENE_BIAXIAL ? run_biaxial(o, s, dir) : run_free(o, s, dir);
+    /* The frames go into place last, after every other output: a run that failed or was
+     * interrupted leaves the earlier frames beside the earlier history and summary. */
+    if (app_frames_commit(dir, rc == 0, err, sizeof err)) {
+        fprintf(stderr, "regolith: frames: %s\n", err);
+        rc = 1;
+    }
+    return rc;
 }

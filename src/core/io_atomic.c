@@ -1,7 +1,10 @@
 /* io_atomic.c - see io_atomic.h. */
 #include "io_atomic.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -71,4 +74,52 @@ int io_mkdirs(const char *dir, char *err, size_t errlen) {
         buf[i] = c;
     }
     return 0;
+}
+
+int io_remove_flat_dir(const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return errno == ENOENT ? 0 : -1;
+    struct dirent *e;
+    char path[2048];
+    while ((e = readdir(d))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        unlink(path);
+    }
+    closedir(d);
+    return rmdir(dir);
+}
+
+/* The PID after prefix at the end of name ("history.csv.tmp.123" after ".tmp."), or 0. */
+static long pid_after(const char *name, const char *tag) {
+    const char *t = strstr(name, tag);
+    if (!t) return 0;
+    t += strlen(tag);
+    char *end;
+    long pid = strtol(t, &end, 10);
+    return end != t && *end == 0 && pid > 0 ? pid : 0;
+}
+
+/* A process with this PID exists (EPERM: it does, another user's). */
+static int alive(long pid) { return pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno == EPERM; }
+
+int io_clean_stale(const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    int killed_commit = 0;
+    struct dirent *e;
+    char path[2048];
+    while ((e = readdir(d))) {
+        long tmp = pid_after(e->d_name, ".tmp."), stage = 0, commit = 0;
+        if (!strncmp(e->d_name, ".frames.new.", 12)) stage = pid_after(e->d_name, ".frames.new.");
+        if (!strncmp(e->d_name, ".commit.", 8)) commit = pid_after(e->d_name, ".commit.");
+        long pid = tmp ? tmp : stage ? stage : commit;
+        if (!pid || alive(pid)) continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (stage) io_remove_flat_dir(path);
+        else unlink(path);
+        killed_commit |= commit != 0;
+    }
+    closedir(d);
+    return killed_commit;
 }

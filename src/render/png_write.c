@@ -108,7 +108,13 @@ int png_write_rgb_atomic(const char *path, const unsigned char *pixels, int w, i
         return -1;
     }
     png_errbuf eb = {{0}};
+    errno = 0;
     int rc = encode(fp, pixels, w, h, stride, level, &eb);
+    if (rc != 0 && errno != 0) {
+        /* libpng says only "Write Error"; the failed write's errno says why (ENOSPC, EROFS, EIO) */
+        const size_t l = strlen(eb.msg);
+        snprintf(eb.msg + l, sizeof eb.msg - l, " (%s)", strerror(errno));
+    }
     if (rc == 0 && fflush(fp) != 0) {
         snprintf(eb.msg, sizeof eb.msg, "%s", strerror(errno));
         rc = -1;

@@ -46,7 +46,7 @@
  *                                      (RGBA -> RGB packing) and encode
  *
  * ---- [render] keys (render_config_set) ---------------------------------------------------
- *   width = 1280, height = 720        pixels, 16..8192
+ *   width = 1280, height = 720        pixels, 64..8192
  *   layers = disks chains rotation walls labels plot colorbar legend   (or all / none)
  *   colouring = plain | rotation | rotation_increment
  *   rotation_range = 0.5              rad, colour scale +-range for accumulated rotation

@@ -114,8 +114,10 @@ int render_config_set(render_config *cfg, const char *key, const char *value, ch
     long i;
     double d;
     if (!strcmp(key, "width") || !strcmp(key, "height")) {
-        if (parse_int(value, 16, 8192, &i)) {
-            set_err(err, errlen, "%s: '%s' is not a whole number of pixels in 16..8192", key,
+        /* 64, not the 16 the GL context accepts: below 64 pixels a frame's labels and panels
+         * do not fit in every layout, and a run would stop at its first frame. */
+        if (parse_int(value, 64, 8192, &i)) {
+            set_err(err, errlen, "%s: '%s' is not a whole number of pixels in 64..8192", key,
                     value);
             return -1;
         }
