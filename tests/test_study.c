@@ -192,7 +192,7 @@ static void servo_chatter_detector(void **state) {
     for (k = 0; k < 1000 && !hit; k++) hit = bx_servo_watch_push(&w, 0.3 * sin(2 * M_PI * k / 6.0));
     assert_true(hit);
     assert_int_equal(k, BX_SERVO_WINDOW * BX_SERVO_WINDOWS); /* as soon as three windows are full */
-    bx_servo_watch_message(&w, 1.5, msg, sizeof msg);
+    bx_servo_watch_message(&w, 1.5, 0.2, msg, sizeof msg);
     assert_non_null(strstr(msg, "servo chatter"));
     assert_non_null(strstr(msg, "1.5"));
     assert_non_null(strstr(msg, "period of about 6 steps"));

@@ -18,7 +18,7 @@
  *   bx_servo_watch sw;
  *   bx_servo_watch_init(&sw);
  *   every step:  if (bx_servo_watch_push(&sw, (F - F_target) / F_target)) {
- *                    bx_servo_watch_message(&sw, gain, msg, sizeof msg);   // and stop
+ *                    bx_servo_watch_message(&sw, gain, dt / dt_crit, msg, sizeof msg);   // and stop
  *                }
  */
 #ifndef BX_SERVO_WATCH_H
@@ -49,6 +49,7 @@ void bx_servo_watch_init(bx_servo_watch *w);
 /* Push one step's relative error; returns 1 once chatter has been detected (and from then on). */
 int bx_servo_watch_push(bx_servo_watch *w, double rel_err);
 /* "servo chatter: the wall force oscillates ..." naming the gain, the amplitude and the period. */
-void bx_servo_watch_message(const bx_servo_watch *w, double gain, char *buf, size_t n);
+/* dt_ratio: the step over its critical estimate; above 1 the step, not the gain, is named. */
+void bx_servo_watch_message(const bx_servo_watch *w, double gain, double dt_ratio, char *buf, size_t n);
 
 #endif

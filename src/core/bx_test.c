@@ -366,8 +366,8 @@ static int step(run_ctx *x) {
     const bx_servo_watch *sw = x->servo_h.watch.chatter ? &x->servo_h.watch
                                : x->servo_v.watch.chatter ? &x->servo_v.watch : NULL;
     if (sw) {
-        char msg[300];
-        bx_servo_watch_message(sw, x->c->servo_gain, msg, sizeof msg);
+        char msg[400];
+        bx_servo_watch_message(sw, x->c->servo_gain, x->res->dt / x->res->dt_crit, msg, sizeof msg);
         snprintf(x->res->err, sizeof x->res->err, "%s, at step %ld (during %s)", msg, w->step,
                  bx_phase_name(x->phase));
         return -1;

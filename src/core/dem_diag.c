@@ -149,6 +149,62 @@ double dem_diag_worst_overlap(const dem_world *w, int *a, int *c) {
     return worst;
 }
 
+int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double *omega_dt, double *kn_needed) {
+    if (a < 0) return -1;
+    const dem_body *bi = &w->b[a];
+    double dx, dy, dvx, dvy, minv, kn, rmin;
+    if (c >= 0) {
+        const dem_body *bj = &w->b[c];
+        dx = bj->x - bi->x;
+        dy = bj->y - bi->y;
+        if (w->cell.on) { /* the nearest image, as the neighbour list takes it */
+            dx -= w->cell.lx * nearbyint(dx / w->cell.lx);
+            dy -= w->cell.ly * nearbyint(dy / w->cell.ly);
+        }
+        dvx = bj->vx - bi->vx;
+        dvy = bj->vy - bi->vy;
+        minv = bi->inv_m + bj->inv_m;
+        kn = w->pp.kn;
+        rmin = fmin(bi->r, bj->r);
+    } else {
+        const dem_wall *wl = &w->walls[-c - 1];
+        to_wall(wl, bi->x, bi->y, &dx, &dy);
+        dvx = wl->vx - bi->vx;
+        dvy = wl->vy - bi->vy;
+        minv = bi->inv_m;
+        kn = wl->kn;
+        rmin = bi->r;
+    }
+    const double d = sqrt(dx * dx + dy * dy);
+    const double un = (c >= 0 ? bi->r + w->b[c].r : bi->r) - d;
+    const double m = 1.0 / minv;
+    /* The step's velocities are v(t - dt/2) against positions at t (central difference,
+     * dem_integrate.h): the separation rate at t is vn(t - dt/2) + an dt / 2, the spring's
+     * acceleration an = kn un / m* pushing the pair apart. */
+    const double vn = (d > 0 ? (dvx * dx + dvy * dy) / d : 0.0) + 0.5 * w->dt * kn * fmax(un, 0.0) / m;
+    *omega_dt = sqrt(kn / m) * w->dt;
+    const double e = 0.5 * kn * un * un + 0.5 * m * vn * vn;
+    *kn_needed = 2.0 * e / ((lim * rmin) * (lim * rmin));
+    return 0;
+}
+
+int dem_diag_find_runaway(const dem_world *w) {
+    int i = dem_diag_find_nonfinite(w);
+    if (i >= 0 || w->n == 0) return i;
+    /* every value finite, so a square overflowed: the largest |value| by body */
+    int best = 0;
+    double vmax = -1.0;
+    for (int k = 0; k < w->n; k++) {
+        const dem_body *b = &w->b[k];
+        double v = fmax(fmax(fabs(b->vx), fabs(b->vy)), fmax(fabs(b->w) * b->r, fmax(fabs(b->x), fabs(b->y))));
+        if (v > vmax) {
+            vmax = v;
+            best = k;
+        }
+    }
+    return best;
+}
+
 int dem_diag_fastest(const dem_world *w) {
     int best = 0;
     double v2max = -1.0;

@@ -32,6 +32,18 @@ int dem_diag_find_nonfinite(const dem_world *w);
 /* Largest overlap as a fraction of the smaller radius; *a, *c the slots (c = -(wall + 1)
  * for a wall contact). */
 double dem_diag_worst_overlap(const dem_world *w, int *a, int *c);
+/* The worst overlap's pair (a, c as dem_diag_worst_overlap gives them, c >= 0 a particle,
+ * c < 0 the wall -(c + 1)), read as a linear spring Fn = kn un (law_normal.h) between the
+ * reduced mass m* = 1 / (1/mi + 1/mj) (the particle's mass against a wall): *omega_dt =
+ * sqrt(kn / m*) dt, its frequency times the step (velocity Verlet resolves the spring while
+ * omega dt < 2; the estimate keeps it well below 1), and *kn_needed, the kn that would hold
+ * the pair's normal energy E = kn un^2 / 2 + m* vn^2 / 2 (vn its normal relative speed at the
+ * positions' time)
+ * within the limit lim: kn' = 2 E / (lim r_min)^2. Returns 0, or -1 when a < 0. */
+int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double *omega_dt, double *kn_needed);
+/* A particle whose state overflows the kinetic energy (a position, velocity or spin that is
+ * not finite, or whose square is not): never -1 when n > 0. */
+int dem_diag_find_runaway(const dem_world *w);
 int dem_diag_fastest(const dem_world *w);
 int dem_diag_most_energetic(const dem_world *w);
 

@@ -229,11 +229,11 @@ dem_status dem_world_step(dem_world *w) {
 
     /* Checks (stage 6). */
     if (!isfinite(res.check)) {
-        int i = dem_diag_find_nonfinite(w);
+        int i = dem_diag_find_runaway(w);
         snprintf(w->err, sizeof w->err,
                  "numerical blow-up at step %ld: particle %d has a non-finite position or "
                  "velocity (is the time step too large? dt = %.3g s)",
-                 w->step, i >= 0 ? w->id[i] : -1, w->dt);
+                 w->step, i >= 0 ? w->id[i] : 0, w->dt);
         return fail(w, DEM_ERR_NAN);
     }
     if (worst > 0.0) {
@@ -241,7 +241,17 @@ dem_status dem_world_step(dem_world *w) {
          * step since, so the pair named is the one overlapping most now. */
         int a, c;
         double frac = dem_diag_worst_overlap(w, &a, &c);
-        if (a < 0)
+        double wdt, kn_need;
+        if (dem_diag_overlap_energy(w, a, c, w->overlap_limit, &wdt, &kn_need) == 0 && wdt < 1.0) {
+            /* The step resolves the spring (omega dt < 1, stable below 2): nothing diverges;
+             * the contact is simply softer than the impact needs. */
+            snprintf(w->err, sizeof w->err,
+                     "overlap beyond the linear model's range at step %ld: %s %d and %s %d overlap by %.1f %% "
+                     "of the smaller radius (limit %.0f %%); nothing diverges (omega dt = %.2f): kn >= %.3g "
+                     "(now %.3g) would keep this contact's energy under the limit",
+                     w->step, "particle", w->id[a], c >= 0 ? "particle" : "wall", c >= 0 ? w->id[c] : -c - 1,
+                     100.0 * frac, 100.0 * w->overlap_limit, wdt, kn_need, c >= 0 ? w->pp.kn : w->walls[-c - 1].kn);
+        } else if (a < 0)
             snprintf(w->err, sizeof w->err,
                      "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius; the "
                      "time step (dt = %.3g s) is too large or the loading too fast",
