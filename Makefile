@@ -121,11 +121,21 @@ $(BUILD)/obj/core/dem_rows.o: CFLAGS += -fno-trapping-math
 # where the CPU has the wider units (docs/performance.md). A compiler without x86-64-v4 builds
 # them for ARCH, and dem_rows_avx512_available() says 0.
 ARCH_AVX512 := $(shell $(CC) -march=x86-64-v4 -x c -c -o /dev/null /dev/null 2>/dev/null && echo -march=x86-64-v4)
-$(BUILD)/obj/core/dem_rows_avx512.o: src/core/dem_rows.c
+$(BUILD)/obj/core/dem_rows_avx512.o: src/core/dem_rows.c $(if $(filter 1,$(ROWS_REDUCED)),src/core/sanitize/dem_rows_reduced.c)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -fno-trapping-math $(ARCH_AVX512) -DDEM_ROWS_AVX512 -DDEM_ROWS_GET=dem_rows_get_avx512 \
-	  $(INC_core) $(CORE_CFLAGS) -c $< -o $@
+	  $(INC_core) $(CORE_CFLAGS) -c $(ROWS_SRC) -o $@
 CORE_OBJ += $(BUILD)/obj/core/dem_rows_avx512.o
+
+# make asan builds the pair loops from src/core/sanitize/dem_rows_reduced.c (ROWS_REDUCED=1):
+# dem_rows.c with one run-time body instead of 288 inlined ones (the file says why).
+ROWS_SRC := src/core/dem_rows.c
+ifeq ($(ROWS_REDUCED),1)
+ROWS_SRC := src/core/sanitize/dem_rows_reduced.c
+$(BUILD)/obj/core/dem_rows.o: src/core/sanitize/dem_rows_reduced.c src/core/dem_rows.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fno-trapping-math $(INC_core) $(CORE_CFLAGS) -c $< -o $@
+endif
 
 $(BUILD)/tests $(BUILD)/bench:
 	@mkdir -p $@
@@ -178,20 +188,25 @@ demo: deps
 
 # The whole suite. tools/run_tests.sh runs every test binary (two at a time on two cores),
 # prints each one's cmocka report and a summary, and fails if any test fails.
+# REPLAY_BIN (fuzz.mk): every saved fuzzing input replayed through its harness.
 test: deps
-	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
-	@tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN)
+	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN)
+	@tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN)
 
-test-core: $(TEST_CORE_BIN)
-	@tools/run_tests.sh $(TEST_CORE_BIN)
+test-core: $(TEST_CORE_BIN) $(REPLAY_BIN)
+	@tools/run_tests.sh $(TEST_CORE_BIN) $(REPLAY_BIN)
 
 bench: deps
 	@$(MAKE) --no-print-directory regolith
 	@tools/bench.sh
 	@tools/bench_components.sh
 
+# The pair loops are built once, with their components as run-time values (ROWS_REDUCED,
+# src/core/sanitize/dem_rows_reduced.c): the same operations, and minutes of compilation instead of a quarter
+# of an hour. -fno-sanitize-recover: a finding fails the test that triggers it.
 asan:
-	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+	@$(MAKE) --no-print-directory BUILD=build-asan ROWS_REDUCED=1 \
+	  OPT="-O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  LDFLAGS="-fsanitize=address,undefined" test-core
 
 clean:
@@ -207,3 +222,6 @@ clean:
 
 # The paper's parameter study (make paper).
 -include paper.mk
+
+# Fuzzing: libFuzzer harnesses for the readers of untrusted input (make fuzz, fuzz-ci).
+-include fuzz.mk
