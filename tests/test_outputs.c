@@ -200,11 +200,34 @@ static void small_frames_refused_or_drawn(void **st) {
     assert_int_equal(access(p, F_OK), 0);
 }
 
+/* A run this machine cannot do is refused before it allocates, naming both estimates and the
+ * limit; check estimates without allocating the run (it used to take 4.5 GB and 108 s here). */
+static void estimates_refuse(void **st) {
+    (void)st;
+    assert_int_equal(run("/usr/bin/time -f 'rss %%M kB' ./regolith check scenes/earth.scene --set sample.particles=50000000"), 1);
+    expect_in("GB of memory");
+    expect_in("days");
+    expect_in("available");
+    expect_in("refused unless --force");
+    const char *rss = strstr(out, "rss ");
+    assert_non_null(rss);
+    assert_true(atol(rss + 4) < 500000); /* kB: a 200,000-disk draw at most, not 50 million */
+    assert_int_equal(run("./regolith run scenes/earth.scene --set sample.particles=50000000 -o %s/big", tmp), 1);
+    expect_in("GB of memory");
+    char p[500];
+    snprintf(p, sizeof p, "%s/big", tmp);
+    assert_int_equal(access(p, F_OK), -1); /* nothing made */
+    /* --force: check reports and lets it pass */
+    assert_int_equal(run("./regolith check scenes/earth.scene --force --set sample.particles=50000000"), 0);
+    expect_in("resources       about 4e+04 MB");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(signals_keep_earlier_results),
         cmocka_unit_test(full_and_read_only_disks),
         cmocka_unit_test(small_frames_refused_or_drawn),
+        cmocka_unit_test(estimates_refuse),
     };
     return cmocka_run_group_tests_name("outputs kept", tests, setup, teardown);
 }

@@ -15,6 +15,7 @@ typedef struct {
     int unsafe;
     int no_render;
     int threads;                /* --threads N: 0 = automatic */
+    int force;                  /* --force: run what the memory and time estimates refuse */
 } app_options;
 
 /* Set by the SIGINT handler; read by the run loops. A signal handler can only talk to the

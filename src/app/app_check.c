@@ -7,55 +7,24 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_estimate.h"
 #include "app_progress.h"
 #include "bx_test.h"
 #include "dem_rng.h"
 #include "dem_timestep.h"
 #include "scene_build.h"
 
-/* Particle-steps per second of one core on a dense packing of these grains (0.3 s). */
-static double measure_rate(const scene *s) {
-    const int side = 40, n = side * side;
-    dem_world *w = dem_world_create(n);
-    if (!w) return 0;
-    scene_material(s, &w->mat);
-    scene_env(s, &w->env);
-    w->env.gx = w->env.gy = 0;
-    w->mat.local_damping = 0.7;
-    dem_rng g;
-    dem_rng_seed(&g, 7);
-    const double r = s->type == SCENE_BIAXIAL ? 0.5 * (s->radius_min + s->radius_max) : 1e-3;
-    for (int i = 0; i < n; i++) {
-        /* a triangular lattice, slightly compressed: six contacts per disk, more than a real
-         * packing's four or so, so the estimate errs on the long side */
-        int ix = i % side, iy = i / side;
-        double jitter = 1e-3 * r * (dem_rng_uniform(&g) - 0.5);
-        dem_world_add(w, (ix + 0.5 * (iy % 2)) * 1.998 * r + jitter, iy * 1.998 * r * 0.8660254037844386, r, 0, 0, 0);
-    }
-    dem_world_prepare(w);
-    dem_timestep_info ti;
-    dem_timestep_estimate(w, s->coordination, 0, 0, &ti);
-    w->dt = 0.2 * ti.dt_crit;
-    double t0 = app_now();
-    long k = 0;
-    while (app_now() - t0 < 0.3 && k < 20000) {
-        for (int j = 0; j < 50; j++) dem_world_step(w);
-        k += 50;
-    }
-    double rate = k * (double)n / (app_now() - t0);
-    dem_world_destroy(w);
-    return rate;
-}
-
 int app_check(const app_options *o, const scene *s) {
     char err[1024];
     printf("%s: valid %s scene '%s', environment %s (gravity %g %g m/s^2, van der Waals %s)\n", s->path,
            s->type == SCENE_BIAXIAL ? "biaxial" : "free", s->name, s->preset, s->gravity[0], s->gravity[1],
            s->vdw ? "on" : "off");
-    double rate = measure_rate(s);
+    double rate = app_measure_rate(s);
     if (s->type == SCENE_BIAXIAL) {
         bx_config c;
         scene_bx_config(s, 0, o->unsafe, &c);
+        /* the step from a draw of at most 200,000 disks: check never allocates the full run */
+        if (c.particles > 200000) c.particles = 200000;
         double dtc, dt, fv0, kv;
         const char *bind;
         if (bx_estimate(&c, &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
@@ -95,9 +64,20 @@ int app_check(const app_options *o, const scene *s) {
         printf("  expected        %.3g steps in all (about 1.3e5 of them preparing each sample)\n", total_steps);
         printf("  estimate        %.0f s on one core at %.3g particle-steps/s measured now; the tests run "
                "one per core\n", secs, rate);
+        app_cost cost;
+        if (app_cost_biaxial(o, s, 1, &cost, &dtc, &dt, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s: %s\n", s->path, err);
+            return 1;
+        }
+        printf("  resources       about %.3g MB of memory (%d tests at once; %.3g MB available), %.3g s\n",
+               cost.bytes / 1e6, cost.par, cost.mem_limit / 1e6, cost.seconds);
+        if (app_cost_refuse(o, &cost, s->path, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            return 1;
+        }
     } else {
         dem_timestep_info ti;
-        dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
+        dem_world *w = app_free_world(o, s, &ti, err, sizeof err); /* its cost refused if too high */
         if (!w) {
             fprintf(stderr, "regolith: %s\n", err);
             return 1;

@@ -25,6 +25,7 @@ static const char usage[] =
     "  --quiet                no progress line and no summary table\n"
     "  --no-render            no frames, even if the scene has a [render] section\n"
     "  --unsafe               allow [run] dt_safety above 1 (stability studies)\n"
+    "  --force                run what the memory and time estimates say this machine cannot\n"
     "  --threads N            threads per simulated world (default: the scene's [run] threads)\n"
     "\n"
     "Outputs: history.csv and summary.json (biaxial), trajectory.csv, final_particles.csv and\n"
@@ -75,6 +76,8 @@ int main(int argc, char **argv) {
             o.quiet = 1;
         } else if (!strcmp(a, "--unsafe")) {
             o.unsafe = 1;
+        } else if (!strcmp(a, "--force")) {
+            o.force = 1;
         } else if (!strcmp(a, "--no-render")) {
             o.no_render = 1;
         } else if (!strcmp(a, "--threads")) {

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_estimate.h"
 #include "app_frames.h"
 #include "app_progress.h"
 #include "bx_strength.h"
@@ -240,7 +241,7 @@ done:
 static int run_free(const app_options *o, const scene *s, const char *dir) {
     char err[1024], path[1200];
     dem_timestep_info ti;
-    dem_world *w = scene_free_world_load(s, o->unsafe, &ti, err, sizeof err);
+    dem_world *w = app_free_world(o, s, &ti, err, sizeof err); /* its cost checked */
     if (!w) {
         fprintf(stderr, "regolith: %s\n", err);
         return 1;
@@ -366,6 +367,14 @@ int app_run(const app_options *o, const scene *s) {
     if (io_clean_stale(dir))
         fprintf(stderr, "regolith: warning: an earlier run was killed while moving its frames into %s; "
                 "its frames may be mixed with an older run's until this run replaces them\n", dir);
+    if (s->type == SCENE_BIAXIAL) { /* the cost before anything is allocated */
+        app_cost c;
+        double dtc, dt;
+        if (app_cost_biaxial(o, s, 0, &c, &dtc, &dt, err, sizeof err) || app_cost_refuse(o, &c, s->path, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            return 1;
+        }
+    }
     int rc = s->type == SCENE_BIAXIAL ? run_biaxial(o, s, dir) : run_free(o, s, dir);
     /* The frames go into place last, after every other output: a run that failed or was
      * interrupted leaves the earlier frames beside the earlier history and summary. */
