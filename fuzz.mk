@@ -34,10 +34,14 @@ $(BUILD)/tests/replay_%: fuzz/fuzz_%.c fuzz/replay.c fuzz/fuzz_util.h $(LIBCORE)
 
 fuzz-build: $(FUZZ_BIN)
 
-fuzz: fuzz-build
+fuzz:
+	@tools/deps.sh fuzz
+	@$(MAKE) --no-print-directory fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) BUILD=$(BUILD) tools/fuzz.sh $(FUZZ_HARNESSES)
 
-fuzz-ci: fuzz-build
+fuzz-ci:
+	@tools/deps.sh fuzz
+	@$(MAKE) --no-print-directory fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_CI_SECONDS) BUILD=$(BUILD) tools/fuzz.sh $(FUZZ_HARNESSES)
 
 fuzz-replay: $(REPLAY_BIN)

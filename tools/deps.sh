@@ -2,7 +2,8 @@
 # deps.sh - install the Debian packages regolith needs, but only those that are missing.
 # Each dependency is checked first (pkg-config, or the file it provides); apt-get runs only
 # when something is absent, so a machine that has everything is not touched.
-# Usage: tools/deps.sh [render]   ("render" adds what frames and movies need)
+# Usage: tools/deps.sh [render|fuzz]   ("render" adds what frames and movies need, "fuzz" clang
+# for the libFuzzer harnesses)
 set -eu
 missing=""
 need_pc() { pkg-config --exists "$1" 2>/dev/null || missing="$missing $2"; }
@@ -19,6 +20,9 @@ need_file /usr/include/GL/glcorearb.h libgl-dev
 need_pc libpng libpng-dev
 need_pc freetype2 libfreetype-dev
 need_file /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf fonts-dejavu-core
+if [ "${1:-}" = "fuzz" ]; then
+    command -v clang >/dev/null 2>&1 || missing="$missing clang"
+fi
 if [ "${1:-}" = "movie" ]; then
     command -v ffmpeg >/dev/null 2>&1 || missing="$missing ffmpeg"
 fi
