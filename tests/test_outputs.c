@@ -198,6 +198,10 @@ static void small_frames_refused_or_drawn(void **st) {
     char p[500];
     snprintf(p, sizeof p, "%s/w/frame_00000.png", tmp);
     assert_int_equal(access(p, F_OK), 0);
+    /* an over-long REGOLITH_SHADERS is refused, not silently replaced by the default */
+    assert_int_equal(run("REGOLITH_SHADERS=$(head -c 5000 /dev/zero | tr '\\0' a) ./regolith run %s -o %s/w "
+                         "--set biaxial.max_axial_strain=0.002", scene_args, tmp), 1);
+    expect_in("REGOLITH_SHADERS is 5000 characters long");
 }
 
 /* A run this machine cannot do is refused before it allocates, naming both estimates and the

@@ -66,6 +66,12 @@ int app_frames_wanted(const scene *s) { return s->n_render > 0; }
 app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
                               char *err, size_t errlen) {
     (void)o;
+    const char *sd = getenv("REGOLITH_SHADERS"); /* render_config_defaults would fall back silently */
+    if (sd && strlen(sd) >= RENDER_PATH_MAX) {
+        snprintf(err, errlen, "REGOLITH_SHADERS is %zu characters long, more than a shader folder's path may be (%d)",
+                 strlen(sd), RENDER_PATH_MAX - 1);
+        return NULL;
+    }
     app_frames *f = calloc(1, sizeof *f);
     if (!f) return snprintf(err, errlen, "out of memory"), NULL;
     render_config_defaults(&f->cfg);
