@@ -2,9 +2,10 @@
 # deps.sh - install the Debian packages regolith needs, but only those that are missing.
 # Each dependency is checked first (pkg-config, or the file it provides); apt-get runs only
 # when something is absent, so a machine that has everything is not touched.
-# Usage: tools/deps.sh [movie|install]   ("movie" adds ffmpeg, "install" help2man, which
-# writes the man page). Another apt or dpkg holding the lock (unattended-upgrades, a second
-# make) is waited for, up to five minutes, instead of failing at once.
+# Usage: tools/deps.sh [movie|install|fuzz]   ("movie" adds ffmpeg, "install" help2man, which
+# writes the man page, "fuzz" clang for the libFuzzer harnesses). Another apt or dpkg holding
+# the lock (unattended-upgrades, a second make) is waited for, up to five minutes, instead of
+# failing at once.
 set -eu
 missing=""
 need_pc() { pkg-config --exists "$1" 2>/dev/null || missing="$missing $2"; }
@@ -25,6 +26,7 @@ need_file /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf fonts-dejavu-core
 case "${1:-}" in
 movie) command -v ffmpeg >/dev/null 2>&1 || missing="$missing ffmpeg" ;;
 install) command -v help2man >/dev/null 2>&1 || missing="$missing help2man" ;;
+fuzz) command -v clang >/dev/null 2>&1 || missing="$missing clang" ;;
 esac
 
 [ -z "$missing" ] && exit 0

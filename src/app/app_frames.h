@@ -43,9 +43,19 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out);
  * interval; a frame is drawn when every panel has passed the mark. */
 void app_frames_set_view(app_frames *f, const double view[4]);
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w);
-/* Wait for the frames in flight (complete = 1: the run finished, so stale frames of an earlier,
- * longer run beyond the last one written are removed; 0: keep everything, abort the queue),
- * print the per-frame cost unless quiet, free everything. Returns 0 or -1 with err. */
+/* Wait for the frames in flight (complete = 1: the run finished, its frames stay staged for
+ * app_frames_commit; 0: abort the queue and discard them), print the per-frame cost unless
+ * quiet, free everything. Returns 0 or -1 with err (the cause: ENOSPC, EROFS ... named).
+ *
+ * Frames are written into DIR/.frames.new.PID, not DIR: an interrupted or failed run leaves
+ * the earlier run's frames, history and summary together as they were. */
 int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t errlen);
+/* After the run (ok = 1: every other output is in place): move the staged frames into dir,
+ * remove the earlier run's frames beyond the last new one, remove the staging folder (ok = 0:
+ * the run did not complete: its frames, if any, replace DIR/incomplete/). While the frames move, DIR/.commit.PID marks the folder (io_clean_stale).
+ * Returns 0 or -1 with err. */
+int app_frames_commit(const char *dir, int ok, char *err, size_t errlen);
+/* Where this process stages the frames of a run into dir, until app_frames_commit. */
+void app_frames_stage_dir(const char *dir, char *buf, size_t n);
 
 #endif

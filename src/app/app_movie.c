@@ -42,9 +42,9 @@ static int run_argv(char *const argv[]) {
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-int app_movie_write(const char *dir, int fps, char *err, size_t errlen) {
+int app_movie_write(const char *frames, const char *dir, int fps, char *err, size_t errlen) {
     char first[1200];
-    snprintf(first, sizeof first, "%s/frame_00000.png", dir);
+    snprintf(first, sizeof first, "%s/frame_00000.png", frames);
     if (access(first, R_OK)) return snprintf(err, errlen, "movie: no %s to encode", first), -1;
     const char *env = getenv("REGOLITH_FFMPEG");
     const char *ffmpeg = env && *env ? env : "ffmpeg";
@@ -56,7 +56,7 @@ int app_movie_write(const char *dir, int fps, char *err, size_t errlen) {
         return snprintf(err, errlen, "movie: skipped: no ffmpeg (%s) and none could be installed "
                         "(apt-get install ffmpeg, then make movie FRAMES=%s)", ffmpeg, dir), 1;
     char in[1200], out[1200], tmp[1300], rate[16];
-    snprintf(in, sizeof in, "%s/frame_%%05d.png", dir);
+    snprintf(in, sizeof in, "%s/frame_%%05d.png", frames);
     snprintf(out, sizeof out, "%s/movie.mp4", dir);
     snprintf(tmp, sizeof tmp, "%s/movie.tmp.%ld.mp4", dir, (long)getpid());
     snprintf(rate, sizeof rate, "%d", fps);
@@ -97,9 +97,9 @@ long app_poster_frame(const probe_set *ps, double poster, double interval, long 
     return k < 0 ? 0 : k > n_frames - 1 ? n_frames - 1 : (long)k;
 }
 
-int app_poster_write(const char *dir, long frame, char *err, size_t errlen) {
+int app_poster_write(const char *frames, const char *dir, long frame, char *err, size_t errlen) {
     char src[1200], dst[1200];
-    snprintf(src, sizeof src, "%s/frame_%05ld.png", dir, frame);
+    snprintf(src, sizeof src, "%s/frame_%05ld.png", frames, frame);
     snprintf(dst, sizeof dst, "%s/poster.png", dir);
     FILE *in = fopen(src, "rb");
     if (!in) return snprintf(err, errlen, "poster: cannot open %s", src), -1;

@@ -9,6 +9,7 @@
 
 #include "app.h"
 #include "app_checkpoint.h"
+#include "app_estimate.h"
 #include "app_frames.h"
 #include "app_movie.h"
 #include "app_progress.h"
@@ -41,14 +42,16 @@ void app_out_dir(const app_options *o, const scene *s, char *buf, size_t n) {
 static int movie_and_poster(const app_options *o, const app_frames_info *fi, const probe_set *ps, const char *dir) {
     char err[1400];
     if (fi->frames <= 0) return 0;
+    char stage[1100]; /* the frames are still staged: they move into dir last (app_frames_commit) */
+    app_frames_stage_dir(dir, stage, sizeof stage);
     const long k = app_poster_frame(ps, fi->poster, fi->interval, fi->frames);
-    if (app_poster_write(dir, k, err, sizeof err)) {
+    if (app_poster_write(stage, dir, k, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         return -1;
     }
     if (!o->quiet) printf("  poster: %s/poster.png (frame %ld)\n", dir, k);
     if (!o->movie && !fi->movie) return 0;
-    const int rc = app_movie_write(dir, fi->fps, err, sizeof err);
+    const int rc = app_movie_write(stage, dir, fi->fps, err, sizeof err);
     if (rc < 0) {
         fprintf(stderr, "regolith: %s\n", err);
         return -1;
@@ -242,6 +245,10 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         frames_failed = app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
         frames = NULL;
     }
+    if (frames_failed) { /* first: a frame error stops the tests, whose message would hide it */
+        fprintf(stderr, "regolith: frames: %s\n", ferr);
+        goto done;
+    }
     for (int t = 0; t < nt; t++) {
         if (rc[t]) {
             if (app_interrupted)
@@ -253,10 +260,6 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                         cfg[t].sigma3, res[t].err);
             goto done;
         }
-    }
-    if (frames_failed) {
-        fprintf(stderr, "regolith: frames: %s\n", ferr);
-        goto done;
     }
 
     bx_envelope env[4], env_ols[4];
@@ -377,16 +380,16 @@ static int free_build(const app_options *o, const scene *s, free_plan *pl) {
         free_env *fe = &pl->e[k];
         if (shared) {
             if (k > 0) fe->bed = pl->e[0].bed;
-            fe->w = scene_free_world(&fe->env, &pl->shared, o->unsafe, &fe->ti, fe->err, sizeof fe->err);
+            fe->w = app_free_world_from(o, &fe->env, &pl->shared, &fe->ti, fe->err, sizeof fe->err);
         } else if (s->bed.on) {
             scene_particles p;
             fe->w = NULL;
             if (scene_bed_particles(&fe->env, o->unsafe, &p, &fe->bed, fe->err, sizeof fe->err) == 0) {
-                fe->w = scene_free_world(&fe->env, &p, o->unsafe, &fe->ti, fe->err, sizeof fe->err);
+                fe->w = app_free_world_from(o, &fe->env, &p, &fe->ti, fe->err, sizeof fe->err);
                 scene_particles_free(&p);
             }
         } else {
-            fe->w = scene_free_world_load(&fe->env, o->unsafe, &fe->ti, fe->err, sizeof fe->err);
+            fe->w = app_free_world(o, &fe->env, &fe->ti, fe->err, sizeof fe->err); /* its cost checked */
         }
     }
     for (int k = 0; k < pl->n; k++) {
@@ -689,15 +692,34 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     status = 0;
 done:
     if (frames) {
-        char e2[256];
-        app_frames_finish(frames, 0, 1, e2, sizeof e2);
+        char e2[512];
+        if (app_frames_finish(frames, 0, 1, e2, sizeof e2)) fprintf(stderr, "regolith: frames: %s\n", e2);
     }
     free_plan_free(&pl);
     return status;
 }
 
 int app_run(const app_options *o, const scene *s) {
-    char dir[1024];
+    char dir[1024], err[1024];
     app_out_dir(o, s, dir, sizeof dir);
-    return s->type == SCENE_BIAXIAL ? run_biaxial(o, s, dir) : run_free(o, s, dir);
+    /* what killed runs left: their temporaries and staged frames */
+    if (io_clean_stale(dir))
+        fprintf(stderr, "regolith: warning: an earlier run was killed while moving its frames into %s; "
+                "its frames may be mixed with an older run's until this run replaces them\n", dir);
+    if (s->type == SCENE_BIAXIAL) { /* the cost before anything is allocated */
+        app_cost c;
+        double dtc, dt;
+        if (app_cost_biaxial(o, s, 0, &c, &dtc, &dt, err, sizeof err) || app_cost_refuse(o, &c, s->path, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            return APP_EXIT_USAGE; /* refused before any work */
+        }
+    }
+    int rc = s->type == SCENE_BIAXIAL ? run_biaxial(o, s, dir) : run_free(o, s, dir);
+    /* The frames go into place last, after every other output: a run that failed or was
+     * interrupted leaves the earlier frames beside the earlier history and summary. */
+    if (app_frames_commit(dir, rc == 0, err, sizeof err)) {
+        fprintf(stderr, "regolith: frames: %s\n", err);
+        rc = 1;
+    }
+    return rc;
 }

@@ -21,6 +21,11 @@
 #define SCENE_MAX_PROBES 8
 #define SCENE_MAX_CHECKS 16
 #define SCENE_MAX_POINTS 32     /* vertices of a [wall] points polyline or a [bed] polygon */
+/* Input limits: a scene file is a page of text; a particles file holds at most
+ * SCENE_MAX_PARTICLES disks (the [sample] particles maximum), each line at most 1023 bytes. */
+#define SCENE_MAX_FILE_BYTES (1LL << 20)
+#define SCENE_MAX_PARTICLES 50000000
+#define SCENE_MAX_PARTICLES_FILE_BYTES (64LL << 30)
 
 typedef enum { SCENE_BIAXIAL = 0, SCENE_FREE = 1 } scene_type;
 enum { SCENE_CSV = 0, SCENE_LAMMPS = 1 };
