@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench.sh - regolith's speed on the common 2D DEM benchmark (../shared/bench/README.md), side
+# bench.sh - regolith's speed on the common 2D DEM benchmark (bench/peers/README.md), side
 # by side with LAMMPS and LIGGGHTS when they are installed, in one invocation.
 #
 # Usage (make bench calls this after building ./regolith):
@@ -30,8 +30,7 @@
 #   can pair one case's fast window with the other's slow one on this machine)
 #   size code=regolith model=hooke-rolling disks=... threads=1 steps=... ns_per_particle_step=...
 #         (the 4,000 set replicated 1x1, 2x1, 2x2, 3x3, 5x5, 10x10: where the cost per
-#         particle-step changes with size; the step from 8,000 to 16,000 disks is the 1 MB L2
-#         cache on this machine, docs/performance.md "Cost against size")
+#         particle-step changes with size: docs/performance.md)
 #   frames code=regolith disks=40000 threads=... width=1280 height=720 draw_ms=... encode_ms=...
 #         interval_ms=... held_median_ms=... held_max_ms=... particle_steps_per_s=...
 #         (scenes/bench/frames_40000.scene: a frame every 100 steps while the cell shears; the
@@ -66,17 +65,13 @@ mkdir -p "$OUT"
 log() { echo "bench: $*" >&2; }
 
 # --- data -----------------------------------------------------------------------------------
-SHARED=${BENCH_SHARED:-$ROOT/../shared/bench}
-if [ -f "$SHARED/pack_4000.data" ] && [ -f "$SHARED/pack_40000.data" ]; then
-    D4="$SHARED/pack_4000.data"
-    D40="$SHARED/pack_40000.data"
-else
-    SHARED=""
-    D4="$ROOT/bench/data/pack_4000.data"
-    D40="$OUT/pack_40000.data"
-    if [ ! -f "$D40" ] || [ "$ROOT/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
-        gunzip -c "$ROOT/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
-    fi
+# The peers' input scripts are in bench/peers (bench/peers/README.md describes the work); the
+# particle sets in bench/data (the 40,000 set is unpacked into build/bench/).
+PEERS_DIR=$ROOT/bench/peers
+D4="$ROOT/bench/data/pack_4000.data"
+D40="$OUT/pack_40000.data"
+if [ ! -f "$D40" ] || [ "$ROOT/bench/data/pack_40000.data.gz" -nt "$D40" ]; then
+    gunzip -c "$ROOT/bench/data/pack_40000.data.gz" > "$D40.tmp" && mv "$D40.tmp" "$D40"
 fi
 
 # --- tools ----------------------------------------------------------------------------------
@@ -98,27 +93,23 @@ if [ "$PEERS" != 0 ]; then
         command -v liggghts >/dev/null 2>&1 || want="$want liggghts"
         [ -n "$want" ] && apt_install $want
     fi
-    if [ -z "$SHARED" ]; then
-        log "no ../shared/bench inputs: the peers are skipped"
-    else
-        command -v lmp >/dev/null 2>&1 && HAVE_LMP=1
-        command -v liggghts >/dev/null 2>&1 && HAVE_LIGG=1
-        [ $HAVE_LMP = 1 ] || log "lmp not installed: LAMMPS skipped (PEERS=1 installs it)"
-        [ $HAVE_LIGG = 1 ] || log "liggghts not installed: LIGGGHTS skipped (PEERS=1 installs it)"
-    fi
+    command -v lmp >/dev/null 2>&1 && HAVE_LMP=1
+    command -v liggghts >/dev/null 2>&1 && HAVE_LIGG=1
+    [ $HAVE_LMP = 1 ] || log "lmp not installed: LAMMPS skipped (PEERS=1 installs it)"
+    [ $HAVE_LIGG = 1 ] || log "liggghts not installed: LIGGGHTS skipped (PEERS=1 installs it)"
 fi
 if [ $HAVE_LIGG = 1 ]; then
     for d in 4000 40000; do
-        sed -e 's/^Atoms # sphere/Atoms/' "$SHARED/pack_$d.data" > "$OUT/pack_$d.ligg.data"
+        src="$D4"; [ "$d" = 40000 ] && src="$D40"
+        sed -e 's/^Atoms # sphere/Atoms/' "$src" > "$OUT/pack_$d.ligg.data"
     done
 fi
 export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
 # One-thread runs of round r go to CPU r mod the CPU count (PIN=1, the default where taskset
 # exists): every one-thread case of a round, regolith's and the peers', then runs on the same
-# CPU, and the rounds alternate CPUs. This machine's two vCPUs differ by up to a third in
-# speed and swap which is faster within minutes (docs/performance.md "The two vCPUs are not
-# alike"); unpinned, a one-thread run lands on either, so a ratio of two one-thread runs
+# CPU, and the rounds alternate CPUs. A cloud machine's vCPUs can differ by a third in speed
+# and swap which is faster within minutes (docs/performance.md); unpinned, a one-thread run lands on either, so a ratio of two one-thread runs
 # (the scale, regolith/LAMMPS) measured the vCPUs as much as the code. Runs on more threads
 # are not pinned. PIN=0 leaves every run to the scheduler.
 NCPU=$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)
@@ -154,14 +145,14 @@ run_regolith() { # model disks steps threads
     echo "regolith $1 $2 $4 $steps $sec $(awk '{ printf "%.1f", $1 / 1024 }' "$OUT/time.txt") $r" >> "$RAW"
 }
 
-# One run of a peer from ../shared/bench exactly as its README says.
+# One run of a peer from bench/peers exactly as bench/peers/README.md says.
 run_peer() { # code model disks steps threads
     code=$1 disks=$3 steps=$4 np=$5
     rep=""
     if [ "$code" = lammps ]; then
-        dir="$SHARED/lammps" exe=lmp data="$D4"; [ "$disks" = 40000 ] && data="$D40"
+        dir="$PEERS_DIR/lammps" exe=lmp data="$D4"; [ "$disks" = 40000 ] && data="$D40"
     else
-        dir="$SHARED/liggghts" exe=liggghts data="$OUT/pack_4000.ligg.data"
+        dir="$PEERS_DIR/liggghts" exe=liggghts data="$OUT/pack_4000.ligg.data"
         [ "$disks" = 40000 ] && data="$OUT/pack_40000.ligg.data"
     fi
     [ "$disks" = 400000 ] && rep="-var rx 10 -var ry 10"
