@@ -95,7 +95,7 @@ LIBSWEEP  := $(BUILD)/libregolith_sweep.a
 # The drivers link the core; the core holds nothing else.
 LIBDRIVERS := $(LIBSTUDY) $(LIBSWEEP)
 
-.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper
+.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper docs
 .DEFAULT_GOAL := all
 
 all: regolith
@@ -171,6 +171,14 @@ $(TEST_RENDER_BIN): $(LIBRENDER)
 # OSMesa's start-up. bench_render is built in render.mk.
 $(BUILD)/bench/bench_core $(BUILD)/bench/bench_components: $(BUILD)/bench/%: bench/%.c $(LIBDRIVERS) $(LIBCORE) | $(BUILD)/bench
 	$(CC) $(CFLAGS) $(INC_all) $(CORE_CFLAGS) $< -o $@ $(LDFLAGS) $(LIBDRIVERS) $(LIBCORE) $(CORE_LIBS)
+
+# docs/scenes.md is generated from scene.c's key table (tests/test_scene.c fails when stale).
+$(BUILD)/tools/docs_scenes: tools/docs_scenes.c $(LIBCORE)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_core) $(CORE_CFLAGS) $< -o $@ $(LDFLAGS) $(LIBCORE) $(CORE_LIBS)
+
+docs: $(BUILD)/tools/docs_scenes
+	$(BUILD)/tools/docs_scenes > docs/scenes.md.tmp && mv docs/scenes.md.tmp docs/scenes.md
 
 demo: deps
 	@$(MAKE) --no-print-directory regolith

@@ -256,6 +256,29 @@ static void shipped_scenes_load(void **st) {
     }
 }
 
+/* docs/scenes.md is what scene_print_reference prints from the key table: a key added,
+ * removed or given another range or default without `make docs` fails here. */
+static void reference_is_current(void **st) {
+    (void)st;
+    char *want = NULL, *have = NULL;
+    size_t nwant = 0, nhave = 0;
+    FILE *m = open_memstream(&want, &nwant);
+    assert_non_null(m);
+    scene_print_reference(m);
+    fclose(m);
+    FILE *f = fopen("docs/scenes.md", "rb"); /* tests run from the top folder */
+    if (!f) fail_msg("docs/scenes.md missing: run make docs");
+    have = malloc(nwant + 2);
+    assert_non_null(have);
+    nhave = fread(have, 1, nwant + 1, f);
+    fclose(f);
+    if (nhave != nwant || memcmp(have, want, nwant))
+        fail_msg("docs/scenes.md differs from the key table in src/core/scene.c: run make docs");
+    assert_non_null(strstr(want, "| `micro_separation` | number | 1e-08 |"));
+    free(have);
+    free(want);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(unknown_section),      cmocka_unit_test(unknown_key),
@@ -269,7 +292,7 @@ int main(void) {
         cmocka_unit_test(free_scene_needs_particles), cmocka_unit_test(wall_needs_both_ends),
         cmocka_unit_test(duplicate_confining),  cmocka_unit_test(overrides),
         cmocka_unit_test(presets),              cmocka_unit_test(particles_csv),
-        cmocka_unit_test(shipped_scenes_load),
+        cmocka_unit_test(shipped_scenes_load),  cmocka_unit_test(reference_is_current),
     };
     return cmocka_run_group_tests_name("scene files", tests, setup, teardown);
 }

@@ -109,7 +109,8 @@ export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM
 # One-thread runs of round r go to CPU r mod the CPU count (PIN=1, the default where taskset
 # exists): every one-thread case of a round, regolith's and the peers', then runs on the same
 # CPU, and the rounds alternate CPUs. A cloud machine's vCPUs can differ by a third in speed
-# and swap which is faster within minutes (docs/performance.md); unpinned, a one-thread run lands on either, so a ratio of two one-thread runs
+# and swap which is faster within minutes (docs/performance.md); unpinned, a one-thread run
+# lands on either, so a ratio of two one-thread runs
 # (the scale, regolith/LAMMPS) measured the vCPUs as much as the code. Runs on more threads
 # are not pinned. PIN=0 leaves every run to the scheduler.
 NCPU=$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)

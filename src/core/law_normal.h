@@ -1,6 +1,6 @@
 /* law_normal.h - the normal component of the contact: linear spring and clipped dashpot.
  *
- * Source: ../shared/MODEL.md "Normal component" (the linear, total-form spring is
+ * Source: docs/model.md "Normal component" (the linear, total-form spring is
  * [reconstructed]; the paper states only that a normal component exists).
  * Units: forces per metre of disk thickness (N/m); kn in N/m per m of overlap (Pa).
  * Sign: positive force pushes the pair apart. un = ri + rj - d is the overlap (> 0 in

@@ -1,7 +1,7 @@
 /* law_rolling.h - rolling resistance over the contact width B = beta r.
  *
  * Source: the paper, Eq. (1): B = beta r with r = 2 ri rj / (ri + rj) [paper]; the moment
- * law is ../shared/MODEL.md "Rolling component" [reconstructed from the contact-width idea
+ * law is docs/model.md "Rolling component" [reconstructed from the contact-width idea
  * of Jiang, Yu & Harris 2005]:
  *
  *     dtheta_r = (wj - wi) dt                     relative rotation (a rigid rotation of the

@@ -1,6 +1,6 @@
 /* law_tangential.h - incremental tangential spring with a Coulomb cap.
  *
- * Source: ../shared/MODEL.md "Tangential component" [reconstructed]:
+ * Source: docs/model.md "Tangential component" [reconstructed]:
  *
  *     vt = (vj - vi) . t - (wi ri + wj rj)        slip velocity of j's contact point on i's
  *     Ft <- Ft - ks vt dt                         force on j along t (-Ft on i)

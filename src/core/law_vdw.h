@@ -1,6 +1,6 @@
 /* law_vdw.h - van der Waals attraction between two flat faces of width B.
  *
- * Source: ../shared/MODEL.md "van der Waals attraction" [reconstructed; the paper states the
+ * Source: docs/model.md "van der Waals attraction" [reconstructed; the paper states the
  * micro-separation D and the name]: Hamaker's law for two plates of width B (unit length out
  * of plane) at spacing D + g attract, per metre of thickness, with
  *

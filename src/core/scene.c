@@ -948,3 +948,194 @@ int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t er
     }
     return 0;
 }
+
+/* --- the scene reference (docs/scenes.md) ---------------------------------------------- */
+
+/* What each key means, for the reference. The key table above is what the parser checks; this
+ * is the prose beside it. A key without a line here is printed without one, and
+ * tests/test_scene.c fails when docs/scenes.md differs from what this prints. */
+typedef struct {
+    int sec;
+    const char *key;
+    const char *text;
+} keydoc;
+
+static const keydoc key_docs[] = {
+    {S_SCENE, "name", "output folder name (`frames/<name>/`)"},
+    {S_SCENE, "type", "`biaxial` (a sample made and sheared) or `free` (particles from a file)"},
+    {S_SCENE, "seed", "random seed of the sample"},
+    {S_SCENE, "compare", "run once per environment preset listed, e.g. `earth moon`: side by side"
+                         " in the frames"},
+    {S_ENV, "preset", "`earth` (g 9.81 m/s^2, no van der Waals), `moon` (g 1.62 m/s^2, van der "
+                      "Waals with D = 10 nm) or `custom`; keys after it override it"},
+    {S_ENV, "gravity", "gx gy"},
+    {S_ENV, "vdw", "van der Waals attraction between grains"},
+    {S_ENV, "hamaker", "Hamaker constant A"},
+    {S_ENV, "micro_separation", "D: Fv0 = A B / (6 pi D^3)"},
+    {S_ENV, "vdw_cut_fraction", "f: the tail ends where the plate law is f Fv0"},
+    {S_MATERIAL, "density", "grain density"},
+    {S_MATERIAL, "kn", "normal stiffness"},
+    {S_MATERIAL, "ks_over_kn", "tangential stiffness over kn"},
+    {S_MATERIAL, "mu", "interparticle friction"},
+    {S_MATERIAL, "beta", "shape parameter: contact width B = beta r"},
+    {S_MATERIAL, "zeta_r", "rolling cap factor: Mr <= zeta_r kn un B / 6"},
+    {S_MATERIAL, "zeta_n", "normal dashpot damping ratio (`dashpot = ratio`)"},
+    {S_MATERIAL, "zeta_t", "tangential dashpot damping ratio (`dashpot = ratio`)"},
+    {S_MATERIAL, "rolling_damping", "rolling dashpot damping ratio (`dashpot = ratio`)"},
+    {S_MATERIAL, "dashpot", "`ratio`: c = 2 zeta sqrt(m* k), the three ratios above; `mass`: c "
+                            "proportional to the pair's mass (LAMMPS's `damping mass_velocity`"
+                            " and `rolling sds`), the three keys below"},
+    {S_MATERIAL, "eta_n", "`dashpot = mass`: normal dashpot cn = eta_n m*"},
+    {S_MATERIAL, "eta_t_over_n", "`dashpot = mass`: tangential dashpot ct = eta_t_over_n cn"},
+    {S_MATERIAL, "gamma_roll", "`dashpot = mass`: rolling moment gamma_roll R*^2 (wj - wi), "
+                               "R* = ri rj / (ri + rj)"},
+    {S_MATERIAL, "local_damping", "Cundall's non-viscous damping alpha, against the mean flow"},
+    {S_MATERIAL, "rolling", "rolling resistance at all"},
+    {S_WALLS, "kn", "stiffness of the platens and lateral walls"},
+    {S_WALLS, "mu", "friction of the platens and lateral walls"},
+    {S_SAMPLE, "particles", "number of disks"},
+    {S_SAMPLE, "radius_min", "smallest radius (uniform distribution)"},
+    {S_SAMPLE, "radius_max", "largest radius"},
+    {S_SAMPLE, "void_ratio", "target e0 after consolidation, within 0.005; e = (A_box - A_solid) "
+                             "/ A_solid"},
+    {S_SAMPLE, "aspect", "height / width"},
+    {S_SAMPLE, "prepare_vdw", "van der Waals while the sample is grown and compacted; `off` packs "
+                              "it without adhesion, then consolidates and shears with it"},
+    {S_BIAXIAL, "confining", "sigma3, one or more: one test each, one per core"},
+    {S_BIAXIAL, "strain_rate", "axial strain rate (engineering)"},
+    {S_BIAXIAL, "max_axial_strain", "end of the test"},
+    {S_BIAXIAL, "servo_gain", "a in the servo gain G = a / (K dt)"},
+    {S_RUN, "dt_safety", "fraction of the critical time step; above 1 needs `--unsafe`"},
+    {S_RUN, "duration", "simulated time of a free scene"},
+    {S_RUN, "output_every", "steps between history rows or trajectory frames"},
+    {S_RUN, "threads", "threads per simulated world"},
+    {S_RUN, "coordination", "Z in the time step estimate"},
+    {S_RUN, "dt", "a fixed time step instead of dt_safety x the estimate (0: none)"},
+    {S_RUN, "trajectory", "write trajectory.csv (free scenes)"},
+    {S_RUN, "overlap_limit", "overlap counted as a blow-up, fraction of the smaller radius"},
+    {S_PARTICLES, "file", "CSV `x,y,r,vx,vy,omega` or a LAMMPS data file (`Atoms # sphere`), "
+                          "relative to the scene file"},
+    {S_PARTICLES, "format", "`csv` or `lammps` (default from the extension: `.data` is LAMMPS)"},
+    {S_PARTICLES, "replicate", "nx ny copies of the set (periodic cells)"},
+    {S_CELL, "periodic", "a periodic rectangular cell"},
+    {S_CELL, "size", "lx ly (0 0: from the LAMMPS file's box)"},
+    {S_CELL, "strain_rate", "true strain rates of the cell, e.g. `-5 5` for pure shear"},
+    {S_WALL, "from", "one end point (required)"},
+    {S_WALL, "to", "the other end point (required)"},
+    {S_WALL, "velocity", "vx vy"},
+    {S_WALL, "mu", "friction against the wall"},
+    {S_WALL, "rolling", "rolling resistance against the wall"},
+};
+
+static const char *key_doc(int sec, const char *key) {
+    for (size_t i = 0; i < sizeof key_docs / sizeof key_docs[0]; i++)
+        if (key_docs[i].sec == sec && !strcmp(key_docs[i].key, key)) return key_docs[i].text;
+    return "";
+}
+
+/* A key's default as a scene file would write it; base is the defaults (a scene or a wall). */
+static void default_text(const keydef *k, const scene *s, const char *base, char *buf, size_t n) {
+    const void *v = base + k->off;
+    const double *d = v;
+    const int *iv = v;
+    switch (k->type) {
+    case K_DOUBLE: snprintf(buf, n, "%g", *d); break;
+    case K_INT: snprintf(buf, n, "%d", *iv); break;
+    case K_LONG: snprintf(buf, n, "%ld", *(const long *)v); break;
+    case K_ULONG: snprintf(buf, n, "%lu", *(const unsigned long *)v); break;
+    case K_ONOFF: snprintf(buf, n, "%s", *iv ? "on" : "off"); break;
+    case K_NAME:
+    case K_PRESET:
+    case K_PATH: snprintf(buf, n, "%s", *(const char *)v ? (const char *)v : "(none)"); break;
+    case K_TYPE: snprintf(buf, n, "%s", *iv == SCENE_FREE ? "free" : "biaxial"); break;
+    case K_FORMAT: snprintf(buf, n, "(from the extension)"); break;
+    case K_DASHPOT: snprintf(buf, n, "%s", *iv == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
+    case K_VEC2:
+        if (isnan(d[0])) snprintf(buf, n, "(required)");
+        else snprintf(buf, n, "%g %g", d[0], d[1]);
+        break;
+    case K_IVEC2: snprintf(buf, n, "%d %d", iv[0], iv[1]); break;
+    case K_COMPARE: snprintf(buf, n, "(none)"); break;
+    case K_LIST: {
+        size_t used = 0;
+        buf[0] = 0;
+        for (int i = 0; i < s->n_confining && used < n; i++)
+            used += (size_t)snprintf(buf + used, n - used, "%s%g", i ? " " : "", s->confining[i]);
+        break;
+    }
+    }
+}
+
+static const char *type_text(const keydef *k) {
+    switch (k->type) {
+    case K_DOUBLE: return "number";
+    case K_INT:
+    case K_LONG:
+    case K_ULONG: return "integer";
+    case K_ONOFF: return "`on` / `off`";
+    case K_VEC2: return "two numbers";
+    case K_IVEC2: return "two integers";
+    case K_LIST: return "numbers";
+    case K_PATH: return "path";
+    default: return "word";
+    }
+}
+
+static void print_section(FILE *out, int sec, const scene *s, const scene_wall *wall) {
+    const char *base = sec == S_WALL ? (const char *)wall : (const char *)s;
+    fprintf(out, "| key | value | default | range | meaning |\n|---|---|---|---|---|\n");
+    for (size_t k = 0; k < N_KEYS; k++) {
+        if (keys[k].sec != sec) continue;
+        char def[256], range[128] = "";
+        default_text(&keys[k], s, base, def, sizeof def);
+        if (keys[k].lo < keys[k].hi)
+            snprintf(range, sizeof range, "%s %g to %g%s%s", keys[k].lo_kind == GT ? ">" : ">=",
+                     keys[k].lo, keys[k].hi, *keys[k].unit ? " " : "", keys[k].unit);
+        fprintf(out, "| `%s` | %s | %s | %s | %s |\n", keys[k].key, type_text(&keys[k]), def,
+                range, key_doc(sec, keys[k].key));
+    }
+}
+
+void scene_print_reference(FILE *out) {
+    static const char *const intro[S_COUNT] = {
+        [S_SCENE] = "What the scene is.",
+        [S_ENV] = "Gravity and van der Waals attraction (docs/model.md, \"Environments\").",
+        [S_MATERIAL] = "The grains and their contacts (docs/model.md).",
+        [S_WALLS] = "Biaxial scenes: the platens and lateral walls.",
+        [S_SAMPLE] = "Biaxial scenes: the sample that is made before the test.",
+        [S_BIAXIAL] = "Biaxial scenes: the test.",
+        [S_RUN] = "The time step, output and threads.",
+        [S_PARTICLES] = "Free scenes: where the particles come from.",
+        [S_WALL] = "Free scenes, repeatable: one wall segment each; `--set wall.N.key=value` "
+                   "sets the N-th (from 1).",
+        [S_RENDER] = "Frames: any scene with this section renders (`--no-render` skips them). "
+                     "Its keys are validated by the renderer: docs/frames.md.",
+        [S_CELL] = "Free scenes: a periodic, affinely deforming cell.",
+        [S_SWEEP] = "A parameter study for `regolith sweep`; its keys are validated by the sweep: "
+                    "docs/paper_study.md, \"Scene keys: [sweep]\".",
+    };
+    scene s;
+    scene_defaults(&s);
+    scene_wall wall;
+    memset(&wall, 0, sizeof wall);
+    wall.mu = 0.5; /* the defaults the line reader gives a new [wall] section */
+    wall.rolling = 1;
+    wall.from[0] = wall.to[0] = NAN;
+    fprintf(out,
+            "# Scene reference\n\n"
+            "<!-- Generated by `make docs` from the key table in src/core/scene.c; do not edit.\n"
+            "     tests/test_scene.c fails when this file and the table disagree. -->\n\n"
+            "A scene file is INI-style text: `[section]`, `key = value`, `#` comments anywhere, "
+            "lists\nseparated by spaces. `--set section.key=value` overrides any key (after the "
+            "file, in order).\nUnknown sections and keys are errors, with a \"did you mean\" when "
+            "one is close; a value\noutside its range is an error that names the file and line. "
+            "Units are SI.\n");
+    for (int sec = 0; sec < S_COUNT; sec++) {
+        fprintf(out, "\n## [%s]\n\n%s\n", section_names[sec], intro[sec]);
+        int any = 0;
+        for (size_t k = 0; k < N_KEYS; k++) any |= keys[k].sec == sec;
+        if (!any) continue;
+        fprintf(out, "\n");
+        print_section(out, sec, &s, &wall);
+    }
+}

@@ -4,14 +4,15 @@
  *
  * The INI syntax is read by inih (Debian libinih, which reports the line of a syntax
  * error); every section, key and value is validated here, and every error names the file and
- * line (or the --set override) and what is wrong. The full reference is in README.md
- * ("Scene reference"); scene.c holds the table of keys with their defaults and ranges.
+ * line (or the --set override) and what is wrong. scene.c holds the table of keys with their
+ * ranges; scene_print_reference prints it with the defaults as docs/scenes.md (make docs).
  */
 #ifndef SCENE_H
 #define SCENE_H
 
 #include <limits.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #define SCENE_MAX_CONFINING 32
 #define SCENE_MAX_WALLS 64
@@ -133,5 +134,9 @@ void scene_particles_free(scene_particles *p);
 
 /* The calibrated micro-separation of the moon preset (m). */
 extern const double scene_moon_micro_separation;
+
+/* The scene reference in Markdown (docs/scenes.md): every section and key of the table the
+ * parser validates against, with its type, default, range and meaning. */
+void scene_print_reference(FILE *out);
 
 #endif
