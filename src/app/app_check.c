@@ -18,10 +18,10 @@ static double measure_rate(const scene *s) {
     const int side = 40, n = side * side;
     dem_world *w = dem_world_create(n);
     if (!w) return 0;
-    scene_material(s, &w->mat);
-    scene_env(s, &w->env);
-    w->env.gx = w->env.gy = 0;
-    w->mat.local_damping = 0.7;
+    scene_material(s, dem_world_edit_material(w));
+    scene_env(s, dem_world_edit_env(w));
+    dem_world_edit_env(w)->gx = dem_world_edit_env(w)->gy = 0;
+    dem_world_edit_material(w)->local_damping = 0.7;
     dem_rng g;
     dem_rng_seed(&g, 7);
     const double r = s->type == SCENE_BIAXIAL ? 0.5 * (s->radius_min + s->radius_max) : 1e-3;
@@ -35,7 +35,7 @@ static double measure_rate(const scene *s) {
     dem_world_prepare(w);
     dem_timestep_info ti;
     dem_timestep_estimate(w, s->coordination, 0, 0, &ti);
-    w->dt = 0.2 * ti.dt_crit;
+    dem_world_set_dt(w, 0.2 * ti.dt_crit);
     double t0 = app_now();
     long k = 0;
     while (app_now() - t0 < 0.3 && k < 20000) {
@@ -103,21 +103,22 @@ int app_check(const app_options *o, const scene *s) {
             return 1;
         }
         double mmin = INFINITY, mmax = 0, mt = 0;
-        for (int i = 0; i < w->n; i++) {
-            double m = 1.0 / w->b[i].inv_m;
+        const int n = dem_world_count(w);
+        for (int i = 0; i < n; i++) {
+            double m = 1.0 / dem_world_bodies(w)[i].inv_m;
             mmin = fmin(mmin, m);
             mmax = fmax(mmax, m);
             mt += m;
         }
-        printf("  particles       %d from %s, %d walls\n", w->n, s->particles_file, s->n_walls);
+        printf("  particles       %d from %s, %d walls\n", n, s->particles_file, s->n_walls);
         printf("  masses          %.4g to %.4g kg/m, total %.4g kg/m\n", mmin, mmax, mt);
         printf("  time step       critical %.4g s (%s binds), chosen %.4g s = %.2f x critical\n", ti.dt_crit,
-               ti.binding, w->dt, s->dt_safety);
+               ti.binding, dem_world_dt(w), s->dt_safety);
         if (s->vdw) printf("  van der Waals   Fv0 = %.4g N/m for a typical contact\n", ti.fv0_typical);
-        long steps = (long)ceil(s->duration / w->dt);
+        long steps = (long)ceil(s->duration / dem_world_dt(w));
         printf("  expected        %ld steps for %g s\n", steps, s->duration);
         printf("  estimate        %.2f s at %.3g particle-steps/s measured now\n",
-               rate > 0 ? steps * (double)w->n / rate : 0, rate);
+               rate > 0 ? steps * (double)n / rate : 0, rate);
         dem_world_destroy(w);
     }
     return 0;

@@ -109,25 +109,33 @@ static void env_label(const scene *env, snap_panel *p) {
 /* Copy what a frame shows of a world into p (own memory). theta_ref (by id) gives the
  * rotation increments and is updated. */
 static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
-    int nc = 0;
-    for (int i = 0; i < w->n; i++) nc += w->nb_start[i + 1] - w->nb_start[i];
-    if (snap_panel_reserve(p, w->n, nc, w->n_walls + 4)) return -1;
-    for (int i = 0; i < w->n; i++) {
-        const dem_body *b = &w->b[i];
-        const int id = w->id[i];
-        p->disks[i] = (snap_disk){(float)b->x, (float)b->y, (float)b->r, (float)w->theta[i],
-                                  (float)(w->theta[i] - theta_ref[id])};
-        theta_ref[id] = w->theta[i];
+    const int n = dem_world_count(w), n_walls = dem_world_wall_count(w);
+    const dem_body *bodies = dem_world_bodies(w);
+    const int *ids = dem_world_ids(w);
+    const double *theta = dem_world_rotations(w);
+    int nc = 0, first, end;
+    for (int i = 0; i < n; i++) {
+        dem_world_row(w, i, &first, &end);
+        nc += end - first;
     }
-    p->n_disks = w->n;
+    if (snap_panel_reserve(p, n, nc, n_walls + 4)) return -1;
+    for (int i = 0; i < n; i++) {
+        const dem_body *b = &bodies[i];
+        const int id = ids[i];
+        p->disks[i] = (snap_disk){(float)b->x, (float)b->y, (float)b->r, (float)theta[i],
+                                  (float)(theta[i] - theta_ref[id])};
+        theta_ref[id] = theta[i];
+    }
+    p->n_disks = n;
     int k = 0;
     double sum = 0;
     int npos = 0;
-    for (int i = 0; i < w->n; i++) {
-        for (int q = w->nb_start[i]; q < w->nb_start[i + 1]; q++) {
+    for (int i = 0; i < n; i++) {
+        dem_world_row(w, i, &first, &end);
+        for (int q = first; q < end; q++) {
             double fn, bx, by;
             if (!dem_diag_pair(w, i, q, &fn, &bx, &by) || fn == 0.0) continue;
-            const dem_body *b = &w->b[i];
+            const dem_body *b = &bodies[i];
             p->chains[k++] = (snap_chain){(float)b->x, (float)b->y, (float)(b->x + bx), (float)(b->y + by), (float)fn};
             if (fn > 0) {
                 sum += fn;
@@ -137,18 +145,18 @@ static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
     }
     p->n_chains = k;
     p->mean_fn = npos ? sum / npos : 0.0;
-    for (int j = 0; j < w->n_walls; j++) {
-        const dem_wall *wl = &w->walls[j];
+    for (int j = 0; j < n_walls; j++) {
+        const dem_wall *wl = &dem_world_walls(w)[j];
         p->walls[j] = (snap_wall){(float)wl->x1, (float)wl->y1, (float)wl->x2, (float)wl->y2};
     }
-    p->n_walls = w->n_walls;
-    p->periodic = w->cell.on;
+    p->n_walls = n_walls;
+    p->periodic = dem_world_cell(w)->on;
     p->cell_xmin = 0;
     p->cell_ymin = 0;
-    p->cell_xmax = w->cell.lx;
-    p->cell_ymax = w->cell.ly;
-    p->time = w->time;
-    p->step = w->step;
+    p->cell_xmax = dem_world_cell(w)->lx;
+    p->cell_ymax = dem_world_cell(w)->ly;
+    p->time = dem_world_time(w);
+    p->step = dem_world_steps(w);
     return 0;
 }
 
@@ -156,12 +164,14 @@ static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
  * rotation now, so the first frame shows no increment: there is no interval before it (the
  * rotation a grain gathered while the sample was prepared is not the test's). */
 static int ensure_ref(panel_state *ps, const dem_world *w) {
-    const int n = w->n;
+    const int n = dem_world_count(w);
+    const int *ids = dem_world_ids(w);
+    const double *theta = dem_world_rotations(w);
     if (ps->n_ref >= n) return 0;
     double *r = realloc(ps->theta_ref, (size_t)n * sizeof *r);
     if (!r) return -1;
     for (int i = 0; i < n; i++)
-        if (w->id[i] >= ps->n_ref && w->id[i] < n) r[w->id[i]] = w->theta[i];
+        if (ids[i] >= ps->n_ref && ids[i] < n) r[ids[i]] = theta[i];
     ps->theta_ref = r;
     ps->n_ref = n;
     return 0;
@@ -269,8 +279,9 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
                                : 0.0;
     /* The view: the consolidated sample with room to bulge sideways; same size in every
      * panel (the first panel to get here sets it, wide enough for both). */
-    const double xl = w->walls[st->walls[2]].x1, xr = w->walls[st->walls[3]].x1;
-    const double yb = w->walls[st->walls[0]].y1, yt = w->walls[st->walls[1]].y1;
+    const dem_wall *walls = dem_world_walls(w);
+    const double xl = walls[st->walls[2]].x1, xr = walls[st->walls[3]].x1;
+    const double yb = walls[st->walls[0]].y1, yt = walls[st->walls[1]].y1;
     if (ps->view_w == 0) {
         ps->view_w = 1.25 * st->res->width0;
         ps->view_h = 1.06 * st->res->height0;
@@ -322,7 +333,7 @@ void app_frames_panel_failed(app_frames *f, int panel) {
 
 int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     (void)total_steps;
-    if (w->time + 1e-15 < f->next_time) return 0;
+    if (dem_world_time(w) + 1e-15 < f->next_time) return 0;
     panel_state *ps = &f->ps[0];
     snap_frame *fr = render_pipe_acquire(f->pipe);
     if (!fr || ensure_ref(ps, w)) {
@@ -351,7 +362,7 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
         return -1;
     }
     f->next_frame++;
-    while (f->next_time <= w->time + 1e-15) f->next_time += f->time_interval;
+    while (f->next_time <= dem_world_time(w) + 1e-15) f->next_time += f->time_interval;
     return 0;
 }
 

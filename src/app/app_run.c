@@ -43,7 +43,7 @@ static int bx_watch_fn(void *user, const bx_state *st) {
     if (app_interrupted) return 1;
     const double prep_guess = 130000.0;
     double frac;
-    long steps = st->world->step;
+    long steps = dem_world_steps(st->world);
     if (st->phase == BX_SHEAR) {
         double done_prep = (double)(steps - 0) - st->axial_strain / st->cfg->max_axial_strain * wt->expected_shear;
         if (done_prep < 0) done_prep = 0;
@@ -122,7 +122,7 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                     t, cfg[t].sigma3, I);
         else if (I > 1e-3)
             fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                    "1e-3, MODEL.md's bound for a quasi-static test; the summary marks it so\n",
+                    "1e-3, the bound for a quasi-static test (docs/model.md); the summary marks it so\n",
                     t, cfg[t].sigma3, I);
         watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
     }

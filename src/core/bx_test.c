@@ -199,7 +199,7 @@ static box_state measure(const dem_world *w) {
  *
  *   v = G (F - F_target) + v_i,   G = a / (K dt),   v_i += (G (F - F_target)) / n_i
  *
- * The first term is MODEL.md's proportional servo. Alone it lags a sample that dilates (or
+ * The first term is docs/model.md's proportional servo. Alone it lags a sample that dilates (or
  * contracts) steadily during shearing: the walls must keep moving, which a proportional law
  * can only do with a standing error, several per cent here. The slow integral term v_i
  * (time constant n_i = 400 steps, far slower than the proportional response) supplies that
@@ -319,7 +319,7 @@ int bx_estimate(const bx_config *c, double *dt_crit, double *dt, double *fv0, do
     return 0;
 }
 
-static int call_observer(bx_observer obs, void *user, const dem_world *w, bx_phase ph,
+static int call_observer(bx_observer obs, void *user, dem_world *w, bx_phase ph,
                          const bx_config *c, const bx_result *res, double eps, int new_row) {
     if (!obs) return 0;
     box_state b = measure(w);

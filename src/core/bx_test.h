@@ -1,6 +1,5 @@
 /* bx_test.h - one biaxial compression test: sample generation at a target void ratio,
- * servo-controlled isotropic consolidation, strain-controlled shearing (MODEL.md "The
- * biaxial test").
+ * servo-controlled isotropic consolidation, strain-controlled shearing (docs/model.md).
  *
  * Procedure (bx_test.c has the details and the reasons):
  *   1. grow:        disks placed at random (no overlap) in a box at a very loose state, then
@@ -12,7 +11,7 @@
  *   4. shear:       platens move at a constant axial strain rate (engineering, from the
  *                   consolidated height H0), lateral walls keep sigma3 by servo, rows recorded
  *                   every output_every steps until max_axial_strain.
- * Servo (MODEL.md): wall velocity v = G (F_measured - F_target), G = a / (K dt), K the summed
+ * Servo (docs/model.md): wall velocity v = G (F_measured - F_target), G = a / (K dt), K the summed
  * normal stiffness of the wall's contacts, a the gain (default 0.5). Opposite walls move as a
  * pair, symmetrically, on their mean force, so sigma3 is exactly what is controlled.
  */
@@ -91,9 +90,11 @@ typedef struct {
 
 void bx_result_free(bx_result *r);
 
-/* The state an observer sees (progress lines, frames). */
+/* The state an observer sees (progress lines, frames). An observer may change the world's time
+ * step and material between steps (dem_world_set_dt, dem_world_edit_material and then
+ * dem_world_prepare): a study shears at another step than it prepared at. */
 typedef struct {
-    const dem_world *world;
+    dem_world *world;
     bx_phase phase;
     const bx_config *cfg;
     const bx_result *res;

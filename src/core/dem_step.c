@@ -11,7 +11,7 @@
  *   6. checks       NaN, overlap above the limit, a particle outrunning the skin,
  *                   kinetic energy growing geometrically: stop and say where
  *
- * Integration (MODEL.md "Time integration"): central difference,
+ * Integration (docs/model.md): central difference,
  *     a = F / m + g,   a <- a - alpha |a| sign(v)      (Cundall's local damping, alpha)
  *     v(t + dt/2) = v(t - dt/2) + a dt,   x(t + dt) = x(t) + v(t + dt/2) dt,
  * and likewise for the spin with the torque and I. In a deforming periodic cell v is the
@@ -30,25 +30,6 @@
 #include "dem_pool.h"
 #include "dem_watch.h"
 #include "dem_world.h"
-
-static void move_boundaries(dem_world *w) {
-    const double dt = w->dt;
-    for (int k = 0; k < w->n_walls; k++) {
-        dem_wall *wl = &w->walls[k];
-        wl->x1 += wl->vx * dt;
-        wl->x2 += wl->vx * dt;
-        wl->y1 += wl->vy * dt;
-        wl->y2 += wl->vy * dt;
-        wl->moved += sqrt(wl->vx * wl->vx + wl->vy * wl->vy) * dt;
-    }
-    if (w->cell.on) {
-        const double sx = exp(w->cell.rate_x * dt), sy = exp(w->cell.rate_y * dt);
-        w->cell.lx *= sx;
-        w->cell.ly *= sy;
-        const double s = sx < sy ? sx : sy;
-        if (s < 1.0) w->cell_shrink *= s;
-    }
-}
 
 static double now_s(void) {
     struct timespec t;
@@ -83,7 +64,7 @@ static void step_threads(void *ctx, int t, int nt) {
 }
 
 /* Adaptive team size. One and T threads give the same bits, so the step may use whichever is
- * faster right now: on this shared machine another process often holds a core, and then two
+ * faster right now: on a shared machine another process often holds a core, and then two
  * threads that must meet twice per step run slower than one. Stages 2-4 are timed over
  * windows of ADAPT_WINDOW steps. A run starts with T threads (dem_world.c: what an idle
  * machine wants); after its first window one thread is tried for a window, the faster is
@@ -177,20 +158,16 @@ dem_status dem_world_setup(dem_world *w) {
     return step_lists(w, &T);
 }
 
-dem_status dem_world_step(dem_world *w) {
-    if (w->status != DEM_OK) return w->status;
-    const int n = w->n;
-    int T;
-    const dem_status ls = step_lists(w, &T);
-    if (ls != DEM_OK) return ls;
-
-    /* Stages 2-4: pair forces, wall forces, integration. Each particle is integrated as soon
-     * as its force is complete (dem_rows.c): in the pair loop itself for most, after the
+/* Stages 2-4: pair forces, wall forces, integration, on the step's T threads. Returns the
+ * force loop's worst overlap beyond the limit (> 0: a blow-up) and the integration's
+ * maxima in *acc. */
+static double step_forces(dem_world *w, int T, dem_integ_acc *acc) {
+    /* Each particle is integrated as soon as its force is complete (dem_rows.c): in the pair loop itself for most, after the
      * threads' barrier for the band between two threads' rows, after the wall forces for the
      * particles near a wall. */
     /* Forces consumed as they are integrated (w->f left zero: the next step skips its clear)
      * where nothing reads them after the step and the clear would cost: large worlds, which
-     * run the row-sum loops (docs/performance.md "Forces left zero"). */
+     * run the row-sum loops (docs/performance.md). */
     w->f_consume = !w->keep.forces && w->row_sums;
     const int team = T > 1 && w->pool ? choose_team(w, T) : 1;
     const double t_start = T > 1 && w->adapt_threads ? now_s() : 0.0;
@@ -199,7 +176,8 @@ dem_status dem_world_step(dem_world *w) {
     sc.q = dem_integ_of(w);
     sc.worst_wall = -INFINITY;
     double worst;
-    dem_integ_acc res = {0.0, 0.0, 0.0};
+    *acc = (dem_integ_acc){0.0, 0.0, 0.0};
+    dem_integ_acc res = *acc;
     if (team == 1) {
         /* One thread: FUSED for any plan (its bands are simply not needed). */
         worst = dem_force_step_rows(w, -1, &sc.q, &res);
@@ -222,12 +200,14 @@ dem_status dem_world_step(dem_world *w) {
         }
     }
     if (T > 1 && w->pool && w->adapt_threads) team_measured(w, T, team, now_s() - t_start);
-    w->f_zero = w->f_consume; /* then every force was consumed where it was integrated */
-    move_boundaries(w);
-    w->step++;
-    w->time += w->dt;
+    *acc = res;
+    return worst;
+}
 
-    /* Checks (stage 6). */
+/* Stage 6, blow-ups: a non-finite state, an overlap above the limit, a particle outrunning
+ * the skin, kinetic energy growing geometrically. */
+static dem_status step_check_blowup(dem_world *w, double worst, const dem_integ_acc *acc) {
+    const dem_integ_acc res = *acc;
     if (!isfinite(res.check)) {
         int i = dem_diag_find_nonfinite(w);
         snprintf(w->err, sizeof w->err,
@@ -270,7 +250,7 @@ dem_status dem_world_step(dem_world *w) {
     }
     if (w->ke_check_every > 0 && w->step % w->ke_check_every == 0) {
         double ke = dem_world_kinetic_energy(w);
-        double floor = n * w->mat.kn * (1e-6 * w->r_min) * (1e-6 * w->r_min);
+        double floor = w->n * w->mat.kn * (1e-6 * w->r_min) * (1e-6 * w->r_min);
         if (ke > 2.0 * w->ke_last && ke > floor)
             w->ke_growth_checks++;
         else
@@ -287,7 +267,11 @@ dem_status dem_world_step(dem_world *w) {
         }
     }
 
-    /* Rolling chatter: compared every 16 steps over two consecutive steps (dem_watch.h). */
+    return DEM_OK;
+}
+
+/* Stage 6, rolling chatter: compared every 16 steps over two consecutive steps. */
+static dem_status step_check_rolling(dem_world *w) {
     if (w->watch_rolling && w->pp.rolling && w->step % 16 <= 1) {
         if (!w->roll_watch) {
             w->roll_watch = malloc(sizeof *w->roll_watch);
@@ -318,13 +302,37 @@ dem_status dem_world_step(dem_world *w) {
             return fail(w, DEM_ERR_ROLLING);
         }
     }
+    return DEM_OK;
+}
 
+/* Stage 1 of the next step, decided now: is the list still valid? */
+static void step_check_list(dem_world *w, const dem_integ_acc *acc) {
+    const dem_integ_acc res = *acc;
     /* Next step's list still valid? A pair outside the list was farther apart than its
      * range + skin; two particles closing the skin, or a particle and a wall, or the cell
      * shrinking the gap, would break that. */
     double dmax = sqrt(res.maxd2), wmax = 0.0;
     for (int k = 0; k < w->n_walls; k++) wmax = fmax(wmax, w->walls[k].moved);
-    double shrink = w->cell.on ? (1.0 - w->cell_shrink) * (2.0 * w->r_max + w->reach + w->skin) : 0.0;
+    const double range = 2.0 * w->r_max + w->reach + w->skin;
+    const double shrink = w->cell.on ? (1.0 - w->cell_shrink) * range : 0.0;
     if (2.0 * dmax + shrink >= w->skin || dmax + wmax >= w->skin) w->force_rebuild = 1;
+}
+
+dem_status dem_world_step(dem_world *w) {
+    if (w->status != DEM_OK) return w->status;
+    int T;
+    const dem_status ls = step_lists(w, &T);               /* 1. neighbours */
+    if (ls != DEM_OK) return ls;
+    dem_integ_acc res;
+    const double worst = step_forces(w, T, &res);          /* 2-4. forces, integration */
+    w->f_zero = w->f_consume; /* then every force was consumed where it was integrated */
+    dem_world_move_boundaries(w);                          /* 5. boundaries */
+    w->step++;
+    w->time += w->dt;
+
+    dem_status st = step_check_blowup(w, worst, &res);     /* 6. checks */
+    if (st == DEM_OK) st = step_check_rolling(w);
+    if (st != DEM_OK) return st;
+    step_check_list(w, &res);
     return DEM_OK;
 }

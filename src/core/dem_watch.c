@@ -161,14 +161,13 @@ double dem_watch_vdw_crossing(const dem_world *w, int *pi, int *pj) {
     double worst = 0.0;
     for (int i = 0; i < w->n; i++) {
         const dem_body *bi = &w->b[i];
-        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
-            const dem_nb *q = &w->nb[p];
-            const dem_body *bj = &w->b[q->j];
-            double dx = bj->x - bi->x, dy = bj->y - bi->y;
-            if (w->cell.on) {
-                dx += (double)(q->img % 3 - 1) * w->cell.lx;
-                dy += (double)(q->img / 3 - 1) * w->cell.ly;
-            }
+        int first, end;
+        dem_world_row(w, i, &first, &end);
+        for (int p = first; p < end; p++) {
+            dem_entry q;
+            dem_world_entry(w, i, p, &q);
+            const dem_body *bj = &w->b[q.j];
+            const double dx = q.dx, dy = q.dy;
             const double d = sqrt(dx * dx + dy * dy);
             const double g = d - bi->r - bj->r;
             if (!(g > 0.0 && g < gcut) || !(d > 0.0)) continue;
@@ -177,7 +176,7 @@ double dem_watch_vdw_crossing(const dem_world *w, int *pi, int *pj) {
             if (c > worst) {
                 worst = c;
                 if (pi) *pi = w->id[i];
-                if (pj) *pj = w->id[q->j];
+                if (pj) *pj = w->id[q.j];
             }
         }
     }

@@ -63,8 +63,8 @@ dem_world *dem_world_create(int cap) {
     w->pk_policy = env_choice("REGOLITH_PAIR_CONSTANTS", (const char *const[]){"auto", "stored", "formed"});
     w->rs_policy = env_choice("REGOLITH_ROW_SUMS", (const char *const[]){"auto", "on", "off"});
     {
-        /* The pair loops' AVX-512 build where the CPU runs it: 10 to 15 % faster here, the same
-         * bits (docs/performance.md "AVX-512"). REGOLITH_SIMD=base keeps the ARCH build. */
+        /* The pair loops' AVX-512 build where the CPU runs it: wider vectors for the contact law,
+         * the same bits (no FMA in either build). REGOLITH_SIMD=base keeps the ARCH build. */
         const int pick = env_choice("REGOLITH_SIMD", (const char *const[]){"auto", "base", "avx512"});
         const int can = dem_rows_avx512_available();
         if (pick == 2 && !can)
@@ -237,4 +237,75 @@ double dem_world_kinetic_energy(const dem_world *w) {
         total += part;
     }
     return total;
+}
+
+/* --- the accessors (dem_world.h) ------------------------------------------------------- */
+
+int dem_world_count(const dem_world *w) { return w->n; }
+const dem_body *dem_world_bodies(const dem_world *w) { return w->b; }
+dem_body *dem_world_edit_bodies(dem_world *w) { return w->b; }
+const int *dem_world_ids(const dem_world *w) { return w->id; }
+const double *dem_world_rotations(const dem_world *w) { return w->theta; }
+int dem_world_wall_count(const dem_world *w) { return w->n_walls; }
+const dem_wall *dem_world_walls(const dem_world *w) { return w->walls; }
+dem_wall *dem_world_edit_wall(dem_world *w, int k) { return &w->walls[k]; }
+const dem_material *dem_world_material(const dem_world *w) { return &w->mat; }
+dem_material *dem_world_edit_material(dem_world *w) { return &w->mat; }
+const dem_env *dem_world_env(const dem_world *w) { return &w->env; }
+dem_env *dem_world_edit_env(dem_world *w) { return &w->env; }
+dem_bookkeeping *dem_world_edit_keep(dem_world *w) { return &w->keep; }
+const dem_cell *dem_world_cell(const dem_world *w) { return &w->cell; }
+void dem_world_set_cell_rate(dem_world *w, double rate_x, double rate_y) {
+    w->cell.rate_x = rate_x;
+    w->cell.rate_y = rate_y;
+}
+void dem_world_set_threads(dem_world *w, int threads) { w->threads = threads; }
+double dem_world_dt(const dem_world *w) { return w->dt; }
+void dem_world_set_dt(dem_world *w, double dt) { w->dt = dt; }
+long dem_world_steps(const dem_world *w) { return w->step; }
+double dem_world_time(const dem_world *w) { return w->time; }
+const char *dem_world_error(const dem_world *w) { return w->err; }
+
+void dem_world_move_boundaries(dem_world *w) {
+    const double dt = w->dt;
+    for (int k = 0; k < w->n_walls; k++) {
+        dem_wall *wl = &w->walls[k];
+        wl->x1 += wl->vx * dt;
+        wl->x2 += wl->vx * dt;
+        wl->y1 += wl->vy * dt;
+        wl->y2 += wl->vy * dt;
+        wl->moved += sqrt(wl->vx * wl->vx + wl->vy * wl->vy) * dt;
+    }
+    if (w->cell.on) {
+        const double sx = exp(w->cell.rate_x * dt), sy = exp(w->cell.rate_y * dt);
+        w->cell.lx *= sx;
+        w->cell.ly *= sy;
+        const double s = sx < sy ? sx : sy;
+        if (s < 1.0) w->cell_shrink *= s;
+    }
+}
+
+void dem_world_row(const dem_world *w, int i, int *first, int *end) {
+    if (!w->nb_start || !w->nb) {
+        *first = *end = 0;
+        return;
+    }
+    *first = w->nb_start[i];
+    *end = w->nb_start[i + 1];
+}
+
+void dem_world_entry(const dem_world *w, int i, int q, dem_entry *e) {
+    const dem_nb *nb = &w->nb[q];
+    const dem_body *bi = &w->b[i], *bj = &w->b[nb->j];
+    double dx = bj->x - bi->x, dy = bj->y - bi->y;
+    if (w->cell.on) { /* img = (sx + 1) + 3 (sy + 1) */
+        dx += (double)(nb->img % 3 - 1) * w->cell.lx;
+        dy += (double)(nb->img / 3 - 1) * w->cell.ly;
+    }
+    e->j = nb->j;
+    e->dx = dx;
+    e->dy = dy;
+    e->ft = nb->ft;
+    e->mr = nb->mr;
+    e->flags = nb->flags;
 }

@@ -91,7 +91,7 @@ typedef struct {
     double moved;           /* distance moved since the last rebuild (m) */
 } dem_wall;
 
-/* Material of the grains (MODEL.md). */
+/* Material of the grains (docs/model.md). */
 typedef struct {
     double density;         /* kg/m^3 */
     double kn;              /* N/m per m */
@@ -132,15 +132,15 @@ typedef struct {
 
 /* The mean flow that local damping measures velocities against: v_ref = (rate_x (x - cx),
  * rate_y (y - cy)). A sample deformed by moving walls flows with its boundaries; damping the
- * absolute velocity would brake that flow itself, a drag that grows with the loading rate
- * (measured: the peak friction angle at 5 kPa rose from 37 to 44 deg between strain rates
- * 0.25 and 1 per second). Damping v - v_ref removes only the grains' own fluctuations. */
+ * absolute velocity would brake that flow itself, a drag that grows with the loading rate and
+ * reads as false strength (docs/model.md). Damping v - v_ref removes only the grains' own
+ * fluctuations. */
 typedef struct {
     int on;
     double cx, cy, rate_x, rate_y;
 } dem_damp_frame;
 
-/* What the step keeps track of beyond the physics (switched per scene, issue 4). */
+/* What the step keeps track of beyond the physics (switched per scene). */
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
     int forces;             /* 1 (default): w->f holds each particle's total force after the
@@ -148,7 +148,7 @@ typedef struct {
                              * be left zero instead. Large worlds (the row-sum loops) then
                              * consume each force as they integrate it, so the next step need
                              * not clear w->f (24 bytes per particle, from memory at that size:
-                             * docs/performance.md "Forces left zero") */
+                             * docs/performance.md) */
 } dem_bookkeeping;
 
 typedef enum {
@@ -307,5 +307,50 @@ void dem_world_index_ids(dem_world *w);
 /* Total kinetic energy (J per metre), translation + rotation, from half-step velocities;
  * summed in a fixed order whatever the thread count. */
 double dem_world_kinetic_energy(const dem_world *w);
+
+/* --- reading and changing a world from outside the core ---------------------------------
+ * Particles are in slots 0..n-1, reordered at neighbour rebuilds; dem_world_ids gives each
+ * slot's stable id. Pointers returned stay valid until the next step. The edit functions are
+ * for use between steps; after editing the material or the environment, call
+ * dem_world_prepare. */
+int dem_world_count(const dem_world *w);
+const dem_body *dem_world_bodies(const dem_world *w);
+dem_body *dem_world_edit_bodies(dem_world *w);
+const int *dem_world_ids(const dem_world *w);
+const double *dem_world_rotations(const dem_world *w);   /* accumulated theta per slot */
+int dem_world_wall_count(const dem_world *w);
+const dem_wall *dem_world_walls(const dem_world *w);
+dem_wall *dem_world_edit_wall(dem_world *w, int k);
+const dem_material *dem_world_material(const dem_world *w);
+dem_material *dem_world_edit_material(dem_world *w);
+const dem_env *dem_world_env(const dem_world *w);
+dem_env *dem_world_edit_env(dem_world *w);
+dem_bookkeeping *dem_world_edit_keep(dem_world *w);
+const dem_cell *dem_world_cell(const dem_world *w);
+void dem_world_set_cell_rate(dem_world *w, double rate_x, double rate_y);
+void dem_world_set_threads(dem_world *w, int threads);  /* threads per step, 1..64 */
+double dem_world_dt(const dem_world *w);
+void dem_world_set_dt(dem_world *w, double dt);
+long dem_world_steps(const dem_world *w);                 /* steps taken */
+double dem_world_time(const dem_world *w);                /* simulated time (s) */
+const char *dem_world_error(const dem_world *w);          /* what the last failure was */
+
+/* Stage 5 of a step: walls move by their velocity times dt, a periodic cell deforms at its
+ * strain rates, l <- l exp(rate dt). */
+void dem_world_move_boundaries(dem_world *w);
+
+/* One entry of the neighbour list (a pair within contact range + skin, i < j by slot): j's
+ * slot, the separation xj - xi including j's periodic image, and the contact's history. */
+typedef struct {
+    int j;
+    double dx, dy;
+    double ft, mr;
+    int flags;              /* at the last force evaluation: DEM_NB_TOUCH, _SLIDING, _ROLLCAP */
+} dem_entry;
+
+/* The entries of slot i's row are [*first, *end) (empty before the first list is built). */
+void dem_world_row(const dem_world *w, int i, int *first, int *end);
+/* Entry q of slot i's row. */
+void dem_world_entry(const dem_world *w, int i, int q, dem_entry *e);
 
 #endif

@@ -59,27 +59,28 @@ static int observe(void *user, const bx_state *s) {
     if (s->phase == BX_SHEAR && !x->applied) {
         x->applied = 1;
         x->t_shear = now_s();
-        x->step_shear = s->world->step;
-        dem_world *w = (dem_world *)s->world; /* see study_bx.h: a study hook */
+        dem_world *w = s->world;
+        x->step_shear = dem_world_steps(w);
+        dem_material *mat = dem_world_edit_material(w);
         const study_job *j = x->job;
         int change = 0;
-        if (j->shear_zeta_n >= 0.0 && j->shear_zeta_n != w->mat.zeta_n) {
-            w->mat.zeta_n = j->shear_zeta_n;
+        if (j->shear_zeta_n >= 0.0 && j->shear_zeta_n != mat->zeta_n) {
+            mat->zeta_n = j->shear_zeta_n;
             dem_world_prepare(w);
             change = 1;
         }
         if (j->shear_dt_safety > 0.0 || change) {
             dem_timestep_info ti;
-            const double zeta = w->mat.zeta_n;
-            w->mat.zeta_n = 0.0; /* the undamped estimate, times the dashpot factor below */
+            const double zeta = mat->zeta_n;
+            mat->zeta_n = 0.0; /* the undamped estimate, times the dashpot factor below */
             dem_timestep_estimate(w, j->cfg.coordination, j->cfg.wall_kn, 0, &ti);
-            w->mat.zeta_n = zeta;
+            mat->zeta_n = zeta;
             const double safety = j->shear_dt_safety > 0.0 ? j->shear_dt_safety : j->cfg.dt_safety;
             double dt = safety * ti.dt_crit;
             if (zeta > 0.0) dt *= sqrt(1.0 + zeta * zeta) - zeta;
-            w->dt = dt;
+            dem_world_set_dt(w, dt);
         }
-        x->res->dt_shear = w->dt;
+        x->res->dt_shear = dem_world_dt(w);
     }
     return 0;
 }

@@ -6,12 +6,10 @@
  * packing as well as by the step, and that difference (the seed scatter) would hide the
  * step's own error. A job can therefore prepare at cfg.dt_safety and shear at another step,
  * or with a dashpot switched on for the shear only: at the first shearing row (before the
- * first shearing step) the observer changes the world's dt, and zeta_n. The preparation does
+ * first shearing step) the observer changes the world's dt, and zeta_n, through the world's
+ * API (bx_state's world may be changed between steps). The preparation does
  * not depend on the strain rate or on the local damping of the shear at all (bx_test.c uses
- * its own damping there), so rate and damping sweeps share one sample without this.
- * NOTE for bx_test.c's owner: this reaches into the running world through the observer's
- * pointer (const cast away); a bx_config field "shear_dt_safety" (and "shear_zeta_n") read
- * at the start of shear() would do the same cleanly. */
+ * its own damping there), so rate and damping sweeps share one sample without this. */
 #ifndef STUDY_BX_H
 #define STUDY_BX_H
 

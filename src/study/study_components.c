@@ -30,30 +30,33 @@ static dem_world *variant_world(const scene *s, const scene_particles *p, int c,
     dem_timestep_info ti;
     dem_world *w = scene_free_world(s, p, 0, &ti, err, errlen);
     if (!w) return NULL;
-    w->threads = 1;
-    w->keep.track_rotation = 0;
-    w->mat.rolling = 0;
-    w->env.vdw = 0;
-    w->env.gx = w->env.gy = 0.0;
-    w->mat.zeta_n = w->mat.zeta_t = w->mat.zeta_roll = 0.0;
-    w->mat.dashpot = DEM_DASHPOT_RATIO; /* the component measured is the ratio dashpot */
-    w->mat.eta_n = w->mat.xt = w->mat.gamma_roll = 0.0;
-    w->mat.local_damping = 0.0;
+    dem_world_set_threads(w, 1);
+    dem_material *mat = dem_world_edit_material(w);
+    dem_env *env = dem_world_edit_env(w);
+    dem_bookkeeping *keep = dem_world_edit_keep(w);
+    keep->track_rotation = 0;
+    mat->rolling = 0;
+    env->vdw = 0;
+    env->gx = env->gy = 0.0;
+    mat->zeta_n = mat->zeta_t = mat->zeta_roll = 0.0;
+    mat->dashpot = DEM_DASHPOT_RATIO; /* the component measured is the ratio dashpot */
+    mat->eta_n = mat->xt = mat->gamma_roll = 0.0;
+    mat->local_damping = 0.0;
     const int all = c == STUDY_COMP_ALL;
     if (c == STUDY_COMP_ROLLING || all) {
-        w->mat.rolling = 1;
-        if (!(w->mat.beta > 0.0)) w->mat.beta = 1.5;
+        mat->rolling = 1;
+        if (!(mat->beta > 0.0)) mat->beta = 1.5;
     }
     if (c == STUDY_COMP_VDW || all) {
-        w->env.vdw = 1;
-        if (!(w->env.hamaker > 0.0)) w->env.hamaker = 4.3e-20;
-        if (!(w->env.micro_separation > 0.0)) w->env.micro_separation = scene_moon_micro_separation;
-        if (!(w->mat.beta > 0.0)) w->mat.beta = 1.5;
+        env->vdw = 1;
+        if (!(env->hamaker > 0.0)) env->hamaker = 4.3e-20;
+        if (!(env->micro_separation > 0.0)) env->micro_separation = scene_moon_micro_separation;
+        if (!(mat->beta > 0.0)) mat->beta = 1.5;
     }
-    if (c == STUDY_COMP_GRAVITY || all) w->env.gy = -9.81;
-    if (c == STUDY_COMP_DASHPOT || all) w->mat.zeta_n = 0.2;
-    if (c == STUDY_COMP_LOCAL_DAMPING || all) w->mat.local_damping = 0.1;
-    if (c == STUDY_COMP_ROTATION || all) w->keep.track_rotation = 1;
+    if (c == STUDY_COMP_GRAVITY || all) env->gy = -9.81;
+    if (c == STUDY_COMP_DASHPOT || all) mat->zeta_n = 0.2;
+    if (c == STUDY_COMP_LOCAL_DAMPING || all) mat->local_damping = 0.1;
+    if (c == STUDY_COMP_ROTATION || all) keep->track_rotation = 1;
     dem_world_prepare(w);
     return w;
 }
@@ -94,7 +97,7 @@ int study_component_costs(const char *scene_path, long steps, int repeats, study
             }
             /* the first neighbour list outside the timing, as in a long run */
             if (dem_world_step(w) != DEM_OK) {
-                snprintf(err, errlen, "%s (%s): %s", scene_path, keys[c], w->err);
+                snprintf(err, errlen, "%s (%s): %s", scene_path, keys[c], dem_world_error(w));
                 dem_world_destroy(w);
                 rc = -1;
                 break;
@@ -102,7 +105,7 @@ int study_component_costs(const char *scene_path, long steps, int repeats, study
             const double t0 = now_s();
             for (long k = 0; k < steps; k++)
                 if (dem_world_step(w) != DEM_OK) {
-                    snprintf(err, errlen, "%s (%s): %s", scene_path, keys[c], w->err);
+                    snprintf(err, errlen, "%s (%s): %s", scene_path, keys[c], dem_world_error(w));
                     rc = -1;
                     break;
                 }

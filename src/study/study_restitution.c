@@ -51,20 +51,21 @@ int study_restitution_run(double zeta, double steps_per_contact, int offsets,
         const double dt = tc / nsteps;
         dem_world *w = dem_world_create(2);
         if (!w) return -1;
-        w->mat.density = rho;
-        w->mat.kn = kn;
-        w->mat.ks = 0.5 * kn;
-        w->mat.mu = 0.0;
-        w->mat.beta = 0.0;
-        w->mat.rolling = 0;
-        w->mat.zeta_n = zeta;
-        w->mat.local_damping = 0.0;
+        dem_material *mat = dem_world_edit_material(w);
+        mat->density = rho;
+        mat->kn = kn;
+        mat->ks = 0.5 * kn;
+        mat->mu = 0.0;
+        mat->beta = 0.0;
+        mat->rolling = 0;
+        mat->zeta_n = zeta;
+        mat->local_damping = 0.0;
         /* the gap closes at 2 v: contact begins (o + 0.5) / offsets into the 4th step */
         const double gap = 2.0 * v * dt * (3.0 + (o + 0.5) / offsets);
         dem_world_add(w, 0.0, 0.0, r, v, 0.0, 0.0);
         dem_world_add(w, 2.0 * r + gap, 0.0, r, -v, 0.0, 0.0);
         dem_world_prepare(w);
-        w->dt = dt;
+        dem_world_set_dt(w, dt);
         /* until well after separation: 4 steps to touch, the contact (at most tc), margin */
         const long n = (long)ceil(nsteps) + 12;
         for (long k = 0; k < n; k++)
@@ -72,7 +73,8 @@ int study_restitution_run(double zeta, double steps_per_contact, int offsets,
                 dem_world_destroy(w);
                 return -1;
             }
-        const double e = (w->b[1].vx - w->b[0].vx) / (2.0 * v);
+        const dem_body *b = dem_world_bodies(w);
+        const double e = (b[1].vx - b[0].vx) / (2.0 * v);
         sum += e;
         sum2 += (e - e_exact) * (e - e_exact);
         psteps += 2.0 * n;

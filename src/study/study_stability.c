@@ -131,25 +131,6 @@ double study_spring_run(study_method m, double h, double zeta, int steps) {
 
 /* --- the world: force stage of the core, integration here ------------------------------ */
 
-static void move_boundaries(dem_world *w) {
-    const double dt = w->dt;
-    for (int k = 0; k < w->n_walls; k++) {
-        dem_wall *wl = &w->walls[k];
-        wl->x1 += wl->vx * dt;
-        wl->x2 += wl->vx * dt;
-        wl->y1 += wl->vy * dt;
-        wl->y2 += wl->vy * dt;
-        wl->moved += sqrt(wl->vx * wl->vx + wl->vy * wl->vy) * dt;
-    }
-    if (w->cell.on) {
-        const double sx = exp(w->cell.rate_x * dt), sy = exp(w->cell.rate_y * dt);
-        w->cell.lx *= sx;
-        w->cell.ly *= sy;
-        const double s = sx < sy ? sx : sy;
-        if (s < 1.0) w->cell_shrink *= s;
-    }
-}
-
 static double sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
 
 /* The integration of one particle: the same expressions, in the same order, as the core's
@@ -220,7 +201,7 @@ int study_world_step(dem_world *w, study_method m) {
     const int euler = m == STUDY_EULER;
     double maxd2 = 0.0;
     for (int i = 0; i < n; i++) integrate(w, i, euler, sx, sy, per, &maxd2);
-    move_boundaries(w);
+    dem_world_move_boundaries(w);
     w->step++;
     w->time += w->dt;
     /* The core's rebuild criterion (dem_step.c): some particle moved half the skin, a wall
@@ -358,14 +339,14 @@ double study_world_energy(const dem_world *w) {
     const double kn = w->mat.kn, ks = w->mat.ks;
     for (int i = 0; i < w->n; i++) {
         const dem_body *bi = &w->b[i];
-        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
-            const dem_nb *q = &w->nb[p];
+        int first, end;
+        dem_world_row(w, i, &first, &end);
+        for (int p = first; p < end; p++) {
+            dem_entry entry;
+            dem_world_entry(w, i, p, &entry);
+            const dem_entry *q = &entry;
             const dem_body *bj = &w->b[q->j];
-            double dx = bj->x - bi->x, dy = bj->y - bi->y;
-            if (w->cell.on) {
-                dx += (double)(q->img % 3 - 1) * w->cell.lx;
-                dy += (double)(q->img / 3 - 1) * w->cell.ly;
-            }
+            const double dx = q->dx, dy = q->dy;
             const double un = bi->r + bj->r - sqrt(dx * dx + dy * dy);
             if (!(un > 0.0)) continue;
             e += 0.5 * kn * un * un;

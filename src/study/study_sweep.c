@@ -161,233 +161,264 @@ static const char *env_names[ENV_MAX] = {"full model", "rolling resistance", "va
 static const char *env_keys[ENV_MAX] = {"full", "rolling_off", "vdw_off", "gravity_off",
                                         "local_damping_off", "dashpot_on", "", ""};
 
-static int build_plan(const study_options *o, plan *p, int *n_env, char *err, size_t errlen) {
-    const int quick = o->quick;
-    bx_config base, rate, envc;
-    if (load_config(o->base_scene, 0, &base, err, errlen) || load_config(o->rate_scene, 0, &rate, err, errlen) ||
-        load_config(o->envelope_scene, 0, &envc, err, errlen))
-        return -1;
+static int plan_oom(char *err, size_t errlen) {
+    snprintf(err, errlen, "out of memory for the study's plan");
+    return -1;
+}
+
+/* Time step: one sample per seed, sheared at each step. */
+static int plan_timestep(plan *p, const bx_config *base, int quick, char *err, size_t errlen) {
     study_job j;
     spec s;
-
-    /* Time step: one sample per seed, sheared at each step. */
-    {
-        static const double dts_full[] = {0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.3, 1.6, 2.0, 2.3, 2.6, 3.0};
-        static const double dts_quick[] = {0.05, 0.2, 0.5, 1.0, 2.0, 3.0};
-        const double *dts = quick ? dts_quick : dts_full;
-        const int nd = quick ? 6 : 14, ns = quick ? 1 : 3;
-        for (int seed = 1; seed <= ns; seed++) {
-            int ref = -1, at02 = -1;
-            for (int k = 0; k < nd; k++) {
-                study_job_init(&j, &base);
-                j.cfg.seed = (unsigned long)seed;
-                j.cfg.unsafe = 1;
-                if (quick) {
-                    j.cfg.max_axial_strain = 0.02;
-                    j.cfg.particles = 200;
-                }
-                j.shear_dt_safety = dts[k];
-                memset(&s, 0, sizeof s);
-                s.kind = SW_TIMESTEP;
-                s.param = "dt_safety";
-                s.value = dts[k];
-                snprintf(s.variant, sizeof s.variant, "seed %d", seed);
-                s.ref = ref;
-                int id = add_job(p, &s, &j);
-                if (id < 0) goto oom;
-                if (k == 0) {
-                    ref = id;
-                    p->s[id].ref = id;
-                }
-                if (dts[k] == 0.2) at02 = id;
-            }
-            /* the chaos floor: the 0.2 run with its step changed by one part in 1e9 */
-            study_job_init(&j, &base);
+    static const double dts_full[] = {0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.3, 1.6, 2.0, 2.3, 2.6, 3.0};
+    static const double dts_quick[] = {0.05, 0.2, 0.5, 1.0, 2.0, 3.0};
+    const double *dts = quick ? dts_quick : dts_full;
+    const int nd = quick ? 6 : 14, ns = quick ? 1 : 3;
+    for (int seed = 1; seed <= ns; seed++) {
+        int ref = -1, at02 = -1;
+        for (int k = 0; k < nd; k++) {
+            study_job_init(&j, base);
             j.cfg.seed = (unsigned long)seed;
             j.cfg.unsafe = 1;
             if (quick) {
                 j.cfg.max_axial_strain = 0.02;
                 j.cfg.particles = 200;
             }
-            j.shear_dt_safety = 0.2 * (1.0 + 1e-9);
+            j.shear_dt_safety = dts[k];
             memset(&s, 0, sizeof s);
-            s.kind = SW_FLOOR;
+            s.kind = SW_TIMESTEP;
             s.param = "dt_safety";
-            s.value = 0.2 * (1.0 + 1e-9);
-            snprintf(s.variant, sizeof s.variant, "seed %d chaos floor", seed);
-            s.ref = at02;
-            if (add_job(p, &s, &j) < 0) goto oom;
-        }
-    }
-
-    /* Loading rate, and the shortcuts against the same slowest run. */
-    {
-        static const double I_full[] = {1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1};
-        static const double I_quick[] = {1e-4, 1e-3, 1e-2, 1e-1};
-        const double *Is = quick ? I_quick : I_full;
-        const int nI = quick ? 4 : 9, ns = quick ? 1 : 2;
-        int ref1 = -1;
-        for (int seed = 1; seed <= ns; seed++) {
-            int ref = -1;
-            for (int k = 0; k < nI; k++) {
-                study_job_init(&j, &rate);
-                j.cfg.seed = (unsigned long)seed;
-                if (quick) j.cfg.particles = 200;
-                j.cfg.strain_rate = rate_for(&rate, Is[k]);
-                memset(&s, 0, sizeof s);
-                s.kind = SW_RATE;
-                s.param = "inertial_number";
-                s.value = Is[k];
-                snprintf(s.variant, sizeof s.variant, "seed %d", seed);
-                s.ref = ref;
-                int id = add_job(p, &s, &j);
-                if (id < 0) goto oom;
-                if (k == 0) {
-                    ref = id;
-                    p->s[id].ref = id;
-                }
-                /* the chaos floor: the I = 1e-4 run of seed 1 with its rate changed by 1e-9 */
-                if (seed == 1 && Is[k] == 1e-4) {
-                    study_job fj = j;
-                    fj.cfg.strain_rate *= 1.0 + 1e-9;
-                    spec fs = s;
-                    fs.kind = SW_RATE_FLOOR;
-                    fs.value = Is[k] * (1.0 + 1e-9);
-                    snprintf(fs.variant, sizeof fs.variant, "seed %d chaos floor", seed);
-                    fs.ref = id;
-                    if (add_job(p, &fs, &fj) < 0) goto oom;
-                }
+            s.value = dts[k];
+            snprintf(s.variant, sizeof s.variant, "seed %d", seed);
+            s.ref = ref;
+            int id = add_job(p, &s, &j);
+            if (id < 0) return plan_oom(err, errlen);
+            if (k == 0) {
+                ref = id;
+                p->s[id].ref = id;
             }
-            if (seed == 1) ref1 = ref;
+            if (dts[k] == 0.2) at02 = id;
         }
-        /* mass scaling: density x f, gravity / f (the weight kept), strain rate of I = 1e-4 */
-        static const double mf_full[] = {10, 100, 1000}, mf_quick[] = {100};
-        const double I0 = 1e-4;
-        for (int k = 0; k < (quick ? 1 : 3); k++) {
-            const double f = quick ? mf_quick[k] : mf_full[k];
-            study_job_init(&j, &rate);
+        /* the chaos floor: the 0.2 run with its step changed by one part in 1e9 */
+        study_job_init(&j, base);
+        j.cfg.seed = (unsigned long)seed;
+        j.cfg.unsafe = 1;
+        if (quick) {
+            j.cfg.max_axial_strain = 0.02;
+            j.cfg.particles = 200;
+        }
+        j.shear_dt_safety = 0.2 * (1.0 + 1e-9);
+        memset(&s, 0, sizeof s);
+        s.kind = SW_FLOOR;
+        s.param = "dt_safety";
+        s.value = 0.2 * (1.0 + 1e-9);
+        snprintf(s.variant, sizeof s.variant, "seed %d chaos floor", seed);
+        s.ref = at02;
+        if (add_job(p, &s, &j) < 0) return plan_oom(err, errlen);
+    }
+    return 0;
+}
+
+/* Loading rate; *ref1 is the slowest run of seed 1, the shortcuts' reference. */
+static int plan_rate(plan *p, const bx_config *rate, int quick, int *ref1, char *err,
+                     size_t errlen) {
+    study_job j;
+    spec s;
+    static const double I_full[] = {1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1};
+    static const double I_quick[] = {1e-4, 1e-3, 1e-2, 1e-1};
+    const double *Is = quick ? I_quick : I_full;
+    const int nI = quick ? 4 : 9, ns = quick ? 1 : 2;
+    *ref1 = -1;
+    for (int seed = 1; seed <= ns; seed++) {
+        int ref = -1;
+        for (int k = 0; k < nI; k++) {
+            study_job_init(&j, rate);
+            j.cfg.seed = (unsigned long)seed;
             if (quick) j.cfg.particles = 200;
-            j.cfg.strain_rate = rate_for(&rate, I0);
-            j.cfg.mat.density *= f;
-            j.cfg.env.gx /= f;
-            j.cfg.env.gy /= f;
+            j.cfg.strain_rate = rate_for(rate, Is[k]);
             memset(&s, 0, sizeof s);
-            s.kind = SW_MASS;
-            s.param = "density_factor";
-            s.value = f;
-            snprintf(s.variant, sizeof s.variant, "strain rate of I=1e-4");
+            s.kind = SW_RATE;
+            s.param = "inertial_number";
+            s.value = Is[k];
+            snprintf(s.variant, sizeof s.variant, "seed %d", seed);
+            s.ref = ref;
+            int id = add_job(p, &s, &j);
+            if (id < 0) return plan_oom(err, errlen);
+            if (k == 0) {
+                ref = id;
+                p->s[id].ref = id;
+            }
+            /* the chaos floor: the I = 1e-4 run of seed 1 with its rate changed by 1e-9 */
+            if (seed == 1 && Is[k] == 1e-4) {
+                study_job fj = j;
+                fj.cfg.strain_rate *= 1.0 + 1e-9;
+                spec fs = s;
+                fs.kind = SW_RATE_FLOOR;
+                fs.value = Is[k] * (1.0 + 1e-9);
+                snprintf(fs.variant, sizeof fs.variant, "seed %d chaos floor", seed);
+                fs.ref = id;
+                if (add_job(p, &fs, &fj) < 0) return plan_oom(err, errlen);
+            }
+        }
+        if (seed == 1) *ref1 = ref;
+    }
+    return 0;
+}
+
+/* The shortcuts against the same slowest run: mass scaling, local damping, a dashpot. */
+static int plan_shortcuts(plan *p, const bx_config *rate, int quick, int ref1, char *err,
+                          size_t errlen) {
+    study_job j;
+    spec s;
+    /* mass scaling: density x f, gravity / f (the weight kept), strain rate of I = 1e-4 */
+    static const double mf_full[] = {10, 100, 1000}, mf_quick[] = {100};
+    const double I0 = 1e-4;
+    for (int k = 0; k < (quick ? 1 : 3); k++) {
+        const double f = quick ? mf_quick[k] : mf_full[k];
+        study_job_init(&j, rate);
+        if (quick) j.cfg.particles = 200;
+        j.cfg.strain_rate = rate_for(rate, I0);
+        j.cfg.mat.density *= f;
+        j.cfg.env.gx /= f;
+        j.cfg.env.gy /= f;
+        memset(&s, 0, sizeof s);
+        s.kind = SW_MASS;
+        s.param = "density_factor";
+        s.value = f;
+        snprintf(s.variant, sizeof s.variant, "strain rate of I=1e-4");
+        s.ref = ref1;
+        if (add_job(p, &s, &j) < 0) return plan_oom(err, errlen);
+    }
+    /* local damping */
+    static const double a_full[] = {0.0, 0.05, 0.2, 0.4, 0.7}, a_quick[] = {0.7};
+    static const double Id[] = {1e-3, 1e-2};
+    for (int q = quick ? 1 : 0; q < 2; q++)
+        for (int k = 0; k < (quick ? 1 : 5); k++) {
+            study_job_init(&j, rate);
+            if (quick) j.cfg.particles = 200;
+            j.cfg.strain_rate = rate_for(rate, Id[q]);
+            j.cfg.mat.local_damping = quick ? a_quick[k] : a_full[k];
+            memset(&s, 0, sizeof s);
+            s.kind = SW_DAMPING;
+            s.param = "local_damping";
+            s.value = j.cfg.mat.local_damping;
+            snprintf(s.variant, sizeof s.variant, "I=%g", Id[q]);
             s.ref = ref1;
-            if (add_job(p, &s, &j) < 0) goto oom;
+            if (add_job(p, &s, &j) < 0) return plan_oom(err, errlen);
         }
-        /* local damping */
-        static const double a_full[] = {0.0, 0.05, 0.2, 0.4, 0.7}, a_quick[] = {0.7};
-        static const double Id[] = {1e-3, 1e-2};
-        for (int q = quick ? 1 : 0; q < 2; q++)
-            for (int k = 0; k < (quick ? 1 : 5); k++) {
-                study_job_init(&j, &rate);
-                if (quick) j.cfg.particles = 200;
-                j.cfg.strain_rate = rate_for(&rate, Id[q]);
-                j.cfg.mat.local_damping = quick ? a_quick[k] : a_full[k];
-                memset(&s, 0, sizeof s);
-                s.kind = SW_DAMPING;
-                s.param = "local_damping";
-                s.value = j.cfg.mat.local_damping;
-                snprintf(s.variant, sizeof s.variant, "I=%g", Id[q]);
-                s.ref = ref1;
-                if (add_job(p, &s, &j) < 0) goto oom;
-            }
-        /* a normal dashpot during the shear */
-        static const double z_full[] = {0.1, 0.3, 0.7}, z_quick[] = {0.3};
-        for (int q = quick ? 1 : 0; q < 2; q++)
-            for (int k = 0; k < (quick ? 1 : 3); k++) {
-                study_job_init(&j, &rate);
-                if (quick) j.cfg.particles = 200;
-                j.cfg.strain_rate = rate_for(&rate, Id[q]);
-                j.shear_zeta_n = quick ? z_quick[k] : z_full[k];
-                memset(&s, 0, sizeof s);
-                s.kind = SW_DASHPOT;
-                s.param = "zeta_n";
-                s.value = j.shear_zeta_n;
-                snprintf(s.variant, sizeof s.variant, "I=%g", Id[q]);
-                s.ref = ref1;
-                if (add_job(p, &s, &j) < 0) goto oom;
-            }
-    }
+    /* a normal dashpot during the shear */
+    static const double z_full[] = {0.1, 0.3, 0.7}, z_quick[] = {0.3};
+    for (int q = quick ? 1 : 0; q < 2; q++)
+        for (int k = 0; k < (quick ? 1 : 3); k++) {
+            study_job_init(&j, rate);
+            if (quick) j.cfg.particles = 200;
+            j.cfg.strain_rate = rate_for(rate, Id[q]);
+            j.shear_zeta_n = quick ? z_quick[k] : z_full[k];
+            memset(&s, 0, sizeof s);
+            s.kind = SW_DASHPOT;
+            s.param = "zeta_n";
+            s.value = j.shear_zeta_n;
+            snprintf(s.variant, sizeof s.variant, "I=%g", Id[q]);
+            s.ref = ref1;
+            if (add_job(p, &s, &j) < 0) return plan_oom(err, errlen);
+        }
+    return 0;
+}
 
-    /* Sample size. */
-    {
-        static const int N_full[] = {250, 500, 1000, 2000, 4000, 8000, 16000};
-        static const int S_full[] = {8, 6, 6, 4, 3, 2, 1};
-        static const int N_quick[] = {200, 400, 800};
-        static const int S_quick[] = {2, 2, 1};
-        const int nN = quick ? 3 : 7;
-        int first = p->n;
-        for (int k = nN - 1; k >= 0; k--) { /* largest first: it is everyone's reference */
-            const int N = quick ? N_quick[k] : N_full[k], seeds = quick ? S_quick[k] : S_full[k];
-            for (int seed = 1; seed <= seeds; seed++) {
-                study_job_init(&j, &base);
-                j.cfg.particles = N;
+/* Sample size. */
+static int plan_size(plan *p, const bx_config *base, int quick, char *err, size_t errlen) {
+    study_job j;
+    spec s;
+    static const int N_full[] = {250, 500, 1000, 2000, 4000, 8000, 16000};
+    static const int S_full[] = {8, 6, 6, 4, 3, 2, 1};
+    static const int N_quick[] = {200, 400, 800};
+    static const int S_quick[] = {2, 2, 1};
+    const int nN = quick ? 3 : 7;
+    int first = p->n;
+    for (int k = nN - 1; k >= 0; k--) { /* largest first: it is everyone's reference */
+        const int N = quick ? N_quick[k] : N_full[k], seeds = quick ? S_quick[k] : S_full[k];
+        for (int seed = 1; seed <= seeds; seed++) {
+            study_job_init(&j, base);
+            j.cfg.particles = N;
+            j.cfg.seed = (unsigned long)seed;
+            if (quick) j.cfg.max_axial_strain = 0.02;
+            memset(&s, 0, sizeof s);
+            s.kind = SW_SIZE;
+            s.param = "particles";
+            s.value = N;
+            snprintf(s.variant, sizeof s.variant, "seed %d", seed);
+            s.ref = first;
+            if (add_job(p, &s, &j) < 0) return plan_oom(err, errlen);
+        }
+    }
+    return 0;
+}
+
+/* Components: the envelope with each left out. */
+static int plan_components(const study_options *o, plan *p, int quick, int *n_env, char *err,
+                           size_t errlen) {
+    study_job j;
+    spec s;
+    const int nconf = n_confining(o->envelope_scene);
+    const int nv = quick ? 3 : 6, ns = quick ? 1 : 2;
+    *n_env = nv;
+    for (int v = 0; v < nv; v++)
+        for (int seed = 1; seed <= ns; seed++)
+            for (int t = 0; t < nconf; t++) {
+                bx_config c;
+                if (load_config(o->envelope_scene, t, &c, err, errlen)) return -1;
+                study_job_init(&j, &c);
                 j.cfg.seed = (unsigned long)seed;
-                if (quick) j.cfg.max_axial_strain = 0.02;
-                memset(&s, 0, sizeof s);
-                s.kind = SW_SIZE;
-                s.param = "particles";
-                s.value = N;
-                snprintf(s.variant, sizeof s.variant, "seed %d", seed);
-                s.ref = first;
-                if (add_job(p, &s, &j) < 0) goto oom;
-            }
-        }
-    }
-
-    /* Components: the envelope with each left out. */
-    {
-        const int nconf = n_confining(o->envelope_scene);
-        const int nv = quick ? 3 : 6, ns = quick ? 1 : 2;
-        *n_env = nv;
-        for (int v = 0; v < nv; v++)
-            for (int seed = 1; seed <= ns; seed++)
-                for (int t = 0; t < nconf; t++) {
-                    bx_config c;
-                    if (load_config(o->envelope_scene, t, &c, err, errlen)) return -1;
-                    study_job_init(&j, &c);
-                    j.cfg.seed = (unsigned long)seed;
-                    if (quick) {
-                        j.cfg.particles = 200;
-                        j.cfg.max_axial_strain = 0.02;
-                    }
-                    switch (v) {
-                    case 1: j.cfg.mat.rolling = 0; break;
-                    case 2: j.cfg.env.vdw = 0; break;
-                    case 3: j.cfg.env.gx = j.cfg.env.gy = 0.0; break;
-                    case 4: j.cfg.mat.local_damping = 0.0; break;
-                    /* a dashpot during the shear (one in the preparation too changes the packing
-                     * and, at 400 disks, made the growth phase overlap 5 %: bx_test.c's growth
-                     * takes 10,000 steps whatever dt, and the dashpot shortens dt) */
-                    case 5: j.shear_zeta_n = 0.2; break;
-                    default: break;
-                    }
-                    memset(&s, 0, sizeof s);
-                    s.kind = SW_COMPONENT;
-                    s.param = env_keys[v];
-                    s.value = v;
-                    snprintf(s.variant, sizeof s.variant, "seed %d sigma3=%g", seed, c.sigma3);
-                    s.ref = -1;
-                    s.envelope = v;
-                    s.seed = seed;
-                    s.sigma3 = c.sigma3;
-                    if (add_job(p, &s, &j) < 0) goto oom;
+                if (quick) {
+                    j.cfg.particles = 200;
+                    j.cfg.max_axial_strain = 0.02;
                 }
-    }
+                switch (v) {
+                case 1: j.cfg.mat.rolling = 0; break;
+                case 2: j.cfg.env.vdw = 0; break;
+                case 3: j.cfg.env.gx = j.cfg.env.gy = 0.0; break;
+                case 4: j.cfg.mat.local_damping = 0.0; break;
+                /* a dashpot during the shear (one in the preparation too changes the packing
+                 * and, at 400 disks, made the growth phase overlap 5 %: bx_test.c's growth
+                 * takes 10,000 steps whatever dt, and the dashpot shortens dt) */
+                case 5: j.shear_zeta_n = 0.2; break;
+                default: break;
+                }
+                memset(&s, 0, sizeof s);
+                s.kind = SW_COMPONENT;
+                s.param = env_keys[v];
+                s.value = v;
+                snprintf(s.variant, sizeof s.variant, "seed %d sigma3=%g", seed, c.sigma3);
+                s.ref = -1;
+                s.envelope = v;
+                s.seed = seed;
+                s.sigma3 = c.sigma3;
+                if (add_job(p, &s, &j) < 0) return plan_oom(err, errlen);
+            }
+    return 0;
+}
+
+/* The study's runs, sweep by sweep, in the order their references need. */
+static int build_plan(const study_options *o, plan *p, int *n_env, char *err, size_t errlen) {
+    const int quick = o->quick;
+    bx_config base, rate, envc;
+    if (load_config(o->base_scene, 0, &base, err, errlen) ||
+        load_config(o->rate_scene, 0, &rate, err, errlen) ||
+        load_config(o->envelope_scene, 0, &envc, err, errlen))
+        return -1;
+    int ref1;
+    if (plan_timestep(p, &base, quick, err, errlen) ||
+        plan_rate(p, &rate, quick, &ref1, err, errlen) ||
+        plan_shortcuts(p, &rate, quick, ref1, err, errlen) ||
+        plan_size(p, &base, quick, err, errlen) ||
+        plan_components(o, p, quick, n_env, err, errlen))
+        return -1;
     for (int k = 0; k < p->n; k++) {
         /* the quick variant's 200-disk samples pack no denser than about 0.247 between walls */
         if (quick && p->j[k].cfg.void_ratio < 0.255) p->j[k].cfg.void_ratio = 0.255;
         if (study_bx_prepare(&p->j[k], err, errlen)) return -1;
     }
     return 0;
-oom:
-    snprintf(err, errlen, "out of memory for the study's plan");
-    return -1;
 }
 
 typedef struct {
@@ -641,16 +672,18 @@ static dem_world *pack_world(const char *path, char *err, size_t errlen) {
      * and rolling springs without their caps (mu and zeta_r huge: no sliding, no rolling
      * yield, which would bound an unstable mode at the cap and hide it), no gravity, no van
      * der Waals, no local damping, a cell at rest */
-    w->mat.rolling = 1;
-    w->mat.mu = 1e6;
-    w->mat.zeta_r = 1e6;
-    w->env.vdw = 0;
-    w->env.gx = w->env.gy = 0.0;
-    w->mat.local_damping = 0.0;
-    w->mat.zeta_n = w->mat.zeta_t = w->mat.zeta_roll = 0.0;
-    w->cell.rate_x = w->cell.rate_y = 0.0;
-    w->keep.track_rotation = 0;
-    w->threads = 1;
+    dem_material *mat = dem_world_edit_material(w);
+    dem_env *env = dem_world_edit_env(w);
+    mat->rolling = 1;
+    mat->mu = 1e6;
+    mat->zeta_r = 1e6;
+    env->vdw = 0;
+    env->gx = env->gy = 0.0;
+    mat->local_damping = 0.0;
+    mat->zeta_n = mat->zeta_t = mat->zeta_roll = 0.0;
+    dem_world_set_cell_rate(w, 0.0, 0.0);
+    dem_world_edit_keep(w)->track_rotation = 0;
+    dem_world_set_threads(w, 1);
     dem_world_prepare(w);
     return w;
 }

@@ -66,7 +66,7 @@ static int observe(void *user, const bx_state *st) {
     if (st->phase == BX_SHEAR)
         frac = (wt->prep_steps + st->axial_strain / st->cfg->max_axial_strain * wt->shear_steps) / all;
     else
-        frac = fmin((double)st->world->step, wt->prep_steps) / all;
+        frac = fmin((double)dem_world_steps(st->world), wt->prep_steps) / all;
     if (frac > 1.0) frac = 1.0;
 #pragma omp critical(sweep_progress)
     {
