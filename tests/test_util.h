@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/wait.h>
 
 /* The whole file at path, NUL-terminated (its length in *len when len is not NULL), or NULL
  * when it cannot be opened. The caller frees it. */
@@ -29,6 +30,27 @@ static inline char *test_read_file(const char *path, size_t *len) {
     fclose(f);
     if (len) *len = got;
     return b;
+}
+
+/* Run a shell command (printf-style), its stdout and stderr captured in out (n bytes, cut
+ * there), and return its exit status (-1 when it could not run or did not exit). The tests
+ * that run the program as a user does wrap it as run(...) over their own buffer. */
+static inline int test_run(char *out, size_t n, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static inline int test_run(char *out, size_t n, const char *fmt, ...) {
+    char cmd[4096], full[4200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    snprintf(full, sizeof full, "{ %s; } 2>&1", cmd);
+    out[0] = 0;
+    FILE *p = popen(full, "r");
+    if (!p) return -1;
+    size_t got = fread(out, 1, n - 1, p);
+    out[got] = 0;
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
 /* |actual - expected| <= tol, printing all three when it fails. */

@@ -21,6 +21,9 @@ typedef struct {
  * program through a variable of this type, so this is the one piece of global state. */
 extern volatile sig_atomic_t app_interrupted;
 
+/* SIGINT and SIGTERM set app_interrupted (app_signal.c). */
+void app_catch_interrupts(void);
+
 int app_run(const app_options *o, const scene *s);
 int app_check(const app_options *o, const scene *s);
 

@@ -5,8 +5,8 @@
 #include <string.h>
 
 #include "app.h"
-#include "app_study.h" /* issue 4: regolith chart */
-#include "app_sweep.h" /* issue 6: regolith sweep */
+#include "app_study.h" /* regolith chart */
+#include "app_sweep.h" /* regolith sweep */
 #include "scene.h"
 
 static const char usage[] =
@@ -30,7 +30,7 @@ static const char usage[] =
     "Outputs: history.csv and summary.json (biaxial), trajectory.csv, final_particles.csv and\n"
     "summary.json (free), frame_NNNNN.png when the scene has a [render] section. Every file is\n"
     "written whole or not at all: an interrupted run leaves earlier results in place.\n"
-    "See README.md for the model, the scene reference and the outputs.\n";
+    "See docs/model.md (the model), docs/scenes.md (every scene key) and docs/outputs.md.\n";
 
 static void on_sigint(int sig) {
     (void)sig;
@@ -43,8 +43,8 @@ int main(int argc, char **argv) {
         return argc < 2 ? 2 : 0;
     }
     const char *cmd = argv[1];
-    if (!strcmp(cmd, "chart")) return app_study_main(argc - 1, argv + 1); /* issue 4: app_study.c */
-    if (!strcmp(cmd, "sweep")) return app_sweep_main(argc - 1, argv + 1); /* issue 6: app_sweep.c */
+    if (!strcmp(cmd, "chart")) return app_study_main(argc - 1, argv + 1); /* app_study.c */
+    if (!strcmp(cmd, "sweep")) return app_sweep_main(argc - 1, argv + 1); /* app_sweep.c */
     if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
         fprintf(stderr, "regolith: unknown command '%s' (try: regolith --help)\n", cmd);
         return 2;

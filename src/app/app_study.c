@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "app.h"
+#include "app_progress.h"
 #include "app_study_dl.h"
 #include "io_atomic.h"
 #include "study_stability.h"
@@ -29,22 +30,11 @@ static const char usage[] =
     "  .png, components.csv and .png (DIR: frames/study). --quick: the small variant (under 2 minutes,\n"
     "  what make test runs); --threads N: tests run side by side (default 2); --from-csv: no runs, redraw\n"
     "  the pictures from the CSVs already in DIR; --retime: with it, time the components again (a quiet\n"
-    "  machine gives steadier costs) and rewrite components.csv. See README, 'How fast can I go?'.\n";
-
-static void on_signal(int sig) {
-    (void)sig;
-    app_interrupted = 1;
-}
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+    "  machine gives steadier costs) and rewrite components.csv. See docs/speed_accuracy.md.\n";
 
 static void progress(void *user, const char *line) {
     const double *t0 = user;
-    fprintf(stderr, "chart [%6.0f s] %s\n", now_s() - *t0, line);
+    fprintf(stderr, "chart [%6.0f s] %s\n", app_now() - *t0, line);
 }
 
 /* --- data for the charts: arrays that live until the pictures are drawn ------------------ */
@@ -724,12 +714,8 @@ int app_study_main(int argc, char **argv) {
         fprintf(stderr, "regolith: chart: %s\n", err);
         return 1;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    double t0 = now_s();
+    app_catch_interrupts();
+    double t0 = app_now();
     o.stop = &app_interrupted;
     o.progress = progress;
     o.user = &t0;
@@ -760,7 +746,7 @@ int app_study_main(int argc, char **argv) {
     g.config_defaults(&cfg);
     cfg.width = 640;
     cfg.height = 360;
-    cfg.png_level = 9; /* three pictures: the smallest files (the README shows one) */
+    cfg.png_level = 9; /* three pictures: the smallest files (the docs show one) */
     render_ctx *ctx = g.create(&cfg, err, sizeof err);
     if (!ctx) {
         fprintf(stderr, "regolith: chart: %s\n", err);

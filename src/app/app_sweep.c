@@ -1,5 +1,5 @@
 /* app_sweep.c - `regolith sweep SCENE [--quick] [-o DIR]`: the paper's parameter study
- * (issue 6). Reads the grid from the scene's [sweep] section (sweep_grid.h), runs every test
+ *. Reads the grid from the scene's [sweep] section (sweep_grid.h), runs every test
  * one per core with a progress line over the whole grid, reads back what the cache already
  * holds (sweep_cache.h: an interrupted sweep continues where it stopped), and writes
  * strength.csv, tests.csv and the charts. */
@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "app.h"
+#include "app_progress.h"
 #include "app_sweep.h"
 #include "io_atomic.h"
 
@@ -33,17 +34,6 @@ static const char usage[] =
     "  --no-charts            CSV files only\n"
     "  --dry-run              print the grid and the estimated time, run nothing\n"
     "  --quiet                no progress line and no table\n";
-
-static void on_signal(int sig) {
-    (void)sig;
-    app_interrupted = 1;
-}
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 static void fmt_time(double s, char *buf, size_t n) {
     if (!(s >= 0) || s > 1e7) snprintf(buf, n, "?");
@@ -80,7 +70,7 @@ static void describe(const progress_ctx *pc, int t, char *buf, size_t n) {
 static void on_progress(void *user, const sweep_progress *p) {
     progress_ctx *pc = user;
     if (pc->quiet) return;
-    const double t = now_s();
+    const double t = app_now();
     /* a terminal: redrawn twice a second; a file or pipe: a line every 30 s and at each test's end */
     const int ended = p->n_done != pc->printed;
     if (!pc->tty && !ended && t - pc->last < 30.0) return;
@@ -199,11 +189,7 @@ int app_sweep_main(int argc, char **argv) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    app_catch_interrupts();
     progress_ctx pc;
     memset(&pc, 0, sizeof pc);
     pc.pl = &pl;
@@ -221,9 +207,9 @@ int app_sweep_main(int argc, char **argv) {
     ro.stop = &app_interrupted;
     ro.progress = on_progress;
     ro.user = &pc;
-    const double t0 = now_s();
+    const double t0 = app_now();
     const int rrc = sweep_run_tests(&pl, &ro, res, err, sizeof err);
-    const double wall = now_s() - t0;
+    const double wall = app_now() - t0;
     if (pc.tty && !o.quiet) fprintf(stderr, "\r%160s\r", "");
     if (rrc) {
         fprintf(stderr, "regolith: %s\n", err);

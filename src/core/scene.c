@@ -6,6 +6,7 @@
  * strips "#" comments, which this build of inih only recognises at the start of a line.
  */
 #include "scene.h"
+#include "scene_suggest.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -17,7 +18,7 @@
 #include <string.h>
 
 /* The moon preset's micro-separation D, calibrated so that the default lunar material's
- * Mohr-Coulomb envelope falls in Table 1's 0-30 cm row (README.md "Calibration"). */
+ * Mohr-Coulomb envelope falls in Table 1's 0-30 cm row (docs/model.md, "Calibration"). */
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
@@ -118,7 +119,7 @@ void scene_defaults(scene *s) {
     s->density = 3100.0;
     s->kn = 1e8;
     s->ks_over_kn = 0.5;
-    s->mu = 0.8;               /* the calibrated lunar material (README "Calibration") */
+    s->mu = 0.8;               /* the calibrated lunar material (docs/model.md, "Calibration") */
     s->beta = 2.0;
     s->zeta_r = 1.0;
     s->zeta_n = 0.0;
@@ -151,7 +152,7 @@ void scene_defaults(scene *s) {
     s->overlap_limit = 0.05;
 }
 
-/* Environment presets (MODEL.md "Environments"). Keys given after a preset override it. */
+/* Environment presets (docs/model.md). Keys given after a preset override it. */
 static int apply_preset(scene *s, const char *v) {
     if (!strcmp(v, "earth")) {
         s->gravity[0] = 0.0;
@@ -206,22 +207,6 @@ static int find_section(const char *name) {
     return -1;
 }
 
-/* Edit distance, for "did you mean". */
-static int lev(const char *a, const char *b) {
-    int la = (int)strlen(a), lb = (int)strlen(b);
-    if (la > 40 || lb > 40) return 99;
-    int d[41][41];
-    for (int i = 0; i <= la; i++) d[i][0] = i;
-    for (int j = 0; j <= lb; j++) d[0][j] = j;
-    for (int i = 1; i <= la; i++)
-        for (int j = 1; j <= lb; j++) {
-            int c = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
-            int u = d[i - 1][j] + 1, l = d[i][j - 1] + 1;
-            d[i][j] = c < u ? (c < l ? c : l) : (u < l ? u : l);
-        }
-    return d[la][lb];
-}
-
 static void list_keys(int sec, char *buf, size_t n) {
     buf[0] = 0;
     size_t used = 0;
@@ -236,7 +221,7 @@ static void suggest(const char *word, const char *const *cands, int nc, char *bu
     int best = 3;
     buf[0] = 0;
     for (int i = 0; i < nc; i++) {
-        int d = lev(word, cands[i]);
+        int d = scene_edit_distance(word, cands[i]);
         if (d < best) {
             best = d;
             snprintf(buf, n, " (did you mean '%s'?)", cands[i]);

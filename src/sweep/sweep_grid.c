@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "scene_build.h"
+#include "scene_suggest.h"
 #include "sweep_cache.h"
 
 static const char *const env_names[SWEEP_N_ENV] = {"earth", "moon", "moon_no_vdw", "earth_vdw"};
@@ -46,21 +47,6 @@ static int find_key(const char *k) {
     for (int i = 0; i < K_COUNT; i++)
         if (!strcmp(k, key_names[i])) return i;
     return -1;
-}
-
-static int lev(const char *a, const char *b) {
-    int la = (int)strlen(a), lb = (int)strlen(b);
-    if (la > 40 || lb > 40) return 99;
-    int d[41][41];
-    for (int i = 0; i <= la; i++) d[i][0] = i;
-    for (int j = 0; j <= lb; j++) d[0][j] = j;
-    for (int i = 1; i <= la; i++)
-        for (int j = 1; j <= lb; j++) {
-            int c = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
-            int u = d[i - 1][j] + 1, l = d[i][j - 1] + 1;
-            d[i][j] = c < u ? (c < l ? c : l) : (u < l ? u : l);
-        }
-    return d[la][lb];
 }
 
 static int parse_num(const char *t, double *out) {
@@ -200,11 +186,8 @@ static int parse_point(const char *value, const char *where, sweep_point_spec *p
 
 static int is_override(const char *where) { return !strncmp(where, "--set", 5); }
 
-int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t n) {
-    memset(sp, 0, sizeof *sp);
-    sp->base = *s;
-    sp->quick = quick;
-    sp->mode = SWEEP_ONE_AT_A_TIME;
+/* A sweep needs a biaxial scene of its own environments and a [sweep] section. */
+static int spec_check_scene(const scene *s, char *err, size_t n) {
     if (s->type != SCENE_BIAXIAL)
         return snprintf(err, n, "%s: a sweep needs a biaxial scene ([scene] type = biaxial)", s->path), -1;
     if (s->n_compare > 0)
@@ -213,8 +196,12 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
     if (s->n_sweep == 0)
         return snprintf(err, n, "%s: no [sweep] section: a sweep needs one (see src/sweep/sweep_grid.h or "
                         "docs/paper_study.md)", s->path), -1;
-    /* Last occurrence of each key (a key twice in the file is an error; --set replaces). */
-    int last[K_COUNT];
+    return 0;
+}
+
+/* last[k]: the line of key k's last occurrence, -1 if absent (a key twice in the file is an
+ * error; --set replaces). */
+static int spec_index_keys(const scene *s, int last[K_COUNT], char *err, size_t n) {
     for (int k = 0; k < K_COUNT; k++) last[k] = -1;
     for (int i = 0; i < s->n_sweep; i++) {
         const scene_kv *kv = &s->sweep[i];
@@ -223,7 +210,7 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
             char sug[96] = "";
             int best = 3;
             for (int j = 0; j < K_COUNT; j++) {
-                int d = lev(kv->key, key_names[j]);
+                int d = scene_edit_distance(kv->key, key_names[j]);
                 if (d < best) {
                     best = d;
                     snprintf(sug, sizeof sug, " (did you mean '%s'?)", key_names[j]);
@@ -240,84 +227,81 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
                             s->sweep[last[k]].where), -1;
         last[k] = i;
     }
-    /* The quick keys, applied to the base scene and the lists. */
-    const int qmap[][2] = {{K_ENVS, K_Q_ENVS}, {K_MU, K_Q_MU}, {K_BETA, K_Q_BETA}, {K_VOID, K_Q_VOID},
-                           {K_D, K_Q_D}};
-    int use[K_COUNT];
-    for (int k = 0; k < K_COUNT; k++) use[k] = last[k];
-    if (quick)
-        for (size_t q = 0; q < sizeof qmap / sizeof qmap[0]; q++)
-            if (last[qmap[q][1]] >= 0) use[qmap[q][0]] = last[qmap[q][1]];
-    /* Validate every key given (the quick ones too, whether or not --quick is on). */
-    for (int k = 0; k < K_COUNT; k++) {
-        if (last[k] < 0) continue;
-        const scene_kv *kv = &s->sweep[last[k]];
-        sweep_list tmp;
-        sweep_env etmp[SWEEP_MAX_ENVS];
-        int ne;
-        switch (k) {
-        case K_MODE:
-            if (strcmp(kv->value, "one_at_a_time") && strcmp(kv->value, "full") && strcmp(kv->value, "points"))
-                return snprintf(err, n, "%s: [sweep] mode = '%s': expected one_at_a_time, full or points", kv->where,
-                                kv->value), -1;
-            break;
-        case K_ENVS: case K_Q_ENVS:
-            if (parse_envs(kv->value, kv->key, kv->where, etmp, &ne, err, n)) return -1;
-            break;
-        case K_MU: case K_Q_MU:
-            if (parse_list(kv->value, &r_mu, kv->key, kv->where, &tmp, err, n)) return -1;
-            break;
-        case K_BETA: case K_Q_BETA:
-            if (parse_list(kv->value, &r_beta, kv->key, kv->where, &tmp, err, n)) return -1;
-            break;
-        case K_VOID: case K_Q_VOID:
-            if (parse_list(kv->value, &r_void, kv->key, kv->where, &tmp, err, n)) return -1;
-            break;
-        case K_D: case K_Q_D:
-            if (parse_list(kv->value, &r_d, kv->key, kv->where, &tmp, err, n)) return -1;
-            break;
-        case K_COMPARE: {
-            double d;
-            if (parse_num(kv->value, &d))
-                return snprintf(err, n, "%s: [sweep] compare_confining = '%s' is not a number", kv->where,
-                                kv->value), -1;
-            if (!in_range(&r_conf, d)) return range_msg(&r_conf, d, kv->where, err, n);
-            break;
-        }
-        case K_INERTIAL: {
-            double d;
-            if (parse_num(kv->value, &d) || !(d > 0 && d <= 0.1))
-                return snprintf(err, n, "%s: [sweep] inertial_number = '%s': expected a number > 0 and <= 0.1 "
-                                "(quasi-static: below 1e-3)", kv->where, kv->value), -1;
-            break;
-        }
-        case K_Q_PARTICLES: {
-            char *end;
-            errno = 0;
-            long v = strtol(kv->value, &end, 10);
-            if (end == kv->value || *end || errno || v < 4 || v > 50000000)
-                return snprintf(err, n, "%s: [sweep] quick_particles = '%s': expected a whole number from 4 to 5e7",
-                                kv->where, kv->value), -1;
-            break;
-        }
-        case K_Q_CONFINING:
-            if (parse_list(kv->value, &r_conf, kv->key, kv->where, &tmp, err, n)) return -1;
-            if (tmp.n < 3)
-                return snprintf(err, n, "%s: [sweep] quick_confining: a Mohr-Coulomb envelope needs three or more "
-                                "confining stresses (got %d)", kv->where, tmp.n), -1;
-            break;
-        case K_Q_STRAIN: {
-            double d;
-            if (parse_num(kv->value, &d) || !(d > 0 && d <= 0.6))
-                return snprintf(err, n, "%s: [sweep] quick_max_axial_strain = '%s': expected a number > 0 and <= 0.6",
-                                kv->where, kv->value), -1;
-            break;
-        }
-        default:
-            break;
-        }
+    return 0;
+}
+
+/* One key's value checked (the quick ones too, whether or not --quick is on). */
+static int spec_validate_key(int k, const scene_kv *kv, char *err, size_t n) {
+    sweep_list tmp;
+    sweep_env etmp[SWEEP_MAX_ENVS];
+    int ne;
+    switch (k) {
+    case K_MODE:
+        if (strcmp(kv->value, "one_at_a_time") && strcmp(kv->value, "full") && strcmp(kv->value, "points"))
+            return snprintf(err, n, "%s: [sweep] mode = '%s': expected one_at_a_time, full or points", kv->where,
+                            kv->value), -1;
+        break;
+    case K_ENVS: case K_Q_ENVS:
+        if (parse_envs(kv->value, kv->key, kv->where, etmp, &ne, err, n)) return -1;
+        break;
+    case K_MU: case K_Q_MU:
+        if (parse_list(kv->value, &r_mu, kv->key, kv->where, &tmp, err, n)) return -1;
+        break;
+    case K_BETA: case K_Q_BETA:
+        if (parse_list(kv->value, &r_beta, kv->key, kv->where, &tmp, err, n)) return -1;
+        break;
+    case K_VOID: case K_Q_VOID:
+        if (parse_list(kv->value, &r_void, kv->key, kv->where, &tmp, err, n)) return -1;
+        break;
+    case K_D: case K_Q_D:
+        if (parse_list(kv->value, &r_d, kv->key, kv->where, &tmp, err, n)) return -1;
+        break;
+    case K_COMPARE: {
+        double d;
+        if (parse_num(kv->value, &d))
+            return snprintf(err, n, "%s: [sweep] compare_confining = '%s' is not a number", kv->where,
+                            kv->value), -1;
+        if (!in_range(&r_conf, d)) return range_msg(&r_conf, d, kv->where, err, n);
+        break;
     }
-    /* Now apply. */
+    case K_INERTIAL: {
+        double d;
+        if (parse_num(kv->value, &d) || !(d > 0 && d <= 0.1))
+            return snprintf(err, n, "%s: [sweep] inertial_number = '%s': expected a number > 0 and <= 0.1 "
+                            "(quasi-static: below 1e-3)", kv->where, kv->value), -1;
+        break;
+    }
+    case K_Q_PARTICLES: {
+        char *end;
+        errno = 0;
+        long v = strtol(kv->value, &end, 10);
+        if (end == kv->value || *end || errno || v < 4 || v > 50000000)
+            return snprintf(err, n, "%s: [sweep] quick_particles = '%s': expected a whole number from 4 to 5e7",
+                            kv->where, kv->value), -1;
+        break;
+    }
+    case K_Q_CONFINING:
+        if (parse_list(kv->value, &r_conf, kv->key, kv->where, &tmp, err, n)) return -1;
+        if (tmp.n < 3)
+            return snprintf(err, n, "%s: [sweep] quick_confining: a Mohr-Coulomb envelope needs three or more "
+                            "confining stresses (got %d)", kv->where, tmp.n), -1;
+        break;
+    case K_Q_STRAIN: {
+        double d;
+        if (parse_num(kv->value, &d) || !(d > 0 && d <= 0.6))
+            return snprintf(err, n, "%s: [sweep] quick_max_axial_strain = '%s': expected a number > 0 and <= 0.6",
+                            kv->where, kv->value), -1;
+        break;
+    }
+    default:
+        break;
+    }
+    return 0;
+}
+
+/* The keys' values applied to the spec (use[k]: the line that applies, with --quick's). */
+static int spec_apply(const scene *s, int quick, const int last[K_COUNT], const int use[K_COUNT],
+                      sweep_spec *sp, char *err, size_t n) {
     if (use[K_MODE] >= 0) {
         const char *v = s->sweep[use[K_MODE]].value;
         sp->mode = !strcmp(v, "full") ? SWEEP_FULL : !strcmp(v, "points") ? SWEEP_POINTS : SWEEP_ONE_AT_A_TIME;
@@ -367,6 +351,11 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
         if (!found) sp->compare_confining = 0; /* quick stresses differ: the lowest */
     }
     if (use[K_INERTIAL] >= 0) sp->inertial_number = strtod(s->sweep[use[K_INERTIAL]].value, NULL);
+    return 0;
+}
+
+/* The extra points, in order. */
+static int spec_read_points(const scene *s, sweep_spec *sp, char *err, size_t n) {
     for (int i = 0; i < s->n_sweep; i++) {
         const scene_kv *kv = &s->sweep[i];
         if (strcmp(kv->key, "point")) continue;
@@ -377,8 +366,30 @@ int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t
         sp->n_points++;
     }
     if (sp->mode == SWEEP_POINTS && sp->n_points == 0)
-        return snprintf(err, n, "%s: [sweep] mode = points needs one or more 'point = ...' lines", s->path), -1;
+        return snprintf(err, n, "%s: [sweep] mode = points needs one or more 'point = ...' lines",
+                        s->path), -1;
     return 0;
+}
+
+int sweep_spec_read(const scene *s, int quick, sweep_spec *sp, char *err, size_t n) {
+    memset(sp, 0, sizeof *sp);
+    sp->base = *s;
+    sp->quick = quick;
+    sp->mode = SWEEP_ONE_AT_A_TIME;
+    int last[K_COUNT];
+    if (spec_check_scene(s, err, n) || spec_index_keys(s, last, err, n)) return -1;
+    /* The quick keys, applied to the base scene and the lists. */
+    const int qmap[][2] = {{K_ENVS, K_Q_ENVS}, {K_MU, K_Q_MU}, {K_BETA, K_Q_BETA}, {K_VOID, K_Q_VOID},
+                           {K_D, K_Q_D}};
+    int use[K_COUNT];
+    for (int k = 0; k < K_COUNT; k++) use[k] = last[k];
+    if (quick)
+        for (size_t q = 0; q < sizeof qmap / sizeof qmap[0]; q++)
+            if (last[qmap[q][1]] >= 0) use[qmap[q][0]] = last[qmap[q][1]];
+    for (int k = 0; k < K_COUNT; k++)
+        if (last[k] >= 0 && spec_validate_key(k, &s->sweep[last[k]], err, n)) return -1;
+    if (spec_apply(s, quick, last, use, sp, err, n)) return -1;
+    return spec_read_points(s, sp, err, n);
 }
 
 /* --- the plan ----------------------------------------------------------------------------- */
