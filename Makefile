@@ -19,8 +19,8 @@ BUILD   ?= build
 #   -Werror              warnings are bugs here (the flags below are strict); messages
 #                        are cut to their buffers on purpose, so -Wno-format-truncation
 #   -march=x86-64-v3     (ARCH, when the building CPU has AVX2, BMI2 and FMA: the build machine
-#                        is the run machine) three-operand AVX forms: 15 % fewer instructions in
-#                        the pair loop (callgrind). No value changes: with -ffp-contract=off no
+#                        is the run machine) three-operand AVX forms: fewer instructions in
+#                        the pair loop. No value changes: with -ffp-contract=off no
 #                        FMA is formed, and the benchmark's final state hashes the same with and
 #                        without it. Not -march=native: AVX-512 code does not run under valgrind
 #                        (profiling, make valgrind-render); the pair loops alone are built
@@ -48,7 +48,7 @@ pc_libs   = $(shell pkg-config --libs $(1) 2>/dev/null)
 
 CORE_CFLAGS   = $(call pc_cflags,$(PKG_CORE))
 CORE_LIBS     = $(call pc_libs,$(PKG_CORE)) -lm
-# FACTS.md: libOSMesa exports the GL entry points itself; link it alone (never with -lGL).
+# libOSMesa exports the GL entry points itself; link it alone (never with -lGL).
 RENDER_CFLAGS = $(call pc_cflags,$(PKG_RENDER)) -DGL_GLEXT_PROTOTYPES
 RENDER_LIBS   = $(call pc_libs,$(PKG_RENDER))
 TEST_CFLAGS   = $(call pc_cflags,$(PKG_TEST))

@@ -1,4 +1,4 @@
-# paper.mk - the paper's parameter study (issue 6), included at the end of the Makefile.
+# paper.mk - the paper's parameter study, included at the end of the Makefile.
 #
 #   make paper        install what is missing, build, run scenes/paper_study.scene: the
 #                     default grid (under an hour on two cores; a sweep that is interrupted

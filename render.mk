@@ -47,7 +47,7 @@ movie:
 	echo "movie: wrote $$out ($$(ls "$(FRAMES)" | grep -c '^frame_[0-9]*\.png$$') frames at $(FPS) fps)"
 
 # The renderer's tests under valgrind. Mesa leaks a little per context from
-# OSMesaCreateContextAttribs and the framebuffers OSMesaMakeCurrent hangs off it (FACTS.md);
+# OSMesaCreateContextAttribs and the framebuffers OSMesaMakeCurrent hangs off it;
 # those are suppressed, anything else fails.
 VALGRIND_SUPP := $(BUILD)/osmesa.supp
 valgrind-render: $(TEST_RENDER_BIN)

@@ -1,4 +1,4 @@
-# study.mk - the speed-accuracy study (issue 4), included at the end of the Makefile.
+# study.mk - the speed-accuracy study, included at the end of the Makefile.
 #
 #   make chart        install what is missing, build, run the study (about 15 minutes on two
 #                     cores): frames/study/speed_accuracy.csv and .png, stability_map.csv and

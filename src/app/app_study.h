@@ -1,4 +1,4 @@
-/* app_study.h - `regolith chart`: the speed-accuracy study (issue 4). */
+/* app_study.h - `regolith chart`: the speed-accuracy study. */
 #ifndef APP_STUDY_H
 #define APP_STUDY_H
 

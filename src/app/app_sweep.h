@@ -1,4 +1,4 @@
-/* app_sweep.h - `regolith sweep` (issue 6): the paper's parameter study. */
+/* app_sweep.h - `regolith sweep`: the paper's parameter study. */
 #ifndef APP_SWEEP_H
 #define APP_SWEEP_H
 

@@ -449,7 +449,7 @@ int app_sweep_charts(const sweep_spec *sp, const sweep_plan *pl, const sweep_tes
     d.g.config_defaults(&cfg);
     cfg.width = 1200;
     cfg.height = 640;
-    cfg.png_level = 9; /* charts are small flat pictures: the smallest files (README) */
+    cfg.png_level = 9; /* charts are small flat pictures: the smallest files (they are committed) */
     cfg.gl_threads = 1;
     d.ctx = d.g.create(&cfg, err, n);
     if (!d.ctx) return -1;

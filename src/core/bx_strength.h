@@ -1,6 +1,6 @@
 /* bx_strength.h - what a biaxial test's curves say: the peak, the residual state, the
  * dilatancy, and the Mohr-Coulomb envelope over several confining stresses
- * (MODEL.md "The biaxial test", step 5). */
+ * (docs/model.md, step 5). */
 #ifndef BX_STRENGTH_H
 #define BX_STRENGTH_H
 

@@ -7,7 +7,7 @@
  * flags in dem_contact_params are compile-time constants in each specialised force loop
  * (dem_rows.c), so a component that is off costs nothing.
  *
- * Conventions (MODEL.md "Frame and units"): n points from i to j, t = (-ny, nx); the
+ * Conventions (docs/model.md): n points from i to j, t = (-ny, nx); the
  * results are the force and moment ON j (i receives the opposite force); torques follow from
  *     torque on i = -ri Ft - Mr,   torque on j = -rj Ft + Mr   (n x t = +1).
  */

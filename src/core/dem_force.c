@@ -66,19 +66,14 @@ static int pk_array(double **a, int need, int cap) {
 }
 
 /* When the loop forms the constants instead of reading them (DEM_PK_AUTO): three or more of
- * them per entry (the three dashpots: 3 square roots and 3 divisions per entry formed) and a
- * step whose data (particles, list and constants) would not stay in the cache. Measured here
- * (docs/performance.md "Formed or stored"): ratio dashpots, 32 bytes per entry, at 400,000
- * disks (step data 76 MB), formed, 10 % faster; at 100,000 (24 MB), formed, 6 % faster; at
- * 40,000 (10 MB) and 4,000, stored, 7 % faster; the Jiang bench's 16 bytes, stored, faster at
- * every size. */
+ * them per entry (the three ratio dashpots: 3 square roots and 3 divisions per entry formed)
+ * and a step whose data (particles, list and constants) would not stay in the cache, so that
+ * reading the arrays from memory costs more than forming them. Fewer constants per entry are
+ * cheaper to read than to form at any size. The thresholds are measured (docs/performance.md). */
 enum { PK_FORM_ENTRY_BYTES = 24 };
 #define PK_FORM_TOTAL_BYTES (16.0 * 1024 * 1024)
 /* The mass-proportional dashpots' constants form with two divisions and no square root (rc and
- * m*), so they are formed once the step's data outgrows the L2. Measured (bench_core, one
- * thread, medians of 5, the benchmark's disks with dashpot = mass, docs/performance.md
- * "The benchmark's own damping law"): stored faster at 4,000 and 8,000 disks (1.7 MB, 4 %), formed
- * faster from 16,000 (3.3 MB, 2 %) and at 40,000 (27 against 35 ns). */
+ * m*), so they are formed as soon as the step's data outgrows a typical 1-2 MB L2 cache. */
 #define PK_FORM_CHEAP_BYTES (2.0 * 1024 * 1024)
 
 /* Every entry's constants from the current radii and masses: dem_contact_pair_of, the laws'
@@ -296,7 +291,7 @@ void dem_force_integrate_walls(dem_world *w, int t, const dem_integ *q, dem_inte
 }
 
 /* Disk-wall contacts: the same composed law with rj -> infinity (r = 2 ri), the wall's own
- * kn, ks and mu, rolling only if the wall has it, never van der Waals (MODEL.md "Walls").
+ * kn, ks and mu, rolling only if the wall has it, never van der Waals (docs/model.md).
  * Serial and in wall order, so wall forces (which drive the servo) are deterministic. */
 double dem_force_walls(dem_world *w) {
     double worst = -INFINITY;

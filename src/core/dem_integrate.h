@@ -2,7 +2,7 @@
  * step needs it: by the force loop, which integrates a particle as soon as its force is
  * complete (dem_rows.c), and by the step for the particles whose force completes later.
  *
- * Integration (MODEL.md "Time integration"): central difference,
+ * Integration (docs/model.md): central difference,
  *     a = F / m + g,   a <- a - alpha |a| sign(v)      (Cundall's local damping, alpha)
  *     v(t + dt/2) = v(t - dt/2) + a dt,   x(t + dt) = x(t) + v(t + dt/2) dt,
  * and likewise for the spin with the torque and I. In a deforming periodic cell v is the

@@ -44,10 +44,9 @@ static int push_nb(dem_world *w, dem_nb e) {
 
 /* Apply the permutation perm (new slot -> old slot) to every per-particle array: each is
  * gathered into its spare (dem_world.h), which then takes its place. The spares are made at
- * the first reordering with the arrays' own capacity, alignment and page hint. A fresh
- * block per rebuild and a copy back took 64 to 66 ms of a 400,000-disk rebuild (the pages
- * of 26 MB faulted in again each time, and the copy); the swap takes 5 to 12 ms
- * (docs/performance.md "Rebuilds"). Returns -1 when a spare cannot be made. */
+ * the first reordering with the arrays' own capacity, alignment and page hint: a fresh block
+ * per rebuild and a copy back would fault every page in again and copy every array twice.
+ * Returns -1 when a spare cannot be made. */
 static int permute_particles(dem_world *w) {
     const int n = w->n;
     const int *perm = w->perm;
@@ -132,23 +131,32 @@ static int rebuild_walls(dem_world *w) {
     return 0;
 }
 
-int dem_neighbor_rebuild(dem_world *w) {
+/* The grid of one rebuild: origin, cell size and count. */
+typedef struct {
+    double x0, y0, hx, hy;
+    int nx, ny;
+} nb_grid;
+
+/* Periodic cells: every particle back into [0, lx) x [0, ly). */
+static void wrap_into_cell(dem_world *w) {
     const int n = w->n;
-    const double range_max = 2.0 * w->r_max + w->reach + w->skin;
+    const double lx = w->cell.lx, ly = w->cell.ly;
+    for (int i = 0; i < n; i++) {
+        dem_body *b = &w->b[i];
+        b->x -= lx * floor(b->x / lx);
+        b->y -= ly * floor(b->y / ly);
+        if (b->x >= lx) b->x -= lx; /* rounding at the upper edge */
+        if (b->y >= ly) b->y -= ly;
+    }
+}
+
+/* The grid's cells are at least the contact range wide, so a pair in contact is in the same
+ * or a neighbouring cell. Returns -1 (status DEM_ERR_CELL) when a periodic cell is too small
+ * for three cells a side. */
+static int grid_size(dem_world *w, double range_max, nb_grid *gr) {
+    const int n = w->n;
     const int periodic = w->cell.on;
     double lx = w->cell.lx, ly = w->cell.ly;
-
-    if (periodic) {
-        for (int i = 0; i < n; i++) {
-            dem_body *b = &w->b[i];
-            b->x -= lx * floor(b->x / lx);
-            b->y -= ly * floor(b->y / ly);
-            if (b->x >= lx) b->x -= lx; /* rounding at the upper edge */
-            if (b->y >= ly) b->y -= ly;
-        }
-    }
-
-    /* Grid. */
     double x0, y0, hx, hy;
     int nx, ny;
     if (periodic) {
@@ -187,7 +195,17 @@ int dem_neighbor_rebuild(dem_world *w) {
         x0 = xmin;
         y0 = ymin;
     }
-    const int ncell = nx * ny;
+    gr->x0 = x0;
+    gr->y0 = y0;
+    gr->hx = hx;
+    gr->hy = hy;
+    gr->nx = nx;
+    gr->ny = ny;
+    return 0;
+}
+
+/* Room for the grid's cell starts and counts. */
+static int grid_reserve(dem_world *w, int ncell) {
     if (ncell + 1 > w->n_cells_cap) {
         int c = ncell + 1;
         int *cs = realloc(w->cell_start, (size_t)c * sizeof *cs);
@@ -198,7 +216,14 @@ int dem_neighbor_rebuild(dem_world *w) {
         w->cell_count = cc;
         w->n_cells_cap = c;
     }
+    return 0;
+}
 
+/* Bin into cells and counting-sort; reorder the slots along the grid (or, without
+ * reordering, list the particles by cell in *cell_list_out). */
+static int bin_and_sort(dem_world *w, const nb_grid *gr, int **cell_list_out) {
+    const int n = w->n, ncell = gr->nx * gr->ny, nx = gr->nx, ny = gr->ny;
+    const double x0 = gr->x0, y0 = gr->y0, hx = gr->hx, hy = gr->hy;
     /* Bin and counting-sort (stable: ties keep slot order, so the result is deterministic). */
     int *count = w->cell_count;
     memset(count, 0, (size_t)(ncell + 1) * sizeof *count);
@@ -232,22 +257,31 @@ int dem_neighbor_rebuild(dem_world *w) {
         memcpy(count, w->cell_start, (size_t)(ncell + 1) * sizeof *count);
         for (int i = 0; i < n; i++) cell_list[count[w->cell_of[i]]++] = i;
     }
+    *cell_list_out = cell_list;
+    return 0;
+}
 
-    /* Swap lists: the old one keeps its (old-slot) history for lookup. */
-    {
-        dem_nb *t = w->nb_old;
-        w->nb_old = w->nb;
-        w->nb = t;
-        int tc = w->nb_old_cap;
-        w->nb_old_cap = w->nb_cap;
-        w->nb_cap = tc;
-        int *ts = w->nb_old_start;
-        w->nb_old_start = w->nb_start;
-        w->nb_start = ts;
-    }
+/* The old list keeps its (old-slot) history for lookup by the new one. */
+static void swap_lists(dem_world *w) {
+    dem_nb *t = w->nb_old;
+    w->nb_old = w->nb;
+    w->nb = t;
+    int tc = w->nb_old_cap;
+    w->nb_old_cap = w->nb_cap;
+    w->nb_cap = tc;
+    int *ts = w->nb_old_start;
+    w->nb_old_start = w->nb_start;
+    w->nb_start = ts;
+}
+
+/* The half list: every pair j > i within range + skin, its history carried over from the old
+ * list by the old slots. The loop over the 3 x 3 cells stays whole: it is the rebuild. */
+static int build_pairs(dem_world *w, const nb_grid *gr, const int *cell_list) {
+    const int n = w->n, nx = gr->nx, ny = gr->ny, periodic = w->cell.on;
+    const double x0 = gr->x0, y0 = gr->y0, hx = gr->hx, hy = gr->hy;
+    const double lx = w->cell.lx, ly = w->cell.ly;
     const int old_had_list = w->rebuilds > 0;
     w->nb_n = 0;
-
     for (int i = 0; i < n; i++) {
         const dem_body bi = w->b[i];
         int cx = (int)((bi.x - x0) / hx);
@@ -289,16 +323,30 @@ int dem_neighbor_rebuild(dem_world *w) {
                             }
                         }
                     }
-                    if (push_nb(w, e)) {
-                        free(cell_list);
-                        return -1;
-                    }
+                    if (push_nb(w, e)) return -1;
                 }
             }
         }
     }
     w->nb_start[n] = w->nb_n;
+    return 0;
+
+}
+
+/* The stages of a rebuild: wrap, grid, bin and reorder, swap the lists, pairs with their
+ * history, reference positions and the walls' lists. */
+int dem_neighbor_rebuild(dem_world *w) {
+    const int n = w->n;
+    const double range_max = 2.0 * w->r_max + w->reach + w->skin;
+    if (w->cell.on) wrap_into_cell(w);
+    nb_grid gr;
+    if (grid_size(w, range_max, &gr) || grid_reserve(w, gr.nx * gr.ny)) return -1;
+    int *cell_list = NULL; /* without reordering: particles listed by cell */
+    if (bin_and_sort(w, &gr, &cell_list)) return -1;
+    swap_lists(w);
+    const int rc = build_pairs(w, &gr, cell_list);
     free(cell_list);
+    if (rc) return -1;
 
     /* Reference positions for the skin criterion. */
     for (int i = 0; i < n; i++) {

@@ -200,10 +200,8 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
  * world finishes rows with a branch per row (small worlds, the step in the L2), 32 where it
  * finishes them from per-block sums (large worlds, the step streaming from memory). A large
  * world's gather waits for the partners' lines; in shorter blocks the out-of-order core
- * overlaps one block's waits with the previous block's arithmetic. Measured (bench_core,
- * pinned to one vCPU, medians of 5 interleaved runs, docs/performance.md "Shorter blocks for
- * large worlds"): 400,000 disks 35.0 -> 33.6 ns with one thread and 18.4 -> 17.3 with two,
- * 40,000 29.2 -> 29.1; 4,000 disks with 32 took 28.5 against 26.2 with 64 (minima of 7). */
+ * overlaps one block's waits with the previous block's arithmetic; a small world, whose data
+ * is in the cache, has no waits to overlap and gains from the longer vector loop. */
 enum { BLK = 64, BLK_SUMS = 32 };
 
 typedef struct {
@@ -315,6 +313,8 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
     }
 }
 
+/* The pair loop, one function on purpose: its three phases share the block's arrays and the
+ * row state in registers, and a call between them would spill both in the hottest loop. */
 static inline __attribute__((always_inline)) void
 rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
              double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
@@ -343,8 +343,8 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     dem_integ_acc a = rows_acc(acc, mode);
     /* w->f_consume (large worlds with keep.forces = 0): each force is consumed where it is
      * integrated, and w->f left zero for the next step's sums, so dem_force.c skips the clear.
-     * Only the row-sum variants test it (sums is a compile-time constant): in the per-row ones,
-     * small worlds whose clear costs nothing, the test measured 1 ns per particle-step. */
+     * Only the row-sum variants test it (sums is a compile-time constant): the per-row ones run
+     * small worlds, whose clear costs nothing, and the test there would cost more than it saves. */
     const int consume = sums && mode != DEM_MODE_FORCES && w->f_consume;
     double worst = -INFINITY;
     blk_t s;
@@ -374,9 +374,8 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     const int p_end = start[i1];
     /* Phase 1's row. Entry p's row is the previous entry's plus the rows that start at p,
      * mk[p]: no branch that depends on the data. Walking instead (while p >= start[gi + 1])
-     * mispredicted at row ends once the step's branch pattern outgrew the predictor: from
-     * 16,000 disks up it cost 5 to 13 % of the step (docs/performance.md "Cost against
-     * size"). The walk stays as the check, never taken unless mk[p] was capped. */
+     * mispredicted at row ends once the step's branch pattern outgrew the predictor (large
+     * worlds). The walk stays as the check, never taken unless mk[p] was capped. */
     int gi = i0;
     if (start[i0] < p_end) {
         while (start[i0] >= start[gi + 1]) gi++;

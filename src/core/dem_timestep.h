@@ -1,4 +1,4 @@
-/* dem_timestep.h - the critical time step estimate (MODEL.md "Time integration").
+/* dem_timestep.h - the critical time step estimate (docs/model.md).
  *
  * dt_crit is the smallest of, over the smallest grain (which has the least mass and inertia
  * for the stiffest contacts):

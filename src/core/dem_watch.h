@@ -1,6 +1,6 @@
 /* dem_watch.h - failures the step's blow-up checks (dem_step.c: non-finite state, overlap,
  * a particle outrunning the skin, kinetic energy doubling eight checks in a row) do not see,
- * because they do not blow up: they produce bounded garbage (issue 4, measured in
+ * because they do not blow up: they produce bounded garbage (measured in
  * tests/test_failures.c).
  *
  *  1. A rolling spring too stiff for the step. The rotational mode (ks r^2 + kr against I)

@@ -1,4 +1,4 @@
-/* io_results.h - the files a run leaves in its output folder (README.md "Outputs"), each
+/* io_results.h - the files a run leaves in its output folder (docs/outputs.md), each
  * written atomically, numbers with 17 significant digits so they read back exactly. */
 #ifndef IO_RESULTS_H
 #define IO_RESULTS_H

@@ -36,7 +36,7 @@ DEM_INLINE double law_normal_dashpot_mass(double eta, double m_eff) {
 }
 
 /* Repulsive normal force with the dashpot: F = Fs_n - c * vn while un > 0, clipped at zero
- * so the dashpot never pulls the pair together (MODEL.md: "the total repulsive force is
+ * so the dashpot never pulls the pair together (docs/model.md: "the total repulsive force is
  * clipped at zero (no viscous pull)"). With c = 0 this is the spring alone. */
 DEM_INLINE double law_normal_repulsion(double fs, double c, double vn, double un) {
     if (!(un > 0.0)) return 0.0;

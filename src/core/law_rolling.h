@@ -11,7 +11,7 @@
  *     |Mr| <= zeta_r Fs_n B / 6                   one edge of the width starts to lift off
  *                                                 at zeta_r = 1 (2D twin of the 3D R/4)
  *
- * Optional rolling viscous damping -cr (wj - wi) (MODEL.md: "switched off while the moment is
+ * Optional rolling viscous damping -cr (wj - wi) (docs/model.md: "switched off while the moment is
  * at its cap") is added outside the history.
  * Units: moments in N m per m; kr in N m per m per rad.
  */

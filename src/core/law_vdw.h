@@ -7,7 +7,7 @@
  *     Fv(g) = A B / (6 pi (D + g)^3)                                   (plate law)
  *     Fv0   = Fv(0) = A B / (6 pi D^3)    held constant while in contact (un >= 0).
  *
- * The cut-off. MODEL.md sets g_cut = D (100^(1/3) - 1), where the plate law has fallen to
+ * The cut-off. docs/model.md sets g_cut = D (100^(1/3) - 1), where the plate law has fallen to
  * 1 % of Fv0, and asks that the force not jump by more than that 1 % there. We remove the
  * jump altogether with a shifted and rescaled tail (parameter vdw_cut_fraction f, default
  * 0.01):

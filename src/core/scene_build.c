@@ -86,7 +86,7 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
             snprintf(err, errlen, "out of memory for the walls");
             return NULL;
         }
-        /* MODEL.md: a disk-wall contact uses the particle material's kn, ks, beta, zeta_r and
+        /* docs/model.md: a disk-wall contact uses the particle material's kn, ks, beta, zeta_r and
          * zeta_n with the wall's own mu. */
         w->walls[i].kn = w->mat.kn;
         w->walls[i].ks = w->mat.ks;

@@ -130,7 +130,7 @@ typedef struct {
     render_colouring colouring;
     double rotation_range;      /* rad: the colour scale is [-range, +range] (default 0.5) */
     double increment_range;     /* rad per frame interval (default 0.02) */
-    int png_level;              /* zlib level 0..9 (default 2; FACTS.md: 1-3 is fastest) */
+    int png_level;              /* zlib level 0..9 (default 2: levels 1-3 are the fastest) */
     char font_path[RENDER_PATH_MAX];
     char shader_dir[RENDER_PATH_MAX];
     int gl_threads;             /* >0: LP_NUM_THREADS if unset; 0: leave llvmpipe's default */

@@ -3,6 +3,7 @@
 #include "render.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -109,107 +110,101 @@ static int parse_double(const char *v, double lo, double hi, double *out) {
     return 0;
 }
 
-int render_config_set(render_config *cfg, const char *key, const char *value, char *err,
-                      size_t errlen) {
+/* The [render] keys, like scene.c's table: each key's kind, field, range and what the error
+ * says it must be. Aliases (alias = 1) are accepted and not listed among the known keys. */
+typedef enum { RK_INT, RK_DOUBLE, RK_PATH, RK_LAYERS, RK_COLOURING } rkind;
+
+typedef struct {
+    const char *key;
+    rkind kind;
+    size_t off;
+    double lo, hi;
+    const char *must;   /* "'value' is not <must>" */
+    int alias;
+} render_key;
+
+#define RO(f) offsetof(render_config, f)
+static const render_key render_keys[] = {
+    {"width", RK_INT, RO(width), 16, 8192, "a whole number of pixels in 16..8192", 0},
+    {"height", RK_INT, RO(height), 16, 8192, "a whole number of pixels in 16..8192", 0},
+    {"layers", RK_LAYERS, RO(layers), 0, 0, "", 0},
+    {"colouring", RK_COLOURING, RO(colouring), 0, 0, "", 0},
+    {"coloring", RK_COLOURING, RO(colouring), 0, 0, "", 1},
+    {"colour", RK_COLOURING, RO(colouring), 0, 0, "", 1},
+    {"color", RK_COLOURING, RO(colouring), 0, 0, "", 1},
+    {"rotation_range", RK_DOUBLE, RO(rotation_range), 1e-9, 1e3, "a positive angle in radians", 0},
+    {"increment_range", RK_DOUBLE, RO(increment_range), 1e-9, 1e3, "a positive angle in radians",
+     0},
+    {"png_level", RK_INT, RO(png_level), 0, 9, "a zlib level 0..9 (2 is fast and small)", 0},
+    {"font", RK_PATH, RO(font_path), 0, 0, "", 0},
+    {"font_path", RK_PATH, RO(font_path), 0, 0, "", 1},
+    {"shaders", RK_PATH, RO(shader_dir), 0, 0, "", 0},
+    {"shader_dir", RK_PATH, RO(shader_dir), 0, 0, "", 1},
+    {"gl_threads", RK_INT, RO(gl_threads), 0, 64, "a thread count 0..64 (0 = llvmpipe default)", 0},
+    {"chain_scale", RK_DOUBLE, RO(chain_scale), 0.01, 100, "a width factor in 0.01..100", 0},
+    {"nice", RK_INT, RO(nice), 0, 19, "a nice value 0..19", 0},
+    {"strain_interval", RK_DOUBLE, RO(strain_interval), 1e-12, 1e12, "a positive number", 0},
+    {"time_interval", RK_DOUBLE, RO(time_interval), 1e-12, 1e12, "a positive number", 0},
+};
+#define N_RENDER_KEYS (sizeof render_keys / sizeof render_keys[0])
+
+static int set_colouring(render_colouring *c, const char *key, const char *value, char *err,
+                         size_t errlen) {
+    if (!strcasecmp(value, "plain") || !strcasecmp(value, "none"))
+        *c = RENDER_COLOUR_PLAIN;
+    else if (!strcasecmp(value, "rotation"))
+        *c = RENDER_COLOUR_ROTATION;
+    else if (!strcasecmp(value, "rotation_increment") || !strcasecmp(value, "increment"))
+        *c = RENDER_COLOUR_ROTATION_INCREMENT;
+    else {
+        set_err(err, errlen,
+                "%s: unknown colouring '%s' (known: plain, rotation, rotation_increment)", key,
+                value);
+        return -1;
+    }
+    return 0;
+}
+
+static int set_key(render_config *cfg, const render_key *k, const char *value, char *err,
+                   size_t errlen) {
+    char *field = (char *)cfg + k->off;
+    char must[160];
+    snprintf(must, sizeof must, "%%s: '%%s' is not %s", k->must);
     long i;
     double d;
-    if (!strcmp(key, "width") || !strcmp(key, "height")) {
-        if (parse_int(value, 16, 8192, &i)) {
-            set_err(err, errlen, "%s: '%s' is not a whole number of pixels in 16..8192", key,
-                    value);
-            return -1;
-        }
-        if (key[0] == 'w') cfg->width = (int)i;
-        else cfg->height = (int)i;
+    switch (k->kind) {
+    case RK_INT:
+        if (parse_int(value, (long)k->lo, (long)k->hi, &i)) break;
+        *(int *)field = (int)i;
         return 0;
-    }
-    if (!strcmp(key, "layers")) return render_layers_parse(value, &cfg->layers, err, errlen);
-    if (!strcmp(key, "colouring") || !strcmp(key, "coloring") || !strcmp(key, "colour") ||
-        !strcmp(key, "color")) {
-        if (!strcasecmp(value, "plain") || !strcasecmp(value, "none"))
-            cfg->colouring = RENDER_COLOUR_PLAIN;
-        else if (!strcasecmp(value, "rotation"))
-            cfg->colouring = RENDER_COLOUR_ROTATION;
-        else if (!strcasecmp(value, "rotation_increment") || !strcasecmp(value, "increment"))
-            cfg->colouring = RENDER_COLOUR_ROTATION_INCREMENT;
-        else {
-            set_err(err, errlen,
-                    "%s: unknown colouring '%s' (known: plain, rotation, rotation_increment)",
-                    key, value);
-            return -1;
-        }
+    case RK_DOUBLE:
+        if (parse_double(value, k->lo, k->hi, &d)) break;
+        *(double *)field = d;
         return 0;
+    case RK_PATH:
+        if (!copy_path(field, value)) return 0;
+        set_err(err, errlen, "%s: path '%s' is empty or too long", k->key, value);
+        return -1;
+    case RK_LAYERS: return render_layers_parse(value, (unsigned *)field, err, errlen);
+    case RK_COLOURING: return set_colouring((render_colouring *)field, k->key, value, err, errlen);
     }
-    if (!strcmp(key, "rotation_range") || !strcmp(key, "increment_range")) {
-        if (parse_double(value, 1e-9, 1e3, &d)) {
-            set_err(err, errlen, "%s: '%s' is not a positive angle in radians", key, value);
-            return -1;
-        }
-        if (key[0] == 'r') cfg->rotation_range = d;
-        else cfg->increment_range = d;
-        return 0;
-    }
-    if (!strcmp(key, "png_level")) {
-        if (parse_int(value, 0, 9, &i)) {
-            set_err(err, errlen, "%s: '%s' is not a zlib level 0..9 (2 is fast and small)", key,
-                    value);
-            return -1;
-        }
-        cfg->png_level = (int)i;
-        return 0;
-    }
-    if (!strcmp(key, "font") || !strcmp(key, "font_path")) {
-        if (copy_path(cfg->font_path, value)) {
-            set_err(err, errlen, "%s: path '%s' is empty or too long", key, value);
-            return -1;
-        }
-        return 0;
-    }
-    if (!strcmp(key, "shaders") || !strcmp(key, "shader_dir")) {
-        if (copy_path(cfg->shader_dir, value)) {
-            set_err(err, errlen, "%s: path '%s' is empty or too long", key, value);
-            return -1;
-        }
-        return 0;
-    }
-    if (!strcmp(key, "gl_threads")) {
-        if (parse_int(value, 0, 64, &i)) {
-            set_err(err, errlen, "%s: '%s' is not a thread count 0..64 (0 = llvmpipe default)",
-                    key, value);
-            return -1;
-        }
-        cfg->gl_threads = (int)i;
-        return 0;
-    }
-    if (!strcmp(key, "nice")) {
-        if (parse_int(value, 0, 19, &i)) {
-            set_err(err, errlen, "%s: '%s' is not a nice value 0..19", key, value);
-            return -1;
-        }
-        cfg->nice = (int)i;
-        return 0;
-    }
-    if (!strcmp(key, "chain_scale")) {
-        if (parse_double(value, 0.01, 100, &d)) {
-            set_err(err, errlen, "%s: '%s' is not a width factor in 0.01..100", key, value);
-            return -1;
-        }
-        cfg->chain_scale = d;
-        return 0;
-    }
-    if (!strcmp(key, "strain_interval") || !strcmp(key, "time_interval")) {
-        if (parse_double(value, 1e-12, 1e12, &d)) {
-            set_err(err, errlen, "%s: '%s' is not a positive number", key, value);
-            return -1;
-        }
-        if (key[0] == 's') cfg->strain_interval = d;
-        else cfg->time_interval = d;
-        return 0;
-    }
-    set_err(err, errlen,
-            "unknown [render] key '%s' (value '%s'; known: width height layers colouring "
-            "rotation_range increment_range png_level font shaders gl_threads chain_scale "
-            "nice strain_interval time_interval)",
-            key, value);
+    set_err(err, errlen, must, k->key, value);
+    return -1;
+}
+
+int render_config_set(render_config *cfg, const char *key, const char *value, char *err,
+                      size_t errlen) {
+    for (size_t k = 0; k < N_RENDER_KEYS; k++)
+        if (!strcmp(key, render_keys[k].key))
+            return set_key(cfg, &render_keys[k], value, err, errlen);
+    char known[400] = "";
+    size_t used = 0;
+    for (size_t k = 0; k < N_RENDER_KEYS && used < sizeof known; k++)
+        if (!render_keys[k].alias)
+            used += (size_t)snprintf(known + used, sizeof known - used, "%s%s", used ? " " : "",
+                                     render_keys[k].key);
+    char fmt[480];
+    snprintf(fmt, sizeof fmt, "unknown [render] key '%%s' (value '%%s'; known: %s)", known);
+    set_err(err, errlen, fmt, key, value);
     return -1;
 }

@@ -2,7 +2,7 @@
  * buffer, the three instanced programs (segments, disks, glyphs), the glyph atlas texture,
  * and the begin/end of a picture.
  *
- * Orientation: OSMesa's colour buffer is bottom-up (FACTS.md): GL window row 0 is the first
+ * Orientation: OSMesa's colour buffer is bottom-up: GL window row 0 is the first
  * row in memory. The vertex shaders map pixel row y = 0 (the top of the picture) to NDC -1,
  * i.e. to window row 0, so memory ends up top-down with no flip and no glReadPixels: after
  * glFinish the buffer holds the frame; read-back is only the RGBA -> RGB packing PNG needs.

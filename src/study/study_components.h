@@ -1,4 +1,4 @@
-/* study_components.h - what each optional physics component costs per step (issue 4, "Model
+/* study_components.h - what each optional physics component costs per step ("Model
  * no more than a scene needs"), measured on a dense periodic packing (a free scene, e.g.
  * scenes/study/components_4000.scene, with every component off).
  *

@@ -1,6 +1,6 @@
 /* study_stability.h - where the time integrators fail: explicit Euler, semi-implicit
  * (symplectic) Euler and velocity Verlet (the core's leapfrog), with and without a dashpot,
- * against omega dt (issue 4, "Stability where the methods fail").
+ * against omega dt ("Stability where the methods fail").
  *
  * ---- The single spring x'' = -omega^2 x - 2 zeta omega x' (h = omega dt) ------------------
  * One step of each method is a linear map (x, v) -> M (x, v); the method is stable while the
@@ -15,7 +15,7 @@
  *   (leapfrog)           half-step velocity v(t - dt/2), v(t + dt/2) = v(t - dt/2) + a dt,
  *                        x(t + dt) = x(t) + v(t + dt/2) dt. Read with v = v(t - dt/2) this IS
  *                        semi-implicit Euler: the same matrix, the same limit,
- *                        2 (sqrt(1 + zeta^2) - zeta) (MODEL.md), 2 undamped. The two differ
+ *                        2 (sqrt(1 + zeta^2) - zeta) (docs/model.md), 2 undamped. The two differ
  *                        only in which velocity they report.
  *   Verlet, implicit     velocity Verlet whose second half-kick uses the dashpot at the new
  *   dashpot              full-step velocity, solved exactly (it is linear):

@@ -1,4 +1,4 @@
-/* study_sweep.h - the speed-accuracy study of `regolith chart` (issue 4): the sweeps, their
+/* study_sweep.h - the speed-accuracy study of `regolith chart`: the sweeps, their
  * references, and the rows of frames/study/speed_accuracy.csv and stability_map.csv.
  *
  * The sweeps (each a list of biaxial tests run two at a time, or analytic runs):

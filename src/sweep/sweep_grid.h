@@ -1,4 +1,4 @@
-/* sweep_grid.h - the grid of `regolith sweep` (issue 6): which materials and environments a
+/* sweep_grid.h - the grid of `regolith sweep`: which materials and environments a
  * parameter study runs, read from a scene's [sweep] section, and the biaxial tests that make
  * up each point.
  *
