@@ -96,47 +96,109 @@ static void on_progress(void *user, const sweep_progress *p) {
     fflush(stderr);
 }
 
-int app_sweep_main(int argc, char **argv) {
+/* The command line of regolith sweep. */
+typedef struct {
     app_options o;
-    memset(&o, 0, sizeof o);
-    int quick = 0, fresh = 0, jobs = 0, charts = 1, dry = 0, any_code = 0;
+    int quick, fresh, jobs, charts, dry, any_code;
+} sweep_args;
+
+/* Returns -1 to go on, else the exit status (0 after --help). */
+static int parse_args(int argc, char **argv, sweep_args *a) {
+    memset(a, 0, sizeof *a);
+    a->charts = 1;
     for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+        const char *arg = argv[i];
+        if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
             fputs(usage, stdout);
             return 0;
-        } else if (!strcmp(a, "-o")) {
+        } else if (!strcmp(arg, "-o")) {
             if (++i >= argc) return fprintf(stderr, "regolith: -o needs a folder\n"), 2;
-            o.out_dir = argv[i];
-        } else if (!strcmp(a, "--set")) {
+            a->o.out_dir = argv[i];
+        } else if (!strcmp(arg, "--set")) {
             if (++i >= argc) return fprintf(stderr, "regolith: --set needs section.key=value\n"), 2;
-            if (o.n_sets >= 256) return fprintf(stderr, "regolith: at most 256 --set overrides\n"), 2;
-            o.sets[o.n_sets++] = argv[i];
-        } else if (!strcmp(a, "--quick")) {
-            quick = 1;
-        } else if (!strcmp(a, "--fresh")) {
-            fresh = 1;
-        } else if (!strcmp(a, "--any-code")) {
-            any_code = 1;
-        } else if (!strcmp(a, "--no-charts")) {
-            charts = 0;
-        } else if (!strcmp(a, "--dry-run")) {
-            dry = 1;
-        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-            o.quiet = 1;
-        } else if (!strcmp(a, "--jobs")) {
+            if (a->o.n_sets >= 256) return fprintf(stderr, "regolith: at most 256 --set overrides\n"), 2;
+            a->o.sets[a->o.n_sets++] = argv[i];
+        } else if (!strcmp(arg, "--quick")) {
+            a->quick = 1;
+        } else if (!strcmp(arg, "--fresh")) {
+            a->fresh = 1;
+        } else if (!strcmp(arg, "--any-code")) {
+            a->any_code = 1;
+        } else if (!strcmp(arg, "--no-charts")) {
+            a->charts = 0;
+        } else if (!strcmp(arg, "--dry-run")) {
+            a->dry = 1;
+        } else if (!strcmp(arg, "--quiet") || !strcmp(arg, "-q")) {
+            a->o.quiet = 1;
+        } else if (!strcmp(arg, "--jobs")) {
             char *end;
-            if (++i >= argc || (jobs = (int)strtol(argv[i], &end, 10)) < 1 || *end || jobs > SWEEP_MAX_RUNNING)
+            if (++i >= argc || (a->jobs = (int)strtol(argv[i], &end, 10)) < 1 || *end || a->jobs > SWEEP_MAX_RUNNING)
                 return fprintf(stderr, "regolith: --jobs needs a number from 1 to %d\n", SWEEP_MAX_RUNNING), 2;
-        } else if (a[0] == '-') {
-            return fprintf(stderr, "regolith: sweep: unknown option '%s' (try: regolith sweep --help)\n", a), 2;
-        } else if (!o.scene_path) {
-            o.scene_path = a;
+        } else if (arg[0] == '-') {
+            return fprintf(stderr, "regolith: sweep: unknown option '%s' (try: regolith sweep --help)\n", arg), 2;
+        } else if (!a->o.scene_path) {
+            a->o.scene_path = arg;
         } else {
-            return fprintf(stderr, "regolith: one scene at a time ('%s' and '%s')\n", o.scene_path, a), 2;
+            return fprintf(stderr, "regolith: one scene at a time ('%s' and '%s')\n", a->o.scene_path, arg), 2;
         }
     }
-    if (!o.scene_path) return fprintf(stderr, "regolith: sweep needs a scene file (try: regolith sweep --help)\n"), 2;
+    if (!a->o.scene_path)
+        return fprintf(stderr, "regolith: sweep needs a scene file (try: regolith sweep --help)\n"), 2;
+    return -1;
+}
+
+/* What the grid is and what it would cost (printed unless --quiet; with --dry-run, the
+ * points too). */
+static void print_plan(const scene *s, const sweep_spec *sp, const sweep_plan *pl, int cores,
+                       int quick, int dry, int quiet) {
+    if (!quiet || dry) {
+        double cost = 0.0;
+        for (int t = 0; t < pl->n_tests; t++) cost += sweep_test_cost(&pl->tests[t].cfg);
+        printf("%s: %d points x %d confining stresses = %d biaxial tests of %d disks (%s%s), %d at a time;\n"
+               "  %.3g particle-steps in all if none is cached: about %.0f min at 1.6e7 per second per core\n",
+               s->name, pl->n_points, sp->base.n_confining, pl->n_tests, sp->base.particles,
+               sp->mode == SWEEP_FULL ? "full grid" : sp->mode == SWEEP_POINTS ? "listed points" : "one factor at a time",
+               quick ? ", quick" : "", cores, cost, cost / 1.6e7 / cores / 60.0);
+        fflush(stdout);
+    }
+    if (!dry) return;
+    for (int i = 0; i < pl->n_points; i++) {
+        const sweep_point *p = &pl->points[i];
+        printf("  %3d  %-12s %-8s mu %-5g beta %-5g D %-6g nm e0 %-5g %s%s\n", i,
+               sweep_env_name(p->env), sweep_factor_name(p->factor), p->mu, p->beta,
+               p->micro_separation * 1e9, p->void_ratio, p->label,
+               p->prepare_vdw ? "" : " (packed without vdW)");
+    }
+}
+
+/* The table of points, and the Earth-to-Moon difference at the centre. */
+static void print_table(const sweep_plan *pl, const sweep_point_result *pr) {
+    printf("  environment   factor      mu     beta   D(nm)  e0     e0 reached  phi(deg)  c(kPa)  r^2     "
+           "softening  psi_max(deg)\n");
+    for (int i = 0; i < pl->n_points; i++) {
+        const sweep_point *p = &pl->points[i];
+        const sweep_point_result *r = &pr[i];
+        printf("  %-12s  %-10s  %-5g  %-5g  %-5.3g  %-5g  %-10.4f  %8.2f  %6.3f  %.4f  %9.3f  %12.2f%s%s%s\n",
+               sweep_env_name(p->env), *p->label ? p->label : sweep_factor_name(p->factor), p->mu, p->beta,
+               p->micro_separation * 1e9, p->void_ratio, r->void_ratio_reached, r->env.friction_angle_deg,
+               r->env.cohesion / 1e3, r->env.fit_r2, r->softening, r->max_dilatancy_deg, r->ok ? "" : "  (",
+               r->ok ? "" : r->status, r->ok ? "" : ")");
+    }
+    const int pe = app_sweep_centre(pl, SWEEP_EARTH), pm = app_sweep_centre(pl, SWEEP_MOON);
+    if (pe >= 0 && pm >= 0 && pr[pe].ok && pr[pm].ok)
+        printf("  Earth to Moon (centre material): friction angle %+.1f deg, cohesion %+.2f kPa (simulants in "
+               "vacuum: +13 deg, +1.1 kPa)\n",
+               pr[pm].env.friction_angle_deg - pr[pe].env.friction_angle_deg,
+               (pr[pm].env.cohesion - pr[pe].env.cohesion) / 1e3);
+}
+
+int app_sweep_main(int argc, char **argv) {
+    sweep_args a;
+    const int prc = parse_args(argc, argv, &a);
+    if (prc >= 0) return prc;
+    const app_options o = a.o;
+    const int quick = a.quick, fresh = a.fresh, jobs = a.jobs, charts = a.charts, dry = a.dry,
+              any_code = a.any_code;
     static scene s;
     static sweep_spec sp;
     char err[2048];
@@ -165,23 +227,8 @@ int app_sweep_main(int argc, char **argv) {
     for (int i = pl.n_points - 1; i >= 0; i--)
         for (int k = 0; k < pl.points[i].n_tests; k++) test_point[pl.points[i].test[k]] = i;
     const int cores = jobs > 0 ? jobs : omp_get_num_procs();
-    if (!o.quiet || dry) {
-        double cost = 0.0;
-        for (int t = 0; t < pl.n_tests; t++) cost += sweep_test_cost(&pl.tests[t].cfg);
-        printf("%s: %d points x %d confining stresses = %d biaxial tests of %d disks (%s%s), %d at a time;\n"
-               "  %.3g particle-steps in all if none is cached: about %.0f min at 1.6e7 per second per core\n",
-               s.name, pl.n_points, sp.base.n_confining, pl.n_tests, sp.base.particles,
-               sp.mode == SWEEP_FULL ? "full grid" : sp.mode == SWEEP_POINTS ? "listed points" : "one factor at a time",
-               quick ? ", quick" : "", cores, cost, cost / 1.6e7 / cores / 60.0);
-        fflush(stdout);
-    }
+    print_plan(&s, &sp, &pl, cores, quick, dry, o.quiet);
     if (dry) {
-        for (int i = 0; i < pl.n_points; i++) {
-            const sweep_point *p = &pl.points[i];
-            printf("  %3d  %-12s %-8s mu %-5g beta %-5g D %-6g nm e0 %-5g %s%s\n", i, sweep_env_name(p->env),
-                   sweep_factor_name(p->factor), p->mu, p->beta, p->micro_separation * 1e9, p->void_ratio, p->label,
-                   p->prepare_vdw ? "" : " (packed without vdW)");
-        }
         status = 0;
         goto done;
     }
@@ -229,25 +276,7 @@ int app_sweep_main(int argc, char **argv) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
-    if (!o.quiet) {
-        printf("  environment   factor      mu     beta   D(nm)  e0     e0 reached  phi(deg)  c(kPa)  r^2     "
-               "softening  psi_max(deg)\n");
-        for (int i = 0; i < pl.n_points; i++) {
-            const sweep_point *p = &pl.points[i];
-            const sweep_point_result *r = &pr[i];
-            printf("  %-12s  %-10s  %-5g  %-5g  %-5.3g  %-5g  %-10.4f  %8.2f  %6.3f  %.4f  %9.3f  %12.2f%s%s%s\n",
-                   sweep_env_name(p->env), *p->label ? p->label : sweep_factor_name(p->factor), p->mu, p->beta,
-                   p->micro_separation * 1e9, p->void_ratio, r->void_ratio_reached, r->env.friction_angle_deg,
-                   r->env.cohesion / 1e3, r->env.fit_r2, r->softening, r->max_dilatancy_deg, r->ok ? "" : "  (",
-                   r->ok ? "" : r->status, r->ok ? "" : ")");
-        }
-        const int pe = app_sweep_centre(&pl, SWEEP_EARTH), pm = app_sweep_centre(&pl, SWEEP_MOON);
-        if (pe >= 0 && pm >= 0 && pr[pe].ok && pr[pm].ok)
-            printf("  Earth to Moon (centre material): friction angle %+.1f deg, cohesion %+.2f kPa (simulants in "
-                   "vacuum: +13 deg, +1.1 kPa)\n",
-                   pr[pm].env.friction_angle_deg - pr[pe].env.friction_angle_deg,
-                   (pr[pm].env.cohesion - pr[pe].env.cohesion) / 1e3);
-    }
+    if (!o.quiet) print_table(&pl, pr);
     char written[1024] = "";
     if (charts) {
         if (app_sweep_charts(&sp, &pl, res, pr, dir, written, sizeof written, err, sizeof err)) {

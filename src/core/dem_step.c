@@ -162,9 +162,9 @@ dem_status dem_world_setup(dem_world *w) {
  * force loop's worst overlap beyond the limit (> 0: a blow-up) and the integration's
  * maxima in *acc. */
 static double step_forces(dem_world *w, int T, dem_integ_acc *acc) {
-    /* Each particle is integrated as soon as its force is complete (dem_rows.c): in the pair loop itself for most, after the
-     * threads' barrier for the band between two threads' rows, after the wall forces for the
-     * particles near a wall. */
+    /* Each particle is integrated as soon as its force is complete (dem_rows.c): in the pair
+     * loop itself for most, after the threads' barrier for the band between two threads' rows,
+     * after the wall forces for the particles near a wall. */
     /* Forces consumed as they are integrated (w->f left zero: the next step skips its clear)
      * where nothing reads them after the step and the clear would cost: large worlds, which
      * run the row-sum loops (docs/performance.md). */

@@ -166,25 +166,32 @@ static int plan_oom(char *err, size_t errlen) {
     return -1;
 }
 
+/* One time-step run: the base sample of this seed, sheared at dt_safety. */
+static void timestep_job(study_job *j, const bx_config *base, int seed, int quick,
+                         double dt_safety) {
+    study_job_init(j, base);
+    j->cfg.seed = (unsigned long)seed;
+    j->cfg.unsafe = 1;
+    if (quick) {
+        j->cfg.max_axial_strain = 0.02;
+        j->cfg.particles = 200;
+    }
+    j->shear_dt_safety = dt_safety;
+}
+
 /* Time step: one sample per seed, sheared at each step. */
 static int plan_timestep(plan *p, const bx_config *base, int quick, char *err, size_t errlen) {
     study_job j;
     spec s;
-    static const double dts_full[] = {0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.3, 1.6, 2.0, 2.3, 2.6, 3.0};
+    static const double dts_full[] = {0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7,
+                                      1.0,  1.3,  1.6, 2.0, 2.3,  2.6, 3.0};
     static const double dts_quick[] = {0.05, 0.2, 0.5, 1.0, 2.0, 3.0};
     const double *dts = quick ? dts_quick : dts_full;
     const int nd = quick ? 6 : 14, ns = quick ? 1 : 3;
     for (int seed = 1; seed <= ns; seed++) {
         int ref = -1, at02 = -1;
         for (int k = 0; k < nd; k++) {
-            study_job_init(&j, base);
-            j.cfg.seed = (unsigned long)seed;
-            j.cfg.unsafe = 1;
-            if (quick) {
-                j.cfg.max_axial_strain = 0.02;
-                j.cfg.particles = 200;
-            }
-            j.shear_dt_safety = dts[k];
+            timestep_job(&j, base, seed, quick, dts[k]);
             memset(&s, 0, sizeof s);
             s.kind = SW_TIMESTEP;
             s.param = "dt_safety";
@@ -200,14 +207,7 @@ static int plan_timestep(plan *p, const bx_config *base, int quick, char *err, s
             if (dts[k] == 0.2) at02 = id;
         }
         /* the chaos floor: the 0.2 run with its step changed by one part in 1e9 */
-        study_job_init(&j, base);
-        j.cfg.seed = (unsigned long)seed;
-        j.cfg.unsafe = 1;
-        if (quick) {
-            j.cfg.max_axial_strain = 0.02;
-            j.cfg.particles = 200;
-        }
-        j.shear_dt_safety = 0.2 * (1.0 + 1e-9);
+        timestep_job(&j, base, seed, quick, 0.2 * (1.0 + 1e-9));
         memset(&s, 0, sizeof s);
         s.kind = SW_FLOOR;
         s.param = "dt_safety";
