@@ -122,7 +122,7 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                     t, cfg[t].sigma3, I);
         else if (I > 1e-3)
             fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                    "1e-3, the bound for a quasi-static test (docs/model.md); the summary marks it so\n",
+                    "1e-3, the quasi-static bound (docs/model.md); the summary marks it so\n",
                     t, cfg[t].sigma3, I);
         watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
     }

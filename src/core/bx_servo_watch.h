@@ -1,4 +1,5 @@
-/* bx_servo_watch.h - servo chatter: the failure a gain above 1 causes (docs/model.md: G = a / (K dt), a <= 0.8, a = 1 chatters).
+/* bx_servo_watch.h - servo chatter: the failure a gain above 1 causes (docs/model.md:
+ * G = a / (K dt), a <= 0.8, a = 1 chatters).
  *
  * What chatter looks like (measured, scenes/study/base.scene, 250 disks): with a = 0.5 or 0.9
  * the lateral stress error e = (sigma3 - target) / target is smooth, changes sign at under

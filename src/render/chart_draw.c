@@ -407,8 +407,8 @@ static void draw_frame(const chart_style *st, const chart_desc *d, const frame2 
         float xp = fp;
         float tw = render_text_width(ctx, xp, d->x.label);
         if (tw > f->px1 - f->px0) xp *= (f->px1 - f->px0) / tw;
-        render_text(ctx, 0.5f * (f->px0 + f->px1), f->py1 + tl + 0.15f * fp + slh + 0.15f * fp, xp, 1,
-                    1, 0, ink, d->x.label);
+        const float ty = f->py1 + tl + 0.15f * fp + slh + 0.15f * fp;
+        render_text(ctx, 0.5f * (f->px0 + f->px1), ty, xp, 1, 1, 0, ink, d->x.label);
     }
     if (d->y.label && d->y.label[0]) {
         float yp = fp;
