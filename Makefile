@@ -20,8 +20,8 @@ BUILD   ?= build
 #   -Werror              warnings are bugs here (the flags below are strict); messages
 #                        are cut to their buffers on purpose, so -Wno-format-truncation
 #   -march=x86-64-v3     (ARCH, when the building CPU has AVX2, BMI2 and FMA: the build machine
-#                        is the run machine) three-operand AVX forms: 15 % fewer instructions in
-#                        the pair loop (callgrind). No value changes: with -ffp-contract=off no
+#                        is the run machine) three-operand AVX forms: fewer instructions in
+#                        the pair loop. No value changes: with -ffp-contract=off no
 #                        FMA is formed, and the benchmark's final state hashes the same with and
 #                        without it. Not -march=native: AVX-512 code does not run under valgrind
 #                        (profiling, make valgrind-render); the pair loops alone are built
@@ -97,7 +97,7 @@ LIBSWEEP  := $(BUILD)/libregolith_sweep.a
 # The drivers link the core; the core holds nothing else.
 LIBDRIVERS := $(LIBSTUDY) $(LIBSWEEP)
 
-.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper install uninstall man test-install FORCE
+.PHONY: all deps demo test test-core bench asan clean snapshots movie chart paper install uninstall man test-install FORCE docs
 .DEFAULT_GOAL := all
 
 # Plain `make` on a fresh machine: install what is missing first (tools/deps.sh: a few
@@ -201,6 +201,14 @@ $(TEST_RENDER_BIN): $(LIBRENDER)
 # OSMesa's start-up. bench_render is built in render.mk.
 $(BUILD)/bench/bench_core $(BUILD)/bench/bench_components: $(BUILD)/bench/%: bench/%.c $(LIBDRIVERS) $(LIBCORE) | $(BUILD)/bench
 	$(CC) $(CFLAGS) $(INC_all) $(CORE_CFLAGS) $< -o $@ $(LDFLAGS) $(LIBDRIVERS) $(LIBCORE) $(CORE_LIBS)
+
+# docs/scenes.md is generated from scene.c's key table (tests/test_scene.c fails when stale).
+$(BUILD)/tools/docs_scenes: tools/docs_scenes.c $(LIBCORE)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_core) $(CORE_CFLAGS) $< -o $@ $(LDFLAGS) $(LIBCORE) $(CORE_LIBS)
+
+docs: $(BUILD)/tools/docs_scenes
+	$(BUILD)/tools/docs_scenes > docs/scenes.md.tmp && mv docs/scenes.md.tmp docs/scenes.md
 
 demo: deps
 	@$(MAKE) --no-print-directory regolith

@@ -31,8 +31,7 @@
 #   can pair one case's fast window with the other's slow one on this machine)
 #   size code=regolith model=hooke-rolling disks=... threads=1 steps=... ns_per_particle_step=...
 #         (the 4,000 set replicated 1x1, 2x1, 2x2, 3x3, 5x5, 10x10: where the cost per
-#         particle-step changes with size; the step from 8,000 to 16,000 disks is the 1 MB L2
-#         cache on this machine, docs/performance.md "Cost against size")
+#         particle-step changes with size: docs/performance.md)
 #   frames code=regolith disks=40000 threads=... width=1280 height=720 draw_ms=... encode_ms=...
 #         interval_ms=... held_median_ms=... held_max_ms=... particle_steps_per_s=...
 #         (scenes/bench/frames_40000.scene: a frame every 100 steps while the cell shears; the
@@ -106,9 +105,9 @@ export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM
 
 # One-thread runs of round r go to CPU r mod the CPU count (PIN=1, the default where taskset
 # exists): every one-thread case of a round, regolith's and the peers', then runs on the same
-# CPU, and the rounds alternate CPUs. This machine's two vCPUs differ by up to a third in
-# speed and swap which is faster within minutes (docs/performance.md "The two vCPUs are not
-# alike"); unpinned, a one-thread run lands on either, so a ratio of two one-thread runs
+# CPU, and the rounds alternate CPUs. A cloud machine's vCPUs can differ by a third in speed
+# and swap which is faster within minutes (docs/performance.md); unpinned, a one-thread run
+# lands on either, so a ratio of two one-thread runs
 # (the scale, regolith/LAMMPS) measured the vCPUs as much as the code. Runs on more threads
 # are not pinned. PIN=0 leaves every run to the scheduler.
 NCPU=$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)

@@ -94,8 +94,9 @@ int app_check(const app_options *o, const scene *s) {
             return APP_EXIT_USAGE; /* the scene is refused */
         }
         double mmin = INFINITY, mmax = 0, mt = 0;
-        for (int i = 0; i < w->n; i++) {
-            double m = 1.0 / w->b[i].inv_m;
+        const int n = dem_world_count(w);
+        for (int i = 0; i < n; i++) {
+            double m = 1.0 / dem_world_bodies(w)[i].inv_m;
             mmin = fmin(mmin, m);
             mmax = fmax(mmax, m);
             mt += m;
@@ -115,12 +116,12 @@ int app_check(const app_options *o, const scene *s) {
                    b->shape == DEM_BODY_DISK ? "disk" : "polyline", drives[b->drive], b->mass, b->width, load);
         }
         printf("  time step       critical %.4g s (%s binds), chosen %.4g s = %.2f x critical\n", ti.dt_crit,
-               ti.binding, w->dt, s->dt_safety);
+               ti.binding, dem_world_dt(w), s->dt_safety);
         if (s->vdw) printf("  van der Waals   Fv0 = %.4g N/m for a typical contact\n", ti.fv0_typical);
-        long steps = (long)ceil(s->duration / w->dt);
+        long steps = (long)ceil(s->duration / dem_world_dt(w));
         printf("  expected        %ld steps for %g s\n", steps, s->duration);
         printf("  estimate        %.2f s at %.3g particle-steps/s measured now\n",
-               rate > 0 ? steps * (double)w->n / rate : 0, rate);
+               rate > 0 ? steps * (double)n / rate : 0, rate);
         dem_world_destroy(w);
     }
     return 0;

@@ -84,16 +84,6 @@ static const char usage_help[] =
     "Usage: regolith help [COMMAND]\n"
     "Print the usage of regolith, or the options of COMMAND (run, check, chart, sweep, help).\n";
 
-static void on_signal(int sig) { app_interrupted = sig; }
-
-void app_catch_signals(void) {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
-
 /* The command line as one string into line (n bytes), arguments with spaces or quotes
  * single-quoted so that a shell reads it back the same. */
 static const char *join_args(int argc, char **argv, char *line, size_t n) {

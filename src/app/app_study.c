@@ -19,6 +19,7 @@
 
 #include "app.h"
 #include "app_plugin.h"
+#include "app_progress.h"
 #include "io_atomic.h"
 #include "study_stability.h"
 #include "study_sweep.h"
@@ -30,20 +31,13 @@ static const char usage[] =
     "  .png, components.csv and .png (DIR: frames/study). --quick: the small variant (under 2 minutes,\n"
     "  what make test runs); --threads N: tests run side by side (default 2); --from-csv: no runs, redraw\n"
     "  the pictures from the CSVs already in DIR; --retime: with it, time the components again (a quiet\n"
-    "  machine gives steadier costs) and rewrite components.csv. See README, 'How fast can I go?'.\n"
+    "  machine gives steadier costs) and rewrite components.csv. See docs/speed_accuracy.md.\n"
     "  Options take --opt=value or --opt value; -o is --output.\n"
     "Exit status: 0 done, 1 a run or a picture failed, 2 bad usage, 130 interrupted (143 SIGTERM).\n";
 
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 static void progress(void *user, const char *line) {
     const double *t0 = user;
-    fprintf(stderr, "chart [%6.0f s] %s\n", now_s() - *t0, line);
+    fprintf(stderr, "chart [%6.0f s] %s\n", app_now() - *t0, line);
 }
 
 /* --- data for the charts: arrays that live until the pictures are drawn ------------------ */
@@ -739,7 +733,7 @@ int app_study_main(int argc, char **argv) {
         return 1;
     }
     app_catch_signals();
-    double t0 = now_s();
+    double t0 = app_now();
     o.stop = &app_interrupted;
     o.progress = progress;
     o.user = &t0;
@@ -770,7 +764,7 @@ int app_study_main(int argc, char **argv) {
     app_plugin_config_defaults(&g, &cfg);
     cfg.width = 640;
     cfg.height = 360;
-    cfg.png_level = 9; /* three pictures: the smallest files (the README shows one) */
+    cfg.png_level = 9; /* three pictures: the smallest files (the docs show one) */
     render_ctx *ctx = g.create(&cfg, err, sizeof err);
     if (!ctx) {
         fprintf(stderr, "regolith: chart: %s\n", err);

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "app.h"
+#include "app_progress.h"
 #include "app_sweep.h"
 #include "app_sweep_shard.h"
 #include "io_atomic.h"
@@ -44,12 +45,6 @@ static const char usage[] =
     "Exit status: 0 done, 1 a test or a chart failed, 2 bad input or usage, 130 interrupted\n"
     "(143 SIGTERM; run it again to continue from the cache).\n";
 
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 static void fmt_time(double s, char *buf, size_t n) {
     if (!(s >= 0) || s > 1e7) snprintf(buf, n, "?");
@@ -86,7 +81,7 @@ static void describe(const progress_ctx *pc, int t, char *buf, size_t n) {
 static void on_progress(void *user, const sweep_progress *p) {
     progress_ctx *pc = user;
     if (pc->quiet) return;
-    const double t = now_s();
+    const double t = app_now();
     /* a terminal: redrawn twice a second; a file or pipe: a line every 30 s and at each test's end */
     const int ended = p->n_done != pc->printed;
     if (!pc->tty && !ended && t - pc->last < 30.0) return;
@@ -251,9 +246,9 @@ int app_sweep_main(int argc, char **argv) {
     ro.stop = &app_interrupted;
     ro.progress = on_progress;
     ro.user = &pc;
-    const double t0 = now_s();
+    const double t0 = app_now();
     const int rrc = sweep_run_tests(&pl, &ro, res, err, sizeof err);
-    const double wall = now_s() - t0;
+    const double wall = app_now() - t0;
     if (pc.tty && !o.quiet) fprintf(stderr, "\r%160s\r", "");
     if (rrc) {
         fprintf(stderr, "regolith: %s\n", err);

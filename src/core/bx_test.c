@@ -320,7 +320,7 @@ int bx_estimate(const bx_config *c, double *dt_crit, double *dt, double *fv0, do
     return 0;
 }
 
-static int call_observer(bx_observer obs, void *user, const dem_world *w, bx_phase ph,
+static int call_observer(bx_observer obs, void *user, dem_world *w, bx_phase ph,
                          const bx_config *c, const bx_result *res, double eps, int new_row) {
     if (!obs) return 0;
     box_state b = measure(w);

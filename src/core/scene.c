@@ -12,6 +12,7 @@
  * judged. on_key then checks that the section inih names is the one the reader opened.
  */
 #include "scene.h"
+#include "scene_suggest.h"
 
 #include "io_input.h"
 
@@ -25,7 +26,7 @@
 #include <string.h>
 
 /* The moon preset's micro-separation D, calibrated so that the default lunar material's
- * Mohr-Coulomb envelope falls in Table 1's 0-30 cm row (README.md "Calibration"). */
+ * Mohr-Coulomb envelope falls in Table 1's 0-30 cm row (docs/model.md, "Calibration"). */
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
@@ -196,7 +197,7 @@ void scene_defaults(scene *s) {
     s->density = 3100.0;
     s->kn = 1e8;
     s->ks_over_kn = 0.5;
-    s->mu = 0.8;               /* the calibrated lunar material (README "Calibration") */
+    s->mu = 0.8;               /* the calibrated lunar material (docs/model.md, "Calibration") */
     s->beta = 2.0;
     s->zeta_r = 1.0;
     s->zeta_n = 0.0;
@@ -236,7 +237,7 @@ void scene_defaults(scene *s) {
     s->bed.settle_damping = 0.5;
 }
 
-/* Environment presets (docs/model.md "Environments"). Keys given after a preset override it. */
+/* Environment presets (docs/model.md). Keys given after a preset override it. */
 static int apply_preset(scene *s, const char *v) {
     if (!strcmp(v, "earth")) {
         s->gravity[0] = 0.0;
@@ -301,22 +302,6 @@ static int find_section(const char *name) {
     return -1;
 }
 
-/* Edit distance, for "did you mean". */
-static int lev(const char *a, const char *b) {
-    int la = (int)strlen(a), lb = (int)strlen(b);
-    if (la > 40 || lb > 40) return 99;
-    int d[41][41];
-    for (int i = 0; i <= la; i++) d[i][0] = i;
-    for (int j = 0; j <= lb; j++) d[0][j] = j;
-    for (int i = 1; i <= la; i++)
-        for (int j = 1; j <= lb; j++) {
-            int c = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
-            int u = d[i - 1][j] + 1, l = d[i][j - 1] + 1;
-            d[i][j] = c < u ? (c < l ? c : l) : (u < l ? u : l);
-        }
-    return d[la][lb];
-}
-
 static void list_keys(int sec, char *buf, size_t n) {
     buf[0] = 0;
     size_t used = 0;
@@ -331,7 +316,7 @@ static void suggest(const char *word, const char *const *cands, int nc, char *bu
     int best = 3;
     buf[0] = 0;
     for (int i = 0; i < nc; i++) {
-        int d = lev(word, cands[i]);
+        int d = scene_edit_distance(word, cands[i]);
         if (d < best) {
             best = d;
             snprintf(buf, n, " (did you mean '%s'?)", cands[i]);
@@ -799,7 +784,24 @@ static int on_key(void *user, const char *section, const char *name, const char 
     return 1;
 }
 
-/* A new [probe] or [check] section, with its defaults (NAN: not given). */
+/* A [probe]'s defaults: -1, 0 and NAN mean "not given", so a key the type does not use is
+ * refused, and probe.c fills the defaults (axis x, bins 20, origin 0, measure depth). */
+static void probe_defaults(scene_probe *q, int line) {
+    memset(q, 0, sizeof *q);
+    q->type = q->axis = q->measure = -1;
+    q->from[0] = q->to[0] = q->at = q->range[0] = q->above = q->origin = NAN;
+    q->line = line;
+}
+
+static void check_defaults(scene_check *c, int line) {
+    memset(c, 0, sizeof *c);
+    c->stat = CHECK_FINAL;
+    c->t_to = 1e6;
+    c->expect = c->tolerance = NAN;
+    c->line = line;
+}
+
+/* A new [probe] or [check] section, with its defaults. */
 static void new_probe_or_check(parse_ctx *p, int sec) {
     scene *s = p->s;
     if (sec == S_PROBE) {
@@ -808,15 +810,7 @@ static void new_probe_or_check(parse_ctx *p, int sec) {
             return;
         }
         p->probe_index = s->n_probes++;
-        scene_probe *q = &s->probes[p->probe_index];
-        memset(q, 0, sizeof *q);
-        /* -1, 0 and NAN mean "not given": a key the type does not use is refused, and
-         * probe.c fills the defaults (axis x, bins 20, origin 0, measure depth) */
-        q->type = q->axis = q->measure = -1;
-        q->from[0] = q->to[0] = q->at = q->range[0] = q->above = q->origin = NAN;
-        q->bins = 0;
-        q->window = 0;
-        q->line = p->line;
+        probe_defaults(&s->probes[p->probe_index], p->line);
         return;
     }
     if (s->n_checks >= SCENE_MAX_CHECKS) {
@@ -824,12 +818,7 @@ static void new_probe_or_check(parse_ctx *p, int sec) {
         return;
     }
     p->check_index = s->n_checks++;
-    scene_check *c = &s->checks[p->check_index];
-    memset(c, 0, sizeof *c);
-    c->stat = CHECK_FINAL;
-    c->t_to = 1e6;
-    c->expect = c->tolerance = NAN;
-    c->line = p->line;
+    check_defaults(&s->checks[p->check_index], p->line);
 }
 
 static void body_defaults(scene_body *b, int line) {
@@ -1811,4 +1800,237 @@ int scene_key_resolved(const scene *s, size_t k, int index, const char **section
     }
     }
     return 0;
+}
+
+/* --- the scene reference (docs/scenes.md) ---------------------------------------------- */
+
+/* What each key means, for the reference. The key table above is what the parser checks; this
+ * is the prose beside it. A key without a line here is printed without one, and
+ * tests/test_scene.c fails when docs/scenes.md differs from what this prints. */
+typedef struct {
+    int sec;
+    const char *key;
+    const char *text;
+} keydoc;
+
+static const keydoc key_docs[] = {
+    {S_SCENE, "name", "output folder name (`frames/<name>/`)"},
+    {S_SCENE, "type", "`biaxial` (a sample made and sheared) or `free` (particles from a file)"},
+    {S_SCENE, "seed", "random seed of the sample"},
+    {S_SCENE, "compare", "run once per environment preset listed, e.g. `earth moon`: side by side"
+                         " in the frames"},
+    {S_ENV, "preset", "`earth` (g 9.81 m/s^2, no van der Waals), `moon` (g 1.62 m/s^2, van der "
+                      "Waals with D = 10 nm) or `custom`; keys after it override it"},
+    {S_ENV, "gravity", "gx gy"},
+    {S_ENV, "vdw", "van der Waals attraction between grains"},
+    {S_ENV, "hamaker", "Hamaker constant A"},
+    {S_ENV, "micro_separation", "D: Fv0 = A B / (6 pi D^3)"},
+    {S_ENV, "vdw_cut_fraction", "f: the tail ends where the plate law is f Fv0"},
+    {S_MATERIAL, "density", "grain density"},
+    {S_MATERIAL, "kn", "normal stiffness"},
+    {S_MATERIAL, "ks_over_kn", "tangential stiffness over kn"},
+    {S_MATERIAL, "mu", "interparticle friction"},
+    {S_MATERIAL, "beta", "shape parameter: contact width B = beta r"},
+    {S_MATERIAL, "zeta_r", "rolling cap factor: Mr <= zeta_r kn un B / 6"},
+    {S_MATERIAL, "zeta_n", "normal dashpot damping ratio (`dashpot = ratio`)"},
+    {S_MATERIAL, "zeta_t", "tangential dashpot damping ratio (`dashpot = ratio`)"},
+    {S_MATERIAL, "rolling_damping", "rolling dashpot damping ratio (`dashpot = ratio`)"},
+    {S_MATERIAL, "dashpot", "`ratio`: c = 2 zeta sqrt(m* k), the three ratios above; `mass`: c "
+                            "proportional to the pair's mass (LAMMPS's `damping mass_velocity`"
+                            " and `rolling sds`), the three keys below"},
+    {S_MATERIAL, "eta_n", "`dashpot = mass`: normal dashpot cn = eta_n m*"},
+    {S_MATERIAL, "eta_t_over_n", "`dashpot = mass`: tangential dashpot ct = eta_t_over_n cn"},
+    {S_MATERIAL, "gamma_roll", "`dashpot = mass`: rolling moment gamma_roll R*^2 (wj - wi), "
+                               "R* = ri rj / (ri + rj)"},
+    {S_MATERIAL, "local_damping", "Cundall's non-viscous damping alpha, against the mean flow"},
+    {S_MATERIAL, "rolling", "rolling resistance at all"},
+    {S_WALLS, "kn", "stiffness of the platens and lateral walls"},
+    {S_WALLS, "mu", "friction of the platens and lateral walls"},
+    {S_SAMPLE, "particles", "number of disks"},
+    {S_SAMPLE, "radius_min", "smallest radius (uniform distribution)"},
+    {S_SAMPLE, "radius_max", "largest radius"},
+    {S_SAMPLE, "void_ratio", "target e0 after consolidation, within 0.005; e = (A_box - A_solid) "
+                             "/ A_solid"},
+    {S_SAMPLE, "aspect", "height / width"},
+    {S_SAMPLE, "prepare_vdw", "van der Waals while the sample is grown and compacted; `off` packs "
+                              "it without adhesion, then consolidates and shears with it"},
+    {S_BIAXIAL, "confining", "sigma3, one or more: one test each, one per core"},
+    {S_BIAXIAL, "strain_rate", "axial strain rate (engineering)"},
+    {S_BIAXIAL, "max_axial_strain", "end of the test"},
+    {S_BIAXIAL, "servo_gain", "a in the servo gain G = a / (K dt)"},
+    {S_RUN, "dt_safety", "fraction of the critical time step; above 1 needs `--unsafe`"},
+    {S_RUN, "duration", "simulated time of a free scene"},
+    {S_RUN, "output_every", "steps between history rows or trajectory frames"},
+    {S_RUN, "threads", "threads per simulated world"},
+    {S_RUN, "coordination", "Z in the time step estimate"},
+    {S_RUN, "dt", "a fixed time step instead of dt_safety x the estimate (0: none)"},
+    {S_RUN, "trajectory", "write trajectory.csv (free scenes)"},
+    {S_RUN, "overlap_limit", "overlap counted as a blow-up, fraction of the smaller radius"},
+    {S_PARTICLES, "file", "CSV `x,y,r,vx,vy,omega` or a LAMMPS data file (`Atoms # sphere`), "
+                          "relative to the scene file"},
+    {S_PARTICLES, "format", "`csv` or `lammps` (default from the extension: `.data` is LAMMPS)"},
+    {S_PARTICLES, "replicate", "nx ny copies of the set (periodic cells)"},
+    {S_CELL, "periodic", "a periodic rectangular cell"},
+    {S_CELL, "size", "lx ly (0 0: from the LAMMPS file's box)"},
+    {S_CELL, "strain_rate", "true strain rates of the cell, e.g. `-5 5` for pure shear"},
+    {S_WALL, "from", "one end point (required)"},
+    {S_WALL, "to", "the other end point (required)"},
+    {S_WALL, "velocity", "vx vy"},
+    {S_WALL, "mu", "friction against the wall"},
+    {S_WALL, "rolling", "rolling resistance against the wall"},
+};
+
+static const char *key_doc(int sec, const char *key) {
+    for (size_t i = 0; i < sizeof key_docs / sizeof key_docs[0]; i++)
+        if (key_docs[i].sec == sec && !strcmp(key_docs[i].key, key)) return key_docs[i].text;
+    return "";
+}
+
+/* A key's default as a scene file would write it; base is the defaults (a scene or a wall). */
+static void default_text(const keydef *k, const scene *s, const char *base, char *buf, size_t n) {
+    const void *v = base + k->off;
+    const double *d = v;
+    const int *iv = v;
+    switch (k->type) {
+    case K_DOUBLE: snprintf(buf, n, "%g", *d); break;
+    case K_INT: snprintf(buf, n, "%d", *iv); break;
+    case K_LONG: snprintf(buf, n, "%ld", *(const long *)v); break;
+    case K_ULONG: snprintf(buf, n, "%lu", *(const unsigned long *)v); break;
+    case K_ONOFF: snprintf(buf, n, "%s", *iv ? "on" : "off"); break;
+    case K_NAME:
+    case K_PRESET:
+    case K_PATH: snprintf(buf, n, "%s", *(const char *)v ? (const char *)v : "(none)"); break;
+    case K_TYPE: snprintf(buf, n, "%s", *iv == SCENE_FREE ? "free" : "biaxial"); break;
+    case K_FORMAT: snprintf(buf, n, "(from the extension)"); break;
+    case K_DASHPOT: snprintf(buf, n, "%s", *iv == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
+    case K_VEC2:
+        if (isnan(d[0])) snprintf(buf, n, "(required)");
+        else snprintf(buf, n, "%g %g", d[0], d[1]);
+        break;
+    case K_IVEC2: snprintf(buf, n, "%d %d", iv[0], iv[1]); break;
+    case K_COMPARE: snprintf(buf, n, "(none)"); break;
+    case K_LIST: {
+        size_t used = 0;
+        buf[0] = 0;
+        for (int i = 0; i < s->n_confining && used < n; i++)
+            used += (size_t)snprintf(buf + used, n - used, "%s%g", i ? " " : "", s->confining[i]);
+        break;
+    }
+    case K_WORD:
+    case K_TEXT:
+    case K_FILE: snprintf(buf, n, "%s", *(const char *)v ? (const char *)v : "(none)"); break;
+    case K_CHOICE:
+        if (*iv < 0) snprintf(buf, n, "(see below)");
+        else choice_word(k->unit, *iv, buf, n);
+        break;
+    case K_VEC4:
+    case K_POINTS:
+    case K_BPOINTS: snprintf(buf, n, "(none)"); break;
+    case K_DIST: snprintf(buf, n, "uniform"); break;
+    case K_METHOD: snprintf(buf, n, "deposit"); break;
+    case K_SETTLE: snprintf(buf, n, "each"); break;
+    case K_SHAPE: snprintf(buf, n, "(required)"); break;
+    case K_DRIVE: snprintf(buf, n, "free"); break;
+    case K_EVERY: snprintf(buf, n, "0 (on Ctrl-C only)"); break;
+    }
+}
+
+static const char *type_text(const keydef *k) {
+    switch (k->type) {
+    case K_DOUBLE: return "number";
+    case K_INT:
+    case K_LONG:
+    case K_ULONG: return "integer";
+    case K_ONOFF: return "`on` / `off`";
+    case K_VEC2: return "two numbers";
+    case K_IVEC2: return "two integers";
+    case K_LIST: return "numbers";
+    case K_PATH:
+    case K_FILE: return "path";
+    case K_VEC4: return "four numbers";
+    case K_POINTS:
+    case K_BPOINTS: return "x y pairs";
+    case K_TEXT: return "text";
+    case K_EVERY: return "steps, or `T s`";
+    default: return "word";
+    }
+}
+
+static void print_section(FILE *out, int sec, const scene *s, const char *base) {
+    fprintf(out, "| key | value | default | range | meaning |\n|---|---|---|---|---|\n");
+    for (size_t k = 0; k < N_KEYS; k++) {
+        if (keys[k].sec != sec) continue;
+        char def[256], range[128] = "";
+        default_text(&keys[k], s, base, def, sizeof def);
+        if (keys[k].lo < keys[k].hi)
+            snprintf(range, sizeof range, "%s %g to %g%s%s", keys[k].lo_kind == GT ? ">" : ">=",
+                     keys[k].lo, keys[k].hi, *keys[k].unit ? " " : "", keys[k].unit);
+        fprintf(out, "| `%s` | %s | %s | %s | %s |\n", keys[k].key, type_text(&keys[k]), def,
+                range, key_doc(sec, keys[k].key));
+    }
+}
+
+void scene_print_reference(FILE *out) {
+    static const char *const intro[S_COUNT] = {
+        [S_SCENE] = "What the scene is.",
+        [S_ENV] = "Gravity and van der Waals attraction (docs/model.md, \"Environments\").",
+        [S_MATERIAL] = "The grains and their contacts (docs/model.md).",
+        [S_WALLS] = "Biaxial scenes: the platens and lateral walls.",
+        [S_SAMPLE] = "Biaxial scenes: the sample that is made before the test.",
+        [S_BIAXIAL] = "Biaxial scenes: the test.",
+        [S_RUN] = "The time step, output and threads.",
+        [S_PARTICLES] = "Free scenes: where the particles come from.",
+        [S_WALL] = "Free scenes, repeatable: one wall segment each; `--set wall.N.key=value` "
+                   "sets the N-th (from 1).",
+        [S_RENDER] = "Frames: any scene with this section renders (`--no-render` skips them). "
+                     "Its keys are validated by the renderer: docs/frames.md.",
+        [S_CELL] = "Free scenes: a periodic, affinely deforming cell.",
+        [S_SWEEP] = "A parameter study for `regolith sweep`; its keys are validated by the sweep: "
+                    "docs/paper_study.md, \"Scene keys: [sweep]\".",
+        [S_PROBE] = "Free scenes, repeatable: a named measurement sampled while the scene runs, "
+                    "into probes.csv and the plot panel (docs/gallery.md).",
+        [S_CHECK] = "Free scenes, repeatable: what a probe should come to, from the physics; the "
+                    "verdicts land in checks.json (docs/gallery.md).",
+        [S_BED] = "Free scenes: grains generated in a region and deposited under gravity, instead "
+                  "of a particles file (docs/gallery.md, \"Building blocks\").",
+        [S_BODY] = "Free scenes, repeatable: a rigid body (disk or polyline) acting on the grains "
+                   "(docs/gallery.md, \"Bodies\").",
+        [S_OUTPUT] = "Any scene: the ParaView series (docs/interop.md).",
+    };
+    scene s;
+    scene_defaults(&s);
+    scene_wall wall;
+    memset(&wall, 0, sizeof wall);
+    wall.mu = 0.5; /* the defaults the line reader gives a new [wall] section */
+    wall.rolling = 1;
+    wall.from[0] = wall.to[0] = NAN;
+    wall.remove_at = wall.lift_at = -1;
+    scene_probe probe;
+    probe_defaults(&probe, 0);
+    scene_check check;
+    check_defaults(&check, 0);
+    scene_body body;
+    body_defaults(&body, 0);
+    fprintf(out,
+            "# Scene reference\n\n"
+            "<!-- Generated by `make docs` from the key table in src/core/scene.c; do not edit.\n"
+            "     tests/test_scene.c fails when this file and the table disagree. -->\n\n"
+            "A scene file is INI-style text: `[section]`, `key = value`, `#` comments anywhere, "
+            "lists\nseparated by spaces. `--set section.key=value` overrides any key (after the "
+            "file, in order).\nUnknown sections and keys are errors, with a \"did you mean\" when "
+            "one is close; a value\noutside its range is an error that names the file and line. "
+            "Units are SI.\n");
+    for (int sec = 0; sec < S_COUNT; sec++) {
+        fprintf(out, "\n## [%s]\n\n%s\n", section_names[sec], intro[sec]);
+        int any = 0;
+        for (size_t k = 0; k < N_KEYS; k++) any |= keys[k].sec == sec;
+        if (!any) continue;
+        fprintf(out, "\n");
+        const char *base = sec == S_WALL    ? (const char *)&wall
+                           : sec == S_PROBE ? (const char *)&probe
+                           : sec == S_CHECK ? (const char *)&check
+                           : sec == S_BODY  ? (const char *)&body
+                                            : (const char *)&s;
+        print_section(out, sec, &s, base);
+    }
 }

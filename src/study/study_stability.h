@@ -1,6 +1,6 @@
 /* study_stability.h - where the time integrators fail: explicit Euler, semi-implicit
  * (symplectic) Euler and velocity Verlet (the core's leapfrog), with and without a dashpot,
- * against omega dt (issue 4, "Stability where the methods fail").
+ * against omega dt ("Stability where the methods fail").
  *
  * ---- The single spring x'' = -omega^2 x - 2 zeta omega x' (h = omega dt) ------------------
  * One step of each method is a linear map (x, v) -> M (x, v); the method is stable while the
