@@ -18,7 +18,7 @@ typedef struct {
 } grains;
 
 static probe_view view_of(const grains *g, double density) {
-    return (probe_view){g->n, 1, g->x, g->y, g->r, density};
+    return (probe_view){g->n, 1, g->x, g->y, g->r, density, 0, NULL};
 }
 
 static void add(grains *g, double x, double y, double r) {
@@ -217,6 +217,82 @@ static void probe_and_check_keys(void **st) {
     assert_non_null(strstr(err, "for free scenes"));
 }
 
+/* A body's readings, by hand: a footing 20 mm wide whose lowest point is at 4 mm, 3 mm below
+ * the surface at 7 mm, carrying fy = 30 N/m: depth 3 mm, pressure 30 / 0.02 = 1500 Pa. */
+static void body_readings(void **st) {
+    (void)st;
+    const dem_body_state b = {.x = 0.05, .y = 0.006, .fy = 30.0, .lowest = 0.004, .sinkage = 0.0025,
+                              .width = 0.02, .contacts = 4};
+    assert_close(probe_body(&b, PROBE_M_DEPTH, 0.007), 0.003, 1e-15);
+    assert_close(probe_body(&b, PROBE_M_SINKAGE, 0.007), 0.0025, 0);
+    assert_close(probe_body(&b, PROBE_M_FORCE, 0.007), 30.0, 0);
+    assert_close(probe_body(&b, PROBE_M_PRESSURE, 0.007), 1500.0, 1e-9);
+    assert_close(probe_body(&b, PROBE_M_X, 0.007), 0.05, 0);
+    assert_close(probe_body(&b, PROBE_M_Y, 0.007), 0.006, 0);
+    assert_true(isnan(probe_body(&b, PROBE_M_DEPTH, NAN))); /* no grains under it */
+    const dem_body_state thin = {.fy = 1.0, .width = 0.0};
+    assert_true(isnan(probe_body(&thin, PROBE_M_PRESSURE, 0)));
+}
+
+#define BODY_HEAD FREE_HEAD "[body]\nshape = disk\ncenter = 0.5 0.2\nradius = 0.01\n"
+
+/* The set reads body N of the view: depth against the surface under the body at the first
+ * sample (the highest grain top within its width), which later samples keep. */
+static void body_probe_sampled(void **st) {
+    (void)st;
+    char err[2048];
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = d\ntype = body\nbody = 1\nmeasure = depth\n"
+                               "[probe]\nname = p\ntype = body\nbody = 1\nmeasure = pressure\n"
+                               "[probe]\nname = s\ntype = body\nbody = 1\n", err, sizeof err), 0);
+    assert_int_equal(S.probes[0].body, 1);
+    probe_set *ps = probe_set_create(&S, 0.1, err, sizeof err);
+    assert_non_null(ps);
+    assert_string_equal(probe_set_unit(ps, 0), "m");
+    assert_string_equal(probe_set_unit(ps, 1), "Pa");
+    static grains g;
+    g.n = 0;
+    add(&g, 0.50, 0.010, 0.002);  /* under the body: top 12 mm */
+    add(&g, 0.508, 0.008, 0.002); /* under it, lower: top 10 mm */
+    add(&g, 0.53, 0.050, 0.002);  /* beside it (outside 0.49..0.51): not the surface */
+    dem_body_state b = {.x = 0.5, .y = 0.2, .lowest = 0.19, .width = 0.02, .fy = 0.0};
+    probe_view v = view_of(&g, 1000);
+    v.n_bodies = 1;
+    v.bodies = &b;
+    assert_int_equal(probe_set_sample(ps, &v, (int[]){0, 1, 2}, 0.0), 0);
+    b.lowest = 0.009, b.fy = 4.0, b.sinkage = 0.001;
+    g.y[0] = 0.0; /* the grain under it pushed down: the surface of the first sample stays */
+    assert_int_equal(probe_set_sample(ps, &v, (int[]){0, 1, 2}, 0.1), 0);
+    assert_close(probe_set_values(ps, 0)[0], 0.012 - 0.19, 1e-15);
+    assert_close(probe_set_values(ps, 0)[1], 0.012 - 0.009, 1e-15);
+    assert_close(probe_set_values(ps, 1)[1], 4.0 / 0.02, 1e-12);
+    assert_close(probe_set_values(ps, 2)[1], 0.001, 0); /* measure defaults to sinkage */
+    probe_set_destroy(ps);
+}
+
+/* type = body needs body = N of the scene's [body]s; its keys are refused elsewhere. */
+static void body_probe_keys(void **st) {
+    (void)st;
+    char err[2048];
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "needs body = N"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 2\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "probe_test.scene:9"));
+    assert_non_null(strstr(err, "scene's 1 [body]"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = width\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "type = body measures"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = force\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "crater measures depth or width"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = front\nbody = 1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "body is for type = body"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nrange = 0 1\n", err,
+                               sizeof err), -1);
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nbins = 4\n", err, sizeof err),
+                     -1);
+    assert_non_null(strstr(err, "bins is for"));
+}
+
 /* The set: samples at its cadence; flow follows grains by id across a reordering; the
  * window averages the crossings of its last seconds. */
 static void set_samples_flow_by_id(void **st) {
@@ -353,6 +429,8 @@ int main(void) {
         cmocka_unit_test(crater_depth_and_width),    cmocka_unit_test(ejecta_counts_only_airborne_grains),
         cmocka_unit_test(probe_and_check_keys),      cmocka_unit_test(set_samples_flow_by_id),
         cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
+        cmocka_unit_test(body_readings),             cmocka_unit_test(body_probe_sampled),
+        cmocka_unit_test(body_probe_keys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

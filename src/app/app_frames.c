@@ -355,7 +355,7 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
 }
 
 /* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
- * (the grains are millimetres), angles in degrees. */
+ * (the grains are millimetres), angles in degrees, forces in N/m, pressures in kPa. */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -363,8 +363,9 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
     const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
     for (int k = 0; k < ns; k++) {
         const char *u = probe_set_unit(p0, k);
-        const double scale = !strcmp(u, "deg") ? 1.0 : 1e3;
-        const char *shown = !strcmp(u, "deg") ? "Â°" : !strcmp(u, "m") ? "mm" : "g/s per m";
+        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa");
+        const double scale = deg || force ? 1.0 : pa ? 1e-3 : 1e3;
+        const char *shown = deg ? "Â°" : force ? "N/m" : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
         snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];

@@ -392,8 +392,8 @@ static void free_warn_step(const scene *s, const free_env *fe) {
                 fe->w->dt / fe->ti.dt_crit, msg);
 }
 
-/* The window every panel shows when several worlds are drawn: all grains and walls of every
- * world at the start, with a margin, so the panels share one scale. */
+/* The window every panel shows when several worlds are drawn: all grains, walls and bodies of
+ * every world at the start, with a margin, so the panels share one scale. */
 static void free_view(const free_plan *pl, double v[4]) {
     v[0] = v[1] = INFINITY;
     v[2] = v[3] = -INFINITY;
@@ -411,6 +411,16 @@ static void free_view(const free_plan *pl, double v[4]) {
             v[1] = fmin(v[1], fmin(wl->y1, wl->y2));
             v[2] = fmax(v[2], fmax(wl->x1, wl->x2));
             v[3] = fmax(v[3], fmax(wl->y1, wl->y2));
+        }
+        for (int j = 0; j < dem_world_body_count(w); j++) { /* a body's box: its centre +- its bound */
+            dem_body_state b;
+            dem_world_body_state(w, j, &b);
+            const dem_body_rigid *rb = &w->bodies[j];
+            const double e = rb->shape == DEM_BODY_DISK ? rb->radius : rb->bound;
+            v[0] = fmin(v[0], b.x - e);
+            v[1] = fmin(v[1], b.y - e);
+            v[2] = fmax(v[2], b.x + e);
+            v[3] = fmax(v[3], b.y + e);
         }
     }
     const double mx = 0.04 * (v[2] - v[0]), my = 0.04 * (v[3] - v[1]);
@@ -440,8 +450,11 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             io_write_particles(fe->traj.fp, w);
         }
         if (fe->probes && probe_set_due(fe->probes, w->step, w->time)) {
+            dem_body_state bs[SCENE_MAX_BODIES];
+            const int nb = dem_world_body_count(w) < SCENE_MAX_BODIES ? dem_world_body_count(w) : SCENE_MAX_BODIES;
+            for (int j = 0; j < nb; j++) dem_world_body_state(w, j, &bs[j]);
             const probe_view pv = {w->n, sizeof(dem_body) / sizeof(double), &w->b[0].x, &w->b[0].y, &w->b[0].r,
-                                   w->mat.density};
+                                   w->mat.density, nb, bs};
             if (probe_set_sample(fe->probes, &pv, w->id, w->time)) {
                 snprintf(fe->err, sizeof fe->err, "%s: out of memory for the probes", s->path);
                 return;

@@ -150,6 +150,18 @@ double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, 
     return best;
 }
 
+double probe_body(const dem_body_state *b, int measure, double surface0) {
+    switch (measure) {
+    case PROBE_M_DEPTH: return surface0 - b->lowest; /* NAN propagates: no grains under it */
+    case PROBE_M_SINKAGE: return b->sinkage;
+    case PROBE_M_FORCE: return b->fy;
+    case PROBE_M_PRESSURE: return b->width > 0 ? b->fy / b->width : NAN;
+    case PROBE_M_X: return b->x;
+    case PROBE_M_Y: return b->y;
+    default: return NAN;
+    }
+}
+
 /* --- the sampled set ------------------------------------------------------------------- */
 
 typedef struct {
@@ -158,6 +170,7 @@ typedef struct {
     double *top0;            /* crater, ejecta: the initial profile (bins) */
     double *scratch;         /* angle, crater: 2 x bins */
     double reach;            /* ejecta: the farthest so far */
+    double surface0;         /* body: the initial surface under it (NAN: none) */
     /* flow: the last positions by grain id, and the crossings of the recent samples */
     double *px, *py, *pr;
     int n_prev;
@@ -184,7 +197,7 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
         p->cfg = s->probes[k];
         /* the defaults of the keys not given (scene.c leaves them -1, 0 or NAN) */
         if (p->cfg.axis < 0) p->cfg.axis = 0;
-        if (p->cfg.measure < 0) p->cfg.measure = 0;
+        if (p->cfg.measure < 0) p->cfg.measure = p->cfg.type == PROBE_BODY ? PROBE_M_SINKAGE : PROBE_M_DEPTH;
         if (isnan(p->cfg.origin)) p->cfg.origin = 0;
         if (p->cfg.bins <= 0) p->cfg.bins = 20;
         if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every)) ps->every = p->cfg.every;
@@ -251,8 +264,8 @@ static int sample_flow(probe *p, const probe_view *v, const int *ids, double tim
             cx[3 * (size_t)id + 1] = VY(v, i);
             cx[3 * (size_t)id + 2] = VR(v, i);
         }
-        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density};
-        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density};
+        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density, 0, NULL};
+        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density, 0, NULL};
         crossed = probe_flow_crossed(&prev, &cur, c->from[0], c->from[1], c->to[0], c->to[1]);
         for (int i = 0; i < v->n; i++) {
             p->px[i] = cx[3 * (size_t)i];
@@ -306,6 +319,22 @@ static int sample_flow(probe *p, const probe_view *v, const int *ids, double tim
     return 0;
 }
 
+/* The body probe: the surface under the body at the first sample, then the reading. */
+static int sample_body(probe *p, const probe_view *v, double *out) {
+    const int k = p->cfg.body - 1;
+    if (k < 0 || k >= v->n_bodies) { /* the scene validates body = N against its [body]s */
+        *out = NAN;
+        return 0;
+    }
+    const dem_body_state *b = &v->bodies[k];
+    if (p->n_prev == 0) {
+        p->surface0 = probe_height_band(v, b->x - b->width / 2, b->x + b->width / 2);
+        p->n_prev = 1;
+    }
+    *out = probe_body(b, p->cfg.measure, p->surface0);
+    return 0;
+}
+
 static int sample_one(probe *p, const probe_view *v, const int *ids, double time, double *out) {
     const scene_probe *c = &p->cfg;
     const int nb = c->bins;
@@ -321,6 +350,8 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
     case PROBE_ANGLE:
         *out = probe_angle(v, c->range[0], c->range[1], nb, p->scratch);
         return 0;
+    case PROBE_BODY:
+        return sample_body(p, v, out);
     default:
         break;
     }
@@ -334,7 +365,7 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
         probe_profile(v, c->range[0], c->range[1], nb, p->scratch, NULL);
         const double drop = isnan(c->above) ? mean_diameter(v) : c->above;
         probe_crater(p->top0, p->scratch, nb, c->range[0], c->range[1], drop, &depth, &width);
-        *out = c->measure == 1 ? width : depth;
+        *out = c->measure == PROBE_M_WIDTH ? width : depth;
         return 0;
     }
     const double e = probe_ejecta(v, p->top0, nb, c->range[0], c->range[1], c->origin, c->above);
@@ -373,6 +404,8 @@ const char *probe_set_unit(const probe_set *ps, int k) {
     switch (ps->p[k].cfg.type) {
     case PROBE_FLOW: return "kg/s/m";
     case PROBE_ANGLE: return "deg";
+    case PROBE_BODY:
+        return ps->p[k].cfg.measure == PROBE_M_FORCE ? "N/m" : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa" : "m";
     default: return "m";
     }
 }

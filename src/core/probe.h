@@ -25,12 +25,18 @@
  *           (default one mean grain diameter)
  *   ejecta  the farthest distance |x - origin| reached so far by a grain whose bottom is more
  *           than `above` above the initial surface at its x (range and bins as crater)
+ *   body    a rigid body's reading (body = N, 1-based; measure): depth, its lowest point below
+ *           the initial surface under it (the first sample's highest grain top within the
+ *           body's width about its x); sinkage, the drop of its lowest point since its first
+ *           contact (dem_body.h); force, the grains' vertical force on it fy (N/m); pressure,
+ *           fy over its horizontal width (Pa: a footing's bearing pressure); x, y its centre
  */
 #ifndef PROBE_H
 #define PROBE_H
 
 #include <stddef.h>
 
+#include "dem_body.h"
 #include "scene.h"
 
 /* A const view of the grains: x[i * stride], y[i * stride], r[i * stride] (stride in doubles,
@@ -40,6 +46,8 @@ typedef struct {
     size_t stride;
     const double *x, *y, *r;
     double density;          /* kg/m^3: mass = density pi r^2 per metre */
+    int n_bodies;            /* the world's rigid bodies (type = body reads them) */
+    const dem_body_state *bodies;
 } probe_view;
 
 /* --- pure measurements ---------------------------------------------------------------- */
@@ -69,6 +77,10 @@ void probe_crater(const double *top0, const double *top, int nb, double x0, doub
 double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
                     double above);
 
+/* A body's reading: measure is PROBE_M_DEPTH (surface0 - lowest; NAN without a surface),
+ * _SINKAGE, _FORCE (fy), _PRESSURE (fy / width; NAN for a body without width), _X or _Y. */
+double probe_body(const dem_body_state *b, int measure, double surface0);
+
 /* --- the sampled set ------------------------------------------------------------------- */
 
 typedef struct probe_set probe_set;
@@ -89,7 +101,7 @@ int probe_set_rows(const probe_set *p);
 const double *probe_set_times(const probe_set *p);
 const double *probe_set_values(const probe_set *p, int k);
 const char *probe_set_name(const probe_set *p, int k);
-/* The unit of the values ("m", "deg", "kg/s/m"). */
+/* The unit of the values ("m", "deg", "kg/s/m", "N/m", "Pa"). */
 const char *probe_set_unit(const probe_set *p, int k);
 /* Index of the probe named name, or -1. */
 int probe_set_find(const probe_set *p, const char *name);

@@ -125,7 +125,7 @@ static const keydef keys[] = {
     {S_BED, "remove", K_VEC4, SO(bed.remove), GE, -1e9, 1e9, "m"},
     {S_BED, "settle", K_SETTLE, SO(bed.settle), GE, 0, 0, ""},
     {S_PROBE, "name", K_WORD, PO(name), GE, sizeof(((scene_probe *)0)->name), 0, ""},
-    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0, "flow front height angle crater ejecta"},
+    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0, "flow front height angle crater ejecta body"},
     {S_PROBE, "from", K_VEC2, PO(from), GE, -1e9, 1e9, "m"},
     {S_PROBE, "to", K_VEC2, PO(to), GE, -1e9, 1e9, "m"},
     {S_PROBE, "axis", K_CHOICE, PO(axis), GE, 0, 0, "x -x y -y"},
@@ -136,7 +136,8 @@ static const keydef keys[] = {
     {S_PROBE, "window", K_DOUBLE, PO(window), GT, 0, 1e6, "s"},
     {S_PROBE, "origin", K_DOUBLE, PO(origin), GE, -1e9, 1e9, "m"},
     {S_PROBE, "every", K_LONG, PO(every), GE, 1, 1e12, "steps"},
-    {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width"},
+    {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width sinkage force pressure x y"},
+    {S_PROBE, "body", K_INT, PO(body), GE, 1, SCENE_MAX_BODIES, ""},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
     {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean"},
@@ -919,7 +920,7 @@ static void apply_set(parse_ctx *p, const char *set) {
 /* Each [probe] has a unique name, a type and the keys its type needs, and no key it ignores;
  * each [check] names a probe and an expected value with a tolerance. */
 static int validate_probes(const scene *s, const char *file, char *err, size_t n) {
-    static const char *const tname[] = {"flow", "front", "height", "angle", "crater", "ejecta"};
+    static const char *const tname[] = {"flow", "front", "height", "angle", "crater", "ejecta", "body"};
     for (int i = 0; i < s->n_probes; i++) {
         const scene_probe *q = &s->probes[i];
         const int L = q->line;
@@ -928,7 +929,7 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
             if (!strcmp(s->probes[j].name, q->name))
                 return snprintf(err, n, "%s:%d: [probe] name = %s is used twice", file, L, q->name), -1;
         if (q->type < 0)
-            return snprintf(err, n, "%s:%d: [probe] %s needs type = flow, front, height, angle, crater or ejecta",
+            return snprintf(err, n, "%s:%d: [probe] %s needs type = flow, front, height, angle, crater, ejecta or body",
                             file, L, q->name), -1;
         const int t = q->type;
         const int has_seg = !isnan(q->from[0]) || !isnan(q->to[0]), has_range = !isnan(q->range[0]);
@@ -954,13 +955,28 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
         if (t == PROBE_EJECTA && isnan(q->above))
             return snprintf(err, n, "%s:%d: [probe] %s: type = ejecta needs above = the height (m) a grain "
                             "must rise above the initial surface", file, L, q->name), -1;
-        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE) && !isnan(q->above))
+        if (t == PROBE_BODY && has_range)
+            return snprintf(err, n, "%s:%d: [probe] %s: range is not for type = body (it reads the body under "
+                            "its own width)", file, L, q->name), -1;
+        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE || t == PROBE_BODY) && !isnan(q->above))
             return snprintf(err, n, "%s:%d: [probe] %s: above is for front, crater and ejecta", file, L,
                             q->name), -1;
         if (t != PROBE_FRONT && q->axis >= 0)
             return snprintf(err, n, "%s:%d: [probe] %s: axis is for type = front", file, L, q->name), -1;
-        if (t != PROBE_CRATER && q->measure >= 0)
-            return snprintf(err, n, "%s:%d: [probe] %s: measure is for type = crater", file, L, q->name), -1;
+        if (t != PROBE_CRATER && t != PROBE_BODY && q->measure >= 0)
+            return snprintf(err, n, "%s:%d: [probe] %s: measure is for type = crater and body", file, L, q->name),
+                   -1;
+        if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH)
+            return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth or width", file, L, q->name),
+                   -1;
+        if (t == PROBE_BODY && q->measure == PROBE_M_WIDTH)
+            return snprintf(err, n, "%s:%d: [probe] %s: type = body measures depth, sinkage, force, pressure, x "
+                            "or y", file, L, q->name), -1;
+        if (t != PROBE_BODY && q->body > 0)
+            return snprintf(err, n, "%s:%d: [probe] %s: body is for type = body", file, L, q->name), -1;
+        if (t == PROBE_BODY && (q->body < 1 || q->body > s->n_bodies))
+            return snprintf(err, n, "%s:%d: [probe] %s: type = body needs body = N, one of the scene's %d [body] "
+                            "sections (1-based)", file, L, q->name, s->n_bodies), -1;
         if (t != PROBE_FRONT && t != PROBE_EJECTA && !isnan(q->origin))
             return snprintf(err, n, "%s:%d: [probe] %s: origin is for front and ejecta", file, L, q->name), -1;
         if (t != PROBE_ANGLE && t != PROBE_CRATER && t != PROBE_EJECTA && q->bins > 0)

@@ -47,7 +47,9 @@ typedef struct {
 } scene_wall;
 
 /* One [probe] section (probe.h says what each type measures). */
-enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA };
+enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY };
+/* measure: crater depth, width; body depth, sinkage, force, pressure, x, y */
+enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y };
 typedef struct {
     char name[32];
     int type;               /* PROBE_* */
@@ -60,7 +62,8 @@ typedef struct {
     double window;          /* flow: smoothing window (s) */
     double origin;          /* front, ejecta: measured from */
     long every;             /* steps between samples (0: the frame cadence) */
-    int measure;            /* crater: 0 depth, 1 width */
+    int measure;            /* PROBE_M_*: crater depth or width; body any but width */
+    int body;               /* body: the [body] it reads, 1-based (0: not given) */
     int line;
 } scene_probe;
 
