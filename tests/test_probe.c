@@ -293,6 +293,23 @@ static void body_probe_keys(void **st) {
     assert_non_null(strstr(err, "bins is for"));
 }
 
+/* [environment] vdw given in a compare scene holds in every preset (the moon preset turns
+ * adhesion on otherwise). */
+static void compare_keeps_a_given_vdw(void **st) {
+    (void)st;
+    char err[2048];
+    scene m;
+    assert_int_equal(load_text("[scene]\ntype = free\ncompare = earth moon\n[environment]\nvdw = off\n"
+                               "[particles]\nfile = ../../scenes/free/slope.csv\n", err, sizeof err), 0);
+    scene_with_preset(&S, "moon", &m);
+    assert_int_equal(m.vdw, 0);
+    assert_close(m.gravity[1], -1.62, 0);
+    assert_int_equal(load_text("[scene]\ntype = free\ncompare = earth moon\n"
+                               "[particles]\nfile = ../../scenes/free/slope.csv\n", err, sizeof err), 0);
+    scene_with_preset(&S, "moon", &m);
+    assert_int_equal(m.vdw, 1);
+}
+
 /* The set: samples at its cadence; flow follows grains by id across a reordering; the
  * window averages the crossings of its last seconds. */
 static void set_samples_flow_by_id(void **st) {
@@ -430,7 +447,7 @@ int main(void) {
         cmocka_unit_test(probe_and_check_keys),      cmocka_unit_test(set_samples_flow_by_id),
         cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
         cmocka_unit_test(body_readings),             cmocka_unit_test(body_probe_sampled),
-        cmocka_unit_test(body_probe_keys),
+        cmocka_unit_test(body_probe_keys),           cmocka_unit_test(compare_keeps_a_given_vdw),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

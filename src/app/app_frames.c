@@ -195,6 +195,8 @@ static void fail_frames(app_frames *f, const char *msg) {
     }
 }
 
+static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max);
+
 /* Submit every frame for which all live panels have a queued capture. Lock held. */
 static int flush_ready(app_frames *f) {
     for (;;) {
@@ -216,6 +218,12 @@ static int flush_ready(app_frames *f) {
         fr->n_panels = f->n_panels;
         fr->has_plot = f->biaxial;
         fr->plot_strain_max = f->strain_max;
+        /* a free scene's probes up to this frame's time: the faster world's later samples
+         * are left out, so the frame has the same bits however the threads ran */
+        if (!f->biaxial && fill_series(f, fr, f->env.duration, (double)f->next_frame * f->time_interval)) {
+            fail_frames(f, "out of memory for a frame");
+            return -1;
+        }
         for (int k = 0; k < f->n_panels; k++) {
             panel_state *ps = &f->ps[k];
             if (ps->failed || ps->n == 0) {
@@ -356,7 +364,7 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
 
 /* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
  * (the grains are millimetres), angles in degrees, forces in N/m, pressures in kPa. */
-static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
+static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
     const probe_set *p0 = f->probes[0];
@@ -373,11 +381,12 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
             snap_series *se = &fr->series[k][i];
             if (snap_series_reserve(se, n)) return -1;
             const double *t = probe_set_times(ps), *v = probe_set_values(ps, k);
-            for (int j = 0; j < n; j++) {
+            int m = 0;
+            for (int j = 0; j < n && t[j] <= t_max + 1e-12; j++, m++) {
                 se->t[j] = (float)t[j];
                 se->v[j] = (float)(v[j] * scale);
             }
-            se->n = n;
+            se->n = m;
         }
     }
     fr->n_series = ns;
@@ -408,7 +417,7 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     fr->frame_index = f->next_frame;
     fr->n_panels = 1;
     fr->has_plot = 0;
-    if (fill_series(f, fr, f->env.duration)) {
+    if (fill_series(f, fr, f->env.duration, INFINITY)) {
         fail_frames(f, "out of memory for a frame");
         return -1;
     }
@@ -425,6 +434,13 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
 }
 
 void app_frames_set_view(app_frames *f, const double view[4]) { memcpy(f->view, view, sizeof f->view); }
+
+int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids, double time) {
+    pthread_mutex_lock(&f->lock);
+    const int rc = probe_set_sample(ps, v, ids, time);
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
 
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w) {
     if (panel >= f->n_panels) return 0;

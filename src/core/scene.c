@@ -242,9 +242,12 @@ static int apply_preset(scene *s, const char *v) {
     return 0;
 }
 
+/* An [environment] vdw given in a compare scene holds in every preset (a scene that turns
+ * adhesion off compares gravity alone), as keys given after a preset override it. */
 void scene_with_preset(const scene *s, const char *p, scene *out) {
     *out = *s;
     apply_preset(out, p);
+    if (s->vdw_given) out->vdw = s->vdw;
 }
 
 /* --- the parse state ------------------------------------------------------------------ */
@@ -1240,6 +1243,7 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
             goto done;
         }
     }
+    s->vdw_given = key_at(p, S_ENV, "vdw") != NULL;
     rc = validate(s, p, err, errlen);
 done:
     free(p);

@@ -143,6 +143,7 @@ typedef struct {
     char preset[16];        /* earth, moon, custom */
     double gravity[2];
     int vdw;
+    int vdw_given;          /* [environment] vdw was set: every environment of compare keeps it */
     double hamaker;         /* J */
     double micro_separation;/* m */
     double vdw_cut_fraction;
