@@ -26,6 +26,7 @@
 typedef struct {
     snap_panel p;           /* own memory */
     snap_curve c;
+    snap_series s[SNAP_MAX_SERIES]; /* free scenes: this world's probes up to the mark */
     long mark;
 } queued;
 
@@ -105,7 +106,12 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
 
 static void env_label(const scene *env, snap_panel *p) {
     const char *n = env->preset;
-    snprintf(p->env_name, sizeof p->env_name, "%s", !strcmp(n, "earth") ? "Earth" : !strcmp(n, "moon") ? "Moon" : "Custom");
+    snprintf(p->env_name, sizeof p->env_name, "%s",
+             !strcmp(n, "earth")         ? "Earth"
+             : !strcmp(n, "moon")        ? "Moon"
+             : !strcmp(n, "moon_no_vdw") ? "Moon, no vdW"
+             : !strcmp(n, "earth_vdw")   ? "Earth, vdW"
+                                         : "Custom");
     p->gravity = hypot(env->gravity[0], env->gravity[1]);
     p->vdw_on = env->vdw;
 }
@@ -178,6 +184,30 @@ static void fail_frames(app_frames *f, const char *msg) {
     }
 }
 
+/* A probe's chart label and the factor to the unit it shows: lengths in mm and flows in g/s
+ * per metre (the grains are millimetres), angles in degrees. */
+static double series_unit(const probe_set *p0, int k, char *label, size_t n) {
+    const char *u = probe_set_unit(p0, k);
+    const int deg = !strcmp(u, "deg");
+    if (label) snprintf(label, n, "%s (%s)", probe_set_name(p0, k), deg ? "\u00b0" : !strcmp(u, "m") ? "mm" : "g/s per m");
+    return deg ? 1.0 : 1e3;
+}
+
+/* The series a panel's world captured with its mark into the frame (free scenes with probes):
+ * each world samples its own probes, so each panel's curves end at its own mark. */
+static int copy_series(const app_frames *f, snap_frame *fr, int k, const queued *qd) {
+    if (f->biaxial || f->n_probe_sets == 0) return 0;
+    const probe_set *p0 = f->probes[0];
+    const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
+    for (int j = 0; j < ns; j++) {
+        series_unit(p0, j, fr->series_label[j], sizeof fr->series_label[j]);
+        if (snap_series_copy(&fr->series[j][k], &qd->s[j])) return -1;
+    }
+    fr->n_series = ns;
+    fr->plot_time_max = f->env.duration;
+    return 0;
+}
+
 /* Submit every frame for which all live panels have a queued capture. Lock held. */
 static int flush_ready(app_frames *f) {
     for (;;) {
@@ -204,10 +234,12 @@ static int flush_ready(app_frames *f) {
             if (ps->failed || ps->n == 0) {
                 fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls = 0;
                 fr->curve[k].n = 0;
+                for (int j = 0; j < SNAP_MAX_SERIES; j++) fr->series[j][k].n = 0;
                 continue;
             }
             queued *qd = &ps->q[ps->head];
-            if (snap_panel_copy(&fr->panel[k], &qd->p) || snap_curve_copy(&fr->curve[k], &qd->c)) {
+            if (snap_panel_copy(&fr->panel[k], &qd->p) || snap_curve_copy(&fr->curve[k], &qd->c) ||
+                copy_series(f, fr, k, qd)) {
                 fail_frames(f, "out of memory for a frame");
                 return -1;
             }
@@ -345,10 +377,7 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
     const probe_set *p0 = f->probes[0];
     const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
     for (int k = 0; k < ns; k++) {
-        const char *u = probe_set_unit(p0, k);
-        const double scale = !strcmp(u, "deg") ? 1.0 : 1e3;
-        const char *shown = !strcmp(u, "deg") ? "Â°" : !strcmp(u, "m") ? "mm" : "g/s per m";
-        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
+        const double scale = series_unit(p0, k, fr->series_label[k], sizeof fr->series_label[k]);
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];
             const int n = probe_set_rows(ps);
@@ -408,6 +437,28 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
 
 void app_frames_set_view(app_frames *f, const double view[4]) { memcpy(f->view, view, sizeof f->view); }
 
+/* This panel's probes so far (the world's own thread, which owns its probe set), in the
+ * units fill_series shows. */
+static int capture_series(const app_frames *f, int panel, queued *qd) {
+    for (int j = 0; j < SNAP_MAX_SERIES; j++) qd->s[j].n = 0;
+    if (f->biaxial || panel >= f->n_probe_sets) return 0;
+    const probe_set *ps = f->probes[panel];
+    const int ns = probe_set_count(ps) < SNAP_MAX_SERIES ? probe_set_count(ps) : SNAP_MAX_SERIES;
+    const int n = probe_set_rows(ps);
+    for (int j = 0; j < ns; j++) {
+        const double scale = series_unit(ps, j, NULL, 0);
+        snap_series *se = &qd->s[j];
+        if (snap_series_reserve(se, n)) return -1;
+        const double *t = probe_set_times(ps), *v = probe_set_values(ps, j);
+        for (int i = 0; i < n; i++) {
+            se->t[i] = (float)t[i];
+            se->v[i] = (float)(v[i] * scale);
+        }
+        se->n = n;
+    }
+    return 0;
+}
+
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w) {
     if (panel >= f->n_panels) return 0;
     panel_state *ps = &f->ps[panel];
@@ -435,6 +486,12 @@ int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_
     p->axial_strain = 0;
     p->phi_mobilized_deg = 0;
     qd->c.n = 0;
+    if (capture_series(f, panel, qd)) {
+        pthread_mutex_lock(&f->lock);
+        fail_frames(f, "out of memory for a frame");
+        pthread_mutex_unlock(&f->lock);
+        return -1;
+    }
     qd->mark = ps->next_mark;
     while (ps->next_mark * f->time_interval <= w->time + 1e-15) ps->next_mark++;
     pthread_mutex_lock(&f->lock);
@@ -482,6 +539,10 @@ int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t 
             free(ps->q[i].c.axial_strain);
             free(ps->q[i].c.q);
             free(ps->q[i].c.volumetric_strain);
+            for (int j = 0; j < SNAP_MAX_SERIES; j++) {
+                free(ps->q[i].s[j].t);
+                free(ps->q[i].s[j].v);
+            }
         }
         free(ps->q);
         free(ps->theta_ref);

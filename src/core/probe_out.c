@@ -9,7 +9,27 @@
 
 #include "io_atomic.h"
 
+/* t95: the first sample time after which every later sample in the window stays within 5 % of
+ * the series' whole change (|v - v_last| <= 0.05 |v_last - v_first|): the time a front takes
+ * to reach 95 % of its runout, a settlement to settle. */
+static double time_to_95(const double *t, const double *v, const int *idx, int m) {
+    const double span = fabs(v[idx[m - 1]] - v[idx[0]]), band = 0.05 * span;
+    int k = m - 1;
+    while (k > 0 && fabs(v[idx[k - 1]] - v[idx[m - 1]]) <= band) k--;
+    return t[idx[k]];
+}
+
 int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out) {
+    if (c->stat == CHECK_CHANGE || c->stat == CHECK_T95) {
+        int *idx = malloc((size_t)(n > 0 ? n : 1) * sizeof *idx), m = 0;
+        if (!idx) return -1;
+        for (int i = 0; i < n; i++)
+            if (t[i] >= c->t_from && t[i] <= c->t_to && !isnan(v[i])) idx[m++] = i;
+        const int ok = m >= 2;
+        if (ok) *out = c->stat == CHECK_CHANGE ? v[idx[m - 1]] - v[idx[0]] : time_to_95(t, v, idx, m);
+        free(idx);
+        return ok ? 0 : -1;
+    }
     double acc = c->stat == CHECK_MAX ? -INFINITY : c->stat == CHECK_MIN ? INFINITY : 0.0;
     int m = 0;
     for (int i = 0; i < n; i++) {
@@ -49,9 +69,10 @@ int probe_out_csv(const char *path, const probe_set *const *sets, const char *co
     return io_commit(&f, err, errlen);
 }
 
-static int env_index(const char *const *env, int n_env, const char *name) {
+/* The first environment whose name starts with prefix ("moon" finds moon and moon_no_vdw). */
+static int env_index(const char *const *env, int n_env, const char *prefix) {
     for (int e = 0; e < n_env; e++)
-        if (!strcmp(env[e], name)) return e;
+        if (!strncmp(env[e], prefix, strlen(prefix))) return e;
     return -1;
 }
 
@@ -69,7 +90,7 @@ static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON
 
 static void add_result(cJSON *arr, const scene_check *c, const char *env, double value, const char *unit,
                        int *n_failed) {
-    static const char *const stat[] = {"final", "max", "min", "mean"};
+    static const char *const stat[] = {"final", "max", "min", "mean", "change", "t95"};
     const int pass = isfinite(value) && fabs(value - c->expect) <= c->tolerance;
     if (!pass) (*n_failed)++;
     cJSON *o = cJSON_CreateObject();
@@ -98,14 +119,16 @@ int probe_out_checks(const char *path, const scene *s, const probe_set *const *s
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
         const int k = probe_set_find(sets[0], c->probe);
-        const char *unit = k >= 0 ? probe_set_unit(sets[0], k) : "";
+        const char *unit = c->stat == CHECK_T95 ? "s" : k >= 0 ? probe_set_unit(sets[0], k) : "";
         if (!strcmp(c->env, "ratio")) {
             const int ie = env_index(env, n_env, "earth"), im = env_index(env, n_env, "moon");
             const double v = ie < 0 || im < 0 ? NAN : stat_in(c, sets[im], im) / stat_in(c, sets[ie], ie);
             add_result(arr, c, "ratio", v, "", n_failed);
             total++;
         } else if (c->env[0]) {
-            const int e = env_index(env, n_env, c->env);
+            int e = -1;
+            for (int j = 0; j < n_env; j++)
+                if (!strcmp(env[j], c->env)) e = j;
             add_result(arr, c, c->env, e < 0 ? NAN : stat_in(c, sets[e], e), unit, n_failed);
             total++;
         } else {

@@ -8,7 +8,9 @@
  *
  * checks.json: {"scene", "checks": [{"name", "probe", "stat", "env", "from", "to", "value",
  * "expect", "tolerance", "formula", "unit", "pass"}], "passed", "failed"}. A check without env
- * is evaluated once per environment; env = ratio is the Moon's statistic over the Earth's. */
+ * is evaluated once per environment; env = ratio is the Moon's statistic over the Earth's (the
+ * first environment whose name starts with moon over the first that starts with earth, so
+ * moon_no_vdw counts as a Moon). */
 #ifndef PROBE_OUT_H
 #define PROBE_OUT_H
 
@@ -18,6 +20,8 @@
 #include "scene.h"
 
 /* The statistic of a check over the samples with t_from <= t <= t_to (NAN values skipped).
+ * change is the last value less the first, t95 the time after which the series stays within
+ * 5 % of its whole change of the last value (both need two samples).
  * 0, or -1 when no sample is in the window. */
 int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out);
 

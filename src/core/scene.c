@@ -138,7 +138,7 @@ static const keydef keys[] = {
     {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width"},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
-    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean"},
+    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean change t95"},
     {S_CHECK, "from", K_DOUBLE, CO(t_from), GE, 0, 1e6, "s"},
     {S_CHECK, "to", K_DOUBLE, CO(t_to), GE, 0, 1e6, "s"},
     {S_CHECK, "env", K_WORD, CO(env), GE, sizeof(((scene_check *)0)->env), 0, ""},
@@ -211,6 +211,19 @@ static int apply_preset(scene *s, const char *v) {
     } else if (!strcmp(v, "moon")) {
         s->gravity[0] = 0.0;
         s->gravity[1] = -1.62;
+        s->vdw = 1;
+        s->hamaker = 4.3e-20;
+        s->micro_separation = scene_moon_micro_separation;
+    } else if (!strcmp(v, "moon_no_vdw")) {
+        /* lunar gravity alone (the sweep's environment of that name): what gravity does
+         * without adhesion, e.g. the g-independence of a collapse's deposit */
+        s->gravity[0] = 0.0;
+        s->gravity[1] = -1.62;
+        s->vdw = 0;
+    } else if (!strcmp(v, "earth_vdw")) {
+        /* the lunar adhesion alone, at Earth gravity */
+        s->gravity[0] = 0.0;
+        s->gravity[1] = -9.81;
         s->vdw = 1;
         s->hamaker = 4.3e-20;
         s->micro_separation = scene_moon_micro_separation;
@@ -449,7 +462,8 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         else fail_at(p, "[scene] type = '%s': expected biaxial or free", value);
         break;
     case K_PRESET:
-        if (apply_preset(s, value)) fail_at(p, "[environment] preset = '%s': expected earth, moon or custom", value);
+        if (apply_preset(s, value)) fail_at(p, "[environment] preset = '%s': expected earth, moon, moon_no_vdw, earth_vdw or custom",
+                                               value);
         break;
     case K_VEC2: {
         double a, b;
@@ -502,8 +516,9 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         snprintf(tmp, sizeof tmp, "%s", value);
         int n = 0;
         for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (strcmp(t, "earth") && strcmp(t, "moon")) {
-                fail_at(p, "[scene] compare: '%s' is not an environment preset (earth or moon)", t);
+            if (strcmp(t, "earth") && strcmp(t, "moon") && strcmp(t, "moon_no_vdw") && strcmp(t, "earth_vdw")) {
+                fail_at(p, "[scene] compare: '%s' is not an environment preset (earth, moon, moon_no_vdw or "
+                        "earth_vdw)", t);
                 return;
             }
             if (n >= 4) {
@@ -873,8 +888,11 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
                             c->probe), -1;
         if (isnan(c->expect) || isnan(c->tolerance))
             return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value", file, c->line), -1;
-        if (c->env[0] && strcmp(c->env, "earth") && strcmp(c->env, "moon") && strcmp(c->env, "ratio"))
-            return snprintf(err, n, "%s:%d: [check] env = '%s': expected earth, moon or ratio (moon over earth)",
+        if (c->env[0] && strcmp(c->env, "earth") && strcmp(c->env, "moon") && strcmp(c->env, "moon_no_vdw") &&
+            strcmp(c->env, "earth_vdw") && strcmp(c->env, "ratio"))
+            return snprintf(err, n,
+                            "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw or ratio "
+                            "(the Moon's over the Earth's)",
                             file, c->line, c->env), -1;
         if (!(c->t_to > c->t_from))
             return snprintf(err, n, "%s:%d: [check] from = %g s must be before to = %g s", file, c->line,
