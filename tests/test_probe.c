@@ -296,6 +296,36 @@ static void checks_evaluate(void **st) {
     assert_int_equal(probe_check_stat(&c, t, m, 5, &v), -1);
 }
 
+/* change: the last value less the first in the window; t95: the first time after which the
+ * series stays within 5 % of its whole change of the last value (a front reaching 95 % of its
+ * runout), even when it passed through that band earlier and left it again. */
+static void change_and_t95(void **st) {
+    (void)st;
+    const double t[7] = {0, 1, 2, 3, 4, 5, 6};
+    const double front[7] = {0, 40, 80, 94, 99, 100, 100}; /* 95 % (within 5) from t = 4 */
+    const double back[7] = {0, 50, 97, 80, 90, 96, 100};   /* inside the band at 2, out at 3 */
+    scene_check c;
+    memset(&c, 0, sizeof c);
+    c.stat = CHECK_CHANGE;
+    c.t_to = 10;
+    double v;
+    assert_int_equal(probe_check_stat(&c, t, front, 7, &v), 0);
+    assert_close(v, 100.0, 0);
+    c.t_from = 3;
+    assert_int_equal(probe_check_stat(&c, t, front, 7, &v), 0);
+    assert_close(v, 6.0, 0);
+    c.t_from = 0;
+    c.stat = CHECK_T95;
+    assert_int_equal(probe_check_stat(&c, t, front, 7, &v), 0);
+    assert_close(v, 4.0, 0);
+    assert_int_equal(probe_check_stat(&c, t, back, 7, &v), 0);
+    assert_close(v, 5.0, 0);
+    c.t_from = 5.5; /* one sample: neither can be taken */
+    assert_int_equal(probe_check_stat(&c, t, front, 7, &v), -1);
+    c.stat = CHECK_CHANGE;
+    assert_int_equal(probe_check_stat(&c, t, front, 7, &v), -1);
+}
+
 /* probes.csv and checks.json from two sets (Earth and Moon), read back. */
 static void outputs_written(void **st) {
     (void)st;
@@ -353,6 +383,7 @@ int main(void) {
         cmocka_unit_test(crater_depth_and_width),    cmocka_unit_test(ejecta_counts_only_airborne_grains),
         cmocka_unit_test(probe_and_check_keys),      cmocka_unit_test(set_samples_flow_by_id),
         cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
+        cmocka_unit_test(change_and_t95),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
