@@ -296,7 +296,8 @@ static void checks_evaluate(void **st) {
     assert_int_equal(probe_check_stat(&c, t, m, 5, &v), -1);
 }
 
-/* change: the last value less the first in the window; t95: the first time after which the
+/* change: the last value less the first in the window; t50: the first time half the change
+ * is made; t95: the first time after which the
  * series stays within 5 % of its whole change of the last value (a front reaching 95 % of its
  * runout), even when it passed through that band earlier and left it again. */
 static void change_and_t95(void **st) {
@@ -320,7 +321,12 @@ static void change_and_t95(void **st) {
     assert_close(v, 4.0, 0);
     assert_int_equal(probe_check_stat(&c, t, back, 7, &v), 0);
     assert_close(v, 5.0, 0);
-    c.t_from = 5.5; /* one sample: neither can be taken */
+    c.stat = CHECK_T50; /* half of 100 first reached at t = 2 (80); back: at 1 (50) */
+    assert_int_equal(probe_check_stat(&c, t, front, 7, &v), 0);
+    assert_close(v, 2.0, 0);
+    assert_int_equal(probe_check_stat(&c, t, back, 7, &v), 0);
+    assert_close(v, 1.0, 0);
+    c.t_from = 5.5; /* one sample: none can be taken */
     assert_int_equal(probe_check_stat(&c, t, front, 7, &v), -1);
     c.stat = CHECK_CHANGE;
     assert_int_equal(probe_check_stat(&c, t, front, 7, &v), -1);

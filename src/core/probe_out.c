@@ -19,14 +19,27 @@ static double time_to_95(const double *t, const double *v, const int *idx, int m
     return t[idx[k]];
 }
 
+/* t50: the first sample time at which the series has made half its whole change
+ * (|v - v_first| >= 0.5 |v_last - v_first|): a half-time, set by the bulk of the motion
+ * rather than by its last, chaotic creep. */
+static double time_to_50(const double *t, const double *v, const int *idx, int m) {
+    const double half = 0.5 * fabs(v[idx[m - 1]] - v[idx[0]]);
+    int k = 0;
+    while (k < m - 1 && fabs(v[idx[k]] - v[idx[0]]) < half) k++;
+    return t[idx[k]];
+}
+
 int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out) {
-    if (c->stat == CHECK_CHANGE || c->stat == CHECK_T95) {
+    if (c->stat == CHECK_CHANGE || c->stat == CHECK_T95 || c->stat == CHECK_T50) {
         int *idx = malloc((size_t)(n > 0 ? n : 1) * sizeof *idx), m = 0;
         if (!idx) return -1;
         for (int i = 0; i < n; i++)
             if (t[i] >= c->t_from && t[i] <= c->t_to && !isnan(v[i])) idx[m++] = i;
         const int ok = m >= 2;
-        if (ok) *out = c->stat == CHECK_CHANGE ? v[idx[m - 1]] - v[idx[0]] : time_to_95(t, v, idx, m);
+        if (ok)
+            *out = c->stat == CHECK_CHANGE ? v[idx[m - 1]] - v[idx[0]]
+                   : c->stat == CHECK_T95  ? time_to_95(t, v, idx, m)
+                                           : time_to_50(t, v, idx, m);
         free(idx);
         return ok ? 0 : -1;
     }
@@ -90,7 +103,7 @@ static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON
 
 static void add_result(cJSON *arr, const scene_check *c, const char *env, double value, const char *unit,
                        int *n_failed) {
-    static const char *const stat[] = {"final", "max", "min", "mean", "change", "t95"};
+    static const char *const stat[] = {"final", "max", "min", "mean", "change", "t95", "t50"};
     const int pass = isfinite(value) && fabs(value - c->expect) <= c->tolerance;
     if (!pass) (*n_failed)++;
     cJSON *o = cJSON_CreateObject();
@@ -119,7 +132,7 @@ int probe_out_checks(const char *path, const scene *s, const probe_set *const *s
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
         const int k = probe_set_find(sets[0], c->probe);
-        const char *unit = c->stat == CHECK_T95 ? "s" : k >= 0 ? probe_set_unit(sets[0], k) : "";
+        const char *unit = c->stat == CHECK_T95 || c->stat == CHECK_T50 ? "s" : k >= 0 ? probe_set_unit(sets[0], k) : "";
         if (!strcmp(c->env, "ratio")) {
             const int ie = env_index(env, n_env, "earth"), im = env_index(env, n_env, "moon");
             const double v = ie < 0 || im < 0 ? NAN : stat_in(c, sets[im], im) / stat_in(c, sets[ie], ie);

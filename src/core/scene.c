@@ -138,7 +138,7 @@ static const keydef keys[] = {
     {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width"},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
-    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean change t95"},
+    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean change t95 t50"},
     {S_CHECK, "from", K_DOUBLE, CO(t_from), GE, 0, 1e6, "s"},
     {S_CHECK, "to", K_DOUBLE, CO(t_to), GE, 0, 1e6, "s"},
     {S_CHECK, "env", K_WORD, CO(env), GE, sizeof(((scene_check *)0)->env), 0, ""},

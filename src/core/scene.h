@@ -65,7 +65,7 @@ typedef struct {
 } scene_probe;
 
 /* One [check]: a statistic of a probe's series compared with an expected value after the run. */
-enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95 };
+enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95, CHECK_T50 };
 typedef struct {
     char name[64];
     char probe[32];
