@@ -125,12 +125,9 @@ static void trench_slumps_without_cohesion(void **st) {
     }
 }
 
-/* The column at a third of its size: a 4 cm wide column of 200 grains behind the gate at
- * x = 0.04 m, about 9 cm tall. */
-#define COLUMN_SMALL                                                                                          \
-    "--set 'bed.region=0.001 0.001 0.039 0.2' --set bed.count=200 --set 'wall.2.from=0.04 0' "                \
-    "--set 'wall.2.to=0.04 0.2' --set probe.1.origin=0.04 --set 'probe.3.range=0.005 0.12' "                  \
-    "--set probe.3.bins=12 --set run.duration=1.0"
+/* The column as the scene runs it (600 grains, 35 tall): at a third of the size (200 grains, 8
+ * across) the deposit is a handful of grain-scale events and the scaling does not show. */
+#define COLUMN_SCENE "scenes/gallery/column.scene -q --no-render"
 
 /* Dimensional analysis without adhesion (earth against moon_no_vdw): the runout ratio is 1
  * within a few grain diameters (three, 13.5 mm, over the runout) and the collapse half-time
@@ -139,7 +136,7 @@ static void column_scales_with_sqrt_h_over_g(void **st) {
     (void)st;
     char dir[400];
     snprintf(dir, sizeof dir, "%s/column", tmp);
-    assert_int_equal(run("./regolith run scenes/gallery/column.scene -q --no-render -o %s " COLUMN_SMALL, dir), 0);
+    assert_int_equal(run("./regolith run " COLUMN_SCENE " -o %s", dir), 0);
     const double runout = check_value(dir, "Earth: runout (Lube 2005)", "earth");
     const double ratio = check_value(dir, "runout, Moon over Earth", "ratio");
     const double t_ratio = check_value(dir, "collapse half-time t50, Moon over Earth", "ratio");
@@ -152,13 +149,13 @@ static void column_scales_with_sqrt_h_over_g(void **st) {
 }
 
 /* With the lunar adhesion (compare = earth moon) the column is far below H_c: it stands, and
- * its runout is less than half the Earth's. */
+ * its runout at 0.3 s (the Earth's front has run most of its way) is less than half the
+ * Earth's. */
 static void column_with_adhesion_runs_out_shorter(void **st) {
     (void)st;
     char dir[400];
     snprintf(dir, sizeof dir, "%s/column_vdw", tmp);
-    assert_int_equal(run("./regolith run scenes/gallery/column.scene -q --no-render -o %s " COLUMN_SMALL
-                         " --set 'scene.compare=earth moon' --set run.duration=0.4",
+    assert_int_equal(run("./regolith run " COLUMN_SCENE " -o %s --set 'scene.compare=earth moon' --set run.duration=0.3",
                          dir),
                      0);
     const double ratio = check_value(dir, "runout, Moon over Earth", "ratio");
