@@ -95,7 +95,7 @@ static void bad_on_off(void **st) {
 
 static void bad_preset_and_type(void **st) {
     (void)st;
-    expect_error("[environment]\npreset = mars\n", NULL, 0, "t.scene:2:", "expected earth, moon or custom");
+    expect_error("[environment]\npreset = mars\n", NULL, 0, "t.scene:2:", "expected earth, moon, moon_no_vdw, earth_vdw or custom");
     expect_error("[scene]\ntype = triaxial\n", NULL, 0, "t.scene:2:", "expected biaxial or free");
 }
 
@@ -208,6 +208,24 @@ static void presets(void **st) {
     loads("[environment]\ngravity = 0 -3.7\npreset = earth\n", NULL, 0);
     assert_close(S.gravity[1], -9.81, 0);
     assert_int_equal(S.vdw, 0);
+    /* one lunar factor at a time, as the sweep's environments of those names */
+    loads("[environment]\npreset = moon_no_vdw\n", NULL, 0);
+    assert_close(S.gravity[1], -1.62, 0);
+    assert_int_equal(S.vdw, 0);
+    loads("[environment]\npreset = earth_vdw\n", NULL, 0);
+    assert_close(S.gravity[1], -9.81, 0);
+    assert_int_equal(S.vdw, 1);
+    assert_close(S.micro_separation, scene_moon_micro_separation, 0);
+    /* a compare world takes its preset after the scene's keys */
+    loads("[scene]\ntype = free\ncompare = earth moon_no_vdw\n[environment]\nvdw = on\n"
+          "[particles]\nfile = scenes/free/slope.csv\n",
+          NULL, 0);
+    scene w;
+    scene_with_preset(&S, S.compare[1], &w);
+    assert_string_equal(w.preset, "moon_no_vdw");
+    assert_close(w.gravity[1], -1.62, 0);
+    assert_int_equal(w.vdw, 0);
+    expect_error("[scene]\ncompare = earth mars\n", NULL, 0, "t.scene:2:", "moon_no_vdw or earth_vdw");
     /* comments anywhere, blank lines, indentation */
     loads("# a comment\n[biaxial]   # trailing\n   confining = 2500 5000 10000  # Pa\n\n", NULL, 0);
     assert_int_equal(S.n_confining, 3);
