@@ -401,7 +401,7 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
         const char *u = probe_set_unit(p0, k);
         const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa");
         const double scale = deg || force ? 1.0 : pa ? 1e-3 : 1e3;
-        const char *shown = deg ? "Â°" : force ? "N/m" : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
+        const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
         snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];
