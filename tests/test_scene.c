@@ -214,6 +214,44 @@ static void presets(void **st) {
     assert_close(S.confining[2], 10000, 0);
 }
 
+/* With [scene] compare each world takes its preset, then the adhesion keys the scene gave:
+ * `vdw = off` (in the file or by --set) is both gravities without adhesion; gravity, which is
+ * what compare compares, is refused. */
+static void compare_keeps_given_adhesion(void **st) {
+    (void)st;
+    static scene w;
+    const char *base = "[scene]\ncompare = earth moon\n";
+    loads(base, NULL, 0);
+    scene_with_preset(&S, "moon", &w);
+    assert_int_equal(w.vdw, 1);
+    assert_close(w.gravity[1], -1.62, 0);
+    const char *off[] = {"environment.vdw=off"};
+    loads(base, off, 1);
+    scene_with_preset(&S, "moon", &w);
+    assert_int_equal(w.vdw, 0);
+    assert_close(w.gravity[1], -1.62, 0);
+    scene_with_preset(&S, "earth", &w);
+    assert_int_equal(w.vdw, 0);
+    assert_close(w.gravity[1], -9.81, 0);
+    loads("[scene]\ncompare = earth moon\n[environment]\nmicro_separation = 20e-9\n", NULL, 0);
+    scene_with_preset(&S, "moon", &w);
+    assert_int_equal(w.vdw, 1);
+    assert_close(w.micro_separation, 20e-9, 0);
+    expect_error("[scene]\ncompare = earth moon\n[environment]\ngravity = 0 -3.7\n", NULL, 0, "t.scene:4",
+                 "brings its own gravity");
+}
+
+/* [snapshot]: overrides, one a line, kept in order and checked when the scene loads. */
+static void snapshot_section(void **st) {
+    (void)st;
+    loads("[snapshot]\nbiaxial.confining = 2500\nsample.particles = 200\n", NULL, 0);
+    assert_int_equal(S.n_snapshot, 2);
+    assert_string_equal(S.snapshot[1].key, "sample.particles");
+    assert_string_equal(S.snapshot[1].value, "200");
+    expect_error("[snapshot]\nparticles = 200\n", NULL, 0, "t.scene:2", "section.key = value");
+    expect_error("[snapshot]\nsample.particles = 2\n", NULL, 0, "t.scene:2: [snapshot]", "out of range");
+}
+
 static void particles_csv(void **st) {
     (void)st;
     char err[1024];
@@ -331,6 +369,7 @@ int main(void) {
         cmocka_unit_test(free_scene_needs_particles), cmocka_unit_test(wall_needs_both_ends),
         cmocka_unit_test(duplicate_confining),  cmocka_unit_test(overrides),
         cmocka_unit_test(presets),              cmocka_unit_test(particles_csv),
+        cmocka_unit_test(compare_keeps_given_adhesion), cmocka_unit_test(snapshot_section),
         cmocka_unit_test(particles_csv_by_column_name), cmocka_unit_test(keys_resolved),
         cmocka_unit_test(shipped_scenes_load),
     };

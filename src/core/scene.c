@@ -21,10 +21,10 @@
 const double scene_moon_micro_separation = 10e-9;
 
 enum { S_SCENE, S_ENV, S_MATERIAL, S_WALLS, S_SAMPLE, S_BIAXIAL, S_RUN, S_PARTICLES, S_WALL,
-       S_RENDER, S_CELL, S_SWEEP, S_PROBE, S_CHECK, S_BED, S_COUNT };
+       S_RENDER, S_CELL, S_SWEEP, S_PROBE, S_CHECK, S_BED, S_SNAPSHOT, S_COUNT };
 static const char *const section_names[S_COUNT] = {
     "scene", "environment", "material", "walls", "sample", "biaxial", "run", "particles", "wall",
-    "render", "cell", "sweep", "probe", "check", "bed"};
+    "render", "cell", "sweep", "probe", "check", "bed", "snapshot"};
 
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
                K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_WORD, K_TEXT, K_CHOICE,
@@ -224,6 +224,10 @@ static int apply_preset(scene *s, const char *v) {
 void scene_with_preset(const scene *s, const char *p, scene *out) {
     *out = *s;
     apply_preset(out, p);
+    if (s->env_given & SCENE_ENV_VDW) out->vdw = s->vdw;
+    if (s->env_given & SCENE_ENV_HAMAKER) out->hamaker = s->hamaker;
+    if (s->env_given & SCENE_ENV_MICRO_SEPARATION) out->micro_separation = s->micro_separation;
+    if (s->env_given & SCENE_ENV_CUT_FRACTION) out->vdw_cut_fraction = s->vdw_cut_fraction;
 }
 
 /* --- the parse state ------------------------------------------------------------------ */
@@ -334,6 +338,23 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
             return;
         }
         scene_kv *kv = &s->sweep[s->n_sweep++];
+        snprintf(kv->key, sizeof kv->key, "%s", name);
+        snprintf(kv->value, sizeof kv->value, "%s", value);
+        snprintf(kv->where, sizeof kv->where, "%s", p->where);
+        return;
+    }
+    if (sec == S_SNAPSHOT) {
+        /* Raw overrides "section.key = value", one a line: the scene's tiny variant that the
+         * render snapshot test runs (tests/test_render_gallery.c); scene_snapshot_sets. */
+        if (s->n_snapshot >= SCENE_MAX_SNAPSHOT) {
+            fail_at(p, "too many lines in [snapshot] (at most %d)", SCENE_MAX_SNAPSHOT);
+            return;
+        }
+        if (!strchr(name, '.')) {
+            fail_at(p, "[snapshot] %s: each line is an override, section.key = value", name);
+            return;
+        }
+        scene_kv *kv = &s->snapshot[s->n_snapshot++];
         snprintf(kv->key, sizeof kv->key, "%s", name);
         snprintf(kv->value, sizeof kv->value, "%s", value);
         snprintf(kv->where, sizeof kv->where, "%s", p->where);
@@ -991,6 +1012,10 @@ static int validate_walls(const scene *s, const char *file, char *err, size_t n)
 static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
     const char *file = p->file;
     if (validate_type(s, p, err, n)) return -1;
+    const char *at = key_at(p, S_ENV, "gravity");
+    if (at && s->n_compare > 0)
+        return snprintf(err, n, "%s: [environment] gravity: each environment of [scene] compare brings its own "
+                        "gravity; give the adhesion keys (vdw, hamaker, micro_separation) to change them all", at), -1;
     if (s->dashpot == SCENE_DASHPOT_MASS && (s->zeta_n > 0 || s->zeta_t > 0 || s->rolling_damping > 0))
         return snprintf(err, n, "%s: [material] zeta_n, zeta_t and rolling_damping are damping ratios, for "
                         "dashpot = ratio; dashpot = mass takes eta_n, eta_t_over_n and gamma_roll", file), -1;
@@ -1039,8 +1064,43 @@ static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
     return 0;
 }
 
-int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, char *err,
-               size_t errlen) {
+static int load(const char *path, const char *const *sets, int n_sets, scene *s, char *err, size_t errlen);
+
+/* The [snapshot] overrides must make a valid scene too: loaded once more with them after the
+ * caller's, so a typo there is reported by check and run, not first by the snapshot test. */
+static int validate_snapshot(const scene *s, const char *const *sets, int n_sets, char *err, size_t errlen) {
+    if (s->n_snapshot == 0) return 0;
+    enum { L = sizeof s->snapshot[0].key + sizeof s->snapshot[0].value + 2 };
+    const int n = n_sets + s->n_snapshot;
+    char (*buf)[L] = malloc((size_t)s->n_snapshot * sizeof *buf);
+    const char **all = malloc((size_t)n * sizeof *all);
+    scene *v = malloc(sizeof *v);
+    int rc = -1;
+    if (!buf || !all || !v) {
+        snprintf(err, errlen, "%s: out of memory", s->path);
+        goto out;
+    }
+    for (int i = 0; i < n_sets; i++) all[i] = sets[i];
+    for (int i = 0; i < s->n_snapshot; i++) {
+        snprintf(buf[i], L, "%s=%s", s->snapshot[i].key, s->snapshot[i].value);
+        all[n_sets + i] = buf[i];
+    }
+    char inner[1024];
+    rc = load(s->path, all, n, v, inner, sizeof inner);
+    if (rc) snprintf(err, errlen, "%s: [snapshot], the scene's tiny variant: %s", s->snapshot[0].where, inner);
+out:
+    free(buf);
+    free(all);
+    free(v);
+    return rc;
+}
+
+int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, char *err, size_t errlen) {
+    if (load(path, sets, n_sets, s, err, errlen)) return -1;
+    return validate_snapshot(s, sets, n_sets, err, errlen);
+}
+
+static int load(const char *path, const char *const *sets, int n_sets, scene *s, char *err, size_t errlen) {
     scene_defaults(s);
     snprintf(s->path, sizeof s->path, "%s", path);
     const char *slash = strrchr(path, '/');
@@ -1082,6 +1142,10 @@ int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, 
         }
     }
     rc = validate(s, p, err, errlen);
+    s->env_given = (key_at(p, S_ENV, "vdw") ? SCENE_ENV_VDW : 0u) |
+                   (key_at(p, S_ENV, "hamaker") ? SCENE_ENV_HAMAKER : 0u) |
+                   (key_at(p, S_ENV, "micro_separation") ? SCENE_ENV_MICRO_SEPARATION : 0u) |
+                   (key_at(p, S_ENV, "vdw_cut_fraction") ? SCENE_ENV_CUT_FRACTION : 0u);
 done:
     free(p);
     return rc;

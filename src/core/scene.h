@@ -17,6 +17,7 @@
 #define SCENE_MAX_WALLS 64
 #define SCENE_MAX_RENDER 48
 #define SCENE_MAX_SWEEP 64
+#define SCENE_MAX_SNAPSHOT 32
 #define SCENE_PATH 1024
 #define SCENE_MAX_PROBES 8
 #define SCENE_MAX_CHECKS 16
@@ -123,6 +124,8 @@ typedef struct {
     double hamaker;         /* J */
     double micro_separation;/* m */
     double vdw_cut_fraction;
+    unsigned env_given;     /* SCENE_ENV_* bits: the adhesion keys the file or --set gave; with
+                             * compare they hold in every environment, over its preset */
     /* [material] */
     double density, kn, ks_over_kn, mu, beta, zeta_r, zeta_n, zeta_t, rolling_damping;
     int dashpot;            /* SCENE_DASHPOT_RATIO (zeta_n, zeta_t, rolling_damping) or _MASS */
@@ -172,6 +175,10 @@ typedef struct {
     /* [sweep] (regolith sweep): every line, raw and in order, validated by sweep_grid.c */
     scene_kv sweep[SCENE_MAX_SWEEP];
     int n_sweep;
+    /* [snapshot]: the overrides of the scene's tiny variant (render snapshots in make test), raw
+     * "section.key" = value, in order */
+    scene_kv snapshot[SCENE_MAX_SNAPSHOT];
+    int n_snapshot;
     /* Which sections appeared (bit per section id), for type checks. */
     unsigned sections_seen;
 } scene;
@@ -196,7 +203,11 @@ int scene_key_instances(const scene *s, size_t k);
 int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key, char *buf,
                        size_t n);
 
-/* A copy of s with the environment preset p applied (for [scene] compare). */
+enum { SCENE_ENV_VDW = 1, SCENE_ENV_HAMAKER = 2, SCENE_ENV_MICRO_SEPARATION = 4, SCENE_ENV_CUT_FRACTION = 8 };
+
+/* A copy of s with the environment preset p applied (for [scene] compare), then the adhesion
+ * keys s was given (env_given): `compare = earth moon` with `vdw = off` is both gravities
+ * without adhesion. */
 void scene_with_preset(const scene *s, const char *p, scene *out);
 
 /* Particles of a free scene: CSV with header x,y,r,vx,vy,omega, or the atoms of a LAMMPS
