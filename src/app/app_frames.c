@@ -26,6 +26,8 @@
 typedef struct {
     snap_panel p;           /* own memory */
     snap_curve c;
+    snap_series s[SNAP_MAX_SERIES]; /* free scenes: the panel's probes so far, copied by its own
+                                     * thread (the set grows while the others draw) */
     long mark;
 } queued;
 
@@ -179,6 +181,47 @@ static void fail_frames(app_frames *f, const char *msg) {
 }
 
 /* Submit every frame for which all live panels have a queued capture. Lock held. */
+/* Probe k's unit and how a chart shows it: lengths in mm (the grains are millimetres), angles
+ * in degrees, flows in kg/s per metre as the CSV has them (a 2D hopper of millimetre grains
+ * passes tens of kg/s per metre of thickness). */
+static double series_scale(const probe_set *p, int k, const char **shown) {
+    const char *u = probe_set_unit(p, k);
+    const int deg = !strcmp(u, "deg"), len = !strcmp(u, "m");
+    *shown = deg ? "°" : len ? "mm" : "kg/s per m";
+    return len ? 1e3 : 1.0;
+}
+
+static int series_count(const app_frames *f) {
+    if (f->n_probe_sets == 0) return 0;
+    const int n = probe_set_count(f->probes[0]);
+    return n < SNAP_MAX_SERIES ? n : SNAP_MAX_SERIES;
+}
+
+/* Probe k of set ps, every row so far, into se (scaled for the chart). */
+static int copy_series(const probe_set *ps, int k, snap_series *se) {
+    const char *shown;
+    const double scale = series_scale(ps, k, &shown);
+    const int n = probe_set_rows(ps);
+    if (snap_series_reserve(se, n)) return -1;
+    const double *t = probe_set_times(ps), *v = probe_set_values(ps, k);
+    for (int j = 0; j < n; j++) {
+        se->t[j] = (float)t[j];
+        se->v[j] = (float)(v[j] * scale);
+    }
+    se->n = n;
+    return 0;
+}
+
+static void series_labels(const app_frames *f, snap_frame *fr, double duration) {
+    fr->n_series = series_count(f);
+    for (int k = 0; k < fr->n_series; k++) {
+        const char *shown;
+        series_scale(f->probes[0], k, &shown);
+        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(f->probes[0], k), shown);
+    }
+    fr->plot_time_max = duration;
+}
+
 static int flush_ready(app_frames *f) {
     for (;;) {
         int ready = 1, any = 0;
@@ -199,15 +242,20 @@ static int flush_ready(app_frames *f) {
         fr->n_panels = f->n_panels;
         fr->has_plot = f->biaxial;
         fr->plot_strain_max = f->strain_max;
+        fr->n_series = 0;
+        if (!f->biaxial) series_labels(f, fr, f->env.duration);
         for (int k = 0; k < f->n_panels; k++) {
             panel_state *ps = &f->ps[k];
             if (ps->failed || ps->n == 0) {
                 fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls = 0;
                 fr->curve[k].n = 0;
+                for (int j = 0; j < fr->n_series; j++) fr->series[j][k].n = 0;
                 continue;
             }
             queued *qd = &ps->q[ps->head];
-            if (snap_panel_copy(&fr->panel[k], &qd->p) || snap_curve_copy(&fr->curve[k], &qd->c)) {
+            int bad = snap_panel_copy(&fr->panel[k], &qd->p) || snap_curve_copy(&fr->curve[k], &qd->c);
+            for (int j = 0; j < fr->n_series && !bad; j++) bad = snap_series_copy(&fr->series[j][k], &qd->s[j]);
+            if (bad) {
                 fail_frames(f, "out of memory for a frame");
                 return -1;
             }
@@ -337,33 +385,14 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
     out->frames = f->next_frame;
 }
 
-/* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
- * (the grains are millimetres), angles in degrees. */
+/* The probes so far into the frame's plot panel (one world, drawn on its own thread). */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration) {
     fr->n_series = 0;
-    if (f->n_probe_sets == 0) return 0;
-    const probe_set *p0 = f->probes[0];
-    const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
-    for (int k = 0; k < ns; k++) {
-        const char *u = probe_set_unit(p0, k);
-        const double scale = !strcmp(u, "deg") ? 1.0 : 1e3;
-        const char *shown = !strcmp(u, "deg") ? "Â°" : !strcmp(u, "m") ? "mm" : "g/s per m";
-        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
-        for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
-            const probe_set *ps = f->probes[i];
-            const int n = probe_set_rows(ps);
-            snap_series *se = &fr->series[k][i];
-            if (snap_series_reserve(se, n)) return -1;
-            const double *t = probe_set_times(ps), *v = probe_set_values(ps, k);
-            for (int j = 0; j < n; j++) {
-                se->t[j] = (float)t[j];
-                se->v[j] = (float)(v[j] * scale);
-            }
-            se->n = n;
-        }
-    }
-    fr->n_series = ns;
-    fr->plot_time_max = duration;
+    const int ns = series_count(f);
+    for (int k = 0; k < ns; k++)
+        for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++)
+            if (copy_series(f->probes[i], k, &fr->series[k][i])) return -1;
+    series_labels(f, fr, duration);
     return 0;
 }
 
@@ -418,7 +447,10 @@ int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_
     queued *qd = bad ? NULL : push_queue(ps);
     pthread_mutex_unlock(&f->lock);
     if (bad) return -1;
-    if (!qd || ensure_ref(ps, w) || capture_world(w, &qd->p, ps->theta_ref)) {
+    int bad_capture = !qd || ensure_ref(ps, w) || capture_world(w, &qd->p, ps->theta_ref);
+    for (int j = 0; j < series_count(f) && !bad_capture && panel < f->n_probe_sets; j++)
+        bad_capture = copy_series(f->probes[panel], j, &qd->s[j]);
+    if (bad_capture) {
         pthread_mutex_lock(&f->lock);
         fail_frames(f, "out of memory for a frame");
         pthread_mutex_unlock(&f->lock);
@@ -482,6 +514,10 @@ int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t 
             free(ps->q[i].c.axial_strain);
             free(ps->q[i].c.q);
             free(ps->q[i].c.volumetric_strain);
+            for (int j = 0; j < SNAP_MAX_SERIES; j++) {
+                free(ps->q[i].s[j].t);
+                free(ps->q[i].s[j].v);
+            }
         }
         free(ps->q);
         free(ps->theta_ref);
