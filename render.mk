@@ -1,8 +1,10 @@
 # render.mk - the renderer's own targets, included at the end of the Makefile.
 #
 #   make snapshots              regenerate tests/golden/*.png after an intended change to the
-#                               pictures, and print per image what changed (max channel
-#                               difference, share of pixels that differ); review with git diff
+#                               pictures (the renderer's and each gallery scene's tiny
+#                               [snapshot] variant), and print per image what changed (max
+#                               channel difference, share of pixels that differ); review with
+#                               git diff
 #   make movie FRAMES=DIR       DIR/frame_%05d.png -> DIR.mp4 (H.264, crf 20, veryfast);
 #                               installs ffmpeg from Debian first if it is missing
 #                               (FPS=30 frames per second, MOVIE=path.mp4 to choose the output)
@@ -15,7 +17,7 @@
 #   make valgrind-render        the same under valgrind (Mesa's own leaks suppressed)
 
 RENDER_BENCH := $(BUILD)/bench/bench_render
-GOLDEN_TESTS := $(BUILD)/tests/test_render_snapshot
+GOLDEN_TESTS := $(BUILD)/tests/test_render_snapshot $(BUILD)/tests/test_render_gallery
 
 .PHONY: bench-render test-render valgrind-render gallery
 
@@ -34,11 +36,13 @@ bench-render: $(RENDER_BENCH)
 test-render: $(TEST_RENDER_BIN)
 	@tools/run_tests.sh $(TEST_RENDER_BIN)
 
-# The snapshot test compares with the golden images; with REGOLITH_UPDATE_GOLDEN=1 it
-# rewrites those that changed and reports the difference instead of failing.
+# The snapshot tests compare with the golden images; with REGOLITH_UPDATE_GOLDEN=1 they
+# rewrite those that changed and report the difference instead of failing. The gallery's
+# (test_render_gallery: each gallery scene's [snapshot] variant) runs ./regolith.
 snapshots: $(GOLDEN_TESTS)
+	@$(MAKE) --no-print-directory regolith
 	@mkdir -p tests/golden
-	@REGOLITH_UPDATE_GOLDEN=1 $(GOLDEN_TESTS)
+	@for t in $(GOLDEN_TESTS); do REGOLITH_UPDATE_GOLDEN=1 $$t || exit 1; done
 
 FPS ?= 30
 movie:
