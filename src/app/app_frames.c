@@ -260,8 +260,7 @@ static int flush_ready(app_frames *f) {
                 return -1;
             }
             ps->head++;
-            ps->n--;
-            if (ps->n == 0) ps->head = 0;
+            ps->n--; /* head stays: a reserved entry may sit at head + n */
         }
         char path[1200];
         snprintf(path, sizeof path, "%s/frame_%05ld.png", f->dir, f->next_frame);
@@ -273,7 +272,11 @@ static int flush_ready(app_frames *f) {
     }
 }
 
-static queued *push_queue(panel_state *ps) {
+/* The next free entry of the panel's queue, not yet counted: the panel's own thread captures
+ * into it outside the lock and counts it (commit_queue) when it is whole, so another thread's
+ * flush_ready never copies an entry that is still being written. Only the panel's own thread
+ * moves or grows its queue. */
+static queued *reserve_queue(panel_state *ps) {
     if (ps->head > 0 && ps->head + ps->n == ps->cap) {
         /* slide the live entries to the front, keeping their buffers */
         for (int i = 0; i < ps->n; i++) {
@@ -291,8 +294,10 @@ static queued *push_queue(panel_state *ps) {
         ps->q = nq;
         ps->cap = c;
     }
-    return &ps->q[ps->head + ps->n++];
+    return &ps->q[ps->head + ps->n];
 }
+
+static void commit_queue(panel_state *ps) { ps->n++; }
 
 int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_state *st) {
     if (st->phase != BX_SHEAR || panel >= f->n_panels) return 0;
@@ -302,7 +307,7 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
         return 0;
     pthread_mutex_lock(&f->lock);
     int bad = f->error;
-    queued *qd = bad ? NULL : push_queue(ps);
+    queued *qd = bad ? NULL : reserve_queue(ps);
     pthread_mutex_unlock(&f->lock);
     if (bad) return -1;
     if (!qd || ensure_ref(ps, st->world) || capture_world(st->world, &qd->p, ps->theta_ref)) {
@@ -359,6 +364,7 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
     /* every mark passed since the last capture is this one (a long output interval) */
     while (ps->next_mark * f->strain_interval <= st->axial_strain + 1e-12) ps->next_mark++;
     pthread_mutex_lock(&f->lock);
+    commit_queue(ps);
     int rc = flush_ready(f);
     pthread_mutex_unlock(&f->lock);
     return rc;
@@ -441,10 +447,11 @@ int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_
     if (panel >= f->n_panels) return 0;
     panel_state *ps = &f->ps[panel];
     if (w->time + 1e-15 < ps->next_mark * f->time_interval) return 0;
-    /* The simulation thread owns its world: capture here, outside the lock. */
+    /* The simulation thread owns its world: capture here, outside the lock, into an entry
+     * that counts once it is whole. */
     pthread_mutex_lock(&f->lock);
     int bad = f->error;
-    queued *qd = bad ? NULL : push_queue(ps);
+    queued *qd = bad ? NULL : reserve_queue(ps);
     pthread_mutex_unlock(&f->lock);
     if (bad) return -1;
     int bad_capture = !qd || ensure_ref(ps, w) || capture_world(w, &qd->p, ps->theta_ref);
@@ -470,6 +477,7 @@ int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_
     qd->mark = ps->next_mark;
     while (ps->next_mark * f->time_interval <= w->time + 1e-15) ps->next_mark++;
     pthread_mutex_lock(&f->lock);
+    commit_queue(ps);
     int rc = flush_ready(f);
     pthread_mutex_unlock(&f->lock);
     return rc;
