@@ -118,9 +118,10 @@ static int say_why(char *msg, size_t n, const char *fmt, ...) {
     return -1;
 }
 
-/* Compares the frame at got with golden NAME in gdir. 0 when it matches (or, updating, when
+/* Compares the frame at got with golden NAME in gdir (say: print what an update did). 0 when it matches (or, updating, when
  * the golden was written); otherwise -1 with the reason in msg, which says what to do. */
-static int compare_golden(const char *got, const char *gdir, const char *name, int update, char *msg, size_t n) {
+static int compare_golden(const char *got, const char *gdir, const char *name, int update, int say, char *msg,
+                          size_t n) {
     char path[1024];
     snprintf(path, sizeof path, "%s/gallery_%s.png", gdir, name);
     int w, h, gw = 0, gh = 0;
@@ -132,11 +133,14 @@ static int compare_golden(const char *got, const char *gdir, const char *name, i
         trt_diff d = {0, 0};
         if (g && gw == w && gh == h) d = trt_compare(a, g, w, h, 3 * w);
         if (!g || gw != w || gh != h || d.max_diff > 0) {
-            if (copy_file(got, path)) rc = say_why(msg, n, "%s: cannot write the golden image", path);
-            else if (!g) printf("snapshot gallery_%-14s new (%dx%d)\n", name, w, h);
-            else printf("snapshot gallery_%-14s changed: max channel diff %d, %.3f %% of pixels differ\n", name,
-                        d.max_diff, 100.0 * d.share_diff);
-        } else {
+            if (copy_file(got, path))
+                rc = say_why(msg, n, "%s: cannot write the golden image", path);
+            else if (say && !g)
+                printf("snapshot gallery_%-14s new (%dx%d)\n", name, w, h);
+            else if (say)
+                printf("snapshot gallery_%-14s changed: max channel diff %d, %.3f %% of pixels differ\n", name,
+                       d.max_diff, 100.0 * d.share_diff);
+        } else if (say) {
             printf("snapshot gallery_%-14s unchanged\n", name);
         }
     } else if (!g) {
@@ -195,7 +199,7 @@ static void test_scene_snapshot(void **state) {
         print_error("%s: the tiny variant wrote no frame (%s)\n", path, cmd);
         fail();
     }
-    bad = compare_golden(frame, golden_dir(), name, updating(), msg, sizeof msg);
+    bad = compare_golden(frame, golden_dir(), name, updating(), 1, msg, sizeof msg);
     if (bad) {
         char keep[512];
         snprintf(keep, sizeof keep, "build/tests/gallery_%s.actual.png", name);
@@ -218,17 +222,17 @@ static void test_missing_golden_says_how(void **state) {
     for (size_t i = 0; i < sizeof px; i++) px[i] = (unsigned char)(17 * i);
     char err[256];
     assert_int_equal(png_write_rgb_atomic(frame, px, 4, 3, 12, 1, err, sizeof err), 0);
-    assert_int_equal(compare_golden(frame, dir, "none", 0, msg, sizeof msg), -1);
+    assert_int_equal(compare_golden(frame, dir, "none", 0, 0, msg, sizeof msg), -1);
     if (!strstr(msg, "make snapshots")) {
         print_error("the message does not say how to create the golden: %s\n", msg);
         fail();
     }
-    assert_int_equal(compare_golden(frame, dir, "none", 1, msg, sizeof msg), 0);
-    assert_int_equal(compare_golden(frame, dir, "none", 0, msg, sizeof msg), 0);
+    assert_int_equal(compare_golden(frame, dir, "none", 1, 0, msg, sizeof msg), 0);
+    assert_int_equal(compare_golden(frame, dir, "none", 0, 0, msg, sizeof msg), 0);
     /* one pixel 10 levels off in a 12-pixel picture: beyond both limits */
     px[0] = (unsigned char)(px[0] + 10);
     assert_int_equal(png_write_rgb_atomic(frame, px, 4, 3, 12, 1, err, sizeof err), 0);
-    assert_int_equal(compare_golden(frame, dir, "none", 0, msg, sizeof msg), -1);
+    assert_int_equal(compare_golden(frame, dir, "none", 0, 0, msg, sizeof msg), -1);
     trt_rmtree(dir);
 }
 
