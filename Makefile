@@ -214,9 +214,13 @@ demo: deps
 	@$(MAKE) --no-print-directory regolith
 	./regolith run scenes/earth_vs_moon.scene
 
+# Fuzzing: libFuzzer harnesses for the readers of untrusted input (make fuzz, fuzz-ci); read
+# here, before the test targets, whose prerequisites name its replay programs (REPLAY_BIN).
+-include fuzz.mk
+
 # The whole suite. tools/run_tests.sh runs every test binary (two at a time on two cores),
-# prints each one's cmocka report and a summary, and fails if any test fails.
-# REPLAY_BIN (fuzz.mk): every saved fuzzing input replayed through its harness.
+# prints each one's cmocka report and a summary, and fails if any test fails. REPLAY_BIN
+# (fuzz.mk): every saved fuzzing input replayed through its harness.
 test: deps
 	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN)
 	@BUILD=$(BUILD) tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN) tests/test_install.sh
@@ -308,5 +312,3 @@ test-install: regolith
 $(BUILD)/obj/core/io_state.o: CFLAGS += -DIO_STATE_CODE_ID='"$(SWEEP_CODE_ID)"'
 $(BUILD)/obj/core/io_state.o: $(SWEEP_CODE_SRC)
 
-# Fuzzing: libFuzzer harnesses for the readers of untrusted input (make fuzz, fuzz-ci).
--include fuzz.mk

@@ -126,6 +126,7 @@ static void shear_checkpoint_same_bits(void **st) {
     bx_config o = c;
     o.strain_rate = 2.0;
     bx_result q;
+    bx_result_free(&b);
     assert_int_equal(bx_run_files(&c, &b, stop_at_third_row, NULL, 0, &f), -1);
     assert_int_equal(bx_run_files(&o, &q, NULL, NULL, 0, &g), -1);
     assert_non_null(strstr(q.err, "biaxial.strain_rate = 3, this test has 2"));
