@@ -5,7 +5,7 @@
  * Contact: a grain touches a disk body through the grain-grain law with the body's radius
  * (common radius 2 ri R / (ri + R)), and a polyline body through the grain-wall law on each
  * edge (common radius 2 ri, the wall limit), with the material's kn and ks, the body's own mu
- * and rolling flag, and van der Waals only when the body asks for it (MODEL.md "Walls": no
+ * and rolling flag, and van der Waals only when the body asks for it (docs/model.md "Walls": no
  * attraction against a boundary by default). A corner shared by two edges is one contact,
  * owned by the edge that starts there, and only when the grain touches neither edge's
  * interior (a grain beside a convex corner would otherwise feel the edge and the corner).
