@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 /* The whole file at path, NUL-terminated (its length in *len when len is not NULL), or NULL
@@ -30,6 +31,32 @@ static inline char *test_read_file(const char *path, size_t *len) {
     fclose(f);
     if (len) *len = got;
     return b;
+}
+
+/* A test's scratch folder: DIR = /tmp/regolith_<name>_<pid>, made (test_dir_make) and removed
+ * with what it holds (test_dir_remove); test_dir_file writes text into DIR/file and returns
+ * its path (a static buffer: the next call overwrites it). 0 or the shell's status. */
+static inline int test_dir_make(char *dir, size_t n, const char *name) {
+    snprintf(dir, n, "/tmp/regolith_%s_%ld", name, (long)getpid());
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "mkdir -p %s", dir);
+    return system(cmd);
+}
+
+static inline int test_dir_remove(const char *dir) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    return system(cmd);
+}
+
+static inline const char *test_dir_file(const char *dir, const char *file, const char *text) {
+    static char path[768];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    return path;
 }
 
 /* Run a shell command (printf-style), its stdout and stderr captured in out (n bytes, cut
