@@ -18,7 +18,7 @@ typedef struct {
 } grains;
 
 static probe_view view_of(const grains *g, double density) {
-    return (probe_view){g->n, 1, g->x, g->y, g->r, density, 0, NULL};
+    return (probe_view){g->n, 1, g->x, g->y, g->r, density, 0, NULL, NULL, NULL, NULL};
 }
 
 static void add(grains *g, double x, double y, double r) {
@@ -62,6 +62,56 @@ static void front_is_the_farthest_edge(void **st) {
     assert_close(probe_front(&v, 1, NAN), -0.21, 1e-15);
     assert_close(probe_front(&v, 2, NAN), 0.06, 1e-15);
     assert_true(isnan(probe_front(&v, 0, 1.0)));
+}
+
+/* The front with a gap: the grains' extents along the axis joined from origin across empty
+ * gaps of at most `gap`; the first wider gap ends the deposit, whatever lies beyond it. Sizes
+ * are multiples of 1/64 m so the sums are exact. */
+static void front_with_gap_ends_at_the_first_wide_gap(void **st) {
+    (void)st;
+    static grains g;
+    double scratch[2 * NMAX];
+    const double u = 1.0 / 64;
+    g.n = 0;
+    add(&g, 30 * u, 0.01, 2 * u);  /* beyond a gap of 9 u after the deposit: [28, 32] u */
+    add(&g, 5 * u, 0.01, 2 * u);   /* the deposit from origin 4 u: [3, 7] u */
+    add(&g, 17 * u, 0.01, 2 * u);  /* [15, 19] u, after a gap of 2 u */
+    add(&g, 9 * u, 0.01, 2 * u);   /* [7, 11] u, touching */
+    add(&g, 12 * u, 0.5, 1 * u);   /* [11, 13] u, high in the air above the deposit's end */
+    add(&g, -20 * u, 0.01, 2 * u); /* behind origin: cannot end the deposit */
+    probe_view v = view_of(&g, 1000);
+    /* gaps of 2 u (13 -> 15) join, 9 u (19 -> 28) do not */
+    assert_close(probe_front_gap(&v, 0, NAN, 4 * u, 2 * u, scratch), 19 * u, 0);
+    assert_close(probe_front_gap(&v, 0, NAN, 4 * u, 8 * u, scratch), 19 * u, 0);
+    assert_close(probe_front_gap(&v, 0, NAN, 4 * u, 9 * u, scratch), 32 * u, 0);
+    /* a gap of 1 u: the deposit ends at 13 u (the airborne grain's extent closes 11 -> 13;
+     * without it, above = 0.1 leaves only the high grain, which does not reach origin) */
+    assert_close(probe_front_gap(&v, 0, NAN, 4 * u, 1 * u, scratch), 13 * u, 0);
+    assert_close(probe_front_gap(&v, 0, 0.1, 4 * u, 1 * u, scratch), 4 * u, 0);
+    /* a wide gap: the farthest edge, as probe_front gives */
+    assert_close(probe_front_gap(&v, 0, NAN, 4 * u, 1.0, scratch), probe_front(&v, 0, NAN), 0);
+    /* backwards (-x) from origin 4 u: [3, 7] u covers it, back to 3 u; the grain behind at
+     * [-22, -18] u is 21 u away */
+    assert_close(probe_front_gap(&v, 1, NAN, 4 * u, 2 * u, scratch), 3 * u, 0);
+    assert_close(probe_front_gap(&v, 1, NAN, 4 * u, 21 * u, scratch), -22 * u, 0);
+    /* no grain above: nothing to measure */
+    assert_true(isnan(probe_front_gap(&v, 0, 1.0, 4 * u, 2 * u, scratch)));
+}
+
+/* The kinetic energy: sum of m v^2 / 2 + I w^2 / 2, m = rho pi r^2, I = m r^2 / 2. */
+static void kinetic_energy_of_translation_and_spin(void **st) {
+    (void)st;
+    static grains g;
+    g.n = 0;
+    add(&g, 0, 0, 0.01);
+    add(&g, 1, 0, 0.02);
+    const double vx[2] = {3, 0}, vy[2] = {4, -1}, w[2] = {0, 50};
+    probe_view v = view_of(&g, 2000);
+    assert_true(isnan(probe_kinetic(&v))); /* no velocities: nothing to sum */
+    v.vx = vx, v.vy = vy, v.w = w;
+    const double m0 = 2000 * M_PI * 1e-4, m1 = 2000 * M_PI * 4e-4;
+    const double e = 0.5 * m0 * 25 + 0.5 * m1 * 1 + 0.5 * (0.5 * m1 * 4e-4) * 2500;
+    assert_close(probe_kinetic(&v), e, 1e-12 * e);
 }
 
 /* The height over a vertical: y + sqrt(r^2 - dx^2) of the highest circle over it. */
@@ -212,6 +262,27 @@ static void probe_and_check_keys(void **st) {
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = angle\nrange = 0 1\nmeasure = width\n", err,
                                sizeof err), -1);
     assert_non_null(strstr(err, "measure is for type = crater"));
+    /* gap (front only), kinetic (no band), fraction (tdecay only) */
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\ngap = 0.004\n[probe]\nname = k\n"
+                               "type = kinetic\n[check]\nprobe = k\nstat = tdecay\nfraction = 0.05\nexpect = 1\n"
+                               "tolerance = 1\n", err, sizeof err), 0);
+    assert_close(S.probes[0].gap, 0.004, 0);
+    assert_int_equal(S.probes[1].type, PROBE_KINETIC);
+    assert_int_equal(S.checks[0].stat, CHECK_TDECAY);
+    assert_close(S.checks[0].fraction, 0.05, 0);
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\nat = 0\ngap = 0.004\n", err, sizeof err),
+                     -1);
+    assert_non_null(strstr(err, "gap is for type = front"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\ngap = -1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "gap"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\nrange = 0 1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "not for type = kinetic"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nfraction = 0.1\n"
+                               "expect = 1\ntolerance = 1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "fraction is for stat = tdecay"));
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nstat = tdecay\n"
+                               "fraction = 1.5\nexpect = 1\ntolerance = 1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "fraction"));
     /* a biaxial scene has no probes */
     assert_int_equal(load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "for free scenes"));
@@ -425,6 +496,56 @@ static void change_and_t95(void **st) {
     assert_int_equal(probe_check_stat(&c, t, front, 7, &v), -1);
 }
 
+/* tdecay: the first time after the series' peak at which it is below fraction of the peak
+ * (the kinetic energy of a collapse: the time it comes to rest); a dip before the peak does
+ * not count, and a series that never falls that far gives none. */
+static void tdecay_after_the_peak(void **st) {
+    (void)st;
+    const double t[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    const double e[8] = {0.5, 0.01, 10, 6, 1, 0.5, 0.1, 0.3};
+    const double still[4] = {1, 5, 4, 3};
+    scene_check c;
+    memset(&c, 0, sizeof c);
+    c.stat = CHECK_TDECAY;
+    c.t_to = 10;
+    c.fraction = NAN; /* the default, 2 %: below 0.2 first at t = 6 */
+    double v;
+    assert_int_equal(probe_check_stat(&c, t, e, 8, &v), 0);
+    assert_close(v, 6.0, 0);
+    c.fraction = 0.1; /* below 1 (strictly): 0.5 at t = 5 */
+    assert_int_equal(probe_check_stat(&c, t, e, 8, &v), 0);
+    assert_close(v, 5.0, 0);
+    c.fraction = 0.02;
+    assert_int_equal(probe_check_stat(&c, t, still, 4, &v), -1); /* never below 0.1 */
+    c.t_from = 3; /* the window's own peak, 6 at t = 3: below 0.12 at t = 6 */
+    assert_int_equal(probe_check_stat(&c, t, e, 8, &v), 0);
+    assert_close(v, 6.0, 0);
+}
+
+/* A front probe with gap through the sampled set: its sort space grows with the grains. */
+static void front_gap_sampled(void **st) {
+    (void)st;
+    char err[2048];
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = runout\ntype = front\norigin = 0.25\ngap = 0.125\n"
+                               "[probe]\nname = e\ntype = kinetic\n", err, sizeof err), 0);
+    probe_set *ps = probe_set_create(&S, 0.1, err, sizeof err);
+    assert_non_null(ps);
+    static grains g;
+    g.n = 0;
+    add(&g, 0.25, 0, 0.25); /* [0, 0.5] */
+    probe_view v = view_of(&g, 1000);
+    assert_int_equal(probe_set_sample(ps, &v, (int[]){0}, 0.0), 0);
+    add(&g, 0.75, 0, 0.125); /* [0.625, 0.875]: joins across 0.125 */
+    add(&g, 2.0, 0, 0.25);   /* far ahead: does not */
+    v = view_of(&g, 1000);
+    assert_int_equal(probe_set_sample(ps, &v, (int[]){0, 1, 2}, 0.1), 0);
+    assert_close(probe_set_values(ps, 0)[0], 0.5 - 0.25, 0);
+    assert_close(probe_set_values(ps, 0)[1], 0.875 - 0.25, 0);
+    assert_true(isnan(probe_set_values(ps, 1)[1])); /* a view without velocities */
+    assert_string_equal(probe_set_unit(ps, 1), "J/m");
+    probe_set_destroy(ps);
+}
+
 /* probes.csv and checks.json from two sets (Earth and Moon), read back. */
 static void outputs_written(void **st) {
     (void)st;
@@ -484,7 +605,9 @@ int main(void) {
         cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
         cmocka_unit_test(body_readings),             cmocka_unit_test(body_probe_sampled),
         cmocka_unit_test(body_probe_keys),           cmocka_unit_test(compare_keeps_a_given_vdw),
-        cmocka_unit_test(change_and_t95),
+        cmocka_unit_test(change_and_t95),            cmocka_unit_test(front_with_gap_ends_at_the_first_wide_gap),
+        cmocka_unit_test(kinetic_energy_of_translation_and_spin), cmocka_unit_test(tdecay_after_the_peak),
+        cmocka_unit_test(front_gap_sampled),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -47,6 +47,46 @@ double probe_front(const probe_view *v, int axis, double above) {
     return axis % 2 == 0 ? best : -best;
 }
 
+/* Ascending by the lower end of an extent (pairs lo, hi). */
+static int by_low_end(const void *a, const void *b) {
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+double probe_front_gap(const probe_view *v, int axis, double above, double origin, double gap, double *scratch) {
+    /* u: the coordinate along the axis, increasing forwards; each grain covers [u - r, u + r] */
+    const double sgn = axis % 2 == 0 ? 1.0 : -1.0;
+    int m = 0;
+    for (int i = 0; i < v->n; i++) {
+        if (!isnan(above) && !(VY(v, i) > above)) continue;
+        const double u = sgn * (axis < 2 ? VX(v, i) : VY(v, i)), r = VR(v, i);
+        scratch[2 * m] = u - r;
+        scratch[2 * m + 1] = u + r;
+        m++;
+    }
+    if (m == 0) return NAN;
+    qsort(scratch, (size_t)m, 2 * sizeof(double), by_low_end);
+    /* sweep forwards from origin: an extent that begins within gap of the front so far joins
+     * the deposit and may carry the front on; the first that begins beyond ends it (every
+     * later one begins later still). The union's end does not depend on the order of ties. */
+    double front = sgn * origin;
+    for (int k = 0; k < m && scratch[2 * k] <= front + gap; k++)
+        if (scratch[2 * k + 1] > front) front = scratch[2 * k + 1];
+    return sgn * front;
+}
+
+double probe_kinetic(const probe_view *v) {
+    if (!v->vx || !v->vy || !v->w) return NAN;
+    double e = 0.0;
+    for (int i = 0; i < v->n; i++) {
+        const size_t j = (size_t)i * v->stride;
+        const double r = VR(v, i), m = v->density * M_PI * r * r;
+        /* m v^2 / 2 + I w^2 / 2, I = m r^2 / 2 for a disk */
+        e += 0.5 * m * (v->vx[j] * v->vx[j] + v->vy[j] * v->vy[j]) + 0.25 * m * r * r * v->w[j] * v->w[j];
+    }
+    return e;
+}
+
 double probe_height_at(const probe_view *v, double at) {
     double best = -INFINITY;
     for (int i = 0; i < v->n; i++) {
@@ -168,7 +208,8 @@ typedef struct {
     scene_probe cfg;
     double *values;          /* one per row */
     double *top0;            /* crater, ejecta: the initial profile (bins) */
-    double *scratch;         /* angle, crater: 2 x bins */
+    double *scratch;         /* angle, crater: 2 x bins; front with gap: 2 x grains */
+    int cap_scratch;         /* front with gap: grains scratch holds */
     double reach;            /* ejecta: the farthest so far */
     double surface0;         /* body: the initial surface under it (NAN: none) */
     /* flow: the last positions by grain id, and the crossings of the recent samples */
@@ -264,8 +305,8 @@ static int sample_flow(probe *p, const probe_view *v, const int *ids, double tim
             cx[3 * (size_t)id + 1] = VY(v, i);
             cx[3 * (size_t)id + 2] = VR(v, i);
         }
-        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density, 0, NULL};
-        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density, 0, NULL};
+        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density, 0, NULL, NULL, NULL, NULL};
+        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density, 0, NULL, NULL, NULL, NULL};
         crossed = probe_flow_crossed(&prev, &cur, c->from[0], c->from[1], c->to[0], c->to[1]);
         for (int i = 0; i < v->n; i++) {
             p->px[i] = cx[3 * (size_t)i];
@@ -335,6 +376,23 @@ static int sample_body(probe *p, const probe_view *v, double *out) {
     return 0;
 }
 
+/* The front probe; with gap, its sort space grows with the grains. */
+static int sample_front(probe *p, const probe_view *v, double *out) {
+    const scene_probe *c = &p->cfg;
+    if (isnan(c->gap)) {
+        *out = probe_front(v, c->axis, c->above) - c->origin;
+        return 0;
+    }
+    if (v->n > p->cap_scratch) {
+        double *a = realloc(p->scratch, 2 * (size_t)v->n * sizeof(double));
+        if (!a) return -1;
+        p->scratch = a;
+        p->cap_scratch = v->n;
+    }
+    *out = probe_front_gap(v, c->axis, c->above, c->origin, c->gap, p->scratch) - c->origin;
+    return 0;
+}
+
 static int sample_one(probe *p, const probe_view *v, const int *ids, double time, double *out) {
     const scene_probe *c = &p->cfg;
     const int nb = c->bins;
@@ -342,7 +400,9 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
     case PROBE_FLOW:
         return sample_flow(p, v, ids, time, out);
     case PROBE_FRONT:
-        *out = probe_front(v, c->axis, c->above) - c->origin;
+        return sample_front(p, v, out);
+    case PROBE_KINETIC:
+        *out = probe_kinetic(v);
         return 0;
     case PROBE_HEIGHT:
         *out = isnan(c->at) ? probe_height_band(v, c->range[0], c->range[1]) : probe_height_at(v, c->at);
@@ -404,6 +464,7 @@ const char *probe_set_unit(const probe_set *ps, int k) {
     switch (ps->p[k].cfg.type) {
     case PROBE_FLOW: return "kg/s/m";
     case PROBE_ANGLE: return "deg";
+    case PROBE_KINETIC: return "J/m";
     case PROBE_BODY:
         return ps->p[k].cfg.measure == PROBE_M_FORCE ? "N/m" : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa" : "m";
     default: return "m";

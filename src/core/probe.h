@@ -14,7 +14,12 @@
  *           cross towards the segment's left-hand normal (rotate to - from by +90 deg), the
  *           mass of the last `window` seconds over window
  *   front   the farthest grain edge along axis (x, -x, y or -y), of the grains whose centre
- *           is above `above` (default: all), minus origin
+ *           is above `above` (default: all), minus origin. With `gap`, the end of the deposit
+ *           that starts at origin: along the axis the grains' extents [c - r, c + r] are
+ *           joined from origin on across empty gaps of at most `gap`, and the front is where
+ *           the first wider gap begins, so a grain that bounced or rolled ahead of the deposit
+ *           over empty floor does not count (the deposit's edge of the granular-collapse
+ *           experiments, Lube et al. 2005, rather than the farthest stray grain)
  *   height  the top of the bed: at x = at (the highest disk surface over that vertical), or
  *           the highest disk top in range = x0 x1
  *   angle   the surface slope over range = x0 x1: the top grain of each of `bins` bins, a
@@ -30,6 +35,9 @@
  *           body's width about its x); sinkage, the drop of its lowest point since its first
  *           contact (dem_body.h); force, the grains' vertical force on it fy (N/m); pressure,
  *           fy over its horizontal width (Pa: a footing's bearing pressure); x, y its centre
+ *   kinetic the grains' kinetic energy, translation and spin, sum of m v^2 / 2 + I w^2 / 2 with
+ *           I = m r^2 / 2 (J/m): it peaks as a collapse flows and falls to nothing as it comes
+ *           to rest, so a [check] stat = tdecay on it is the time the motion ends
  */
 #ifndef PROBE_H
 #define PROBE_H
@@ -48,6 +56,7 @@ typedef struct {
     double density;          /* kg/m^3: mass = density pi r^2 per metre */
     int n_bodies;            /* the world's rigid bodies (type = body reads them) */
     const dem_body_state *bodies;
+    const double *vx, *vy, *w; /* velocities (m/s) and spins (rad/s), same stride; NULL: not known */
 } probe_view;
 
 /* --- pure measurements ---------------------------------------------------------------- */
@@ -58,6 +67,13 @@ double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double 
                           double by);
 /* axis: 0 = +x, 1 = -x, 2 = +y, 3 = -y. Only grains with y > above. NAN if none. */
 double probe_front(const probe_view *v, int axis, double above);
+/* The end of the deposit from origin along axis (probe.h, front with gap): the grains with
+ * y > above (NAN: all) whose extents join origin across empty gaps of at most gap. A position
+ * like probe_front's (origin itself when no grain reaches past it); NAN if no grain is above.
+ * scratch holds 2 n doubles. */
+double probe_front_gap(const probe_view *v, int axis, double above, double origin, double gap, double *scratch);
+/* The kinetic energy of the grains, J per metre of thickness; NAN without velocities. */
+double probe_kinetic(const probe_view *v);
 /* The highest disk surface over the vertical x = at; NAN if none reaches it. */
 double probe_height_at(const probe_view *v, double at);
 /* The highest disk top (y + r) of the grains with x0 <= x < x1; NAN if none. */
@@ -101,7 +117,7 @@ int probe_set_rows(const probe_set *p);
 const double *probe_set_times(const probe_set *p);
 const double *probe_set_values(const probe_set *p, int k);
 const char *probe_set_name(const probe_set *p, int k);
-/* The unit of the values ("m", "deg", "kg/s/m", "N/m", "Pa"). */
+/* The unit of the values ("m", "deg", "kg/s/m", "N/m", "Pa", "J/m"). */
 const char *probe_set_unit(const probe_set *p, int k);
 /* Index of the probe named name, or -1. */
 int probe_set_find(const probe_set *p, const char *name);

@@ -29,7 +29,29 @@ static double time_to_50(const double *t, const double *v, const int *idx, int m
     return t[idx[k]];
 }
 
+/* tdecay: the first sample time after the series' peak at which it is below fraction of that
+ * peak. On the kinetic energy it is the time a collapse comes to rest, set by the whole flow
+ * stopping, where t95 of a front waits for its last grain. -1 when it never falls that far. */
+static int time_to_decay(const double *t, const double *v, const int *idx, int m, double fraction, double *out) {
+    int top = 0;
+    for (int k = 1; k < m; k++)
+        if (v[idx[k]] > v[idx[top]]) top = k;
+    const double below = fraction * v[idx[top]];
+    for (int k = top + 1; k < m; k++)
+        if (v[idx[k]] < below) return *out = t[idx[k]], 0;
+    return -1;
+}
+
 int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out) {
+    if (c->stat == CHECK_TDECAY) {
+        int *idx = malloc((size_t)(n > 0 ? n : 1) * sizeof *idx), m = 0;
+        if (!idx) return -1;
+        for (int i = 0; i < n; i++)
+            if (t[i] >= c->t_from && t[i] <= c->t_to && !isnan(v[i])) idx[m++] = i;
+        const int rc = m >= 2 ? time_to_decay(t, v, idx, m, isnan(c->fraction) ? 0.02 : c->fraction, out) : -1;
+        free(idx);
+        return rc;
+    }
     if (c->stat == CHECK_CHANGE || c->stat == CHECK_T95 || c->stat == CHECK_T50) {
         int *idx = malloc((size_t)(n > 0 ? n : 1) * sizeof *idx), m = 0;
         if (!idx) return -1;
@@ -103,7 +125,7 @@ static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON
 
 static void add_result(cJSON *arr, const scene_check *c, const char *env, double value, const char *unit,
                        int *n_failed) {
-    static const char *const stat[] = {"final", "max", "min", "mean", "change", "t95", "t50"};
+    static const char *const stat[] = {"final", "max", "min", "mean", "change", "t95", "t50", "tdecay"};
     const int pass = isfinite(value) && fabs(value - c->expect) <= c->tolerance;
     if (!pass) (*n_failed)++;
     cJSON *o = cJSON_CreateObject();
@@ -132,7 +154,8 @@ int probe_out_checks(const char *path, const scene *s, const probe_set *const *s
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
         const int k = probe_set_find(sets[0], c->probe);
-        const char *unit = c->stat == CHECK_T95 || c->stat == CHECK_T50 ? "s" : k >= 0 ? probe_set_unit(sets[0], k) : "";
+        const int timed = c->stat == CHECK_T95 || c->stat == CHECK_T50 || c->stat == CHECK_TDECAY;
+        const char *unit = timed ? "s" : k >= 0 ? probe_set_unit(sets[0], k) : "";
         if (!strcmp(c->env, "ratio")) {
             const int ie = env_index(env, n_env, "earth"), im = env_index(env, n_env, "moon");
             const double v = ie < 0 || im < 0 ? NAN : stat_in(c, sets[im], im) / stat_in(c, sets[ie], ie);

@@ -22,7 +22,8 @@
 /* The statistic of a check over the samples with t_from <= t <= t_to (NAN values skipped).
  * change is the last value less the first, t95 the time after which the series stays within
  * 5 % of its whole change of the last value, t50 the first time it has made half its whole
- * change (each needs two samples).
+ * change, tdecay the first time after its peak it is below fraction (default 0.02) of the
+ * peak (each needs two samples; tdecay fails when the series never falls that far).
  * 0, or -1 when no sample is in the window. */
 int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out);
 

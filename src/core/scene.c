@@ -140,11 +140,12 @@ static const keydef keys[] = {
     {S_BED, "remove", K_VEC4, SO(bed.remove), GE, -1e9, 1e9, "m"},
     {S_BED, "settle", K_SETTLE, SO(bed.settle), GE, 0, 0, ""},
     {S_PROBE, "name", K_WORD, PO(name), GE, sizeof(((scene_probe *)0)->name), 0, ""},
-    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0, "flow front height angle crater ejecta body"},
+    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0, "flow front height angle crater ejecta body kinetic"},
     {S_PROBE, "from", K_VEC2, PO(from), GE, -1e9, 1e9, "m"},
     {S_PROBE, "to", K_VEC2, PO(to), GE, -1e9, 1e9, "m"},
     {S_PROBE, "axis", K_CHOICE, PO(axis), GE, 0, 0, "x -x y -y"},
     {S_PROBE, "above", K_DOUBLE, PO(above), GE, -1e9, 1e9, "m"},
+    {S_PROBE, "gap", K_DOUBLE, PO(gap), GE, 0, 1e9, "m"},
     {S_PROBE, "at", K_DOUBLE, PO(at), GE, -1e9, 1e9, "m"},
     {S_PROBE, "range", K_VEC2, PO(range), GE, -1e9, 1e9, "m"},
     {S_PROBE, "bins", K_INT, PO(bins), GE, 2, 10000, ""},
@@ -155,7 +156,8 @@ static const keydef keys[] = {
     {S_PROBE, "body", K_INT, PO(body), GE, 1, SCENE_MAX_BODIES, ""},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
-    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean change t95 t50"},
+    {S_CHECK, "stat", K_CHOICE, CO(stat), GE, 0, 0, "final max min mean change t95 t50 tdecay"},
+    {S_CHECK, "fraction", K_DOUBLE, CO(fraction), GT, 0, 1, ""},
     {S_CHECK, "from", K_DOUBLE, CO(t_from), GE, 0, 1e6, "s"},
     {S_CHECK, "to", K_DOUBLE, CO(t_to), GE, 0, 1e6, "s"},
     {S_CHECK, "env", K_WORD, CO(env), GE, sizeof(((scene_check *)0)->env), 0, ""},
@@ -831,7 +833,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
 static void probe_defaults(scene_probe *q, int line) {
     memset(q, 0, sizeof *q);
     q->type = q->axis = q->measure = -1;
-    q->from[0] = q->to[0] = q->at = q->range[0] = q->above = q->origin = NAN;
+    q->from[0] = q->to[0] = q->at = q->range[0] = q->above = q->origin = q->gap = NAN;
     q->line = line;
 }
 
@@ -839,7 +841,7 @@ static void check_defaults(scene_check *c, int line) {
     memset(c, 0, sizeof *c);
     c->stat = CHECK_FINAL;
     c->t_to = 1e6;
-    c->expect = c->tolerance = NAN;
+    c->expect = c->tolerance = c->fraction = NAN;
     c->line = line;
 }
 
@@ -1031,7 +1033,7 @@ static void apply_set(parse_ctx *p, const char *set) {
 /* Each [probe] has a unique name, a type and the keys its type needs, and no key it ignores;
  * each [check] names a probe and an expected value with a tolerance. */
 static int validate_probes(const scene *s, const char *file, char *err, size_t n) {
-    static const char *const tname[] = {"flow", "front", "height", "angle", "crater", "ejecta", "body"};
+    static const char *const tname[] = {"flow", "front", "height", "angle", "crater", "ejecta", "body", "kinetic"};
     for (int i = 0; i < s->n_probes; i++) {
         const scene_probe *q = &s->probes[i];
         const int L = q->line;
@@ -1040,7 +1042,8 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
             if (!strcmp(s->probes[j].name, q->name))
                 return snprintf(err, n, "%s:%d: [probe] name = %s is used twice", file, L, q->name), -1;
         if (q->type < 0)
-            return snprintf(err, n, "%s:%d: [probe] %s needs type = flow, front, height, angle, crater, ejecta or body",
+            return snprintf(err, n, "%s:%d: [probe] %s needs type = flow, front, height, angle, crater, ejecta, body "
+                            "or kinetic",
                             file, L, q->name), -1;
         const int t = q->type;
         const int has_seg = !isnan(q->from[0]) || !isnan(q->to[0]), has_range = !isnan(q->range[0]);
@@ -1069,9 +1072,15 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
         if (t == PROBE_BODY && has_range)
             return snprintf(err, n, "%s:%d: [probe] %s: range is not for type = body (it reads the body under "
                             "its own width)", file, L, q->name), -1;
-        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE || t == PROBE_BODY) && !isnan(q->above))
+        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE || t == PROBE_BODY || t == PROBE_KINETIC) &&
+            !isnan(q->above))
             return snprintf(err, n, "%s:%d: [probe] %s: above is for front, crater and ejecta", file, L,
                             q->name), -1;
+        if (t == PROBE_KINETIC && has_range)
+            return snprintf(err, n, "%s:%d: [probe] %s: range is not for type = kinetic (it sums every grain)", file,
+                            L, q->name), -1;
+        if (t != PROBE_FRONT && !isnan(q->gap))
+            return snprintf(err, n, "%s:%d: [probe] %s: gap is for type = front", file, L, q->name), -1;
         if (t != PROBE_FRONT && q->axis >= 0)
             return snprintf(err, n, "%s:%d: [probe] %s: axis is for type = front", file, L, q->name), -1;
         if (t != PROBE_CRATER && t != PROBE_BODY && q->measure >= 0)
@@ -1110,6 +1119,8 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
                             "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw or ratio "
                             "(the Moon's over the Earth's)",
                             file, c->line, c->env), -1;
+        if (c->stat != CHECK_TDECAY && !isnan(c->fraction))
+            return snprintf(err, n, "%s:%d: [check] fraction is for stat = tdecay", file, c->line), -1;
         if (!(c->t_to > c->t_from))
             return snprintf(err, n, "%s:%d: [check] from = %g s must be before to = %g s", file, c->line,
                             c->t_from, c->t_to), -1;
@@ -2006,12 +2017,13 @@ static const keydoc key_docs[] = {
     {S_BED, "remove", "grains with centres in xmin ymin xmax ymax removed after settling (a cut)"},
     {S_BED, "settle", "with compare: `each` settles under each environment, `shared` once"},
     {S_PROBE, "name", "the probe's column in probes.csv (required)"},
-    {S_PROBE, "type", "flow, front, height, angle, crater, ejecta or body (required)"},
+    {S_PROBE, "type", "flow, front, height, angle, crater, ejecta, body or kinetic (required)"},
     {S_PROBE, "from", "flow: one end of the line"},
     {S_PROBE, "to", "flow: the other end"},
     {S_PROBE, "window", "flow: smoothing window"},
     {S_PROBE, "axis", "front: x, -x, y or -y"},
     {S_PROBE, "above", "front: grains above this y; crater, ejecta: the drop or rise that counts"},
+    {S_PROBE, "gap", "front: the deposit ends at the first empty gap wider than this (default: the farthest grain)"},
     {S_PROBE, "at", "height: the x of the vertical"},
     {S_PROBE, "range", "x0 x1 of the band (height, angle, crater, ejecta)"},
     {S_PROBE, "bins", "bins over range"},
@@ -2021,7 +2033,8 @@ static const keydoc key_docs[] = {
     {S_PROBE, "body", "body: which [body] it reads, from 1"},
     {S_CHECK, "name", "the check's text on the gallery page"},
     {S_CHECK, "probe", "the probe it reads (required)"},
-    {S_CHECK, "stat", "final, max, min, mean, change, t50 or t95 of the series"},
+    {S_CHECK, "stat", "final, max, min, mean, change, t50, t95 or tdecay of the series"},
+    {S_CHECK, "fraction", "tdecay: the first time after the peak below this fraction of it (default 0.02)"},
     {S_CHECK, "from", "start of the time window"},
     {S_CHECK, "to", "end of the time window"},
     {S_CHECK, "env", "earth, moon, or ratio (Moon over Earth)"},

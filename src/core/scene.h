@@ -54,7 +54,7 @@ typedef struct {
 } scene_wall;
 
 /* One [probe] section (probe.h says what each type measures). */
-enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY };
+enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY, PROBE_KINETIC };
 /* measure: crater depth, width; body depth, sinkage, force, pressure, x, y */
 enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y };
 typedef struct {
@@ -63,6 +63,7 @@ typedef struct {
     double from[2], to[2];  /* flow: the segment */
     int axis;               /* front: 0 +x, 1 -x, 2 +y, 3 -y */
     double above;           /* front: centres above this y; crater, ejecta: drop or rise (m) */
+    double gap;             /* front: the widest empty gap inside the deposit (m; NAN: none) */
     double at;              /* height: x of the vertical (NAN: use range) */
     double range[2];        /* height band, angle, crater, ejecta: x0 x1 */
     int bins;
@@ -75,11 +76,12 @@ typedef struct {
 } scene_probe;
 
 /* One [check]: a statistic of a probe's series compared with an expected value after the run. */
-enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95, CHECK_T50 };
+enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95, CHECK_T50, CHECK_TDECAY };
 typedef struct {
     char name[64];
     char probe[32];
     int stat;               /* CHECK_* over [t_from, t_to] */
+    double fraction;        /* tdecay: of the peak (NAN: not given, 0.02) */
     double t_from, t_to;
     char env[16];           /* the environment: earth, moon, or "ratio" (moon over earth) */
     double expect, tolerance;   /* pass when |value - expect| <= tolerance */
