@@ -121,9 +121,16 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
     return f;
 }
 
+/* The panel's name, also its curves' legend: the preset in words (the CSVs keep the preset's
+ * own name, moon_no_vdw, as the environment column), "Custom" for gravity set by hand. */
 static void env_label(const scene *env, snap_panel *p) {
     const char *n = env->preset;
-    snprintf(p->env_name, sizeof p->env_name, "%s", !strcmp(n, "earth") ? "Earth" : !strcmp(n, "moon") ? "Moon" : "Custom");
+    snprintf(p->env_name, sizeof p->env_name, "%s",
+             !strcmp(n, "earth")         ? "Earth"
+             : !strcmp(n, "moon")        ? "Moon"
+             : !strcmp(n, "moon_no_vdw") ? "Moon (no cohesion)"
+             : !strcmp(n, "earth_vdw")   ? "Earth (with cohesion)"
+                                         : "Custom");
     p->gravity = hypot(env->gravity[0], env->gravity[1]);
     p->vdw_on = env->vdw;
 }
@@ -397,7 +404,7 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
 }
 
 /* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
- * (the grains are millimetres), angles in degrees, forces in N/m, pressures in kPa. */
+ * (the grains are millimetres), angles in degrees, forces in N/m, pressures in kPa, energies in J/m. */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -406,8 +413,9 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
     for (int k = 0; k < ns; k++) {
         const char *u = probe_set_unit(p0, k);
         const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa");
-        const double scale = deg || force ? 1.0 : pa ? 1e-3 : 1e3;
-        const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
+        const int joule = !strcmp(u, "J/m");
+        const double scale = deg || force || joule ? 1.0 : pa ? 1e-3 : 1e3;
+        const char *shown = deg ? "\u00b0" : force || joule ? u : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
         snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];
