@@ -251,21 +251,6 @@ static void draw_series(const chart_style *st, const chart_desc *d, const frame2
     }
 }
 
-/* The series' own line over the last point's halo: the segments from the end back to the
- * first point outside radius, so the curve runs into its dot at the value it ends on. */
-static void redraw_tail(const chart_style *st, const chart_series *se, int s, const frame2 *f,
-                        float px, float py, float radius) {
-    const float lw = se->line_width > 0 ? se->line_width * st->sc : st->lw_def;
-    const float dash = se->line == 2 ? 3.0f * lw + 4 : 0;
-    for (int i = se->n - 1; i > 0; i--) {
-        if (!ok_val(se->x[i - 1], f->xlog) || !ok_val(se->y[i - 1], f->ylog)) return;
-        const float ax = map_x(f, se->x[i - 1]), ay = map_y(f, se->y[i - 1]);
-        render_seg(st->ctx, ax, ay, map_x(f, se->x[i]), map_y(f, se->y[i]), 0.5f * lw,
-                   series_colour(se, s), RENDER_CAP_ROUND, 0, dash);
-        if (hypotf(ax - px, ay - py) > radius) return;
-    }
-}
-
 /* The current points, unclipped so that one on the axis end shows whole. */
 static void draw_current_points(const chart_style *st, const chart_desc *d, const frame2 *f) {
     render_ctx *ctx = st->ctx;
@@ -277,10 +262,8 @@ static void draw_current_points(const chart_style *st, const chart_desc *d, cons
         if (!ok_val(se->x[i], f->xlog) || !ok_val(se->y[i], f->ylog)) continue;
         float px = map_x(f, se->x[i]), py = map_y(f, se->y[i]);
         if (px < f->px0 - 1 || px > f->px1 + 1 || py < f->py0 - 1 || py > f->py1 + 1) continue;
-        /* the white halo parts the dot from the other curves, not from its own */
-        const float halo = 1.9f * ms_def + 1.5f * sc;
-        render_marker(ctx, px, py, halo, RENDER_CAP_ROUND, render_hex(0xFFFFFF, 1), 0);
-        if (se->line) redraw_tail(st, se, s, f, px, py, halo);
+        render_marker(ctx, px, py, 1.9f * ms_def + 1.5f * sc, RENDER_CAP_ROUND,
+                      render_hex(0xFFFFFF, 1), 0);
         render_marker(ctx, px, py, 1.45f * ms_def, RENDER_CAP_ROUND, series_colour(se, s), 0);
     }
 
