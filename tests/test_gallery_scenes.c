@@ -8,8 +8,10 @@
  * - Column (scenes/gallery/column.scene): without adhesion the collapse of a granular column
  *   has one force scale (the weight) and one time scale sqrt(H / g) (Lube et al. 2005;
  *   Lajeunesse et al. 2005), so the deposit does not depend on g and the collapse time scales
- *   as 1 / sqrt(g): the Moon's over the Earth's is sqrt(9.81 / 1.62) = 2.46. With the lunar
- *   adhesion the column stands (its height is far below H_c), so its runout is far shorter.
+ *   as 1 / sqrt(g): the Moon's over the Earth's is sqrt(9.81 / 1.62) = 2.46, for the half-time
+ *   of the front and for the end of the motion (the grains' kinetic energy below 2 % of its
+ *   peak). With the lunar adhesion the column stands (its height is far below H_c), so its
+ *   runout is far shorter.
  */
 #include "test_util.h"
 
@@ -116,8 +118,9 @@ static void trench_slumps_without_cohesion(void **st) {
 #define COLUMN_SCENE "scenes/gallery/column.scene -q --no-render"
 
 /* Dimensional analysis without adhesion (earth against moon_no_vdw): the runout ratio is 1
- * within a few grain diameters (three, 13.5 mm, over the runout) and the collapse half-time
- * t50 ratio is sqrt(9.81 / 1.62) = 2.46 within 10 %. */
+ * within a few grain diameters (three, 13.5 mm, over the runout), and both collapse times, the
+ * front's half-time t50 and the end of the motion (tdecay of the kinetic energy), have the
+ * ratio sqrt(9.81 / 1.62) = 2.46 within 10 %. */
 static void column_scales_with_sqrt_h_over_g(void **st) {
     (void)st;
     char dir[400];
@@ -126,10 +129,12 @@ static void column_scales_with_sqrt_h_over_g(void **st) {
     const double runout = check_value(dir, "Earth: runout (Lube 2005)", "earth");
     const double ratio = check_value(dir, "runout, Moon over Earth", "ratio");
     const double t_ratio = check_value(dir, "collapse half-time t50, Moon over Earth", "ratio");
+    const double end_ratio = check_value(dir, "collapse time (energy < 2 % of peak), Moon over Earth", "ratio");
     const double expect_t = sqrt(9.81 / 1.62);
-    if (!(fabs(ratio - 1.0) * runout <= 3 * 4.5e-3 && fabs(t_ratio - expect_t) <= 0.1 * expect_t)) {
-        print_error("runout %g m, Moon/Earth %g (1 within 3 d); t50 Moon/Earth %g (%g within 10 %%)\n", runout, ratio,
-                    t_ratio, expect_t);
+    if (!(fabs(ratio - 1.0) * runout <= 3 * 4.5e-3 && fabs(t_ratio - expect_t) <= 0.1 * expect_t &&
+          fabs(end_ratio - expect_t) <= 0.1 * expect_t)) {
+        print_error("runout %g m, Moon/Earth %g (1 within 3 d); t50 Moon/Earth %g, end of motion Moon/Earth %g (%g "
+                    "within 10 %%)\n", runout, ratio, t_ratio, end_ratio, expect_t);
         fail();
     }
 }
