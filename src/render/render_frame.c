@@ -663,34 +663,38 @@ static float base_font(int w, int h) {
     return roundf(fp);
 }
 
-int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen) {
-    double t0 = render_now_ms();
-    const render_config *cfg = &ctx->cfg;
-    unsigned L = cfg->layers;
-    int W = cfg->width, H = cfg->height;
-    if (f->n_panels < 1 || f->n_panels > SNAP_MAX_PANELS) {
-        if (err && errlen) snprintf(err, errlen, "render: frame has %d panels (1..%d)",
-                                    f->n_panels, SNAP_MAX_PANELS);
-        return -1;
-    }
-    if (render_begin(ctx, W, H, render_hex(0xFFFFFF, 1), err, errlen)) return -1;
-    float fp = base_font(W, H);
-    float sp = roundf(0.85f * fp);
-    float m = 0.6f * fp;
-    float asc, desc;
-    render_text_metrics(ctx, fp, &asc, &desc);
-    float line = (asc + desc) * 1.05f;
+/* ---- the frame's layout, in stages ---- */
 
-    /* Title band. */
+/* Where everything of one frame goes: the text sizes, the title band's height, the side
+ * column's width and each world panel's window, scale, label and label box. */
+typedef struct {
+    float fp, sp, m, line; /* label text size, small text size, margin, line height */
+    float top;             /* bottom of the title band */
+    float side_w;          /* width of the side column (plot, legend, colour bar); 0: none */
+    float wx0, wx1;        /* the world area's horizontal extent */
+    float label_h;         /* height of the label block above the panels */
+    int n, want_plot, want_bar;
+    legend_items it;
+    panel_view views[SNAP_MAX_PANELS];
+    label_text lt[SNAP_MAX_PANELS];
+    int form[SNAP_MAX_PANELS];
+    float lx[SNAP_MAX_PANELS], lw[SNAP_MAX_PANELS]; /* label boxes */
+} frame_layout;
+
+/* Title and caption, centred; returns the y below them. */
+static float draw_title_band(render_ctx *ctx, const snap_frame *f, const frame_layout *lay) {
+    const render_config *cfg = &ctx->cfg;
+    float W = (float)cfg->width, fp = lay->fp, m = lay->m;
     float top = m;
-    if ((L & RENDER_LAYER_LABELS) && f->title[0]) {
+    if (!(cfg->layers & RENDER_LAYER_LABELS)) return top;
+    if (f->title[0]) {
         float tp = fmt_px(1.3f * fp, 0.7f * fp, W - 2 * m, ctx, f->title);
         float ta, td;
         render_text_metrics(ctx, tp, &ta, &td);
         render_text(ctx, 0.5f * W, top + ta, tp, 1, 0, 0, render_hex(0x111111, 1), f->title);
         top += (ta + td) * 1.15f;
     }
-    if ((L & RENDER_LAYER_LABELS) && cfg->caption[0]) {
+    if (cfg->caption[0]) {
         /* the scene's caption: a line under the title, in the label size */
         float cp = fmt_px(fp, 0.6f * fp, W - 2 * m, ctx, cfg->caption);
         float ca, cd;
@@ -698,163 +702,219 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
         render_text(ctx, 0.5f * W, top + ca, cp, 1, 0, 0, render_hex(0x444444, 1), cfg->caption);
         top += (ca + cd) * 1.2f;
     }
+    return top;
+}
 
-    /* What the legend needs. */
+/* What the legend needs: the items some panel draws. */
+static legend_items legend_needs(const snap_frame *f, unsigned L) {
     legend_items it = {0};
-    if (L & RENDER_LAYER_LEGEND) {
-        for (int i = 0; i < f->n_panels; i++) {
-            const snap_panel *p = &f->panel[i];
-            if ((L & RENDER_LAYER_CHAINS) && p->n_chains) it.chains = it.weak = 1;
-            if (L & RENDER_LAYER_CHAINS) {
-                if (p->vdw_on) it.tension = 1;
-                for (int k = 0; k < p->n_chains && !it.tension; k++)
-                    if (p->chains[k].fn < 0) it.tension = 1;
-            }
-            if ((L & RENDER_LAYER_WALLS) && p->n_walls) it.walls = 1;
-            if ((L & RENDER_LAYER_WALLS) && p->periodic) it.periodic = 1;
-            if ((L & RENDER_LAYER_WALLS) && p->n_bodies) it.bodies = 1;
-            if ((L & RENDER_LAYER_ROTATION) && (L & RENDER_LAYER_DISKS) && p->n_disks) it.marks = 1;
+    if (!(L & RENDER_LAYER_LEGEND)) return it;
+    for (int i = 0; i < f->n_panels; i++) {
+        const snap_panel *p = &f->panel[i];
+        if ((L & RENDER_LAYER_CHAINS) && p->n_chains) it.chains = it.weak = 1;
+        if (L & RENDER_LAYER_CHAINS) {
+            if (p->vdw_on) it.tension = 1;
+            for (int k = 0; k < p->n_chains && !it.tension; k++)
+                if (p->chains[k].fn < 0) it.tension = 1;
+        }
+        if ((L & RENDER_LAYER_WALLS) && p->n_walls) it.walls = 1;
+        if ((L & RENDER_LAYER_WALLS) && p->periodic) it.periodic = 1;
+        if ((L & RENDER_LAYER_WALLS) && p->n_bodies) it.bodies = 1;
+        if ((L & RENDER_LAYER_ROTATION) && (L & RENDER_LAYER_DISKS) && p->n_disks) it.marks = 1;
+    }
+    return it;
+}
+
+/* The side column's width: a third of the frame for a plot, at least the legend's and the
+ * colour bar's, at most half the frame. */
+static float side_width(render_ctx *ctx, const frame_layout *lay) {
+    float W = (float)ctx->cfg.width, side_w = 0;
+    if (lay->want_plot) side_w = 0.34f * W;
+    if (legend_rows(&lay->it))
+        side_w = fmaxf(side_w, legend_width(ctx, &lay->it, lay->sp) + 2 * lay->m);
+    if (lay->want_bar) side_w = fmaxf(side_w, 18.0f * lay->sp);
+    return side_w > 0.5f * W ? 0.5f * W : side_w;
+}
+
+/* Place the panels for a label block of `lines` lines: one scale for all, the largest that
+ * fits every panel's window, the group centred in the world area. Returns -1 if nothing fits,
+ * else 1 if a label would need a third line to be drawn at >= 85 % size, else 0. */
+static int place_panels(render_ctx *ctx, const snap_frame *f, frame_layout *lay, int lines) {
+    const unsigned L = ctx->cfg.layers;
+    const float fp = lay->fp, H = (float)ctx->cfg.height;
+    const int n = lay->n;
+    float gap = 1.2f * fp;
+    float cw = (lay->wx1 - lay->wx0 - gap * (n - 1)) / n;
+    lay->label_h = (L & RENDER_LAYER_LABELS) ? lines * lay->line + 0.3f * fp : 0;
+    float wy0 = lay->top + lay->label_h, wy1 = H - lay->m;
+    float chh = wy1 - wy0;
+    double s = INFINITY;
+    for (int i = 0; i < n; i++) {
+        panel_view *v = &lay->views[i];
+        world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
+        double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
+        if (si < s) s = si;
+        v->colour = panel_colour(&f->panel[i], i);
+    }
+    if (!(s > 0) || cw < 4 || chh < 4) return -1;
+    float maxph = 0, totw = 0;
+    for (int i = 0; i < n; i++) {
+        lay->views[i].pw = (float)((lay->views[i].x1 - lay->views[i].x0) * s);
+        lay->views[i].ph = (float)((lay->views[i].y1 - lay->views[i].y0) * s);
+        maxph = fmaxf(maxph, lay->views[i].ph);
+        totw += lay->views[i].pw;
+    }
+    /* Centre the group of panels in the world area, spreading spare width into the gaps. */
+    float spare = (lay->wx1 - lay->wx0) - totw - gap * (n - 1);
+    float g2 = gap + (n > 1 ? fminf(spare / (n + 1), 3 * fp) : 0);
+    float cx = lay->wx0 + 0.5f * ((lay->wx1 - lay->wx0) - totw - g2 * (n - 1));
+    float oy = wy0 + 0.5f * (chh - maxph);
+    for (int i = 0; i < n; i++) {
+        panel_view *v = &lay->views[i];
+        v->s = s;
+        v->ox = cx;
+        v->oy = oy + (maxph - v->ph);
+        cx += v->pw + g2;
+        double rs = 0;
+        const snap_panel *p = &f->panel[i];
+        for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
+        v->r_mean = p->n_disks ? (float)(rs / p->n_disks * s) : 3.0f;
+    }
+    /* Each label may use its panel's share of the width (up to the middle of the gaps),
+     * kept inside the world area. */
+    int need3 = 0;
+    for (int i = 0; i < n; i++) {
+        const panel_view *v = &lay->views[i];
+        float left = i == 0 ? lay->wx0 : v->ox - 0.5f * g2 + 0.6f * fp;
+        float right = i == n - 1 ? lay->wx1 : v->ox + v->pw + 0.5f * g2 - 0.6f * fp;
+        float c = v->ox + 0.5f * v->pw;
+        float half = fminf(c - left, right - c);
+        if (half < 0.5f * v->pw) half = 0.5f * v->pw;
+        lay->lw[i] = 2 * half;
+        lay->lx[i] = c - half;
+        lay->form[i] = label_form(ctx, &lay->lt[i], lay->lw[i], fp, lines == 2 ? 1 : 2);
+        if (lines == 2 && lay->form[i] == 1 &&
+            label_scale(ctx, &lay->lt[i], 1, lay->lw[i], fp) < 0.85f)
+            need3 = 1;
+    }
+    return need3;
+}
+
+/* Tall samples leave width unused beside the panels: give it to the plot column. */
+static void widen_side_column(render_ctx *ctx, frame_layout *lay) {
+    const float W = (float)ctx->cfg.width, fp = lay->fp;
+    const int n = lay->n;
+    panel_view *views = lay->views;
+    float used = views[n - 1].ox + views[n - 1].pw - views[0].ox;
+    if (ctx->cfg.layers & RENDER_LAYER_LABELS) { /* labels wider than their panel (centred on it) */
+        for (int e = 0; e < n; e += n - 1 > 0 ? n - 1 : 1) {
+            float sc = label_scale(ctx, &lay->lt[e], lay->form[e], lay->lw[e], fp);
+            float over =
+                0.5f * (label_width(ctx, &lay->lt[e], lay->form[e], fp * sc) - views[e].pw);
+            if (over > 0) used += over;
+            if (n == 1) used += over > 0 ? over : 0;
         }
     }
-    int want_plot = (L & RENDER_LAYER_PLOT) && (f->has_plot || f->n_series > 0);
-    int want_bar = (L & RENDER_LAYER_COLORBAR) && cfg->colouring != RENDER_COLOUR_PLAIN &&
-                   (L & RENDER_LAYER_DISKS);
-    int n_leg = legend_rows(&it);
-    float side_w = 0;
-    if (want_plot) side_w = 0.34f * W;
-    if (n_leg) side_w = fmaxf(side_w, legend_width(ctx, &it, sp) + 2 * m);
-    if (want_bar) side_w = fmaxf(side_w, 18.0f * sp);
-    if (side_w > 0.5f * W) side_w = 0.5f * W;
-
-    /* World panels: one scale for all, the largest that fits every panel's window. The
-     * label block above them takes two lines, or three if a label does not fit (second pass). */
-    int n = f->n_panels;
-    float wx0 = m, wx1 = W - m - (side_w > 0 ? side_w + m : 0);
-    float gap = 1.2f * fp;
-    float cw = (wx1 - wx0 - gap * (n - 1)) / n;
-    panel_view views[SNAP_MAX_PANELS];
-    label_text lt[SNAP_MAX_PANELS];
-    int form[SNAP_MAX_PANELS] = {0};
-    float lx[SNAP_MAX_PANELS], lw[SNAP_MAX_PANELS];
-    float label_h = 0;
-    for (int i = 0; i < n; i++) label_texts(f, &f->panel[i], &lt[i]);
-    for (int pass = 0; pass < 2; pass++) {
-        int lines = pass == 0 ? 2 : 3;
-        label_h = (L & RENDER_LAYER_LABELS) ? lines * line + 0.3f * fp : 0;
-        float wy0 = top + label_h, wy1 = H - m;
-        float chh = wy1 - wy0;
-        double s = INFINITY;
+    float extra = (lay->wx1 - lay->wx0) - used - 2 * fp;
+    if (lay->side_w + extra > 0.46f * W) extra = 0.46f * W - lay->side_w;
+    if (extra > 0) {
+        lay->side_w += extra;
         for (int i = 0; i < n; i++) {
-            panel_view *v = &views[i];
-            world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
-            double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
-            if (si < s) s = si;
-            v->colour = panel_colour(&f->panel[i], i);
+            views[i].ox -= 0.5f * extra;
+            lay->lx[i] -= 0.5f * extra;
         }
-        if (!(s > 0) || cw < 4 || chh < 4) {
+    }
+}
+
+/* The whole layout: title band, side column, panels (two passes: two label lines, then
+ * three if a label does not fit). */
+static int layout_frame(render_ctx *ctx, const snap_frame *f, frame_layout *lay, char *err,
+                        size_t errlen) {
+    const render_config *cfg = &ctx->cfg;
+    const unsigned L = cfg->layers;
+    const int W = cfg->width, H = cfg->height;
+    lay->fp = base_font(W, H);
+    lay->sp = roundf(0.85f * lay->fp);
+    lay->m = 0.6f * lay->fp;
+    float asc, desc;
+    render_text_metrics(ctx, lay->fp, &asc, &desc);
+    lay->line = (asc + desc) * 1.05f;
+    lay->top = draw_title_band(ctx, f, lay);
+    lay->it = legend_needs(f, L);
+    lay->want_plot = (L & RENDER_LAYER_PLOT) && (f->has_plot || f->n_series > 0);
+    lay->want_bar = (L & RENDER_LAYER_COLORBAR) && cfg->colouring != RENDER_COLOUR_PLAIN &&
+                    (L & RENDER_LAYER_DISKS);
+    lay->side_w = side_width(ctx, lay);
+    lay->n = f->n_panels;
+    lay->wx0 = lay->m;
+    lay->wx1 = W - lay->m - (lay->side_w > 0 ? lay->side_w + lay->m : 0);
+    for (int i = 0; i < lay->n; i++) label_texts(f, &f->panel[i], &lay->lt[i]);
+    for (int lines = 2; lines <= 3; lines++) {
+        int r = place_panels(ctx, f, lay, lines);
+        if (r < 0) {
             if (err && errlen)
                 snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
             return -1;
         }
-        float maxph = 0, totw = 0;
-        for (int i = 0; i < n; i++) {
-            views[i].pw = (float)((views[i].x1 - views[i].x0) * s);
-            views[i].ph = (float)((views[i].y1 - views[i].y0) * s);
-            maxph = fmaxf(maxph, views[i].ph);
-            totw += views[i].pw;
-        }
-        /* Centre the group of panels in the world area, spreading spare width into the gaps. */
-        float spare = (wx1 - wx0) - totw - gap * (n - 1);
-        float g2 = gap + (n > 1 ? fminf(spare / (n + 1), 3 * fp) : 0);
-        float start = wx0 + 0.5f * ((wx1 - wx0) - totw - g2 * (n - 1));
-        float cx = start;
-        float oy = wy0 + 0.5f * (chh - maxph);
-        for (int i = 0; i < n; i++) {
-            panel_view *v = &views[i];
-            v->s = s;
-            v->ox = cx;
-            v->oy = oy + (maxph - v->ph);
-            cx += v->pw + g2;
-            double rs = 0;
-            const snap_panel *p = &f->panel[i];
-            for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
-            v->r_mean = p->n_disks ? (float)(rs / p->n_disks * s) : 3.0f;
-        }
-        /* Each label may use its panel's share of the width (up to the middle of the gaps),
-         * kept inside the world area. */
-        int need3 = 0;
-        for (int i = 0; i < n; i++) {
-            float left = i == 0 ? wx0 : views[i].ox - 0.5f * g2 + 0.6f * fp;
-            float right = i == n - 1 ? wx1 : views[i].ox + views[i].pw + 0.5f * g2 - 0.6f * fp;
-            float c = views[i].ox + 0.5f * views[i].pw;
-            float half = fminf(c - left, right - c);
-            if (half < 0.5f * views[i].pw) half = 0.5f * views[i].pw;
-            lw[i] = 2 * half;
-            lx[i] = c - half;
-            form[i] = label_form(ctx, &lt[i], lw[i], fp, pass == 0 ? 1 : 2);
-            if (pass == 0 && form[i] == 1 && label_scale(ctx, &lt[i], 1, lw[i], fp) < 0.85f)
-                need3 = 1;
-        }
-        if (!need3 || !(L & RENDER_LAYER_LABELS)) break;
+        if (!r || !(L & RENDER_LAYER_LABELS)) break;
     }
-    /* Tall samples leave width unused beside the panels: give it to the plot column. */
-    if (want_plot && side_w > 0) {
-        float used = views[n - 1].ox + views[n - 1].pw - views[0].ox;
-        if (L & RENDER_LAYER_LABELS) { /* labels wider than their panel (centred on it) */
-            for (int e = 0; e < n; e += n - 1 > 0 ? n - 1 : 1) {
-                float sc = label_scale(ctx, &lt[e], form[e], lw[e], fp);
-                float over = 0.5f * (label_width(ctx, &lt[e], form[e], fp * sc) - views[e].pw);
-                if (over > 0) used += over;
-                if (n == 1) used += over > 0 ? over : 0;
-            }
-        }
-        float extra = (wx1 - wx0) - used - 2 * fp;
-        if (side_w + extra > 0.46f * W) extra = 0.46f * W - side_w;
-        if (extra > 0) {
-            side_w += extra;
-            for (int i = 0; i < n; i++) {
-                views[i].ox -= 0.5f * extra;
-                lx[i] -= 0.5f * extra;
-            }
-        }
-    }
-    for (int i = 0; i < n; i++)
-        if (views[i].r_mean < 2.5f) it.weak = 0; /* not drawn at that size (draw_panel) */
-    n_leg = legend_rows(&it);
-    for (int i = 0; i < n; i++) {
-        draw_panel(ctx, f, &f->panel[i], &views[i]);
-        if (L & RENDER_LAYER_LABELS)
-            draw_panel_labels(ctx, &lt[i], form[i], &views[i], lx[i], views[i].oy - label_h, lw[i],
-                              fp);
-    }
+    if (lay->want_plot && lay->side_w > 0) widen_side_column(ctx, lay);
+    for (int i = 0; i < lay->n; i++)
+        if (lay->views[i].r_mean < 2.5f) lay->it.weak = 0; /* not drawn at that size (draw_panel) */
+    return 0;
+}
 
-    /* Side column: plot, legend, colour bar. */
-    if (side_w > 0) {
-        float sx = W - m - side_w, sy = top, sh = H - m - top;
-        float leg_h = 0, bar_h = 0;
-        float sa, sd;
-        render_text_metrics(ctx, sp, &sa, &sd);
-        if (n_leg) leg_h = n_leg * 1.45f * (sa + sd) + 0.5f * fp;
-        if (want_bar) bar_h = colourbar_height(ctx, sp) + 0.5f * fp;
-        float plot_h = sh - leg_h - bar_h;
-        if (want_plot && plot_h > 6 * fp) {
-            if (f->has_plot ? draw_plot(ctx, f, views, sx, sy, side_w, plot_h, fp)
-                            : draw_series_plot(ctx, f, views, sx, sy, side_w, plot_h, fp)) {
-                if (err && errlen) snprintf(err, errlen, "render: plot panel does not fit (%dx%d)", W, H);
-                return -1;
-            }
-            sy += plot_h;
-        } else if (!want_plot) {
-            /* No plot: legend and colour bar sit at the top of the column. */
+/* Side column: plot, legend, colour bar, top to bottom. */
+static int draw_side_column(render_ctx *ctx, const snap_frame *f, const frame_layout *lay,
+                            char *err, size_t errlen) {
+    const float W = (float)ctx->cfg.width, H = (float)ctx->cfg.height;
+    const float fp = lay->fp, sp = lay->sp, m = lay->m, side_w = lay->side_w;
+    const int n_leg = legend_rows(&lay->it);
+    float sx = W - m - side_w, sy = lay->top, sh = H - m - lay->top;
+    float leg_h = 0, bar_h = 0;
+    float sa, sd;
+    render_text_metrics(ctx, sp, &sa, &sd);
+    if (n_leg) leg_h = n_leg * 1.45f * (sa + sd) + 0.5f * fp;
+    if (lay->want_bar) bar_h = colourbar_height(ctx, sp) + 0.5f * fp;
+    float plot_h = sh - leg_h - bar_h;
+    if (lay->want_plot && plot_h > 6 * fp) {
+        if (f->has_plot ? draw_plot(ctx, f, lay->views, sx, sy, side_w, plot_h, fp)
+                        : draw_series_plot(ctx, f, lay->views, sx, sy, side_w, plot_h, fp)) {
+            if (err && errlen)
+                snprintf(err, errlen, "render: plot panel does not fit (%dx%d)", (int)W, (int)H);
+            return -1;
         }
-        if (n_leg) {
-            float legx = sx + m;
-            float r_demo = 0.55f * sp;
-            draw_legend(ctx, &it, legx + 0.2f * fp, sy + 0.5f * fp, side_w - 2 * m, sp, r_demo);
-            sy += leg_h;
-        }
-        if (want_bar) draw_colourbar(ctx, sx + 1.2f * m, sy + 0.3f * fp, side_w - 2.4f * m, sp);
+        sy += plot_h;
     }
+    /* Without a plot the legend and colour bar sit at the top of the column. */
+    if (n_leg) {
+        draw_legend(ctx, &lay->it, sx + m + 0.2f * fp, sy + 0.5f * fp, side_w - 2 * m, sp,
+                    0.55f * sp);
+        sy += leg_h;
+    }
+    if (lay->want_bar) draw_colourbar(ctx, sx + 1.2f * m, sy + 0.3f * fp, side_w - 2.4f * m, sp);
+    return 0;
+}
+
+int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen) {
+    double t0 = render_now_ms();
+    const render_config *cfg = &ctx->cfg;
+    if (f->n_panels < 1 || f->n_panels > SNAP_MAX_PANELS) {
+        if (err && errlen) snprintf(err, errlen, "render: frame has %d panels (1..%d)",
+                                    f->n_panels, SNAP_MAX_PANELS);
+        return -1;
+    }
+    if (render_begin(ctx, cfg->width, cfg->height, render_hex(0xFFFFFF, 1), err, errlen)) return -1;
+    frame_layout lay;
+    memset(&lay, 0, sizeof lay);
+    if (layout_frame(ctx, f, &lay, err, errlen)) return -1;
+    for (int i = 0; i < lay.n; i++) {
+        draw_panel(ctx, f, &f->panel[i], &lay.views[i]);
+        if (cfg->layers & RENDER_LAYER_LABELS)
+            draw_panel_labels(ctx, &lay.lt[i], lay.form[i], &lay.views[i], lay.lx[i],
+                              lay.views[i].oy - lay.label_h, lay.lw[i], lay.fp);
+    }
+    if (lay.side_w > 0 && draw_side_column(ctx, f, &lay, err, errlen)) return -1;
     if (render_end(ctx, err, errlen)) return -1;
     ctx->last_draw_ms = render_now_ms() - t0;
     return 0;
