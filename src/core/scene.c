@@ -38,7 +38,7 @@ static const char *const section_names[S_COUNT] = {
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
                K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_WORD, K_TEXT, K_CHOICE,
                K_VEC4, K_POINTS, K_DIST, K_METHOD, K_SETTLE, K_SHAPE, K_DRIVE, K_BPOINTS, K_EVERY,
-               K_FILE } ktype;
+               K_FILE, K_COUNT } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -401,37 +401,506 @@ static void set_points(parse_ctx *p, const keydef *k, scene_body *b, const char 
     b->n_points += n / 2;
 }
 
-static void set_value(parse_ctx *p, int sec, const char *name, const char *value) {
+/* --- one value of each key type: parsed, checked against the key's range, stored at dst --- */
+
+typedef void (*value_setter)(parse_ctx *p, const keydef *k, int sec, const char *name,
+                             const char *value, void *dst);
+
+/* K_DOUBLE */
+static void value_double(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    char rt[160];
+    double d;
+    if (parse_double(value, &d)) {
+        fail_at(p, "[%s] %s = '%s' is not a number", section_names[sec], name, value);
+        return;
+    }
+    if (!in_range(k, d)) {
+        fail_at(p, "[%s] %s = %g is out of range: %s", section_names[sec], name, d,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    *(double *)dst = d;
+}
+
+/* K_INT, K_LONG, K_ULONG */
+static void value_whole(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    char rt[160];
+    char *end;
+    errno = 0;
+    long long v = strtoll(value, &end, 10);
+    while (isspace((unsigned char)*end)) end++;
+    if (end == value || *end || errno == ERANGE) {
+        fail_at(p, "[%s] %s = '%s' is not a whole number", section_names[sec], name, value);
+        return;
+    }
+    /* Whatever the table's range says, the value must fit the field it lands in. */
+    const long long tmin = k->type == K_INT ? INT_MIN : k->type == K_LONG ? LONG_MIN : 0;
+    const long long tmax = k->type == K_INT ? INT_MAX : LONG_MAX;
+    if (k->type != K_ULONG && (v < tmin || v > tmax)) {
+        fail_at(p, "[%s] %s = %lld does not fit: %s", section_names[sec], name, v,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    if (k->type != K_ULONG && !in_range(k, (double)v)) {
+        fail_at(p, "[%s] %s = %lld is out of range: %s", section_names[sec], name, v,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    if (k->type == K_ULONG && v < 0) {
+        fail_at(p, "[%s] %s = %lld must not be negative", section_names[sec], name, v);
+        return;
+    }
+    if (k->type == K_INT)
+        *(int *)dst = (int)v;
+    else if (k->type == K_LONG)
+        *(long *)dst = (long)v;
+    else
+        *(unsigned long *)dst = (unsigned long)v;
+}
+
+/* K_ONOFF */
+static void value_onoff(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    if (!strcmp(value, "on") || !strcmp(value, "yes") || !strcmp(value, "true") ||
+        !strcmp(value, "1"))
+        *(int *)dst = 1;
+    else if (!strcmp(value, "off") || !strcmp(value, "no") || !strcmp(value, "false") ||
+             !strcmp(value, "0"))
+        *(int *)dst = 0;
+    else
+        fail_at(p, "[%s] %s = '%s': expected on or off", section_names[sec], name, value);
+}
+
+/* K_NAME */
+static void value_name(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    size_t len = strlen(value);
+    if (len == 0 || len >= sizeof s->name) {
+        fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name,
+                sizeof s->name - 1);
+        return;
+    }
+    for (const char *c = value; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-' && *c != '.') {
+            fail_at(p,
+                    "[%s] %s = '%s': use letters, digits, '_', '-' and '.' only (it names the "
+                    "output folder)",
+                    section_names[sec], name, value);
+            return;
+        }
+    snprintf(s->name, sizeof s->name, "%s", value);
+}
+
+/* K_TYPE */
+static void value_type(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "biaxial"))
+        s->type = SCENE_BIAXIAL;
+    else if (!strcmp(value, "free"))
+        s->type = SCENE_FREE;
+    else
+        fail_at(p, "[scene] type = '%s': expected biaxial or free", value);
+}
+
+/* K_PRESET */
+static void value_preset(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    scene *s = p->s;
+    if (apply_preset(s, value))
+        fail_at(
+            p,
+            "[environment] preset = '%s': expected earth, moon, moon_no_vdw, earth_vdw or custom",
+            value);
+}
+
+/* K_VEC2 */
+static void value_vec2(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    char rt[160];
+    double a, b;
+    char extra;
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    char *sp = tmp;
+    char *t1 = strtok(sp, " \t"), *t2 = strtok(NULL, " \t"), *t3 = strtok(NULL, " \t");
+    (void)extra;
+    if (!t1 || !t2 || t3 || parse_double(t1, &a) || parse_double(t2, &b)) {
+        fail_at(p, "[%s] %s = '%s': expected two numbers (x y)", section_names[sec], name, value);
+        return;
+    }
+    if (!in_range(k, a) || !in_range(k, b)) {
+        fail_at(p, "[%s] %s = '%s' is out of range: %s", section_names[sec], name, value,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    ((double *)dst)[0] = a;
+    ((double *)dst)[1] = b;
+}
+
+/* K_LIST */
+static void value_list(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    char rt[160];
+    double d;
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (n >= SCENE_MAX_CONFINING) {
+            fail_at(p, "[%s] %s: at most %d values", section_names[sec], name, SCENE_MAX_CONFINING);
+            return;
+        }
+        if (parse_double(t, &d)) {
+            fail_at(p, "[%s] %s: '%s' is not a number", section_names[sec], name, t);
+            return;
+        }
+        if (!in_range(k, d)) {
+            fail_at(p, "[%s] %s: %g is out of range: %s", section_names[sec], name, d,
+                    range_text(k, rt, sizeof rt));
+            return;
+        }
+        s->confining[n++] = d;
+    }
+    if (n == 0) {
+        fail_at(p, "[%s] %s: give one or more stresses in Pa", section_names[sec], name);
+        return;
+    }
+    s->n_confining = n;
+}
+
+/* K_COMPARE */
+static void value_compare(parse_ctx *p, const keydef *k, int sec, const char *name,
+                          const char *value, void *dst) {
+    scene *s = p->s;
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (strcmp(t, "earth") && strcmp(t, "moon") && strcmp(t, "moon_no_vdw") &&
+            strcmp(t, "earth_vdw")) {
+            fail_at(
+                p,
+                "[scene] compare: '%s' is not an environment preset (earth, moon, moon_no_vdw or "
+                "earth_vdw)",
+                t);
+            return;
+        }
+        if (n >= 4) {
+            fail_at(p, "[scene] compare: at most 4 environments");
+            return;
+        }
+        snprintf(s->compare[n++], sizeof s->compare[0], "%s", t);
+    }
+    s->n_compare = n;
+}
+
+/* K_CHOICE */
+static void value_choice(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    /* the value stored is the word's index in the list */
+    int i = 0;
+    const char *w = k->unit;
+    size_t len = strlen(value);
+    while (*w) {
+        size_t wl = strcspn(w, " ");
+        if (wl == len && !strncmp(w, value, len)) break;
+        w += wl;
+        while (*w == ' ') w++;
+        i++;
+    }
+    if (!*w) {
+        fail_at(p, "[%s] %s = '%s': expected one of: %s", section_names[sec], name, value, k->unit);
+        return;
+    }
+    *(int *)dst = i;
+}
+
+/* K_WORD, K_TEXT */
+static void value_text(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    size_t len = strlen(value), cap = (size_t)k->lo;
+    if (len == 0 || len >= cap) {
+        fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, cap - 1);
+        return;
+    }
+    if (k->type == K_WORD)
+        for (const char *c = value; *c; c++)
+            if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-') {
+                fail_at(
+                    p,
+                    "[%s] %s = '%s': use letters, digits, '_' and '-' only (it names a CSV column)",
+                    section_names[sec], name, value);
+                return;
+            }
+    memcpy(dst, value, len + 1);
+}
+
+/* K_DASHPOT */
+static void value_dashpot(parse_ctx *p, const keydef *k, int sec, const char *name,
+                          const char *value, void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "ratio"))
+        s->dashpot = SCENE_DASHPOT_RATIO;
+    else if (!strcmp(value, "mass"))
+        s->dashpot = SCENE_DASHPOT_MASS;
+    else
+        fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
+                section_names[sec], name, value);
+}
+
+/* K_SHAPE */
+static void value_shape(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    if (!strcmp(value, "disk"))
+        *(int *)dst = SCENE_BODY_DISK;
+    else if (!strcmp(value, "polyline"))
+        *(int *)dst = SCENE_BODY_POLYLINE;
+    else
+        fail_at(p, "[%s] %s = '%s': expected disk or polyline", section_names[sec], name, value);
+}
+
+/* K_DRIVE */
+static void value_drive(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    if (!strcmp(value, "velocity"))
+        *(int *)dst = SCENE_DRIVE_VELOCITY;
+    else if (!strcmp(value, "force"))
+        *(int *)dst = SCENE_DRIVE_FORCE;
+    else if (!strcmp(value, "free"))
+        *(int *)dst = SCENE_DRIVE_FREE;
+    else
+        fail_at(p, "[%s] %s = '%s': expected velocity, force or free", section_names[sec], name,
+                value);
+}
+
+/* K_BPOINTS */
+static void value_bpoints(parse_ctx *p, const keydef *k, int sec, const char *name,
+                          const char *value, void *dst) {
+    scene *s = p->s;
+    set_points(p, k, &s->bodies[p->body_index], value);
+}
+
+/* K_FILE */
+static void value_file(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    /* a path, relative to the scene file's folder */
+    if (!*value) {
+        fail_at(p, "[%s] %s is empty", section_names[sec], name);
+        return;
+    }
+    if (value[0] == '/')
+        snprintf((char *)dst, SCENE_PATH, "%s", value);
+    else
+        snprintf((char *)dst, SCENE_PATH, "%s/%s", s->dir, value);
+}
+
+/* K_EVERY */
+static void value_every(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    scene *s = p->s;
+    double d;
+    /* N (steps) or "T s" (simulated seconds); 0: none */
+    char unit[8] = "";
+    char extra[2];
+    int got = sscanf(value, "%lf %7s %1s", &d, unit, extra);
+    if (got < 1 || got > 2 || !isfinite(d) || d < 0 || (got == 2 && strcmp(unit, "s")) ||
+        (got == 1 && (d != floor(d) || d > k->hi))) {
+        fail_at(p, "[%s] %s = '%s': expected a number of steps (N) or of simulated seconds (T s)",
+                section_names[sec], name, value);
+        return;
+    }
+    s->checkpoint_steps = got == 1 ? (long)d : 0;
+    s->checkpoint_seconds = got == 2 ? d : 0.0;
+}
+
+/* K_FORMAT */
+static void value_format(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "csv"))
+        s->particles_format = SCENE_CSV;
+    else if (!strcmp(value, "lammps"))
+        s->particles_format = SCENE_LAMMPS;
+    else
+        fail_at(p, "[%s] %s = '%s': expected csv or lammps", section_names[sec], name, value);
+}
+
+/* K_IVEC2 */
+static void value_ivec2(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    /* strtol, not sscanf: sscanf's %ld is undefined for a number that does not fit */
+    char *e1, *e2;
+    errno = 0;
+    long a = strtol(value, &e1, 10);
+    long b = e1 == value ? 0 : strtol(e1, &e2, 10);
+    int bad = e1 == value || errno == ERANGE;
+    if (!bad) {
+        bad = e2 == e1;
+        while (!bad && isspace((unsigned char)*e2)) e2++;
+        bad = bad || *e2;
+    }
+    if (bad || !in_range(k, (double)a) || !in_range(k, (double)b)) {
+        fail_at(p, "[%s] %s = '%s': expected two whole numbers from %g to %g", section_names[sec],
+                name, value, k->lo, k->hi);
+        return;
+    }
+    ((int *)dst)[0] = (int)a;
+    ((int *)dst)[1] = (int)b;
+}
+
+/* K_VEC4, K_POINTS */
+static void value_points(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    char rt[160];
+    /* K_VEC4: exactly four numbers; K_POINTS: pairs, at least two points */
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    double v[2 * SCENE_MAX_POINTS];
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (n >= 2 * SCENE_MAX_POINTS) {
+            fail_at(p, "[%s] %s: at most %d points", section_names[sec], name, SCENE_MAX_POINTS);
+            return;
+        }
+        if (parse_double(t, &v[n]) || !in_range(k, v[n])) {
+            fail_at(p, "[%s] %s: '%s' is not a number or out of range: %s", section_names[sec],
+                    name, t, range_text(k, rt, sizeof rt));
+            return;
+        }
+        n++;
+    }
+    if (k->type == K_VEC4) {
+        if (n != 4) {
+            fail_at(p, "[%s] %s = '%s': expected four numbers (xmin ymin xmax ymax)",
+                    section_names[sec], name, value);
+            return;
+        }
+        if (!(v[2] > v[0] && v[3] > v[1])) {
+            fail_at(p, "[%s] %s = '%s': xmax must exceed xmin and ymax ymin", section_names[sec],
+                    name, value);
+            return;
+        }
+        memcpy(dst, v, 4 * sizeof v[0]);
+    } else {
+        if (n % 2 || n < 4) {
+            fail_at(p, "[%s] %s = '%s': expected x y pairs, at least two points",
+                    section_names[sec], name, value);
+            return;
+        }
+        scene_points *pt = dst;
+        pt->n = n / 2;
+        memcpy(pt->xy, v, (size_t)n * sizeof v[0]);
+    }
+}
+
+/* K_DIST */
+static void value_dist(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "uniform"))
+        s->bed.distribution = SCENE_BED_UNIFORM;
+    else if (!strcmp(value, "lognormal"))
+        s->bed.distribution = SCENE_BED_LOGNORMAL;
+    else
+        fail_at(p, "[bed] distribution = '%s': expected uniform or lognormal", value);
+}
+
+/* K_METHOD */
+static void value_method(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    /* Isotropic growth to a void ratio (the biaxial protocol) is not offered for beds:
+     * it needs a closed box, which a bed under gravity does not have. */
+    if (strcmp(value, "deposit"))
+        fail_at(p,
+                "[bed] method = '%s': expected deposit (grains placed on a loose lattice, then "
+                "settled under the environment's gravity)",
+                value);
+}
+
+/* K_SETTLE */
+static void value_settle(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "each"))
+        s->bed.settle = SCENE_SETTLE_EACH;
+    else if (!strcmp(value, "shared"))
+        s->bed.settle = SCENE_SETTLE_SHARED;
+    else
+        fail_at(p,
+                "[bed] settle = '%s': expected each (every environment settles its own bed) or "
+                "shared (settled once, under the first environment of compare)",
+                value);
+}
+
+/* K_PATH */
+static void value_path(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    if (!*value) {
+        fail_at(p, "[%s] %s is empty", section_names[sec], name);
+        return;
+    }
+    if (value[0] == '/')
+        snprintf(s->particles_file, sizeof s->particles_file, "%s", value);
+    else
+        snprintf(s->particles_file, sizeof s->particles_file, "%s/%s", s->dir, value);
+    {
+        size_t l = strlen(value);
+        if (l > 5 && !strcmp(value + l - 5, ".data")) s->particles_format = SCENE_LAMMPS;
+    }
+}
+
+static const value_setter setters[K_COUNT] = {
+    [K_DOUBLE] = value_double, [K_INT] = value_whole,       [K_LONG] = value_whole,
+    [K_ULONG] = value_whole,   [K_ONOFF] = value_onoff,     [K_NAME] = value_name,
+    [K_TYPE] = value_type,     [K_PRESET] = value_preset,   [K_VEC2] = value_vec2,
+    [K_LIST] = value_list,     [K_COMPARE] = value_compare, [K_CHOICE] = value_choice,
+    [K_WORD] = value_text,     [K_TEXT] = value_text,       [K_DASHPOT] = value_dashpot,
+    [K_SHAPE] = value_shape,   [K_DRIVE] = value_drive,     [K_BPOINTS] = value_bpoints,
+    [K_FILE] = value_file,     [K_EVERY] = value_every,     [K_FORMAT] = value_format,
+    [K_IVEC2] = value_ivec2,   [K_VEC4] = value_points,     [K_POINTS] = value_points,
+    [K_DIST] = value_dist,     [K_METHOD] = value_method,   [K_SETTLE] = value_settle,
+    [K_PATH] = value_path,
+};
+
+/* The raw sections, kept as text for the code that validates them; returns 1 if sec is one. */
+static int set_raw(parse_ctx *p, int sec, const char *name, const char *value) {
     scene *s = p->s;
     if (sec == S_SWEEP) {
         /* Raw, every line in order (a key may repeat): `regolith sweep` validates them
          * (src/sweep/sweep_grid.c); other commands ignore the section. */
         if (s->n_sweep >= SCENE_MAX_SWEEP) {
             fail_at(p, "too many lines in [sweep] (at most %d)", SCENE_MAX_SWEEP);
-            return;
+            return 1;
         }
         scene_kv *kv = &s->sweep[s->n_sweep++];
         snprintf(kv->key, sizeof kv->key, "%s", name);
         snprintf(kv->value, sizeof kv->value, "%s", value);
         snprintf(kv->where, sizeof kv->where, "%s", p->where);
-        return;
+        return 1;
     }
     if (sec == S_SNAPSHOT) {
         /* Raw overrides "section.key = value", one a line: the scene's tiny variant that the
          * render snapshot test runs (tests/test_render_gallery.c); scene_snapshot_sets. */
         if (s->n_snapshot >= SCENE_MAX_SNAPSHOT) {
             fail_at(p, "too many lines in [snapshot] (at most %d)", SCENE_MAX_SNAPSHOT);
-            return;
+            return 1;
         }
         if (!strchr(name, '.')) {
             fail_at(p, "[snapshot] %s: each line is an override, section.key = value", name);
-            return;
+            return 1;
         }
         scene_kv *kv = &s->snapshot[s->n_snapshot++];
         snprintf(kv->key, sizeof kv->key, "%s", name);
         snprintf(kv->value, sizeof kv->value, "%s", value);
         snprintf(kv->where, sizeof kv->where, "%s", p->where);
-        return;
+        return 1;
     }
     if (sec == S_RENDER) {
         /* Raw: the renderer validates. A repeated key replaces the earlier value. */
@@ -441,15 +910,20 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         if (i == s->n_render) {
             if (s->n_render >= SCENE_MAX_RENDER) {
                 fail_at(p, "too many keys in [render] (at most %d)", SCENE_MAX_RENDER);
-                return;
+                return 1;
             }
             s->n_render++;
         }
         snprintf(s->render[i].key, sizeof s->render[i].key, "%s", name);
         snprintf(s->render[i].value, sizeof s->render[i].value, "%s", value);
         snprintf(s->render[i].where, sizeof s->render[i].where, "%s", p->where);
-        return;
+        return 1;
     }
+    return 0;
+}
+
+/* The key `name` of section sec; an error naming the keys there (and the closest) if none. */
+static const keydef *find_key(parse_ctx *p, int sec, const char *name) {
     const keydef *k = NULL;
     const char *cands[64];
     int nc = 0;
@@ -464,8 +938,16 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         list_keys(sec, all, sizeof all);
         fail_at(p, "unknown key '%s' in [%s]%s; the keys of [%s] are: %s", name, section_names[sec],
                 sug, section_names[sec], all);
-        return;
+        return NULL;
     }
+    return k;
+}
+
+static void set_value(parse_ctx *p, int sec, const char *name, const char *value) {
+    if (set_raw(p, sec, name, value)) return;
+    const keydef *k = find_key(p, sec, name);
+    if (!k) return;
+    scene *s = p->s;
     if (!p->sec_key[sec][0]) {
         snprintf(p->sec_where[sec], sizeof p->sec_where[sec], "%s", p->where);
         snprintf(p->sec_key[sec], sizeof p->sec_key[sec], "%s", name);
@@ -481,327 +963,7 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
                  : sec == S_BODY  ? (char *)&s->bodies[p->body_index]
                                   : (char *)s;
     void *dst = base + k->off;
-    char rt[160];
-    double d;
-    switch (k->type) {
-    case K_DOUBLE:
-        if (parse_double(value, &d)) {
-            fail_at(p, "[%s] %s = '%s' is not a number", section_names[sec], name, value);
-            return;
-        }
-        if (!in_range(k, d)) {
-            fail_at(p, "[%s] %s = %g is out of range: %s", section_names[sec], name, d, range_text(k, rt, sizeof rt));
-            return;
-        }
-        *(double *)dst = d;
-        break;
-    case K_INT:
-    case K_LONG:
-    case K_ULONG: {
-        char *end;
-        errno = 0;
-        long long v = strtoll(value, &end, 10);
-        while (isspace((unsigned char)*end)) end++;
-        if (end == value || *end || errno == ERANGE) {
-            fail_at(p, "[%s] %s = '%s' is not a whole number", section_names[sec], name, value);
-            return;
-        }
-        /* Whatever the table's range says, the value must fit the field it lands in. */
-        const long long tmin = k->type == K_INT ? INT_MIN : k->type == K_LONG ? LONG_MIN : 0;
-        const long long tmax = k->type == K_INT ? INT_MAX : LONG_MAX;
-        if (k->type != K_ULONG && (v < tmin || v > tmax)) {
-            fail_at(p, "[%s] %s = %lld does not fit: %s", section_names[sec], name, v, range_text(k, rt, sizeof rt));
-            return;
-        }
-        if (k->type != K_ULONG && !in_range(k, (double)v)) {
-            fail_at(p, "[%s] %s = %lld is out of range: %s", section_names[sec], name, v, range_text(k, rt, sizeof rt));
-            return;
-        }
-        if (k->type == K_ULONG && v < 0) {
-            fail_at(p, "[%s] %s = %lld must not be negative", section_names[sec], name, v);
-            return;
-        }
-        if (k->type == K_INT) *(int *)dst = (int)v;
-        else if (k->type == K_LONG) *(long *)dst = (long)v;
-        else *(unsigned long *)dst = (unsigned long)v;
-        break;
-    }
-    case K_ONOFF:
-        if (!strcmp(value, "on") || !strcmp(value, "yes") || !strcmp(value, "true") || !strcmp(value, "1"))
-            *(int *)dst = 1;
-        else if (!strcmp(value, "off") || !strcmp(value, "no") || !strcmp(value, "false") || !strcmp(value, "0"))
-            *(int *)dst = 0;
-        else
-            fail_at(p, "[%s] %s = '%s': expected on or off", section_names[sec], name, value);
-        break;
-    case K_NAME: {
-        size_t len = strlen(value);
-        if (len == 0 || len >= sizeof s->name) {
-            fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, sizeof s->name - 1);
-            return;
-        }
-        for (const char *c = value; *c; c++)
-            if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-' && *c != '.') {
-                fail_at(p, "[%s] %s = '%s': use letters, digits, '_', '-' and '.' only (it names the output folder)",
-                        section_names[sec], name, value);
-                return;
-            }
-        snprintf(s->name, sizeof s->name, "%s", value);
-        break;
-    }
-    case K_TYPE:
-        if (!strcmp(value, "biaxial")) s->type = SCENE_BIAXIAL;
-        else if (!strcmp(value, "free")) s->type = SCENE_FREE;
-        else fail_at(p, "[scene] type = '%s': expected biaxial or free", value);
-        break;
-    case K_PRESET:
-        if (apply_preset(s, value)) fail_at(p, "[environment] preset = '%s': expected earth, moon, moon_no_vdw, earth_vdw or custom",
-                                               value);
-        break;
-    case K_VEC2: {
-        double a, b;
-        char extra;
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        char *sp = tmp;
-        char *t1 = strtok(sp, " \t"), *t2 = strtok(NULL, " \t"), *t3 = strtok(NULL, " \t");
-        (void)extra;
-        if (!t1 || !t2 || t3 || parse_double(t1, &a) || parse_double(t2, &b)) {
-            fail_at(p, "[%s] %s = '%s': expected two numbers (x y)", section_names[sec], name, value);
-            return;
-        }
-        if (!in_range(k, a) || !in_range(k, b)) {
-            fail_at(p, "[%s] %s = '%s' is out of range: %s", section_names[sec], name, value, range_text(k, rt, sizeof rt));
-            return;
-        }
-        ((double *)dst)[0] = a;
-        ((double *)dst)[1] = b;
-        break;
-    }
-    case K_LIST: {
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        int n = 0;
-        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (n >= SCENE_MAX_CONFINING) {
-                fail_at(p, "[%s] %s: at most %d values", section_names[sec], name, SCENE_MAX_CONFINING);
-                return;
-            }
-            if (parse_double(t, &d)) {
-                fail_at(p, "[%s] %s: '%s' is not a number", section_names[sec], name, t);
-                return;
-            }
-            if (!in_range(k, d)) {
-                fail_at(p, "[%s] %s: %g is out of range: %s", section_names[sec], name, d, range_text(k, rt, sizeof rt));
-                return;
-            }
-            s->confining[n++] = d;
-        }
-        if (n == 0) {
-            fail_at(p, "[%s] %s: give one or more stresses in Pa", section_names[sec], name);
-            return;
-        }
-        s->n_confining = n;
-        break;
-    }
-    case K_COMPARE: {
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        int n = 0;
-        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (strcmp(t, "earth") && strcmp(t, "moon") && strcmp(t, "moon_no_vdw") && strcmp(t, "earth_vdw")) {
-                fail_at(p, "[scene] compare: '%s' is not an environment preset (earth, moon, moon_no_vdw or "
-                        "earth_vdw)", t);
-                return;
-            }
-            if (n >= 4) {
-                fail_at(p, "[scene] compare: at most 4 environments");
-                return;
-            }
-            snprintf(s->compare[n++], sizeof s->compare[0], "%s", t);
-        }
-        s->n_compare = n;
-        break;
-    }
-    case K_CHOICE: {
-        /* the value stored is the word's index in the list */
-        int i = 0;
-        const char *w = k->unit;
-        size_t len = strlen(value);
-        while (*w) {
-            size_t wl = strcspn(w, " ");
-            if (wl == len && !strncmp(w, value, len)) break;
-            w += wl;
-            while (*w == ' ') w++;
-            i++;
-        }
-        if (!*w) {
-            fail_at(p, "[%s] %s = '%s': expected one of: %s", section_names[sec], name, value, k->unit);
-            return;
-        }
-        *(int *)dst = i;
-        break;
-    }
-    case K_WORD:
-    case K_TEXT: {
-        size_t len = strlen(value), cap = (size_t)k->lo;
-        if (len == 0 || len >= cap) {
-            fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, cap - 1);
-            return;
-        }
-        if (k->type == K_WORD)
-            for (const char *c = value; *c; c++)
-                if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-') {
-                    fail_at(p, "[%s] %s = '%s': use letters, digits, '_' and '-' only (it names a CSV column)",
-                            section_names[sec], name, value);
-                    return;
-                }
-        memcpy(dst, value, len + 1);
-        break;
-    }
-    case K_DASHPOT:
-        if (!strcmp(value, "ratio")) s->dashpot = SCENE_DASHPOT_RATIO;
-        else if (!strcmp(value, "mass")) s->dashpot = SCENE_DASHPOT_MASS;
-        else fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
-                     section_names[sec], name, value);
-        break;
-    case K_SHAPE:
-        if (!strcmp(value, "disk")) *(int *)dst = SCENE_BODY_DISK;
-        else if (!strcmp(value, "polyline")) *(int *)dst = SCENE_BODY_POLYLINE;
-        else fail_at(p, "[%s] %s = '%s': expected disk or polyline", section_names[sec], name, value);
-        break;
-    case K_DRIVE:
-        if (!strcmp(value, "velocity")) *(int *)dst = SCENE_DRIVE_VELOCITY;
-        else if (!strcmp(value, "force")) *(int *)dst = SCENE_DRIVE_FORCE;
-        else if (!strcmp(value, "free")) *(int *)dst = SCENE_DRIVE_FREE;
-        else fail_at(p, "[%s] %s = '%s': expected velocity, force or free", section_names[sec], name, value);
-        break;
-    case K_BPOINTS:
-        set_points(p, k, &s->bodies[p->body_index], value);
-        break;
-    case K_FILE: /* a path, relative to the scene file's folder */
-        if (!*value) {
-            fail_at(p, "[%s] %s is empty", section_names[sec], name);
-            return;
-        }
-        if (value[0] == '/')
-            snprintf((char *)dst, SCENE_PATH, "%s", value);
-        else
-            snprintf((char *)dst, SCENE_PATH, "%s/%s", s->dir, value);
-        break;
-    case K_EVERY: { /* N (steps) or "T s" (simulated seconds); 0: none */
-        char unit[8] = "";
-        char extra[2];
-        int got = sscanf(value, "%lf %7s %1s", &d, unit, extra);
-        if (got < 1 || got > 2 || !isfinite(d) || d < 0 || (got == 2 && strcmp(unit, "s")) ||
-            (got == 1 && (d != floor(d) || d > k->hi))) {
-            fail_at(p, "[%s] %s = '%s': expected a number of steps (N) or of simulated seconds (T s)",
-                    section_names[sec], name, value);
-            return;
-        }
-        s->checkpoint_steps = got == 1 ? (long)d : 0;
-        s->checkpoint_seconds = got == 2 ? d : 0.0;
-        break;
-    }
-    case K_FORMAT:
-        if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
-        else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;
-        else fail_at(p, "[%s] %s = '%s': expected csv or lammps", section_names[sec], name, value);
-        break;
-    case K_IVEC2: {
-        /* strtol, not sscanf: sscanf's %ld is undefined for a number that does not fit */
-        char *e1, *e2;
-        errno = 0;
-        long a = strtol(value, &e1, 10);
-        long b = e1 == value ? 0 : strtol(e1, &e2, 10);
-        int bad = e1 == value || errno == ERANGE;
-        if (!bad) {
-            bad = e2 == e1;
-            while (!bad && isspace((unsigned char)*e2)) e2++;
-            bad = bad || *e2;
-        }
-        if (bad || !in_range(k, (double)a) || !in_range(k, (double)b)) {
-            fail_at(p, "[%s] %s = '%s': expected two whole numbers from %g to %g", section_names[sec], name,
-                    value, k->lo, k->hi);
-            return;
-        }
-        ((int *)dst)[0] = (int)a;
-        ((int *)dst)[1] = (int)b;
-        break;
-    }
-    case K_VEC4:
-    case K_POINTS: {
-        /* K_VEC4: exactly four numbers; K_POINTS: pairs, at least two points */
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        double v[2 * SCENE_MAX_POINTS];
-        int n = 0;
-        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (n >= 2 * SCENE_MAX_POINTS) {
-                fail_at(p, "[%s] %s: at most %d points", section_names[sec], name, SCENE_MAX_POINTS);
-                return;
-            }
-            if (parse_double(t, &v[n]) || !in_range(k, v[n])) {
-                fail_at(p, "[%s] %s: '%s' is not a number or out of range: %s", section_names[sec], name, t,
-                        range_text(k, rt, sizeof rt));
-                return;
-            }
-            n++;
-        }
-        if (k->type == K_VEC4) {
-            if (n != 4) {
-                fail_at(p, "[%s] %s = '%s': expected four numbers (xmin ymin xmax ymax)", section_names[sec], name, value);
-                return;
-            }
-            if (!(v[2] > v[0] && v[3] > v[1])) {
-                fail_at(p, "[%s] %s = '%s': xmax must exceed xmin and ymax ymin", section_names[sec], name, value);
-                return;
-            }
-            memcpy(dst, v, 4 * sizeof v[0]);
-        } else {
-            if (n % 2 || n < 4) {
-                fail_at(p, "[%s] %s = '%s': expected x y pairs, at least two points", section_names[sec], name, value);
-                return;
-            }
-            scene_points *pt = dst;
-            pt->n = n / 2;
-            memcpy(pt->xy, v, (size_t)n * sizeof v[0]);
-        }
-        break;
-    }
-    case K_DIST:
-        if (!strcmp(value, "uniform")) s->bed.distribution = SCENE_BED_UNIFORM;
-        else if (!strcmp(value, "lognormal")) s->bed.distribution = SCENE_BED_LOGNORMAL;
-        else fail_at(p, "[bed] distribution = '%s': expected uniform or lognormal", value);
-        break;
-    case K_METHOD:
-        /* Isotropic growth to a void ratio (the biaxial protocol) is not offered for beds:
-         * it needs a closed box, which a bed under gravity does not have. */
-        if (strcmp(value, "deposit"))
-            fail_at(p, "[bed] method = '%s': expected deposit (grains placed on a loose lattice, then "
-                    "settled under the environment's gravity)", value);
-        break;
-    case K_SETTLE:
-        if (!strcmp(value, "each")) s->bed.settle = SCENE_SETTLE_EACH;
-        else if (!strcmp(value, "shared")) s->bed.settle = SCENE_SETTLE_SHARED;
-        else fail_at(p, "[bed] settle = '%s': expected each (every environment settles its own bed) or "
-                     "shared (settled once, under the first environment of compare)", value);
-        break;
-    case K_PATH:
-        if (!*value) {
-            fail_at(p, "[%s] %s is empty", section_names[sec], name);
-            return;
-        }
-        if (value[0] == '/')
-            snprintf(s->particles_file, sizeof s->particles_file, "%s", value);
-        else
-            snprintf(s->particles_file, sizeof s->particles_file, "%s/%s", s->dir, value);
-        {
-            size_t l = strlen(value);
-            if (l > 5 && !strcmp(value + l - 5, ".data")) s->particles_format = SCENE_LAMMPS;
-        }
-        break;
-    }
+    setters[k->type](p, k, sec, name, value, dst);
 }
 
 /* inih calls this for every key = value. */
@@ -1882,6 +2044,7 @@ int scene_key_resolved(const scene *s, size_t k, int index, const char **section
             u += (size_t)snprintf(buf + u, n - u, "%s%.17g %.17g", i ? " " : "", pt->xy[2 * i], pt->xy[2 * i + 1]);
         break;
     }
+    case K_COUNT: break; /* not a type */
     case K_DIST: snprintf(buf, n, "%s", s->bed.distribution == SCENE_BED_LOGNORMAL ? "lognormal" : "uniform"); break;
     case K_METHOD: snprintf(buf, n, "deposit"); break;
     case K_SETTLE: snprintf(buf, n, "%s", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each"); break;
@@ -2100,6 +2263,7 @@ static void default_text(const keydef *k, const scene *s, const char *base, char
     case K_SHAPE: snprintf(buf, n, "(required)"); break;
     case K_DRIVE: snprintf(buf, n, "free"); break;
     case K_EVERY: snprintf(buf, n, "0 (on Ctrl-C only)"); break;
+    case K_COUNT: break; /* not a type */
     }
 }
 
