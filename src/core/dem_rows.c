@@ -74,6 +74,8 @@ DEM_INLINE dem_integ_acc rows_acc(const dem_integ_acc *acc, int mode) {
     return a;
 }
 
+/* The reference pair loop, one function on purpose: it is rows_blocked written plainly, phase
+ * for phase, so that the two can be compared line by line (and bit for bit, ROWS_BODY above). */
 static inline __attribute__((always_inline)) void
 rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
              double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
