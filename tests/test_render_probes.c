@@ -34,19 +34,21 @@ static int teardown(void **state) {
     return 0;
 }
 
-/* Pixels within 40 levels of colour rgb in the columns x >= x0. */
-static long count_colour(render_ctx *ctx, int x0, unsigned rgb) {
+/* Pixels within 40 levels of colour rgb in the rectangle [x0, x1) x [y0, y1). */
+static long count_in(render_ctx *ctx, int x0, int y0, int x1, int y1, unsigned rgb) {
     int stride;
     const unsigned char *px = render_pixels(ctx, &stride);
     const int r = (rgb >> 16) & 255, g = (rgb >> 8) & 255, b = rgb & 255;
     long n = 0;
-    for (int y = 0; y < H; y++)
-        for (int x = x0; x < W; x++) {
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) {
             const unsigned char *p = px + (size_t)y * stride + 3 * (size_t)x;
             if (abs(p[0] - r) < 40 && abs(p[1] - g) < 40 && abs(p[2] - b) < 40) n++;
         }
     return n;
 }
+
+static long count_colour(render_ctx *ctx, unsigned rgb) { return count_in(ctx, 0, 0, W, H, rgb); }
 
 /* A rising curve per panel and probe: v = (k + 1) (panel + 1) t. */
 static void fill(snap_frame *f, int n_series) {
@@ -66,6 +68,12 @@ static void fill(snap_frame *f, int n_series) {
     }
 }
 
+/* The same charts without their curves: the layout stays, the curves' pixels go. */
+static void empty(snap_frame *f) {
+    for (int k = 0; k < f->n_series; k++)
+        for (int i = 0; i < f->n_panels; i++) f->series[k][i].n = 0;
+}
+
 static void draw(fixture *fx) {
     char err[512];
     if (render_frame(fx->ctx, fx->f, err, sizeof err)) {
@@ -74,18 +82,18 @@ static void draw(fixture *fx) {
     }
 }
 
-/* A free frame without probes has no plot column; with them the right part of the frame
- * holds the Earth's curves in its blue. */
+/* A free frame without probes has no plot; with them the frame holds the Earth's curves in
+ * its blue (wherever the layout puts them: the side column or the band under the panels). */
 static void probes_make_a_plot(void **state) {
     fixture *fx = *state;
     assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_FREE, 0, 0.6), 0);
     snprintf(fx->f->panel[0].env_name, sizeof fx->f->panel[0].env_name, "Earth");
     fx->f->n_series = 0;
     draw(fx);
-    const long none = count_colour(fx->ctx, W * 2 / 3, 0x0072B2);
+    const long none = count_colour(fx->ctx, 0x0072B2);
     fill(fx->f, 2);
     draw(fx);
-    const long with = count_colour(fx->ctx, W * 2 / 3, 0x0072B2);
+    const long with = count_colour(fx->ctx, 0x0072B2);
     /* REGOLITH_KEEP_PROBE_FRAME=path.png keeps the frame to look at */
     const char *keep = getenv("REGOLITH_KEEP_PROBE_FRAME");
     if (keep && *keep) {
@@ -105,10 +113,15 @@ static void both_environments_drawn(void **state) {
     fx->f->has_plot = 0; /* a free scene's frame: the probes, not the biaxial curves */
     for (int i = 0; i < fx->f->n_panels; i++) fx->f->panel[i].sigma3 = 0;
     fill(fx->f, 3);
+    empty(fx->f);
     draw(fx);
-    const long earth = count_colour(fx->ctx, W * 2 / 3, 0x0072B2), moon = count_colour(fx->ctx, W * 2 / 3, 0xD55E00);
+    const long earth0 = count_colour(fx->ctx, 0x0072B2), moon0 = count_colour(fx->ctx, 0xD55E00);
+    fill(fx->f, 3);
+    draw(fx);
+    const long earth = count_colour(fx->ctx, 0x0072B2) - earth0;
+    const long moon = count_colour(fx->ctx, 0xD55E00) - moon0;
     if (!(earth > 300 && moon > 300)) {
-        print_error("plot column: %ld Earth-blue and %ld Moon-vermillion pixels\n", earth, moon);
+        print_error("plots: %ld Earth-blue and %ld Moon-vermillion pixels\n", earth, moon);
         fail();
     }
     /* the same frame again draws the same pixels (the axes are kept per run, not per call) */
@@ -121,6 +134,39 @@ static void both_environments_drawn(void **state) {
     p = render_pixels(fx->ctx, &stride);
     assert_int_equal(memcmp(first, p, (size_t)stride * H), 0);
     free(first);
+}
+
+/* Where the charts go: a wide world (the slope, three times as wide as tall) draws them in a
+ * band under the panels, leaving the side column's place to the panels; a tall world (the
+ * biaxial sample) keeps them in the side column, beside the panels. Counted as the Earth-blue
+ * pixels the curves add to the upper right (the side column's top) and the lower half. */
+static void charts_under_wide_worlds(void **state) {
+    fixture *fx = *state;
+    const unsigned blue = 0x0072B2;
+    for (int wide = 1; wide >= 0; wide--) {
+        if (wide) {
+            assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_FREE, 0, 0.6), 0);
+        } else {
+            assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_SIDE_BY_SIDE, 120, 0.6), 0);
+            fx->f->has_plot = 0;
+            for (int i = 0; i < fx->f->n_panels; i++) fx->f->panel[i].sigma3 = 0;
+        }
+        snprintf(fx->f->panel[0].env_name, sizeof fx->f->panel[0].env_name, "Earth");
+        fill(fx->f, 2);
+        empty(fx->f);
+        draw(fx);
+        const long side0 = count_in(fx->ctx, W * 2 / 3, 0, W, H / 2, blue);
+        const long low0 = count_in(fx->ctx, 0, H / 2, W * 2 / 3, H, blue);
+        fill(fx->f, 2);
+        draw(fx);
+        const long side = count_in(fx->ctx, W * 2 / 3, 0, W, H / 2, blue) - side0;
+        const long low = count_in(fx->ctx, 0, H / 2, W * 2 / 3, H, blue) - low0;
+        if (wide ? !(low > 50 && side < 10) : !(side > 50 && low < 10)) {
+            print_error("%s world: %ld blue pixels added in the side column's top, %ld under the "
+                        "panels' left two thirds\n", wide ? "wide" : "tall", side, low);
+            fail();
+        }
+    }
 }
 
 /* A frame that copies another carries its series (snap_frame_copy). */
@@ -141,6 +187,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(probes_make_a_plot),
         cmocka_unit_test(both_environments_drawn),
+        cmocka_unit_test(charts_under_wide_worlds),
         cmocka_unit_test(series_copied),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

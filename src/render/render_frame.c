@@ -166,7 +166,7 @@ static void draw_bodies(render_ctx *ctx, const snap_panel *p, const panel_view *
         }
         /* closed: filled, a thin rim; open: a thick stroke over a wider rim */
         const float hw = o->closed ? 0.5f * rim : fmaxf(0.35f * v->r_mean, 1.2f + 0.002f * ctx->h);
-        if (o->closed) fill_outline(ctx, X, Y, o->n_pts, fill);
+        if (o->closed && o->n_pts > 0) fill_outline(ctx, X, Y, o->n_pts, fill);
         const int ne = o->closed ? o->n_pts : o->n_pts - 1;
         for (int pass = o->closed; pass < 2; pass++)
             for (int k = 0; k < ne; k++) {
@@ -577,8 +577,10 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
 /* The live plot of a free scene: its probes (snap_frame series), one chart each, stacked,
  * one curve per panel in the panel's colour, against time. The axes only grow during a run,
  * as the biaxial plot's do. */
+/* The probes' curves, one chart per probe: stacked in the side column (their y axes aligned),
+ * or side by side in the band under the panels (across). */
 static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x, float y,
-                            float w, float h, float fp) {
+                            float w, float h, float fp, int across) {
     const int ns = f->n_series < SNAP_MAX_SERIES ? f->n_series : SNAP_MAX_SERIES;
     size_t need = 0;
     for (int k = 0; k < ns; k++)
@@ -599,8 +601,10 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
     for (int k = 0; k < ns; k++) {
         chart_desc_init(&d[k]);
         d[k].y.label = f->series_label[k];
-        d[k].x.label = k == ns - 1 ? "time (s)" : "";
-        d[k].legend = k == 0 ? CHART_LEGEND_ABOVE : CHART_LEGEND_NONE;
+        d[k].x.label = k == ns - 1 || across ? "time (s)" : "";
+        /* across, the environments' key sits in the band's legend (draw_band): the charts
+         * keep one height */
+        d[k].legend = k == 0 && !across ? CHART_LEGEND_ABOVE : CHART_LEGEND_NONE;
         if (f->plot_time_max > 0) {
             d[k].x.fixed = 1;
             d[k].x.min = 0;
@@ -634,6 +638,18 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
             chart_axis_fit(&d[k].y, lo, hi, 5, &d[k].y.min, &d[k].y.max);
             d[k].y.fixed = 1;
         }
+    }
+    if (across) {
+        const float gap = 1.2f * fp, wk = (w - gap * (ns - 1)) / ns;
+        render_mark_t mk;
+        render_mark(ctx, &mk);
+        int fits = 1;
+        for (int k = 0; k < ns && fits; k++) fits = !chart_draw(ctx, &d[k], x + k * (wk + gap), y, wk, h, fp);
+        render_rollback(ctx, &mk);
+        if (!fits) return 0; /* too small a picture for the plots: leave them out */
+        for (int k = 0; k < ns; k++)
+            if (chart_draw(ctx, &d[k], x + k * (wk + gap), y, wk, h, fp)) return -1;
+        return 0;
     }
     const float gap = 0.3f * fp, hk = (h - gap * (ns - 1)) / ns;
     /* Measure all, roll back, draw all with the widest left margin: aligned y axes. */
@@ -672,8 +688,11 @@ typedef struct {
     float top;             /* bottom of the title band */
     float side_w;          /* width of the side column (plot, legend, colour bar); 0: none */
     float wx0, wx1;        /* the world area's horizontal extent */
+    float bottom;          /* the world area's bottom */
     float label_h;         /* height of the label block above the panels */
     int n, want_plot, want_bar;
+    int across;            /* the probes' charts side by side in a band under the panels */
+    float band_y, band_h;  /* that band */
     legend_items it;
     panel_view views[SNAP_MAX_PANELS];
     label_text lt[SNAP_MAX_PANELS];
@@ -741,12 +760,12 @@ static float side_width(render_ctx *ctx, const frame_layout *lay) {
  * else 1 if a label would need a third line to be drawn at >= 85 % size, else 0. */
 static int place_panels(render_ctx *ctx, const snap_frame *f, frame_layout *lay, int lines) {
     const unsigned L = ctx->cfg.layers;
-    const float fp = lay->fp, H = (float)ctx->cfg.height;
+    const float fp = lay->fp;
     const int n = lay->n;
     float gap = 1.2f * fp;
     float cw = (lay->wx1 - lay->wx0 - gap * (n - 1)) / n;
     lay->label_h = (L & RENDER_LAYER_LABELS) ? lines * lay->line + 0.3f * fp : 0;
-    float wy0 = lay->top + lay->label_h, wy1 = H - lay->m;
+    float wy0 = lay->top + lay->label_h, wy1 = lay->bottom;
     float chh = wy1 - wy0;
     double s = INFINITY;
     for (int i = 0; i < n; i++) {
@@ -826,6 +845,46 @@ static void widen_side_column(render_ctx *ctx, frame_layout *lay) {
     }
 }
 
+/* Place the panels with two label lines, or three if a label does not fit in two. */
+static int place_labelled(render_ctx *ctx, const snap_frame *f, frame_layout *lay) {
+    for (int lines = 2; lines <= 3; lines++) {
+        int r = place_panels(ctx, f, lay, lines);
+        if (r < 0) return -1;
+        if (!r || !(ctx->cfg.layers & RENDER_LAYER_LABELS)) break;
+    }
+    return 0;
+}
+
+/* Wide worlds beside a column of probe charts leave the frame's lower half empty: then the
+ * panels take the whole width, top-aligned, and the charts a band under them side by side,
+ * when that draws the grains at least a quarter larger. Returns 1 if it did. */
+static int try_across(render_ctx *ctx, const snap_frame *f, frame_layout *lay) {
+    if (!lay->want_plot || f->has_plot || f->n_series < 1) return 0;
+    const float W = (float)ctx->cfg.width, H = (float)ctx->cfg.height, fp = lay->fp;
+    frame_layout *alt = malloc(sizeof *alt); /* a few kB: not on the stack twice */
+    if (!alt) return 0;
+    *alt = *lay;
+    alt->side_w = 0;
+    alt->wx1 = W - lay->m;
+    alt->bottom = H - lay->m - fmaxf(0.36f * H, 9 * fp);
+    int use = !place_labelled(ctx, f, alt) && alt->views[0].s > 1.25 * lay->views[0].s;
+    if (use) {
+        float wy0 = alt->top + alt->label_h, low = wy0;
+        float shift = INFINITY;
+        for (int i = 0; i < alt->n; i++) shift = fminf(shift, alt->views[i].oy - wy0);
+        for (int i = 0; i < alt->n; i++) {
+            alt->views[i].oy -= shift;
+            low = fmaxf(low, alt->views[i].oy + alt->views[i].ph);
+        }
+        alt->across = 1;
+        alt->band_y = low + 0.8f * fp;
+        alt->band_h = H - lay->m - alt->band_y;
+        *lay = *alt;
+    }
+    free(alt);
+    return use;
+}
+
 /* The whole layout: title band, side column, panels (two passes: two label lines, then
  * three if a label does not fit). */
 static int layout_frame(render_ctx *ctx, const snap_frame *f, frame_layout *lay, char *err,
@@ -848,17 +907,14 @@ static int layout_frame(render_ctx *ctx, const snap_frame *f, frame_layout *lay,
     lay->n = f->n_panels;
     lay->wx0 = lay->m;
     lay->wx1 = W - lay->m - (lay->side_w > 0 ? lay->side_w + lay->m : 0);
+    lay->bottom = H - lay->m;
     for (int i = 0; i < lay->n; i++) label_texts(f, &f->panel[i], &lay->lt[i]);
-    for (int lines = 2; lines <= 3; lines++) {
-        int r = place_panels(ctx, f, lay, lines);
-        if (r < 0) {
-            if (err && errlen)
-                snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
-            return -1;
-        }
-        if (!r || !(L & RENDER_LAYER_LABELS)) break;
+    if (place_labelled(ctx, f, lay)) {
+        if (err && errlen)
+            snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
+        return -1;
     }
-    if (lay->want_plot && lay->side_w > 0) widen_side_column(ctx, lay);
+    if (!try_across(ctx, f, lay) && lay->want_plot && lay->side_w > 0) widen_side_column(ctx, lay);
     for (int i = 0; i < lay->n; i++)
         if (lay->views[i].r_mean < 2.5f) lay->it.weak = 0; /* not drawn at that size (draw_panel) */
     return 0;
@@ -879,7 +935,7 @@ static int draw_side_column(render_ctx *ctx, const snap_frame *f, const frame_la
     float plot_h = sh - leg_h - bar_h;
     if (lay->want_plot && plot_h > 6 * fp) {
         if (f->has_plot ? draw_plot(ctx, f, lay->views, sx, sy, side_w, plot_h, fp)
-                        : draw_series_plot(ctx, f, lay->views, sx, sy, side_w, plot_h, fp)) {
+                        : draw_series_plot(ctx, f, lay->views, sx, sy, side_w, plot_h, fp, 0)) {
             if (err && errlen)
                 snprintf(err, errlen, "render: plot panel does not fit (%dx%d)", (int)W, (int)H);
             return -1;
@@ -893,6 +949,39 @@ static int draw_side_column(render_ctx *ctx, const snap_frame *f, const frame_la
         sy += leg_h;
     }
     if (lay->want_bar) draw_colourbar(ctx, sx + 1.2f * m, sy + 0.3f * fp, side_w - 2.4f * m, sp);
+    return 0;
+}
+
+/* The band under the panels (across): the probes' charts side by side, the legend at the
+ * right. */
+static int draw_band(render_ctx *ctx, const snap_frame *f, const frame_layout *lay, char *err,
+                     size_t errlen) {
+    const float W = (float)ctx->cfg.width, m = lay->m, fp = lay->fp, sp = lay->sp;
+    float asc, desc;
+    render_text_metrics(ctx, sp, &asc, &desc);
+    const float row = 1.45f * (asc + desc), sl = 2.2f * sp;
+    float leg_w = legend_rows(&lay->it) ? legend_width(ctx, &lay->it, sp) : 0;
+    for (int i = 0; i < lay->n; i++)
+        leg_w = fmaxf(leg_w, sl + 0.6f * sp + render_text_width(ctx, sp, f->panel[i].env_name));
+    leg_w += 2 * m;
+    if (draw_series_plot(ctx, f, lay->views, m, lay->band_y, W - 2 * m - leg_w, lay->band_h, fp,
+                         1)) {
+        if (err && errlen)
+            snprintf(err, errlen, "render: plot band does not fit (%dx%d)", ctx->cfg.width,
+                     ctx->cfg.height);
+        return -1;
+    }
+    /* the key: each environment's curve colour, then the legend's items */
+    const float lx = W - leg_w + 0.2f * fp;
+    float ly = lay->band_y + 1.5f * fp;
+    for (int i = 0; i < lay->n; i++, ly += row) {
+        const float cy = ly + 0.5f * row;
+        render_seg(ctx, lx, cy, lx + sl, cy, 1.1f, lay->views[i].colour, RENDER_CAP_ROUND, 0, 0);
+        render_text(ctx, lx + sl + 0.6f * sp, cy, sp, 0, 2, 0, render_hex(INK, 1),
+                    f->panel[i].env_name);
+    }
+    if (legend_rows(&lay->it))
+        draw_legend(ctx, &lay->it, lx, ly + 0.5f * row, leg_w - 2 * m, sp, 0.55f * sp);
     return 0;
 }
 
@@ -914,7 +1003,8 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
             draw_panel_labels(ctx, &lay.lt[i], lay.form[i], &lay.views[i], lay.lx[i],
                               lay.views[i].oy - lay.label_h, lay.lw[i], lay.fp);
     }
-    if (lay.side_w > 0 && draw_side_column(ctx, f, &lay, err, errlen)) return -1;
+    if (lay.across && draw_band(ctx, f, &lay, err, errlen)) return -1;
+    if (!lay.across && lay.side_w > 0 && draw_side_column(ctx, f, &lay, err, errlen)) return -1;
     if (render_end(ctx, err, errlen)) return -1;
     ctx->last_draw_ms = render_now_ms() - t0;
     return 0;
