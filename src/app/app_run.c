@@ -14,6 +14,7 @@
 #include "app_movie.h"
 #include "app_progress.h"
 #include "app_vtk.h"
+#include "bx_check.h"
 #include "bx_strength.h"
 #include "bx_test.h"
 #include "dem_timestep.h"
@@ -303,6 +304,15 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                        "unweighted: %.2f deg, %.3f kPa)\n", plan.env[e].preset, env[e].friction_angle_deg,
                        env[e].cohesion / 1e3, env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
         printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
+    }
+    if (s->n_checks > 0) { /* [check]: each test against its law (bx_check.h) */
+        int n_entries, failed;
+        snprintf(path, sizeof path, "%s/checks.json", dir);
+        if (bx_check_write(path, s, sum, env_name, nt, &n_entries, &failed, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s\n", err);
+            goto done;
+        }
+        if (!o->quiet) printf("  checks: %d of %d pass (%s)\n", n_entries - failed, n_entries, path);
     }
     if (movie_and_poster(o, &finfo, NULL, dir)) goto done;
     status = 0;

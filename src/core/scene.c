@@ -162,6 +162,9 @@ static const keydef keys[] = {
     {S_CHECK, "expect", K_DOUBLE, CO(expect), GE, -1e12, 1e12, ""},
     {S_CHECK, "tolerance", K_DOUBLE, CO(tolerance), GE, 0, 1e12, ""},
     {S_CHECK, "formula", K_TEXT, CO(formula), GE, sizeof(((scene_check *)0)->formula), 0, ""},
+    {S_CHECK, "quantity", K_CHOICE, CO(quantity), GE, 0, 0, "peak_q peak_phi residual_phi max_dilatancy"},
+    {S_CHECK, "friction_angle", K_VEC2, CO(friction_angle), GE, 0, 89, "deg"},
+    {S_CHECK, "cohesion", K_VEC2, CO(cohesion), GE, -1e9, 1e9, "Pa"},
     /* [body]: defaults in body_defaults (below). */
     {S_BODY, "shape", K_SHAPE, BO(shape), GE, 0, 0, ""},
     {S_BODY, "center", K_VEC2, BO(center), GE, -1e9, 1e9, "m"},
@@ -840,6 +843,8 @@ static void check_defaults(scene_check *c, int line) {
     c->stat = CHECK_FINAL;
     c->t_to = 1e6;
     c->expect = c->tolerance = NAN;
+    c->quantity = -1;
+    c->friction_angle[0] = c->friction_angle[1] = c->cohesion[0] = c->cohesion[1] = NAN;
     c->line = line;
 }
 
@@ -1097,6 +1102,9 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
     }
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
+        if (c->quantity >= 0 || !isnan(c->friction_angle[0]) || !isnan(c->cohesion[0]))
+            return snprintf(err, n, "%s:%d: [check] quantity, friction_angle and cohesion are for biaxial scenes; "
+                            "a free scene's check reads a probe", file, c->line), -1;
         int found = 0;
         for (int j = 0; j < s->n_probes; j++) found |= !strcmp(s->probes[j].name, c->probe);
         if (!found)
@@ -1164,7 +1172,7 @@ static const char *key_at(const parse_ctx *p, int sec, const char *name) {
 static int validate_type(const scene *s, const parse_ctx *p, char *err, size_t n) {
     const unsigned biax = (1u << S_WALLS) | (1u << S_SAMPLE) | (1u << S_BIAXIAL);
     const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL) | (1u << S_BED) |
-                         (1u << S_PROBE) | (1u << S_CHECK) | (1u << S_BODY);
+                         (1u << S_PROBE) | (1u << S_BODY); /* [check]: both, with their own keys */
     for (int sec = 0; sec < S_COUNT; sec++) {
         unsigned bit = 1u << sec;
         if (!(s->sections_seen & bit)) continue;
@@ -1257,6 +1265,56 @@ static int validate_walls(const scene *s, const char *file, char *err, size_t n)
     return 0;
 }
 
+/* Each [check] of a biaxial scene names a quantity of its tests and either an expected value
+ * with a tolerance or a Mohr-Coulomb envelope (bx_check.h), never both, and none of the
+ * probe keys (a test has no time series to take a statistic of). */
+static int validate_bx_checks(const scene *s, const parse_ctx *p, char *err, size_t n) {
+    static const char *const probe_keys[] = {"probe", "stat", "from", "to"};
+    for (size_t i = 0; s->n_checks > 0 && i < sizeof probe_keys / sizeof probe_keys[0]; i++) {
+        const char *at = key_at(p, S_CHECK, probe_keys[i]);
+        if (at)
+            return snprintf(err, n, "%s: [check] %s is for free scenes' probes; a biaxial check names "
+                            "quantity = peak_q, peak_phi, residual_phi or max_dilatancy", at, probe_keys[i]), -1;
+    }
+    for (int i = 0; i < s->n_checks; i++) {
+        const scene_check *c = &s->checks[i];
+        const char *file = p->file;
+        const int L = c->line;
+        const int has_phi = !isnan(c->friction_angle[0]), has_c = !isnan(c->cohesion[0]);
+        const int has_expect = !isnan(c->expect) || !isnan(c->tolerance);
+        if (c->quantity < 0)
+            return snprintf(err, n, "%s:%d: [check] needs quantity = peak_q, peak_phi, residual_phi or "
+                            "max_dilatancy", file, L), -1;
+        if (has_phi != has_c)
+            return snprintf(err, n, "%s:%d: [check] an envelope needs both friction_angle = deg scatter and "
+                            "cohesion = Pa scatter", file, L), -1;
+        if (has_phi && has_expect)
+            return snprintf(err, n, "%s:%d: [check] give an envelope (friction_angle, cohesion) or expect and "
+                            "tolerance, not both: the envelope gives them", file, L), -1;
+        if (!has_phi && (isnan(c->expect) || isnan(c->tolerance)))
+            return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value, or an envelope "
+                            "(friction_angle = deg scatter, cohesion = Pa scatter)", file, L), -1;
+        if (has_phi && c->quantity != CHECK_Q_PEAK_Q && c->quantity != CHECK_Q_PEAK_PHI)
+            return snprintf(err, n, "%s:%d: [check] an envelope gives the peak strength: quantity = peak_q or "
+                            "peak_phi", file, L), -1;
+        if (has_phi && (c->cohesion[1] < 0 || !(c->friction_angle[0] > 0)))
+            return snprintf(err, n, "%s:%d: [check] friction_angle must be above 0 deg and the cohesion's "
+                            "scatter at least 0", file, L), -1;
+        if (has_phi && !strcmp(c->env, "ratio"))
+            return snprintf(err, n, "%s:%d: [check] env = ratio takes expect and tolerance (an envelope is one "
+                            "environment's)", file, L), -1;
+        if (has_phi && !strcmp(c->env, "difference") && c->quantity != CHECK_Q_PEAK_Q)
+            return snprintf(err, n, "%s:%d: [check] env = difference with an envelope is the cohesion's share "
+                            "of the peak: quantity = peak_q", file, L), -1;
+        if (c->env[0] && strcmp(c->env, "ratio") && strcmp(c->env, "difference") && strcmp(c->env, "earth") &&
+            strcmp(c->env, "moon") && strcmp(c->env, "moon_no_vdw") && strcmp(c->env, "earth_vdw"))
+            return snprintf(err, n, "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw, "
+                            "ratio (the Moon's over the Earth's) or difference (the Moon's less the Earth's)",
+                            file, L, c->env), -1;
+    }
+    return 0;
+}
+
 /* Checks that involve several keys, or the scene type. */
 static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
     const char *file = p->file;
@@ -1291,6 +1349,7 @@ static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
             for (int j = 0; j < i; j++)
                 if (s->confining[i] == s->confining[j])
                     return snprintf(err, n, "%s: [biaxial] confining lists %g Pa twice", file, s->confining[i]), -1;
+        if (validate_bx_checks(s, p, err, n)) return -1;
     } else {
         if (s->bed.on) {
             if (validate_bed(s, p, err, n)) return -1;
@@ -2020,14 +2079,19 @@ static const keydoc key_docs[] = {
     {S_PROBE, "measure", "crater: depth or width; body: depth, sinkage, force, pressure, x or y"},
     {S_PROBE, "body", "body: which [body] it reads, from 1"},
     {S_CHECK, "name", "the check's text on the gallery page"},
-    {S_CHECK, "probe", "the probe it reads (required)"},
+    {S_CHECK, "probe", "free scenes: the probe it reads (required)"},
     {S_CHECK, "stat", "final, max, min, mean, change, t50 or t95 of the series"},
     {S_CHECK, "from", "start of the time window"},
     {S_CHECK, "to", "end of the time window"},
-    {S_CHECK, "env", "earth, moon, or ratio (Moon over Earth)"},
-    {S_CHECK, "expect", "the value the physics gives (required)"},
-    {S_CHECK, "tolerance", "pass when within this of expect (required)"},
+    {S_CHECK, "env", "earth, moon, ratio (Moon over Earth) or, biaxial, difference (Moon less Earth)"},
+    {S_CHECK, "expect", "the value the physics gives (required, but for a biaxial check with an envelope)"},
+    {S_CHECK, "tolerance", "pass when within this of expect (required with expect)"},
     {S_CHECK, "formula", "where expect comes from, shown beside it"},
+    {S_CHECK, "quantity", "biaxial scenes: peak_q (Pa), peak_phi, residual_phi or max_dilatancy (deg) of each "
+                          "test (required)"},
+    {S_CHECK, "friction_angle", "biaxial, peak_q or peak_phi: a Mohr-Coulomb envelope's angle and its scatter (deg); "
+                                "with cohesion, gives expect and tolerance at each test's sigma3"},
+    {S_CHECK, "cohesion", "biaxial, with friction_angle: the envelope's cohesion and its scatter (Pa)"},
     {S_BODY, "shape", "`disk` (center, radius) or `polyline` (points) (required)"},
     {S_BODY, "center", "disk: x y"},
     {S_BODY, "radius", "disk: radius"},
@@ -2072,7 +2136,7 @@ static void default_text(const keydef *k, const scene *s, const char *base, char
     case K_FORMAT: snprintf(buf, n, "(from the extension)"); break;
     case K_DASHPOT: snprintf(buf, n, "%s", *iv == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
     case K_VEC2:
-        if (isnan(d[0])) snprintf(buf, n, "(required)");
+        if (isnan(d[0])) snprintf(buf, n, "%s", k->sec == S_CHECK ? "(none)" : "(required)");
         else snprintf(buf, n, "%g %g", d[0], d[1]);
         break;
     case K_IVEC2: snprintf(buf, n, "%d %d", iv[0], iv[1]); break;
@@ -2088,7 +2152,7 @@ static void default_text(const keydef *k, const scene *s, const char *base, char
     case K_TEXT:
     case K_FILE: snprintf(buf, n, "%s", *(const char *)v ? (const char *)v : "(none)"); break;
     case K_CHOICE:
-        if (*iv < 0) snprintf(buf, n, "(see below)");
+        if (*iv < 0) snprintf(buf, n, "%s", k->sec == S_CHECK ? "(none)" : "(see below)");
         else choice_word(k->unit, *iv, buf, n);
         break;
     case K_VEC4:
@@ -2157,7 +2221,8 @@ void scene_print_reference(FILE *out) {
                     "docs/paper_study.md, \"Scene keys: [sweep]\".",
         [S_PROBE] = "Free scenes, repeatable: a named measurement sampled while the scene runs, "
                     "into probes.csv and the plot panel (docs/gallery.md).",
-        [S_CHECK] = "Free scenes, repeatable: what a probe should come to, from the physics; the "
+        [S_CHECK] = "Repeatable: what a probe (free scenes) or each test's peak, residual or "
+                    "dilatancy (biaxial scenes, quantity) should come to, from the physics; the "
                     "verdicts land in checks.json (docs/gallery.md).",
         [S_BED] = "Free scenes: grains generated in a region and deposited under gravity, instead "
                   "of a particles file (docs/gallery.md, \"Building blocks\").",

@@ -74,13 +74,18 @@ typedef struct {
     int line;
 } scene_probe;
 
-/* One [check]: a statistic of a probe's series compared with an expected value after the run. */
+/* One [check]: a statistic of a probe's series (free scenes) or a quantity of each biaxial test
+ * (biaxial scenes, bx_check.h) compared with an expected value after the run. */
 enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95, CHECK_T50 };
+enum { CHECK_Q_PEAK_Q, CHECK_Q_PEAK_PHI, CHECK_Q_RESIDUAL_PHI, CHECK_Q_MAX_DILATANCY };
 typedef struct {
     char name[64];
     char probe[32];
     int stat;               /* CHECK_* over [t_from, t_to] */
     double t_from, t_to;
+    int quantity;           /* biaxial: CHECK_Q_*; -1 not given */
+    double friction_angle[2];   /* biaxial: the envelope's angle and its scatter (deg); NAN: not given */
+    double cohesion[2];     /* biaxial: the envelope's cohesion and its scatter (Pa) */
     char env[16];           /* the environment: earth, moon, or "ratio" (moon over earth) */
     double expect, tolerance;   /* pass when |value - expect| <= tolerance */
     char formula[128];      /* where expect comes from, shown beside it */
