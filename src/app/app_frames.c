@@ -396,8 +396,9 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
     out->frames = f->next_frame;
 }
 
-/* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
- * (the grains are millimetres), angles in degrees, forces in N/m, pressures in kPa. */
+/* The probes so far into the frame's plot panel: lengths in mm (the grains are millimetres),
+ * flows in kg/s per metre (as probes.csv has them: tens on Earth for a hopper), angles in
+ * degrees, forces in N/m, pressures in kPa. */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -405,9 +406,10 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
     const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
     for (int k = 0; k < ns; k++) {
         const char *u = probe_set_unit(p0, k);
-        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa");
-        const double scale = deg || force ? 1.0 : pa ? 1e-3 : 1e3;
-        const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
+        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa"), len = !strcmp(u, "m");
+        const double scale = len ? 1e3 : pa ? 1e-3 : 1.0;
+        const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : len ? "mm"
+                            : !strcmp(u, "kg/s/m") ? "kg/s per m" : u;
         snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];

@@ -632,6 +632,10 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
             double lo = ctx->s_lo[k], hi = ctx->s_hi[k];
             if (hi - lo < 1e-9 * fmax(1.0, fabs(hi))) lo -= 0.5, hi += 0.5; /* a flat curve */
             chart_axis_fit(&d[k].y, lo, hi, 5, &d[k].y.min, &d[k].y.max);
+            /* a quantity that does not go below zero (a flow, a depth) gets no axis below it:
+             * the fit's margin would open a band of negative values (down to -20 under a flow
+             * of 80) that the curve never enters; under 1 % of the top is a residue */
+            if (d[k].y.min < 0 && lo > -0.01 * hi && hi > 0) d[k].y.min = 0;
             d[k].y.fixed = 1;
         }
     }
