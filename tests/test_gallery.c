@@ -136,7 +136,9 @@ static void gallery_index(void **st) {
     expect_in(h, "it starts highest");
     expect_in(h, "&#10003; pass");
     expect_in(h, "&#10007; fail");
-    expect_in(h, "= 5 + 5");
+    expect_in(h, "<td class=\"formula\">5 + 5</td>");
+    expect_in(h, "Checks against the physics: 1 of 2 pass");
+    expect_in(h, "it starts highest<br><span class=\"stat\">highest</span>"); /* stat = max, in words */
     assert_null(strstr(h, "Not part of the caption"));
     free(h);
     /* a scene that has not run is named */
@@ -147,7 +149,9 @@ static void gallery_index(void **st) {
     expect_in(out, "notrun/poster.png is missing");
 }
 
-/* A biaxial scene has no [check]: its card shows the measured strength from summary.json. */
+/* A biaxial scene's card: the measured strength from summary.json, and with checks.json (a
+ * biaxial [check], bx_check.h) the verdicts counted and each check's value against the value
+ * expected, in kPa, with the law it comes from. Without checks.json the strength alone. */
 static void gallery_biaxial_card(void **st) {
     (void)st;
     assert_int_equal(run("mkdir -p %s/bx && printf x > %s/bx/poster.png && printf '%%s' '{\"tests\": "
@@ -158,7 +162,25 @@ static void gallery_biaxial_card(void **st) {
     char p[600];
     snprintf(p, sizeof p, "%s/index.html", tmp);
     char *h = test_read_file(p, NULL);
-    expect_in(h, "<td>biaxial test</td><td>moon</td><td>5</td><td>31.3</td><td>49.2</td><td>37.21</td>");
+    expect_in(h, "<td>biaxial test</td><td><span class=\"moon\">Moon</span></td><td>5</td><td>31.3</td>"
+                 "<td>49.2</td><td>37.2</td>");
+    assert_null(strstr(h, "Checks against the physics"));
+    free(h);
+    assert_int_equal(run("printf '%%s' '{\"checks\": [{\"name\": \"Moon peak\", \"quantity\": \"peak_q\", "
+                         "\"env\": \"moon\", \"sigma3\": 5000, \"value\": 31270, \"expect\": 30412.6, "
+                         "\"tolerance\": 1920.1, \"formula\": \"q = 2 (c cos phi + s3 sin phi) / (1 - sin phi)\", "
+                         "\"unit\": \"Pa\", \"pass\": true}, {\"name\": \"Moon less Earth\", \"env\": "
+                         "\"difference\", \"sigma3\": 5000, \"value\": 9000, \"expect\": 5042, \"tolerance\": "
+                         "994, \"formula\": \"\", \"unit\": \"Pa\", \"pass\": false}]}' > %s/bx/checks.json", tmp), 0);
+    assert_int_equal(run("./regolith gallery -o %s %s/bx.scene", tmp, tmp), 0);
+    h = test_read_file(p, NULL);
+    expect_in(h, "<td>31.3</td>"); /* the strength table stays */
+    expect_in(h, "Checks against the physics: 1 of 2 pass");
+    expect_in(h, "<tr class=\"pass\"><td>Moon peak</td><td><span class=\"moon\">Moon</span>, &sigma;<sub>3</sub> = "
+                 "5 kPa</td><td>31.3&nbsp;kPa</td><td>30.4&nbsp;kPa &plusmn; 1.92&nbsp;kPa</td>"
+                 "<td class=\"formula\">q = 2 (c cos phi + s3 sin phi) / (1 - sin phi)</td><td>&#10003; pass</td></tr>");
+    expect_in(h, "<tr class=\"fail\"><td>Moon less Earth</td><td>Moon &minus; Earth, &sigma;<sub>3</sub> = 5 kPa</td>"
+                 "<td>9.00&nbsp;kPa</td><td>5.04&nbsp;kPa &plusmn; 0.994&nbsp;kPa</td>");
     free(h);
 }
 

@@ -21,12 +21,22 @@ fi
 tools/deps.sh movie || echo "gallery: no ffmpeg: posters only, no clips" >&2
 mkdir -p "$out"
 start=$(date +%s)
-# one scene: run it, say how long it took
+# one scene: run it, say how long it took (and its CPU seconds, user + system, where
+# /usr/bin/time is there: on a shared machine the wall clock says little, CPU / 2 is the
+# time on two free cores for a scene that keeps both busy)
 run_one() {
     name=$(basename "$1" .scene)
     t0=$(date +%s)
-    ./regolith run "$1" -o "$2/$name" --movie --quiet || { echo "gallery: $1 failed" >&2; return 1; }
-    echo "gallery: $name in $(( $(date +%s) - t0 )) s"
+    cpu=""
+    if [ -x /usr/bin/time ]; then
+        /usr/bin/time -f "%U %S" -o "$2/$name.time" ./regolith run "$1" -o "$2/$name" --movie --quiet ||
+            { echo "gallery: $1 failed" >&2; return 1; }
+        cpu=$(awk '{ printf ", %.1f CPU-s", $1 + $2 }' "$2/$name.time")
+        rm -f "$2/$name.time"
+    else
+        ./regolith run "$1" -o "$2/$name" --movie --quiet || { echo "gallery: $1 failed" >&2; return 1; }
+    fi
+    echo "gallery: $name in $(( $(date +%s) - t0 )) s$cpu"
 }
 status=0
 if [ "$jobs" -gt 1 ]; then

@@ -3,9 +3,11 @@
  *
  * Each scene gets a card: its title ([render] title, else its name), its poster (poster.png)
  * linked to its clip (movie.mp4, a <video> when the file is there), its caption ([render]
- * caption) and the table of its checks from checks.json: what was measured, the value, what
- * was expected (the formula it comes from), the tolerance and the verdict. Files are linked
- * relative to DIR, so the folder can be copied or served as it is. */
+ * caption), a biaxial scene's measured strength (summary.json) and the table of its checks
+ * from checks.json: how many pass, then per check what was measured and where, the value,
+ * the value expected with its tolerance, the law it comes from and the verdict, in the units
+ * a teacher reads (mm, kPa, degrees). Files are linked relative to DIR, so the folder can be
+ * copied or served as it is. */
 #include <cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -69,8 +71,9 @@ static int exists(const char *dir, const char *name, const char *file) {
     return access(p, R_OK) == 0;
 }
 
-static void num(FILE *f, const cJSON *v) {
-    if (cJSON_IsNumber(v)) fprintf(f, "%.4g", v->valuedouble);
+/* An angle in degrees to a tenth (the scatter of a test's peak is about a degree). */
+static void angle(FILE *f, const cJSON *v) {
+    if (cJSON_IsNumber(v)) fprintf(f, "%.1f", v->valuedouble);
     else fputs("&mdash;", f);
 }
 
@@ -99,6 +102,30 @@ static cJSON *read_json(const char *dir, const char *name, const char *file) {
     return root;
 }
 
+/* An environment as the frames name it, in its colour ("moon_no_vdw": Moon (no_vdw)). */
+static void env_name(FILE *f, const char *e) {
+    if (!strncmp(e, "moon", 4)) fputs("<span class=\"moon\">Moon</span>", f);
+    else if (!strncmp(e, "earth", 5)) fputs("<span class=\"earth\">Earth</span>", f);
+    else if (!strcmp(e, "ratio")) fputs("Moon / Earth", f);
+    else if (!strcmp(e, "difference")) fputs("Moon &minus; Earth", f);
+    else if (!e[0]) fputs("both", f);
+    else html(f, e);
+    if ((!strncmp(e, "moon", 4) || !strncmp(e, "earth", 5)) && strchr(e, '_')) {
+        fputs(" (", f);
+        html(f, strchr(e, '_') + 1);
+        fputs(")", f);
+    }
+}
+
+/* A number to three significant digits, trailing zeros kept (27.0, not 27). */
+static void sig3(FILE *f, double v) {
+    char b[64];
+    snprintf(b, sizeof b, "%#.3g", v);
+    size_t n = strlen(b);
+    if (n > 0 && b[n - 1] == '.') b[n - 1] = 0;
+    fputs(b, f);
+}
+
 /* A biaxial scene's measurements from its summary.json: per test, the environment, the
  * peak and residual friction angles and the peak deviator stress. 1 if written. */
 static int biaxial_table(FILE *f, const char *dir, const char *name) {
@@ -115,15 +142,15 @@ static int biaxial_table(FILE *f, const char *dir, const char *name) {
         const cJSON *env = cJSON_GetObjectItemCaseSensitive(t, "environment");
         const cJSON *s3 = cJSON_GetObjectItemCaseSensitive(t, "sigma3"), *q = cJSON_GetObjectItemCaseSensitive(t, "peak_q");
         fputs("<tr><td>biaxial test</td><td>", f);
-        html(f, cJSON_IsString(env) ? env->valuestring : "");
+        env_name(f, cJSON_IsString(env) ? env->valuestring : "?");
         fputs("</td><td>", f);
         if (cJSON_IsNumber(s3)) fprintf(f, "%.3g", s3->valuedouble / 1e3);
         fputs("</td><td>", f);
-        if (cJSON_IsNumber(q)) fprintf(f, "%.3g", q->valuedouble / 1e3);
+        if (cJSON_IsNumber(q)) sig3(f, q->valuedouble / 1e3);
         fputs("</td><td>", f);
-        num(f, cJSON_GetObjectItemCaseSensitive(t, "peak_phi_deg"));
+        angle(f, cJSON_GetObjectItemCaseSensitive(t, "peak_phi_deg"));
         fputs("</td><td>", f);
-        num(f, cJSON_GetObjectItemCaseSensitive(t, "residual_phi_deg"));
+        angle(f, cJSON_GetObjectItemCaseSensitive(t, "residual_phi_deg"));
         fputs("</td></tr>\n", f);
     }
     fputs("</table>\n", f);
@@ -131,52 +158,107 @@ static int biaxial_table(FILE *f, const char *dir, const char *name) {
     return 1;
 }
 
-/* The checks table of one scene from its checks.json; a note when there is none. */
-static void checks_table(FILE *f, const char *dir, const char *name) {
-    cJSON *root = read_json(dir, name, "checks.json");
-    if (!root) {
-        if (!biaxial_table(f, dir, name)) fputs("<p class=\"none\">No checks were recorded for this scene.</p>\n", f);
+/* How a unit of checks.json (SI) is shown: the scale to apply and the unit a teacher reads
+ * (grain-scale lengths in mm, stresses in kPa, angles in degrees). */
+static const char *shown_unit(const char *unit, double *scale) {
+    *scale = 1.0;
+    if (!strcmp(unit, "m")) return *scale = 1e3, "mm";
+    if (!strcmp(unit, "Pa")) return *scale = 1e-3, "kPa";
+    if (!strcmp(unit, "deg")) return "&deg;";
+    if (!strcmp(unit, "kg/s/m")) return "kg/s per m";
+    return unit;
+}
+
+static void value(FILE *f, const cJSON *v, double scale, const char *unit) {
+    if (!cJSON_IsNumber(v)) {
+        fputs("&mdash;", f);
         return;
     }
+    sig3(f, v->valuedouble * scale);
+    if (unit[0]) fprintf(f, "%s%s", !strcmp(unit, "&deg;") ? "" : "&nbsp;", unit);
+}
+
+/* What a check's statistic means, in words, with its time window when it has one. */
+static void stat_words(FILE *f, const cJSON *c) {
+    static const char *const st[][2] = {{"final", "at the end"},  {"max", "highest"}, {"min", "lowest"},
+                                        {"mean", "mean"},         {"change", "change"},
+                                        {"t95", "time to 95 % of the change"}, {"t50", "time to half the change"}};
+    const cJSON *s = cJSON_GetObjectItemCaseSensitive(c, "stat");
+    if (!cJSON_IsString(s)) return;
+    const char *w = s->valuestring;
+    for (size_t i = 0; i < sizeof st / sizeof st[0]; i++)
+        if (!strcmp(w, st[i][0])) w = st[i][1];
+    fputs("<br><span class=\"stat\">", f);
+    html(f, w);
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(c, "from"), *b = cJSON_GetObjectItemCaseSensitive(c, "to");
+    if (cJSON_IsNumber(a) && cJSON_IsNumber(b) && (a->valuedouble > 0 || b->valuedouble < 1e6))
+        fprintf(f, ", %g to %g s", a->valuedouble, b->valuedouble);
+    fputs("</span>", f);
+}
+
+/* The environment of a check, and a biaxial test's sigma3. */
+static void env_cell(FILE *f, const cJSON *c) {
+    const cJSON *env = cJSON_GetObjectItemCaseSensitive(c, "env"), *s3 = cJSON_GetObjectItemCaseSensitive(c, "sigma3");
+    env_name(f, cJSON_IsString(env) ? env->valuestring : "");
+    if (cJSON_IsNumber(s3)) fprintf(f, ", &sigma;<sub>3</sub> = %.3g kPa", s3->valuedouble / 1e3);
+}
+
+/* The checks table of one scene from its checks.json: the verdicts counted, then one row per
+ * check: what was measured, where, the value, the value expected with its tolerance, the law
+ * it comes from, the verdict. 1 if written. */
+static int checks_table(FILE *f, const char *dir, const char *name) {
+    cJSON *root = read_json(dir, name, "checks.json");
+    if (!root) return 0;
     const cJSON *arr = cJSON_GetObjectItemCaseSensitive(root, "checks");
     if (!cJSON_IsArray(arr)) {
         fputs("<p class=\"none\">checks.json could not be read.</p>\n", f);
         cJSON_Delete(root);
-        return;
+        return 1;
     }
-    fputs("<table><tr><th>check</th><th>environment</th><th>measured</th><th>expected</th><th>tolerance</th>"
-          "<th></th></tr>\n", f);
     const cJSON *c;
+    int n = 0, passed = 0;
     cJSON_ArrayForEach(c, arr) {
-        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(c, "name"), *env = cJSON_GetObjectItemCaseSensitive(c, "env"),
-                    *fo = cJSON_GetObjectItemCaseSensitive(c, "formula"), *un = cJSON_GetObjectItemCaseSensitive(c, "unit"),
-                    *st = cJSON_GetObjectItemCaseSensitive(c, "stat");
+        n++;
+        passed += cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "pass"));
+    }
+    fprintf(f, "<p class=\"verdict %s\">Checks against the physics: %d of %d pass%s</p>\n",
+            passed == n ? "pass" : "fail", passed, n, passed == n ? "" : " (the failed ones are marked)");
+    fputs("<table><tr><th>check</th><th>environment</th><th>measured</th><th>expected</th><th>the law it comes "
+          "from</th><th>verdict</th></tr>\n", f);
+    cJSON_ArrayForEach(c, arr) {
+        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(c, "name"), *fo = cJSON_GetObjectItemCaseSensitive(c, "formula"),
+                    *un = cJSON_GetObjectItemCaseSensitive(c, "unit");
         const int pass = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "pass"));
-        const char *unit = cJSON_IsString(un) ? un->valuestring : "";
+        double scale;
+        const char *unit = shown_unit(cJSON_IsString(un) ? un->valuestring : "", &scale);
         fprintf(f, "<tr class=\"%s\"><td>", pass ? "pass" : "fail");
         html(f, cJSON_IsString(nm) ? nm->valuestring : "?");
-        if (cJSON_IsString(st)) {
-            fputs(" <span class=\"stat\">(", f);
-            html(f, st->valuestring);
-            fputs(")</span>", f);
-        }
+        stat_words(f, c);
         fputs("</td><td>", f);
-        html(f, cJSON_IsString(env) ? env->valuestring : "");
+        env_cell(f, c);
         fputs("</td><td>", f);
-        num(f, cJSON_GetObjectItemCaseSensitive(c, "value"));
-        fprintf(f, " %s</td><td>", unit);
-        num(f, cJSON_GetObjectItemCaseSensitive(c, "expect"));
-        if (cJSON_IsString(fo) && fo->valuestring[0]) {
-            fputs(" <span class=\"formula\">= ", f);
-            html(f, fo->valuestring);
-            fputs("</span>", f);
-        }
-        fputs("</td><td>&plusmn; ", f);
-        num(f, cJSON_GetObjectItemCaseSensitive(c, "tolerance"));
+        value(f, cJSON_GetObjectItemCaseSensitive(c, "value"), scale, unit);
+        fputs("</td><td>", f);
+        value(f, cJSON_GetObjectItemCaseSensitive(c, "expect"), scale, unit);
+        fputs(" &plusmn; ", f);
+        const cJSON *tol = cJSON_GetObjectItemCaseSensitive(c, "tolerance");
+        if (cJSON_IsNumber(tol)) /* as the scene gives it: 0.05, not 0.0500 */
+            fprintf(f, "%.3g%s%s", tol->valuedouble * scale, !strcmp(unit, "&deg;") || !unit[0] ? "" : "&nbsp;", unit);
+        else
+            fputs("&mdash;", f);
+        fputs("</td><td class=\"formula\">", f);
+        if (cJSON_IsString(fo)) html(f, fo->valuestring);
         fprintf(f, "</td><td>%s</td></tr>\n", pass ? "&#10003; pass" : "&#10007; fail");
     }
     fputs("</table>\n", f);
     cJSON_Delete(root);
+    return 1;
+}
+
+/* What a card shows under its caption: a biaxial scene's measured strength, then the checks. */
+static void measurements(FILE *f, const char *dir, const char *name) {
+    const int bx = biaxial_table(f, dir, name), ck = checks_table(f, dir, name);
+    if (!bx && !ck) fputs("<p class=\"none\">No checks were recorded for this scene.</p>\n", f);
 }
 
 static const char page_head[] =
@@ -191,8 +273,9 @@ static const char page_head[] =
     "table{border-collapse:collapse;margin-top:.6em;width:100%}\nth,td{text-align:left;padding:.3em .6em;"
     "border-bottom:1px solid #eee}\n"
     "tr.pass td:last-child{color:#0a7a3a;font-weight:bold}\ntr.fail td:last-child{color:#b2182b;"
-    "font-weight:bold}\n"
-    ".formula,.stat,.none{color:#666}\n.earth{color:#0072B2}\n.moon{color:#D55E00}\n</style>\n</head>\n<body>\n"
+    "font-weight:bold}\ntr.fail{background:#fbeaea}\n"
+    "p.verdict{font-weight:bold;margin-bottom:0}\np.verdict.pass{color:#0a7a3a}\np.verdict.fail{color:#b2182b}\n"
+    "td.formula{font-size:.9em}\n.formula,.stat,.none{color:#555}\n.earth{color:#0072B2}\n.moon{color:#D55E00}\n</style>\n</head>\n<body>\n"
     "<h1>regolith gallery: <span class=\"earth\">Earth</span> and <span class=\"moon\">Moon</span> side by "
     "side</h1>\n"
     "<p>Each experiment runs in both environments at once, from the same grains, and measures the quantity it "
@@ -264,7 +347,7 @@ int app_gallery_main(int argc, char **argv) {
             html(f.fp, caption);
             fputs("</p>\n", f.fp);
         }
-        checks_table(f.fp, dir, name);
+        measurements(f.fp, dir, name);
         fprintf(f.fp, "<p class=\"none\">Outputs: <a href=\"%s/\">%s/</a> (frames, CSVs, summary.json)</p>\n</div>\n",
                 name, name);
     }
