@@ -1,4 +1,4 @@
-/* test_gallery.c - a free scene's probes, checks, poster and movie as a user runs them
+/* test_gallery.c - a free scene's probes, checks, poster and movie and a biaxial scene's checks as a user runs them
  * (./regolith from the top folder), and the gallery page built from them. */
 #include "test_util.h"
 
@@ -7,6 +7,8 @@
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cJSON.h>
 
 static char tmp[256];
 static char out[65536];
@@ -184,6 +186,57 @@ static void gallery_biaxial_card(void **st) {
     free(h);
 }
 
+/* A biaxial scene's checks as a user runs them: the demo at 200 disks to 0.2 % strain writes
+ * checks.json with one entry per check (a single sigma3), the Moon's expected peak the
+ * Mohr-Coulomb circle of its [check]'s envelope, q = 2 (c cos phi + sigma3 sin phi) /
+ * (1 - sin phi) at phi = 45.83 deg, c = 1023 Pa, sigma3 = 5 kPa, and each measured value the
+ * one summary.json reports; the run says how many pass, twice the same bits. */
+static void biaxial_checks_run(void **st) {
+    (void)st;
+    const char *args = "--quiet --no-render --set sample.particles=200 --set sample.void_ratio=0.26 "
+                       "--set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3";
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun %s", tmp, args), 0);
+    char p[600];
+    snprintf(p, sizeof p, "%s/bxrun/checks.json", tmp);
+    char *js = test_read_file(p, NULL);
+    snprintf(p, sizeof p, "%s/bxrun/summary.json", tmp);
+    char *sj = test_read_file(p, NULL);
+    assert_non_null(js);
+    assert_non_null(sj);
+    cJSON *c = cJSON_Parse(js), *s = cJSON_Parse(sj);
+    free(js);
+    free(sj);
+    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(c, "checks"), *tests = cJSON_GetObjectItemCaseSensitive(s, "tests");
+    assert_int_equal(cJSON_GetArraySize(arr), 3);
+    const double phi = 45.83 * M_PI / 180.0, coh = 1023, s3 = 5000;
+    const double q_mc = 2 * (coh * cos(phi) + s3 * sin(phi)) / (1 - sin(phi));
+    const cJSON *moon = cJSON_GetArrayItem(arr, 0);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(moon, "env")->valuestring, "moon");
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "expect")->valuedouble, q_mc, 1e-6 * q_mc);
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "sigma3")->valuedouble, s3, 0);
+    /* the values are summary.json's peaks: Moon, Earth, and their difference */
+    double peak[2] = {0, 0}; /* earth, moon */
+    const cJSON *t;
+    cJSON_ArrayForEach(t, tests) {
+        const int m = !strcmp(cJSON_GetObjectItemCaseSensitive(t, "environment")->valuestring, "moon");
+        peak[m] = cJSON_GetObjectItemCaseSensitive(t, "peak_q")->valuedouble;
+    }
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "value")->valuedouble, peak[1], 1e-9 * peak[1]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 1), "value")->valuedouble, peak[0],
+                 1e-9 * peak[0]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 2), "value")->valuedouble,
+                 peak[1] - peak[0], 1e-9 * peak[1]);
+    cJSON_Delete(c);
+    cJSON_Delete(s);
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun2 %s && cmp %s/bxrun/checks.json "
+                         "%s/bxrun2/checks.json", tmp, args, tmp, tmp), 0);
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun3 --no-render --set "
+                         "sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 "
+                         "--set biaxial.strain_rate=3", tmp), 0);
+    expect_in(out, "checks: ");
+    expect_in(out, " of 3 pass");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(probes_checks_poster_no_ffmpeg),
@@ -191,6 +244,7 @@ int main(void) {
         cmocka_unit_test(movie_with_ffmpeg),
         cmocka_unit_test(gallery_index),
         cmocka_unit_test(gallery_biaxial_card),
+        cmocka_unit_test(biaxial_checks_run),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
