@@ -1,5 +1,6 @@
-/* test_gallery.c - a free scene's probes, checks, poster and movie and a biaxial scene's checks as a user runs them
- * (./regolith from the top folder), and the gallery page built from them. */
+/* test_gallery.c - a free scene's probes, checks, poster and movie, and a biaxial scene's
+ * checks, as a user runs them (./regolith from the top folder), and the gallery page built
+ * from them. */
 #include "test_util.h"
 
 #include <stdarg.h>
