@@ -236,6 +236,11 @@ static void biaxial_checks_run(void **st) {
                          "--set biaxial.strain_rate=3", tmp), 0);
     expect_in(out, "checks: ");
     expect_in(out, " of 3 pass");
+    /* regolith check says what each check expects before the run: the same circle */
+    assert_int_equal(run("./regolith check scenes/earth_vs_moon.scene"), 0);
+    char line[200];
+    snprintf(line, sizeof line, "check 1         moon, peak q at sigma3 = 5000 Pa: expect %.4g +- ", q_mc / 1e3);
+    expect_in(out, line);
 }
 
 int main(void) {

@@ -9,12 +9,33 @@
 #include "app.h"
 #include "app_estimate.h"
 #include "app_progress.h"
+#include "bx_check.h"
 #include "bx_test.h"
 #include "dem_body.h"
 #include "dem_rng.h"
 #include "dem_timestep.h"
 #include "scene_bed.h"
 #include "scene_build.h"
+
+/* What each [check] of a biaxial scene expects at each confining stress (bx_check.h), so a
+ * scene's author sees the envelope's numbers before the run. */
+static void print_bx_checks(const scene *s) {
+    static const char *const qn[] = {"peak q", "peak phi", "residual phi", "max dilatancy"};
+    for (int i = 0; i < s->n_checks; i++) {
+        const scene_check *c = &s->checks[i];
+        const int ratio = !strcmp(c->env, "ratio"), pa = c->quantity == CHECK_Q_PEAK_Q && !ratio;
+        const char *where = ratio ? "Moon / Earth" : !strcmp(c->env, "difference") ? "Moon - Earth"
+                            : c->env[0] ? c->env : "every environment";
+        for (int t = 0; t < s->n_confining; t++) {
+            double e, tol;
+            bx_check_expect(c, s->confining[t], &e, &tol);
+            const double u = pa ? 1e-3 : 1.0;
+            printf("  check %-2d        %s, %s at sigma3 = %g Pa: expect %.4g +- %.3g%s%s\n", i + 1, where,
+                   qn[c->quantity], s->confining[t], e * u, tol * u, pa ? " kPa" : ratio ? "" : " deg",
+                   isnan(c->friction_angle[0]) ? "" : " (Mohr-Coulomb envelope)");
+        }
+    }
+}
 
 int app_check(const app_options *o, const scene *s) {
     char err[1024];
@@ -71,6 +92,7 @@ int app_check(const app_options *o, const scene *s) {
             fprintf(stderr, "regolith: %s: %s\n", s->path, err);
             return 1;
         }
+        print_bx_checks(s);
         printf("  resources       about %.3g MB of memory (%d tests at once; %.3g MB available), %.3g s\n",
                cost.bytes / 1e6, cost.par, cost.mem_limit / 1e6, cost.seconds);
         if (app_cost_refuse(o, &cost, s->path, err, sizeof err)) {
