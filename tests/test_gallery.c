@@ -236,6 +236,10 @@ static void biaxial_checks_run(void **st) {
                          "--set biaxial.strain_rate=3", tmp), 0);
     expect_in(out, "checks: ");
     expect_in(out, " of 3 pass");
+    /* a scene without checks run into the same folder leaves no earlier verdicts behind */
+    assert_int_equal(run("./regolith run scenes/moon.scene -o %s/bxrun2 %s --set biaxial.confining=5000", tmp, args), 0);
+    snprintf(p, sizeof p, "%s/bxrun2/checks.json", tmp);
+    assert_int_equal(access(p, F_OK), -1);
     /* regolith check says what each check expects before the run: the same circle */
     assert_int_equal(run("./regolith check scenes/earth_vs_moon.scene"), 0);
     char line[200];

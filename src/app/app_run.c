@@ -305,9 +305,10 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
                        env[e].cohesion / 1e3, env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
         printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
     }
+    snprintf(path, sizeof path, "%s/checks.json", dir);
+    if (s->n_checks == 0) remove(path); /* an earlier run's verdicts would stand for this one's */
     if (s->n_checks > 0) { /* [check]: each test against its law (bx_check.h) */
         int n_entries, failed;
-        snprintf(path, sizeof path, "%s/checks.json", dir);
         if (bx_check_write(path, s, sum, env_name, nt, &n_entries, &failed, err, sizeof err)) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
