@@ -78,7 +78,8 @@ static void add_entry(cJSON *arr, const scene_check *c, const char *env, double 
     const int pass = isfinite(value) && isfinite(expect) && fabs(value - expect) <= tol;
     if (!pass) (*n_failed)++;
     cJSON *o = cJSON_CreateObject();
-    const char *q = c->quantity >= 0 && c->quantity < 4 ? quantity_name[c->quantity] : "";
+    const int nq = (int)(sizeof quantity_name / sizeof quantity_name[0]);
+    const char *q = c->quantity >= 0 && c->quantity < nq ? quantity_name[c->quantity] : "";
     cJSON_AddStringToObject(o, "name", c->name[0] ? c->name : q);
     cJSON_AddStringToObject(o, "quantity", q);
     cJSON_AddStringToObject(o, "env", env);
