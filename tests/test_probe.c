@@ -553,7 +553,9 @@ static void outputs_written(void **st) {
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = top\ntype = height\nrange = -5 5\n"
                                "[check]\nname = ratio of tops\nprobe = top\nenv = ratio\nexpect = 0.5\n"
                                "tolerance = 0.01\nformula = 1 / 2\n"
-                               "[check]\nprobe = top\nenv = earth\nexpect = 3\ntolerance = 0.1\n", err, sizeof err),
+                               "[check]\nprobe = top\nenv = earth\nexpect = 3\ntolerance = 0.1\n"
+                               "[check]\nprobe = top\nenv = moon\nstat = tdecay\nfraction = 0.25\nexpect = 0\n"
+                               "tolerance = 1\n", err, sizeof err),
                      0);
     probe_set *ps[2] = {probe_set_create(&S, 0, err, sizeof err), probe_set_create(&S, 0, err, sizeof err)};
     assert_non_null(ps[0]);
@@ -583,7 +585,9 @@ static void outputs_written(void **st) {
     assert_int_equal(probe_out_checks("build/tests/probe_out/checks.json", &S, (const probe_set *const *)ps, envs, 2,
                                       &n_fail, err, sizeof err), 0);
     (void)dir;
-    assert_int_equal(n_fail, 1); /* final Earth top 4, expected 3 +- 0.1 */
+    /* final Earth top 4, expected 3 +- 0.1; the Moon's tops rise to their peak at the end, so
+     * they never fall below a quarter of it: no tdecay, a failed check with no value */
+    assert_int_equal(n_fail, 2);
     char *js = test_read_file("build/tests/probe_out/checks.json", NULL);
     assert_non_null(js);
     assert_non_null(strstr(js, "\"name\":\t\"ratio of tops\""));
@@ -591,6 +595,8 @@ static void outputs_written(void **st) {
     assert_non_null(strstr(js, "\"pass\":\ttrue"));
     assert_non_null(strstr(js, "\"pass\":\tfalse"));
     assert_non_null(strstr(js, "\"formula\":\t\"1 / 2\""));
+    assert_non_null(strstr(js, "\"stat\":\t\"tdecay\",\n\t\t\t\"fraction\":\t0.25"));
+    assert_non_null(strstr(js, "\"value\":\tnull"));
     free(js);
     probe_set_destroy(ps[0]);
     probe_set_destroy(ps[1]);

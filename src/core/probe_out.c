@@ -132,6 +132,7 @@ static void add_result(cJSON *arr, const scene_check *c, const char *env, double
     cJSON_AddStringToObject(o, "name", c->name[0] ? c->name : c->probe);
     cJSON_AddStringToObject(o, "probe", c->probe);
     cJSON_AddStringToObject(o, "stat", stat[c->stat]);
+    if (c->stat == CHECK_TDECAY) cJSON_AddNumberToObject(o, "fraction", isnan(c->fraction) ? 0.02 : c->fraction);
     cJSON_AddStringToObject(o, "env", env);
     cJSON_AddItemToObject(o, "from", num(c->t_from));
     cJSON_AddItemToObject(o, "to", num(c->t_to));

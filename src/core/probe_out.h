@@ -7,7 +7,8 @@
  * is a sample with nothing to measure (no grain in the band, say).
  *
  * checks.json: {"scene", "checks": [{"name", "probe", "stat", "env", "from", "to", "value",
- * "expect", "tolerance", "formula", "unit", "pass"}], "passed", "failed"}. A check without env
+ * "expect", "tolerance", "formula", "unit", "pass"}], "passed", "failed"}; a tdecay check
+ * also has its "fraction". A check without env
  * is evaluated once per environment; env = ratio is the Moon's statistic over the Earth's (the
  * first environment whose name starts with moon over the first that starts with earth, so
  * moon_no_vdw counts as a Moon). */
