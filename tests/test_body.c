@@ -9,6 +9,7 @@
 #include "dem_body.h"
 #include "dem_world.h"
 #include "scene.h"
+#include "scene_bed.h"
 #include "scene_build.h"
 
 static const double RHO = 2650.0, KN = 1e7, R = 1e-3;
@@ -244,6 +245,78 @@ static void force_footing_reaches_load(void **state) {
     dem_world_destroy(w);
 }
 
+/* The press-hold-lift schedule (dem_body.h) of a footing pushed at speed v into a bed: the
+ * press ends exactly press_depth below the first contact (the last step lands on it: to
+ * rounding, where a step's travel is v dt = 1e-7 m); the body then stands still, its height
+ * unchanged to the bit, for `hold` (within a step); it rises at lift_speed exactly, lands on
+ * its starting height (to rounding) and stays there. */
+static void schedule_presses_holds_lifts(void **state) {
+    (void)state;
+    dem_world *w = bed(30, 8);
+    const double top = bed_top(w), depth = 2 * R, hold = 2e-3, lift = 0.1;
+    dem_body_spec s = footing(31.8 * R, top + 0.2 * R, DEM_DRIVE_VELOCITY);
+    s.velocity[1] = -0.05;
+    s.press_depth = depth;
+    s.hold = hold;
+    s.lift_speed = lift;
+    assert_int_equal(dem_body_add(w, &s), 0);
+    const double y_start = w->bodies[0].y;
+    double deepest = 0, y_hold = NAN, t_hold = NAN, t_lift = NAN;
+    int phase = DEM_PHASE_DRIVE;
+    long k;
+    for (k = 0; k < 400000 && phase != DEM_PHASE_DONE; k++) {
+        assert_int_equal(dem_world_step(w), DEM_OK);
+        dem_body_state b;
+        dem_world_body_state(w, 0, &b);
+        deepest = fmax(deepest, b.sinkage);
+        if (b.phase == DEM_PHASE_HOLD) {
+            if (phase != DEM_PHASE_HOLD) y_hold = b.y, t_hold = w->time; /* the landing step */
+            else assert_true(b.vx == 0 && b.vy == 0);
+            assert_true(b.y == y_hold); /* standing still */
+        }
+        if (b.phase == DEM_PHASE_LIFT && phase != DEM_PHASE_LIFT) t_lift = w->time - w->dt;
+        if (b.phase == DEM_PHASE_LIFT) assert_true(b.vy == lift);
+        assert_true(b.phase >= phase); /* the phases only go forwards */
+        phase = b.phase;
+    }
+    assert_int_equal(phase, DEM_PHASE_DONE);
+    assert_close(deepest, depth, 1e-15);
+    assert_close(t_lift - t_hold, hold, 1.01 * w->dt);
+    for (int m = 0; m < 1000; m++) assert_int_equal(dem_world_step(w), DEM_OK);
+    dem_body_state b;
+    dem_world_body_state(w, 0, &b);
+    assert_close(b.y, y_start, 1e-15);
+    assert_true(b.vy == 0 && b.phase == DEM_PHASE_DONE);
+    dem_world_destroy(w);
+}
+
+/* The force servo ends its press at press_depth too: pushed towards a load the bed cannot
+ * carry at that depth, it approaches at its speed cap, stops on the depth exactly and stands
+ * there (no lift_speed: it stays), its reaction relaxing but its position fixed. */
+static void schedule_ends_force_drive(void **state) {
+    (void)state;
+    dem_world *w = bed(30, 8);
+    dem_body_spec s = footing(31.8 * R, bed_top(w) + 0.5 * R, DEM_DRIVE_FORCE);
+    s.load = 1e4; /* N/m: far above what 8 rows carry */
+    s.press_depth = 1.5 * R;
+    assert_int_equal(dem_body_add(w, &s), 0);
+    dem_body_state b;
+    for (int k = 0; k < 200000; k++) {
+        assert_int_equal(dem_world_step(w), DEM_OK);
+        dem_world_body_state(w, 0, &b);
+        if (b.phase != DEM_PHASE_DRIVE) break;
+    }
+    assert_int_equal(b.phase, DEM_PHASE_HOLD);
+    assert_close(b.sinkage, 1.5 * R, 1e-15);
+    const double y_end = b.y;
+    for (int k = 0; k < 20000; k++) {
+        assert_int_equal(dem_world_step(w), DEM_OK);
+        dem_world_body_state(w, 0, &b);
+        assert_true(b.y == y_end && b.phase == DEM_PHASE_HOLD);
+    }
+    dem_world_destroy(w);
+}
+
 /* The crater scene's ejecta: a grain launched from a flat floor at speed v and angle theta
  * lands at the range v^2 sin(2 theta) / g (drag-free ballistics). Measured by the world itself:
  * the first step at which the grain touches the floor wall again, its travel then against the
@@ -355,7 +428,23 @@ static void body_keys_parse(void **state) {
     assert_close(sc.bodies[1].velocity[1], -2, 0);
     assert_int_equal(sc.bodies[1].vdw, 1);
     assert_int_equal(sc.bodies[1].rolling, 0);
+    const char *sched = "[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = disk\ncenter = 0 1\n"
+                        "radius = 0.1\ndrive = velocity\nvelocity = 0 -0.1\npress_depth = 0.02\nhold = 0.05\n"
+                        "lift_speed = 0.2\nabove_bed = 0.001\n";
+    assert_int_equal(load_text(sched, &sc, err, sizeof err), 0);
+    assert_close(sc.bodies[0].press_depth, 0.02, 0);
+    assert_close(sc.bodies[0].hold, 0.05, 0);
+    assert_close(sc.bodies[0].lift_speed, 0.2, 0);
+    assert_close(sc.bodies[0].above_bed, 0.001, 0);
     const char *bad[][2] = {
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nhold = 1\nlift_speed = 1\n", ":5: [body] hold and lift_speed "
+                                                                                      "follow a press"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\npress_depth = 0.1\n", "not drive = free"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\ndrive = velocity\npress_depth = 0.1\n",
+         "needs a downward velocity"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\ndrive = velocity\nvelocity = 0 -1\npress_depth = 0.1\n"
+         "hold = 1\n", "hold is the pause before the lift"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\npress_depth = -1\n", "press_depth"},
         {"[body]\ndrive = force\nshape = disk\ncenter = 0 0\nradius = 1\n", ":5: [body] drive = force needs load"},
         {"[body]\nshape = disk\nradius = 1\n", ":5: [body] shape = disk needs center"},
         {"[body]\nshape = polyline\npoints = 0 0 1\n", "expected pairs of numbers"},
@@ -398,6 +487,58 @@ static void body_build(void **state) {
     dem_world_destroy(w);
 }
 
+/* above_bed sets a body that far above the grains under it, whatever its points say: a flat
+ * footing over two grains, and a third whose centre is beyond its right end but whose circle
+ * reaches under it, higher there (3.1 mm) than the others' tops: the base ends 1 mm above
+ * that, to rounding; without the key the body stays where its points put it. */
+static void above_bed_places_the_body(void **state) {
+    (void)state;
+    char err[1024];
+    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
+                               "points = 0 0.5  0.01 0.5  0.01 0.51  0 0.51  0 0.5\nabove_bed = 0.001\n",
+                               &sc, err, sizeof err), 0);
+    double x[3] = {0.002, 0.006, 0.0115}, y[3] = {0.001, 0.0012, 0.0015}, r[3] = {0.001, 0.001, 0.002};
+    double z[3] = {0, 0, 0};
+    scene_particles p = {3, x, y, r, z, z, z, 0, {0, 0, 0, 0}};
+    dem_timestep_info ti;
+    dem_world *w = scene_free_world(&sc, &p, 0, &ti, err, sizeof err);
+    assert_non_null(w);
+    dem_body_state b;
+    dem_world_body_state(w, 0, &b);
+    const double beyond = 0.0015 + sqrt(0.002 * 0.002 - 0.0015 * 0.0015); /* 3.1 mm at x = 0.01 */
+    assert_close(b.lowest, fmax(0.0022, beyond) + 0.001, 1e-15);
+    dem_world_destroy(w);
+    sc.bodies[0].above_bed = NAN;
+    w = scene_free_world(&sc, &p, 0, &ti, err, sizeof err);
+    dem_world_body_state(w, 0, &b);
+    assert_close(b.lowest, 0.5, 0);
+    dem_world_destroy(w);
+}
+
+/* A body stands still while the bed settles (scene_bed.c): a footing that would drive down
+ * through the settling bed at 1 m/s leaves it bit for bit as a footing at rest does. */
+static void bodies_stand_still_while_the_bed_settles(void **state) {
+    (void)state;
+    char err[1024], text[1024];
+    scene_particles p[2];
+    for (int k = 0; k < 2; k++) {
+        snprintf(text, sizeof text,
+                 "[scene]\ntype = free\nseed = 3\n[material]\nkn = 1e6\nmu = 0.8\nlocal_damping = 0\n"
+                 "[bed]\nregion = 0.001 0.001 0.039 0.05\nradius_min = 1e-3\nradius_max = 2e-3\ncount = 60\n"
+                 "settle_time = 0.2\n[wall]\npoints = 0 0.08  0 0  0.04 0  0.04 0.08\n[body]\nshape = polyline\n"
+                 "points = 0.01 0.06  0.03 0.06  0.03 0.07  0.01 0.07  0.01 0.06\ndrive = velocity\nvelocity = 0 %s\n"
+                 "[run]\nduration = 0.01\ndt_safety = 0.5\n",
+                 k ? "-1" : "0");
+        assert_int_equal(load_text(text, &sc, err, sizeof err), 0);
+        assert_int_equal(scene_bed_particles(&sc, 0, &p[k], NULL, err, sizeof err), 0);
+    }
+    assert_int_equal(p[0].n, p[1].n);
+    assert_memory_equal(p[0].x, p[1].x, (size_t)p[0].n * sizeof(double));
+    assert_memory_equal(p[0].y, p[1].y, (size_t)p[0].n * sizeof(double));
+    scene_particles_free(&p[0]);
+    scene_particles_free(&p[1]);
+}
+
 /* A free body lighter than the lightest grain is refused with its line: the time step is
  * estimated for the grains. */
 static void light_free_body_refused(void **state) {
@@ -423,11 +564,15 @@ int main(void) {
         cmocka_unit_test(body_grain_impact),
         cmocka_unit_test(velocity_footing_reaction_grows),
         cmocka_unit_test(force_footing_reaches_load),
+        cmocka_unit_test(schedule_presses_holds_lifts),
+        cmocka_unit_test(schedule_ends_force_drive),
         cmocka_unit_test(ballistic_range_earth_and_moon),
         cmocka_unit_test(bodies_same_bits_any_threads),
         cmocka_unit_test(body_in_biaxial_refused),
         cmocka_unit_test(body_keys_parse),
         cmocka_unit_test(body_build),
+        cmocka_unit_test(above_bed_places_the_body),
+        cmocka_unit_test(bodies_stand_still_while_the_bed_settles),
         cmocka_unit_test(light_free_body_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

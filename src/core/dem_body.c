@@ -161,6 +161,10 @@ int dem_body_add(dem_world *w, const dem_body_spec *sp) {
     b->load = sp->pressure > 0 ? sp->pressure * b->width : sp->load;
     b->gain = sp->gain;
     b->vmax = sp->vmax;
+    b->press_depth = sp->press_depth;
+    b->hold = sp->hold;
+    b->lift_speed = sp->lift_speed;
+    b->y_start = b->y;
     if (b->n_pts) place_vertices(b);
     w->force_rebuild = 1;
     return w->n_bodies++;
@@ -185,11 +189,13 @@ void dem_world_body_state(const dem_world *w, int k, dem_body_state *o) {
     o->x = b->x, o->y = b->y, o->theta = b->theta;
     o->vx = b->vx, o->vy = b->vy, o->w = b->w;
     o->fx = b->fx, o->fy = b->fy, o->torque = b->torque;
+    o->impulse_y = b->impulse_y;
     o->lowest = lowest_point(b);
     o->sinkage = b->touched ? b->y_touch - o->lowest : 0.0;
     o->width = b->width;
     o->mass = b->mass;
     o->contacts = b->n_contacts;
+    o->phase = b->phase;
 }
 
 /* --- lists of grains within reach --------------------------------------------------- */
@@ -388,6 +394,7 @@ static double body_forces(dem_world *w, dem_body_rigid *b) {
     }
     b->fx = fxs;
     b->fy = fys;
+    b->impulse_y += fys * w->dt;
     b->torque = tqs;
     b->kn_sum = ksum;
     b->n_contacts = nc;
@@ -444,10 +451,44 @@ static double servo_vy(const dem_world *w, dem_body_rigid *b) {
     return -dem_clamp(vp + b->v_int, -b->vmax, b->vmax);
 }
 
+/* The schedule after the press (dem_body.h): still for `hold` seconds, then straight up at
+ * lift_speed, the step that would pass the starting height landing on it, then still. */
+static void after_press(const dem_world *w, dem_body_rigid *b) {
+    b->vx = b->vy = b->w = 0.0;
+    if (b->phase == DEM_PHASE_HOLD && b->lift_speed > 0 && w->time >= b->phase_time + b->hold) {
+        b->phase = DEM_PHASE_LIFT;
+        b->phase_time = w->time;
+    }
+    if (b->phase != DEM_PHASE_LIFT) return;
+    const double left = b->y_start - b->y;
+    if (b->lift_speed * w->dt < left) {
+        b->vy = b->lift_speed;
+        return;
+    }
+    b->vy = left > 0 ? left / w->dt : 0.0;
+    b->phase = DEM_PHASE_DONE;
+    b->phase_time = w->time + w->dt;
+}
+
+/* The press ends press_depth below the first contact: the step that would pass that depth
+ * lands on it, and the hold begins when the body arrives. */
+static void land_on_depth(const dem_world *w, dem_body_rigid *b) {
+    if (!(b->press_depth > 0) || !b->touched) return;
+    const double left = b->press_depth - (b->y_touch - lowest_point(b));
+    if (-b->vy * w->dt < left) return;
+    b->vy = left > 0 ? -left / w->dt : 0.0;
+    b->phase = DEM_PHASE_HOLD;
+    b->phase_time = w->time + w->dt;
+}
+
 static void drive(const dem_world *w, dem_body_rigid *b) {
     const double dt = w->dt;
     if (w->time < b->start) { /* held still until its start */
         b->vx = b->vy = b->w = 0.0;
+        return;
+    }
+    if (b->phase != DEM_PHASE_DRIVE) {
+        after_press(w, b);
         return;
     }
     switch (b->drive) {
@@ -473,6 +514,7 @@ static void drive(const dem_world *w, dem_body_rigid *b) {
         b->w = b->rotation ? b->w + b->torque / b->inertia * dt : 0.0;
         break;
     }
+    if (b->drive != DEM_DRIVE_FREE) land_on_depth(w, b);
 }
 
 double dem_body_advance(dem_world *w) {

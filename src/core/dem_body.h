@@ -19,6 +19,12 @@
  *     v(t + dt/2) = v(t - dt/2) + (F / m + g) dt,   x(t + dt) = x(t) + v(t + dt/2) dt
  * (free), or with its prescribed or servoed velocity. Bodies are not damped.
  *
+ * Schedule (a plate-sinkage or bootprint test: press in, hold, lift out): with press_depth > 0
+ * a velocity or force drive runs only until the body has sunk press_depth below its first
+ * contact (the last step is shortened to land on it exactly); the body then stands still for
+ * `hold` seconds, rises straight up at lift_speed until its centre is back at the height it
+ * started from, and stays there. Without lift_speed it stands still after the press.
+ *
  * Detection: a body is too large for the grains' cell grid, so it is treated like a wall:
  * at each neighbour rebuild every grain is tested against it (a disk: one distance; a
  * polyline: its bounding box, then the edges near it), O(N) per rebuild plus O(E) per grain
@@ -33,6 +39,8 @@
 
 enum { DEM_BODY_DISK = 0, DEM_BODY_POLYLINE = 1 };
 enum { DEM_DRIVE_VELOCITY = 0, DEM_DRIVE_FORCE = 1, DEM_DRIVE_FREE = 2 };
+/* Where a body is in its schedule: its drive, then (press_depth > 0) hold, lift, done. */
+enum { DEM_PHASE_DRIVE = 0, DEM_PHASE_HOLD = 1, DEM_PHASE_LIFT = 2, DEM_PHASE_DONE = 3 };
 
 /* What a body is made from (dem_body_add). */
 typedef struct {
@@ -52,6 +60,9 @@ typedef struct {
     double pressure;        /* force: that target as a pressure (Pa) over the body's width */
     double gain;            /* force: servo gain a (0 < a < 1 without chatter) */
     double vmax;            /* force: speed cap of the servo (m/s) */
+    double press_depth;     /* > 0: the drive stops at this sinkage (m) (velocity, force) */
+    double hold;            /* then still for this long (s) */
+    double lift_speed;      /* then up at this speed (m/s) to its starting height; 0: stays */
     double mu;              /* friction against the grains */
     int rolling;            /* rolling resistance against the grains */
     int vdw;                /* van der Waals against the grains (when the environment has it) */
@@ -77,10 +88,14 @@ typedef struct dem_body_rigid {
     double mu;
     double v_set[2], spin_set, start;
     double load, gain, vmax, v_int;
+    double press_depth, hold, lift_speed, y_start; /* the schedule; y_start: centre at the add */
+    int phase;              /* DEM_PHASE_* */
+    double phase_time;      /* when the phase began (s) */
     int released;           /* free: its initial velocity was given at its start */
     /* Results of the last force evaluation. */
     double fx, fy, torque;  /* exerted BY the grains ON the body (N/m, N m/m about its centre) */
     double kn_sum;          /* summed contact stiffness with the dashpots' c / dt (servo) */
+    double impulse_y;       /* sum of fy dt over every step (N s/m): mean forces between reads */
     int n_contacts;
     int touched;            /* a contact has been seen */
     double y_touch;         /* lowest point at the first contact (m) */
@@ -95,11 +110,13 @@ typedef struct {
     double x, y, theta;     /* centre or centroid (m), rotation (rad) */
     double vx, vy, w;       /* velocity (m/s, half step), spin (rad/s) */
     double fx, fy, torque;  /* contact force of the grains on it (N/m), torque (N m/m) */
+    double impulse_y;       /* sum of fy dt since it was added (N s/m) */
     double lowest;          /* y of its lowest point (m) */
     double sinkage;         /* lowest point at the first contact minus now (m); 0 before */
     double width;           /* horizontal extent (m) */
     double mass;            /* kg/m */
     int contacts;
+    int phase;              /* DEM_PHASE_* */
 } dem_body_state;
 
 /* Add a body to w; returns its index, or -1 with w->err set (bad shape, no mass, out of

@@ -151,7 +151,7 @@ static const keydef keys[] = {
     {S_PROBE, "window", K_DOUBLE, PO(window), GT, 0, 1e6, "s"},
     {S_PROBE, "origin", K_DOUBLE, PO(origin), GE, -1e9, 1e9, "m"},
     {S_PROBE, "every", K_LONG, PO(every), GE, 1, 1e12, "steps"},
-    {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width sinkage force pressure x y"},
+    {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0, "depth width sinkage force pressure x y wall"},
     {S_PROBE, "body", K_INT, PO(body), GE, 1, SCENE_MAX_BODIES, ""},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
@@ -178,6 +178,10 @@ static const keydef keys[] = {
     {S_BODY, "pressure", K_DOUBLE, BO(pressure), GT, 0, 1e12, "Pa"},
     {S_BODY, "gain", K_DOUBLE, BO(gain), GT, 0, 2, ""},
     {S_BODY, "max_speed", K_DOUBLE, BO(max_speed), GT, 0, 1e4, "m/s"},
+    {S_BODY, "press_depth", K_DOUBLE, BO(press_depth), GT, 0, 1e6, "m"},
+    {S_BODY, "hold", K_DOUBLE, BO(hold), GE, 0, 1e6, "s"},
+    {S_BODY, "lift_speed", K_DOUBLE, BO(lift_speed), GT, 0, 1e4, "m/s"},
+    {S_BODY, "above_bed", K_DOUBLE, BO(above_bed), GE, 0, 1e6, "m"},
     {S_BODY, "mu", K_DOUBLE, BO(mu), GE, 0, 10, ""},
     {S_BODY, "rolling", K_ONOFF, BO(rolling), GE, 0, 0, ""},
     {S_BODY, "vdw", K_ONOFF, BO(vdw), GE, 0, 0, ""},
@@ -872,6 +876,8 @@ static void body_defaults(scene_body *b, int line) {
     b->drive = SCENE_DRIVE_FREE;
     b->gain = 0.5;
     b->max_speed = 0.05;
+    b->hold = NAN;
+    b->above_bed = NAN;
     b->mu = 0.5;     /* the walls' default */
     b->rolling = 1;
     b->vdw = 0;      /* no attraction against a boundary unless asked (docs/model.md "Walls") */
@@ -1077,10 +1083,13 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
         if (t != PROBE_CRATER && t != PROBE_BODY && q->measure >= 0)
             return snprintf(err, n, "%s:%d: [probe] %s: measure is for type = crater and body", file, L, q->name),
                    -1;
-        if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH)
-            return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth or width", file, L, q->name),
-                   -1;
-        if (t == PROBE_BODY && q->measure == PROBE_M_WIDTH)
+        if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH && q->measure != PROBE_M_WALL)
+            return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth, width or wall", file, L,
+                            q->name), -1;
+        if (q->measure == PROBE_M_WALL && q->bins > 0 && q->bins < 8)
+            return snprintf(err, n, "%s:%d: [probe] %s: measure = wall needs bins >= 8 (a floor and two rims)",
+                            file, L, q->name), -1;
+        if (t == PROBE_BODY && (q->measure == PROBE_M_WIDTH || q->measure == PROBE_M_WALL))
             return snprintf(err, n, "%s:%d: [probe] %s: type = body measures depth, sinkage, force, pressure, x "
                             "or y", file, L, q->name), -1;
         if (t != PROBE_BODY && q->body > 0)
@@ -1117,6 +1126,27 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
     return 0;
 }
 
+/* The press-hold-lift schedule (dem_body.h): a press that can end, a hold before a lift. */
+static int validate_schedule(const scene_body *b, const char *file, char *err, size_t n) {
+    const int ln = b->line;
+    if (!(b->press_depth > 0)) {
+        if (!isnan(b->hold) || b->lift_speed > 0)
+            return snprintf(err, n, "%s:%d: [body] hold and lift_speed follow a press: give press_depth = d "
+                            "(m below the first contact)", file, ln), -1;
+        return 0;
+    }
+    if (b->drive == SCENE_DRIVE_FREE)
+        return snprintf(err, n, "%s:%d: [body] press_depth ends a velocity or force drive, not drive = free",
+                        file, ln), -1;
+    if (b->drive == SCENE_DRIVE_VELOCITY && !(b->velocity[1] < 0))
+        return snprintf(err, n, "%s:%d: [body] press_depth needs a downward velocity (velocity = vx vy, vy < 0)",
+                        file, ln), -1;
+    if (!isnan(b->hold) && !(b->lift_speed > 0))
+        return snprintf(err, n, "%s:%d: [body] hold is the pause before the lift: give lift_speed (m/s)", file,
+                        ln), -1;
+    return 0;
+}
+
 /* A [body]'s keys together: its shape's keys and no other's, one way to its mass and load. */
 static int validate_body(const scene_body *b, const char *file, char *err, size_t n) {
     const int ln = b->line;
@@ -1150,7 +1180,7 @@ static int validate_body(const scene_body *b, const char *file, char *err, size_
     } else if (b->load > 0 || b->pressure > 0) {
         return snprintf(err, n, "%s:%d: [body] load and pressure are for drive = force", file, ln), -1;
     }
-    return 0;
+    return validate_schedule(b, file, err, n);
 }
 
 /* Where a key was set ("file:line" or "--set ..."), or NULL when it was not. */
@@ -2017,7 +2047,8 @@ static const keydoc key_docs[] = {
     {S_PROBE, "bins", "bins over range"},
     {S_PROBE, "origin", "front, ejecta: measured from"},
     {S_PROBE, "every", "steps between samples (default: the frame interval)"},
-    {S_PROBE, "measure", "crater: depth or width; body: depth, sinkage, force, pressure, x or y"},
+    {S_PROBE, "measure", "crater: depth, width or wall (the print's wall slope); body: depth, sinkage, force, "
+                               "pressure, x or y"},
     {S_PROBE, "body", "body: which [body] it reads, from 1"},
     {S_CHECK, "name", "the check's text on the gallery page"},
     {S_CHECK, "probe", "the probe it reads (required)"},
@@ -2043,6 +2074,10 @@ static const keydoc key_docs[] = {
     {S_BODY, "pressure", "force drive: or the target pressure over the body's width"},
     {S_BODY, "gain", "force drive: the servo gain"},
     {S_BODY, "max_speed", "force drive: the servo's speed cap"},
+    {S_BODY, "press_depth", "velocity or force drive: stop at this sinkage below the first contact"},
+    {S_BODY, "hold", "after the press: stand still this long, then lift"},
+    {S_BODY, "lift_speed", "after the hold: rise at this speed to the starting height, then stand"},
+    {S_BODY, "above_bed", "set the body this far above the bed under it (its y moves; default: as given)"},
     {S_BODY, "mu", "friction against the grains"},
     {S_BODY, "rolling", "rolling resistance against the grains"},
     {S_BODY, "vdw", "van der Waals between the body and the grains"},

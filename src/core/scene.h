@@ -56,7 +56,8 @@ typedef struct {
 /* One [probe] section (probe.h says what each type measures). */
 enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY };
 /* measure: crater depth, width; body depth, sinkage, force, pressure, x, y */
-enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y };
+enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y,
+       PROBE_M_WALL };
 typedef struct {
     char name[32];
     int type;               /* PROBE_* */
@@ -124,6 +125,8 @@ typedef struct {
     int drive;
     double velocity[2], spin, start;
     double load, pressure, gain, max_speed;
+    double press_depth, hold, lift_speed; /* the schedule (dem_body.h); 0: not given */
+    double above_bed;       /* set this far above the bed under it (m); NAN: where given */
     double mu;
     int rolling, vdw;
     int line;

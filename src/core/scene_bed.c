@@ -166,8 +166,10 @@ int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_i
     if (!(g > 0))
         return snprintf(err, errlen, "%s: [bed] is deposited under gravity, but [environment] gravity is 0 0",
                         s->path), -1;
-    /* The settling world: the scene's material and environment, its walls standing still
-     * and closed, and Cundall's local damping raised to settle_damping. Local damping
+    /* The settling world: the scene's material and environment, its walls and bodies standing
+     * still (a body is an obstacle until the scene starts: a footing would otherwise press, a
+     * projectile strike, the bed while it forms), the walls closed, and Cundall's local
+     * damping raised to settle_damping. Local damping
      * scales down the accelerations that work on a grain, never a resting force, so the
      * packing it comes to rest in is a static equilibrium of the same contact laws; it only
      * spends the energy of the fall sooner. */
@@ -176,6 +178,7 @@ int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_i
     *ss = *s;
     ss->local_damping = s->bed.settle_damping;
     for (int k = 0; k < ss->n_walls; k++) ss->walls[k].velocity[0] = ss->walls[k].velocity[1] = 0.0;
+    for (int k = 0; k < ss->n_bodies; k++) ss->bodies[k].start = INFINITY;
     dem_timestep_info ti;
     dem_world *w = scene_free_world(ss, p, unsafe, &ti, err, errlen);
     free(ss);

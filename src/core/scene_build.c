@@ -63,16 +63,53 @@ void scene_bx_config(const scene *s, int test, int unsafe, bx_config *c) {
     c->overlap_limit = s->overlap_limit;
 }
 
+/* The top of the grains over the band x0 <= x <= x1: for each disk the highest point of its
+ * circle within the band (its top y + r when its centre is inside, else y + sqrt(r^2 - dx^2)
+ * at the nearer edge), so a flat base set there just touches; -inf when no grain reaches it. */
+static double bed_top_over(const dem_world *w, double x0, double x1) {
+    double top = -INFINITY;
+    for (int i = 0; i < w->n; i++) {
+        const dem_body *g = &w->b[i];
+        const double dx = g->x < x0 ? x0 - g->x : g->x > x1 ? g->x - x1 : 0.0;
+        if (dx < g->r) top = fmax(top, g->y + sqrt(g->r * g->r - dx * dx));
+    }
+    return top;
+}
+
+/* [body] above_bed: the vertical shift that sets the body's lowest point that far above the
+ * grains under it (0 without grains under it, or without the key). */
+static double placement_shift(const scene_body *sb, const dem_world *w) {
+    if (isnan(sb->above_bed)) return 0.0;
+    double x0, x1, low;
+    if (sb->shape == SCENE_BODY_DISK) {
+        x0 = sb->center[0] - sb->radius, x1 = sb->center[0] + sb->radius, low = sb->center[1] - sb->radius;
+    } else {
+        x0 = x1 = sb->points[0], low = sb->points[1];
+        for (int i = 1; i < sb->n_points; i++) {
+            x0 = fmin(x0, sb->points[2 * i]), x1 = fmax(x1, sb->points[2 * i]);
+            low = fmin(low, sb->points[2 * i + 1]);
+        }
+    }
+    const double top = bed_top_over(w, x0, x1);
+    return isfinite(top) ? top + sb->above_bed - low : 0.0;
+}
+
 int scene_add_body(const scene *s, int k, dem_world *w, char *err, size_t errlen) {
     const scene_body *sb = &s->bodies[k];
     dem_body_spec sp;
     memset(&sp, 0, sizeof sp);
+    const double shift = placement_shift(sb, w);
+    double pts[2 * SCENE_MAX_BODY_POINTS];
+    for (int i = 0; i < sb->n_points; i++) {
+        pts[2 * i] = sb->points[2 * i];
+        pts[2 * i + 1] = sb->points[2 * i + 1] + shift;
+    }
     sp.shape = sb->shape == SCENE_BODY_DISK ? DEM_BODY_DISK : DEM_BODY_POLYLINE;
     sp.center[0] = sb->center[0];
-    sp.center[1] = sb->center[1];
+    sp.center[1] = sb->center[1] + shift;
     sp.radius = sb->radius;
     sp.n_points = sb->n_points;
-    sp.points = sb->points;
+    sp.points = pts;
     /* Neither density nor mass: the body is made of the grains' own material. */
     sp.density = sb->mass > 0 ? 0.0 : sb->density > 0 ? sb->density : s->density;
     sp.mass = sb->mass;
@@ -89,6 +126,9 @@ int scene_add_body(const scene *s, int k, dem_world *w, char *err, size_t errlen
     sp.pressure = sb->pressure;
     sp.gain = sb->gain;
     sp.vmax = sb->max_speed;
+    sp.press_depth = sb->press_depth;
+    sp.hold = isnan(sb->hold) ? 0.0 : sb->hold;
+    sp.lift_speed = sb->lift_speed;
     sp.mu = sb->mu;
     sp.rolling = sb->rolling;
     sp.vdw = sb->vdw;
