@@ -1,5 +1,6 @@
 /* probe.c - the measurements of probe.h and the sampled set. */
 #include "probe.h"
+#include "probe_wall.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -171,6 +172,7 @@ typedef struct {
     double *scratch;         /* angle, crater: 2 x bins */
     double reach;            /* ejecta: the farthest so far */
     double surface0;         /* body: the initial surface under it (NAN: none) */
+    double impulse0, time0;  /* body: its impulse and the time at the last sample */
     /* flow: the last positions by grain id, and the crossings of the recent samples */
     double *px, *py, *pr;
     int n_prev;
@@ -319,19 +321,27 @@ static int sample_flow(probe *p, const probe_view *v, const int *ids, double tim
     return 0;
 }
 
-/* The body probe: the surface under the body at the first sample, then the reading. */
-static int sample_body(probe *p, const probe_view *v, double *out) {
+/* The body probe: the surface under the body at the first sample, then the reading. A force
+ * or pressure is the mean since the last sample, the change of the body's impulse over the
+ * time between (the instantaneous force of a granular bed jumps as force chains form and
+ * break, and a sample every few thousand steps would alias those jumps); the first sample
+ * reads the force of that step. */
+static int sample_body(probe *p, const probe_view *v, double time, double *out) {
     const int k = p->cfg.body - 1;
     if (k < 0 || k >= v->n_bodies) { /* the scene validates body = N against its [body]s */
         *out = NAN;
         return 0;
     }
-    const dem_body_state *b = &v->bodies[k];
+    dem_body_state b = v->bodies[k];
     if (p->n_prev == 0) {
-        p->surface0 = probe_height_band(v, b->x - b->width / 2, b->x + b->width / 2);
+        p->surface0 = probe_height_band(v, b.x - b.width / 2, b.x + b.width / 2);
         p->n_prev = 1;
+    } else if (time > p->time0) {
+        b.fy = (b.impulse_y - p->impulse0) / (time - p->time0);
     }
-    *out = probe_body(b, p->cfg.measure, p->surface0);
+    p->impulse0 = b.impulse_y;
+    p->time0 = time;
+    *out = probe_body(&b, p->cfg.measure, p->surface0);
     return 0;
 }
 
@@ -351,7 +361,7 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
         *out = probe_angle(v, c->range[0], c->range[1], nb, p->scratch);
         return 0;
     case PROBE_BODY:
-        return sample_body(p, v, out);
+        return sample_body(p, v, time, out);
     default:
         break;
     }
@@ -365,7 +375,9 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
         probe_profile(v, c->range[0], c->range[1], nb, p->scratch, NULL);
         const double drop = isnan(c->above) ? mean_diameter(v) : c->above;
         probe_crater(p->top0, p->scratch, nb, c->range[0], c->range[1], drop, &depth, &width);
-        *out = c->measure == PROBE_M_WIDTH ? width : depth;
+        *out = c->measure == PROBE_M_WIDTH  ? width
+               : c->measure == PROBE_M_WALL ? probe_wall_angle(v, c->range[0], c->range[1], nb, drop, p->scratch)
+                                            : depth;
         return 0;
     }
     const double e = probe_ejecta(v, p->top0, nb, c->range[0], c->range[1], c->origin, c->above);
@@ -404,6 +416,7 @@ const char *probe_set_unit(const probe_set *ps, int k) {
     switch (ps->p[k].cfg.type) {
     case PROBE_FLOW: return "kg/s/m";
     case PROBE_ANGLE: return "deg";
+    case PROBE_CRATER: return ps->p[k].cfg.measure == PROBE_M_WALL ? "deg" : "m";
     case PROBE_BODY:
         return ps->p[k].cfg.measure == PROBE_M_FORCE ? "N/m" : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa" : "m";
     default: return "m";

@@ -22,14 +22,16 @@
  *   crater  depth (measure = depth) or width (measure = width) of a depression below the
  *           initial surface (the first sample's top profile, `bins` bins over range): depth
  *           is the largest drop, width the span of the bins that dropped by more than `above`
- *           (default one mean grain diameter)
+ *           (default one mean grain diameter), or the slope of its walls (measure = wall, deg:
+ *           the surface now, probe_wall.h; NAN while the walls are lower than `above`)
  *   ejecta  the farthest distance |x - origin| reached so far by a grain whose bottom is more
  *           than `above` above the initial surface at its x (range and bins as crater)
  *   body    a rigid body's reading (body = N, 1-based; measure): depth, its lowest point below
  *           the initial surface under it (the first sample's highest grain top within the
  *           body's width about its x); sinkage, the drop of its lowest point since its first
- *           contact (dem_body.h); force, the grains' vertical force on it fy (N/m); pressure,
- *           fy over its horizontal width (Pa: a footing's bearing pressure); x, y its centre
+ *           contact (dem_body.h); force, the grains' vertical force on it fy (N/m), the mean
+ *           since the previous sample (its impulse over the time between); pressure, that
+ *           force over its horizontal width (Pa: a footing's bearing pressure); x, y its centre
  */
 #ifndef PROBE_H
 #define PROBE_H
