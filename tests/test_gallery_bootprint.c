@@ -1,60 +1,83 @@
 /* test_gallery_bootprint.c - scenes/gallery/bootprint.scene as a user runs it (./regolith from
- * the top folder, no frames): the footing's depth grows with its pressure, and at the same
- * pressure the Moon's cohesive bed (van der Waals on) lets it sink less and keeps the surface
- * beside it, where the Earth's cohesionless grains slide into the print. */
+ * the top folder, no frames), stopped just after the lift (0.34 s: the footing is out at
+ * 0.334 s and the Earth's walls have slumped): the footing followed its schedule in both
+ * worlds, and the print it left stands on the Moon and slumps on Earth.
+ *
+ * The physics (the scene's comment): a cohesive-frictional soil stands in a vertical cut up to
+ * H_c = (4 c / gamma) tan(45 deg + phi / 2) (Rankine; Terzaghi 1943). With the calibrated
+ * lunar envelope (c = 1.03 kPa, phi = 45.8 deg) H_c = 2.7 m on the Moon, so the print's 20 mm
+ * walls stand steeper than phi; on Earth c = 0 and H_c = 0, so no wall stands steeper than phi.
+ * The grains are the scene's own (1-2 mm): the Earth's slump needs walls many grains tall (with
+ * 2-3 mm grains, 4 grains tall, they interlocked and stood at 81 deg). */
 #include "test_util.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static char tmp[256];
+static const double PHI = 45.8; /* deg: the calibrated envelope's friction angle */
 
-/* The last row of each environment in probes.csv: depth (m), pressure (Pa), edge drop (m). */
+/* One environment's series in probes.csv: the deepest sinkage and the last row. */
 typedef struct {
-    double depth, pressure, drop;
-} final_row;
+    double deepest, sinkage, wall, print_depth;
+    int rows;
+} series;
 
-static void run_at(double pressure, final_row *earth, final_row *moon) {
-    char cmd[1024], path[512], line[512];
-    snprintf(cmd, sizeof cmd,
-             "./regolith run scenes/gallery/bootprint.scene --no-render -q -o %s --set body.1.pressure=%g", tmp,
-             pressure);
-    assert_int_equal(system(cmd), 0);
-    snprintf(path, sizeof path, "%s/probes.csv", tmp);
+static void read_probes(const char *dir, series *earth, series *moon) {
+    char path[512], line[512];
+    snprintf(path, sizeof path, "%s/probes.csv", dir);
     FILE *f = fopen(path, "r");
     assert_non_null(f);
     assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "time,environment,sinkage,pressure,edge_drop\n");
+    assert_string_equal(line, "time,environment,sinkage,pressure,wall,print_depth\n");
+    memset(earth, 0, sizeof *earth);
+    memset(moon, 0, sizeof *moon);
     while (fgets(line, sizeof line, f)) {
-        double t, d, p, e;
+        double t, d, p, w, pd;
         char env[16];
-        if (sscanf(line, "%lf,%15[a-z],%lf,%lf,%lf", &t, env, &d, &p, &e) != 5) continue;
-        final_row *r = !strcmp(env, "earth") ? earth : moon;
-        *r = (final_row){d, p, e};
+        /* the wall is empty (NAN) until a wall 8 mm tall exists */
+        if (sscanf(line, "%lf,%15[a-z],%lf,%lf,%lf,%lf", &t, env, &d, &p, &w, &pd) != 6) {
+            if (sscanf(line, "%lf,%15[a-z],%lf,%lf,,%lf", &t, env, &d, &p, &pd) != 5) continue;
+            w = NAN;
+        }
+        series *s = !strcmp(env, "earth") ? earth : moon;
+        s->deepest = s->rows ? fmax(s->deepest, d) : d;
+        s->sinkage = d;
+        s->wall = w;
+        s->print_depth = pd;
+        s->rows++;
     }
     fclose(f);
 }
 
-static void sinkage_grows_with_pressure_and_cohesion_holds(void **st) {
+static void print_stands_on_the_moon_and_slumps_on_earth(void **st) {
     (void)st;
-    final_row e10, m10, e40, m40;
-    run_at(10e3, &e10, &m10);
-    run_at(40e3, &e40, &m40);
-    /* the servo holds the load: the pressure probe reads it (the drive's own target) */
-    assert_close(e40.pressure, 40e3, 400);
-    assert_close(m40.pressure, 40e3, 400);
-    /* Earth: more load, deeper (a bearing-capacity failure of a cohesionless bed) */
-    assert_true(e40.depth > e10.depth + 1e-3);
-    /* the same load on the Moon: less sinkage, and the surface beside it stays (one grain
-     * radius, 2 mm), where the Earth's drops by more than that */
-    assert_true(m40.depth < e40.depth - 1e-3);
-    assert_true(m40.drop < 2e-3);
-    assert_true(e40.drop > 2e-3);
+    const char *dir = "build/tests/gallery_bootprint";
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd,
+             "./regolith run scenes/gallery/bootprint.scene --no-render -q -o %s --set run.duration=0.34", dir);
+    assert_int_equal(system(cmd), 0);
+    series e, m;
+    read_probes(dir, &e, &m);
+    assert_true(e.rows > 100 && m.rows > 100);
+    /* the schedule: pressed 20 mm below the first contact (the probe counts from the initial
+     * surface, 1 mm under the footing's start, and a grain above it makes the first contact
+     * up to a grain radius earlier), then lifted back to its start, 1 mm above the surface */
+    assert_close(e.deepest, 0.020, 0.002);
+    assert_close(m.deepest, 0.020, 0.002);
+    assert_close(e.sinkage, -0.001, 1e-9);
+    assert_close(m.sinkage, -0.001, 1e-9);
+    print_message("walls: Earth %.1f deg, Moon %.1f deg; print depth: Earth %.1f mm, Moon %.1f mm\n", e.wall, m.wall,
+                  1e3 * e.print_depth, 1e3 * m.print_depth);
+    /* Moon: h = 20 mm < H_c = 2.7 m, the walls stand steeper than phi, and the print keeps
+     * its depth (the floor where the footing left it, within a grain diameter) */
+    assert_true(m.wall > PHI);
+    assert_close(m.print_depth, 0.020, 0.004);
+    /* Earth: H_c = 0, the walls slump below phi */
+    assert_true(e.wall < PHI);
 }
 
 int main(void) {
-    snprintf(tmp, sizeof tmp, "build/tests/gallery_bootprint");
-    const struct CMUnitTest tests[] = {cmocka_unit_test(sinkage_grows_with_pressure_and_cohesion_holds)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(print_stands_on_the_moon_and_slumps_on_earth)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

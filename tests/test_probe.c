@@ -237,7 +237,9 @@ static void body_readings(void **st) {
 #define BODY_HEAD FREE_HEAD "[body]\nshape = disk\ncenter = 0.5 0.2\nradius = 0.01\n"
 
 /* The set reads body N of the view: depth against the surface under the body at the first
- * sample (the highest grain top within its width), which later samples keep. */
+ * sample (the highest grain top within its width), which later samples keep; pressure as the
+ * mean force since the last sample (the change of the body's impulse over the time between)
+ * over the width. */
 static void body_probe_sampled(void **st) {
     (void)st;
     char err[2048];
@@ -259,7 +261,8 @@ static void body_probe_sampled(void **st) {
     v.n_bodies = 1;
     v.bodies = &b;
     assert_int_equal(probe_set_sample(ps, &v, (int[]){0, 1, 2}, 0.0), 0);
-    b.lowest = 0.009, b.fy = 4.0, b.sinkage = 0.001;
+    /* the force now 9 N/m, its mean since the first sample 4 N/m: the pressure is the mean */
+    b.lowest = 0.009, b.fy = 9.0, b.impulse_y = 4.0 * 0.1, b.sinkage = 0.001;
     g.y[0] = 0.0; /* the grain under it pushed down: the surface of the first sample stays */
     assert_int_equal(probe_set_sample(ps, &v, (int[]){0, 1, 2}, 0.1), 0);
     assert_close(probe_set_values(ps, 0)[0], 0.012 - 0.19, 1e-15);
@@ -283,7 +286,7 @@ static void body_probe_keys(void **st) {
     assert_non_null(strstr(err, "type = body measures"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = force\n", err,
                                sizeof err), -1);
-    assert_non_null(strstr(err, "crater measures depth or width"));
+    assert_non_null(strstr(err, "crater measures depth, width or wall"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = front\nbody = 1\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "body is for type = body"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nrange = 0 1\n", err,
