@@ -112,8 +112,12 @@ int app_check(const app_options *o, const scene *s) {
             const dem_body_rigid *b = &w->bodies[k];
             char load[64] = "";
             if (b->drive == DEM_DRIVE_FORCE) snprintf(load, sizeof load, ", load %.4g N/m", b->load);
-            printf("  body %-2d         %s, %s drive, mass %.4g kg/m, width %.4g m%s\n", k + 1,
-                   b->shape == DEM_BODY_DISK ? "disk" : "polyline", drives[b->drive], b->mass, b->width, load);
+            char sched[96] = "";
+            if (b->press_depth > 0)
+                snprintf(sched, sizeof sched, ", pressed %.4g m, held %.4g s, lifted at %.4g m/s", b->press_depth,
+                         b->hold, b->lift_speed);
+            printf("  body %-2d         %s, %s drive, mass %.4g kg/m, width %.4g m%s%s\n", k + 1,
+                   b->shape == DEM_BODY_DISK ? "disk" : "polyline", drives[b->drive], b->mass, b->width, load, sched);
         }
         printf("  time step       critical %.4g s (%s binds), chosen %.4g s = %.2f x critical\n", ti.dt_crit,
                ti.binding, dem_world_dt(w), s->dt_safety);
