@@ -66,32 +66,35 @@ int main(int argc, char **argv) {
         fprintf(stderr, "bench_core: %s\n", err);
         return 1;
     }
-    if (threads > 0) w->threads = threads;
-    if (steps < 0) steps = (long)(s.duration / w->dt + 0.5);
+    if (threads > 0) dem_world_set_threads(w, threads);
+    if (steps < 0) steps = (long)(s.duration / dem_world_dt(w) + 0.5);
     /* The set-up (neighbour list, plan, threads) outside the clock, as LAMMPS's "Loop time". */
     if (dem_world_setup(w) != DEM_OK) {
-        fprintf(stderr, "bench_core: %s\n", w->err);
+        fprintf(stderr, "bench_core: %s\n", dem_world_error(w));
         return 1;
     }
     const double t0 = now();
     for (long k = 0; k < steps; k++)
         if (dem_world_step(w) != DEM_OK) {
-            fprintf(stderr, "bench_core: %s\n", w->err);
+            fprintf(stderr, "bench_core: %s\n", dem_world_error(w));
             return 1;
         }
     const double sec = now() - t0;
     dem_world_index_ids(w);
     uint64_t h = 1469598103934665603ull;
-    for (int id = 0; id < w->n; id++) {
-        const int i = w->slot_of_id[id];
-        h = fnv(h, &w->b[i], sizeof w->b[i]);
-        h = fnv(h, &w->theta[i], sizeof w->theta[i]);
+    const dem_body *b = dem_world_bodies(w);
+    const double *theta = dem_world_rotations(w);
+    const int n = dem_world_count(w);
+    for (int id = 0; id < n; id++) {
+        const int i = dem_world_slots(w)[id];
+        h = fnv(h, &b[i], sizeof b[i]);
+        h = fnv(h, &theta[i], sizeof theta[i]);
     }
     printf("%s: %d disks, %ld steps, threads %d, pair loops %s: %.3f s, %.4g particle-steps/s, %ld rebuilds, "
            "%.3f entries per disk, state hash %016llx\n",
-           s.name, w->n, steps, w->threads, w->simd == DEM_SIMD_AVX512 ? "avx512" : "base", sec,
-           sec > 0 ? steps * (double)w->n / sec : 0.0, w->rebuilds,
-           (double)w->nb_n / w->n, (unsigned long long)h);
+           s.name, n, steps, dem_world_threads(w), dem_world_pair_loops(w), sec,
+           sec > 0 ? steps * (double)n / sec : 0.0, dem_world_rebuilds(w),
+           (double)dem_world_entry_count(w) / n, (unsigned long long)h);
     dem_world_destroy(w);
     return 0;
 }

@@ -12,13 +12,13 @@ static const double RHO = 2650.0, KN = 1e7, R = 1e-3;
 
 static dem_world *world(int cap) {
     dem_world *w = dem_world_create(cap);
-    w->mat.density = RHO;
-    w->mat.kn = KN;
-    w->mat.ks = 0.5 * KN;
-    w->mat.mu = 0.0;
-    w->mat.beta = 0.0;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 0;
+    dem_world_edit_material(w)->density = RHO;
+    dem_world_edit_material(w)->kn = KN;
+    dem_world_edit_material(w)->ks = 0.5 * KN;
+    dem_world_edit_material(w)->mu = 0.0;
+    dem_world_edit_material(w)->beta = 0.0;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_material(w)->rolling = 0;
     return w;
 }
 
@@ -37,15 +37,15 @@ static void head_on_elastic_impact(void **state) {
     dem_world_add(w, 2 * R + 1e-5, 0, R, -v, 0, 0);
     dem_world_prepare(w);
     const double meff = 0.5 * mass(R), tc = M_PI * sqrt(meff / KN);
-    w->dt = tc / 300;
+    dem_world_set_dt(w, tc / 300);
     long in_contact = 0;
     for (int k = 0; k < 4000; k++) {
         assert_int_equal(dem_world_step(w), DEM_OK);
-        double d = w->b[1].x - w->b[0].x;
+        double d = dem_world_bodies(w)[1].x - dem_world_bodies(w)[0].x;
         if (d < 2 * R) in_contact++;
     }
-    assert_close(w->b[1].vx - w->b[0].vx, 2 * v, 2e-4 * 2 * v);
-    assert_close(in_contact * w->dt, tc, 2 * w->dt);
+    assert_close(dem_world_bodies(w)[1].vx - dem_world_bodies(w)[0].vx, 2 * v, 2e-4 * 2 * v);
+    assert_close(in_contact * dem_world_dt(w), tc, 2 * dem_world_dt(w));
     dem_world_destroy(w);
 }
 
@@ -77,20 +77,20 @@ static void damped_impact_clipped_dashpot(void **state) {
     for (int z = 0; z < 3; z++) {
         const double zeta = zetas[z];
         dem_world *w = world(2);
-        w->mat.zeta_n = zeta;
+        dem_world_edit_material(w)->zeta_n = zeta;
         const double v = 0.1;
         dem_world_add(w, 0, 0, R, v, 0, 0);
         dem_world_add(w, 2 * R + 1e-6, 0, R, -v, 0, 0);
         dem_world_prepare(w);
         const double meff = 0.5 * mass(R), omega = sqrt(KN / meff);
-        w->dt = 0.002 / omega;
+        dem_world_set_dt(w, 0.002 / omega);
         for (int k = 0; k < 5000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
-        double e = (w->b[1].vx - w->b[0].vx) / (2 * v);
+        double e = (dem_world_bodies(w)[1].vx - dem_world_bodies(w)[0].vx) / (2 * v);
         double e_clip = clipped_restitution(zeta);
         double e_text = exp(-M_PI * zeta / sqrt(1 - zeta * zeta));
-        assert_close(e, e_clip, omega * w->dt);
+        assert_close(e, e_clip, omega * dem_world_dt(w));
         /* the clipping matters: the textbook value is off by many times the tolerance */
-        assert_true(fabs(e_clip - e_text) > 5 * omega * w->dt);
+        assert_true(fabs(e_clip - e_text) > 5 * omega * dem_world_dt(w));
         dem_world_destroy(w);
     }
 }
@@ -108,19 +108,19 @@ static void damped_impact_mass_dashpot(void **state) {
     for (int k = 0; k < 3; k++) {
         const double ri = scale[k][0] * R, rj = scale[k][1] * R;
         dem_world *w = world(2);
-        w->mat.dashpot = DEM_DASHPOT_MASS;
-        w->mat.eta_n = eta;
+        dem_world_edit_material(w)->dashpot = DEM_DASHPOT_MASS;
+        dem_world_edit_material(w)->eta_n = eta;
         const double v = 0.1;
         dem_world_add(w, 0, 0, ri, v, 0, 0);
         dem_world_add(w, ri + rj + 1e-6, 0, rj, -v, 0, 0);
         dem_world_prepare(w);
         const double meff = mass(ri) * mass(rj) / (mass(ri) + mass(rj)), omega = sqrt(KN / meff);
         const double zeta = 0.5 * eta * sqrt(meff / KN);
-        w->dt = 0.002 / omega;
+        dem_world_set_dt(w, 0.002 / omega);
         for (int s = 0; s < 5000; s++) assert_int_equal(dem_world_step(w), DEM_OK);
-        const double e = (w->b[1].vx - w->b[0].vx) / (2 * v);
-        assert_close(e, clipped_restitution(zeta), omega * w->dt);
-        assert_true(e < e_prev - 10 * omega * w->dt);
+        const double e = (dem_world_bodies(w)[1].vx - dem_world_bodies(w)[0].vx) / (2 * v);
+        assert_close(e, clipped_restitution(zeta), omega * dem_world_dt(w));
+        assert_true(e < e_prev - 10 * omega * dem_world_dt(w));
         e_prev = e;
         dem_world_destroy(w);
     }
@@ -135,18 +135,18 @@ static void oblique_impact_sliding(void **state) {
     (void)state;
     dem_world *w = world(1);
     const double mu = 0.3, vn = 0.05, vt = 10 * mu * 2 * vn;
-    w->mat.mu = mu;
+    dem_world_edit_material(w)->mu = mu;
     dem_world_add(w, 0, R + 1e-6, R, vt, -vn, 0);
     int k = dem_world_add_wall(w, -1, 0, 1, 0);
-    w->walls[k].mu = mu;
+    dem_world_edit_wall(w, k)->mu = mu;
     dem_world_prepare(w);
     const double omega = sqrt(KN / mass(R));
-    w->dt = 0.002 / omega;
+    dem_world_set_dt(w, 0.002 / omega);
     for (int s = 0; s < 5000; s++) assert_int_equal(dem_world_step(w), DEM_OK);
-    assert_close(w->b[0].vy, vn, 1e-3 * vn);
-    assert_close(w->b[0].vx, vt - mu * 2 * vn, 2e-3 * mu * 2 * vn);
+    assert_close(dem_world_bodies(w)[0].vy, vn, 1e-3 * vn);
+    assert_close(dem_world_bodies(w)[0].vx, vt - mu * 2 * vn, 2e-3 * mu * 2 * vn);
     /* the friction force on the disk points -x at its bottom: a clockwise (negative) spin */
-    assert_close(w->b[0].w * R, -2 * mu * 2 * vn, 2e-3 * 2 * mu * 2 * vn);
+    assert_close(dem_world_bodies(w)[0].w * R, -2 * mu * 2 * vn, 2e-3 * 2 * mu * 2 * vn);
     dem_world_destroy(w);
 }
 
@@ -159,25 +159,25 @@ static void slide_then_roll(void **state) {
     (void)state;
     dem_world *w = world(1);
     const double g = 9.81, v0 = 0.2;
-    w->mat.mu = 0.4;
-    w->env.gy = -g;
+    dem_world_edit_material(w)->mu = 0.4;
+    dem_world_edit_env(w)->gy = -g;
     const double m = mass(R), d0 = m * g / KN;
     dem_world_add(w, 0, R - d0, R, v0, 0, 0);
     int k = dem_world_add_wall(w, -10, 0, 10, 0);
-    w->walls[k].mu = 0.4;
+    dem_world_edit_wall(w, k)->mu = 0.4;
     dem_world_prepare(w);
     const double omega = sqrt(KN / m);
-    w->dt = 0.05 / omega;
+    dem_world_set_dt(w, 0.05 / omega);
     /* sliding lasts v0 / (3 mu g) = 17 ms */
-    const long n = (long)(0.05 / w->dt);
+    const long n = (long)(0.05 / dem_world_dt(w));
     double sum = 0;
     for (long s = 0; s < n; s++) {
         assert_int_equal(dem_world_step(w), DEM_OK);
-        if (s >= n - 2000) sum += w->b[0].vx;
+        if (s >= n - 2000) sum += dem_world_bodies(w)[0].vx;
     }
     double v = sum / 2000;
     assert_close(v, 2.0 * v0 / 3.0, 2e-3 * v0);
-    assert_close(w->b[0].w * R, -v, 5e-3 * v0);
+    assert_close(dem_world_bodies(w)[0].w * R, -v, 5e-3 * v0);
     dem_world_destroy(w);
 }
 
@@ -189,36 +189,36 @@ static void slide_then_roll(void **state) {
 static double incline(double theta, double beta, double *accel, double *elastic) {
     dem_world *w = world(1);
     const double g = 9.81;
-    w->mat.mu = 0.8;
-    w->mat.beta = beta;
-    w->mat.rolling = 1;
-    w->mat.local_damping = 0.0;
-    w->env.gx = g * sin(theta);
-    w->env.gy = -g * cos(theta);
+    dem_world_edit_material(w)->mu = 0.8;
+    dem_world_edit_material(w)->beta = beta;
+    dem_world_edit_material(w)->rolling = 1;
+    dem_world_edit_material(w)->local_damping = 0.0;
+    dem_world_edit_env(w)->gx = g * sin(theta);
+    dem_world_edit_env(w)->gy = -g * cos(theta);
     const double m = mass(R), d0 = m * g * cos(theta) / KN;
     dem_world_add(w, 0, R - d0, R, 0, 0, 0);
     int k = dem_world_add_wall(w, -10, 0, 10, 0);
-    w->walls[k].mu = 0.8;
-    w->walls[k].rolling = 1;
+    dem_world_edit_wall(w, k)->mu = 0.8;
+    dem_world_edit_wall(w, k)->rolling = 1;
     /* the springs' own give: the rolling spring turns by M / kr = m g sin(theta) R / kr */
     const double B = beta * 2 * R, kr = KN * B * B / 12;
     *elastic = m * g * sin(theta) * R / kr * R;
     dem_world_prepare(w);
     const double omega = sqrt(KN / m);
-    w->dt = 0.05 / omega;
-    const long n = (long)(0.04 / w->dt);
+    dem_world_set_dt(w, 0.05 / omega);
+    const long n = (long)(0.04 / dem_world_dt(w));
     double x1 = 0, t1 = 0, v1 = 0;
     for (long s = 0; s < n; s++) {
         dem_world_step(w);
         if (s == n / 2) {
-            x1 = w->b[0].x;
-            t1 = w->time;
-            v1 = w->b[0].vx;
+            x1 = dem_world_bodies(w)[0].x;
+            t1 = dem_world_time(w);
+            v1 = dem_world_bodies(w)[0].vx;
         }
     }
-    double T = w->time - t1;
-    *accel = (w->b[0].vx - v1) / T;
-    double moved = w->b[0].x - x1;
+    double T = dem_world_time(w) - t1;
+    *accel = (dem_world_bodies(w)[0].vx - v1) / T;
+    double moved = dem_world_bodies(w)[0].x - x1;
     dem_world_destroy(w);
     return moved;
 }
@@ -245,12 +245,12 @@ static void vdw_pull_in(void **state) {
     (void)state;
     dem_world *w = world(2);
     const double A = 4.3e-20, D = 10e-9, beta = 1.0;
-    w->mat.beta = beta;
-    w->mat.zeta_n = 0.7;
-    w->env.vdw = 1;
-    w->env.hamaker = A;
-    w->env.micro_separation = D;
-    w->env.cut_fraction = 0.01;
+    dem_world_edit_material(w)->beta = beta;
+    dem_world_edit_material(w)->zeta_n = 0.7;
+    dem_world_edit_env(w)->vdw = 1;
+    dem_world_edit_env(w)->hamaker = A;
+    dem_world_edit_env(w)->micro_separation = D;
+    dem_world_edit_env(w)->cut_fraction = 0.01;
     const double r = 2.5e-4;
     dem_world_add(w, 0, 0, r, 0, 0, 0);
     dem_world_add(w, 2 * r + 15e-9, 0, r, 0, 0, 0);
@@ -258,9 +258,9 @@ static void vdw_pull_in(void **state) {
     const double fv0 = A * beta * r / (6 * M_PI * D * D * D); /* common radius r */
     const double meff = 0.5 * mass(r);
     const double k = KN + 3 * fv0 / (D * 0.99);
-    w->dt = 0.05 * sqrt(meff / k);
+    dem_world_set_dt(w, 0.05 * sqrt(meff / k));
     for (int s = 0; s < 200000; s++) assert_int_equal(dem_world_step(w), DEM_OK);
-    double un = 2 * r - (w->b[1].x - w->b[0].x);
+    double un = 2 * r - (dem_world_bodies(w)[1].x - dem_world_bodies(w)[0].x);
     assert_rel(un, fv0 / KN, 1e-6);
     dem_world_destroy(w);
 }
@@ -276,17 +276,21 @@ static void vdw_pull_in(void **state) {
 /* The normal springs' energy at the current positions x_n. */
 static double normal_energy(const dem_world *w) {
     double e = 0;
-    for (int i = 0; i < w->n; i++) {
-        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
-            const dem_body *a = &w->b[i], *b = &w->b[w->nb[p].j];
+    for (int i = 0; i < dem_world_count(w); i++) {
+        int first, end;
+        dem_world_row(w, i, &first, &end);
+        for (int p = first; p < end; p++) {
+            dem_entry q;
+            dem_world_entry(w, i, p, &q);
+            const dem_body *a = &dem_world_bodies(w)[i], *b = &dem_world_bodies(w)[q.j];
             double un = a->r + b->r - hypot(b->x - a->x, b->y - a->y);
-            if (un > 0) e += 0.5 * w->mat.kn * un * un;
+            if (un > 0) e += 0.5 * dem_world_material(w)->kn * un * un;
         }
     }
-    for (int k = 0; k < w->n_walls; k++) {
-        const dem_wall *wl = &w->walls[k];
+    for (int k = 0; k < dem_world_wall_count(w); k++) {
+        const dem_wall *wl = &dem_world_walls(w)[k];
         for (int q = 0; q < wl->n_nb; q++) {
-            const dem_body *a = &w->b[wl->nb[q].i];
+            const dem_body *a = &dem_world_bodies(w)[wl->nb[q].i];
             double dist = wl->x1 == wl->x2 ? fabs(a->x - wl->x1) : fabs(a->y - wl->y1);
             double un = a->r - dist;
             if (un > 0) e += 0.5 * wl->kn * un * un;
@@ -300,18 +304,22 @@ static double normal_energy(const dem_world *w) {
  * as the positions do), so this is read after the step that evaluated at x_n. */
 static double history_energy(const dem_world *w) {
     double e = 0;
-    for (int i = 0; i < w->n; i++) {
-        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
-            const dem_nb *nb = &w->nb[p];
-            const dem_body *a = &w->b[i], *b = &w->b[nb->j];
-            double rc = 2 * a->r * b->r / (a->r + b->r), B = w->mat.beta * rc;
-            double kr = w->mat.kn * B * B / 12;
-            e += 0.5 * nb->ft * nb->ft / w->mat.ks;
+    for (int i = 0; i < dem_world_count(w); i++) {
+        int first, end;
+        dem_world_row(w, i, &first, &end);
+        for (int p = first; p < end; p++) {
+            dem_entry entry;
+            dem_world_entry(w, i, p, &entry);
+            const dem_entry *nb = &entry;
+            const dem_body *a = &dem_world_bodies(w)[i], *b = &dem_world_bodies(w)[nb->j];
+            double rc = 2 * a->r * b->r / (a->r + b->r), B = dem_world_material(w)->beta * rc;
+            double kr = dem_world_material(w)->kn * B * B / 12;
+            e += 0.5 * nb->ft * nb->ft / dem_world_material(w)->ks;
             if (kr > 0) e += 0.5 * nb->mr * nb->mr / kr;
         }
     }
-    for (int k = 0; k < w->n_walls; k++) {
-        const dem_wall *wl = &w->walls[k];
+    for (int k = 0; k < dem_world_wall_count(w); k++) {
+        const dem_wall *wl = &dem_world_walls(w)[k];
         for (int q = 0; q < wl->n_nb; q++) e += 0.5 * wl->nb[q].ft * wl->nb[q].ft / wl->ks;
     }
     return e;
@@ -320,9 +328,9 @@ static double history_energy(const dem_world *w) {
 static void energy_never_increases(void **state) {
     (void)state;
     dem_world *w = world(64);
-    w->mat.mu = 0.5;
-    w->mat.beta = 0.5;
-    w->mat.rolling = 1;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->beta = 0.5;
+    dem_world_edit_material(w)->rolling = 1;
     dem_rng g;
     dem_rng_seed(&g, 11);
     const double L = 0.03;
@@ -335,37 +343,37 @@ static void energy_never_increases(void **state) {
     dem_world_add_wall(w, L, L, 0, L);
     dem_world_add_wall(w, 0, L, 0, 0);
     dem_world_add_wall(w, L, 0, L, L);
-    for (int k = 0; k < 4; k++) w->walls[k].mu = 0.5;
+    for (int k = 0; k < 4; k++) dem_world_edit_wall(w, k)->mu = 0.5;
     dem_world_prepare(w);
-    w->dt = 0.02 * sqrt(mass(0.8 * R) / KN);
+    dem_world_set_dt(w, 0.02 * sqrt(mass(0.8 * R) / KN));
     double *vx0 = malloc(64 * sizeof *vx0), *vy0 = malloc(64 * sizeof *vy0), *w0 = malloc(64 * sizeof *w0);
     double e0 = -1, e_end = 0, budget = 0, worst = -INFINITY;
     static double prev_un[64][68]; /* overlaps last step: pairs, then the 4 walls */
     memset(prev_un, 0, sizeof prev_un);
     for (int s = 0; s < 60000; s++) {
-        for (int i = 0; i < w->n; i++) {
-            vx0[i] = w->b[i].vx;
-            vy0[i] = w->b[i].vy;
-            w0[i] = w->b[i].w;
+        for (int i = 0; i < dem_world_count(w); i++) {
+            vx0[i] = dem_world_bodies(w)[i].vx;
+            vy0[i] = dem_world_bodies(w)[i].vy;
+            w0[i] = dem_world_bodies(w)[i].w;
         }
         double pot = s > 0 ? normal_energy(w) : 0;
         assert_int_equal(dem_world_step(w), DEM_OK);
         if (s == 0) continue;
         pot += history_energy(w);
         double ke = 0;
-        for (int i = 0; i < w->n; i++) {
-            const dem_body *b = &w->b[i];
+        for (int i = 0; i < dem_world_count(w); i++) {
+            const dem_body *b = &dem_world_bodies(w)[i];
             ke += 0.5 * (vx0[i] * b->vx + vy0[i] * b->vy) / b->inv_m + 0.5 * w0[i] * b->w / b->inv_i;
         }
         double e = ke + pot;
         /* onsets and releases, by id, from the positions before this step's update */
-        for (int i = 0; i < w->n; i++) {
-            const dem_body *a = &w->b[i];
-            int ia = w->id[i];
-            for (int j = 0; j < w->n; j++) {
+        for (int i = 0; i < dem_world_count(w); i++) {
+            const dem_body *a = &dem_world_bodies(w)[i];
+            int ia = dem_world_ids(w)[i];
+            for (int j = 0; j < dem_world_count(w); j++) {
                 if (j == i) continue;
-                const dem_body *b = &w->b[j];
-                int jb = w->id[j];
+                const dem_body *b = &dem_world_bodies(w)[j];
+                int jb = dem_world_ids(w)[j];
                 if (jb <= ia) continue;
                 double un = a->r + b->r - hypot(b->x - a->x, b->y - a->y);
                 un = un > 0 ? un : 0;

@@ -172,14 +172,14 @@ static void polyline_becomes_segments(void **st) {
     char err[1024];
     dem_world *w = scene_free_world_load(&S, 0, &ti, err, sizeof err);
     assert_non_null(w);
-    assert_int_equal(w->n_walls, 4);
+    assert_int_equal(dem_world_wall_count(w), 4);
     const double ends[4][4] = {{0, 0.1, 0, 0}, {0, 0, 0.06, 0}, {0.06, 0, 0.06, 0.1}, {0, 0.05, 0.06, 0.05}};
     for (int k = 0; k < 4; k++) {
-        assert_true(w->walls[k].x1 == ends[k][0] && w->walls[k].y1 == ends[k][1]);
-        assert_true(w->walls[k].x2 == ends[k][2] && w->walls[k].y2 == ends[k][3]);
-        assert_true(w->walls[k].mu == (k < 3 ? 0.3 : 0.5));
-        assert_int_equal(w->walls[k].rolling, k < 3 ? 0 : 1);
-        assert_true(w->walls[k].vx == (k < 3 ? 0.1 : 0.0));
+        assert_true(dem_world_walls(w)[k].x1 == ends[k][0] && dem_world_edit_wall(w, k)->y1 == ends[k][1]);
+        assert_true(dem_world_walls(w)[k].x2 == ends[k][2] && dem_world_edit_wall(w, k)->y2 == ends[k][3]);
+        assert_true(dem_world_walls(w)[k].mu == (k < 3 ? 0.3 : 0.5));
+        assert_int_equal(dem_world_walls(w)[k].rolling, k < 3 ? 0 : 1);
+        assert_true(dem_world_walls(w)[k].vx == (k < 3 ? 0.1 : 0.0));
     }
     dem_world_destroy(w);
 }
@@ -201,18 +201,18 @@ static void grain_falls_when_the_gate_is_removed(void **st) {
     scene_gates g;
     scene_gates_init(&S, &g);
     double y0 = 0;
-    while (w->time < 0.1) {
+    while (dem_world_time(w) < 0.1) {
         scene_gates_apply(&S, &g, w);
-        if (w->time < 0.05) y0 = w->b[0].y; /* at rest on the gate, settled under its weight */
+        if (dem_world_time(w) < 0.05) y0 = dem_world_bodies(w)[0].y; /* at rest on the gate, settled under its weight */
         assert_int_equal(dem_world_step(w), DEM_OK);
-        if (w->time < 0.02 - 1e-9) assert_true(w->walls[1].vy == 0.0);
+        if (dem_world_time(w) < 0.02 - 1e-9) assert_true(dem_world_walls(w)[1].vy == 0.0);
     }
-    assert_int_equal(w->n_walls, 1); /* the gate is gone, the other wall has moved down */
-    assert_close(w->walls[0].y1, -0.5 - (w->time - 0.02), 2 * w->dt);
-    const double t = w->time - 0.05, g_moon = 1.62;
+    assert_int_equal(dem_world_wall_count(w), 1); /* the gate is gone, the other wall has moved down */
+    assert_close(dem_world_walls(w)[0].y1, -0.5 - (dem_world_time(w) - 0.02), 2 * dem_world_dt(w));
+    const double t = dem_world_time(w) - 0.05, g_moon = 1.62;
     const double expect = y0 - 0.5 * g_moon * t * t;
     /* leapfrog: the drop is exact to O(dt) of the time the gate opens */
-    assert_close(w->b[0].y, expect, 1e-3 * (y0 - expect) + g_moon * t * 2 * w->dt);
+    assert_close(dem_world_bodies(w)[0].y, expect, 1e-3 * (y0 - expect) + g_moon * t * 2 * dem_world_dt(w));
     dem_world_destroy(w);
 }
 

@@ -15,14 +15,14 @@ static const double RHO = 2650.0, KN = 1e7, R = 1e-3;
 
 static dem_world *world(int cap, double gy) {
     dem_world *w = dem_world_create(cap);
-    w->mat.density = RHO;
-    w->mat.kn = KN;
-    w->mat.ks = 0.5 * KN;
-    w->mat.mu = 0.5;
-    w->mat.beta = 0.0;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 0;
-    w->env.gy = gy;
+    dem_world_edit_material(w)->density = RHO;
+    dem_world_edit_material(w)->kn = KN;
+    dem_world_edit_material(w)->ks = 0.5 * KN;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->beta = 0.0;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_material(w)->rolling = 0;
+    dem_world_edit_env(w)->gy = gy;
     return w;
 }
 
@@ -57,13 +57,13 @@ static void free_body_parabola(void **state) {
     s.velocity[0] = vx;
     s.velocity[1] = vy;
     assert_int_equal(dem_body_add(w, &s), 0);
-    w->dt = 1e-4;
+    dem_world_set_dt(w, 1e-4);
     for (int k = 0; k < 3000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
     dem_body_state b;
     dem_world_body_state(w, 0, &b);
-    const double t = 3000 * w->dt;
+    const double t = 3000 * dem_world_dt(w);
     assert_close(b.x, x0 + vx * t, 1e-12);
-    assert_close(b.y - (y0 + vy * t - 0.5 * g * t * t), -0.5 * g * t * w->dt, 1e-11);
+    assert_close(b.y - (y0 + vy * t - 0.5 * g * t * t), -0.5 * g * t * dem_world_dt(w), 1e-11);
     assert_close(b.vy, vy - g * t, 1e-11);
     assert_close(b.lowest, b.y - 0.01, 1e-15);
     dem_world_destroy(w);
@@ -97,8 +97,8 @@ static void body_grain_impact(void **state) {
     const double zetas[2] = {0.0, 0.3};
     for (int z = 0; z < 2; z++) {
         dem_world *w = world(1, 0.0);
-        w->mat.zeta_n = zetas[z];
-        w->mat.local_damping = 0.0;
+        dem_world_edit_material(w)->zeta_n = zetas[z];
+        dem_world_edit_material(w)->local_damping = 0.0;
         const double Rb = 5 * R, v0 = 0.1;
         dem_world_add(w, Rb + R + 1e-6, 0, R, 0, 0, 0);
         dem_world_prepare(w);
@@ -106,15 +106,15 @@ static void body_grain_impact(void **state) {
         s.velocity[0] = v0;
         assert_int_equal(dem_body_add(w, &s), 0);
         const double m1 = mass(Rb), m2 = mass(R), ms = m1 * m2 / (m1 + m2), omega = sqrt(KN / ms);
-        w->dt = 0.002 / omega;
+        dem_world_set_dt(w, 0.002 / omega);
         for (int k = 0; k < 5000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
         dem_body_state b;
         dem_world_body_state(w, 0, &b);
-        assert_close(m1 * b.vx + m2 * w->b[0].vx, m1 * v0, 1e-12 * m1 * v0);
-        const double e = (w->b[0].vx - b.vx) / v0;
-        assert_true(w->b[0].vx > b.vx); /* separated */
+        assert_close(m1 * b.vx + m2 * dem_world_bodies(w)[0].vx, m1 * v0, 1e-12 * m1 * v0);
+        const double e = (dem_world_bodies(w)[0].vx - b.vx) / v0;
+        assert_true(dem_world_bodies(w)[0].vx > b.vx); /* separated */
         if (z == 0) assert_close(e, 1.0, 2e-4);
-        else assert_close(e, clipped_restitution(zetas[z]), omega * w->dt);
+        else assert_close(e, clipped_restitution(zetas[z]), omega * dem_world_dt(w));
         dem_world_destroy(w);
     }
 }
@@ -124,7 +124,7 @@ static void body_grain_impact(void **state) {
  * floor and two side walls, settled under gravity. */
 static dem_world *bed(int nx, int ny) {
     dem_world *w = world(nx * ny, -9.81);
-    w->mat.local_damping = 0.3;
+    dem_world_edit_material(w)->local_damping = 0.3;
     unsigned long q = 12345;
     for (int j = 0; j < ny; j++)
         for (int i = 0; i < nx; i++) {
@@ -137,19 +137,19 @@ static dem_world *bed(int nx, int ny) {
         c = dem_world_add_wall(w, W, 0, W, 4 * ny * R);
     for (int k = 0; k < 3; k++) {
         const int i = k == 0 ? a : k == 1 ? b : c;
-        w->walls[i].kn = KN;
-        w->walls[i].ks = 0.5 * KN;
-        w->walls[i].mu = 0.5;
+        dem_world_edit_wall(w, i)->kn = KN;
+        dem_world_edit_wall(w, i)->ks = 0.5 * KN;
+        dem_world_edit_wall(w, i)->mu = 0.5;
     }
     dem_world_prepare(w);
-    w->dt = 2e-6;
+    dem_world_set_dt(w, 2e-6);
     for (int k = 0; k < 30000; k++) assert_int_equal(dem_world_step(w), DEM_OK); /* settle */
     return w;
 }
 
 static double bed_top(const dem_world *w) {
     double t = -INFINITY;
-    for (int i = 0; i < w->n; i++) t = fmax(t, w->b[i].y + w->b[i].r);
+    for (int i = 0; i < dem_world_count(w); i++) t = fmax(t, dem_world_bodies(w)[i].y + dem_world_bodies(w)[i].r);
     return t;
 }
 
@@ -187,7 +187,7 @@ static void velocity_footing_reaction_grows(void **state) {
     dem_body_spec s = footing(31.8 * R, top + 0.2 * R, DEM_DRIVE_VELOCITY);
     s.velocity[1] = -0.05;
     assert_int_equal(dem_body_add(w, &s), 0);
-    assert_close(w->bodies[0].mass, RHO * 10 * R * 2 * R, 1e-12);
+    assert_close(dem_world_rigid_bodies(w)[0].mass, RHO * 10 * R * 2 * R, 1e-12);
     double f[3] = {0, 0, 0};
     const double depth[3] = {0.1 * R, 1.5 * R, 4.0 * R};
     int got = 0;
@@ -254,18 +254,18 @@ static double ballistic_range(double g, double v, double theta) {
     const double x0 = 0.0;
     dem_world_add(w, x0, R, R, v * cos(theta), v * sin(theta), 0);
     int fl = dem_world_add_wall(w, -1.0, 0.0, 10.0, 0.0);
-    w->walls[fl].kn = KN;
-    w->walls[fl].ks = 0.5 * KN;
+    dem_world_edit_wall(w, fl)->kn = KN;
+    dem_world_edit_wall(w, fl)->ks = 0.5 * KN;
     dem_world_prepare(w);
-    w->dt = 1e-5;
+    dem_world_set_dt(w, 1e-5);
     int left = 0;
     for (long k = 0; k < 10000000; k++) {
         assert_int_equal(dem_world_step(w), DEM_OK);
-        if (w->b[0].y > 2 * R) left = 1;
-        if (left && w->walls[fl].n_contacts > 0) break;
+        if (dem_world_bodies(w)[0].y > 2 * R) left = 1;
+        if (left && dem_world_edit_wall(w, fl)->n_contacts > 0) break;
     }
     assert_true(left);
-    const double range = w->b[0].x - x0;
+    const double range = dem_world_bodies(w)[0].x - x0;
     dem_world_destroy(w);
     return range;
 }
@@ -287,9 +287,8 @@ static void bodies_same_bits_any_threads(void **state) {
     dem_world *ws[2];
     for (int t = 0; t < 2; t++) {
         dem_world *w = ws[t] = bed(30, 12);
-        w->threads = t + 1;
-        w->min_per_thread = 50;
-        w->adapt_threads = 0;
+        dem_world_set_threads(w, t + 1);
+        dem_world_set_thread_policy(w, 50, 0);
         dem_body_spec d = disk_spec(15 * R, bed_top(w) + 5 * R, 4 * R, DEM_DRIVE_FREE);
         d.velocity[1] = -0.5;
         dem_body_spec f = footing(48 * R, bed_top(w) + 0.2 * R, DEM_DRIVE_FORCE);
@@ -298,9 +297,9 @@ static void bodies_same_bits_any_threads(void **state) {
         assert_int_equal(dem_body_add(w, &f), 1);
         for (int k = 0; k < 4000; k++) assert_int_equal(dem_world_step(w), DEM_OK);
     }
-    assert_true(ws[0]->bodies[0].n_contacts > 0);
-    assert_int_equal(ws[0]->n, ws[1]->n);
-    assert_memory_equal(ws[0]->b, ws[1]->b, (size_t)ws[0]->n * sizeof *ws[0]->b);
+    assert_true(dem_world_rigid_bodies(ws[0])[0].n_contacts > 0);
+    assert_int_equal(dem_world_count(ws[0]), dem_world_count(ws[1]));
+    assert_memory_equal(dem_world_bodies(ws[0]), dem_world_bodies(ws[1]), (size_t)dem_world_count(ws[0]) * sizeof(dem_body));
     for (int k = 0; k < 2; k++) {
         dem_body_state a, b;
         dem_world_body_state(ws[0], k, &a);
@@ -389,12 +388,12 @@ static void body_build(void **state) {
                                "points = 0 0 0.2 0 0.2 0.1 0 0.1 0 0\ndrive = force\npressure = 1000\n",
                                &sc, err, sizeof err), 0);
     assert_int_equal(scene_add_body(&sc, 0, w, err, sizeof err), 0);
-    assert_close(w->bodies[0].load, 1000 * 0.2, 1e-12);
-    assert_close(w->bodies[0].mass, sc.density * 0.02, 1e-12); /* the grains' density by default */
-    assert_close(w->bodies[0].x, 0.1, 1e-15);
-    assert_close(w->bodies[0].y, 0.05, 1e-15);
+    assert_close(dem_world_rigid_bodies(w)[0].load, 1000 * 0.2, 1e-12);
+    assert_close(dem_world_rigid_bodies(w)[0].mass, sc.density * 0.02, 1e-12); /* the grains' density by default */
+    assert_close(dem_world_rigid_bodies(w)[0].x, 0.1, 1e-15);
+    assert_close(dem_world_rigid_bodies(w)[0].y, 0.05, 1e-15);
     /* a rectangle's polar moment about its centroid: m (a^2 + b^2) / 12 */
-    assert_close(w->bodies[0].inertia, w->bodies[0].mass * (0.04 + 0.01) / 12, 1e-15);
+    assert_close(dem_world_rigid_bodies(w)[0].inertia, dem_world_rigid_bodies(w)[0].mass * (0.04 + 0.01) / 12, 1e-15);
     dem_world_destroy(w);
 }
 

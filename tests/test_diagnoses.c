@@ -41,14 +41,14 @@ static void soft_impact_is_not_a_blow_up(void **st) {
     dem_status rc = DEM_OK;
     for (long k = 0; k < 100000 && rc == DEM_OK; k++) rc = dem_world_step(w);
     assert_int_equal(rc, DEM_ERR_OVERLAP);
-    if (!strstr(w->err, "overlap beyond the linear model's range") || strstr(w->err, "blow-up")) {
-        print_error("%s\n", w->err);
+    if (!strstr(dem_world_error(w), "overlap beyond the linear model's range") || strstr(dem_world_error(w), "blow-up")) {
+        print_error("%s\n", dem_world_error(w));
         fail();
     }
     /* the kn named: all the energy is the pair's, E = m* v^2 / 2 with v = 0.4 m/s relative */
     const double m = 2650 * M_PI * 1e-6, mstar = 0.5 * m, v = 0.4, lim = 0.05 * 1e-3;
     const double kn_expected = mstar * v * v / (lim * lim);
-    const char *k = strstr(w->err, "kn >= ");
+    const char *k = strstr(dem_world_error(w), "kn >= ");
     assert_non_null(k);
     /* the message's three digits, and central difference's energy error O((omega dt)^2) at
      * omega dt = 0.11 */

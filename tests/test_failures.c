@@ -126,22 +126,22 @@ static void time_step_above_critical(void **st) {
 static dem_world *rolling_disk(double h_n, double *omega_n) {
     const double R = 1e-3, RHO = 2650, KN = 1e7;
     dem_world *w = dem_world_create(1);
-    w->mat.density = RHO;
-    w->mat.kn = KN;
-    w->mat.ks = 0.5 * KN;
-    w->mat.mu = 0.5;
-    w->mat.beta = 1.5;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 1;
-    w->env.gy = -9.81;
+    dem_world_edit_material(w)->density = RHO;
+    dem_world_edit_material(w)->kn = KN;
+    dem_world_edit_material(w)->ks = 0.5 * KN;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->beta = 1.5;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_material(w)->rolling = 1;
+    dem_world_edit_env(w)->gy = -9.81;
     const double m = RHO * M_PI * R * R, d0 = m * 9.81 / KN;
     dem_world_add(w, 0, R - d0, R, 0, 0, 1e-3);
     int k = dem_world_add_wall(w, -1, 0, 1, 0);
-    w->walls[k].mu = 0.5;
-    w->walls[k].rolling = 1;
+    dem_world_edit_wall(w, k)->mu = 0.5;
+    dem_world_edit_wall(w, k)->rolling = 1;
     dem_world_prepare(w);
     *omega_n = sqrt(KN / m);
-    w->dt = h_n / *omega_n;
+    dem_world_set_dt(w, h_n / *omega_n);
     return w;
 }
 
@@ -156,15 +156,15 @@ static void rolling_spring_too_stiff(void **st) {
     double wn;
     dem_world *w = rolling_disk(1.5, &wn);
     dem_timestep_info ti;
-    dem_timestep_estimate(w, 4.0, w->mat.kn, 1, &ti);
+    dem_timestep_estimate(w, 4.0, dem_world_material(w)->kn, 1, &ti);
     assert_string_equal(ti.binding, "rotation");
-    assert_true(w->dt > ti.dt_crit); /* refused without --unsafe */
+    assert_true(dem_world_dt(w) > ti.dt_crit); /* refused without --unsafe */
     dem_watch_modes_t md;
     char msg[600];
-    dem_watch_modes(w, 1.0, w->mat.kn, 1, &md);
+    dem_watch_modes(w, 1.0, dem_world_material(w)->kn, 1, &md);
     assert_true(md.exceeded & DEM_MODE_ROTATION);
     assert_false(md.exceeded & DEM_MODE_NORMAL);
-    assert_int_equal(dem_watch_modes_message(&md, w->dt, msg, sizeof msg), 1);
+    assert_int_equal(dem_watch_modes_message(&md, dem_world_dt(w), msg, sizeof msg), 1);
     assert_non_null(strstr(msg, "rotations"));
     assert_non_null(strstr(msg, "chatter"));
     dem_watch_roll r;
@@ -180,14 +180,14 @@ static void rolling_spring_too_stiff(void **st) {
     assert_true(caught > 0 && caught < 2000);  /* within 64 checks of it starting */
     assert_int_equal(r.i, 0);                  /* the disk ... */
     assert_int_equal(r.j, -1);                 /* ... against wall 0 */
-    assert_true(fabs(w->b[0].w) > 0.1);         /* the garbage it would have produced */
+    assert_true(fabs(dem_world_bodies(w)[0].w) > 0.1);         /* the garbage it would have produced */
     dem_watch_roll_free(&r);
     dem_world_destroy(w);
 
     /* the step itself watches when the step is above its estimate (--unsafe, a fixed dt):
      * it stops, naming the chatter, the contact and the remedy */
     w = rolling_disk(1.5, &wn);
-    w->watch_rolling = 1;
+    dem_world_set_watch_rolling(w, 1);
     dem_status stt = DEM_OK;
     long at = -1;
     for (long s = 1; s <= 20000 && stt == DEM_OK; s++) {
@@ -196,23 +196,23 @@ static void rolling_spring_too_stiff(void **st) {
     }
     assert_int_equal(stt, DEM_ERR_ROLLING);
     assert_true(at < 2000);
-    assert_non_null(strstr(w->err, "rolling chatter at step"));
-    assert_non_null(strstr(w->err, "particle 0 and wall 0"));
-    assert_non_null(strstr(w->err, "dt_safety"));
+    assert_non_null(strstr(dem_world_error(w), "rolling chatter at step"));
+    assert_non_null(strstr(dem_world_error(w), "particle 0 and wall 0"));
+    assert_non_null(strstr(dem_world_error(w), "dt_safety"));
     dem_world_destroy(w);
 
     /* at a proper step: no chatter, the spin stays where it was */
     w = rolling_disk(0.5, &wn);
-    dem_watch_modes(w, 1.0, w->mat.kn, 1, &md);
+    dem_watch_modes(w, 1.0, dem_world_material(w)->kn, 1, &md);
     assert_int_equal(md.exceeded, 0);
-    assert_int_equal(dem_watch_modes_message(&md, w->dt, msg, sizeof msg), 0);
+    assert_int_equal(dem_watch_modes_message(&md, dem_world_dt(w), msg, sizeof msg), 0);
     dem_watch_roll_init(&r);
     for (long s = 1; s <= 20000; s++) {
         assert_int_equal(dem_world_step(w), DEM_OK);
         if (s % 16 == 0 || s % 16 == 1) dem_watch_rolling(&r, w);
     }
     assert_false(dem_watch_rolling_chatter(&r));
-    assert_true(fabs(w->b[0].w) < 1e-2);
+    assert_true(fabs(dem_world_bodies(w)[0].w) < 1e-2);
     dem_watch_roll_free(&r);
     dem_world_destroy(w);
 
@@ -236,32 +236,32 @@ static void rolling_spring_too_stiff(void **st) {
 static double adhesive_impact(double v, double dt_over_crit, dem_watch_modes_t *md, double *crossing) {
     const double R = 0.3e-3, KN = 1e8;
     dem_world *w = dem_world_create(2);
-    w->mat.density = 3100;
-    w->mat.kn = KN;
-    w->mat.ks = 0.5 * KN;
-    w->mat.mu = 0.5;
-    w->mat.beta = 1.5;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 1;
-    w->env.vdw = 1;
-    w->env.hamaker = 4.3e-20;
-    w->env.micro_separation = 10e-9;
-    w->env.cut_fraction = 0.01;
+    dem_world_edit_material(w)->density = 3100;
+    dem_world_edit_material(w)->kn = KN;
+    dem_world_edit_material(w)->ks = 0.5 * KN;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->beta = 1.5;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_material(w)->rolling = 1;
+    dem_world_edit_env(w)->vdw = 1;
+    dem_world_edit_env(w)->hamaker = 4.3e-20;
+    dem_world_edit_env(w)->micro_separation = 10e-9;
+    dem_world_edit_env(w)->cut_fraction = 0.01;
     const double gap0 = 200e-9;
     dem_world_add(w, 0, 0, R, v, 0, 0);
     dem_world_add(w, 2 * R + gap0, 0, R, -v, 0, 0);
     dem_world_prepare(w);
     dem_timestep_info ti;
     dem_timestep_estimate(w, 1.0, 0.0, 0, &ti);
-    w->dt = dt_over_crit * ti.dt_crit;
+    dem_world_set_dt(w, dt_over_crit * ti.dt_crit);
     dem_watch_modes(w, 1.0, 0.0, 0, md);
     *crossing = 0.0;
-    const long n = (long)(4 * gap0 / (2 * v) / w->dt) + 20000;
+    const long n = (long)(4 * gap0 / (2 * v) / dem_world_dt(w)) + 20000;
     for (long s = 0; s < n; s++) {
         assert_int_equal(dem_world_step(w), DEM_OK); /* never a blow-up */
         *crossing = fmax(*crossing, dem_watch_vdw_crossing(w, NULL, NULL));
     }
-    const double e = (w->b[1].vx - w->b[0].vx) / (2 * v);
+    const double e = (dem_world_bodies(w)[1].vx - dem_world_bodies(w)[0].vx) / (2 * v);
     dem_world_destroy(w);
     return e;
 }

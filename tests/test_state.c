@@ -24,21 +24,21 @@ static dem_world *packing(int periodic, double mu) {
     const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
     const double Lx = nx * h, Ly = ny * hy;
     dem_world *w = dem_world_create(n);
-    w->mat.density = 2650;
-    w->mat.kn = 1e8;
-    w->mat.ks = 5e7;
-    w->mat.mu = mu;
-    w->mat.beta = 0.8;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 1;
-    w->mat.local_damping = 0.1;
-    w->mat.zeta_n = 0.2;
-    w->mat.zeta_t = 0.1;
-    w->env.vdw = 1;
-    w->env.hamaker = 4.3e-20;
-    w->env.micro_separation = 5e-9;
-    w->env.cut_fraction = 0.01;
-    w->env.gy = periodic ? 0.0 : -9.81;
+    dem_world_edit_material(w)->density = 2650;
+    dem_world_edit_material(w)->kn = 1e8;
+    dem_world_edit_material(w)->ks = 5e7;
+    dem_world_edit_material(w)->mu = mu;
+    dem_world_edit_material(w)->beta = 0.8;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_material(w)->rolling = 1;
+    dem_world_edit_material(w)->local_damping = 0.1;
+    dem_world_edit_material(w)->zeta_n = 0.2;
+    dem_world_edit_material(w)->zeta_t = 0.1;
+    dem_world_edit_env(w)->vdw = 1;
+    dem_world_edit_env(w)->hamaker = 4.3e-20;
+    dem_world_edit_env(w)->micro_separation = 5e-9;
+    dem_world_edit_env(w)->cut_fraction = 0.01;
+    dem_world_edit_env(w)->gy = periodic ? 0.0 : -9.81;
     dem_rng g;
     dem_rng_seed(&g, 7);
     for (int i = 0; i < n; i++) {
@@ -49,54 +49,61 @@ static dem_world *packing(int periodic, double mu) {
                       100 * (dem_rng_uniform(&g) - 0.5));
     }
     if (periodic) {
-        w->cell.on = 1;
-        w->cell.lx = Lx;
-        w->cell.ly = Ly;
-        w->cell.rate_x = -50.0;
-        w->cell.rate_y = 50.0;
+        const dem_cell cell = {.on = 1, .lx = Lx, .ly = Ly, .rate_x = -50.0, .rate_y = 50.0};
+        dem_world_set_cell(w, &cell);
     } else {
         const double x0 = 0.5 * h - r, x1 = nx * h + r, y0 = 0.5 * hy - r, y1 = (ny - 0.5) * hy + r;
         dem_world_add_wall(w, -Lx, y0, 2 * Lx, y0);
         dem_world_add_wall(w, 2 * Lx, y1, -Lx, y1);
         dem_world_add_wall(w, x0, 2 * Ly, x0, -Ly);
         dem_world_add_wall(w, x1, -Ly, x1, 2 * Ly);
-        w->walls[2].vx = 0.02;
-        w->walls[3].vx = -0.02;
-        for (int k = 0; k < 4; k++) w->walls[k].mu = 0.3;
+        dem_world_edit_wall(w, 2)->vx = 0.02;
+        dem_world_edit_wall(w, 3)->vx = -0.02;
+        for (int k = 0; k < 4; k++) dem_world_edit_wall(w, k)->mu = 0.3;
     }
-    w->skin = 0.02 * r;
+    dem_world_set_skin(w, 0.02 * r);
     dem_world_prepare(w);
-    w->dt = 2e-7;
+    dem_world_set_dt(w, 2e-7);
     return w;
 }
 
 static void steps(dem_world *w, int k) {
     for (int s = 0; s < k; s++) {
         dem_status st = dem_world_step(w);
-        if (st != DEM_OK) print_error("%s\n", w->err);
+        if (st != DEM_OK) print_error("%s\n", dem_world_error(w));
         assert_int_equal(st, DEM_OK);
     }
 }
 
 static void same_world(const dem_world *a, const dem_world *b) {
-    assert_int_equal(a->step, b->step);
-    assert_memory_equal(&a->time, &b->time, sizeof a->time);
-    assert_int_equal(a->n, b->n);
-    assert_memory_equal(a->id, b->id, (size_t)a->n * sizeof *a->id);
-    assert_memory_equal(a->b, b->b, (size_t)a->n * sizeof *a->b);
-    assert_memory_equal(a->theta, b->theta, (size_t)a->n * sizeof *a->theta);
-    assert_int_equal(a->nb_n, b->nb_n);
-    assert_memory_equal(a->nb_start, b->nb_start, (size_t)(a->n + 1) * sizeof *a->nb_start);
-    for (int p = 0; p < a->nb_n; p++) {
-        assert_int_equal(a->nb[p].j, b->nb[p].j);
-        assert_memory_equal(&a->nb[p].ft, &b->nb[p].ft, sizeof(double));
-        assert_memory_equal(&a->nb[p].mr, &b->nb[p].mr, sizeof(double));
+    assert_int_equal(dem_world_steps(a), dem_world_steps(b));
+    const double ta = dem_world_time(a), tb = dem_world_time(b);
+    assert_memory_equal(&ta, &tb, sizeof ta);
+    assert_int_equal(dem_world_count(a), dem_world_count(b));
+    assert_memory_equal(dem_world_ids(a), dem_world_ids(b), (size_t)dem_world_count(a) * sizeof *dem_world_ids(a));
+    assert_memory_equal(dem_world_bodies(a), dem_world_bodies(b), (size_t)dem_world_count(a) * sizeof(dem_body));
+    assert_memory_equal(dem_world_rotations(a), dem_world_rotations(b), (size_t)dem_world_count(a) * sizeof *dem_world_rotations(a));
+    assert_int_equal(dem_world_entry_count(a), dem_world_entry_count(b));
+    for (int i = 0; i < dem_world_count(a); i++) {
+        int fa, ea, fb, eb;
+        dem_world_row(a, i, &fa, &ea);
+        dem_world_row(b, i, &fb, &eb);
+        assert_int_equal(fa, fb);
+        assert_int_equal(ea, eb);
+        for (int p = fa; p < ea; p++) {
+            dem_entry qa, qb;
+            dem_world_entry(a, i, p, &qa);
+            dem_world_entry(b, i, p, &qb);
+            assert_int_equal(qa.j, qb.j);
+            assert_memory_equal(&qa.ft, &qb.ft, sizeof(double));
+            assert_memory_equal(&qa.mr, &qb.mr, sizeof(double));
+        }
     }
-    assert_memory_equal(&a->cell.lx, &b->cell.lx, sizeof(double));
-    for (int k = 0; k < a->n_walls; k++) {
-        assert_memory_equal(&a->walls[k].x1, &b->walls[k].x1, sizeof(double));
-        assert_memory_equal(&a->walls[k].fx, &b->walls[k].fx, sizeof(double));
-        assert_int_equal(a->walls[k].n_nb, b->walls[k].n_nb);
+    assert_memory_equal(&dem_world_cell(a)->lx, &dem_world_cell(b)->lx, sizeof(double));
+    for (int k = 0; k < dem_world_wall_count(a); k++) {
+        assert_memory_equal(&dem_world_walls(a)[k].x1, &dem_world_walls(b)[k].x1, sizeof(double));
+        assert_memory_equal(&dem_world_walls(a)[k].fx, &dem_world_walls(b)[k].fx, sizeof(double));
+        assert_int_equal(dem_world_walls(a)[k].n_nb, dem_world_walls(b)[k].n_nb);
     }
 }
 
@@ -105,7 +112,7 @@ static void restart_same_bits(int periodic) {
     dem_world *a = packing(periodic, 0.5), *b = packing(periodic, 0.5);
     steps(a, N);
     steps(b, N / 2);
-    const long rebuilds_half = b->rebuilds;
+    const long rebuilds_half = dem_world_rebuilds(b);
     char err[1024];
     io_state_out *o = io_state_begin("test");
     io_state_put_param(o, "test.periodic", periodic);
@@ -125,9 +132,9 @@ static void restart_same_bits(int periodic) {
     io_state_free(s);
     steps(c, N / 2);
     /* rebuilds (and reorderings) before the save and after it */
-    if (!(rebuilds_half >= 3 && a->rebuilds >= rebuilds_half + 2))
-        print_error("rebuilds: %ld before the save, %ld at the end\n", rebuilds_half, a->rebuilds);
-    assert_true(rebuilds_half >= 3 && a->rebuilds >= rebuilds_half + 2);
+    if (!(rebuilds_half >= 3 && dem_world_rebuilds(a) >= rebuilds_half + 2))
+        print_error("rebuilds: %ld before the save, %ld at the end\n", rebuilds_half, dem_world_rebuilds(a));
+    assert_true(rebuilds_half >= 3 && dem_world_rebuilds(a) >= rebuilds_half + 2);
     same_world(a, c);
     /* and the run goes on to the same bits after that */
     steps(a, 200);
@@ -251,12 +258,12 @@ static void lying_counts_refused(void **st) {
         io_state *s = io_state_read(path, err, sizeof err);
         assert_non_null(s); /* the envelope is sound */
         dem_world *w = packing(0, 0.5);
-        const double x = w->b[7].x;
+        const double x = dem_world_bodies(w)[7].x;
         if (io_state_apply(s, w, err, sizeof err) != -1 || !strstr(err, lies[k].needle))
             print_error("lie %zu: expected '%s', got '%s'\n", k, lies[k].needle, err);
         assert_int_equal(io_state_apply(s, w, err, sizeof err), -1);
         assert_non_null(strstr(err, lies[k].needle));
-        assert_true(w->b[7].x == x && w->step == 0); /* untouched */
+        assert_true(dem_world_bodies(w)[7].x == x && dem_world_steps(w) == 0); /* untouched */
         dem_world_destroy(w);
         io_state_free(s);
         free(e);
@@ -272,12 +279,12 @@ static void other_parameters_refused(void **st) {
     io_state *s = io_state_read(path, err, sizeof err);
     assert_non_null(s);
     dem_world *w = packing(0, 0.6); /* another friction */
-    const double x = w->b[5].x;
+    const double x = dem_world_bodies(w)[5].x;
     assert_int_equal(io_state_apply(s, w, err, sizeof err), -1);
     assert_non_null(strstr(err, "material.mu = 0.5"));
     assert_non_null(strstr(err, "0.59999999999999998"));
-    assert_true(w->b[5].x == x); /* untouched */
-    assert_int_equal(w->step, 0);
+    assert_true(dem_world_bodies(w)[5].x == x); /* untouched */
+    assert_int_equal(dem_world_steps(w), 0);
     dem_world_destroy(w);
     w = packing(1, 0.5); /* no walls, a periodic cell */
     assert_int_equal(io_state_apply(s, w, err, sizeof err), -1);

@@ -71,15 +71,15 @@ static void core_step_goes_unstable_where_theory_says(void **state) {
 static dem_world *box_world(void) {
     const int n = 150;
     dem_world *w = dem_world_create(n);
-    w->mat.density = 2650;
-    w->mat.kn = 1e7;
-    w->mat.ks = 0.5e7;
-    w->mat.mu = 0.5;
-    w->mat.beta = 1.5;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 1;
-    w->mat.local_damping = 0.1;
-    w->env.gy = -9.81;
+    dem_world_edit_material(w)->density = 2650;
+    dem_world_edit_material(w)->kn = 1e7;
+    dem_world_edit_material(w)->ks = 0.5e7;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->beta = 1.5;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_material(w)->rolling = 1;
+    dem_world_edit_material(w)->local_damping = 0.1;
+    dem_world_edit_env(w)->gy = -9.81;
     dem_rng g;
     dem_rng_seed(&g, 42);
     for (int i = 0; i < n; i++) {
@@ -92,29 +92,27 @@ static dem_world *box_world(void) {
     dem_world_add_wall(w, 0, 0, W, 0);
     dem_world_add_wall(w, W, 0, W, 0.05);
     dem_world_add_wall(w, 0, 0.05, 0, 0);
-    w->walls[1].vx = -0.01; /* a wall pushing in */
+    dem_world_edit_wall(w, 1)->vx = -0.01; /* a wall pushing in */
     for (int k = 0; k < 3; k++) {
-        w->walls[k].kn = 1e7;
-        w->walls[k].ks = 0.5e7;
-        w->walls[k].mu = 0.3;
-        w->walls[k].rolling = 1;
+        dem_world_edit_wall(w, k)->kn = 1e7;
+        dem_world_edit_wall(w, k)->ks = 0.5e7;
+        dem_world_edit_wall(w, k)->mu = 0.3;
+        dem_world_edit_wall(w, k)->rolling = 1;
     }
-    w->damp_frame.on = 1;
-    w->damp_frame.cx = 0.5 * W;
-    w->damp_frame.rate_x = -0.01 / W;
+    dem_world_set_damp_frame(w, 0.5 * W, 0.0, -0.01 / W, 0.0);
     dem_world_prepare(w);
-    w->dt = 2e-6;
+    dem_world_set_dt(w, 2e-6);
     return w;
 }
 
 static void assert_same_state(dem_world *a, dem_world *b) {
-    assert_int_equal(a->n, b->n);
+    assert_int_equal(dem_world_count(a), dem_world_count(b));
     dem_world_index_ids(a);
     dem_world_index_ids(b);
-    for (int id = 0; id < a->n; id++) {
-        const dem_body *p = &a->b[a->slot_of_id[id]], *q = &b->b[b->slot_of_id[id]];
+    for (int id = 0; id < dem_world_count(a); id++) {
+        const dem_body *p = &dem_world_bodies(a)[dem_world_slots(a)[id]], *q = &dem_world_bodies(b)[dem_world_slots(b)[id]];
         assert_memory_equal(p, q, sizeof *p);
-        assert_true(a->theta[a->slot_of_id[id]] == b->theta[b->slot_of_id[id]]);
+        assert_true(dem_world_rotations(a)[dem_world_slots(a)[id]] == dem_world_rotations(b)[dem_world_slots(b)[id]]);
     }
 }
 
@@ -129,10 +127,10 @@ static void leapfrog_matches_core_bit_for_bit(void **state) {
         assert_int_equal(study_world_step(b, STUDY_LEAPFROG), 0);
         assert_int_equal(study_world_step(c, STUDY_SEMI_IMPLICIT), 0);
     }
-    assert_true(a->rebuilds > 2); /* the lists were rebuilt, slots reordered, along the way */
+    assert_true(dem_world_rebuilds(a) > 2); /* the lists were rebuilt, slots reordered, along the way */
     assert_same_state(a, b);
     assert_same_state(a, c);
-    for (int k = 0; k < a->n_walls; k++) assert_true(a->walls[k].x1 == b->walls[k].x1);
+    for (int k = 0; k < dem_world_wall_count(a); k++) assert_true(dem_world_walls(a)[k].x1 == dem_world_walls(b)[k].x1);
     dem_world_destroy(a);
     dem_world_destroy(b);
     dem_world_destroy(c);
@@ -148,7 +146,7 @@ static void leapfrog_matches_core_bit_for_bit(void **state) {
     scene_particles_free(&p);
     assert_non_null(a);
     assert_non_null(b);
-    a->mat.rolling = b->mat.rolling = 1;
+    dem_world_edit_material(a)->rolling = dem_world_edit_material(b)->rolling = 1;
     dem_world_prepare(a);
     dem_world_prepare(b);
     for (int k = 0; k < 200; k++) {
@@ -156,7 +154,7 @@ static void leapfrog_matches_core_bit_for_bit(void **state) {
         assert_int_equal(study_world_step(b, STUDY_LEAPFROG), 0);
     }
     assert_same_state(a, b);
-    assert_true(a->cell.lx == b->cell.lx);
+    assert_true(dem_world_cell(a)->lx == dem_world_cell(b)->lx);
     dem_world_destroy(a);
     dem_world_destroy(b);
 }

@@ -30,9 +30,10 @@ static void output_params(const scene *s, double v[4]) {
 static const char *const output_names[4] = {"run.output_every", "run.trajectory", "output.vtk", "output.vtk_every"};
 
 int app_ckpt_due(const scene *s, const dem_world *w) {
-    if (s->checkpoint_steps > 0) return w->step % s->checkpoint_steps == 0;
+    if (s->checkpoint_steps > 0) return dem_world_steps(w) % s->checkpoint_steps == 0;
     if (s->checkpoint_seconds > 0)
-        return floor(w->time / s->checkpoint_seconds) != floor((w->time - w->dt) / s->checkpoint_seconds);
+        return floor(dem_world_time(w) / s->checkpoint_seconds) !=
+               floor((dem_world_time(w) - dem_world_dt(w)) / s->checkpoint_seconds);
     return 0;
 }
 

@@ -39,10 +39,10 @@ double app_measure_rate(const scene *s) {
     const int side = 40, n = side * side;
     dem_world *w = dem_world_create(n);
     if (!w) return 0;
-    scene_material(s, &w->mat);
-    scene_env(s, &w->env);
-    w->env.gx = w->env.gy = 0;
-    w->mat.local_damping = 0.7;
+    scene_material(s, dem_world_edit_material(w));
+    scene_env(s, dem_world_edit_env(w));
+    dem_world_edit_env(w)->gx = dem_world_edit_env(w)->gy = 0;
+    dem_world_edit_material(w)->local_damping = 0.7;
     dem_rng g;
     dem_rng_seed(&g, 7);
     const double r = s->type == SCENE_BIAXIAL ? 0.5 * (s->radius_min + s->radius_max) : 1e-3;
@@ -56,7 +56,7 @@ double app_measure_rate(const scene *s) {
     dem_world_prepare(w);
     dem_timestep_info ti;
     dem_timestep_estimate(w, s->coordination, 0, 0, &ti);
-    w->dt = 0.2 * ti.dt_crit;
+    dem_world_set_dt(w, 0.2 * ti.dt_crit);
     double t0 = app_now();
     long k = 0;
     while (app_now() - t0 < 0.3 && k < 20000) {
@@ -143,13 +143,13 @@ dem_world *app_free_world_from(const app_options *o, const scene *s, const scene
     if (app_cost_refuse(o, &c, s->path, err, errlen)) return NULL;
     dem_world *w = scene_free_world(s, &p, o->unsafe, ti, err, errlen);
     if (!w) return NULL;
-    if (!(w->dt > 0 && isfinite(w->dt))) {
+    if (!(dem_world_dt(w) > 0 && isfinite(dem_world_dt(w)))) {
         snprintf(err, errlen, "%s: the time step dt = %g s is not a positive finite number (the particles' masses "
-                 "or the material's stiffness are out of range)", s->path, w->dt);
+                 "or the material's stiffness are out of range)", s->path, dem_world_dt(w));
         dem_world_destroy(w);
         return NULL;
     }
-    const double work = ceil(s->duration / w->dt) * (double)w->n;
+    const double work = ceil(s->duration / dem_world_dt(w)) * (double)dem_world_count(w);
     c.seconds = work / APP_FASTEST_RATE;
     if (c.seconds > c.time_limit) {
         c.rate = app_measure_rate(s);

@@ -131,9 +131,9 @@ static void env_label(const scene *env, snap_panel *p) {
 /* The world's rigid bodies as the frame draws them (at most SNAP_MAX_BODIES, each with at most
  * SNAP_BODY_MAX_PTS vertices: the scene's own limits are the same). */
 static void capture_bodies(const dem_world *w, snap_panel *p) {
-    p->n_bodies = w->n_bodies < SNAP_MAX_BODIES ? w->n_bodies : SNAP_MAX_BODIES;
+    p->n_bodies = dem_world_body_count(w) < SNAP_MAX_BODIES ? dem_world_body_count(w) : SNAP_MAX_BODIES;
     for (int k = 0; k < p->n_bodies; k++) {
-        const dem_body_rigid *b = &w->bodies[k];
+        const dem_body_rigid *b = &dem_world_rigid_bodies(w)[k];
         snap_rbody *o = &p->bodies[k];
         o->shape = b->shape == DEM_BODY_DISK ? 0 : 1;
         o->x = (float)b->x, o->y = (float)b->y, o->r = (float)b->radius, o->theta = (float)b->theta;
@@ -479,7 +479,7 @@ int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, 
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w) {
     if (panel >= f->n_panels) return 0;
     panel_state *ps = &f->ps[panel];
-    if (w->time + 1e-15 < ps->next_mark * f->time_interval) return 0;
+    if (dem_world_time(w) + 1e-15 < ps->next_mark * f->time_interval) return 0;
     /* The simulation thread owns its world: capture here, outside the lock, into an entry
      * that counts once it is whole. */
     pthread_mutex_lock(&f->lock);
@@ -505,7 +505,7 @@ int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_
     p->phi_mobilized_deg = 0;
     qd->c.n = 0;
     qd->mark = ps->next_mark;
-    while (ps->next_mark * f->time_interval <= w->time + 1e-15) ps->next_mark++;
+    while (ps->next_mark * f->time_interval <= dem_world_time(w) + 1e-15) ps->next_mark++;
     pthread_mutex_lock(&f->lock);
     commit_queue(ps);
     int rc = flush_ready(f);

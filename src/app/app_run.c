@@ -395,9 +395,9 @@ static int free_build(const app_options *o, const scene *s, free_plan *pl) {
     for (int k = 0; k < pl->n; k++) {
         free_env *fe = &pl->e[k];
         if (!fe->w) return fprintf(stderr, "regolith: %s\n", fe->err), -1;
-        if (o->threads > 0) fe->w->threads = o->threads;
+        if (o->threads > 0) dem_world_set_threads(fe->w, o->threads);
         scene_gates_init(&fe->env, &fe->gates);
-        fe->nsteps = (long)ceil(s->duration / fe->w->dt - 1e-9);
+        fe->nsteps = (long)ceil(s->duration / dem_world_dt(fe->w) - 1e-9);
         if (fe->has_bed && !o->quiet)
             printf("%s%s: bed of %d grains (%d cut) settled in %.3g s simulated, %ld steps, %.2f s%s\n", s->name,
                    fe->suffix, fe->bed.n_generated, fe->bed.n_removed, fe->bed.sim_time, fe->bed.steps,
@@ -420,16 +420,16 @@ static void free_plan_free(free_plan *pl) {
 /* Before the first step: a step above the estimate (--unsafe or a fixed [run] dt) names the
  * modes it cannot resolve (dem_watch_modes), so a blow-up or chatter that follows has a cause. */
 static void free_warn_step(const scene *s, const free_env *fe) {
-    if (fe->w->dt <= fe->ti.dt_crit) return;
+    if (dem_world_dt(fe->w) <= fe->ti.dt_crit) return;
     int wall_rolling = 0;
     for (int k = 0; k < s->n_walls; k++) wall_rolling |= s->walls[k].rolling;
     for (int k = 0; k < s->n_bodies; k++) wall_rolling |= s->bodies[k].rolling;
     dem_watch_modes_t m;
     dem_watch_modes(fe->w, s->coordination, 0.0, wall_rolling, &m);
     char msg[1024];
-    if (dem_watch_modes_message(&m, fe->w->dt, msg, sizeof msg))
+    if (dem_watch_modes_message(&m, dem_world_dt(fe->w), msg, sizeof msg))
         fprintf(stderr, "regolith: warning: %s: the step is %.3g x the critical estimate; %s\n", s->path,
-                fe->w->dt / fe->ti.dt_crit, msg);
+                dem_world_dt(fe->w) / fe->ti.dt_crit, msg);
 }
 
 /* The window every panel shows when several worlds are drawn: all grains, walls and bodies of
@@ -439,14 +439,15 @@ static void free_view(const free_plan *pl, double v[4]) {
     v[2] = v[3] = -INFINITY;
     for (int k = 0; k < pl->n; k++) {
         const dem_world *w = pl->e[k].w;
-        for (int i = 0; i < w->n; i++) {
-            v[0] = fmin(v[0], w->b[i].x - w->b[i].r);
-            v[1] = fmin(v[1], w->b[i].y - w->b[i].r);
-            v[2] = fmax(v[2], w->b[i].x + w->b[i].r);
-            v[3] = fmax(v[3], w->b[i].y + w->b[i].r);
+        const dem_body *bd = dem_world_bodies(w);
+        for (int i = 0; i < dem_world_count(w); i++) {
+            v[0] = fmin(v[0], bd[i].x - bd[i].r);
+            v[1] = fmin(v[1], bd[i].y - bd[i].r);
+            v[2] = fmax(v[2], bd[i].x + bd[i].r);
+            v[3] = fmax(v[3], bd[i].y + bd[i].r);
         }
-        for (int j = 0; j < w->n_walls; j++) {
-            const dem_wall *wl = &w->walls[j];
+        for (int j = 0; j < dem_world_wall_count(w); j++) {
+            const dem_wall *wl = &dem_world_walls(w)[j];
             v[0] = fmin(v[0], fmin(wl->x1, wl->x2));
             v[1] = fmin(v[1], fmin(wl->y1, wl->y2));
             v[2] = fmax(v[2], fmax(wl->x1, wl->x2));
@@ -455,7 +456,7 @@ static void free_view(const free_plan *pl, double v[4]) {
         for (int j = 0; j < dem_world_body_count(w); j++) { /* a body's box: its centre +- its bound */
             dem_body_state b;
             dem_world_body_state(w, j, &b);
-            const dem_body_rigid *rb = &w->bodies[j];
+            const dem_body_rigid *rb = &dem_world_rigid_bodies(w)[j];
             const double e = rb->shape == DEM_BODY_DISK ? rb->radius : rb->bound;
             v[0] = fmin(v[0], b.x - e);
             v[1] = fmin(v[1], b.y - e);
@@ -480,7 +481,7 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
     /* The neighbour list, plan and threads before the step clock starts (LAMMPS's "Loop
      * time" leaves its set-up out the same way); the results are the same bits. */
     if (dem_world_setup(w) != DEM_OK) {
-        snprintf(fe->err, sizeof fe->err, "%s: %s", s->path, w->err);
+        snprintf(fe->err, sizeof fe->err, "%s: %s", s->path, dem_world_error(w));
         return;
     }
     const double t_loop = app_now();
@@ -494,7 +495,7 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
         if (st > fe->k0 && app_interrupted) {
             if (fe->ckpt)
                 snprintf(fe->err, sizeof fe->err, "interrupted at step %ld; %s/checkpoint.state goes on from here: "
-                         "regolith run %s --resume %s", w->step, fe->dir, s->path, fe->dir);
+                         "regolith run %s --resume %s", dem_world_steps(w), fe->dir, s->path, fe->dir);
             else
                 snprintf(fe->err, sizeof fe->err, "interrupted");
             return;
@@ -503,14 +504,15 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             dem_world_index_ids(w);
             io_write_particles(fe->traj.fp, w);
         }
-        if (fe->probes && probe_set_due(fe->probes, w->step, w->time)) {
+        if (fe->probes && probe_set_due(fe->probes, dem_world_steps(w), dem_world_time(w))) {
             dem_body_state bs[SCENE_MAX_BODIES];
             const int nb = dem_world_body_count(w) < SCENE_MAX_BODIES ? dem_world_body_count(w) : SCENE_MAX_BODIES;
             for (int j = 0; j < nb; j++) dem_world_body_state(w, j, &bs[j]);
-            const probe_view pv = {w->n, sizeof(dem_body) / sizeof(double), &w->b[0].x, &w->b[0].y, &w->b[0].r,
-                                   w->mat.density, nb, bs};
-            if (frames && multi ? app_frames_sample_probes(frames, fe->probes, &pv, w->id, w->time)
-                                : probe_set_sample(fe->probes, &pv, w->id, w->time)) {
+            const dem_body *bd = dem_world_bodies(w);
+            const probe_view pv = {dem_world_count(w), sizeof(dem_body) / sizeof(double), &bd[0].x, &bd[0].y, &bd[0].r,
+                                   dem_world_material(w)->density, nb, bs};
+            if (frames && multi ? app_frames_sample_probes(frames, fe->probes, &pv, dem_world_ids(w), dem_world_time(w))
+                                : probe_set_sample(fe->probes, &pv, dem_world_ids(w), dem_world_time(w))) {
                 snprintf(fe->err, sizeof fe->err, "%s: out of memory for the probes", s->path);
                 return;
             }
@@ -526,12 +528,12 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
         if (st == fe->nsteps) break;
         scene_gates_apply(&fe->env, &fe->gates, w);
         if (dem_world_step(w) != DEM_OK) {
-            snprintf(fe->err, sizeof fe->err, "%s%s: %s", s->path, fe->suffix, w->err);
+            snprintf(fe->err, sizeof fe->err, "%s%s: %s", s->path, fe->suffix, dem_world_error(w));
             return;
         }
-        if (st % 1000 == 0) app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps, w->step);
+        if (st % 1000 == 0) app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps, dem_world_steps(w));
     }
-    app_progress_update(prog, k, "done", 1.0, 1.0, w->step);
+    app_progress_update(prog, k, "done", 1.0, 1.0, dem_world_steps(w));
     fe->wall = app_now() - t0;
     fe->loop = app_now() - t_loop; /* the step loop, outputs included, set-up not */
     fe->rc = 0;
@@ -554,7 +556,8 @@ static int free_write(const app_options *o, const scene *s, const char *dir, fre
     snprintf(path, sizeof path, "%s/summary.json", dir);
     if (pl->n == 1) {
         const free_env *fe = &pl->e[0];
-        if (io_write_summary_free(path, s, fe->w->n, fe->w->dt, fe->ti.dt_crit, fe->w->step, fe->wall, fe->loop,
+        if (io_write_summary_free(path, s, dem_world_count(fe->w), dem_world_dt(fe->w), fe->ti.dt_crit,
+                                  dem_world_steps(fe->w), fe->wall, fe->loop,
                                   &prov, err, sizeof err))
             return fprintf(stderr, "regolith: %s\n", err), -1;
         return 0;
@@ -562,7 +565,8 @@ static int free_write(const app_options *o, const scene *s, const char *dir, fre
     io_free_env ie[4];
     for (int k = 0; k < pl->n && k < 4; k++) {
         const free_env *fe = &pl->e[k];
-        ie[k] = (io_free_env){&fe->env, fe->suffix, fe->w->n, fe->w->dt, fe->ti.dt_crit, fe->w->step, fe->wall,
+        ie[k] = (io_free_env){&fe->env, fe->suffix, dem_world_count(fe->w), dem_world_dt(fe->w), fe->ti.dt_crit,
+                              dem_world_steps(fe->w), fe->wall,
                               fe->loop, fe->has_bed, fe->bed.n_generated, fe->bed.n_removed, fe->bed.steps,
                               fe->bed.sim_time, fe->bed.wall_seconds, fe->bed.at_rest};
     }
@@ -665,7 +669,7 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
             goto done;
     }
     app_progress prog;
-    app_progress_init(&prog, s->name, pl.n, pl.e[0].w->n, o->quiet);
+    app_progress_init(&prog, s->name, pl.n, dem_world_count(pl.e[0].w), o->quiet);
     const double t0 = app_now();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(pl.n)
     for (int k = 0; k < pl.n; k++) {
@@ -700,8 +704,9 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         const free_env *fe = &pl.e[k];
         const dem_world *w = fe->w;
         printf("%s%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g particle-steps/s; "
-               "wrote %s/\n", s->name, fe->suffix, w->n, w->step, w->dt, fe->ti.dt_crit, fe->ti.binding, fe->wall,
-               fe->wall > 0 ? w->step * (double)w->n / fe->wall : 0.0, dir);
+               "wrote %s/\n", s->name, fe->suffix, dem_world_count(w), dem_world_steps(w), dem_world_dt(w), fe->ti.dt_crit,
+               fe->ti.binding, fe->wall, fe->wall > 0 ? dem_world_steps(w) * (double)dem_world_count(w) / fe->wall : 0.0,
+               dir);
     }
     status = 0;
 done:

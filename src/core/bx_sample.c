@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dem_world_impl.h"
 #include "io_state.h"
 
 /* The configuration a sample is made of: the same grains (count, radii from the seed, the void

@@ -23,6 +23,7 @@
 #include "dem_diag.h"
 #include "dem_rng.h"
 #include "dem_timestep.h"
+#include "dem_world_impl.h"
 
 enum { WB = 0, WT = 1, WL = 2, WR = 3 };
 

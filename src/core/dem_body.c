@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "dem_contact.h"
+#include "dem_world_impl.h"
 
 /* The servo's integral time constant (steps), the biaxial platens' (bx_test.c servo_pair). */
 enum { SERVO_INTEGRAL_STEPS = 400 };

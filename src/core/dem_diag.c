@@ -1,5 +1,6 @@
 /* dem_diag.c - see dem_diag.h. */
 #include "dem_diag.h"
+#include "dem_world_impl.h"
 
 #include <math.h>
 

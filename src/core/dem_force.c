@@ -27,6 +27,7 @@
 #include "dem_mem.h"
 #include "dem_pair.h"
 #include "dem_rows.h"
+#include "dem_world_impl.h"
 
 static int grow(void *pp, int *cap, int n, size_t size) {
     void **a = pp;

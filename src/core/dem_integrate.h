@@ -16,7 +16,7 @@
 #include <math.h>
 
 #include "dem_inline.h"
-#include "dem_world.h"
+#include "dem_world_impl.h"
 
 /* The step's constants, taken once per step. */
 typedef struct {

@@ -21,6 +21,7 @@
 
 #include "dem_body.h"
 #include "dem_mem.h"
+#include "dem_world_impl.h"
 
 #include <math.h>
 #include <stdlib.h>

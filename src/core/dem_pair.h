@@ -5,7 +5,7 @@
 #define DEM_PAIR_H
 
 #include "dem_contact.h"
-#include "dem_world.h"
+#include "dem_world_impl.h"
 
 /* A pair's constants from the two bodies' radii, inverse masses and inverse moments of
  * inertia: rc = 2 ri rj / (ri + rj), m* = 1 / (1/mi + 1/mj), I* = 1 / (1/Ii + 1/Ij). */

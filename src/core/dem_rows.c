@@ -37,6 +37,7 @@
 
 #include "dem_integrate.h"
 #include "dem_pair.h"
+#include "dem_world_impl.h"
 
 #ifndef DEM_ROWS_GET
 #define DEM_ROWS_GET dem_rows_get

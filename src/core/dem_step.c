@@ -31,6 +31,7 @@
 #include "dem_pool.h"
 #include "dem_watch.h"
 #include "dem_world.h"
+#include "dem_world_impl.h"
 
 /* Wall forces, then the bodies' (in this order: both add to the grains' w->f). */
 static double boundary_forces(dem_world *w) {

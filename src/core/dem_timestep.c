@@ -1,5 +1,6 @@
 /* dem_timestep.c - see dem_timestep.h for the estimate and its reasoning. */
 #include "dem_timestep.h"
+#include "dem_world_impl.h"
 
 #include <math.h>
 

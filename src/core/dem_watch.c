@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "dem_timestep.h"
+#include "dem_world_impl.h"
 #include "law_geometry.h"
 #include "law_rolling.h"
 #include "law_vdw.h"

@@ -1,5 +1,5 @@
 /* dem_world.c - creating a world, adding disks and walls, deriving contact parameters. */
-#include "dem_world.h"
+#include "dem_world_impl.h"
 
 #include "dem_body.h"
 #include "dem_watch.h"
@@ -267,6 +267,30 @@ void dem_world_set_dt(dem_world *w, double dt) { w->dt = dt; }
 long dem_world_steps(const dem_world *w) { return w->step; }
 double dem_world_time(const dem_world *w) { return w->time; }
 const char *dem_world_error(const dem_world *w) { return w->err; }
+const struct dem_body_rigid *dem_world_rigid_bodies(const dem_world *w) { return w->bodies; }
+int dem_world_threads(const dem_world *w) { return w->threads; }
+const int *dem_world_slots(const dem_world *w) { return w->slot_of_id; }
+double dem_world_radius_min(const dem_world *w) { return w->r_min; }
+long dem_world_rebuilds(const dem_world *w) { return w->rebuilds; }
+int dem_world_entry_count(const dem_world *w) { return w->nb_n; }
+const char *dem_world_pair_loops(const dem_world *w) { return w->simd == DEM_SIMD_AVX512 ? "avx512" : "base"; }
+double dem_world_skin(const dem_world *w) { return w->skin; }
+void dem_world_set_skin(dem_world *w, double skin) { w->skin = skin; }
+void dem_world_set_cell(dem_world *w, const dem_cell *c) { w->cell = *c; }
+void dem_world_set_overlap_limit(dem_world *w, double fraction) { w->overlap_limit = fraction; }
+void dem_world_set_energy_checks(dem_world *w, long every) { w->ke_check_every = every; }
+void dem_world_set_watch_rolling(dem_world *w, int on) { w->watch_rolling = on; }
+void dem_world_set_thread_policy(dem_world *w, int min_per_thread, int adapt) {
+    w->min_per_thread = min_per_thread;
+    w->adapt_threads = adapt;
+}
+void dem_world_set_damp_frame(dem_world *w, double cx, double cy, double rate_x, double rate_y) {
+    w->damp_frame.on = 1;
+    w->damp_frame.cx = cx;
+    w->damp_frame.cy = cy;
+    w->damp_frame.rate_x = rate_x;
+    w->damp_frame.rate_y = rate_y;
+}
 
 void dem_world_move_boundaries(dem_world *w) {
     const double dt = w->dt;
@@ -310,4 +334,66 @@ void dem_world_entry(const dem_world *w, int i, int q, dem_entry *e) {
     e->ft = nb->ft;
     e->mr = nb->mr;
     e->flags = nb->flags;
+}
+
+dem_world *dem_world_clone(const dem_world *w) {
+    dem_world *c = dem_world_create(w->n > 0 ? w->n : 1);
+    if (!c) return NULL;
+    c->mat = w->mat;
+    c->env = w->env;
+    c->keep = w->keep;
+    c->cell = w->cell;
+    c->damp_frame = w->damp_frame;
+    c->dt = w->dt;
+    c->threads = w->threads;
+    c->overlap_limit = w->overlap_limit;
+    c->ke_check_every = w->ke_check_every;
+    c->skin = w->skin;
+    for (int i = 0; i < w->n; i++) {
+        const dem_body *b = &w->b[i];
+        dem_world_add(c, b->x, b->y, b->r, b->vx, b->vy, b->w);
+        c->id[i] = w->id[i];
+        c->theta[i] = w->theta[i];
+    }
+    for (int k = 0; k < w->n_walls; k++) {
+        const dem_wall *s = &w->walls[k];
+        int j = dem_world_add_wall(c, s->x1, s->y1, s->x2, s->y2);
+        if (j < 0) {
+            dem_world_destroy(c);
+            return NULL;
+        }
+        dem_wall *d = &c->walls[j];
+        d->vx = s->vx;
+        d->vy = s->vy;
+        d->kn = s->kn;
+        d->ks = s->ks;
+        d->mu = s->mu;
+        d->rolling = s->rolling;
+    }
+    dem_world_prepare(c);
+    return c;
+}
+
+double dem_world_energy(const dem_world *w) {
+    double e = dem_world_kinetic_energy(w);
+    if (w->nb_start == NULL || w->nb == NULL) return e;
+    const double kn = w->mat.kn, ks = w->mat.ks;
+    for (int i = 0; i < w->n; i++) {
+        const dem_body *bi = &w->b[i];
+        for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
+            dem_entry q;
+            dem_world_entry(w, i, p, &q);
+            const dem_body *bj = &w->b[q.j];
+            const double un = bi->r + bj->r - sqrt(q.dx * q.dx + q.dy * q.dy);
+            if (!(un > 0.0)) continue;
+            e += 0.5 * kn * un * un;             /* normal spring, Fn = kn un */
+            if (ks > 0.0) e += 0.5 * q.ft * q.ft / ks;
+            if (w->pp.rolling) {
+                const double B = law_contact_width(w->mat.beta, law_common_radius(bi->r, bj->r));
+                const double kr = law_rolling_stiffness(kn, B);
+                if (kr > 0.0) e += 0.5 * q.mr * q.mr / kr;
+            }
+        }
+    }
+    return e;
 }

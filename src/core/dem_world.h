@@ -2,14 +2,11 @@
  * neighbour list with per-contact history, and the step.
  *
  * Everything hangs off a dem_world; there are no globals, so two worlds (Earth and Moon)
- * run side by side in one process. State is kept in three kinds:
- *   - parameters (dem_material, dem_env, dt): set up front, changed only between steps;
- *   - per-particle state in contiguous arrays indexed by particle slot: hot state (the 64-byte
- *     dem_body read by the force loop and the integrator), forces, and cold bookkeeping
- *     (id, theta, reference positions). Slots are reordered along the cell grid at neighbour
- *     rebuilds for memory locality; id[] keeps each particle's stable identity;
- *   - per-contact history (tangential force, rolling moment) stored beside the neighbour
- *     list entry of the ordered pair (i < j by slot) and carried across rebuilds.
+ * run side by side in one process. Outside the core a world is used through the functions
+ * below (count, bodies, walls, parameters, step, contacts); its state is the core's own
+ * (dem_world_impl.h: arrays per particle slot, the neighbour list with the contact history,
+ * the force loop's plan). Particle slots are reordered along the cell grid at neighbour
+ * rebuilds; dem_world_ids gives each slot's stable id.
  *
  * Time integration is the central-difference (leapfrog) form of velocity Verlet used by DEM
  * codes: forces at time t from positions at t and velocities at t - dt/2, then
@@ -36,31 +33,6 @@ typedef struct {
 typedef struct {
     double fx, fy, t;   /* contact force (N/m) and torque (N m / m) of the current step */
 } dem_force;
-
-/* A neighbour-list entry: the pair (i, j > i), its periodic image and its history. */
-typedef struct {
-    int j;
-    short img;          /* periodic image of j: (sx + 1) + 3 (sy + 1); 4 = no shift */
-    short flags;        /* state at the last force evaluation: DEM_NB_* */
-    double ft, mr;      /* history (dem_contact_hist) */
-} dem_nb;
-
-/* Which build of the pair loops a world runs (dem_rows.h): the same bits either way. */
-enum { DEM_SIMD_BASE, DEM_SIMD_AVX512 };
-
-/* pflag bits: how the force loop treats a particle (dem_force.c). */
-enum {
-    DEM_P_BAND = 1,         /* receives forces from another thread's rows: gathered */
-    DEM_P_WALL = 2          /* within reach of a wall: integrated after the wall forces */
-};
-
-/* Where the pair loop takes the per-entry constants from (dem_force.c): the arrays, or formed
- * in the loop from the two bodies by the same expressions (the same bits either way). */
-enum { DEM_PK_AUTO, DEM_PK_STORED, DEM_PK_FORMED };
-
-/* How the pair loop's scatter finishes rows (dem_rows.c): a branch per row, which a small
- * world's predictor learns, or per-block row sums, which large worlds need (the same bits). */
-enum { DEM_RS_AUTO, DEM_RS_ON, DEM_RS_OFF };
 
 enum {
     DEM_NB_TOUCH = 1,   /* un > 0 */
@@ -130,16 +102,6 @@ typedef struct {
     double rate_x, rate_y;  /* true strain rates d ln(l)/dt (1/s): pure shear has rate_x = -rate_y */
 } dem_cell;
 
-/* The mean flow that local damping measures velocities against: v_ref = (rate_x (x - cx),
- * rate_y (y - cy)). A sample deformed by moving walls flows with its boundaries; damping the
- * absolute velocity would brake that flow itself, a drag that grows with the loading rate and
- * reads as false strength (docs/model.md). Damping v - v_ref removes only the grains' own
- * fluctuations. */
-typedef struct {
-    int on;
-    double cx, cy, rate_x, rate_y;
-} dem_damp_frame;
-
 /* What the step keeps track of beyond the physics (switched per scene). */
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
@@ -162,117 +124,8 @@ typedef enum {
     DEM_ERR_ROLLING         /* rolling moments flipping cap to cap: the step is too long */
 } dem_status;
 
-typedef struct dem_world {
-    /* Particles. */
-    int n, cap;
-    dem_body *b;
-    dem_force *f;
-    int f_zero;             /* every w->f is zero: the last step left it so (f_consume);
-                             * anything else that writes w->f clears this flag */
-    int f_consume;          /* this step: forces consumed where integrated, w->f left zero
-                             * (keep.forces = 0 and the row-sum loops: dem_step.c) */
-    int *id;                /* stable id of the particle in each slot */
-    double *theta;          /* accumulated rotation (rad) */
-    double *theta_ref;      /* theta at the last frame (rotation increments) */
-    double *x0, *y0;        /* positions at the last neighbour rebuild */
-    int *slot_of_id;        /* inverse of id[], valid after dem_world_index_ids */
-
-    /* Neighbour list (half list, slot order), CSR layout. */
-    int *nb_start;          /* n + 1 */
-    dem_nb *nb;
-    int nb_n, nb_cap;
-    dem_nb *nb_old;         /* previous list, for carrying history */
-    int *nb_old_start;
-    int nb_old_cap;
-    int *perm;              /* scratch: new slot -> old slot at a rebuild */
-    /* The reordering's targets, swapped with b, id, theta and theta_ref (dem_neighbor.c):
-     * made at the first reordering and kept, so a rebuild neither allocates nor copies back. */
-    dem_body *b_spare;
-    int *id_spare;
-    double *d_spare;
-    int *inv_perm;          /* old slot -> new slot */
-    int *cell_of, *cell_start, *cell_count;
-    int n_cells_cap;
-    double skin;            /* neighbour skin (m) */
-    long rebuilds;
-    double cell_shrink;     /* product of the cell's shrink factors since the rebuild */
-    int force_rebuild;
-    int reorder;            /* reorder slots along the grid at each rebuild */
-
-    /* The force loop's plan (dem_force_plan, after each rebuild; dem_force.c explains it). */
-    /* Per-entry constants (dem_contact_pair), one array per quantity, parallel to nb[]. Only
-     * the ones the parameters make non-zero are kept (NULL otherwise); the rolling stiffness
-     * and Fv0 follow from B in the loop. Radii changed between rebuilds (a sample growing)
-     * must be announced with dem_world_radii_changed: the next step recomputes them. */
-    double *pk_B, *pk_cn, *pk_ct, *pk_cr;
-    int pk_cap;
-    int pk_stale;
-    int pk_policy;          /* DEM_PK_AUTO (default), _STORED or _FORMED: REGOLITH_PAIR_CONSTANTS */
-    int pk_formed;          /* this list: no arrays, the loop forms the constants from the bodies */
-    int simd;               /* DEM_SIMD_AVX512 when the CPU has it (default), or REGOLITH_SIMD=base */
-    int rs_policy;          /* DEM_RS_AUTO (default), _ON or _OFF: REGOLITH_ROW_SUMS */
-    int row_sums;           /* this plan: the scatter finishes rows from per-block sums (dem_rows.c) */
-    unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
-    unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
-                             * than one when rows are empty), the pair loop's way to each
-                             * entry's row without a data-dependent branch (dem_rows.c) */
-    int row_mk_cap;
-    int threads;            /* requested threads */
-    int min_per_thread;     /* below this many particles per thread, use one (default 1000):
-                             * a step of a small world is shorter than the threads' handshakes */
-    int plan_threads;       /* the thread count the plan below was made for (0: none) */
-    int chunk[65];          /* rows [chunk[t], chunk[t + 1]) belong to thread t */
-    int band_first[65];     /* band particles of thread t: band indices [band_first[t], ..[t + 1]) */
-    int n_band, band_cap;
-    int *band;              /* band index -> slot (slot order) */
-    int *bt_start;          /* band index -> first stored position of its contributions */
-    dem_force *own;         /* band index -> sum over its own row */
-    int *dst;               /* per entry: stored position (contribution to a band particle) or -1 */
-    int dst_cap;
-    double *pair_f;         /* 3 per stored position: fx, fy, torque on the band particle */
-    int pair_f_cap;
-    int n_wdef, wdef_cap;
-    int *wdef;              /* slots within reach of a wall (integrated after the wall forces) */
-    struct dem_pool *pool;  /* persistent threads (dem_pool.h), made at the first threaded step */
-    int adapt_threads;      /* 1 (default): use one thread while it is measured faster than
-                             * threads (dem_step.c); 0: always threads */
-    int ad_team, ad_count, ad_probing, ad_before;
-    long ad_next, ad_period;
-    double ad_sum, ad_mean[2];
-
-    /* Walls. */
-    int n_walls;
-    dem_wall *walls;
-    /* Rigid bodies (dem_body.h); none: the step is the same as without them, to the bit. */
-    int n_bodies;
-    struct dem_body_rigid *bodies;
-
-    dem_cell cell;
-    dem_material mat;
-    dem_env env;
-    dem_bookkeeping keep;
-    dem_damp_frame damp_frame;
-    double dt;
-    long step;
-    double time;
-
-    /* Derived contact parameters (dem_world_prepare). */
-    dem_contact_params pp;  /* particle-particle */
-    double reach;           /* contact range beyond touching: g_cut with vdW, else 0 */
-    double r_max, r_min;
-
-    /* Blow-up detection. */
-    double overlap_limit;   /* fraction of the smaller radius (0.05) */
-    double ke_last;
-    int ke_growth_checks;
-    long ke_check_every;
-    /* Rolling chatter (dem_watch.h): watched when the step is above its estimate (--unsafe or
-     * a fixed [run] dt), the only way it can happen; otherwise it costs nothing. */
-    int watch_rolling;
-    struct dem_watch_roll *roll_watch;
-    dem_status status;
-    char err[320];
-} dem_world;
+/* The world itself is opaque outside the core (its state: dem_world_impl.h). */
+typedef struct dem_world dem_world;
 
 /* Create an empty world with room for cap particles. Returns NULL when out of memory. */
 dem_world *dem_world_create(int cap);
@@ -337,6 +190,40 @@ void dem_world_set_dt(dem_world *w, double dt);
 long dem_world_steps(const dem_world *w);                 /* steps taken */
 double dem_world_time(const dem_world *w);                /* simulated time (s) */
 const char *dem_world_error(const dem_world *w);          /* what the last failure was */
+/* The rigid bodies (dem_body.h), dem_world_body_count of them. */
+const struct dem_body_rigid *dem_world_rigid_bodies(const dem_world *w);
+int dem_world_threads(const dem_world *w);                /* threads per step requested */
+const int *dem_world_slots(const dem_world *w);           /* slot of each id: dem_world_index_ids */
+double dem_world_radius_min(const dem_world *w);          /* smallest radius at dem_world_prepare */
+long dem_world_rebuilds(const dem_world *w);              /* neighbour-list rebuilds so far */
+int dem_world_entry_count(const dem_world *w);            /* entries of the neighbour list */
+const char *dem_world_pair_loops(const dem_world *w);     /* the pair loops' build: "avx512", "base" */
+/* The set-up knobs, for use before the first step (the scene sets them from its keys): */
+double dem_world_skin(const dem_world *w);                /* neighbour skin (m) */
+void dem_world_set_skin(dem_world *w, double skin);       /* 0: 0.3 r_min at dem_world_prepare */
+void dem_world_set_cell(dem_world *w, const dem_cell *c); /* the periodic cell */
+/* The blow-up checks: an overlap above this fraction of the smaller radius fails the step
+ * (default 0.05); the kinetic energy's growth is checked every `every` steps (0: never). */
+void dem_world_set_overlap_limit(dem_world *w, double fraction);
+void dem_world_set_energy_checks(dem_world *w, long every);
+void dem_world_set_watch_rolling(dem_world *w, int on);   /* rolling chatter (dem_watch.h) */
+/* Below min_per_thread particles per thread a step uses one thread; adapt = 1 (default):
+ * one thread while it is measured faster, 0: always the threads asked for. */
+void dem_world_set_thread_policy(dem_world *w, int min_per_thread, int adapt);
+/* Local damping measures velocities against the mean flow v_ref = (rate_x (x - cx),
+ * rate_y (y - cy)) of a sample deformed by its boundaries (docs/model.md), not against rest. */
+void dem_world_set_damp_frame(dem_world *w, double cx, double cy, double rate_x, double rate_y);
+
+/* A deep copy of a world's particles (ids, rotations), walls, cell, parameters and time step,
+ * not its neighbour list or contact history (the copy rebuilds on its first step) nor its
+ * rigid bodies. NULL when out of memory. */
+dem_world *dem_world_clone(const dem_world *w);
+
+/* Kinetic energy plus the elastic energy stored in the particle pairs' springs (normal
+ * kn un^2 / 2, tangential Ft^2 / (2 ks), rolling Mr^2 / (2 kr)), J per metre: what a stable,
+ * undamped integrator keeps. No walls, no van der Waals well. Needs the neighbour list (after
+ * a step); before it, the kinetic energy alone. */
+double dem_world_energy(const dem_world *w);
 
 /* Stage 5 of a step: walls move by their velocity times dt, a periodic cell deforms at its
  * strain rates, l <- l exp(rate dt). */

@@ -1,5 +1,6 @@
 /* io_results.c - see io_results.h. */
 #include "io_results.h"
+#include "dem_world_impl.h"
 
 #include <cJSON.h>
 #include <math.h>

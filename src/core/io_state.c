@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "dem_world_impl.h"
 #include "io_atomic.h"
 
 #ifndef IO_STATE_CODE_ID

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "dem_diag.h"
+#include "dem_world_impl.h"
 #include "io_atomic.h"
 
 struct io_vtk {

@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "dem_rng.h"
+#include "dem_world_impl.h"
 #include "scene_build.h"
 
 /* Room between neighbouring grains on the lattice, a fraction of the largest diameter. */

@@ -1,6 +1,7 @@
 /* scene_build.c - see scene_build.h. */
 #include "scene_build.h"
 
+#include "dem_world_impl.h"
 #include "scene_bed.h"
 #include "dem_body.h"
 

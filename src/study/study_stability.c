@@ -9,8 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dem_force.h"
-#include "dem_neighbor.h"
+#include "dem_integrators.h"
 #include "dem_rng.h"
 #include "dem_timestep.h"
 
@@ -129,88 +128,10 @@ double study_spring_run(study_method m, double h, double zeta, int steps) {
     return counted ? exp(logsum / counted) : 1.0;
 }
 
-/* --- the world: force stage of the core, integration here ------------------------------ */
-
-static double sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
-
-/* The integration of one particle: the same expressions, in the same order, as the core's
- * (dem_integrate.h), so the leapfrog reproduces dem_world_step to the bit. Explicit Euler
- * moves the position with the velocity it had before the kick. */
-static void integrate(dem_world *w, int i, int euler, double sx, double sy, int per,
-                      double *maxd2) {
-    dem_body *p = &w->b[i];
-    const double dt = w->dt;
-    double ax = w->f[i].fx * p->inv_m + w->env.gx;
-    double ay = w->f[i].fy * p->inv_m + w->env.gy;
-    double aw = w->f[i].t * p->inv_i;
-    const double alpha = w->mat.local_damping;
-    if (alpha > 0.0) {
-        double ux = p->vx, uy = p->vy;
-        if (w->damp_frame.on) {
-            ux -= w->damp_frame.rate_x * (p->x - w->damp_frame.cx);
-            uy -= w->damp_frame.rate_y * (p->y - w->damp_frame.cy);
-        }
-        ax -= alpha * fabs(ax) * sgn(ux);
-        ay -= alpha * fabs(ay) * sgn(uy);
-        aw -= alpha * fabs(aw) * sgn(p->w);
-    }
-    if (euler) {
-        p->x += p->vx * dt;
-        p->y += p->vy * dt;
-        if (w->keep.track_rotation) w->theta[i] += p->w * dt;
-        p->vx += ax * dt;
-        p->vy += ay * dt;
-        p->w += aw * dt;
-    } else {
-        p->vx += ax * dt;
-        p->vy += ay * dt;
-        p->w += aw * dt;
-        p->x += p->vx * dt;
-        p->y += p->vy * dt;
-        if (w->keep.track_rotation) w->theta[i] += p->w * dt;
-    }
-    double x0 = w->x0[i], y0 = w->y0[i];
-    if (per) {
-        p->x *= sx;
-        p->y *= sy;
-        x0 *= sx;
-        y0 *= sy;
-        w->x0[i] = x0;
-        w->y0[i] = y0;
-    }
-    const double ddx = p->x - x0, ddy = p->y - y0;
-    const double d2 = ddx * ddx + ddy * ddy;
-    if (d2 > *maxd2) *maxd2 = d2;
-}
+/* --- the world: force stage of the core, another integrator (dem_integrators.h) ------- */
 
 int study_world_step(dem_world *w, study_method m) {
-    if (w->force_rebuild) {
-        if (dem_neighbor_rebuild(w)) {
-            snprintf(w->err, sizeof w->err, "could not build the neighbour list");
-            return -1;
-        }
-        w->cell_shrink = 1.0;
-    }
-    const int n = w->n;
-    memset(w->f, 0, (size_t)n * sizeof *w->f);
-    dem_force_pairs(w, 0, n, 0);
-    if (w->n_walls > 0) dem_force_walls(w);
-    const int per = w->cell.on && (w->cell.rate_x != 0.0 || w->cell.rate_y != 0.0);
-    const double sx = per ? exp(w->cell.rate_x * w->dt) : 1.0;
-    const double sy = per ? exp(w->cell.rate_y * w->dt) : 1.0;
-    const int euler = m == STUDY_EULER;
-    double maxd2 = 0.0;
-    for (int i = 0; i < n; i++) integrate(w, i, euler, sx, sy, per, &maxd2);
-    dem_world_move_boundaries(w);
-    w->step++;
-    w->time += w->dt;
-    /* The core's rebuild criterion (dem_step.c): some particle moved half the skin, a wall
-     * moved into the skin, or the cell shrank into it. */
-    double dmax = sqrt(maxd2), wmax = 0.0;
-    for (int k = 0; k < w->n_walls; k++) wmax = fmax(wmax, w->walls[k].moved);
-    double shrink = w->cell.on ? (1.0 - w->cell_shrink) * (2.0 * w->r_max + w->reach + w->skin) : 0.0;
-    if (2.0 * dmax + shrink >= w->skin || dmax + wmax >= w->skin) w->force_rebuild = 1;
-    return 0;
+    return dem_world_step_with(w, m == STUDY_EULER ? DEM_INTEG_EULER : DEM_INTEG_LEAPFROG);
 }
 
 /* --- a single spring in the world ------------------------------------------------------ */
@@ -219,15 +140,16 @@ dem_world *study_spring_world(double kn, double zeta_n, double kick) {
     dem_world *w = dem_world_create(1);
     if (!w) return NULL;
     const double r = 1e-3, rho = 2650.0, g = 9.81;
-    w->mat.density = rho;
-    w->mat.kn = kn;
-    w->mat.ks = 0.5 * kn;
-    w->mat.mu = 0.0;
-    w->mat.beta = 0.0;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 0;
-    w->mat.zeta_n = zeta_n;
-    w->env.gy = -g;
+    dem_material *mat = dem_world_edit_material(w);
+    mat->density = rho;
+    mat->kn = kn;
+    mat->ks = 0.5 * kn;
+    mat->mu = 0.0;
+    mat->beta = 0.0;
+    mat->zeta_r = 1.0;
+    mat->rolling = 0;
+    mat->zeta_n = zeta_n;
+    dem_world_edit_env(w)->gy = -g;
     const double m = rho * M_PI * r * r, d0 = m * g / kn;
     /* The wall at y = -r puts the disk's centre near 0: its position then carries the small
      * displacement to the last bit of the overlap the contact law computes. */
@@ -236,12 +158,13 @@ dem_world *study_spring_world(double kn, double zeta_n, double kick) {
         dem_world_destroy(w);
         return NULL;
     }
-    w->walls[0].kn = kn;
-    w->walls[0].ks = 0.5 * kn;
-    w->walls[0].mu = 0.0;
-    w->walls[0].rolling = 0;
-    w->overlap_limit = 0.9; /* the study watches the growth itself */
-    w->ke_check_every = 0;
+    dem_wall *floor = dem_world_edit_wall(w, 0);
+    floor->kn = kn;
+    floor->ks = 0.5 * kn;
+    floor->mu = 0.0;
+    floor->rolling = 0;
+    dem_world_set_overlap_limit(w, 0.9); /* the study watches the growth itself */
+    dem_world_set_energy_checks(w, 0);
     dem_world_prepare(w);
     return w;
 }
@@ -250,9 +173,10 @@ double study_spring_world_growth(study_method m, double h, double zeta_n, int st
     const double kn = 1e7, kick = 1e-5;
     dem_world *w = study_spring_world(kn, zeta_n, kick);
     if (!w) return NAN;
-    const double mass = 1.0 / w->b[0].inv_m;
+    const dem_body *disk = dem_world_bodies(w);
+    const double mass = 1.0 / disk->inv_m;
     const double omega = sqrt(kn / mass), d0 = mass * 9.81 / kn;
-    w->dt = h / omega;
+    dem_world_set_dt(w, h / omega);
     /* The amplitude A = sqrt(delta^2 + (v / omega)^2) of the displacement from equilibrium
      * and the stored velocity; the growth per step is exp of the least-squares slope of log A
      * over the steps after the first four (the kick sorts itself into the eigenmodes there).
@@ -271,7 +195,8 @@ double study_spring_world_growth(study_method m, double h, double zeta_n, int st
         } else if (study_world_step(w, m)) {
             break;
         }
-        const double delta = -w->b[0].y - d0, u = w->b[0].vy / omega;
+        disk = dem_world_bodies(w); /* valid until the next step */
+        const double delta = -disk->y - d0, u = disk->vy / omega;
         const double A = sqrt(delta * delta + u * u);
         if (!isfinite(A) || !(A > 0.0)) break;
         if (k == 1) first = A;
@@ -295,90 +220,29 @@ double study_spring_world_growth(study_method m, double h, double zeta_n, int st
 
 /* --- dense packings -------------------------------------------------------------------- */
 
-dem_world *study_world_clone(const dem_world *w) {
-    dem_world *c = dem_world_create(w->n > 0 ? w->n : 1);
-    if (!c) return NULL;
-    c->mat = w->mat;
-    c->env = w->env;
-    c->keep = w->keep;
-    c->cell = w->cell;
-    c->damp_frame = w->damp_frame;
-    c->dt = w->dt;
-    c->threads = w->threads;
-    c->overlap_limit = w->overlap_limit;
-    c->ke_check_every = w->ke_check_every;
-    c->skin = w->skin;
-    for (int i = 0; i < w->n; i++) {
-        const dem_body *b = &w->b[i];
-        dem_world_add(c, b->x, b->y, b->r, b->vx, b->vy, b->w);
-        c->id[i] = w->id[i];
-        c->theta[i] = w->theta[i];
-    }
-    for (int k = 0; k < w->n_walls; k++) {
-        const dem_wall *s = &w->walls[k];
-        int j = dem_world_add_wall(c, s->x1, s->y1, s->x2, s->y2);
-        if (j < 0) {
-            dem_world_destroy(c);
-            return NULL;
-        }
-        dem_wall *d = &c->walls[j];
-        d->vx = s->vx;
-        d->vy = s->vy;
-        d->kn = s->kn;
-        d->ks = s->ks;
-        d->mu = s->mu;
-        d->rolling = s->rolling;
-    }
-    dem_world_prepare(c);
-    return c;
-}
+dem_world *study_world_clone(const dem_world *w) { return dem_world_clone(w); }
 
-double study_world_energy(const dem_world *w) {
-    double e = dem_world_kinetic_energy(w);
-    if (w->nb_start == NULL || w->nb == NULL) return e;
-    const double kn = w->mat.kn, ks = w->mat.ks;
-    for (int i = 0; i < w->n; i++) {
-        const dem_body *bi = &w->b[i];
-        int first, end;
-        dem_world_row(w, i, &first, &end);
-        for (int p = first; p < end; p++) {
-            dem_entry entry;
-            dem_world_entry(w, i, p, &entry);
-            const dem_entry *q = &entry;
-            const dem_body *bj = &w->b[q->j];
-            const double dx = q->dx, dy = q->dy;
-            const double un = bi->r + bj->r - sqrt(dx * dx + dy * dy);
-            if (!(un > 0.0)) continue;
-            e += 0.5 * kn * un * un;
-            if (ks > 0.0) e += 0.5 * q->ft * q->ft / ks;
-            if (w->pp.rolling) {
-                const double B = law_contact_width(w->mat.beta, law_common_radius(bi->r, bj->r));
-                const double kr = law_rolling_stiffness(kn, B);
-                if (kr > 0.0) e += 0.5 * q->mr * q->mr / kr;
-            }
-        }
-    }
-    return e;
-}
+double study_world_energy(const dem_world *w) { return dem_world_energy(w); }
 
 int study_pack_relax(dem_world *w, long steps) {
-    const double alpha = w->mat.local_damping, zeta = w->mat.zeta_n;
-    const double rx = w->cell.rate_x, ry = w->cell.rate_y, dt = w->dt;
-    w->mat.local_damping = 0.7;
-    w->mat.zeta_n = 0.0;
-    w->cell.rate_x = w->cell.rate_y = 0.0;
+    dem_material *mat = dem_world_edit_material(w);
+    const double alpha = mat->local_damping, zeta = mat->zeta_n;
+    const double rx = dem_world_cell(w)->rate_x, ry = dem_world_cell(w)->rate_y, dt = dem_world_dt(w);
+    mat->local_damping = 0.7;
+    mat->zeta_n = 0.0;
+    dem_world_set_cell_rate(w, 0.0, 0.0);
     dem_world_prepare(w);
     dem_timestep_info ti;
     dem_timestep_estimate(w, 4.0, 0.0, 0, &ti);
-    w->dt = 0.2 * ti.dt_crit;
+    dem_world_set_dt(w, 0.2 * ti.dt_crit);
     int rc = 0;
     for (long k = 0; k < steps && !rc; k++) rc = dem_world_step(w) != DEM_OK;
-    for (int i = 0; i < w->n; i++) w->b[i].vx = w->b[i].vy = w->b[i].w = 0.0;
-    w->mat.local_damping = alpha;
-    w->mat.zeta_n = zeta;
-    w->cell.rate_x = rx;
-    w->cell.rate_y = ry;
-    w->dt = dt;
+    dem_body *b = dem_world_edit_bodies(w);
+    for (int i = 0; i < dem_world_count(w); i++) b[i].vx = b[i].vy = b[i].w = 0.0;
+    mat->local_damping = alpha;
+    mat->zeta_n = zeta;
+    dem_world_set_cell_rate(w, rx, ry);
+    dem_world_set_dt(w, dt);
     dem_world_prepare(w);
     return rc ? -1 : 0;
 }
@@ -389,21 +253,22 @@ int study_pack_stability(const dem_world *proto, study_method m, double zeta_n, 
     out->dt_over_crit = dt_over_crit;
     dem_world *w = study_world_clone(proto);
     if (!w) return -1;
-    w->mat.zeta_n = 0.0;
+    dem_world_edit_material(w)->zeta_n = 0.0;
     dem_world_prepare(w);
     dem_timestep_info ti;
     dem_timestep_estimate(w, 4.0, 0.0, 0, &ti); /* omega = 1 / dt_crit, undamped */
-    w->mat.zeta_n = zeta_n;
+    dem_world_edit_material(w)->zeta_n = zeta_n;
     dem_world_prepare(w);
-    w->dt = dt_over_crit * ti.dt_crit;
+    dem_world_set_dt(w, dt_over_crit * ti.dt_crit);
     /* A small random kick that excites every mode, the same for every method and step. */
     dem_rng g;
     dem_rng_seed(&g, 12345);
-    const double vk = 1e-4 * w->r_min / ti.dt_crit;
-    for (int i = 0; i < w->n; i++) {
-        w->b[i].vx += vk * (dem_rng_uniform(&g) - 0.5);
-        w->b[i].vy += vk * (dem_rng_uniform(&g) - 0.5);
-        w->b[i].w += vk / w->b[i].r * (dem_rng_uniform(&g) - 0.5);
+    const double vk = 1e-4 * dem_world_radius_min(w) / ti.dt_crit;
+    dem_body *b = dem_world_edit_bodies(w);
+    for (int i = 0; i < dem_world_count(w); i++) {
+        b[i].vx += vk * (dem_rng_uniform(&g) - 0.5);
+        b[i].vy += vk * (dem_rng_uniform(&g) - 0.5);
+        b[i].w += vk / b[i].r * (dem_rng_uniform(&g) - 0.5);
     }
     /* The total energy, kinetic and elastic, after the first step (once the neighbour list
      * exists: the packing need not be at rest, its stored energy counts). A stable undamped

@@ -24,9 +24,9 @@
  *                        costs (a factor sqrt(1 + zeta^2) - zeta on the step).
  *
  * ---- Worlds: the core's force stage with other integrators --------------------------------
- * study_world_step advances a dem_world one step with the world's own force stage
- * (dem_neighbor_rebuild, dem_force_pairs, dem_force_walls) and an integration loop of this
- * file. STUDY_LEAPFROG reproduces dem_world_step bit for bit (same operations in the same
+ * study_world_step advances a dem_world one step with the world's own force stage and the
+ * integration loop it names, through the core's dem_world_step_with (dem_integrators.h).
+ * STUDY_LEAPFROG reproduces dem_world_step bit for bit (same operations in the same
  * order; tests/test_study.c checks it); STUDY_SEMI_IMPLICIT is the same loop (the same map,
  * see above); STUDY_EULER moves positions with the old velocity before the kick. Note what
  * that means in a packing: the tangential and rolling springs are incremental, the force
@@ -67,7 +67,7 @@ double study_spring_limit_matrix(study_method m, double zeta);
 double study_spring_run(study_method m, double h, double zeta, int steps);
 
 /* One step of w with method m (STUDY_EULER, STUDY_SEMI_IMPLICIT or STUDY_LEAPFROG).
- * Returns 0, or -1 when the neighbour list cannot be built (w->err says why). */
+ * Returns 0, or -1 when the neighbour list cannot be built (dem_world_error says why). */
 int study_world_step(dem_world *w, study_method m);
 
 /* A disk of radius r resting on a wall under gravity g, its contact a linear spring
@@ -88,7 +88,7 @@ double study_world_energy(const dem_world *w);
 
 /* Bring a packing to rest: `steps` steps of the core with local damping 0.7 at 0.2 dt_crit
  * and the cell held still, then every velocity zeroed; the parameters are restored. Returns
- * 0 or -1 (a step failed: w->err). */
+ * 0 or -1 (a step failed: dem_world_error). */
 int study_pack_relax(dem_world *w, long steps);
 
 typedef struct {
