@@ -220,13 +220,15 @@ demo: deps
 
 # The whole suite. tools/run_tests.sh runs every test binary (two at a time on two cores),
 # prints each one's cmocka report and a summary, and fails if any test fails. REPLAY_BIN
-# (fuzz.mk): every saved fuzzing input replayed through its harness.
+# (fuzz.mk): every saved fuzzing input replayed through its harness. tests/test_private.sh:
+# no file outside src/core includes the world's private state (src/core/dem_world_impl.h).
 test: deps
 	@$(MAKE) --no-print-directory regolith $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN)
-	@BUILD=$(BUILD) tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN) tests/test_install.sh
+	@BUILD=$(BUILD) tools/run_tests.sh $(TEST_CORE_BIN) $(TEST_RENDER_BIN) $(REPLAY_BIN) tests/test_install.sh \
+	  tests/test_private.sh
 
 test-core: $(TEST_CORE_BIN) $(REPLAY_BIN)
-	@tools/run_tests.sh $(TEST_CORE_BIN) $(REPLAY_BIN)
+	@tools/run_tests.sh $(TEST_CORE_BIN) $(REPLAY_BIN) tests/test_private.sh
 
 bench: deps
 	@$(MAKE) --no-print-directory regolith
