@@ -11,74 +11,39 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dem_rng.h"
 #include "dem_rows.h"
 #include "dem_world.h"
 
-/* A dense triangular packing (every disk touching its six neighbours, overlaps under 1 %),
- * stirred with random velocities: each disk has several partners above and below it in slot
- * order, so the order of additions matters. */
+/* The packing of test_util.h on `threads` threads, with van der Waals (vdw) and dashpots
+ * (damping) as asked. */
 static dem_world *packing(int threads, int periodic, int vdw, int damping) {
-    const int nx = 48, ny = 48, n = nx * ny;
-    const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
-    const double Lx = nx * h, Ly = ny * hy;
-    dem_world *w = dem_world_create(n);
-    w->threads = threads;
-    w->min_per_thread = 64; /* force the threaded path on this small world */
-    w->adapt_threads = 0;   /* and keep it even when one thread would be faster */
-    w->mat.density = 2650;
-    w->mat.kn = 1e8;
-    w->mat.ks = 5e7;
-    w->mat.mu = 0.5;
-    w->mat.beta = 0.8;
-    w->mat.zeta_r = 1.0;
-    w->mat.rolling = 1;
-    w->mat.local_damping = damping ? 0.3 : 0.0;
+    const int nx = 48, ny = 48;
+    dem_world *w = dem_world_create(nx * ny);
+    dem_world_set_threads(w, threads);
+    /* the threaded path forced on this small world (64 disks a thread), and kept even when one
+     * thread would be faster */
+    dem_world_set_thread_policy(w, 64, 0);
+    dem_material *m = dem_world_edit_material(w);
+    m->density = 2650;
+    m->kn = 1e8;
+    m->ks = 5e7;
+    m->mu = 0.5;
+    m->beta = 0.8;
+    m->zeta_r = 1.0;
+    m->rolling = 1;
+    m->local_damping = damping ? 0.3 : 0.0;
     /* damping 1: ratio dashpots; 2: mass-proportional ones of about the same ratios for these
      * grains (cn = eta_n m*, ct = 0.5 cn, cr = gamma_roll R*^2) */
-    w->mat.zeta_n = damping == 1 ? 0.2 : 0.0;
-    w->mat.zeta_t = damping == 1 ? 0.1 : 0.0;
-    w->mat.zeta_roll = damping == 1 ? 0.1 : 0.0;
+    m->zeta_n = damping == 1 ? 0.2 : 0.0;
+    m->zeta_t = damping == 1 ? 0.1 : 0.0;
+    m->zeta_roll = damping == 1 ? 0.1 : 0.0;
     if (damping == 2) {
-        w->mat.dashpot = DEM_DASHPOT_MASS;
-        w->mat.eta_n = 3.1e5;
-        w->mat.xt = 0.5;
-        w->mat.gamma_roll = 17.0;
+        m->dashpot = DEM_DASHPOT_MASS;
+        m->eta_n = 3.1e5;
+        m->xt = 0.5;
+        m->gamma_roll = 17.0;
     }
-    w->env.vdw = vdw;
-    w->env.hamaker = 4.3e-20;
-    w->env.micro_separation = 5e-9;
-    w->env.cut_fraction = 0.01;
-    w->env.gy = periodic ? 0.0 : -9.81;
-    dem_rng g;
-    dem_rng_seed(&g, 42);
-    for (int i = 0; i < n; i++) {
-        int ix = i % nx, iy = i / nx;
-        double rr = r * (1.0 + 0.004 * (dem_rng_uniform(&g) - 0.5));
-        double x = (ix + 0.5 + 0.5 * (iy % 2)) * h, y = (iy + 0.5) * hy;
-        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5), 0.4 * (dem_rng_uniform(&g) - 0.5),
-                      100 * (dem_rng_uniform(&g) - 0.5));
-    }
-    if (periodic) {
-        w->cell.on = 1;
-        w->cell.lx = Lx;
-        w->cell.ly = Ly;
-        w->cell.rate_x = -50.0; /* 2 % pure shear over the run */
-        w->cell.rate_y = 50.0;
-    } else {
-        /* walls just touching the outer disks */
-        const double x0 = 0.5 * h - r, x1 = nx * h + r, y0 = 0.5 * hy - r, y1 = (ny - 0.5) * hy + r;
-        dem_world_add_wall(w, -Lx, y0, 2 * Lx, y0);
-        dem_world_add_wall(w, 2 * Lx, y1, -Lx, y1);
-        dem_world_add_wall(w, x0, 2 * Ly, x0, -Ly);
-        dem_world_add_wall(w, x1, -Ly, x1, 2 * Ly);
-        w->walls[2].vx = 0.02; /* squeeze from the sides */
-        w->walls[3].vx = -0.02;
-        for (int k = 0; k < 4; k++) w->walls[k].mu = 0.3;
-    }
-    w->skin = 0.02 * r; /* a thin skin: many rebuilds (and slot reorderings) in a short run */
-    dem_world_prepare(w);
-    w->dt = 2e-7;
+    test_packing_fill(w, nx, ny, periodic, vdw, 42);
     return w;
 }
 

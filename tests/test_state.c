@@ -13,57 +13,28 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "dem_rng.h"
 #include "dem_world.h"
 #include "io_state.h"
 
 static char path[256];
 
+/* The packing of test_util.h with every contact component on (van der Waals, dashpots,
+ * local damping), at friction mu. */
 static dem_world *packing(int periodic, double mu) {
-    const int nx = 24, ny = 24, n = nx * ny;
-    const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
-    const double Lx = nx * h, Ly = ny * hy;
-    dem_world *w = dem_world_create(n);
-    dem_world_edit_material(w)->density = 2650;
-    dem_world_edit_material(w)->kn = 1e8;
-    dem_world_edit_material(w)->ks = 5e7;
-    dem_world_edit_material(w)->mu = mu;
-    dem_world_edit_material(w)->beta = 0.8;
-    dem_world_edit_material(w)->zeta_r = 1.0;
-    dem_world_edit_material(w)->rolling = 1;
-    dem_world_edit_material(w)->local_damping = 0.1;
-    dem_world_edit_material(w)->zeta_n = 0.2;
-    dem_world_edit_material(w)->zeta_t = 0.1;
-    dem_world_edit_env(w)->vdw = 1;
-    dem_world_edit_env(w)->hamaker = 4.3e-20;
-    dem_world_edit_env(w)->micro_separation = 5e-9;
-    dem_world_edit_env(w)->cut_fraction = 0.01;
-    dem_world_edit_env(w)->gy = periodic ? 0.0 : -9.81;
-    dem_rng g;
-    dem_rng_seed(&g, 7);
-    for (int i = 0; i < n; i++) {
-        int ix = i % nx, iy = i / nx;
-        double rr = r * (1.0 + 0.004 * (dem_rng_uniform(&g) - 0.5));
-        double x = (ix + 0.5 + 0.5 * (iy % 2)) * h, y = (iy + 0.5) * hy;
-        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5), 0.4 * (dem_rng_uniform(&g) - 0.5),
-                      100 * (dem_rng_uniform(&g) - 0.5));
-    }
-    if (periodic) {
-        const dem_cell cell = {.on = 1, .lx = Lx, .ly = Ly, .rate_x = -50.0, .rate_y = 50.0};
-        dem_world_set_cell(w, &cell);
-    } else {
-        const double x0 = 0.5 * h - r, x1 = nx * h + r, y0 = 0.5 * hy - r, y1 = (ny - 0.5) * hy + r;
-        dem_world_add_wall(w, -Lx, y0, 2 * Lx, y0);
-        dem_world_add_wall(w, 2 * Lx, y1, -Lx, y1);
-        dem_world_add_wall(w, x0, 2 * Ly, x0, -Ly);
-        dem_world_add_wall(w, x1, -Ly, x1, 2 * Ly);
-        dem_world_edit_wall(w, 2)->vx = 0.02;
-        dem_world_edit_wall(w, 3)->vx = -0.02;
-        for (int k = 0; k < 4; k++) dem_world_edit_wall(w, k)->mu = 0.3;
-    }
-    dem_world_set_skin(w, 0.02 * r);
-    dem_world_prepare(w);
-    dem_world_set_dt(w, 2e-7);
+    const int nx = 24, ny = 24;
+    dem_world *w = dem_world_create(nx * ny);
+    dem_material *m = dem_world_edit_material(w);
+    m->density = 2650;
+    m->kn = 1e8;
+    m->ks = 5e7;
+    m->mu = mu;
+    m->beta = 0.8;
+    m->zeta_r = 1.0;
+    m->rolling = 1;
+    m->local_damping = 0.1;
+    m->zeta_n = 0.2;
+    m->zeta_t = 0.1;
+    test_packing_fill(w, nx, ny, periodic, 1, 7);
     return w;
 }
 

@@ -13,6 +13,9 @@
 #include <unistd.h>
 #include <sys/wait.h>
 
+#include "dem_rng.h"
+#include "dem_world.h"
+
 /* The whole file at path, NUL-terminated (its length in *len when len is not NULL), or NULL
  * when it cannot be opened. The caller frees it. */
 static inline char *test_read_file(const char *path, size_t *len) {
@@ -119,5 +122,52 @@ static inline int test_run(char *out, size_t n, const char *fmt, ...) {
             fail();                                                                           \
         }                                                                                     \
     } while (0)
+
+/* The grains of the tests that compare two runs bit for bit (test_state, test_determinism):
+ * a dense triangular packing of nx x ny disks of r = 2e-4 m (radii spread 0.4 %, seeded),
+ * every disk touching its six neighbours with overlaps under 1 %, stirred with random
+ * velocities and spins, so each disk has several partners above and below it in slot order
+ * and the order of additions matters. Van der Waals as the lunar scenes have it (A = 4.3e-20 J,
+ * D = 5 nm) when vdw is set. periodic: a cell in pure shear (rates -50 and 50 1/s, 2 % over
+ * 2000 steps) without gravity; otherwise gravity and four walls just touching the outer disks,
+ * the side ones squeezing at 0.02 m/s, mu 0.3 against them. A thin skin (0.02 r): many
+ * rebuilds and slot reorderings in a short run. w was made with room for nx ny disks and its
+ * material set (the masses follow the density); it is left prepared, at dt = 2e-7 s. */
+static inline void test_packing_fill(dem_world *w, int nx, int ny, int periodic, int vdw, uint64_t seed) {
+    const int n = nx * ny;
+    const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
+    const double Lx = nx * h, Ly = ny * hy;
+    dem_env *env = dem_world_edit_env(w);
+    env->vdw = vdw;
+    env->hamaker = 4.3e-20;
+    env->micro_separation = 5e-9;
+    env->cut_fraction = 0.01;
+    env->gy = periodic ? 0.0 : -9.81;
+    dem_rng g;
+    dem_rng_seed(&g, seed);
+    for (int i = 0; i < n; i++) {
+        int ix = i % nx, iy = i / nx;
+        double rr = r * (1.0 + 0.004 * (dem_rng_uniform(&g) - 0.5));
+        double x = (ix + 0.5 + 0.5 * (iy % 2)) * h, y = (iy + 0.5) * hy;
+        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5), 0.4 * (dem_rng_uniform(&g) - 0.5),
+                      100 * (dem_rng_uniform(&g) - 0.5));
+    }
+    if (periodic) {
+        const dem_cell cell = {.on = 1, .lx = Lx, .ly = Ly, .rate_x = -50.0, .rate_y = 50.0};
+        dem_world_set_cell(w, &cell);
+    } else {
+        const double x0 = 0.5 * h - r, x1 = nx * h + r, y0 = 0.5 * hy - r, y1 = (ny - 0.5) * hy + r;
+        dem_world_add_wall(w, -Lx, y0, 2 * Lx, y0);
+        dem_world_add_wall(w, 2 * Lx, y1, -Lx, y1);
+        dem_world_add_wall(w, x0, 2 * Ly, x0, -Ly);
+        dem_world_add_wall(w, x1, -Ly, x1, 2 * Ly);
+        dem_world_edit_wall(w, 2)->vx = 0.02;
+        dem_world_edit_wall(w, 3)->vx = -0.02;
+        for (int k = 0; k < 4; k++) dem_world_edit_wall(w, k)->mu = 0.3;
+    }
+    dem_world_set_skin(w, 0.02 * r);
+    dem_world_prepare(w);
+    dem_world_set_dt(w, 2e-7);
+}
 
 #endif
