@@ -175,8 +175,8 @@ static void polyline_becomes_segments(void **st) {
     assert_int_equal(dem_world_wall_count(w), 4);
     const double ends[4][4] = {{0, 0.1, 0, 0}, {0, 0, 0.06, 0}, {0.06, 0, 0.06, 0.1}, {0, 0.05, 0.06, 0.05}};
     for (int k = 0; k < 4; k++) {
-        assert_true(dem_world_walls(w)[k].x1 == ends[k][0] && dem_world_edit_wall(w, k)->y1 == ends[k][1]);
-        assert_true(dem_world_walls(w)[k].x2 == ends[k][2] && dem_world_edit_wall(w, k)->y2 == ends[k][3]);
+        assert_true(dem_world_walls(w)[k].x1 == ends[k][0] && dem_world_walls(w)[k].y1 == ends[k][1]);
+        assert_true(dem_world_walls(w)[k].x2 == ends[k][2] && dem_world_walls(w)[k].y2 == ends[k][3]);
         assert_true(dem_world_walls(w)[k].mu == (k < 3 ? 0.3 : 0.5));
         assert_int_equal(dem_world_walls(w)[k].rolling, k < 3 ? 0 : 1);
         assert_true(dem_world_walls(w)[k].vx == (k < 3 ? 0.1 : 0.0));

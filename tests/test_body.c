@@ -262,7 +262,7 @@ static double ballistic_range(double g, double v, double theta) {
     for (long k = 0; k < 10000000; k++) {
         assert_int_equal(dem_world_step(w), DEM_OK);
         if (dem_world_bodies(w)[0].y > 2 * R) left = 1;
-        if (left && dem_world_edit_wall(w, fl)->n_contacts > 0) break;
+        if (left && dem_world_walls(w)[fl].n_contacts > 0) break;
     }
     assert_true(left);
     const double range = dem_world_bodies(w)[0].x - x0;
@@ -299,7 +299,8 @@ static void bodies_same_bits_any_threads(void **state) {
     }
     assert_true(dem_world_rigid_bodies(ws[0])[0].n_contacts > 0);
     assert_int_equal(dem_world_count(ws[0]), dem_world_count(ws[1]));
-    assert_memory_equal(dem_world_bodies(ws[0]), dem_world_bodies(ws[1]), (size_t)dem_world_count(ws[0]) * sizeof(dem_body));
+    assert_memory_equal(dem_world_bodies(ws[0]), dem_world_bodies(ws[1]),
+                        (size_t)dem_world_count(ws[0]) * sizeof(dem_body));
     for (int k = 0; k < 2; k++) {
         dem_body_state a, b;
         dem_world_body_state(ws[0], k, &a);

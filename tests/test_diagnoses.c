@@ -41,7 +41,8 @@ static void soft_impact_is_not_a_blow_up(void **st) {
     dem_status rc = DEM_OK;
     for (long k = 0; k < 100000 && rc == DEM_OK; k++) rc = dem_world_step(w);
     assert_int_equal(rc, DEM_ERR_OVERLAP);
-    if (!strstr(dem_world_error(w), "overlap beyond the linear model's range") || strstr(dem_world_error(w), "blow-up")) {
+    const char *e = dem_world_error(w);
+    if (!strstr(e, "overlap beyond the linear model's range") || strstr(e, "blow-up")) {
         print_error("%s\n", dem_world_error(w));
         fail();
     }

@@ -23,39 +23,49 @@ bad() { echo "[  FAILED  ] $*"; fails=$((fails + 1)); }
 # The private headers of the tree at $1, one name a line: dem_world_impl.h and every core
 # header that includes one of them, to a fixed point.
 private_headers() {
-    echo dem_world_impl.h > "$tmp/set"
-    while :; do
-        n=$(wc -l < "$tmp/set")
-        for h in "$1"/src/core/*.h; do
-            [ -e "$h" ] || continue
-            b=$(basename "$h")
-            grep -qx "$b" "$tmp/set" && continue
-            sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$h" | sed 's#.*/##' |
-                grep -qxF -f "$tmp/set" && echo "$b" >> "$tmp/set"
-        done
-        [ "$(wc -l < "$tmp/set")" = "$n" ] && break
-    done
-    cat "$tmp/set"
+    for h in "$1"/src/core/*.h; do
+        [ -e "$h" ] && grep -H '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$h"
+    done | awk '
+        {
+            f = $0; sub(/:.*/, "", f); sub(/.*\//, "", f)
+            inc = $0; sub(/^[^"]*"/, "", inc); sub(/".*/, "", inc); sub(/.*\//, "", inc)
+            n++; from[n] = f; to[n] = inc
+        }
+        END {
+            private["dem_world_impl.h"] = 1
+            for (grew = 1; grew;) {
+                grew = 0
+                for (k = 1; k <= n; k++)
+                    if ((to[k] in private) && !(from[k] in private)) { private[from[k]] = 1; grew = 1 }
+            }
+            print "dem_world_impl.h"
+            for (k = 1; k <= n; k++)
+                if ((from[k] in private) && from[k] != "dem_world_impl.h" && !(from[k] in shown)) {
+                    shown[from[k]] = 1; print from[k]
+                }
+        }'
 }
 
 # Every include of a private header by a file outside src/core of the tree at $1, as
 # file:line: header (the white-box tests left out); exit status 1 when there is one.
 violations() {
     private_headers "$1" > "$tmp/private"
-    found=0
-    for f in $(cd "$1" && find src tests bench tools fuzz -name '*.[ch]' 2>/dev/null | sort); do
-        case "$f" in src/core/*) continue ;; esac
-        white=0
-        for t in $WHITE_BOX; do [ "$f" = "$t" ] && white=1; done
-        [ $white = 1 ] && continue
-        grep -n '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$1/$f" |
-            sed 's/^\([0-9]*\):.*"\([^"]*\)".*/\1 \2/' | while read -r line inc; do
-                base=${inc##*/}
-                grep -qxF "$base" "$tmp/private" && echo "$f:$line: $inc"
-            done > "$tmp/hits"
-        if [ -s "$tmp/hits" ]; then cat "$tmp/hits"; found=1; fi
-    done
-    [ $found = 0 ]
+    (cd "$1" && find src tests bench tools fuzz -name '*.[ch]' 2>/dev/null | grep -v '^src/core/' | sort) |
+        while read -r f; do
+            white=0
+            for t in $WHITE_BOX; do [ "$f" = "$t" ] && white=1; done
+            [ $white = 1 ] || echo "$f"
+        done > "$tmp/files"
+    [ -s "$tmp/files" ] || return 0
+    (cd "$1" && xargs grep -Hn '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' < "$tmp/files") |
+        awk -v set="$tmp/private" '
+            BEGIN { while ((getline h < set) > 0) private[h] = 1 }
+            {
+                split($0, part, ":"); inc = $0; sub(/^[^"]*"/, "", inc); sub(/".*/, "", inc)
+                base = inc; sub(/.*\//, "", base)
+                if (base in private) { print part[1] ":" part[2] ": " inc; found = 1 }
+            }
+            END { exit found ? 1 : 0 }'
 }
 
 # The check itself, on scratch trees.

@@ -53,7 +53,7 @@ static void same_world(const dem_world *a, const dem_world *b) {
     assert_int_equal(dem_world_count(a), dem_world_count(b));
     assert_memory_equal(dem_world_ids(a), dem_world_ids(b), (size_t)dem_world_count(a) * sizeof *dem_world_ids(a));
     assert_memory_equal(dem_world_bodies(a), dem_world_bodies(b), (size_t)dem_world_count(a) * sizeof(dem_body));
-    assert_memory_equal(dem_world_rotations(a), dem_world_rotations(b), (size_t)dem_world_count(a) * sizeof *dem_world_rotations(a));
+    assert_memory_equal(dem_world_rotations(a), dem_world_rotations(b), (size_t)dem_world_count(a) * sizeof(double));
     assert_int_equal(dem_world_entry_count(a), dem_world_entry_count(b));
     for (int i = 0; i < dem_world_count(a); i++) {
         int fa, ea, fb, eb;

@@ -110,9 +110,9 @@ static void assert_same_state(dem_world *a, dem_world *b) {
     dem_world_index_ids(a);
     dem_world_index_ids(b);
     for (int id = 0; id < dem_world_count(a); id++) {
-        const dem_body *p = &dem_world_bodies(a)[dem_world_slots(a)[id]], *q = &dem_world_bodies(b)[dem_world_slots(b)[id]];
-        assert_memory_equal(p, q, sizeof *p);
-        assert_true(dem_world_rotations(a)[dem_world_slots(a)[id]] == dem_world_rotations(b)[dem_world_slots(b)[id]]);
+        const int ia = dem_world_slots(a)[id], ib = dem_world_slots(b)[id];
+        assert_memory_equal(&dem_world_bodies(a)[ia], &dem_world_bodies(b)[ib], sizeof(dem_body));
+        assert_true(dem_world_rotations(a)[ia] == dem_world_rotations(b)[ib]);
     }
 }
 

@@ -531,7 +531,8 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             snprintf(fe->err, sizeof fe->err, "%s%s: %s", s->path, fe->suffix, dem_world_error(w));
             return;
         }
-        if (st % 1000 == 0) app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps, dem_world_steps(w));
+        if (st % 1000 == 0)
+            app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps, dem_world_steps(w));
     }
     app_progress_update(prog, k, "done", 1.0, 1.0, dem_world_steps(w));
     fe->wall = app_now() - t0;
@@ -704,9 +705,9 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
         const free_env *fe = &pl.e[k];
         const dem_world *w = fe->w;
         printf("%s%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g particle-steps/s; "
-               "wrote %s/\n", s->name, fe->suffix, dem_world_count(w), dem_world_steps(w), dem_world_dt(w), fe->ti.dt_crit,
-               fe->ti.binding, fe->wall, fe->wall > 0 ? dem_world_steps(w) * (double)dem_world_count(w) / fe->wall : 0.0,
-               dir);
+               "wrote %s/\n", s->name, fe->suffix, dem_world_count(w), dem_world_steps(w), dem_world_dt(w),
+               fe->ti.dt_crit, fe->ti.binding, fe->wall,
+               fe->wall > 0 ? dem_world_steps(w) * (double)dem_world_count(w) / fe->wall : 0.0, dir);
     }
     status = 0;
 done:

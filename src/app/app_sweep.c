@@ -325,7 +325,8 @@ int app_sweep_main(int argc, char **argv) {
     else snprintf(dir, sizeof dir, "frames/%s%s", s.name, a.quick ? "_quick" : "");
     snprintf(cache, sizeof cache, "%s/cache", dir);
     if (a.list) {
-        const int lrc = app_sweep_list(stdout, a.o.scene_path, dir, a.quick, a.any_code, a.o.sets, a.o.n_sets, pl.n_tests);
+        const int lrc =
+            app_sweep_list(stdout, a.o.scene_path, dir, a.quick, a.any_code, a.o.sets, a.o.n_sets, pl.n_tests);
         sweep_plan_free(&pl);
         return lrc ? 1 : 0;
     }
