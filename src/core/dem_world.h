@@ -105,12 +105,12 @@ typedef struct {
 /* What the step keeps track of beyond the physics (switched per scene). */
 typedef struct {
     int track_rotation;     /* theta (accumulated rotation) per particle */
-    int forces;             /* 1 (default): w->f holds each particle's total force after the
-                             * step (the biaxial test's unbalanced force reads it); 0: w->f may
-                             * be left zero instead. Large worlds (the row-sum loops) then
-                             * consume each force as they integrate it, so the next step need
-                             * not clear w->f (24 bytes per particle, from memory at that size:
-                             * docs/performance.md) */
+    int forces;             /* 1 (default): the world keeps each particle's total force after
+                             * the step (the biaxial test's unbalanced force reads it); 0: the
+                             * forces may be left zero instead. Large worlds (the row-sum loops)
+                             * then consume each force as they integrate it, so the next step
+                             * need not clear them (24 bytes per particle, from memory at that
+                             * size: docs/performance.md) */
 } dem_bookkeeping;
 
 typedef enum {
@@ -138,19 +138,19 @@ int dem_world_add(dem_world *w, double x, double y, double r, double vx, double 
 /* Add a wall segment; returns its index or -1 (out of memory). */
 int dem_world_add_wall(dem_world *w, double x1, double y1, double x2, double y2);
 
-/* Recompute masses and derived contact parameters from w->mat and w->env. Must be called
- * before the first step and after changing them (e.g. the friction during sample
- * preparation). Returns 0 or -1 (out of memory; message in w->err). */
+/* Recompute masses and derived contact parameters from the material and the environment.
+ * Must be called before the first step and after changing them (e.g. the friction during
+ * sample preparation). Returns 0 or -1 (out of memory; message in dem_world_error). */
 int dem_world_prepare(dem_world *w);
 
 /* What the first step would otherwise do before its forces: build the neighbour list, plan
  * the force loop and start the threads. Optional (a step does it when due); a benchmark calls
  * it before starting the clock, as LAMMPS's "Loop time" leaves its set-up out. The results are
- * the same bits either way. Returns DEM_OK or the failure (w->err). */
+ * the same bits either way. Returns DEM_OK or the failure (dem_world_error). */
 dem_status dem_world_setup(dem_world *w);
 
-/* Advance one step. Returns DEM_OK, or the blow-up or failure found (w->err says what,
- * at which step and which particle). */
+/* Advance one step. Returns DEM_OK, or the blow-up or failure found (dem_world_error says
+ * what, at which step and which particle). */
 dem_status dem_world_step(dem_world *w);
 
 /* Radii (and with them masses) were changed in place between steps without
