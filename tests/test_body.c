@@ -260,7 +260,7 @@ static void schedule_presses_holds_lifts(void **state) {
     s.hold = hold;
     s.lift_speed = lift;
     assert_int_equal(dem_body_add(w, &s), 0);
-    const double y_start = w->bodies[0].y;
+    const double y_start = dem_world_rigid_bodies(w)[0].y;
     double deepest = 0, y_hold = NAN, t_hold = NAN, t_lift = NAN;
     int phase = DEM_PHASE_DRIVE;
     long k;
@@ -270,18 +270,18 @@ static void schedule_presses_holds_lifts(void **state) {
         dem_world_body_state(w, 0, &b);
         deepest = fmax(deepest, b.sinkage);
         if (b.phase == DEM_PHASE_HOLD) {
-            if (phase != DEM_PHASE_HOLD) y_hold = b.y, t_hold = w->time; /* the landing step */
+            if (phase != DEM_PHASE_HOLD) y_hold = b.y, t_hold = dem_world_time(w); /* the landing step */
             else assert_true(b.vx == 0 && b.vy == 0);
             assert_true(b.y == y_hold); /* standing still */
         }
-        if (b.phase == DEM_PHASE_LIFT && phase != DEM_PHASE_LIFT) t_lift = w->time - w->dt;
+        if (b.phase == DEM_PHASE_LIFT && phase != DEM_PHASE_LIFT) t_lift = dem_world_time(w) - dem_world_dt(w);
         if (b.phase == DEM_PHASE_LIFT) assert_true(b.vy == lift);
         assert_true(b.phase >= phase); /* the phases only go forwards */
         phase = b.phase;
     }
     assert_int_equal(phase, DEM_PHASE_DONE);
     assert_close(deepest, depth, 1e-15);
-    assert_close(t_lift - t_hold, hold, 1.01 * w->dt);
+    assert_close(t_lift - t_hold, hold, 1.01 * dem_world_dt(w));
     for (int m = 0; m < 1000; m++) assert_int_equal(dem_world_step(w), DEM_OK);
     dem_body_state b;
     dem_world_body_state(w, 0, &b);
