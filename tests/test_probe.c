@@ -18,7 +18,7 @@ typedef struct {
 } grains;
 
 static probe_view view_of(const grains *g, double density) {
-    return (probe_view){g->n, 1, g->x, g->y, g->r, density, 0, NULL};
+    return (probe_view){g->n, 1, g->x, g->y, g->r, density, 0, NULL, NULL, NULL};
 }
 
 static void add(grains *g, double x, double y, double r) {

@@ -508,7 +508,7 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             const int nb = dem_world_body_count(w) < SCENE_MAX_BODIES ? dem_world_body_count(w) : SCENE_MAX_BODIES;
             for (int j = 0; j < nb; j++) dem_world_body_state(w, j, &bs[j]);
             const probe_view pv = {w->n, sizeof(dem_body) / sizeof(double), &w->b[0].x, &w->b[0].y, &w->b[0].r,
-                                   w->mat.density, nb, bs};
+                                   w->mat.density, nb, bs, &w->b[0].vx, &w->b[0].vy};
             if (frames && multi ? app_frames_sample_probes(frames, fe->probes, &pv, w->id, w->time)
                                 : probe_set_sample(fe->probes, &pv, w->id, w->time)) {
                 snprintf(fe->err, sizeof fe->err, "%s: out of memory for the probes", s->path);

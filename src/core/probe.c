@@ -1,6 +1,8 @@
 /* probe.c - the measurements of probe.h and the sampled set. */
 #include "probe.h"
 
+#include "probe_ejecta.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -129,21 +131,11 @@ void probe_crater(const double *top0, const double *top, int nb, double x0, doub
 
 double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
                     double above) {
-    const double w = (x1 - x0) / nb;
     double best = -1.0;
     for (int i = 0; i < v->n; i++) {
-        const double x = VX(v, i);
-        int k = (int)floor((x - x0) / w);
-        if (k < 0) k = 0;
-        if (k >= nb) k = nb - 1;
-        /* the nearest bin that had grains */
-        int kk = -1;
-        for (int d = 0; d < nb && kk < 0; d++) {
-            if (k - d >= 0 && !isnan(top0[k - d])) kk = k - d;
-            else if (k + d < nb && !isnan(top0[k + d])) kk = k + d;
-        }
-        if (kk < 0) return -1.0;
-        if (!(VY(v, i) - VR(v, i) > top0[kk] + above)) continue;
+        const double x = VX(v, i), surface = probe_surface_at(top0, nb, x0, x1, x);
+        if (isnan(surface)) return -1.0; /* no bin had grains */
+        if (!(VY(v, i) - VR(v, i) > surface + above)) continue;
         const double dist = fabs(x - origin);
         if (dist > best) best = dist;
     }
@@ -170,6 +162,7 @@ typedef struct {
     double *top0;            /* crater, ejecta: the initial profile (bins) */
     double *scratch;         /* angle, crater: 2 x bins */
     double reach;            /* ejecta: the farthest so far */
+    probe_flights *flights;  /* ejecta measures other than farthest */
     double surface0;         /* body: the initial surface under it (NAN: none) */
     /* flow: the last positions by grain id, and the crossings of the recent samples */
     double *px, *py, *pr;
@@ -197,7 +190,9 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
         p->cfg = s->probes[k];
         /* the defaults of the keys not given (scene.c leaves them -1, 0 or NAN) */
         if (p->cfg.axis < 0) p->cfg.axis = 0;
-        if (p->cfg.measure < 0) p->cfg.measure = p->cfg.type == PROBE_BODY ? PROBE_M_SINKAGE : PROBE_M_DEPTH;
+        if (p->cfg.measure < 0)
+            p->cfg.measure = p->cfg.type == PROBE_BODY ? PROBE_M_SINKAGE
+                             : p->cfg.type == PROBE_EJECTA ? PROBE_M_FARTHEST : PROBE_M_DEPTH;
         if (isnan(p->cfg.origin)) p->cfg.origin = 0;
         if (p->cfg.bins <= 0) p->cfg.bins = 20;
         if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every)) ps->every = p->cfg.every;
@@ -206,7 +201,9 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
         if (p->cfg.type == PROBE_ANGLE || p->cfg.type == PROBE_CRATER || p->cfg.type == PROBE_EJECTA) {
             p->scratch = malloc(2 * (size_t)nb * sizeof(double));
             p->top0 = malloc((size_t)nb * sizeof(double));
-            if (!p->scratch || !p->top0) {
+            if (p->cfg.type == PROBE_EJECTA && p->cfg.measure != PROBE_M_FARTHEST)
+                p->flights = probe_flights_create();
+            if (!p->scratch || !p->top0 || (p->cfg.measure > PROBE_M_FARTHEST && !p->flights)) {
                 probe_set_destroy(ps);
                 return snprintf(err, errlen, "out of memory for the probes"), NULL;
             }
@@ -227,6 +224,7 @@ void probe_set_destroy(probe_set *ps) {
         free(p->pr);
         free(p->cross_t);
         free(p->cross_m);
+        probe_flights_destroy(p->flights);
     }
     free(ps->times);
     free(ps);
@@ -264,8 +262,8 @@ static int sample_flow(probe *p, const probe_view *v, const int *ids, double tim
             cx[3 * (size_t)id + 1] = VY(v, i);
             cx[3 * (size_t)id + 2] = VR(v, i);
         }
-        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density, 0, NULL};
-        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density, 0, NULL};
+        probe_view prev = {v->n, 1, p->px, p->py, p->pr, v->density, 0, NULL, NULL, NULL};
+        probe_view cur = {v->n, 3, cx, cx + 1, cx + 2, v->density, 0, NULL, NULL, NULL};
         crossed = probe_flow_crossed(&prev, &cur, c->from[0], c->from[1], c->to[0], c->to[1]);
         for (int i = 0; i < v->n; i++) {
             p->px[i] = cx[3 * (size_t)i];
@@ -368,6 +366,12 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
         *out = c->measure == PROBE_M_WIDTH ? width : depth;
         return 0;
     }
+    if (p->flights) {
+        if (probe_flights_sample(p->flights, v, ids, p->top0, nb, c->range[0], c->range[1], c->above, time))
+            return -1;
+        *out = probe_flights_measure(p->flights, c->measure, c->origin);
+        return 0;
+    }
     const double e = probe_ejecta(v, p->top0, nb, c->range[0], c->range[1], c->origin, c->above);
     if (e > p->reach) p->reach = e;
     *out = p->reach < 0 ? 0.0 : p->reach; /* the range reached so far */
@@ -404,6 +408,7 @@ const char *probe_set_unit(const probe_set *ps, int k) {
     switch (ps->p[k].cfg.type) {
     case PROBE_FLOW: return "kg/s/m";
     case PROBE_ANGLE: return "deg";
+    case PROBE_EJECTA: return probe_flights_unit(ps->p[k].cfg.measure);
     case PROBE_BODY:
         return ps->p[k].cfg.measure == PROBE_M_FORCE ? "N/m" : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa" : "m";
     default: return "m";

@@ -23,8 +23,11 @@
  *           initial surface (the first sample's top profile, `bins` bins over range): depth
  *           is the largest drop, width the span of the bins that dropped by more than `above`
  *           (default one mean grain diameter)
- *   ejecta  the farthest distance |x - origin| reached so far by a grain whose bottom is more
- *           than `above` above the initial surface at its x (range and bins as crater)
+ *   ejecta  measure = farthest (default): the farthest distance |x - origin| reached so far by
+ *           a grain whose bottom is more than `above` above the initial surface at its x
+ *           (range and bins as crater); the other measures follow each grain's flight from
+ *           launch to landing through that level (probe_ejecta.h: g_eff, range_per_v2, reach,
+ *           speed, flights)
  *   body    a rigid body's reading (body = N, 1-based; measure): depth, its lowest point below
  *           the initial surface under it (the first sample's highest grain top within the
  *           body's width about its x); sinkage, the drop of its lowest point since its first
@@ -48,6 +51,7 @@ typedef struct {
     double density;          /* kg/m^3: mass = density pi r^2 per metre */
     int n_bodies;            /* the world's rigid bodies (type = body reads them) */
     const dem_body_state *bodies;
+    const double *vx, *vy;   /* velocities, same stride (NULL: not given; ejecta flights need them) */
 } probe_view;
 
 /* --- pure measurements ---------------------------------------------------------------- */
