@@ -67,6 +67,9 @@ struct app_frames {
 
 int app_frames_wanted(const scene *s) { return s->n_render > 0; }
 
+/* [render] view, when given, is the window instead of the scene's extent. */
+static int view_given(const app_frames *f) { return f->cfg.view[2] > f->cfg.view[0]; }
+
 app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
                               char *err, size_t errlen) {
     (void)o;
@@ -397,7 +400,8 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
 }
 
 /* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
- * (the grains are millimetres), angles in degrees, forces in N/m, pressures in kPa. */
+ * (the grains are millimetres), angles in degrees, pressures in kPa, the rest (forces in N/m,
+ * an acceleration, a speed, a count) in the probe's own unit. */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -405,10 +409,12 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
     const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
     for (int k = 0; k < ns; k++) {
         const char *u = probe_set_unit(p0, k);
-        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa");
-        const double scale = deg || force ? 1.0 : pa ? 1e-3 : 1e3;
-        const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : !strcmp(u, "m") ? "mm" : "g/s per m";
-        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
+        const int deg = !strcmp(u, "deg"), pa = !strcmp(u, "Pa"), mm = !strcmp(u, "m"), flow = !strcmp(u, "kg/s/m");
+        const double scale = mm || flow ? 1e3 : pa ? 1e-3 : 1.0;
+        const char *shown = deg ? "\u00b0" : pa ? "kPa" : mm ? "mm" : flow ? "g/s per m"
+                            : !strcmp(u, "m/s2") ? "m/s\u00b2" : !strcmp(u, "s2/m") ? "s\u00b2/m" : u;
+        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s%s%s%s", probe_set_name(p0, k),
+                 shown[0] ? " (" : "", shown, shown[0] ? ")" : "");
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];
             const int n = probe_set_rows(ps);
@@ -443,8 +449,12 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     }
     snap_panel *p = &fr->panel[0];
     env_label(&f->env, p);
-    p->view_xmin = p->view_xmax = 0; /* fitted to the scene's extent */
+    p->view_xmin = p->view_xmax = 0; /* fitted to the scene's extent, or [render] view */
     p->view_ymin = p->view_ymax = 0;
+    if (view_given(f)) {
+        p->view_xmin = f->cfg.view[0], p->view_ymin = f->cfg.view[1];
+        p->view_xmax = f->cfg.view[2], p->view_ymax = f->cfg.view[3];
+    }
     p->sigma3 = 0;
     p->axial_strain = 0;
     p->phi_mobilized_deg = 0;
@@ -467,7 +477,9 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     return 0;
 }
 
-void app_frames_set_view(app_frames *f, const double view[4]) { memcpy(f->view, view, sizeof f->view); }
+void app_frames_set_view(app_frames *f, const double view[4]) {
+    memcpy(f->view, view_given(f) ? f->cfg.view : view, sizeof f->view);
+}
 
 int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids, double time) {
     pthread_mutex_lock(&f->lock);

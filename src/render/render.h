@@ -60,6 +60,11 @@
  *   gl_threads = 0                    llvmpipe threads (0: its default, the core count)
  *   strain_interval, time_interval    frame spacing, stored for the caller
  *   movie = mp4 | none, fps = 30, poster = T    the movie and poster, stored for the caller
+ *   view = x0 y0 x1 y1                the world window (m) of a free scene's panels, the same
+ *                                     in every panel, stored for the caller (default: the
+ *                                     scene's extent at the start)
+ *   panels = side | stacked           compare panels side by side (default) or one above the
+ *                                     other, in the compare's order (a wide, shallow scene)
  *
  * ---- Usage --------------------------------------------------------------------------------
  *   render_config cfg;
@@ -156,6 +161,10 @@ typedef struct {
      * line of smaller text under the title band). "" = not set: the frame is as before. */
     char title[160];
     char caption[256];
+    /* [render] view: the world window xmin ymin xmax ymax (m) of a free scene's panels, for the
+     * caller; all 0 = not set (the caller fits the scene's extent). */
+    double view[4];
+    int stacked;                /* [render] panels = stacked (1) or side (0, the default) */
 } render_config;
 
 void render_config_defaults(render_config *cfg);

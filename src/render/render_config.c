@@ -117,7 +117,7 @@ static int parse_double(const char *v, double lo, double hi, double *out) {
 
 /* The [render] keys, like scene.c's table: each key's kind, field, range and what the error
  * says it must be. Aliases (alias = 1) are accepted and not listed among the known keys. */
-typedef enum { RK_INT, RK_DOUBLE, RK_PATH, RK_LAYERS, RK_COLOURING, RK_MOVIE, RK_TEXT } rkind;
+typedef enum { RK_INT, RK_DOUBLE, RK_PATH, RK_LAYERS, RK_COLOURING, RK_MOVIE, RK_TEXT, RK_VIEW, RK_PANELS } rkind;
 
 typedef struct {
     const char *key;
@@ -157,6 +157,8 @@ static const render_key render_keys[] = {
     {"poster", RK_DOUBLE, RO(poster), 0, 1e12, "a time (s) or axial strain >= 0", 0},
     {"title", RK_TEXT, RO(title), 0, sizeof(((render_config *)0)->title), "", 0},
     {"caption", RK_TEXT, RO(caption), 0, sizeof(((render_config *)0)->caption), "", 0},
+    {"view", RK_VIEW, RO(view), -1e9, 1e9, "", 0},
+    {"panels", RK_PANELS, RO(stacked), 0, 0, "", 0},
 };
 #define N_RENDER_KEYS (sizeof render_keys / sizeof render_keys[0])
 
@@ -175,6 +177,28 @@ static int set_colouring(render_colouring *c, const char *key, const char *value
         return -1;
     }
     return 0;
+}
+
+/* view = x0 y0 x1 y1: four numbers (m), the window increasing in x and in y. */
+static int set_view(double *view, const render_key *k, const char *value, char *err, size_t errlen) {
+    double v[4];
+    const char *p = value;
+    for (int i = 0; i < 4; i++) {
+        char *end;
+        errno = 0;
+        v[i] = strtod(p, &end);
+        if (errno || end == p || !isfinite(v[i]) || v[i] < k->lo || v[i] > k->hi) break;
+        p = end;
+        if (i == 3) {
+            while (*p == ' ' || *p == '\t') p++;
+            if (*p || !(v[2] > v[0]) || !(v[3] > v[1])) break;
+            memcpy(view, v, sizeof v);
+            return 0;
+        }
+    }
+    set_err(err, errlen, "%s: '%s' is not x0 y0 x1 y1, the world window in metres (x1 > x0, y1 > y0)", k->key,
+            value);
+    return -1;
 }
 
 static int set_key(render_config *cfg, const render_key *k, const char *value, char *err,
@@ -199,6 +223,15 @@ static int set_key(render_config *cfg, const render_key *k, const char *value, c
         return -1;
     case RK_LAYERS: return render_layers_parse(value, (unsigned *)field, err, errlen);
     case RK_COLOURING: return set_colouring((render_colouring *)field, k->key, value, err, errlen);
+    case RK_VIEW: return set_view((double *)field, k, value, err, errlen);
+    case RK_PANELS:
+        if (strcmp(value, "side") && strcmp(value, "stacked")) {
+            set_err(err, errlen, "%s: '%s': expected side (side by side) or stacked (one above the other)", k->key,
+                    value);
+            return -1;
+        }
+        *(int *)field = value[0] == 's' && value[1] == 't';
+        return 0;
     case RK_MOVIE:
         if (strcmp(value, "mp4") && strcmp(value, "none")) {
             set_err(err, errlen, "%s: '%s': expected mp4 or none", k->key, value);

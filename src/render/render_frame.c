@@ -731,7 +731,9 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
     int n = f->n_panels;
     float wx0 = m, wx1 = W - m - (side_w > 0 ? side_w + m : 0);
     float gap = 1.2f * fp;
-    float cw = (wx1 - wx0 - gap * (n - 1)) / n;
+    /* stacked: each panel the world area's width, one above the next with its labels */
+    const int stack = cfg->stacked && n > 1;
+    float cw = stack ? wx1 - wx0 : (wx1 - wx0 - gap * (n - 1)) / n;
     panel_view views[SNAP_MAX_PANELS];
     label_text lt[SNAP_MAX_PANELS];
     int form[SNAP_MAX_PANELS] = {0};
@@ -743,15 +745,16 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
         label_h = (L & RENDER_LAYER_LABELS) ? lines * line + 0.3f * fp : 0;
         float wy0 = top + label_h, wy1 = H - m;
         float chh = wy1 - wy0;
+        float ch1 = stack ? (chh - (n - 1) * (label_h + gap)) / n : chh; /* one panel's height */
         double s = INFINITY;
         for (int i = 0; i < n; i++) {
             panel_view *v = &views[i];
             world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
-            double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
+            double si = fmin(cw / (v->x1 - v->x0), ch1 / (v->y1 - v->y0));
             if (si < s) s = si;
             v->colour = panel_colour(&f->panel[i], i);
         }
-        if (!(s > 0) || cw < 4 || chh < 4) {
+        if (!(s > 0) || cw < 4 || ch1 < 4) {
             if (err && errlen)
                 snprintf(err, errlen, "render: %dx%d pixels is too small for this frame", W, H);
             return -1;
@@ -769,12 +772,23 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
         float start = wx0 + 0.5f * ((wx1 - wx0) - totw - g2 * (n - 1));
         float cx = start;
         float oy = wy0 + 0.5f * (chh - maxph);
+        if (stack) {
+            float toth = (n - 1) * (label_h + gap);
+            for (int i = 0; i < n; i++) toth += views[i].ph;
+            oy = wy0 + 0.5f * (chh - toth);
+        }
         for (int i = 0; i < n; i++) {
             panel_view *v = &views[i];
             v->s = s;
-            v->ox = cx;
-            v->oy = oy + (maxph - v->ph);
-            cx += v->pw + g2;
+            if (stack) {
+                v->ox = wx0 + 0.5f * (cw - v->pw);
+                v->oy = oy;
+                oy += v->ph + label_h + gap;
+            } else {
+                v->ox = cx;
+                v->oy = oy + (maxph - v->ph);
+                cx += v->pw + g2;
+            }
             double rs = 0;
             const snap_panel *p = &f->panel[i];
             for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
@@ -784,8 +798,8 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
          * kept inside the world area. */
         int need3 = 0;
         for (int i = 0; i < n; i++) {
-            float left = i == 0 ? wx0 : views[i].ox - 0.5f * g2 + 0.6f * fp;
-            float right = i == n - 1 ? wx1 : views[i].ox + views[i].pw + 0.5f * g2 - 0.6f * fp;
+            float left = i == 0 || stack ? wx0 : views[i].ox - 0.5f * g2 + 0.6f * fp;
+            float right = i == n - 1 || stack ? wx1 : views[i].ox + views[i].pw + 0.5f * g2 - 0.6f * fp;
             float c = views[i].ox + 0.5f * views[i].pw;
             float half = fminf(c - left, right - c);
             if (half < 0.5f * views[i].pw) half = 0.5f * views[i].pw;
@@ -799,7 +813,7 @@ int render_frame(render_ctx *ctx, const snap_frame *f, char *err, size_t errlen)
     }
     /* Tall samples leave width unused beside the panels: give it to the plot column. */
     if (want_plot && side_w > 0) {
-        float used = views[n - 1].ox + views[n - 1].pw - views[0].ox;
+        float used = stack ? views[0].pw : views[n - 1].ox + views[n - 1].pw - views[0].ox;
         if (L & RENDER_LAYER_LABELS) { /* labels wider than their panel (centred on it) */
             for (int e = 0; e < n; e += n - 1 > 0 ? n - 1 : 1) {
                 float sc = label_scale(ctx, &lt[e], form[e], lw[e], fp);
