@@ -10,6 +10,10 @@
  *   Lajeunesse et al. 2005), so the deposit does not depend on g and the collapse time scales
  *   as 1 / sqrt(g): the Moon's over the Earth's is sqrt(9.81 / 1.62) = 2.46. With the lunar
  *   adhesion the column stands (its height is far below H_c), so its runout is far shorter.
+ * - Crater (scenes/gallery/crater.scene): every ejected grain that flies free between its
+ *   launch and its landing obeys the drag-free ballistic law, range = v^2 sin(2 theta) / g; the
+ *   median effective gravity of the flights is the world's g, and their range per
+ *   v^2 sin 2 theta is 9.81 / 1.62 = 6.06 times the Earth's on the Moon, each within 1 %.
  */
 #include "test_util.h"
 
@@ -151,6 +155,64 @@ static void column_with_adhesion_runs_out_shorter(void **st) {
     }
 }
 
+/* The crater at a fifth of the grains: a 0.2 m tray 6 cm deep, 3 m/s (kn = 1.5e8 keeps the
+ * overlaps under 5 %), 0.4 s, both worlds. The scene's own checks (each within 1 %) are read
+ * back, and each world must have had flights to measure (more than 10). */
+#define CRATER_SMALL                                                                                          \
+    "--set 'bed.region=-0.1 0.001 0.1 0.2' --set bed.count=400 --set bed.settle_time=0.3 "                      \
+    "--set 'wall.1.points=-0.1 0.065 -0.1 0 0.1 0 0.1 0.065' --set 'wall.2.from=-1 0.06' "                      \
+    "--set 'wall.2.to=-0.1 0.06' --set 'wall.3.from=0.1 0.06' --set 'wall.3.to=1 0.06' "                        \
+    "--set 'wall.4.from=-0.1 0.065' --set 'wall.5.from=0.1 0.065' --set 'body.1.center=0 0.09' "                \
+    "--set 'body.1.velocity=0 -3' --set material.kn=1.5e8 --set run.duration=0.4 "                              \
+    "--set 'probe.1.range=-0.1 0.1' --set 'probe.2.range=-0.1 0.1' --set 'probe.3.range=-0.1 0.1' "             \
+    "--set 'probe.4.range=-0.1 0.1' --set 'probe.5.range=-0.1 0.1' --set 'probe.6.range=-0.1 0.1' "             \
+    "--set 'probe.7.range=-0.1 0.1' --set 'probe.8.range=-0.1 0.1'"
+
+/* The last value of probe `col` of environment env in dir/probes.csv. */
+static double last_probe(const char *dir, const char *col, const char *env) {
+    char path[512], line[4096];
+    snprintf(path, sizeof path, "%s/probes.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    int want = -1, k = 0;
+    for (char *c = strtok(line, ",\n"); c; c = strtok(NULL, ",\n"), k++)
+        if (!strcmp(c, col)) want = k;
+    assert_true(want >= 0);
+    double v = NAN;
+    while (fgets(line, sizeof line, f)) {
+        char *fields[16];
+        int n = 0;
+        for (char *p = line; n < 16;) {
+            fields[n++] = p;
+            char *comma = strchr(p, ',');
+            if (!comma) break;
+            *comma = 0;
+            p = comma + 1;
+        }
+        if (n > want && n > 1 && !strcmp(fields[1], env)) v = atof(fields[want]);
+    }
+    fclose(f);
+    return v;
+}
+
+static void crater_ejecta_fly_ballistically(void **st) {
+    (void)st;
+    char dir[400];
+    snprintf(dir, sizeof dir, "%s/crater", tmp);
+    assert_int_equal(run("./regolith run scenes/gallery/crater.scene -q --no-render -o %s " CRATER_SMALL, dir), 0);
+    const double ratio = check_value(dir, "ejecta range per v^2 sin 2 theta, Moon over Earth", "ratio");
+    const double ge = check_value(dir, "gravity from the ejecta's flights, Earth", "earth");
+    const double gm = check_value(dir, "gravity from the ejecta's flights, Moon", "moon");
+    const double ne = last_probe(dir, "flights", "earth"), nm = last_probe(dir, "flights", "moon");
+    if (!(fabs(ratio - 9.81 / 1.62) <= 0.01 * 9.81 / 1.62 && fabs(ge - 9.81) <= 0.0981 && fabs(gm - 1.62) <= 0.0162 &&
+          ne > 10 && nm > 10)) {
+        print_error("range per v^2 sin 2 theta Moon/Earth %g (6.056 within 1 %%), g_eff %g and %g (9.81, 1.62 within "
+                    "1 %%), flights %g and %g (> 10)\n", ratio, ge, gm, ne, nm);
+        fail();
+    }
+}
+
 int main(void) {
     if (access("./regolith", X_OK)) {
         fprintf(stderr, "test_gallery_scenes: run from the top folder after make regolith\n");
@@ -161,6 +223,7 @@ int main(void) {
         cmocka_unit_test(trench_slumps_without_cohesion),
         cmocka_unit_test(column_scales_with_sqrt_h_over_g),
         cmocka_unit_test(column_with_adhesion_runs_out_shorter),
+        cmocka_unit_test(crater_ejecta_fly_ballistically),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

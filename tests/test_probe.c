@@ -5,7 +5,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dem_world.h"
 #include "probe.h"
+#include "probe_ejecta.h"
 #include "probe_out.h"
 #include "scene.h"
 
@@ -145,6 +147,130 @@ static void ejecta_counts_only_airborne_grains(void **st) {
     assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), -1.0, 0);
 }
 
+/* One flight's effective gravity is the drag-free ballistic law solved for g: a grain leaving
+ * at v = 1 m/s, theta = 50 deg and back at its height at the range v^2 sin(2 theta) / g gives
+ * g; at any other point of the parabola y = y0 + vy t - g t^2 / 2 (x = x0 + vx t) too. */
+static void flight_g_is_the_ballistic_law(void **st) {
+    (void)st;
+    const double v = 1.0, th = 50.0 * M_PI / 180.0, vx = v * cos(th), vy = v * sin(th);
+    for (int k = 0; k < 2; k++) {
+        const double g = k ? 1.62 : 9.81, range = v * v * sin(2 * th) / g;
+        probe_flight f = {0.1, 0.05, vx, vy, 0, 0.1 + range, 0.05, 0, 0};
+        assert_rel(probe_flight_g(&f), g, 1e-12);
+        const double t = 0.7 * 2 * vy / g; /* on the way down, below the apex */
+        f.x1 = 0.1 + vx * t, f.y1 = 0.05 + vy * t - 0.5 * g * t * t;
+        assert_rel(probe_flight_g(&f), g, 1e-12);
+    }
+    probe_flight up = {0, 0, 0, 1, 0, 0, 0.03, 0, 0}; /* straight up: no range to solve with */
+    assert_true(isnan(probe_flight_g(&up)));
+}
+
+/* The surface a flight is measured against: the nearest bin that had grains, clamped ends. */
+static void surface_is_the_nearest_filled_bin(void **st) {
+    (void)st;
+    const double top0[4] = {NAN, 1.0, NAN, 3.0}; /* bins of 1 m over [0, 4) */
+    assert_close(probe_surface_at(top0, 4, 0, 4, 0.5), 1.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, 1.5), 1.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, 2.5), 1.0, 0); /* bin 1 and 3 equally near: the lower */
+    assert_close(probe_surface_at(top0, 4, 0, 4, 9.0), 3.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, -1e300), 1.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, NAN), 1.0, 0);
+    const double none[2] = {NAN, NAN};
+    assert_true(isnan(probe_surface_at(none, 2, 0, 1, 0.5)));
+}
+
+/* Three grains sampled by hand over a flat surface at y = 0 (above = 0.01): grain 0 flies a
+ * parabola from x = 0 and lands; grain 1 flies one from x = 1 but is knocked sideways in the
+ * air (its vx changes: struck); grain 2 lies on the surface. Two flights land; the law's
+ * statistics take grain 0 only (g_eff = g exactly, range per v^2 sin 2 theta = 1 / g); reach
+ * and speed take both. */
+static void flights_followed_from_launch_to_landing(void **st) {
+    (void)st;
+    const double g = 9.81, r = 0.002, vx = 0.4, vy = 0.6, dt = 0.005;
+    double x[3], y[3], r3[3] = {r, r, r}, u[3], w[3];
+    const int ids[3] = {2, 0, 1}; /* slots hold identities in another order */
+    const double top0[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    probe_flights *pf = probe_flights_create();
+    assert_non_null(pf);
+    for (int k = 0; k <= 30; k++) {
+        const double t = k * dt;
+        /* slot 1: identity 0, the clean flight; slot 2: identity 1, struck at t = 0.05 */
+        x[1] = vx * t, y[1] = r + vy * t - 0.5 * g * t * t, u[1] = vx, w[1] = vy - g * t;
+        const double vx1 = t < 0.05 ? vx : 0.3 * vx;
+        x[2] = 1 + (t < 0.05 ? vx * t : vx * 0.05 + vx1 * (t - 0.05)), y[2] = y[1], u[2] = vx1, w[2] = w[1];
+        x[0] = 2, y[0] = r, u[0] = 0, w[0] = 0;
+        if (y[1] < r) y[1] = y[2] = r, w[1] = w[2] = 0; /* landed */
+        const probe_view v = {3, 1, x, y, r3, 3000, 0, NULL, u, w};
+        assert_int_equal(probe_flights_sample(pf, &v, ids, top0, 10, 0, 3, 0.01, t), 0);
+    }
+    assert_int_equal(probe_flights_count(pf), 2);
+    const probe_flight *f0 = probe_flights_get(pf, 0);
+    assert_false(f0->struck);
+    assert_true(probe_flights_get(pf, 1)->struck);
+    assert_rel(probe_flights_measure(pf, PROBE_M_G_EFF, 0), g, 1e-9);
+    assert_rel(probe_flights_measure(pf, PROBE_M_RANGE_V2, 0), 1 / g, 1e-9);
+    assert_close(probe_flights_measure(pf, PROBE_M_FLIGHTS, 0), 2, 0);
+    /* reach: the 90th percentile of the two landing distances, the larger; from x = 0.5 */
+    const double d0 = fabs(f0->x1 - 0.5), d1 = fabs(probe_flights_get(pf, 1)->x1 - 0.5);
+    assert_close(probe_flights_measure(pf, PROBE_M_REACH, 0.5), fmax(d0, d1), 1e-15);
+    /* speed: the median launch speed of both, the same launch velocity here */
+    assert_rel(probe_flights_measure(pf, PROBE_M_SPEED, 0), hypot(f0->vx0, f0->vy0), 1e-15);
+    /* a view without velocities, or an identity out of range, is refused */
+    const probe_view nov = {3, 1, x, y, r3, 3000, 0, NULL, NULL, NULL};
+    assert_int_equal(probe_flights_sample(pf, &nov, ids, top0, 10, 0, 3, 0.01, 1), -1);
+    const int bad[3] = {0, 1, 3};
+    const probe_view v = {3, 1, x, y, r3, 3000, 0, NULL, u, w};
+    assert_int_equal(probe_flights_sample(pf, &v, bad, top0, 10, 0, 3, 0.01, 1), -1);
+    probe_flights_destroy(pf);
+}
+
+/* The ballistic range from the world itself: one grain launched from a floor wall at
+ * v = 0.6 m/s, theta = 55 deg, sampled every 200 steps (as the scene's probe samples at its
+ * frames) until it has landed (its bottom back within a radius of the floor). The flight's g_eff is the world's g within 1 % (the velocity
+ * kept is the half step's, g dt / 2 off, 1e-5 of vy), and the range per v^2 sin 2 theta on the
+ * Moon over the Earth's is 9.81 / 1.62 within 1 %. */
+static double launched_range_per_v2(double g) {
+    const double R = 0.002, KN = 1e7, v = 0.6, th = 55.0 * M_PI / 180.0;
+    dem_world *w = dem_world_create(1);
+    w->mat.density = 3100;
+    w->mat.kn = KN;
+    w->mat.ks = 0.5 * KN;
+    w->mat.mu = 0.5;
+    w->mat.zeta_r = 1.0;
+    w->env.gy = -g;
+    dem_world_add(w, 0, R, R, v * cos(th), v * sin(th), 0);
+    const int fl = dem_world_add_wall(w, -1.0, 0.0, 10.0, 0.0);
+    w->walls[fl].kn = KN;
+    w->walls[fl].ks = 0.5 * KN;
+    dem_world_prepare(w);
+    w->dt = 1e-5;
+    const double top0[2] = {0, 0}; /* the floor is the initial surface */
+    const int id = 0;
+    probe_flights *pf = probe_flights_create();
+    assert_non_null(pf);
+    for (long k = 0; k < 200000 && probe_flights_count(pf) == 0; k++) {
+        if (k % 200 == 0) {
+            const probe_view pv = {1, sizeof(dem_body) / sizeof(double), &w->b[0].x, &w->b[0].y, &w->b[0].r,
+                                   3100, 0, NULL, &w->b[0].vx, &w->b[0].vy};
+            assert_int_equal(probe_flights_sample(pf, &pv, &id, top0, 2, -1, 1, R, w->time), 0);
+        }
+        assert_int_equal(dem_world_step(w), DEM_OK);
+    }
+    assert_int_equal(probe_flights_count(pf), 1);
+    assert_false(probe_flights_get(pf, 0)->struck);
+    assert_rel(probe_flights_measure(pf, PROBE_M_G_EFF, 0), g, 0.01);
+    const double rv2 = probe_flights_measure(pf, PROBE_M_RANGE_V2, 0);
+    probe_flights_destroy(pf);
+    dem_world_destroy(w);
+    return rv2;
+}
+
+static void flights_measure_the_worlds_gravity(void **st) {
+    (void)st;
+    const double e = launched_range_per_v2(9.81), m = launched_range_per_v2(1.62);
+    assert_rel(m / e, 9.81 / 1.62, 0.01);
+}
+
 static void write_file(const char *path, const char *text) {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
@@ -212,6 +338,20 @@ static void probe_and_check_keys(void **st) {
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = angle\nrange = 0 1\nmeasure = width\n", err,
                                sizeof err), -1);
     assert_non_null(strstr(err, "measure is for type = crater"));
+    /* ejecta: farthest (the default) or a flight statistic; the others' measures are refused */
+#define EJ FREE_HEAD "[probe]\nname = a\ntype = ejecta\nrange = 0 1\nabove = 0.005\n"
+    assert_int_equal(load_text(EJ, err, sizeof err), 0);
+    assert_int_equal(S.probes[0].measure, -1); /* the set takes farthest */
+    assert_int_equal(load_text(EJ "measure = g_eff\n", err, sizeof err), 0);
+    assert_int_equal(S.probes[0].measure, PROBE_M_G_EFF);
+    assert_int_equal(load_text(EJ "measure = flights\n", err, sizeof err), 0);
+    assert_int_equal(S.probes[0].measure, PROBE_M_FLIGHTS);
+    assert_int_equal(load_text(EJ "measure = depth\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "type = ejecta measures farthest, g_eff"));
+#undef EJ
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = reach\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "crater measures depth or width"));
     /* a biaxial scene has no probes */
     assert_int_equal(load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "for free scenes"));
@@ -279,6 +419,9 @@ static void body_probe_keys(void **st) {
     assert_non_null(strstr(err, "probe_test.scene:9"));
     assert_non_null(strstr(err, "scene's 1 [body]"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = width\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "type = body measures"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = g_eff\n", err,
                                sizeof err), -1);
     assert_non_null(strstr(err, "type = body measures"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = force\n", err,
@@ -484,7 +627,9 @@ int main(void) {
         cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
         cmocka_unit_test(body_readings),             cmocka_unit_test(body_probe_sampled),
         cmocka_unit_test(body_probe_keys),           cmocka_unit_test(compare_keeps_a_given_vdw),
-        cmocka_unit_test(change_and_t95),
+        cmocka_unit_test(change_and_t95),            cmocka_unit_test(flight_g_is_the_ballistic_law),
+        cmocka_unit_test(surface_is_the_nearest_filled_bin), cmocka_unit_test(flights_followed_from_launch_to_landing),
+        cmocka_unit_test(flights_measure_the_worlds_gravity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
