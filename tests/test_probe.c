@@ -155,13 +155,13 @@ static void flight_g_is_the_ballistic_law(void **st) {
     const double v = 1.0, th = 50.0 * M_PI / 180.0, vx = v * cos(th), vy = v * sin(th);
     for (int k = 0; k < 2; k++) {
         const double g = k ? 1.62 : 9.81, range = v * v * sin(2 * th) / g;
-        probe_flight f = {0.1, 0.05, vx, vy, 0, 0.1 + range, 0.05, 0, 0};
+        probe_flight f = {0.1, 0.05, vx, vy, 0, 0.1 + range, 0.05, 0, 0, 0, 0};
         assert_rel(probe_flight_g(&f), g, 1e-12);
         const double t = 0.7 * 2 * vy / g; /* on the way down, below the apex */
         f.x1 = 0.1 + vx * t, f.y1 = 0.05 + vy * t - 0.5 * g * t * t;
         assert_rel(probe_flight_g(&f), g, 1e-12);
     }
-    probe_flight up = {0, 0, 0, 1, 0, 0, 0.03, 0, 0}; /* straight up: no range to solve with */
+    probe_flight up = {0, 0, 0, 1, 0, 0, 0.03, 0, 0, 0, 0}; /* straight up: no range to solve with */
     assert_true(isnan(probe_flight_g(&up)));
 }
 
@@ -180,10 +180,10 @@ static void surface_is_the_nearest_filled_bin(void **st) {
 }
 
 /* Three grains sampled by hand over a flat surface at y = 0 (above = 0.01): grain 0 flies a
- * parabola from x = 0 and lands; grain 1 flies one from x = 1 but is knocked sideways in the
- * air (its vx changes: struck); grain 2 lies on the surface. Two flights land; the law's
- * statistics take grain 0 only (g_eff = g exactly, range per v^2 sin 2 theta = 1 / g); reach
- * and speed take both. */
+ * parabola from x = 0 and lands; grain 1 flies the same parabola from x = 1 but is knocked in
+ * the air at t = 0.05 (its vx drops to 0.3 of itself) and lands later; grain 2 lies on the
+ * surface. Two flights: grain 1's is struck, its free part ending at the last sample before
+ * the knock. Both free parts give g_eff = g; reach is the farther of the two landings. */
 static void flights_followed_from_launch_to_landing(void **st) {
     (void)st;
     const double g = 9.81, r = 0.002, vx = 0.4, vy = 0.6, dt = 0.005;
@@ -194,26 +194,33 @@ static void flights_followed_from_launch_to_landing(void **st) {
     assert_non_null(pf);
     for (int k = 0; k <= 30; k++) {
         const double t = k * dt;
-        /* slot 1: identity 0, the clean flight; slot 2: identity 1, struck at t = 0.05 */
+        /* slot 1: identity 0, the clean flight; slot 2: identity 1, knocked at t = 0.05 */
         x[1] = vx * t, y[1] = r + vy * t - 0.5 * g * t * t, u[1] = vx, w[1] = vy - g * t;
-        const double vx1 = t < 0.05 ? vx : 0.3 * vx;
+        const double vx1 = t < 0.05 - 1e-12 ? vx : 0.3 * vx;
         x[2] = 1 + (t < 0.05 ? vx * t : vx * 0.05 + vx1 * (t - 0.05)), y[2] = y[1], u[2] = vx1, w[2] = w[1];
         x[0] = 2, y[0] = r, u[0] = 0, w[0] = 0;
         if (y[1] < r) y[1] = y[2] = r, w[1] = w[2] = 0; /* landed */
         const probe_view v = {3, 1, x, y, r3, 3000, 0, NULL, u, w};
         assert_int_equal(probe_flights_sample(pf, &v, ids, top0, 10, 0, 3, 0.01, t), 0);
     }
-    assert_int_equal(probe_flights_count(pf), 2);
-    const probe_flight *f0 = probe_flights_get(pf, 0);
+    assert_int_equal(probe_flights_count(pf), 2); /* both land at t = 0.105, in slot order */
+    const probe_flight *f0 = probe_flights_get(pf, 0), *f1 = probe_flights_get(pf, 1);
     assert_false(f0->struck);
-    assert_true(probe_flights_get(pf, 1)->struck);
+    assert_true(f1->struck);
+    assert_close(f0->t0, 0.02, 1e-15); /* the first sample with the bottom above 0.01 */
+    assert_close(f0->t1, 0.1, 1e-15);  /* the last one */
+    assert_close(f0->xe, vx * 0.1, 1e-15);
+    assert_close(f1->t0, 0.02, 1e-15);
+    assert_close(f1->t1, 0.045, 1e-15); /* the last sample before the knock */
+    assert_close(f1->xe, 1 + vx * 0.05 + 0.3 * vx * 0.05, 1e-12);
+    for (int k = 0; k < 2; k++) assert_rel(probe_flight_g(probe_flights_get(pf, k)), g, 1e-9);
     assert_rel(probe_flights_measure(pf, PROBE_M_G_EFF, 0), g, 1e-9);
     assert_rel(probe_flights_measure(pf, PROBE_M_RANGE_V2, 0), 1 / g, 1e-9);
     assert_close(probe_flights_measure(pf, PROBE_M_FLIGHTS, 0), 2, 0);
-    /* reach: the 90th percentile of the two landing distances, the larger; from x = 0.5 */
-    const double d0 = fabs(f0->x1 - 0.5), d1 = fabs(probe_flights_get(pf, 1)->x1 - 0.5);
-    assert_close(probe_flights_measure(pf, PROBE_M_REACH, 0.5), fmax(d0, d1), 1e-15);
-    /* speed: the median launch speed of both, the same launch velocity here */
+    assert_close(probe_flights_measure(pf, PROBE_M_STRUCK, 0), 1, 0);
+    /* reach: the 90th percentile (nearest rank: the larger of two) of |xe - 0.5| */
+    assert_close(probe_flights_measure(pf, PROBE_M_REACH, 0.5), fmax(fabs(f0->xe - 0.5), fabs(f1->xe - 0.5)), 1e-15);
+    /* speed: the median of the two launch speeds, the same launch */
     assert_rel(probe_flights_measure(pf, PROBE_M_SPEED, 0), hypot(f0->vx0, f0->vy0), 1e-15);
     /* a view without velocities, or an identity out of range, is refused */
     const probe_view nov = {3, 1, x, y, r3, 3000, 0, NULL, NULL, NULL};

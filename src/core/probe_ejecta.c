@@ -14,8 +14,7 @@
 #define VVY(v, i) ((v)->vy[(size_t)(i) * (v)->stride])
 
 /* A change of vx larger than this fraction of the launch's (or of 1 mm/s, for a grain launched
- * straight up) is a contact: in the air vx does not change at all, while a touch that changes
- * it by less leaves the flight's g_eff within a part in 10^5 of the law's. */
+ * straight up) is a contact: in the air vx does not change at all. */
 #define STRUCK_REL 1e-6
 #define STRUCK_ABS 1e-3
 
@@ -98,16 +97,19 @@ int probe_flights_sample(probe_flights *pf, const probe_view *v, const int *ids,
         const double level = probe_surface_at(top0, nb, x0, x1, x) + above;
         const int up = y - VR(v, i) > level;
         probe_flight *f = &pf->cur[id];
-        if (!pf->flying[id]) {
-            if (!up || !(vy > 0)) continue;
-            *f = (probe_flight){x, y, vx, vy, time, x, y, time, 0};
-            pf->flying[id] = 1;
-        } else if (up) {
-            if (fabs(vx - f->vx0) > STRUCK_REL * fmax(fabs(f->vx0), STRUCK_ABS)) f->struck = 1;
-            f->x1 = x, f->y1 = y, f->t1 = time;
-        } else {
-            pf->flying[id] = 0;
+        if (pf->flying[id]) {
+            if (up) {
+                /* the first contact ends the free part; the flight goes on to the landing */
+                if (!f->struck && fabs(vx - f->vx0) > STRUCK_REL * fmax(fabs(f->vx0), STRUCK_ABS)) f->struck = 1;
+                if (!f->struck) f->x1 = x, f->y1 = y, f->t1 = time;
+                f->xe = x, f->ye = y;
+                continue;
+            }
+            pf->flying[id] = 0; /* back down through the level: it came down where last seen */
             if (land(pf, f)) return -1;
+        } else if (up && vy > 0) {
+            *f = (probe_flight){x, y, vx, vy, time, x, y, time, x, y, 0};
+            pf->flying[id] = 1;
         }
     }
     if (v->n > pf->n) pf->n = v->n;
@@ -135,13 +137,18 @@ static double quantile(double *a, int m, double q) {
 
 double probe_flights_measure(probe_flights *pf, int measure, double origin) {
     if (measure == PROBE_M_FLIGHTS) return pf->n_done;
+    if (measure == PROBE_M_STRUCK) {
+        int n = 0;
+        for (int k = 0; k < pf->n_done; k++) n += pf->done[k].struck;
+        return n;
+    }
     double *scratch = pf->scratch;
     int m = 0;
     for (int k = 0; k < pf->n_done; k++) {
         const probe_flight *f = &pf->done[k];
-        if (measure == PROBE_M_REACH) scratch[m++] = fabs(f->x1 - origin);
+        if (measure == PROBE_M_REACH) scratch[m++] = fabs(f->xe - origin);
         else if (measure == PROBE_M_SPEED) scratch[m++] = hypot(f->vx0, f->vy0);
-        else if (!f->struck) {
+        else if (f->t1 > f->t0) { /* a free part of two samples at least */
             const double g = probe_flight_g(f);
             if (isnan(g)) continue; /* not a flight the law can be solved for */
             scratch[m++] = measure == PROBE_M_G_EFF ? g : 1 / g;
@@ -155,7 +162,8 @@ const char *probe_flights_unit(int measure) {
     case PROBE_M_G_EFF: return "m/s2";
     case PROBE_M_RANGE_V2: return "s2/m";
     case PROBE_M_SPEED: return "m/s";
-    case PROBE_M_FLIGHTS: return "";
+    case PROBE_M_FLIGHTS:
+    case PROBE_M_STRUCK: return "";
     default: return "m";
     }
 }

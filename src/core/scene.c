@@ -152,7 +152,7 @@ static const keydef keys[] = {
     {S_PROBE, "origin", K_DOUBLE, PO(origin), GE, -1e9, 1e9, "m"},
     {S_PROBE, "every", K_LONG, PO(every), GE, 1, 1e12, "steps"},
     {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0,
-     "depth width sinkage force pressure x y farthest g_eff range_per_v2 reach speed flights"},
+     "depth width sinkage force pressure x y farthest g_eff range_per_v2 reach speed flights struck"},
     {S_PROBE, "body", K_INT, PO(body), GE, 1, SCENE_MAX_BODIES, ""},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
@@ -1080,7 +1080,7 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
                             q->name), -1;
         if (t == PROBE_EJECTA && q->measure >= 0 && q->measure < PROBE_M_FARTHEST)
             return snprintf(err, n, "%s:%d: [probe] %s: type = ejecta measures farthest, g_eff, range_per_v2, "
-                            "reach, speed or flights", file, L, q->name), -1;
+                            "reach, speed, flights or struck", file, L, q->name), -1;
         if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH)
             return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth or width", file, L, q->name),
                    -1;
@@ -2022,7 +2022,7 @@ static const keydoc key_docs[] = {
     {S_PROBE, "origin", "front, ejecta: measured from"},
     {S_PROBE, "every", "steps between samples (default: the frame interval)"},
     {S_PROBE, "measure", "crater: depth or width; ejecta: farthest, or the flights' g_eff, range_per_v2, reach "
-                         "(90th percentile), speed or flights; body: depth, sinkage, force, pressure, x or y"},
+                         "(90th percentile), speed, flights or struck; body: depth, sinkage, force, pressure, x or y"},
     {S_PROBE, "body", "body: which [body] it reads, from 1"},
     {S_CHECK, "name", "the check's text on the gallery page"},
     {S_CHECK, "probe", "the probe it reads (required)"},

@@ -56,9 +56,10 @@ typedef struct {
 /* One [probe] section (probe.h says what each type measures). */
 enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY };
 /* measure: crater depth, width; body depth, sinkage, force, pressure, x, y; ejecta farthest
- * and the flights' g_eff, range_per_v2, reach, speed, flights (probe_ejecta.h) */
+ * and the flights' g_eff, range_per_v2, reach, speed, flights, struck (probe_ejecta.h) */
 enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y,
-       PROBE_M_FARTHEST, PROBE_M_G_EFF, PROBE_M_RANGE_V2, PROBE_M_REACH, PROBE_M_SPEED, PROBE_M_FLIGHTS };
+       PROBE_M_FARTHEST, PROBE_M_G_EFF, PROBE_M_RANGE_V2, PROBE_M_REACH, PROBE_M_SPEED, PROBE_M_FLIGHTS,
+       PROBE_M_STRUCK };
 typedef struct {
     char name[32];
     int type;               /* PROBE_* */
