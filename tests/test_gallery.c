@@ -1,5 +1,6 @@
-/* test_gallery.c - a free scene's probes, checks, poster and movie as a user runs them
- * (./regolith from the top folder), and the gallery page built from them. */
+/* test_gallery.c - a free scene's probes, checks, poster and movie, and a biaxial scene's
+ * checks, as a user runs them (./regolith from the top folder), and the gallery page built
+ * from them. */
 #include "test_util.h"
 
 #include <stdarg.h>
@@ -7,6 +8,8 @@
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cJSON.h>
 
 static char tmp[256];
 static char out[65536];
@@ -136,7 +139,9 @@ static void gallery_index(void **st) {
     expect_in(h, "it starts highest");
     expect_in(h, "&#10003; pass");
     expect_in(h, "&#10007; fail");
-    expect_in(h, "= 5 + 5");
+    expect_in(h, "<td class=\"formula\">5 + 5</td>");
+    expect_in(h, "Checks against the physics: 1 of 2 pass");
+    expect_in(h, "it starts highest<br><span class=\"stat\">highest</span>"); /* stat = max, in words */
     assert_null(strstr(h, "Not part of the caption"));
     free(h);
     /* a scene that has not run is named */
@@ -147,7 +152,9 @@ static void gallery_index(void **st) {
     expect_in(out, "notrun/poster.png is missing");
 }
 
-/* A biaxial scene has no [check]: its card shows the measured strength from summary.json. */
+/* A biaxial scene's card: the measured strength from summary.json, and with checks.json (a
+ * biaxial [check], bx_check.h) the verdicts counted and each check's value against the value
+ * expected, in kPa, with the law it comes from. Without checks.json the strength alone. */
 static void gallery_biaxial_card(void **st) {
     (void)st;
     assert_int_equal(run("mkdir -p %s/bx && printf x > %s/bx/poster.png && printf '%%s' '{\"tests\": "
@@ -158,8 +165,86 @@ static void gallery_biaxial_card(void **st) {
     char p[600];
     snprintf(p, sizeof p, "%s/index.html", tmp);
     char *h = test_read_file(p, NULL);
-    expect_in(h, "<td>biaxial test</td><td>moon</td><td>5</td><td>31.3</td><td>49.2</td><td>37.21</td>");
+    expect_in(h, "<td>biaxial test</td><td><span class=\"moon\">Moon</span></td><td>5</td><td>31.3</td>"
+                 "<td>49.2</td><td>37.2</td>");
+    assert_null(strstr(h, "Checks against the physics"));
     free(h);
+    assert_int_equal(run("printf '%%s' '{\"checks\": [{\"name\": \"Moon peak\", \"quantity\": \"peak_q\", "
+                         "\"env\": \"moon\", \"sigma3\": 5000, \"value\": 31270, \"expect\": 30412.6, "
+                         "\"tolerance\": 1920.1, \"formula\": \"q = 2 (c cos phi + s3 sin phi) / (1 - sin phi)\", "
+                         "\"unit\": \"Pa\", \"pass\": true}, {\"name\": \"Moon less Earth\", \"env\": "
+                         "\"difference\", \"sigma3\": 5000, \"value\": 9000, \"expect\": 5042, \"tolerance\": "
+                         "994, \"formula\": \"\", \"unit\": \"Pa\", \"pass\": false}]}' > %s/bx/checks.json", tmp), 0);
+    assert_int_equal(run("./regolith gallery -o %s %s/bx.scene", tmp, tmp), 0);
+    h = test_read_file(p, NULL);
+    expect_in(h, "<td>31.3</td>"); /* the strength table stays */
+    expect_in(h, "Checks against the physics: 1 of 2 pass");
+    expect_in(h, "<tr class=\"pass\"><td>Moon peak</td><td><span class=\"moon\">Moon</span>, &sigma;<sub>3</sub> = "
+                 "5 kPa</td><td>31.3&nbsp;kPa</td><td>30.4&nbsp;kPa &plusmn; 1.92&nbsp;kPa</td>"
+                 "<td class=\"formula\">q = 2 (c cos phi + s3 sin phi) / (1 - sin phi)</td><td>&#10003; pass</td></tr>");
+    expect_in(h, "<tr class=\"fail\"><td>Moon less Earth</td><td>Moon &minus; Earth, &sigma;<sub>3</sub> = 5 kPa</td>"
+                 "<td>9.00&nbsp;kPa</td><td>5.04&nbsp;kPa &plusmn; 0.994&nbsp;kPa</td>");
+    free(h);
+}
+
+/* A biaxial scene's checks as a user runs them: the demo at 200 disks to 0.2 % strain writes
+ * checks.json with one entry per check (a single sigma3), the Moon's expected peak the
+ * Mohr-Coulomb circle of its [check]'s envelope, q = 2 (c cos phi + sigma3 sin phi) /
+ * (1 - sin phi) at phi = 45.83 deg, c = 1023 Pa, sigma3 = 5 kPa, and each measured value the
+ * one summary.json reports; the run says how many pass, twice the same bits. */
+static void biaxial_checks_run(void **st) {
+    (void)st;
+    const char *args = "--quiet --no-render --set sample.particles=200 --set sample.void_ratio=0.26 "
+                       "--set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3";
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun %s", tmp, args), 0);
+    char p[600];
+    snprintf(p, sizeof p, "%s/bxrun/checks.json", tmp);
+    char *js = test_read_file(p, NULL);
+    snprintf(p, sizeof p, "%s/bxrun/summary.json", tmp);
+    char *sj = test_read_file(p, NULL);
+    assert_non_null(js);
+    assert_non_null(sj);
+    cJSON *c = cJSON_Parse(js), *s = cJSON_Parse(sj);
+    free(js);
+    free(sj);
+    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(c, "checks"), *tests = cJSON_GetObjectItemCaseSensitive(s, "tests");
+    assert_int_equal(cJSON_GetArraySize(arr), 3);
+    const double phi = 45.83 * M_PI / 180.0, coh = 1023, s3 = 5000;
+    const double q_mc = 2 * (coh * cos(phi) + s3 * sin(phi)) / (1 - sin(phi));
+    const cJSON *moon = cJSON_GetArrayItem(arr, 0);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(moon, "env")->valuestring, "moon");
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "expect")->valuedouble, q_mc, 1e-6 * q_mc);
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "sigma3")->valuedouble, s3, 0);
+    /* the values are summary.json's peaks: Moon, Earth, and their difference */
+    double peak[2] = {0, 0}; /* earth, moon */
+    const cJSON *t;
+    cJSON_ArrayForEach(t, tests) {
+        const int m = !strcmp(cJSON_GetObjectItemCaseSensitive(t, "environment")->valuestring, "moon");
+        peak[m] = cJSON_GetObjectItemCaseSensitive(t, "peak_q")->valuedouble;
+    }
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "value")->valuedouble, peak[1], 1e-9 * peak[1]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 1), "value")->valuedouble, peak[0],
+                 1e-9 * peak[0]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 2), "value")->valuedouble,
+                 peak[1] - peak[0], 1e-9 * peak[1]);
+    cJSON_Delete(c);
+    cJSON_Delete(s);
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun2 %s && cmp %s/bxrun/checks.json "
+                         "%s/bxrun2/checks.json", tmp, args, tmp, tmp), 0);
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun3 --no-render --set "
+                         "sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 "
+                         "--set biaxial.strain_rate=3", tmp), 0);
+    expect_in(out, "checks: ");
+    expect_in(out, " of 3 pass");
+    /* a scene without checks run into the same folder leaves no earlier verdicts behind */
+    assert_int_equal(run("./regolith run scenes/moon.scene -o %s/bxrun2 %s --set biaxial.confining=5000", tmp, args), 0);
+    snprintf(p, sizeof p, "%s/bxrun2/checks.json", tmp);
+    assert_int_equal(access(p, F_OK), -1);
+    /* regolith check says what each check expects before the run: the same circle */
+    assert_int_equal(run("./regolith check scenes/earth_vs_moon.scene"), 0);
+    char line[200];
+    snprintf(line, sizeof line, "check 1         moon, peak q at sigma3 = 5000 Pa: expect %.4g +- ", q_mc / 1e3);
+    expect_in(out, line);
 }
 
 int main(void) {
@@ -169,6 +254,7 @@ int main(void) {
         cmocka_unit_test(movie_with_ffmpeg),
         cmocka_unit_test(gallery_index),
         cmocka_unit_test(gallery_biaxial_card),
+        cmocka_unit_test(biaxial_checks_run),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -399,9 +399,10 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
     out->frames = f->next_frame;
 }
 
-/* The probes so far into the frame's plot panel: lengths in mm and flows in g/s per metre
- * (the grains are millimetres), angles in degrees, pressures in kPa, the rest (forces in N/m,
- * an acceleration, a speed, a count) in the probe's own unit. */
+/* The probes so far into the frame's plot panel: lengths in mm (the grains are millimetres),
+ * flows in kg/s per metre (as probes.csv has them: tens on Earth for a hopper), angles in
+ * degrees, forces in N/m, pressures in kPa, the rest (an acceleration, a speed, a count) in the
+ * probe's own unit. */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -409,10 +410,11 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
     const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
     for (int k = 0; k < ns; k++) {
         const char *u = probe_set_unit(p0, k);
-        const int deg = !strcmp(u, "deg"), pa = !strcmp(u, "Pa"), mm = !strcmp(u, "m"), flow = !strcmp(u, "kg/s/m");
-        const double scale = mm || flow ? 1e3 : pa ? 1e-3 : 1.0;
-        const char *shown = deg ? "\u00b0" : pa ? "kPa" : mm ? "mm" : flow ? "g/s per m"
-                            : !strcmp(u, "m/s2") ? "m/s\u00b2" : !strcmp(u, "s2/m") ? "s\u00b2/m" : u;
+        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa"), len = !strcmp(u, "m");
+        const double scale = len ? 1e3 : pa ? 1e-3 : 1.0;
+        const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : len ? "mm"
+                            : !strcmp(u, "kg/s/m") ? "kg/s per m" : !strcmp(u, "m/s2") ? "m/s\u00b2"
+                            : !strcmp(u, "s2/m") ? "s\u00b2/m" : u;
         snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s%s%s%s", probe_set_name(p0, k),
                  shown[0] ? " (" : "", shown, shown[0] ? ")" : "");
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {

@@ -38,7 +38,7 @@ static const char *const section_names[S_COUNT] = {
 typedef enum { K_DOUBLE, K_INT, K_LONG, K_ULONG, K_ONOFF, K_NAME, K_TYPE, K_PRESET, K_VEC2,
                K_LIST, K_PATH, K_FORMAT, K_IVEC2, K_COMPARE, K_DASHPOT, K_WORD, K_TEXT, K_CHOICE,
                K_VEC4, K_POINTS, K_DIST, K_METHOD, K_SETTLE, K_SHAPE, K_DRIVE, K_BPOINTS, K_EVERY,
-               K_FILE } ktype;
+               K_FILE, K_COUNT } ktype;
 
 /* Range flags: the value must be > lo (GT) or >= lo (GE), and <= hi. */
 enum { GE = 0, GT = 1 };
@@ -152,7 +152,7 @@ static const keydef keys[] = {
     {S_PROBE, "origin", K_DOUBLE, PO(origin), GE, -1e9, 1e9, "m"},
     {S_PROBE, "every", K_LONG, PO(every), GE, 1, 1e12, "steps"},
     {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0,
-     "depth width sinkage force pressure x y farthest g_eff range_per_v2 reach speed flights struck"},
+     "depth width sinkage force pressure x y wall farthest g_eff range_per_v2 reach speed flights struck"},
     {S_PROBE, "body", K_INT, PO(body), GE, 1, SCENE_MAX_BODIES, ""},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
@@ -163,6 +163,9 @@ static const keydef keys[] = {
     {S_CHECK, "expect", K_DOUBLE, CO(expect), GE, -1e12, 1e12, ""},
     {S_CHECK, "tolerance", K_DOUBLE, CO(tolerance), GE, 0, 1e12, ""},
     {S_CHECK, "formula", K_TEXT, CO(formula), GE, sizeof(((scene_check *)0)->formula), 0, ""},
+    {S_CHECK, "quantity", K_CHOICE, CO(quantity), GE, 0, 0, "peak_q peak_phi residual_phi max_dilatancy"},
+    {S_CHECK, "friction_angle", K_VEC2, CO(friction_angle), GE, 0, 89, "deg"},
+    {S_CHECK, "cohesion", K_VEC2, CO(cohesion), GE, -1e9, 1e9, "Pa"},
     /* [body]: defaults in body_defaults (below). */
     {S_BODY, "shape", K_SHAPE, BO(shape), GE, 0, 0, ""},
     {S_BODY, "center", K_VEC2, BO(center), GE, -1e9, 1e9, "m"},
@@ -179,6 +182,10 @@ static const keydef keys[] = {
     {S_BODY, "pressure", K_DOUBLE, BO(pressure), GT, 0, 1e12, "Pa"},
     {S_BODY, "gain", K_DOUBLE, BO(gain), GT, 0, 2, ""},
     {S_BODY, "max_speed", K_DOUBLE, BO(max_speed), GT, 0, 1e4, "m/s"},
+    {S_BODY, "press_depth", K_DOUBLE, BO(press_depth), GT, 0, 1e6, "m"},
+    {S_BODY, "hold", K_DOUBLE, BO(hold), GE, 0, 1e6, "s"},
+    {S_BODY, "lift_speed", K_DOUBLE, BO(lift_speed), GT, 0, 1e4, "m/s"},
+    {S_BODY, "above_bed", K_DOUBLE, BO(above_bed), GE, 0, 1e6, "m"},
     {S_BODY, "mu", K_DOUBLE, BO(mu), GE, 0, 10, ""},
     {S_BODY, "rolling", K_ONOFF, BO(rolling), GE, 0, 0, ""},
     {S_BODY, "vdw", K_ONOFF, BO(vdw), GE, 0, 0, ""},
@@ -402,37 +409,506 @@ static void set_points(parse_ctx *p, const keydef *k, scene_body *b, const char 
     b->n_points += n / 2;
 }
 
-static void set_value(parse_ctx *p, int sec, const char *name, const char *value) {
+/* --- one value of each key type: parsed, checked against the key's range, stored at dst --- */
+
+typedef void (*value_setter)(parse_ctx *p, const keydef *k, int sec, const char *name,
+                             const char *value, void *dst);
+
+/* K_DOUBLE */
+static void value_double(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    char rt[160];
+    double d;
+    if (parse_double(value, &d)) {
+        fail_at(p, "[%s] %s = '%s' is not a number", section_names[sec], name, value);
+        return;
+    }
+    if (!in_range(k, d)) {
+        fail_at(p, "[%s] %s = %g is out of range: %s", section_names[sec], name, d,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    *(double *)dst = d;
+}
+
+/* K_INT, K_LONG, K_ULONG */
+static void value_whole(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    char rt[160];
+    char *end;
+    errno = 0;
+    long long v = strtoll(value, &end, 10);
+    while (isspace((unsigned char)*end)) end++;
+    if (end == value || *end || errno == ERANGE) {
+        fail_at(p, "[%s] %s = '%s' is not a whole number", section_names[sec], name, value);
+        return;
+    }
+    /* Whatever the table's range says, the value must fit the field it lands in. */
+    const long long tmin = k->type == K_INT ? INT_MIN : k->type == K_LONG ? LONG_MIN : 0;
+    const long long tmax = k->type == K_INT ? INT_MAX : LONG_MAX;
+    if (k->type != K_ULONG && (v < tmin || v > tmax)) {
+        fail_at(p, "[%s] %s = %lld does not fit: %s", section_names[sec], name, v,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    if (k->type != K_ULONG && !in_range(k, (double)v)) {
+        fail_at(p, "[%s] %s = %lld is out of range: %s", section_names[sec], name, v,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    if (k->type == K_ULONG && v < 0) {
+        fail_at(p, "[%s] %s = %lld must not be negative", section_names[sec], name, v);
+        return;
+    }
+    if (k->type == K_INT)
+        *(int *)dst = (int)v;
+    else if (k->type == K_LONG)
+        *(long *)dst = (long)v;
+    else
+        *(unsigned long *)dst = (unsigned long)v;
+}
+
+/* K_ONOFF */
+static void value_onoff(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    if (!strcmp(value, "on") || !strcmp(value, "yes") || !strcmp(value, "true") ||
+        !strcmp(value, "1"))
+        *(int *)dst = 1;
+    else if (!strcmp(value, "off") || !strcmp(value, "no") || !strcmp(value, "false") ||
+             !strcmp(value, "0"))
+        *(int *)dst = 0;
+    else
+        fail_at(p, "[%s] %s = '%s': expected on or off", section_names[sec], name, value);
+}
+
+/* K_NAME */
+static void value_name(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    size_t len = strlen(value);
+    if (len == 0 || len >= sizeof s->name) {
+        fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name,
+                sizeof s->name - 1);
+        return;
+    }
+    for (const char *c = value; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-' && *c != '.') {
+            fail_at(p,
+                    "[%s] %s = '%s': use letters, digits, '_', '-' and '.' only (it names the "
+                    "output folder)",
+                    section_names[sec], name, value);
+            return;
+        }
+    snprintf(s->name, sizeof s->name, "%s", value);
+}
+
+/* K_TYPE */
+static void value_type(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "biaxial"))
+        s->type = SCENE_BIAXIAL;
+    else if (!strcmp(value, "free"))
+        s->type = SCENE_FREE;
+    else
+        fail_at(p, "[scene] type = '%s': expected biaxial or free", value);
+}
+
+/* K_PRESET */
+static void value_preset(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    scene *s = p->s;
+    if (apply_preset(s, value))
+        fail_at(
+            p,
+            "[environment] preset = '%s': expected earth, moon, moon_no_vdw, earth_vdw or custom",
+            value);
+}
+
+/* K_VEC2 */
+static void value_vec2(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    char rt[160];
+    double a, b;
+    char extra;
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    char *sp = tmp;
+    char *t1 = strtok(sp, " \t"), *t2 = strtok(NULL, " \t"), *t3 = strtok(NULL, " \t");
+    (void)extra;
+    if (!t1 || !t2 || t3 || parse_double(t1, &a) || parse_double(t2, &b)) {
+        fail_at(p, "[%s] %s = '%s': expected two numbers (x y)", section_names[sec], name, value);
+        return;
+    }
+    if (!in_range(k, a) || !in_range(k, b)) {
+        fail_at(p, "[%s] %s = '%s' is out of range: %s", section_names[sec], name, value,
+                range_text(k, rt, sizeof rt));
+        return;
+    }
+    ((double *)dst)[0] = a;
+    ((double *)dst)[1] = b;
+}
+
+/* K_LIST */
+static void value_list(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    char rt[160];
+    double d;
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (n >= SCENE_MAX_CONFINING) {
+            fail_at(p, "[%s] %s: at most %d values", section_names[sec], name, SCENE_MAX_CONFINING);
+            return;
+        }
+        if (parse_double(t, &d)) {
+            fail_at(p, "[%s] %s: '%s' is not a number", section_names[sec], name, t);
+            return;
+        }
+        if (!in_range(k, d)) {
+            fail_at(p, "[%s] %s: %g is out of range: %s", section_names[sec], name, d,
+                    range_text(k, rt, sizeof rt));
+            return;
+        }
+        s->confining[n++] = d;
+    }
+    if (n == 0) {
+        fail_at(p, "[%s] %s: give one or more stresses in Pa", section_names[sec], name);
+        return;
+    }
+    s->n_confining = n;
+}
+
+/* K_COMPARE */
+static void value_compare(parse_ctx *p, const keydef *k, int sec, const char *name,
+                          const char *value, void *dst) {
+    scene *s = p->s;
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (strcmp(t, "earth") && strcmp(t, "moon") && strcmp(t, "moon_no_vdw") &&
+            strcmp(t, "earth_vdw")) {
+            fail_at(
+                p,
+                "[scene] compare: '%s' is not an environment preset (earth, moon, moon_no_vdw or "
+                "earth_vdw)",
+                t);
+            return;
+        }
+        if (n >= 4) {
+            fail_at(p, "[scene] compare: at most 4 environments");
+            return;
+        }
+        snprintf(s->compare[n++], sizeof s->compare[0], "%s", t);
+    }
+    s->n_compare = n;
+}
+
+/* K_CHOICE */
+static void value_choice(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    /* the value stored is the word's index in the list */
+    int i = 0;
+    const char *w = k->unit;
+    size_t len = strlen(value);
+    while (*w) {
+        size_t wl = strcspn(w, " ");
+        if (wl == len && !strncmp(w, value, len)) break;
+        w += wl;
+        while (*w == ' ') w++;
+        i++;
+    }
+    if (!*w) {
+        fail_at(p, "[%s] %s = '%s': expected one of: %s", section_names[sec], name, value, k->unit);
+        return;
+    }
+    *(int *)dst = i;
+}
+
+/* K_WORD, K_TEXT */
+static void value_text(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    size_t len = strlen(value), cap = (size_t)k->lo;
+    if (len == 0 || len >= cap) {
+        fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, cap - 1);
+        return;
+    }
+    if (k->type == K_WORD)
+        for (const char *c = value; *c; c++)
+            if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-') {
+                fail_at(
+                    p,
+                    "[%s] %s = '%s': use letters, digits, '_' and '-' only (it names a CSV column)",
+                    section_names[sec], name, value);
+                return;
+            }
+    memcpy(dst, value, len + 1);
+}
+
+/* K_DASHPOT */
+static void value_dashpot(parse_ctx *p, const keydef *k, int sec, const char *name,
+                          const char *value, void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "ratio"))
+        s->dashpot = SCENE_DASHPOT_RATIO;
+    else if (!strcmp(value, "mass"))
+        s->dashpot = SCENE_DASHPOT_MASS;
+    else
+        fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
+                section_names[sec], name, value);
+}
+
+/* K_SHAPE */
+static void value_shape(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    if (!strcmp(value, "disk"))
+        *(int *)dst = SCENE_BODY_DISK;
+    else if (!strcmp(value, "polyline"))
+        *(int *)dst = SCENE_BODY_POLYLINE;
+    else
+        fail_at(p, "[%s] %s = '%s': expected disk or polyline", section_names[sec], name, value);
+}
+
+/* K_DRIVE */
+static void value_drive(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    if (!strcmp(value, "velocity"))
+        *(int *)dst = SCENE_DRIVE_VELOCITY;
+    else if (!strcmp(value, "force"))
+        *(int *)dst = SCENE_DRIVE_FORCE;
+    else if (!strcmp(value, "free"))
+        *(int *)dst = SCENE_DRIVE_FREE;
+    else
+        fail_at(p, "[%s] %s = '%s': expected velocity, force or free", section_names[sec], name,
+                value);
+}
+
+/* K_BPOINTS */
+static void value_bpoints(parse_ctx *p, const keydef *k, int sec, const char *name,
+                          const char *value, void *dst) {
+    scene *s = p->s;
+    set_points(p, k, &s->bodies[p->body_index], value);
+}
+
+/* K_FILE */
+static void value_file(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    /* a path, relative to the scene file's folder */
+    if (!*value) {
+        fail_at(p, "[%s] %s is empty", section_names[sec], name);
+        return;
+    }
+    if (value[0] == '/')
+        snprintf((char *)dst, SCENE_PATH, "%s", value);
+    else
+        snprintf((char *)dst, SCENE_PATH, "%s/%s", s->dir, value);
+}
+
+/* K_EVERY */
+static void value_every(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    scene *s = p->s;
+    double d;
+    /* N (steps) or "T s" (simulated seconds); 0: none */
+    char unit[8] = "";
+    char extra[2];
+    int got = sscanf(value, "%lf %7s %1s", &d, unit, extra);
+    if (got < 1 || got > 2 || !isfinite(d) || d < 0 || (got == 2 && strcmp(unit, "s")) ||
+        (got == 1 && (d != floor(d) || d > k->hi))) {
+        fail_at(p, "[%s] %s = '%s': expected a number of steps (N) or of simulated seconds (T s)",
+                section_names[sec], name, value);
+        return;
+    }
+    s->checkpoint_steps = got == 1 ? (long)d : 0;
+    s->checkpoint_seconds = got == 2 ? d : 0.0;
+}
+
+/* K_FORMAT */
+static void value_format(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "csv"))
+        s->particles_format = SCENE_CSV;
+    else if (!strcmp(value, "lammps"))
+        s->particles_format = SCENE_LAMMPS;
+    else
+        fail_at(p, "[%s] %s = '%s': expected csv or lammps", section_names[sec], name, value);
+}
+
+/* K_IVEC2 */
+static void value_ivec2(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                        void *dst) {
+    /* strtol, not sscanf: sscanf's %ld is undefined for a number that does not fit */
+    char *e1, *e2;
+    errno = 0;
+    long a = strtol(value, &e1, 10);
+    long b = e1 == value ? 0 : strtol(e1, &e2, 10);
+    int bad = e1 == value || errno == ERANGE;
+    if (!bad) {
+        bad = e2 == e1;
+        while (!bad && isspace((unsigned char)*e2)) e2++;
+        bad = bad || *e2;
+    }
+    if (bad || !in_range(k, (double)a) || !in_range(k, (double)b)) {
+        fail_at(p, "[%s] %s = '%s': expected two whole numbers from %g to %g", section_names[sec],
+                name, value, k->lo, k->hi);
+        return;
+    }
+    ((int *)dst)[0] = (int)a;
+    ((int *)dst)[1] = (int)b;
+}
+
+/* K_VEC4, K_POINTS */
+static void value_points(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    char rt[160];
+    /* K_VEC4: exactly four numbers; K_POINTS: pairs, at least two points */
+    char tmp[256];
+    snprintf(tmp, sizeof tmp, "%s", value);
+    double v[2 * SCENE_MAX_POINTS];
+    int n = 0;
+    for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
+        if (n >= 2 * SCENE_MAX_POINTS) {
+            fail_at(p, "[%s] %s: at most %d points", section_names[sec], name, SCENE_MAX_POINTS);
+            return;
+        }
+        if (parse_double(t, &v[n]) || !in_range(k, v[n])) {
+            fail_at(p, "[%s] %s: '%s' is not a number or out of range: %s", section_names[sec],
+                    name, t, range_text(k, rt, sizeof rt));
+            return;
+        }
+        n++;
+    }
+    if (k->type == K_VEC4) {
+        if (n != 4) {
+            fail_at(p, "[%s] %s = '%s': expected four numbers (xmin ymin xmax ymax)",
+                    section_names[sec], name, value);
+            return;
+        }
+        if (!(v[2] > v[0] && v[3] > v[1])) {
+            fail_at(p, "[%s] %s = '%s': xmax must exceed xmin and ymax ymin", section_names[sec],
+                    name, value);
+            return;
+        }
+        memcpy(dst, v, 4 * sizeof v[0]);
+    } else {
+        if (n % 2 || n < 4) {
+            fail_at(p, "[%s] %s = '%s': expected x y pairs, at least two points",
+                    section_names[sec], name, value);
+            return;
+        }
+        scene_points *pt = dst;
+        pt->n = n / 2;
+        memcpy(pt->xy, v, (size_t)n * sizeof v[0]);
+    }
+}
+
+/* K_DIST */
+static void value_dist(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "uniform"))
+        s->bed.distribution = SCENE_BED_UNIFORM;
+    else if (!strcmp(value, "lognormal"))
+        s->bed.distribution = SCENE_BED_LOGNORMAL;
+    else
+        fail_at(p, "[bed] distribution = '%s': expected uniform or lognormal", value);
+}
+
+/* K_METHOD */
+static void value_method(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    /* Isotropic growth to a void ratio (the biaxial protocol) is not offered for beds:
+     * it needs a closed box, which a bed under gravity does not have. */
+    if (strcmp(value, "deposit"))
+        fail_at(p,
+                "[bed] method = '%s': expected deposit (grains placed on a loose lattice, then "
+                "settled under the environment's gravity)",
+                value);
+}
+
+/* K_SETTLE */
+static void value_settle(parse_ctx *p, const keydef *k, int sec, const char *name,
+                         const char *value, void *dst) {
+    scene *s = p->s;
+    if (!strcmp(value, "each"))
+        s->bed.settle = SCENE_SETTLE_EACH;
+    else if (!strcmp(value, "shared"))
+        s->bed.settle = SCENE_SETTLE_SHARED;
+    else
+        fail_at(p,
+                "[bed] settle = '%s': expected each (every environment settles its own bed) or "
+                "shared (settled once, under the first environment of compare)",
+                value);
+}
+
+/* K_PATH */
+static void value_path(parse_ctx *p, const keydef *k, int sec, const char *name, const char *value,
+                       void *dst) {
+    scene *s = p->s;
+    if (!*value) {
+        fail_at(p, "[%s] %s is empty", section_names[sec], name);
+        return;
+    }
+    if (value[0] == '/')
+        snprintf(s->particles_file, sizeof s->particles_file, "%s", value);
+    else
+        snprintf(s->particles_file, sizeof s->particles_file, "%s/%s", s->dir, value);
+    {
+        size_t l = strlen(value);
+        if (l > 5 && !strcmp(value + l - 5, ".data")) s->particles_format = SCENE_LAMMPS;
+    }
+}
+
+static const value_setter setters[K_COUNT] = {
+    [K_DOUBLE] = value_double, [K_INT] = value_whole,       [K_LONG] = value_whole,
+    [K_ULONG] = value_whole,   [K_ONOFF] = value_onoff,     [K_NAME] = value_name,
+    [K_TYPE] = value_type,     [K_PRESET] = value_preset,   [K_VEC2] = value_vec2,
+    [K_LIST] = value_list,     [K_COMPARE] = value_compare, [K_CHOICE] = value_choice,
+    [K_WORD] = value_text,     [K_TEXT] = value_text,       [K_DASHPOT] = value_dashpot,
+    [K_SHAPE] = value_shape,   [K_DRIVE] = value_drive,     [K_BPOINTS] = value_bpoints,
+    [K_FILE] = value_file,     [K_EVERY] = value_every,     [K_FORMAT] = value_format,
+    [K_IVEC2] = value_ivec2,   [K_VEC4] = value_points,     [K_POINTS] = value_points,
+    [K_DIST] = value_dist,     [K_METHOD] = value_method,   [K_SETTLE] = value_settle,
+    [K_PATH] = value_path,
+};
+
+/* The raw sections, kept as text for the code that validates them; returns 1 if sec is one. */
+static int set_raw(parse_ctx *p, int sec, const char *name, const char *value) {
     scene *s = p->s;
     if (sec == S_SWEEP) {
         /* Raw, every line in order (a key may repeat): `regolith sweep` validates them
          * (src/sweep/sweep_grid.c); other commands ignore the section. */
         if (s->n_sweep >= SCENE_MAX_SWEEP) {
             fail_at(p, "too many lines in [sweep] (at most %d)", SCENE_MAX_SWEEP);
-            return;
+            return 1;
         }
         scene_kv *kv = &s->sweep[s->n_sweep++];
         snprintf(kv->key, sizeof kv->key, "%s", name);
         snprintf(kv->value, sizeof kv->value, "%s", value);
         snprintf(kv->where, sizeof kv->where, "%s", p->where);
-        return;
+        return 1;
     }
     if (sec == S_SNAPSHOT) {
         /* Raw overrides "section.key = value", one a line: the scene's tiny variant that the
          * render snapshot test runs (tests/test_render_gallery.c); scene_snapshot_sets. */
         if (s->n_snapshot >= SCENE_MAX_SNAPSHOT) {
             fail_at(p, "too many lines in [snapshot] (at most %d)", SCENE_MAX_SNAPSHOT);
-            return;
+            return 1;
         }
         if (!strchr(name, '.')) {
             fail_at(p, "[snapshot] %s: each line is an override, section.key = value", name);
-            return;
+            return 1;
         }
         scene_kv *kv = &s->snapshot[s->n_snapshot++];
         snprintf(kv->key, sizeof kv->key, "%s", name);
         snprintf(kv->value, sizeof kv->value, "%s", value);
         snprintf(kv->where, sizeof kv->where, "%s", p->where);
-        return;
+        return 1;
     }
     if (sec == S_RENDER) {
         /* Raw: the renderer validates. A repeated key replaces the earlier value. */
@@ -442,15 +918,20 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         if (i == s->n_render) {
             if (s->n_render >= SCENE_MAX_RENDER) {
                 fail_at(p, "too many keys in [render] (at most %d)", SCENE_MAX_RENDER);
-                return;
+                return 1;
             }
             s->n_render++;
         }
         snprintf(s->render[i].key, sizeof s->render[i].key, "%s", name);
         snprintf(s->render[i].value, sizeof s->render[i].value, "%s", value);
         snprintf(s->render[i].where, sizeof s->render[i].where, "%s", p->where);
-        return;
+        return 1;
     }
+    return 0;
+}
+
+/* The key `name` of section sec; an error naming the keys there (and the closest) if none. */
+static const keydef *find_key(parse_ctx *p, int sec, const char *name) {
     const keydef *k = NULL;
     const char *cands[64];
     int nc = 0;
@@ -465,8 +946,16 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
         list_keys(sec, all, sizeof all);
         fail_at(p, "unknown key '%s' in [%s]%s; the keys of [%s] are: %s", name, section_names[sec],
                 sug, section_names[sec], all);
-        return;
+        return NULL;
     }
+    return k;
+}
+
+static void set_value(parse_ctx *p, int sec, const char *name, const char *value) {
+    if (set_raw(p, sec, name, value)) return;
+    const keydef *k = find_key(p, sec, name);
+    if (!k) return;
+    scene *s = p->s;
     if (!p->sec_key[sec][0]) {
         snprintf(p->sec_where[sec], sizeof p->sec_where[sec], "%s", p->where);
         snprintf(p->sec_key[sec], sizeof p->sec_key[sec], "%s", name);
@@ -482,327 +971,7 @@ static void set_value(parse_ctx *p, int sec, const char *name, const char *value
                  : sec == S_BODY  ? (char *)&s->bodies[p->body_index]
                                   : (char *)s;
     void *dst = base + k->off;
-    char rt[160];
-    double d;
-    switch (k->type) {
-    case K_DOUBLE:
-        if (parse_double(value, &d)) {
-            fail_at(p, "[%s] %s = '%s' is not a number", section_names[sec], name, value);
-            return;
-        }
-        if (!in_range(k, d)) {
-            fail_at(p, "[%s] %s = %g is out of range: %s", section_names[sec], name, d, range_text(k, rt, sizeof rt));
-            return;
-        }
-        *(double *)dst = d;
-        break;
-    case K_INT:
-    case K_LONG:
-    case K_ULONG: {
-        char *end;
-        errno = 0;
-        long long v = strtoll(value, &end, 10);
-        while (isspace((unsigned char)*end)) end++;
-        if (end == value || *end || errno == ERANGE) {
-            fail_at(p, "[%s] %s = '%s' is not a whole number", section_names[sec], name, value);
-            return;
-        }
-        /* Whatever the table's range says, the value must fit the field it lands in. */
-        const long long tmin = k->type == K_INT ? INT_MIN : k->type == K_LONG ? LONG_MIN : 0;
-        const long long tmax = k->type == K_INT ? INT_MAX : LONG_MAX;
-        if (k->type != K_ULONG && (v < tmin || v > tmax)) {
-            fail_at(p, "[%s] %s = %lld does not fit: %s", section_names[sec], name, v, range_text(k, rt, sizeof rt));
-            return;
-        }
-        if (k->type != K_ULONG && !in_range(k, (double)v)) {
-            fail_at(p, "[%s] %s = %lld is out of range: %s", section_names[sec], name, v, range_text(k, rt, sizeof rt));
-            return;
-        }
-        if (k->type == K_ULONG && v < 0) {
-            fail_at(p, "[%s] %s = %lld must not be negative", section_names[sec], name, v);
-            return;
-        }
-        if (k->type == K_INT) *(int *)dst = (int)v;
-        else if (k->type == K_LONG) *(long *)dst = (long)v;
-        else *(unsigned long *)dst = (unsigned long)v;
-        break;
-    }
-    case K_ONOFF:
-        if (!strcmp(value, "on") || !strcmp(value, "yes") || !strcmp(value, "true") || !strcmp(value, "1"))
-            *(int *)dst = 1;
-        else if (!strcmp(value, "off") || !strcmp(value, "no") || !strcmp(value, "false") || !strcmp(value, "0"))
-            *(int *)dst = 0;
-        else
-            fail_at(p, "[%s] %s = '%s': expected on or off", section_names[sec], name, value);
-        break;
-    case K_NAME: {
-        size_t len = strlen(value);
-        if (len == 0 || len >= sizeof s->name) {
-            fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, sizeof s->name - 1);
-            return;
-        }
-        for (const char *c = value; *c; c++)
-            if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-' && *c != '.') {
-                fail_at(p, "[%s] %s = '%s': use letters, digits, '_', '-' and '.' only (it names the output folder)",
-                        section_names[sec], name, value);
-                return;
-            }
-        snprintf(s->name, sizeof s->name, "%s", value);
-        break;
-    }
-    case K_TYPE:
-        if (!strcmp(value, "biaxial")) s->type = SCENE_BIAXIAL;
-        else if (!strcmp(value, "free")) s->type = SCENE_FREE;
-        else fail_at(p, "[scene] type = '%s': expected biaxial or free", value);
-        break;
-    case K_PRESET:
-        if (apply_preset(s, value)) fail_at(p, "[environment] preset = '%s': expected earth, moon, moon_no_vdw, earth_vdw or custom",
-                                               value);
-        break;
-    case K_VEC2: {
-        double a, b;
-        char extra;
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        char *sp = tmp;
-        char *t1 = strtok(sp, " \t"), *t2 = strtok(NULL, " \t"), *t3 = strtok(NULL, " \t");
-        (void)extra;
-        if (!t1 || !t2 || t3 || parse_double(t1, &a) || parse_double(t2, &b)) {
-            fail_at(p, "[%s] %s = '%s': expected two numbers (x y)", section_names[sec], name, value);
-            return;
-        }
-        if (!in_range(k, a) || !in_range(k, b)) {
-            fail_at(p, "[%s] %s = '%s' is out of range: %s", section_names[sec], name, value, range_text(k, rt, sizeof rt));
-            return;
-        }
-        ((double *)dst)[0] = a;
-        ((double *)dst)[1] = b;
-        break;
-    }
-    case K_LIST: {
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        int n = 0;
-        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (n >= SCENE_MAX_CONFINING) {
-                fail_at(p, "[%s] %s: at most %d values", section_names[sec], name, SCENE_MAX_CONFINING);
-                return;
-            }
-            if (parse_double(t, &d)) {
-                fail_at(p, "[%s] %s: '%s' is not a number", section_names[sec], name, t);
-                return;
-            }
-            if (!in_range(k, d)) {
-                fail_at(p, "[%s] %s: %g is out of range: %s", section_names[sec], name, d, range_text(k, rt, sizeof rt));
-                return;
-            }
-            s->confining[n++] = d;
-        }
-        if (n == 0) {
-            fail_at(p, "[%s] %s: give one or more stresses in Pa", section_names[sec], name);
-            return;
-        }
-        s->n_confining = n;
-        break;
-    }
-    case K_COMPARE: {
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        int n = 0;
-        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (strcmp(t, "earth") && strcmp(t, "moon") && strcmp(t, "moon_no_vdw") && strcmp(t, "earth_vdw")) {
-                fail_at(p, "[scene] compare: '%s' is not an environment preset (earth, moon, moon_no_vdw or "
-                        "earth_vdw)", t);
-                return;
-            }
-            if (n >= 4) {
-                fail_at(p, "[scene] compare: at most 4 environments");
-                return;
-            }
-            snprintf(s->compare[n++], sizeof s->compare[0], "%s", t);
-        }
-        s->n_compare = n;
-        break;
-    }
-    case K_CHOICE: {
-        /* the value stored is the word's index in the list */
-        int i = 0;
-        const char *w = k->unit;
-        size_t len = strlen(value);
-        while (*w) {
-            size_t wl = strcspn(w, " ");
-            if (wl == len && !strncmp(w, value, len)) break;
-            w += wl;
-            while (*w == ' ') w++;
-            i++;
-        }
-        if (!*w) {
-            fail_at(p, "[%s] %s = '%s': expected one of: %s", section_names[sec], name, value, k->unit);
-            return;
-        }
-        *(int *)dst = i;
-        break;
-    }
-    case K_WORD:
-    case K_TEXT: {
-        size_t len = strlen(value), cap = (size_t)k->lo;
-        if (len == 0 || len >= cap) {
-            fail_at(p, "[%s] %s must be 1 to %zu characters", section_names[sec], name, cap - 1);
-            return;
-        }
-        if (k->type == K_WORD)
-            for (const char *c = value; *c; c++)
-                if (!isalnum((unsigned char)*c) && *c != '_' && *c != '-') {
-                    fail_at(p, "[%s] %s = '%s': use letters, digits, '_' and '-' only (it names a CSV column)",
-                            section_names[sec], name, value);
-                    return;
-                }
-        memcpy(dst, value, len + 1);
-        break;
-    }
-    case K_DASHPOT:
-        if (!strcmp(value, "ratio")) s->dashpot = SCENE_DASHPOT_RATIO;
-        else if (!strcmp(value, "mass")) s->dashpot = SCENE_DASHPOT_MASS;
-        else fail_at(p, "[%s] %s = '%s': expected ratio (c = 2 zeta sqrt(m* k)) or mass (c = eta m*)",
-                     section_names[sec], name, value);
-        break;
-    case K_SHAPE:
-        if (!strcmp(value, "disk")) *(int *)dst = SCENE_BODY_DISK;
-        else if (!strcmp(value, "polyline")) *(int *)dst = SCENE_BODY_POLYLINE;
-        else fail_at(p, "[%s] %s = '%s': expected disk or polyline", section_names[sec], name, value);
-        break;
-    case K_DRIVE:
-        if (!strcmp(value, "velocity")) *(int *)dst = SCENE_DRIVE_VELOCITY;
-        else if (!strcmp(value, "force")) *(int *)dst = SCENE_DRIVE_FORCE;
-        else if (!strcmp(value, "free")) *(int *)dst = SCENE_DRIVE_FREE;
-        else fail_at(p, "[%s] %s = '%s': expected velocity, force or free", section_names[sec], name, value);
-        break;
-    case K_BPOINTS:
-        set_points(p, k, &s->bodies[p->body_index], value);
-        break;
-    case K_FILE: /* a path, relative to the scene file's folder */
-        if (!*value) {
-            fail_at(p, "[%s] %s is empty", section_names[sec], name);
-            return;
-        }
-        if (value[0] == '/')
-            snprintf((char *)dst, SCENE_PATH, "%s", value);
-        else
-            snprintf((char *)dst, SCENE_PATH, "%s/%s", s->dir, value);
-        break;
-    case K_EVERY: { /* N (steps) or "T s" (simulated seconds); 0: none */
-        char unit[8] = "";
-        char extra[2];
-        int got = sscanf(value, "%lf %7s %1s", &d, unit, extra);
-        if (got < 1 || got > 2 || !isfinite(d) || d < 0 || (got == 2 && strcmp(unit, "s")) ||
-            (got == 1 && (d != floor(d) || d > k->hi))) {
-            fail_at(p, "[%s] %s = '%s': expected a number of steps (N) or of simulated seconds (T s)",
-                    section_names[sec], name, value);
-            return;
-        }
-        s->checkpoint_steps = got == 1 ? (long)d : 0;
-        s->checkpoint_seconds = got == 2 ? d : 0.0;
-        break;
-    }
-    case K_FORMAT:
-        if (!strcmp(value, "csv")) s->particles_format = SCENE_CSV;
-        else if (!strcmp(value, "lammps")) s->particles_format = SCENE_LAMMPS;
-        else fail_at(p, "[%s] %s = '%s': expected csv or lammps", section_names[sec], name, value);
-        break;
-    case K_IVEC2: {
-        /* strtol, not sscanf: sscanf's %ld is undefined for a number that does not fit */
-        char *e1, *e2;
-        errno = 0;
-        long a = strtol(value, &e1, 10);
-        long b = e1 == value ? 0 : strtol(e1, &e2, 10);
-        int bad = e1 == value || errno == ERANGE;
-        if (!bad) {
-            bad = e2 == e1;
-            while (!bad && isspace((unsigned char)*e2)) e2++;
-            bad = bad || *e2;
-        }
-        if (bad || !in_range(k, (double)a) || !in_range(k, (double)b)) {
-            fail_at(p, "[%s] %s = '%s': expected two whole numbers from %g to %g", section_names[sec], name,
-                    value, k->lo, k->hi);
-            return;
-        }
-        ((int *)dst)[0] = (int)a;
-        ((int *)dst)[1] = (int)b;
-        break;
-    }
-    case K_VEC4:
-    case K_POINTS: {
-        /* K_VEC4: exactly four numbers; K_POINTS: pairs, at least two points */
-        char tmp[256];
-        snprintf(tmp, sizeof tmp, "%s", value);
-        double v[2 * SCENE_MAX_POINTS];
-        int n = 0;
-        for (char *t = strtok(tmp, " \t,"); t; t = strtok(NULL, " \t,")) {
-            if (n >= 2 * SCENE_MAX_POINTS) {
-                fail_at(p, "[%s] %s: at most %d points", section_names[sec], name, SCENE_MAX_POINTS);
-                return;
-            }
-            if (parse_double(t, &v[n]) || !in_range(k, v[n])) {
-                fail_at(p, "[%s] %s: '%s' is not a number or out of range: %s", section_names[sec], name, t,
-                        range_text(k, rt, sizeof rt));
-                return;
-            }
-            n++;
-        }
-        if (k->type == K_VEC4) {
-            if (n != 4) {
-                fail_at(p, "[%s] %s = '%s': expected four numbers (xmin ymin xmax ymax)", section_names[sec], name, value);
-                return;
-            }
-            if (!(v[2] > v[0] && v[3] > v[1])) {
-                fail_at(p, "[%s] %s = '%s': xmax must exceed xmin and ymax ymin", section_names[sec], name, value);
-                return;
-            }
-            memcpy(dst, v, 4 * sizeof v[0]);
-        } else {
-            if (n % 2 || n < 4) {
-                fail_at(p, "[%s] %s = '%s': expected x y pairs, at least two points", section_names[sec], name, value);
-                return;
-            }
-            scene_points *pt = dst;
-            pt->n = n / 2;
-            memcpy(pt->xy, v, (size_t)n * sizeof v[0]);
-        }
-        break;
-    }
-    case K_DIST:
-        if (!strcmp(value, "uniform")) s->bed.distribution = SCENE_BED_UNIFORM;
-        else if (!strcmp(value, "lognormal")) s->bed.distribution = SCENE_BED_LOGNORMAL;
-        else fail_at(p, "[bed] distribution = '%s': expected uniform or lognormal", value);
-        break;
-    case K_METHOD:
-        /* Isotropic growth to a void ratio (the biaxial protocol) is not offered for beds:
-         * it needs a closed box, which a bed under gravity does not have. */
-        if (strcmp(value, "deposit"))
-            fail_at(p, "[bed] method = '%s': expected deposit (grains placed on a loose lattice, then "
-                    "settled under the environment's gravity)", value);
-        break;
-    case K_SETTLE:
-        if (!strcmp(value, "each")) s->bed.settle = SCENE_SETTLE_EACH;
-        else if (!strcmp(value, "shared")) s->bed.settle = SCENE_SETTLE_SHARED;
-        else fail_at(p, "[bed] settle = '%s': expected each (every environment settles its own bed) or "
-                     "shared (settled once, under the first environment of compare)", value);
-        break;
-    case K_PATH:
-        if (!*value) {
-            fail_at(p, "[%s] %s is empty", section_names[sec], name);
-            return;
-        }
-        if (value[0] == '/')
-            snprintf(s->particles_file, sizeof s->particles_file, "%s", value);
-        else
-            snprintf(s->particles_file, sizeof s->particles_file, "%s/%s", s->dir, value);
-        {
-            size_t l = strlen(value);
-            if (l > 5 && !strcmp(value + l - 5, ".data")) s->particles_format = SCENE_LAMMPS;
-        }
-        break;
-    }
+    setters[k->type](p, k, sec, name, value, dst);
 }
 
 /* inih calls this for every key = value. */
@@ -841,6 +1010,8 @@ static void check_defaults(scene_check *c, int line) {
     c->stat = CHECK_FINAL;
     c->t_to = 1e6;
     c->expect = c->tolerance = NAN;
+    c->quantity = -1;
+    c->friction_angle[0] = c->friction_angle[1] = c->cohesion[0] = c->cohesion[1] = NAN;
     c->line = line;
 }
 
@@ -873,6 +1044,8 @@ static void body_defaults(scene_body *b, int line) {
     b->drive = SCENE_DRIVE_FREE;
     b->gain = 0.5;
     b->max_speed = 0.05;
+    b->hold = NAN;
+    b->above_bed = NAN;
     b->mu = 0.5;     /* the walls' default */
     b->rolling = 1;
     b->vdw = 0;      /* no attraction against a boundary unless asked (docs/model.md "Walls") */
@@ -1081,9 +1254,12 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
         if (t == PROBE_EJECTA && q->measure >= 0 && q->measure < PROBE_M_FARTHEST)
             return snprintf(err, n, "%s:%d: [probe] %s: type = ejecta measures farthest, g_eff, range_per_v2, "
                             "reach, speed, flights or struck", file, L, q->name), -1;
-        if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH)
-            return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth or width", file, L, q->name),
-                   -1;
+        if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH && q->measure != PROBE_M_WALL)
+            return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth, width or wall", file, L,
+                            q->name), -1;
+        if (q->measure == PROBE_M_WALL && q->bins > 0 && q->bins < 8)
+            return snprintf(err, n, "%s:%d: [probe] %s: measure = wall needs bins >= 8 (a floor and two rims)",
+                            file, L, q->name), -1;
         if (t == PROBE_BODY && (q->measure == PROBE_M_WIDTH || q->measure > PROBE_M_Y))
             return snprintf(err, n, "%s:%d: [probe] %s: type = body measures depth, sinkage, force, pressure, x "
                             "or y", file, L, q->name), -1;
@@ -1101,6 +1277,9 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
     }
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
+        if (c->quantity >= 0 || !isnan(c->friction_angle[0]) || !isnan(c->cohesion[0]))
+            return snprintf(err, n, "%s:%d: [check] quantity, friction_angle and cohesion are for biaxial scenes; "
+                            "a free scene's check reads a probe", file, c->line), -1;
         int found = 0;
         for (int j = 0; j < s->n_probes; j++) found |= !strcmp(s->probes[j].name, c->probe);
         if (!found)
@@ -1118,6 +1297,27 @@ static int validate_probes(const scene *s, const char *file, char *err, size_t n
             return snprintf(err, n, "%s:%d: [check] from = %g s must be before to = %g s", file, c->line,
                             c->t_from, c->t_to), -1;
     }
+    return 0;
+}
+
+/* The press-hold-lift schedule (dem_body.h): a press that can end, a hold before a lift. */
+static int validate_schedule(const scene_body *b, const char *file, char *err, size_t n) {
+    const int ln = b->line;
+    if (!(b->press_depth > 0)) {
+        if (!isnan(b->hold) || b->lift_speed > 0)
+            return snprintf(err, n, "%s:%d: [body] hold and lift_speed follow a press: give press_depth = d "
+                            "(m below the first contact)", file, ln), -1;
+        return 0;
+    }
+    if (b->drive == SCENE_DRIVE_FREE)
+        return snprintf(err, n, "%s:%d: [body] press_depth ends a velocity or force drive, not drive = free",
+                        file, ln), -1;
+    if (b->drive == SCENE_DRIVE_VELOCITY && !(b->velocity[1] < 0))
+        return snprintf(err, n, "%s:%d: [body] press_depth needs a downward velocity (velocity = vx vy, vy < 0)",
+                        file, ln), -1;
+    if (!isnan(b->hold) && !(b->lift_speed > 0))
+        return snprintf(err, n, "%s:%d: [body] hold is the pause before the lift: give lift_speed (m/s)", file,
+                        ln), -1;
     return 0;
 }
 
@@ -1154,7 +1354,7 @@ static int validate_body(const scene_body *b, const char *file, char *err, size_
     } else if (b->load > 0 || b->pressure > 0) {
         return snprintf(err, n, "%s:%d: [body] load and pressure are for drive = force", file, ln), -1;
     }
-    return 0;
+    return validate_schedule(b, file, err, n);
 }
 
 /* Where a key was set ("file:line" or "--set ..."), or NULL when it was not. */
@@ -1168,7 +1368,7 @@ static const char *key_at(const parse_ctx *p, int sec, const char *name) {
 static int validate_type(const scene *s, const parse_ctx *p, char *err, size_t n) {
     const unsigned biax = (1u << S_WALLS) | (1u << S_SAMPLE) | (1u << S_BIAXIAL);
     const unsigned fre = (1u << S_PARTICLES) | (1u << S_WALL) | (1u << S_CELL) | (1u << S_BED) |
-                         (1u << S_PROBE) | (1u << S_CHECK) | (1u << S_BODY);
+                         (1u << S_PROBE) | (1u << S_BODY); /* [check]: both, with their own keys */
     for (int sec = 0; sec < S_COUNT; sec++) {
         unsigned bit = 1u << sec;
         if (!(s->sections_seen & bit)) continue;
@@ -1261,6 +1461,56 @@ static int validate_walls(const scene *s, const char *file, char *err, size_t n)
     return 0;
 }
 
+/* Each [check] of a biaxial scene names a quantity of its tests and either an expected value
+ * with a tolerance or a Mohr-Coulomb envelope (bx_check.h), never both, and none of the
+ * probe keys (a test has no time series to take a statistic of). */
+static int validate_bx_checks(const scene *s, const parse_ctx *p, char *err, size_t n) {
+    static const char *const probe_keys[] = {"probe", "stat", "from", "to"};
+    for (size_t i = 0; s->n_checks > 0 && i < sizeof probe_keys / sizeof probe_keys[0]; i++) {
+        const char *at = key_at(p, S_CHECK, probe_keys[i]);
+        if (at)
+            return snprintf(err, n, "%s: [check] %s is for free scenes' probes; a biaxial check names "
+                            "quantity = peak_q, peak_phi, residual_phi or max_dilatancy", at, probe_keys[i]), -1;
+    }
+    for (int i = 0; i < s->n_checks; i++) {
+        const scene_check *c = &s->checks[i];
+        const char *file = p->file;
+        const int L = c->line;
+        const int has_phi = !isnan(c->friction_angle[0]), has_c = !isnan(c->cohesion[0]);
+        const int has_expect = !isnan(c->expect) || !isnan(c->tolerance);
+        if (c->quantity < 0)
+            return snprintf(err, n, "%s:%d: [check] needs quantity = peak_q, peak_phi, residual_phi or "
+                            "max_dilatancy", file, L), -1;
+        if (has_phi != has_c)
+            return snprintf(err, n, "%s:%d: [check] an envelope needs both friction_angle = deg scatter and "
+                            "cohesion = Pa scatter", file, L), -1;
+        if (has_phi && has_expect)
+            return snprintf(err, n, "%s:%d: [check] give an envelope (friction_angle, cohesion) or expect and "
+                            "tolerance, not both: the envelope gives them", file, L), -1;
+        if (!has_phi && (isnan(c->expect) || isnan(c->tolerance)))
+            return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value, or an envelope "
+                            "(friction_angle = deg scatter, cohesion = Pa scatter)", file, L), -1;
+        if (has_phi && c->quantity != CHECK_Q_PEAK_Q && c->quantity != CHECK_Q_PEAK_PHI)
+            return snprintf(err, n, "%s:%d: [check] an envelope gives the peak strength: quantity = peak_q or "
+                            "peak_phi", file, L), -1;
+        if (has_phi && (c->cohesion[1] < 0 || !(c->friction_angle[0] > 0)))
+            return snprintf(err, n, "%s:%d: [check] friction_angle must be above 0 deg and the cohesion's "
+                            "scatter at least 0", file, L), -1;
+        if (has_phi && !strcmp(c->env, "ratio"))
+            return snprintf(err, n, "%s:%d: [check] env = ratio takes expect and tolerance (an envelope is one "
+                            "environment's)", file, L), -1;
+        if (has_phi && !strcmp(c->env, "difference") && c->quantity != CHECK_Q_PEAK_Q)
+            return snprintf(err, n, "%s:%d: [check] env = difference with an envelope is the cohesion's share "
+                            "of the peak: quantity = peak_q", file, L), -1;
+        if (c->env[0] && strcmp(c->env, "ratio") && strcmp(c->env, "difference") && strcmp(c->env, "earth") &&
+            strcmp(c->env, "moon") && strcmp(c->env, "moon_no_vdw") && strcmp(c->env, "earth_vdw"))
+            return snprintf(err, n, "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw, "
+                            "ratio (the Moon's over the Earth's) or difference (the Moon's less the Earth's)",
+                            file, L, c->env), -1;
+    }
+    return 0;
+}
+
 /* Checks that involve several keys, or the scene type. */
 static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
     const char *file = p->file;
@@ -1295,6 +1545,7 @@ static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
             for (int j = 0; j < i; j++)
                 if (s->confining[i] == s->confining[j])
                     return snprintf(err, n, "%s: [biaxial] confining lists %g Pa twice", file, s->confining[i]), -1;
+        if (validate_bx_checks(s, p, err, n)) return -1;
     } else {
         if (s->bed.on) {
             if (validate_bed(s, p, err, n)) return -1;
@@ -1886,6 +2137,7 @@ int scene_key_resolved(const scene *s, size_t k, int index, const char **section
             u += (size_t)snprintf(buf + u, n - u, "%s%.17g %.17g", i ? " " : "", pt->xy[2 * i], pt->xy[2 * i + 1]);
         break;
     }
+    case K_COUNT: break; /* not a type */
     case K_DIST: snprintf(buf, n, "%s", s->bed.distribution == SCENE_BED_LOGNORMAL ? "lognormal" : "uniform"); break;
     case K_METHOD: snprintf(buf, n, "deposit"); break;
     case K_SETTLE: snprintf(buf, n, "%s", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each"); break;
@@ -2021,18 +2273,24 @@ static const keydoc key_docs[] = {
     {S_PROBE, "bins", "bins over range"},
     {S_PROBE, "origin", "front, ejecta: measured from"},
     {S_PROBE, "every", "steps between samples (default: the frame interval)"},
-    {S_PROBE, "measure", "crater: depth or width; ejecta: farthest, or the flights' g_eff, range_per_v2, reach "
-                         "(90th percentile), speed, flights or struck; body: depth, sinkage, force, pressure, x or y"},
+    {S_PROBE, "measure", "crater: depth, width or wall (the print's wall slope); ejecta: farthest, or the flights' "
+                         "g_eff, range_per_v2, reach (90th percentile), speed, flights or struck; body: depth, "
+                         "sinkage, force, pressure, x or y"},
     {S_PROBE, "body", "body: which [body] it reads, from 1"},
     {S_CHECK, "name", "the check's text on the gallery page"},
-    {S_CHECK, "probe", "the probe it reads (required)"},
+    {S_CHECK, "probe", "free scenes: the probe it reads (required)"},
     {S_CHECK, "stat", "final, max, min, mean, change, t50 or t95 of the series"},
     {S_CHECK, "from", "start of the time window"},
     {S_CHECK, "to", "end of the time window"},
-    {S_CHECK, "env", "earth, moon, or ratio (Moon over Earth)"},
-    {S_CHECK, "expect", "the value the physics gives (required)"},
-    {S_CHECK, "tolerance", "pass when within this of expect (required)"},
+    {S_CHECK, "env", "earth, moon, ratio (Moon over Earth) or, biaxial, difference (Moon less Earth)"},
+    {S_CHECK, "expect", "the value the physics gives (required, but for a biaxial check with an envelope)"},
+    {S_CHECK, "tolerance", "pass when within this of expect (required with expect)"},
     {S_CHECK, "formula", "where expect comes from, shown beside it"},
+    {S_CHECK, "quantity", "biaxial scenes: peak_q (Pa), peak_phi, residual_phi or max_dilatancy (deg) of each "
+                          "test (required)"},
+    {S_CHECK, "friction_angle", "biaxial, peak_q or peak_phi: a Mohr-Coulomb envelope's angle and its scatter (deg); "
+                                "with cohesion, gives expect and tolerance at each test's sigma3"},
+    {S_CHECK, "cohesion", "biaxial, with friction_angle: the envelope's cohesion and its scatter (Pa)"},
     {S_BODY, "shape", "`disk` (center, radius) or `polyline` (points) (required)"},
     {S_BODY, "center", "disk: x y"},
     {S_BODY, "radius", "disk: radius"},
@@ -2048,6 +2306,10 @@ static const keydoc key_docs[] = {
     {S_BODY, "pressure", "force drive: or the target pressure over the body's width"},
     {S_BODY, "gain", "force drive: the servo gain"},
     {S_BODY, "max_speed", "force drive: the servo's speed cap"},
+    {S_BODY, "press_depth", "velocity or force drive: stop at this sinkage below the first contact"},
+    {S_BODY, "hold", "after the press: stand still this long, then lift"},
+    {S_BODY, "lift_speed", "after the hold: rise at this speed to the starting height, then stand"},
+    {S_BODY, "above_bed", "set the body this far above the bed under it (its y moves; default: as given)"},
     {S_BODY, "mu", "friction against the grains"},
     {S_BODY, "rolling", "rolling resistance against the grains"},
     {S_BODY, "vdw", "van der Waals between the body and the grains"},
@@ -2077,7 +2339,7 @@ static void default_text(const keydef *k, const scene *s, const char *base, char
     case K_FORMAT: snprintf(buf, n, "(from the extension)"); break;
     case K_DASHPOT: snprintf(buf, n, "%s", *iv == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
     case K_VEC2:
-        if (isnan(d[0])) snprintf(buf, n, "(required)");
+        if (isnan(d[0])) snprintf(buf, n, "%s", k->sec == S_CHECK ? "(none)" : "(required)");
         else snprintf(buf, n, "%g %g", d[0], d[1]);
         break;
     case K_IVEC2: snprintf(buf, n, "%d %d", iv[0], iv[1]); break;
@@ -2093,7 +2355,7 @@ static void default_text(const keydef *k, const scene *s, const char *base, char
     case K_TEXT:
     case K_FILE: snprintf(buf, n, "%s", *(const char *)v ? (const char *)v : "(none)"); break;
     case K_CHOICE:
-        if (*iv < 0) snprintf(buf, n, "(see below)");
+        if (*iv < 0) snprintf(buf, n, "%s", k->sec == S_CHECK ? "(none)" : "(see below)");
         else choice_word(k->unit, *iv, buf, n);
         break;
     case K_VEC4:
@@ -2105,6 +2367,7 @@ static void default_text(const keydef *k, const scene *s, const char *base, char
     case K_SHAPE: snprintf(buf, n, "(required)"); break;
     case K_DRIVE: snprintf(buf, n, "free"); break;
     case K_EVERY: snprintf(buf, n, "0 (on Ctrl-C only)"); break;
+    case K_COUNT: break; /* not a type */
     }
 }
 
@@ -2162,7 +2425,8 @@ void scene_print_reference(FILE *out) {
                     "docs/paper_study.md, \"Scene keys: [sweep]\".",
         [S_PROBE] = "Free scenes, repeatable: a named measurement sampled while the scene runs, "
                     "into probes.csv and the plot panel (docs/gallery.md).",
-        [S_CHECK] = "Free scenes, repeatable: what a probe should come to, from the physics; the "
+        [S_CHECK] = "Repeatable: what a probe (free scenes) or each test's peak, residual or "
+                    "dilatancy (biaxial scenes, quantity) should come to, from the physics; the "
                     "verdicts land in checks.json (docs/gallery.md).",
         [S_BED] = "Free scenes: grains generated in a region and deposited under gravity, instead "
                   "of a particles file (docs/gallery.md, \"Building blocks\").",

@@ -55,11 +55,11 @@ typedef struct {
 
 /* One [probe] section (probe.h says what each type measures). */
 enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY };
-/* measure: crater depth, width; body depth, sinkage, force, pressure, x, y; ejecta farthest
+/* measure: crater depth, width, wall; body depth, sinkage, force, pressure, x, y; ejecta farthest
  * and the flights' g_eff, range_per_v2, reach, speed, flights, struck (probe_ejecta.h) */
 enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y,
-       PROBE_M_FARTHEST, PROBE_M_G_EFF, PROBE_M_RANGE_V2, PROBE_M_REACH, PROBE_M_SPEED, PROBE_M_FLIGHTS,
-       PROBE_M_STRUCK };
+       PROBE_M_WALL, PROBE_M_FARTHEST, PROBE_M_G_EFF, PROBE_M_RANGE_V2, PROBE_M_REACH, PROBE_M_SPEED,
+       PROBE_M_FLIGHTS, PROBE_M_STRUCK };
 typedef struct {
     char name[32];
     int type;               /* PROBE_* */
@@ -77,13 +77,18 @@ typedef struct {
     int line;
 } scene_probe;
 
-/* One [check]: a statistic of a probe's series compared with an expected value after the run. */
+/* One [check]: a statistic of a probe's series (free scenes) or a quantity of each biaxial test
+ * (biaxial scenes, bx_check.h) compared with an expected value after the run. */
 enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95, CHECK_T50 };
+enum { CHECK_Q_PEAK_Q, CHECK_Q_PEAK_PHI, CHECK_Q_RESIDUAL_PHI, CHECK_Q_MAX_DILATANCY };
 typedef struct {
     char name[64];
     char probe[32];
     int stat;               /* CHECK_* over [t_from, t_to] */
     double t_from, t_to;
+    int quantity;           /* biaxial: CHECK_Q_*; -1 not given */
+    double friction_angle[2];   /* biaxial: the envelope's angle and its scatter (deg); NAN: not given */
+    double cohesion[2];     /* biaxial: the envelope's cohesion and its scatter (Pa) */
     char env[16];           /* the environment: earth, moon, or "ratio" (moon over earth) */
     double expect, tolerance;   /* pass when |value - expect| <= tolerance */
     char formula[128];      /* where expect comes from, shown beside it */
@@ -127,6 +132,8 @@ typedef struct {
     int drive;
     double velocity[2], spin, start;
     double load, pressure, gain, max_speed;
+    double press_depth, hold, lift_speed; /* the schedule (dem_body.h); 0: not given */
+    double above_bed;       /* set this far above the bed under it (m); NAN: where given */
     double mu;
     int rolling, vdw;
     int line;
