@@ -239,27 +239,28 @@ static void flights_followed_from_launch_to_landing(void **st) {
 static double launched_range_per_v2(double g) {
     const double R = 0.002, KN = 1e7, v = 0.6, th = 55.0 * M_PI / 180.0;
     dem_world *w = dem_world_create(1);
-    w->mat.density = 3100;
-    w->mat.kn = KN;
-    w->mat.ks = 0.5 * KN;
-    w->mat.mu = 0.5;
-    w->mat.zeta_r = 1.0;
-    w->env.gy = -g;
+    dem_world_edit_material(w)->density = 3100;
+    dem_world_edit_material(w)->kn = KN;
+    dem_world_edit_material(w)->ks = 0.5 * KN;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_env(w)->gy = -g;
     dem_world_add(w, 0, R, R, v * cos(th), v * sin(th), 0);
     const int fl = dem_world_add_wall(w, -1.0, 0.0, 10.0, 0.0);
-    w->walls[fl].kn = KN;
-    w->walls[fl].ks = 0.5 * KN;
+    dem_world_edit_wall(w, fl)->kn = KN;
+    dem_world_edit_wall(w, fl)->ks = 0.5 * KN;
     dem_world_prepare(w);
-    w->dt = 1e-5;
+    dem_world_set_dt(w, 1e-5);
     const double top0[2] = {0, 0}; /* the floor is the initial surface */
     const int id = 0;
     probe_flights *pf = probe_flights_create();
     assert_non_null(pf);
     for (long k = 0; k < 200000 && probe_flights_count(pf) == 0; k++) {
         if (k % 200 == 0) {
-            const probe_view pv = {1, sizeof(dem_body) / sizeof(double), &w->b[0].x, &w->b[0].y, &w->b[0].r,
-                                   3100, 0, NULL, &w->b[0].vx, &w->b[0].vy};
-            assert_int_equal(probe_flights_sample(pf, &pv, &id, top0, 2, -1, 1, R, w->time), 0);
+            const dem_body *b = dem_world_bodies(w);
+            const probe_view pv = {1, sizeof(dem_body) / sizeof(double), &b[0].x, &b[0].y, &b[0].r, 3100, 0, NULL,
+                                   &b[0].vx, &b[0].vy};
+            assert_int_equal(probe_flights_sample(pf, &pv, &id, top0, 2, -1, 1, R, dem_world_time(w)), 0);
         }
         assert_int_equal(dem_world_step(w), DEM_OK);
     }
