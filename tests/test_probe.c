@@ -5,7 +5,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dem_world.h"
 #include "probe.h"
+#include "probe_ejecta.h"
 #include "probe_out.h"
 #include "scene.h"
 
@@ -195,6 +197,138 @@ static void ejecta_counts_only_airborne_grains(void **st) {
     assert_close(probe_ejecta(&v, top0, NB, 0, 4, 2.0, 0.2), -1.0, 0);
 }
 
+/* One flight's effective gravity is the drag-free ballistic law solved for g: a grain leaving
+ * at v = 1 m/s, theta = 50 deg and back at its height at the range v^2 sin(2 theta) / g gives
+ * g; at any other point of the parabola y = y0 + vy t - g t^2 / 2 (x = x0 + vx t) too. */
+static void flight_g_is_the_ballistic_law(void **st) {
+    (void)st;
+    const double v = 1.0, th = 50.0 * M_PI / 180.0, vx = v * cos(th), vy = v * sin(th);
+    for (int k = 0; k < 2; k++) {
+        const double g = k ? 1.62 : 9.81, range = v * v * sin(2 * th) / g;
+        probe_flight f = {0.1, 0.05, vx, vy, 0, 0.1 + range, 0.05, 0, 0, 0, 0};
+        assert_rel(probe_flight_g(&f), g, 1e-12);
+        const double t = 0.7 * 2 * vy / g; /* on the way down, below the apex */
+        f.x1 = 0.1 + vx * t, f.y1 = 0.05 + vy * t - 0.5 * g * t * t;
+        assert_rel(probe_flight_g(&f), g, 1e-12);
+    }
+    probe_flight up = {0, 0, 0, 1, 0, 0, 0.03, 0, 0, 0, 0}; /* straight up: no range to solve with */
+    assert_true(isnan(probe_flight_g(&up)));
+}
+
+/* The surface a flight is measured against: the nearest bin that had grains, clamped ends. */
+static void surface_is_the_nearest_filled_bin(void **st) {
+    (void)st;
+    const double top0[4] = {NAN, 1.0, NAN, 3.0}; /* bins of 1 m over [0, 4) */
+    assert_close(probe_surface_at(top0, 4, 0, 4, 0.5), 1.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, 1.5), 1.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, 2.5), 1.0, 0); /* bin 1 and 3 equally near: the lower */
+    assert_close(probe_surface_at(top0, 4, 0, 4, 9.0), 3.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, -1e300), 1.0, 0);
+    assert_close(probe_surface_at(top0, 4, 0, 4, NAN), 1.0, 0);
+    const double none[2] = {NAN, NAN};
+    assert_true(isnan(probe_surface_at(none, 2, 0, 1, 0.5)));
+}
+
+/* Three grains sampled by hand over a flat surface at y = 0 (above = 0.01): grain 0 flies a
+ * parabola from x = 0 and lands; grain 1 flies the same parabola from x = 1 but is knocked in
+ * the air at t = 0.05 (its vx drops to 0.3 of itself) and lands later; grain 2 lies on the
+ * surface. Two flights: grain 1's is struck, its free part ending at the last sample before
+ * the knock. Both free parts give g_eff = g; reach is the farther of the two landings. */
+static void flights_followed_from_launch_to_landing(void **st) {
+    (void)st;
+    const double g = 9.81, r = 0.002, vx = 0.4, vy = 0.6, dt = 0.005;
+    double x[3], y[3], r3[3] = {r, r, r}, u[3], w[3];
+    const int ids[3] = {2, 0, 1}; /* slots hold identities in another order */
+    const double top0[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    probe_flights *pf = probe_flights_create();
+    assert_non_null(pf);
+    for (int k = 0; k <= 30; k++) {
+        const double t = k * dt;
+        /* slot 1: identity 0, the clean flight; slot 2: identity 1, knocked at t = 0.05 */
+        x[1] = vx * t, y[1] = r + vy * t - 0.5 * g * t * t, u[1] = vx, w[1] = vy - g * t;
+        const double vx1 = t < 0.05 - 1e-12 ? vx : 0.3 * vx;
+        x[2] = 1 + (t < 0.05 ? vx * t : vx * 0.05 + vx1 * (t - 0.05)), y[2] = y[1], u[2] = vx1, w[2] = w[1];
+        x[0] = 2, y[0] = r, u[0] = 0, w[0] = 0;
+        if (y[1] < r) y[1] = y[2] = r, w[1] = w[2] = 0; /* landed */
+        const probe_view v = {3, 1, x, y, r3, 3000, 0, NULL, u, w, NULL};
+        assert_int_equal(probe_flights_sample(pf, &v, ids, top0, 10, 0, 3, 0.01, t), 0);
+    }
+    assert_int_equal(probe_flights_count(pf), 2); /* both land at t = 0.105, in slot order */
+    const probe_flight *f0 = probe_flights_get(pf, 0), *f1 = probe_flights_get(pf, 1);
+    assert_false(f0->struck);
+    assert_true(f1->struck);
+    assert_close(f0->t0, 0.02, 1e-15); /* the first sample with the bottom above 0.01 */
+    assert_close(f0->t1, 0.1, 1e-15);  /* the last one */
+    assert_close(f0->xe, vx * 0.1, 1e-15);
+    assert_close(f1->t0, 0.02, 1e-15);
+    assert_close(f1->t1, 0.045, 1e-15); /* the last sample before the knock */
+    assert_close(f1->xe, 1 + vx * 0.05 + 0.3 * vx * 0.05, 1e-12);
+    for (int k = 0; k < 2; k++) assert_rel(probe_flight_g(probe_flights_get(pf, k)), g, 1e-9);
+    assert_rel(probe_flights_measure(pf, PROBE_M_G_EFF, 0), g, 1e-9);
+    assert_rel(probe_flights_measure(pf, PROBE_M_RANGE_V2, 0), 1 / g, 1e-9);
+    assert_close(probe_flights_measure(pf, PROBE_M_FLIGHTS, 0), 2, 0);
+    assert_close(probe_flights_measure(pf, PROBE_M_STRUCK, 0), 1, 0);
+    /* reach: the 90th percentile (nearest rank: the larger of two) of |xe - 0.5| */
+    assert_close(probe_flights_measure(pf, PROBE_M_REACH, 0.5), fmax(fabs(f0->xe - 0.5), fabs(f1->xe - 0.5)), 1e-15);
+    /* speed: the median of the two launch speeds, the same launch */
+    assert_rel(probe_flights_measure(pf, PROBE_M_SPEED, 0), hypot(f0->vx0, f0->vy0), 1e-15);
+    /* a view without velocities, or an identity out of range, is refused */
+    const probe_view nov = {3, 1, x, y, r3, 3000, 0, NULL, NULL, NULL, NULL};
+    assert_int_equal(probe_flights_sample(pf, &nov, ids, top0, 10, 0, 3, 0.01, 1), -1);
+    const int bad[3] = {0, 1, 3};
+    const probe_view v = {3, 1, x, y, r3, 3000, 0, NULL, u, w, NULL};
+    assert_int_equal(probe_flights_sample(pf, &v, bad, top0, 10, 0, 3, 0.01, 1), -1);
+    probe_flights_destroy(pf);
+}
+
+/* The ballistic range from the world itself: one grain launched from a floor wall at
+ * v = 0.6 m/s, theta = 55 deg, sampled every 200 steps (as the scene's probe samples at its
+ * frames) until it has landed (its bottom back within a radius of the floor). The flight's g_eff is the world's g within 1 % (the velocity
+ * kept is the half step's, g dt / 2 off, 1e-5 of vy), and the range per v^2 sin 2 theta on the
+ * Moon over the Earth's is 9.81 / 1.62 within 1 %. */
+static double launched_range_per_v2(double g) {
+    const double R = 0.002, KN = 1e7, v = 0.6, th = 55.0 * M_PI / 180.0;
+    dem_world *w = dem_world_create(1);
+    dem_world_edit_material(w)->density = 3100;
+    dem_world_edit_material(w)->kn = KN;
+    dem_world_edit_material(w)->ks = 0.5 * KN;
+    dem_world_edit_material(w)->mu = 0.5;
+    dem_world_edit_material(w)->zeta_r = 1.0;
+    dem_world_edit_env(w)->gy = -g;
+    dem_world_add(w, 0, R, R, v * cos(th), v * sin(th), 0);
+    const int fl = dem_world_add_wall(w, -1.0, 0.0, 10.0, 0.0);
+    dem_world_edit_wall(w, fl)->kn = KN;
+    dem_world_edit_wall(w, fl)->ks = 0.5 * KN;
+    dem_world_prepare(w);
+    dem_world_set_dt(w, 1e-5);
+    const double top0[2] = {0, 0}; /* the floor is the initial surface */
+    const int id = 0;
+    probe_flights *pf = probe_flights_create();
+    assert_non_null(pf);
+    for (long k = 0; k < 200000 && probe_flights_count(pf) == 0; k++) {
+        if (k % 200 == 0) {
+            const dem_body *b = dem_world_bodies(w);
+            const probe_view pv = {1, sizeof(dem_body) / sizeof(double), &b[0].x, &b[0].y, &b[0].r, 3100, 0, NULL,
+                                   &b[0].vx, &b[0].vy, &b[0].w};
+            assert_int_equal(probe_flights_sample(pf, &pv, &id, top0, 2, -1, 1, R, dem_world_time(w)), 0);
+        }
+        assert_int_equal(dem_world_step(w), DEM_OK);
+    }
+    assert_int_equal(probe_flights_count(pf), 1);
+    assert_false(probe_flights_get(pf, 0)->struck);
+    assert_rel(probe_flights_measure(pf, PROBE_M_G_EFF, 0), g, 0.01);
+    const double rv2 = probe_flights_measure(pf, PROBE_M_RANGE_V2, 0);
+    probe_flights_destroy(pf);
+    dem_world_destroy(w);
+    return rv2;
+}
+
+static void flights_measure_the_worlds_gravity(void **st) {
+    (void)st;
+    const double e = launched_range_per_v2(9.81), m = launched_range_per_v2(1.62);
+    assert_rel(m / e, 9.81 / 1.62, 0.01);
+}
+
 static void write_file(const char *path, const char *text) {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
@@ -283,6 +417,20 @@ static void probe_and_check_keys(void **st) {
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nstat = tdecay\n"
                                "fraction = 1.5\nexpect = 1\ntolerance = 1\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "fraction"));
+    /* ejecta: farthest (the default) or a flight statistic; the others' measures are refused */
+#define EJ FREE_HEAD "[probe]\nname = a\ntype = ejecta\nrange = 0 1\nabove = 0.005\n"
+    assert_int_equal(load_text(EJ, err, sizeof err), 0);
+    assert_int_equal(S.probes[0].measure, -1); /* the set takes farthest */
+    assert_int_equal(load_text(EJ "measure = g_eff\n", err, sizeof err), 0);
+    assert_int_equal(S.probes[0].measure, PROBE_M_G_EFF);
+    assert_int_equal(load_text(EJ "measure = flights\n", err, sizeof err), 0);
+    assert_int_equal(S.probes[0].measure, PROBE_M_FLIGHTS);
+    assert_int_equal(load_text(EJ "measure = depth\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "type = ejecta measures farthest, g_eff"));
+#undef EJ
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = reach\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "crater measures depth, width or wall"));
     /* a biaxial scene has no probes */
     assert_int_equal(load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "for free scenes"));
@@ -353,6 +501,9 @@ static void body_probe_keys(void **st) {
     assert_non_null(strstr(err, "probe_test.scene:9"));
     assert_non_null(strstr(err, "scene's 1 [body]"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = width\n", err,
+                               sizeof err), -1);
+    assert_non_null(strstr(err, "type = body measures"));
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = g_eff\n", err,
                                sizeof err), -1);
     assert_non_null(strstr(err, "type = body measures"));
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = force\n", err,
@@ -617,6 +768,9 @@ int main(void) {
         cmocka_unit_test(change_and_t95),            cmocka_unit_test(front_with_gap_ends_at_the_first_wide_gap),
         cmocka_unit_test(kinetic_energy_of_translation_and_spin), cmocka_unit_test(tdecay_after_the_peak),
         cmocka_unit_test(front_gap_sampled),
+        cmocka_unit_test(change_and_t95),            cmocka_unit_test(flight_g_is_the_ballistic_law),
+        cmocka_unit_test(surface_is_the_nearest_filled_bin), cmocka_unit_test(flights_followed_from_launch_to_landing),
+        cmocka_unit_test(flights_measure_the_worlds_gravity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -67,6 +67,9 @@ struct app_frames {
 
 int app_frames_wanted(const scene *s) { return s->n_render > 0; }
 
+/* [render] view, when given, is the window instead of the scene's extent. */
+static int view_given(const app_frames *f) { return f->cfg.view[2] > f->cfg.view[0]; }
+
 app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
                               char *err, size_t errlen) {
     (void)o;
@@ -405,7 +408,8 @@ void app_frames_get_info(const app_frames *f, app_frames_info *out) {
 
 /* The probes so far into the frame's plot panel: lengths in mm (the grains are millimetres),
  * flows in kg/s per metre (as probes.csv has them: tens on Earth for a hopper), angles in
- * degrees, forces in N/m, pressures in kPa, energies in J/m. */
+ * degrees, forces in N/m, pressures in kPa, energies in J/m, the rest (an acceleration, a
+ * speed, a count) in the probe's own unit. */
 static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
     fr->n_series = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -416,8 +420,10 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
         const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa"), len = !strcmp(u, "m");
         const double scale = len ? 1e3 : pa ? 1e-3 : 1.0;
         const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : len ? "mm"
-                            : !strcmp(u, "kg/s/m") ? "kg/s per m" : u;
-        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s (%s)", probe_set_name(p0, k), shown);
+                            : !strcmp(u, "kg/s/m") ? "kg/s per m" : !strcmp(u, "m/s2") ? "m/s\u00b2"
+                            : !strcmp(u, "s2/m") ? "s\u00b2/m" : u;
+        snprintf(fr->series_label[k], sizeof fr->series_label[k], "%s%s%s%s", probe_set_name(p0, k),
+                 shown[0] ? " (" : "", shown, shown[0] ? ")" : "");
         for (int i = 0; i < fr->n_panels && i < f->n_probe_sets; i++) {
             const probe_set *ps = f->probes[i];
             const int n = probe_set_rows(ps);
@@ -452,8 +458,12 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     }
     snap_panel *p = &fr->panel[0];
     env_label(&f->env, p);
-    p->view_xmin = p->view_xmax = 0; /* fitted to the scene's extent */
+    p->view_xmin = p->view_xmax = 0; /* fitted to the scene's extent, or [render] view */
     p->view_ymin = p->view_ymax = 0;
+    if (view_given(f)) {
+        p->view_xmin = f->cfg.view[0], p->view_ymin = f->cfg.view[1];
+        p->view_xmax = f->cfg.view[2], p->view_ymax = f->cfg.view[3];
+    }
     p->sigma3 = 0;
     p->axial_strain = 0;
     p->phi_mobilized_deg = 0;
@@ -476,7 +486,9 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     return 0;
 }
 
-void app_frames_set_view(app_frames *f, const double view[4]) { memcpy(f->view, view, sizeof f->view); }
+void app_frames_set_view(app_frames *f, const double view[4]) {
+    memcpy(f->view, view_given(f) ? f->cfg.view : view, sizeof f->view);
+}
 
 int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids, double time) {
     pthread_mutex_lock(&f->lock);

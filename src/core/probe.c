@@ -1,5 +1,6 @@
 /* probe.c - the measurements of probe.h and the sampled set. */
 #include "probe.h"
+#include "probe_ejecta.h"
 #include "probe_wall.h"
 
 #include <math.h>
@@ -170,21 +171,11 @@ void probe_crater(const double *top0, const double *top, int nb, double x0, doub
 
 double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
                     double above) {
-    const double w = (x1 - x0) / nb;
     double best = -1.0;
     for (int i = 0; i < v->n; i++) {
-        const double x = VX(v, i);
-        int k = (int)floor((x - x0) / w);
-        if (k < 0) k = 0;
-        if (k >= nb) k = nb - 1;
-        /* the nearest bin that had grains */
-        int kk = -1;
-        for (int d = 0; d < nb && kk < 0; d++) {
-            if (k - d >= 0 && !isnan(top0[k - d])) kk = k - d;
-            else if (k + d < nb && !isnan(top0[k + d])) kk = k + d;
-        }
-        if (kk < 0) return -1.0;
-        if (!(VY(v, i) - VR(v, i) > top0[kk] + above)) continue;
+        const double x = VX(v, i), surface = probe_surface_at(top0, nb, x0, x1, x);
+        if (isnan(surface)) return -1.0; /* no bin had grains */
+        if (!(VY(v, i) - VR(v, i) > surface + above)) continue;
         const double dist = fabs(x - origin);
         if (dist > best) best = dist;
     }
@@ -212,6 +203,7 @@ typedef struct {
     double *scratch;         /* angle, crater: 2 x bins; front with gap: 2 x grains */
     int cap_scratch;         /* front with gap: grains scratch holds */
     double reach;            /* ejecta: the farthest so far */
+    probe_flights *flights;  /* ejecta measures other than farthest */
     double surface0;         /* body: the initial surface under it (NAN: none) */
     double impulse0, time0;  /* body: its impulse and the time at the last sample */
     /* flow: the last positions by grain id, and the crossings of the recent samples */
@@ -240,7 +232,9 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
         p->cfg = s->probes[k];
         /* the defaults of the keys not given (scene.c leaves them -1, 0 or NAN) */
         if (p->cfg.axis < 0) p->cfg.axis = 0;
-        if (p->cfg.measure < 0) p->cfg.measure = p->cfg.type == PROBE_BODY ? PROBE_M_SINKAGE : PROBE_M_DEPTH;
+        if (p->cfg.measure < 0)
+            p->cfg.measure = p->cfg.type == PROBE_BODY ? PROBE_M_SINKAGE
+                             : p->cfg.type == PROBE_EJECTA ? PROBE_M_FARTHEST : PROBE_M_DEPTH;
         if (isnan(p->cfg.origin)) p->cfg.origin = 0;
         if (p->cfg.bins <= 0) p->cfg.bins = 20;
         if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every)) ps->every = p->cfg.every;
@@ -249,7 +243,9 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
         if (p->cfg.type == PROBE_ANGLE || p->cfg.type == PROBE_CRATER || p->cfg.type == PROBE_EJECTA) {
             p->scratch = malloc(2 * (size_t)nb * sizeof(double));
             p->top0 = malloc((size_t)nb * sizeof(double));
-            if (!p->scratch || !p->top0) {
+            if (p->cfg.type == PROBE_EJECTA && p->cfg.measure != PROBE_M_FARTHEST)
+                p->flights = probe_flights_create();
+            if (!p->scratch || !p->top0 || (p->cfg.measure > PROBE_M_FARTHEST && !p->flights)) {
                 probe_set_destroy(ps);
                 return snprintf(err, errlen, "out of memory for the probes"), NULL;
             }
@@ -270,6 +266,7 @@ void probe_set_destroy(probe_set *ps) {
         free(p->pr);
         free(p->cross_t);
         free(p->cross_m);
+        probe_flights_destroy(p->flights);
     }
     free(ps->times);
     free(ps);
@@ -440,6 +437,12 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
                                             : depth;
         return 0;
     }
+    if (p->flights) {
+        if (probe_flights_sample(p->flights, v, ids, p->top0, nb, c->range[0], c->range[1], c->above, time))
+            return -1;
+        *out = probe_flights_measure(p->flights, c->measure, c->origin);
+        return 0;
+    }
     const double e = probe_ejecta(v, p->top0, nb, c->range[0], c->range[1], c->origin, c->above);
     if (e > p->reach) p->reach = e;
     *out = p->reach < 0 ? 0.0 : p->reach; /* the range reached so far */
@@ -478,6 +481,7 @@ const char *probe_set_unit(const probe_set *ps, int k) {
     case PROBE_ANGLE: return "deg";
     case PROBE_CRATER: return ps->p[k].cfg.measure == PROBE_M_WALL ? "deg" : "m";
     case PROBE_KINETIC: return "J/m";
+    case PROBE_EJECTA: return probe_flights_unit(ps->p[k].cfg.measure);
     case PROBE_BODY:
         return ps->p[k].cfg.measure == PROBE_M_FORCE ? "N/m" : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa" : "m";
     default: return "m";

@@ -760,26 +760,29 @@ static float side_width(render_ctx *ctx, const frame_layout *lay) {
 }
 
 /* Place the panels for a label block of `lines` lines: one scale for all, the largest that
- * fits every panel's window, the group centred in the world area. Returns -1 if nothing fits,
- * else 1 if a label would need a third line to be drawn at >= 85 % size, else 0. */
+ * fits every panel's window, the group centred in the world area (side by side, or with
+ * [render] panels = stacked one above the next, each with its labels, each the area's width).
+ * Returns -1 if nothing fits, else 1 if a label would need a third line to be drawn at >= 85 %
+ * size, else 0. */
 static int place_panels(render_ctx *ctx, const snap_frame *f, frame_layout *lay, int lines) {
     const unsigned L = ctx->cfg.layers;
     const float fp = lay->fp;
-    const int n = lay->n;
+    const int n = lay->n, stack = ctx->cfg.stacked && n > 1;
     float gap = 1.2f * fp;
-    float cw = (lay->wx1 - lay->wx0 - gap * (n - 1)) / n;
+    float cw = stack ? lay->wx1 - lay->wx0 : (lay->wx1 - lay->wx0 - gap * (n - 1)) / n;
     lay->label_h = (L & RENDER_LAYER_LABELS) ? lines * lay->line + 0.3f * fp : 0;
     float wy0 = lay->top + lay->label_h, wy1 = lay->bottom;
     float chh = wy1 - wy0;
+    float ch1 = stack ? (chh - (n - 1) * (lay->label_h + gap)) / n : chh; /* one panel's height */
     double s = INFINITY;
     for (int i = 0; i < n; i++) {
         panel_view *v = &lay->views[i];
         world_window(&f->panel[i], &v->x0, &v->y0, &v->x1, &v->y1);
-        double si = fmin(cw / (v->x1 - v->x0), chh / (v->y1 - v->y0));
+        double si = fmin(cw / (v->x1 - v->x0), ch1 / (v->y1 - v->y0));
         if (si < s) s = si;
         v->colour = panel_colour(&f->panel[i], i);
     }
-    if (!(s > 0) || cw < 4 || chh < 4) return -1;
+    if (!(s > 0) || cw < 4 || ch1 < 4) return -1;
     float maxph = 0, totw = 0;
     for (int i = 0; i < n; i++) {
         lay->views[i].pw = (float)((lay->views[i].x1 - lay->views[i].x0) * s);
@@ -792,12 +795,23 @@ static int place_panels(render_ctx *ctx, const snap_frame *f, frame_layout *lay,
     float g2 = gap + (n > 1 ? fminf(spare / (n + 1), 3 * fp) : 0);
     float cx = lay->wx0 + 0.5f * ((lay->wx1 - lay->wx0) - totw - g2 * (n - 1));
     float oy = wy0 + 0.5f * (chh - maxph);
+    if (stack) {
+        float toth = (n - 1) * (lay->label_h + gap);
+        for (int i = 0; i < n; i++) toth += lay->views[i].ph;
+        oy = wy0 + 0.5f * (chh - toth);
+    }
     for (int i = 0; i < n; i++) {
         panel_view *v = &lay->views[i];
         v->s = s;
-        v->ox = cx;
-        v->oy = oy + (maxph - v->ph);
-        cx += v->pw + g2;
+        if (stack) {
+            v->ox = lay->wx0 + 0.5f * (cw - v->pw);
+            v->oy = oy;
+            oy += v->ph + lay->label_h + gap;
+        } else {
+            v->ox = cx;
+            v->oy = oy + (maxph - v->ph);
+            cx += v->pw + g2;
+        }
         double rs = 0;
         const snap_panel *p = &f->panel[i];
         for (int k = 0; k < p->n_disks; k++) rs += p->disks[k].r;
@@ -808,8 +822,8 @@ static int place_panels(render_ctx *ctx, const snap_frame *f, frame_layout *lay,
     int need3 = 0;
     for (int i = 0; i < n; i++) {
         const panel_view *v = &lay->views[i];
-        float left = i == 0 ? lay->wx0 : v->ox - 0.5f * g2 + 0.6f * fp;
-        float right = i == n - 1 ? lay->wx1 : v->ox + v->pw + 0.5f * g2 - 0.6f * fp;
+        float left = i == 0 || stack ? lay->wx0 : v->ox - 0.5f * g2 + 0.6f * fp;
+        float right = i == n - 1 || stack ? lay->wx1 : v->ox + v->pw + 0.5f * g2 - 0.6f * fp;
         float c = v->ox + 0.5f * v->pw;
         float half = fminf(c - left, right - c);
         if (half < 0.5f * v->pw) half = 0.5f * v->pw;
