@@ -251,22 +251,33 @@ static void draw_series(const chart_style *st, const chart_desc *d, const frame2
     }
 }
 
+/* Where series se's current point is drawn; 0 when it has none inside the plot. */
+static int current_point(const chart_series *se, const frame2 *f, float *px, float *py) {
+    if (!se->mark_last || !se->x || !se->y || se->n <= 0) return 0;
+    const int i = se->n - 1;
+    if (!ok_val(se->x[i], f->xlog) || !ok_val(se->y[i], f->ylog)) return 0;
+    *px = map_x(f, se->x[i]), *py = map_y(f, se->y[i]);
+    return !(*px < f->px0 - 1 || *px > f->px1 + 1 || *py < f->py0 - 1 || *py > f->py1 + 1);
+}
+
+/* White halos behind the current points, under the curves: they part a dot from the grid and
+ * the boxes, while every curve, its own included, runs on to its dot (a halo over the curves
+ * hid the last few pixels of each, so a curve seemed to end short of the value it ends on). */
+static void draw_current_halos(const chart_style *st, const chart_desc *d, const frame2 *f) {
+    float px, py;
+    for (int s = 0; s < d->n_series; s++)
+        if (current_point(&d->series[s], f, &px, &py))
+            render_marker(st->ctx, px, py, 1.9f * st->ms_def + 1.5f * st->sc, RENDER_CAP_ROUND,
+                          render_hex(0xFFFFFF, 1), 0);
+}
+
 /* The current points, unclipped so that one on the axis end shows whole. */
 static void draw_current_points(const chart_style *st, const chart_desc *d, const frame2 *f) {
-    render_ctx *ctx = st->ctx;
-    const float sc = st->sc, ms_def = st->ms_def;
-    for (int s = 0; s < d->n_series; s++) {
-        const chart_series *se = &d->series[s];
-        if (!se->mark_last || !se->x || !se->y || se->n <= 0) continue;
-        int i = se->n - 1;
-        if (!ok_val(se->x[i], f->xlog) || !ok_val(se->y[i], f->ylog)) continue;
-        float px = map_x(f, se->x[i]), py = map_y(f, se->y[i]);
-        if (px < f->px0 - 1 || px > f->px1 + 1 || py < f->py0 - 1 || py > f->py1 + 1) continue;
-        render_marker(ctx, px, py, 1.9f * ms_def + 1.5f * sc, RENDER_CAP_ROUND,
-                      render_hex(0xFFFFFF, 1), 0);
-        render_marker(ctx, px, py, 1.45f * ms_def, RENDER_CAP_ROUND, series_colour(se, s), 0);
-    }
-
+    float px, py;
+    for (int s = 0; s < d->n_series; s++)
+        if (current_point(&d->series[s], f, &px, &py))
+            render_marker(st->ctx, px, py, 1.45f * st->ms_def, RENDER_CAP_ROUND,
+                          series_colour(&d->series[s], s), 0);
 }
 
 /* Labels of boxes (top-left inside, moved if they would collide) and reference lines, inside
@@ -641,6 +652,7 @@ int chart_draw_aligned(render_ctx *ctx, const chart_desc *d, float x, float y, f
 
     chart_style st = {ctx, fp, sc, small, sasc, slh, lw_def, ms_def, sample_len, ink, grey};
     draw_boxes_refs(&st, d, &f);
+    draw_current_halos(&st, d, &f);
     draw_series(&st, d, &f);
     render_noclip(ctx);
     draw_current_points(&st, d, &f);
