@@ -27,7 +27,7 @@ static void surface(grains *g, double (*f)(double)) {
 }
 
 static double angle_of(const grains *g, double min_height) {
-    const probe_view v = {g->n, 1, g->x, g->y, g->r, 1000, 0, NULL};
+    const probe_view v = {g->n, 1, g->x, g->y, g->r, 1000, 0, NULL, NULL, NULL, NULL};
     double scratch[2 * NB];
     return probe_wall_angle(&v, 0, 0.08, NB, min_height, scratch);
 }
