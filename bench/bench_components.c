@@ -28,10 +28,12 @@ int main(int argc, char **argv) {
     }
     const study_cost *base = &c[STUDY_COMP_BASE];
     for (int k = 1; k < STUDY_N_COMP; k++) {
-        printf("bench component=%s state=off disks=%d steps=%ld particle_steps_per_s=%.4g\n", study_component_key(k),
-               base->disks, base->steps, base->particle_steps_per_s);
-        printf("bench component=%s state=on disks=%d steps=%ld particle_steps_per_s=%.4g cost_pct=%.1f\n",
-               study_component_key(k), c[k].disks, c[k].steps, c[k].particle_steps_per_s, c[k].cost_pct);
+        printf("bench component=%s state=off disks=%d steps=%ld particle_steps_per_s=%.4g\n",
+               study_component_key(k), base->disks, base->steps, base->particle_steps_per_s);
+        printf("bench component=%s state=on disks=%d steps=%ld particle_steps_per_s=%.4g "
+               "cost_pct=%.1f\n",
+               study_component_key(k), c[k].disks, c[k].steps, c[k].particle_steps_per_s,
+               c[k].cost_pct);
     }
     return 0;
 }

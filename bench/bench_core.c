@@ -33,7 +33,8 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n) {
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: bench_core SCENE [steps] [threads] [--set section.key=value ...]\n");
+        fprintf(stderr,
+                "usage: bench_core SCENE [steps] [threads] [--set section.key=value ...]\n");
         return 2;
     }
     const char *sets[64];
@@ -90,7 +91,8 @@ int main(int argc, char **argv) {
         h = fnv(h, &b[i], sizeof b[i]);
         h = fnv(h, &theta[i], sizeof theta[i]);
     }
-    printf("%s: %d disks, %ld steps, threads %d, pair loops %s: %.3f s, %.4g particle-steps/s, %ld rebuilds, "
+    printf("%s: %d disks, %ld steps, threads %d, pair loops %s: %.3f s, %.4g particle-steps/s, %ld "
+           "rebuilds, "
            "%.3f entries per disk, state hash %016llx\n",
            s.name, n, steps, dem_world_threads(w), dem_world_pair_loops(w), sec,
            sec > 0 ? steps * (double)n / sec : 0.0, dem_world_rebuilds(w),

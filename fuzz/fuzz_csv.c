@@ -14,7 +14,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         /* what a load promises: a count within the limit, every disk finite and positive */
         if (p.n < 1 || p.n > SCENE_MAX_PARTICLES) __builtin_trap();
         for (int i = 0; i < p.n; i++)
-            if (!(p.r[i] > 0) || !isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i] + p.r[i])) __builtin_trap();
+            if (!(p.r[i] > 0) ||
+                !isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i] + p.r[i]))
+                __builtin_trap();
         scene_particles_free(&p);
     } else if (!err[0]) {
         __builtin_trap();

@@ -7,8 +7,9 @@
 
 #include "scene.h"
 
-static const char base[] = "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\n"
-                           "[wall]\nfrom = 0 1\nto = 1 1\n[render]\nwidth = 200\n";
+static const char base[] =
+    "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\n"
+    "[wall]\nfrom = 0 1\nto = 1 1\n[render]\nwidth = 200\n";
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     static scene s;

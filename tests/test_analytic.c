@@ -336,9 +336,9 @@ static void energy_never_increases(void **state) {
     const double L = 0.03;
     for (int i = 0; i < 8; i++)
         for (int j = 0; j < 8; j++)
-            dem_world_add(w, (i + 0.5) * L / 8, (j + 0.5) * L / 8, R * (0.8 + 0.4 * dem_rng_uniform(&g)),
-                          0.5 * (dem_rng_uniform(&g) - 0.5), 0.5 * (dem_rng_uniform(&g) - 0.5),
-                          100 * (dem_rng_uniform(&g) - 0.5));
+            dem_world_add(w, (i + 0.5) * L / 8, (j + 0.5) * L / 8,
+                          R * (0.8 + 0.4 * dem_rng_uniform(&g)), 0.5 * (dem_rng_uniform(&g) - 0.5),
+                          0.5 * (dem_rng_uniform(&g) - 0.5), 100 * (dem_rng_uniform(&g) - 0.5));
     dem_world_add_wall(w, 0, 0, L, 0);
     dem_world_add_wall(w, L, L, 0, L);
     dem_world_add_wall(w, 0, L, 0, 0);
@@ -346,7 +346,8 @@ static void energy_never_increases(void **state) {
     for (int k = 0; k < 4; k++) dem_world_edit_wall(w, k)->mu = 0.5;
     dem_world_prepare(w);
     dem_world_set_dt(w, 0.02 * sqrt(mass(0.8 * R) / KN));
-    double *vx0 = malloc(64 * sizeof *vx0), *vy0 = malloc(64 * sizeof *vy0), *w0 = malloc(64 * sizeof *w0);
+    double *vx0 = malloc(64 * sizeof *vx0), *vy0 = malloc(64 * sizeof *vy0),
+           *w0 = malloc(64 * sizeof *w0);
     double e0 = -1, e_end = 0, budget = 0, worst = -INFINITY;
     static double prev_un[64][68]; /* overlaps last step: pairs, then the 4 walls */
     memset(prev_un, 0, sizeof prev_un);
@@ -363,7 +364,8 @@ static void energy_never_increases(void **state) {
         double ke = 0;
         for (int i = 0; i < dem_world_count(w); i++) {
             const dem_body *b = &dem_world_bodies(w)[i];
-            ke += 0.5 * (vx0[i] * b->vx + vy0[i] * b->vy) / b->inv_m + 0.5 * w0[i] * b->w / b->inv_i;
+            ke +=
+                0.5 * (vx0[i] * b->vx + vy0[i] * b->vy) / b->inv_m + 0.5 * w0[i] * b->w / b->inv_i;
         }
         double e = ke + pot;
         /* onsets and releases, by id, from the positions before this step's update */
@@ -377,13 +379,16 @@ static void energy_never_increases(void **state) {
                 if (jb <= ia) continue;
                 double un = a->r + b->r - hypot(b->x - a->x, b->y - a->y);
                 un = un > 0 ? un : 0;
-                if ((un > 0) != (prev_un[ia][jb] > 0)) budget += 0.5 * KN * fmax(un, prev_un[ia][jb]) * fmax(un, prev_un[ia][jb]);
+                if ((un > 0) != (prev_un[ia][jb] > 0))
+                    budget += 0.5 * KN * fmax(un, prev_un[ia][jb]) * fmax(un, prev_un[ia][jb]);
                 prev_un[ia][jb] = un;
             }
             double wun[4] = {a->r - a->y, a->r - (L - a->y), a->r - a->x, a->r - (L - a->x)};
             for (int k = 0; k < 4; k++) {
                 double un = wun[k] > 0 ? wun[k] : 0;
-                if ((un > 0) != (prev_un[ia][64 + k] > 0)) budget += 0.5 * KN * fmax(un, prev_un[ia][64 + k]) * fmax(un, prev_un[ia][64 + k]);
+                if ((un > 0) != (prev_un[ia][64 + k] > 0))
+                    budget +=
+                        0.5 * KN * fmax(un, prev_un[ia][64 + k]) * fmax(un, prev_un[ia][64 + k]);
                 prev_un[ia][64 + k] = un;
             }
         }

@@ -22,7 +22,9 @@ static int teardown(void **state) {
     return test_dir_remove(dir);
 }
 
-static const char *write_file(const char *name, const char *text) { return test_dir_file(dir, name, text); }
+static const char *write_file(const char *name, const char *text) {
+    return test_dir_file(dir, name, text);
+}
 
 static scene S;
 
@@ -60,7 +62,8 @@ static void generation_is_deterministic_inside_and_without_overlap(void **st) {
         assert_true(a.r[i] >= 1e-3 && a.r[i] <= 2e-3);
         assert_true(a.x[i] - a.r[i] >= 0.001 && a.x[i] + a.r[i] <= 0.059);
         assert_true(a.y[i] - a.r[i] >= 0.001 && a.y[i] + a.r[i] <= 0.1);
-        for (int j = 0; j < i; j++) assert_lt(a.r[i] + a.r[j], hypot(a.x[i] - a.x[j], a.y[i] - a.y[j]));
+        for (int j = 0; j < i; j++)
+            assert_lt(a.r[i] + a.r[j], hypot(a.x[i] - a.x[j], a.y[i] - a.y[j]));
     }
     /* another seed, another bed */
     const char *sets[] = {"scene.seed=6"};
@@ -75,8 +78,8 @@ static void generation_is_deterministic_inside_and_without_overlap(void **st) {
 
 static void lognormal_radii_follow_the_median(void **st) {
     (void)st;
-    const char *sets[] = {"bed.distribution=lognormal", "bed.radius_median=1.4e-3", "bed.radius_sigma=0.2",
-                          "bed.region=0.001 0.001 0.059 0.3"};
+    const char *sets[] = {"bed.distribution=lognormal", "bed.radius_median=1.4e-3",
+                          "bed.radius_sigma=0.2", "bed.region=0.001 0.001 0.059 0.3"};
     load(small_bed, sets, 4);
     scene_particles a;
     char err[1024];
@@ -101,7 +104,8 @@ static void region_too_small_is_an_error(void **st) {
 
 /* Settle, and measure the packing in the bulk, away from the walls (three diameters) and the
  * surface. */
-static double settle_and_pack(const char *const *sets, int n_sets, scene_bed_info *info, scene_particles *p) {
+static double settle_and_pack(const char *const *sets, int n_sets, scene_bed_info *info,
+                              scene_particles *p) {
     load(small_bed, sets, n_sets);
     char err[1024];
     if (scene_bed_particles(&S, 0, p, info, err, sizeof err)) {
@@ -125,14 +129,15 @@ static void deposited_bed_is_at_rest_and_randomly_packed(void **st) {
     double phi0 = settle_and_pack(frictionless, 3, &info, &p);
     assert_true(info.at_rest);
     assert_lt(info.ke_per_grain, info.ke_threshold);
-    print_message("frictionless: %d grains at rest after %.3f s (%ld steps), area fraction %.3f\n", p.n,
-                  info.sim_time, info.steps, phi0);
+    print_message("frictionless: %d grains at rest after %.3f s (%ld steps), area fraction %.3f\n",
+                  p.n, info.sim_time, info.steps, phi0);
     assert_true(phi0 > 0.80 && phi0 < 0.86);
     scene_particles_free(&p);
     /* Friction and rolling resistance hold grains where they first touch: a looser random
      * packing, between random loose packing (about 0.77 for frictional disks) and RCP. */
     double phi = settle_and_pack(NULL, 0, &info, &p);
-    print_message("mu = 0.8, beta = 2: at rest %d after %.3f s, area fraction %.3f\n", info.at_rest, info.sim_time, phi);
+    print_message("mu = 0.8, beta = 2: at rest %d after %.3f s, area fraction %.3f\n", info.at_rest,
+                  info.sim_time, phi);
     assert_true(info.at_rest);
     assert_true(phi > 0.74 && phi < phi0);
     /* the same scene and seed settle to the same bits */
@@ -164,19 +169,23 @@ static void cut_removes_the_grains_inside(void **st) {
 static void polyline_becomes_segments(void **st) {
     (void)st;
     write_file("p.csv", "x,y,r,vx,vy,omega\n0.03,0.01,1e-3,0,0,0\n");
-    load("[scene]\ntype = free\n[particles]\nfile = p.csv\n"
-         "[wall]\npoints = 0 0.1  0 0  0.06 0  0.06 0.1\nmu = 0.3\nrolling = off\nvelocity = 0.1 0\n"
-         "[wall]\nfrom = 0 0.05\nto = 0.06 0.05\n",
-         NULL, 0);
+    load(
+        "[scene]\ntype = free\n[particles]\nfile = p.csv\n"
+        "[wall]\npoints = 0 0.1  0 0  0.06 0  0.06 0.1\nmu = 0.3\nrolling = off\nvelocity = 0.1 0\n"
+        "[wall]\nfrom = 0 0.05\nto = 0.06 0.05\n",
+        NULL, 0);
     dem_timestep_info ti;
     char err[1024];
     dem_world *w = scene_free_world_load(&S, 0, &ti, err, sizeof err);
     assert_non_null(w);
     assert_int_equal(dem_world_wall_count(w), 4);
-    const double ends[4][4] = {{0, 0.1, 0, 0}, {0, 0, 0.06, 0}, {0.06, 0, 0.06, 0.1}, {0, 0.05, 0.06, 0.05}};
+    const double ends[4][4] = {
+        {0, 0.1, 0, 0}, {0, 0, 0.06, 0}, {0.06, 0, 0.06, 0.1}, {0, 0.05, 0.06, 0.05}};
     for (int k = 0; k < 4; k++) {
-        assert_true(dem_world_walls(w)[k].x1 == ends[k][0] && dem_world_walls(w)[k].y1 == ends[k][1]);
-        assert_true(dem_world_walls(w)[k].x2 == ends[k][2] && dem_world_walls(w)[k].y2 == ends[k][3]);
+        assert_true(dem_world_walls(w)[k].x1 == ends[k][0] &&
+                    dem_world_walls(w)[k].y1 == ends[k][1]);
+        assert_true(dem_world_walls(w)[k].x2 == ends[k][2] &&
+                    dem_world_walls(w)[k].y2 == ends[k][3]);
         assert_true(dem_world_walls(w)[k].mu == (k < 3 ? 0.3 : 0.5));
         assert_int_equal(dem_world_walls(w)[k].rolling, k < 3 ? 0 : 1);
         assert_true(dem_world_walls(w)[k].vx == (k < 3 ? 0.1 : 0.0));
@@ -203,16 +212,19 @@ static void grain_falls_when_the_gate_is_removed(void **st) {
     double y0 = 0;
     while (dem_world_time(w) < 0.1) {
         scene_gates_apply(&S, &g, w);
-        if (dem_world_time(w) < 0.05) y0 = dem_world_bodies(w)[0].y; /* at rest on the gate, settled under its weight */
+        if (dem_world_time(w) < 0.05)
+            y0 = dem_world_bodies(w)[0].y; /* at rest on the gate, settled under its weight */
         assert_int_equal(dem_world_step(w), DEM_OK);
         if (dem_world_time(w) < 0.02 - 1e-9) assert_true(dem_world_walls(w)[1].vy == 0.0);
     }
-    assert_int_equal(dem_world_wall_count(w), 1); /* the gate is gone, the other wall has moved down */
+    assert_int_equal(dem_world_wall_count(w),
+                     1); /* the gate is gone, the other wall has moved down */
     assert_close(dem_world_walls(w)[0].y1, -0.5 - (dem_world_time(w) - 0.02), 2 * dem_world_dt(w));
     const double t = dem_world_time(w) - 0.05, g_moon = 1.62;
     const double expect = y0 - 0.5 * g_moon * t * t;
     /* leapfrog: the drop is exact to O(dt) of the time the gate opens */
-    assert_close(dem_world_bodies(w)[0].y, expect, 1e-3 * (y0 - expect) + g_moon * t * 2 * dem_world_dt(w));
+    assert_close(dem_world_bodies(w)[0].y, expect,
+                 1e-3 * (y0 - expect) + g_moon * t * 2 * dem_world_dt(w));
     dem_world_destroy(w);
 }
 
@@ -220,40 +232,53 @@ static void unused_and_conflicting_keys(void **st) {
     (void)st;
     char err[2048] = "";
     write_file("p.csv", "x,y,r,vx,vy,omega\n0,0,1e-3,0,0,0\n");
-    const char *path = write_file("u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[biaxial]\n"
-                                              "strain_rate = 2\n");
+    const char *path =
+        write_file("u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[biaxial]\n"
+                              "strain_rate = 2\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:6: [biaxial] strain_rate"));
-    path = write_file("u.scene", "[scene]\ntype = biaxial\n[run]\nduration = 1\ntrajectory = off\n");
+    path =
+        write_file("u.scene", "[scene]\ntype = biaxial\n[run]\nduration = 1\ntrajectory = off\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:5: [run] trajectory is for free scenes"));
     path = write_file("u.scene", "[scene]\ntype = biaxial\n\n[particles]\nfile = p.csv\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:5: [particles] file"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[bed]\nregion = 0 0 1 1\ncount = 3\n");
+    path = write_file(
+        "u.scene",
+        "[scene]\ntype = free\n[particles]\nfile = p.csv\n[bed]\nregion = 0 0 1 1\ncount = 3\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "two sources of grains"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nradius_sigma = 0.3\n");
+    path = write_file(
+        "u.scene",
+        "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nradius_sigma = 0.3\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
-    assert_non_null(strstr(err, "u.scene:6: [bed] radius_median and radius_sigma are for distribution = lognormal"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nfill = 0.5\n");
+    assert_non_null(strstr(
+        err, "u.scene:6: [bed] radius_median and radius_sigma are for distribution = lognormal"));
+    path = write_file("u.scene",
+                      "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nfill = 0.5\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "one of count = N or fill"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nsettle = shared\n");
+    path = write_file(
+        "u.scene", "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nsettle = shared\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:6: [bed] settle"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nmethod = grow\n");
+    path = write_file("u.scene",
+                      "[scene]\ntype = free\n[bed]\nregion = 0 0 1 1\ncount = 3\nmethod = grow\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:6: [bed] method = 'grow'"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\npoints = 0 0 1\n");
+    path = write_file("u.scene",
+                      "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\npoints = 0 0 1\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:6: [wall] points"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\npoints = 0 0 1 0\n"
-                                 "from = 0 0\nto = 1 1\n");
+    path = write_file("u.scene",
+                      "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\npoints = 0 0 1 0\n"
+                      "from = 0 0\nto = 1 1\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "u.scene:5: [wall] takes from/to"));
-    path = write_file("u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\n"
-                                 "lift_velocity = 0 1\n");
+    path = write_file(
+        "u.scene", "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\n"
+                   "lift_velocity = 0 1\n");
     assert_int_equal(scene_load(path, NULL, 0, &S, err, sizeof err), -1);
     assert_non_null(strstr(err, "lift_velocity needs lift_at"));
 }
@@ -270,8 +295,8 @@ static void compare_runs_two_worlds(void **st) {
     fclose(f);
     snprintf(cmd, sizeof cmd, "./regolith run %s -o %s/out -q --no-render", path, dir);
     assert_int_equal(system(cmd), 0);
-    const char *names[] = {"final_particles_earth.csv", "final_particles_moon.csv", "trajectory_earth.csv",
-                           "trajectory_moon.csv", "summary.json"};
+    const char *names[] = {"final_particles_earth.csv", "final_particles_moon.csv",
+                           "trajectory_earth.csv", "trajectory_moon.csv", "summary.json"};
     char *text[5];
     for (int k = 0; k < 5; k++) {
         snprintf(path, sizeof path, "%s/out/%s", dir, names[k]);

@@ -126,7 +126,8 @@ static bx_config sticky_sample(void) {
 static double prepares_to_e0(const bx_config *c) {
     bx_result r;
     int rc = bx_run(c, &r, NULL, NULL, 0);
-    if (rc) print_error("prepare_vdw %d, D %g m: %s\n", c->prepare_vdw, c->env.micro_separation, r.err);
+    if (rc)
+        print_error("prepare_vdw %d, D %g m: %s\n", c->prepare_vdw, c->env.micro_separation, r.err);
     assert_int_equal(rc, 0);
     assert_close(r.void_ratio_initial, c->void_ratio, c->void_ratio_tolerance);
     const double e = r.void_ratio_initial;

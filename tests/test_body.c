@@ -131,7 +131,8 @@ static dem_world *bed(int nx, int ny) {
         for (int i = 0; i < nx; i++) {
             q = (1103515245ul * q + 12345ul) % 2147483648ul;
             const double r = (0.8 + 0.2 * (double)q / 2147483648.0) * R;
-            dem_world_add(w, (2.1 * i + 1.05 + (j % 2) * 0.5) * R, (2.1 * j + 1.05) * R, r, 0, 0, 0);
+            dem_world_add(w, (2.1 * i + 1.05 + (j % 2) * 0.5) * R, (2.1 * j + 1.05) * R, r, 0, 0,
+                          0);
         }
     const double W = (2.1 * nx + 0.6) * R;
     int a = dem_world_add_wall(w, 0, 0, W, 0), b = dem_world_add_wall(w, 0, 0, 0, 4 * ny * R),
@@ -150,7 +151,8 @@ static dem_world *bed(int nx, int ny) {
 
 static double bed_top(const dem_world *w) {
     double t = -INFINITY;
-    for (int i = 0; i < dem_world_count(w); i++) t = fmax(t, dem_world_bodies(w)[i].y + dem_world_bodies(w)[i].r);
+    for (int i = 0; i < dem_world_count(w); i++)
+        t = fmax(t, dem_world_bodies(w)[i].y + dem_world_bodies(w)[i].r);
     return t;
 }
 
@@ -158,8 +160,8 @@ static double bed_top(const dem_world *w) {
 static dem_body_spec footing(double xc, double y_bottom, int drive) {
     static double pts[10];
     const double hw = 5 * R, h = 2 * R;
-    const double p[10] = {xc - hw, y_bottom, xc + hw, y_bottom, xc + hw, y_bottom + h, xc - hw, y_bottom + h,
-                          xc - hw, y_bottom};
+    const double p[10] = {xc - hw,      y_bottom, xc + hw,      y_bottom, xc + hw,
+                          y_bottom + h, xc - hw,  y_bottom + h, xc - hw,  y_bottom};
     memcpy(pts, p, sizeof p);
     dem_body_spec s;
     memset(&s, 0, sizeof s);
@@ -270,11 +272,13 @@ static void schedule_presses_holds_lifts(void **state) {
         dem_world_body_state(w, 0, &b);
         deepest = fmax(deepest, b.sinkage);
         if (b.phase == DEM_PHASE_HOLD) {
-            if (phase != DEM_PHASE_HOLD) y_hold = b.y, t_hold = dem_world_time(w); /* the landing step */
+            if (phase != DEM_PHASE_HOLD)
+                y_hold = b.y, t_hold = dem_world_time(w); /* the landing step */
             else assert_true(b.vx == 0 && b.vy == 0);
             assert_true(b.y == y_hold); /* standing still */
         }
-        if (b.phase == DEM_PHASE_LIFT && phase != DEM_PHASE_LIFT) t_lift = dem_world_time(w) - dem_world_dt(w);
+        if (b.phase == DEM_PHASE_LIFT && phase != DEM_PHASE_LIFT)
+            t_lift = dem_world_time(w) - dem_world_dt(w);
         if (b.phase == DEM_PHASE_LIFT) assert_true(b.vy == lift);
         assert_true(b.phase >= phase); /* the phases only go forwards */
         phase = b.phase;
@@ -404,19 +408,22 @@ static scene sc; /* large: not on the stack */
 static void body_in_biaxial_refused(void **state) {
     (void)state;
     char err[1024];
-    assert_int_equal(load_text("[scene]\ntype = biaxial\n\n[body]\nshape = disk\n", &sc, err, sizeof err), -1);
-    assert_non_null(strstr(err, ":5: [body] shape: [body] is for free scenes")); /* the first key names the line */
+    assert_int_equal(
+        load_text("[scene]\ntype = biaxial\n\n[body]\nshape = disk\n", &sc, err, sizeof err), -1);
+    assert_non_null(strstr(
+        err, ":5: [body] shape: [body] is for free scenes")); /* the first key names the line */
 }
 
 /* Every key parses into the section; repeated points lines append; the checks name the line. */
 static void body_keys_parse(void **state) {
     (void)state;
     char err[1024];
-    const char *ok = "[scene]\ntype = free\n[particles]\nfile = x.csv\n"
-                     "[body]\nshape = polyline\npoints = 0 0 1 0\npoints = 1 1 0 1 0 0\ndrive = force\n"
-                     "pressure = 2000\ngain = 0.3\nmax_speed = 0.1\nmu = 0.4\nrotation = on\nstart = 0.5\n"
-                     "[body]\nshape = disk\ncenter = 0.5 2\nradius = 0.1\nmass = 3\ndrive = free\n"
-                     "velocity = 1 -2\nspin = 3\nvdw = on\nrolling = off\n";
+    const char *ok =
+        "[scene]\ntype = free\n[particles]\nfile = x.csv\n"
+        "[body]\nshape = polyline\npoints = 0 0 1 0\npoints = 1 1 0 1 0 0\ndrive = force\n"
+        "pressure = 2000\ngain = 0.3\nmax_speed = 0.1\nmu = 0.4\nrotation = on\nstart = 0.5\n"
+        "[body]\nshape = disk\ncenter = 0.5 2\nradius = 0.1\nmass = 3\ndrive = free\n"
+        "velocity = 1 -2\nspin = 3\nvdw = on\nrolling = off\n";
     assert_int_equal(load_text(ok, &sc, err, sizeof err), 0);
     assert_int_equal(sc.n_bodies, 2);
     assert_int_equal(sc.bodies[0].n_points, 5);
@@ -428,34 +435,42 @@ static void body_keys_parse(void **state) {
     assert_close(sc.bodies[1].velocity[1], -2, 0);
     assert_int_equal(sc.bodies[1].vdw, 1);
     assert_int_equal(sc.bodies[1].rolling, 0);
-    const char *sched = "[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = disk\ncenter = 0 1\n"
-                        "radius = 0.1\ndrive = velocity\nvelocity = 0 -0.1\npress_depth = 0.02\nhold = 0.05\n"
-                        "lift_speed = 0.2\nabove_bed = 0.001\n";
+    const char *sched =
+        "[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = disk\ncenter = 0 1\n"
+        "radius = 0.1\ndrive = velocity\nvelocity = 0 -0.1\npress_depth = 0.02\nhold = 0.05\n"
+        "lift_speed = 0.2\nabove_bed = 0.001\n";
     assert_int_equal(load_text(sched, &sc, err, sizeof err), 0);
     assert_close(sc.bodies[0].press_depth, 0.02, 0);
     assert_close(sc.bodies[0].hold, 0.05, 0);
     assert_close(sc.bodies[0].lift_speed, 0.2, 0);
     assert_close(sc.bodies[0].above_bed, 0.001, 0);
     const char *bad[][2] = {
-        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nhold = 1\nlift_speed = 1\n", ":5: [body] hold and lift_speed "
-                                                                                      "follow a press"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nhold = 1\nlift_speed = 1\n",
+         ":5: [body] hold and lift_speed "
+         "follow a press"},
         {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\npress_depth = 0.1\n", "not drive = free"},
         {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\ndrive = velocity\npress_depth = 0.1\n",
          "needs a downward velocity"},
-        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\ndrive = velocity\nvelocity = 0 -1\npress_depth = 0.1\n"
-         "hold = 1\n", "hold is the pause before the lift"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\ndrive = velocity\nvelocity = 0 "
+         "-1\npress_depth = 0.1\n"
+         "hold = 1\n",
+         "hold is the pause before the lift"},
         {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\npress_depth = -1\n", "press_depth"},
-        {"[body]\ndrive = force\nshape = disk\ncenter = 0 0\nradius = 1\n", ":5: [body] drive = force needs load"},
+        {"[body]\ndrive = force\nshape = disk\ncenter = 0 0\nradius = 1\n",
+         ":5: [body] drive = force needs load"},
         {"[body]\nshape = disk\nradius = 1\n", ":5: [body] shape = disk needs center"},
         {"[body]\nshape = polyline\npoints = 0 0 1\n", "expected pairs of numbers"},
-        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nmass = 2\ndensity = 3\n", "density or mass, not both"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nmass = 2\ndensity = 3\n",
+         "density or mass, not both"},
         {"[body]\nshape = cube\n", "expected disk or polyline"},
-        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nload = 3\n", "load and pressure are for drive = force"},
+        {"[body]\nshape = disk\ncenter = 0 0\nradius = 1\nload = 3\n",
+         "load and pressure are for drive = force"},
         {"[body]\nshape = disk\nradus = 1\n", "did you mean 'radius'"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         char text[512];
-        snprintf(text, sizeof text, "[scene]\ntype = free\n[particles]\nfile = x.csv\n%s", bad[k][0]);
+        snprintf(text, sizeof text, "[scene]\ntype = free\n[particles]\nfile = x.csv\n%s",
+                 bad[k][0]);
         assert_int_equal(load_text(text, &sc, err, sizeof err), -1);
         if (!strstr(err, bad[k][1])) {
             print_error("case %zu: '%s' does not contain '%s'\n", k, err, bad[k][1]);
@@ -470,20 +485,27 @@ static void body_build(void **state) {
     char err[1024];
     dem_world *w = world(1, -9.81);
     dem_world_prepare(w);
-    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
-                               "points = 0 0 1 0 1 0.2\n", &sc, err, sizeof err), 0);
+    assert_int_equal(
+        load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
+                  "points = 0 0 1 0 1 0.2\n",
+                  &sc, err, sizeof err),
+        0);
     assert_int_equal(scene_add_body(&sc, 0, w, err, sizeof err), -1);
     assert_non_null(strstr(err, ":5: [body] an open polyline body has no area"));
-    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
-                               "points = 0 0 0.2 0 0.2 0.1 0 0.1 0 0\ndrive = force\npressure = 1000\n",
-                               &sc, err, sizeof err), 0);
+    assert_int_equal(
+        load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
+                  "points = 0 0 0.2 0 0.2 0.1 0 0.1 0 0\ndrive = force\npressure = 1000\n",
+                  &sc, err, sizeof err),
+        0);
     assert_int_equal(scene_add_body(&sc, 0, w, err, sizeof err), 0);
     assert_close(dem_world_rigid_bodies(w)[0].load, 1000 * 0.2, 1e-12);
-    assert_close(dem_world_rigid_bodies(w)[0].mass, sc.density * 0.02, 1e-12); /* the grains' density by default */
+    assert_close(dem_world_rigid_bodies(w)[0].mass, sc.density * 0.02,
+                 1e-12); /* the grains' density by default */
     assert_close(dem_world_rigid_bodies(w)[0].x, 0.1, 1e-15);
     assert_close(dem_world_rigid_bodies(w)[0].y, 0.05, 1e-15);
     /* a rectangle's polar moment about its centroid: m (a^2 + b^2) / 12 */
-    assert_close(dem_world_rigid_bodies(w)[0].inertia, dem_world_rigid_bodies(w)[0].mass * (0.04 + 0.01) / 12, 1e-15);
+    assert_close(dem_world_rigid_bodies(w)[0].inertia,
+                 dem_world_rigid_bodies(w)[0].mass * (0.04 + 0.01) / 12, 1e-15);
     dem_world_destroy(w);
 }
 
@@ -494,10 +516,13 @@ static void body_build(void **state) {
 static void above_bed_places_the_body(void **state) {
     (void)state;
     char err[1024];
-    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
-                               "points = 0 0.5  0.01 0.5  0.01 0.51  0 0.51  0 0.5\nabove_bed = 0.001\n",
-                               &sc, err, sizeof err), 0);
-    double x[3] = {0.002, 0.006, 0.0115}, y[3] = {0.001, 0.0012, 0.0015}, r[3] = {0.001, 0.001, 0.002};
+    assert_int_equal(
+        load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = polyline\n"
+                  "points = 0 0.5  0.01 0.5  0.01 0.51  0 0.51  0 0.5\nabove_bed = 0.001\n",
+                  &sc, err, sizeof err),
+        0);
+    double x[3] = {0.002, 0.006, 0.0115}, y[3] = {0.001, 0.0012, 0.0015},
+           r[3] = {0.001, 0.001, 0.002};
     double z[3] = {0, 0, 0};
     scene_particles p = {3, x, y, r, z, z, z, 0, {0, 0, 0, 0}};
     dem_timestep_info ti;
@@ -522,13 +547,17 @@ static void bodies_stand_still_while_the_bed_settles(void **state) {
     char err[1024], text[1024];
     scene_particles p[2];
     for (int k = 0; k < 2; k++) {
-        snprintf(text, sizeof text,
-                 "[scene]\ntype = free\nseed = 3\n[material]\nkn = 1e6\nmu = 0.8\nlocal_damping = 0\n"
-                 "[bed]\nregion = 0.001 0.001 0.039 0.05\nradius_min = 1e-3\nradius_max = 2e-3\ncount = 60\n"
-                 "settle_time = 0.2\n[wall]\npoints = 0 0.08  0 0  0.04 0  0.04 0.08\n[body]\nshape = polyline\n"
-                 "points = 0.01 0.06  0.03 0.06  0.03 0.07  0.01 0.07  0.01 0.06\ndrive = velocity\nvelocity = 0 %s\n"
-                 "[run]\nduration = 0.01\ndt_safety = 0.5\n",
-                 k ? "-1" : "0");
+        snprintf(
+            text, sizeof text,
+            "[scene]\ntype = free\nseed = 3\n[material]\nkn = 1e6\nmu = 0.8\nlocal_damping = 0\n"
+            "[bed]\nregion = 0.001 0.001 0.039 0.05\nradius_min = 1e-3\nradius_max = 2e-3\ncount = "
+            "60\n"
+            "settle_time = 0.2\n[wall]\npoints = 0 0.08  0 0  0.04 0  0.04 0.08\n[body]\nshape = "
+            "polyline\n"
+            "points = 0.01 0.06  0.03 0.06  0.03 0.07  0.01 0.07  0.01 0.06\ndrive = "
+            "velocity\nvelocity = 0 %s\n"
+            "[run]\nduration = 0.01\ndt_safety = 0.5\n",
+            k ? "-1" : "0");
         assert_int_equal(load_text(text, &sc, err, sizeof err), 0);
         assert_int_equal(scene_bed_particles(&sc, 0, &p[k], NULL, err, sizeof err), 0);
     }
@@ -544,8 +573,11 @@ static void bodies_stand_still_while_the_bed_settles(void **state) {
 static void light_free_body_refused(void **state) {
     (void)state;
     char err[1024];
-    assert_int_equal(load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = disk\n"
-                               "center = 0 0.01\nradius = 0.0001\n", &sc, err, sizeof err), 0);
+    assert_int_equal(
+        load_text("[scene]\ntype = free\n[particles]\nfile = x.csv\n[body]\nshape = disk\n"
+                  "center = 0 0.01\nradius = 0.0001\n",
+                  &sc, err, sizeof err),
+        0);
     double x = 0, y = 0, r = 1e-3, z = 0;
     scene_particles p = {1, &x, &y, &r, &z, &z, &z, 0, {0, 0, 0, 0}};
     dem_timestep_info ti;

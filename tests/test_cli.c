@@ -38,8 +38,9 @@ static void no_temporaries(const char *dir) {
     assert_int_equal(atoi(out), 0);
 }
 
-static const char quick[] = "--set sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.01 "
-                            "--set biaxial.strain_rate=3 --set run.output_every=500";
+static const char quick[] =
+    "--set sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.01 "
+    "--set biaxial.strain_rate=3 --set run.output_every=500";
 
 static int setup(void **state) {
     (void)state;
@@ -123,10 +124,14 @@ static void option_spellings(void **st) {
     char a[400], b[400], p[500];
     snprintf(a, sizeof a, "%s/eq", tmp);
     snprintf(b, sizeof b, "%s/sp", tmp);
-    const char small[] = "sample.particles=100 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 "
-                         "--set biaxial.strain_rate=3";
-    assert_int_equal(run("./regolith run scenes/small.scene --output=%s --quiet --threads=1 --set=%s", a, small), 0);
-    assert_int_equal(run("./regolith run scenes/small.scene -o %s -q --threads 1 --set %s", b, small), 0);
+    const char small[] =
+        "sample.particles=100 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 "
+        "--set biaxial.strain_rate=3";
+    assert_int_equal(
+        run("./regolith run scenes/small.scene --output=%s --quiet --threads=1 --set=%s", a, small),
+        0);
+    assert_int_equal(
+        run("./regolith run scenes/small.scene -o %s -q --threads 1 --set %s", b, small), 0);
     size_t la, lb;
     snprintf(p, sizeof p, "%s/history.csv", a);
     char *ha = test_read_file(p, &la);
@@ -156,7 +161,8 @@ static void refused_before_the_run(void **st) {
     expect_in("at most 1000");
     char cmd[8192] = "./regolith check scenes/small.scene";
     size_t u = strlen(cmd);
-    for (int k = 0; k < 256 && u < sizeof cmd - 64; k++) u += (size_t)snprintf(cmd + u, sizeof cmd - u, " -s run.threads=1");
+    for (int k = 0; k < 256 && u < sizeof cmd - 64; k++)
+        u += (size_t)snprintf(cmd + u, sizeof cmd - u, " -s run.threads=1");
     assert_true(u < sizeof cmd - 64);
     assert_int_equal(run("%s", cmd), 0); /* 256 overrides: taken */
     snprintf(cmd + u, sizeof cmd - u, " --set run.threads=2");
@@ -220,8 +226,9 @@ static void outputs_and_determinism(void **st) {
     assert_int_equal(la, lb);
     assert_memory_equal(ha, hb, la);
     /* today's columns, in order, then the test's environment and target confining stress */
-    const char header[] = "test,step,time,axial_strain,volumetric_strain,sigma1,sigma3,q,p,phi_mobilized_deg,"
-                          "void_ratio,coordination,sliding_fraction,kinetic_energy,environment,sigma3_target\n";
+    const char header[] =
+        "test,step,time,axial_strain,volumetric_strain,sigma1,sigma3,q,p,phi_mobilized_deg,"
+        "void_ratio,coordination,sliding_fraction,kinetic_energy,environment,sigma3_target\n";
     assert_int_equal(strncmp(ha, header, strlen(header)), 0);
     {
         const char *end_row = strchr(strchr(ha, '\n') + 1, '\n');
@@ -247,26 +254,40 @@ static void outputs_and_determinism(void **st) {
     cJSON *j = cJSON_Parse(js);
     free(js);
     assert_non_null(j);
-    const char *keys[] = {"scene", "type", "environment", "particles", "dt", "dt_critical", "steps", "wall_seconds", "tests",
-                          "regolith_version", "seed", "command_line", "scene_resolved"};
-    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) assert_non_null(cJSON_GetObjectItem(j, keys[k]));
+    const char *keys[] = {
+        "scene",       "type",         "environment",   "particles", "dt",
+        "dt_critical", "steps",        "wall_seconds",  "tests",     "regolith_version",
+        "seed",        "command_line", "scene_resolved"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        assert_non_null(cJSON_GetObjectItem(j, keys[k]));
     /* where it came from: the version --version prints, the seed, the command line as typed */
     run("./regolith --version");
     out[strcspn(out, "\n")] = 0;
-    assert_string_equal(out + strlen("regolith "), cJSON_GetStringValue(cJSON_GetObjectItem(j, "regolith_version")));
-    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItem(j, "seed")) == 3.0); /* small.scene: seed = 3 */
+    assert_string_equal(out + strlen("regolith "),
+                        cJSON_GetStringValue(cJSON_GetObjectItem(j, "regolith_version")));
+    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItem(j, "seed")) ==
+                3.0); /* small.scene: seed = 3 */
     const char *cl = cJSON_GetStringValue(cJSON_GetObjectItem(j, "command_line"));
     assert_non_null(cl);
     assert_non_null(strstr(cl, "./regolith run scenes/small.scene -o "));
     assert_non_null(strstr(cl, "--set sample.particles=200"));
     /* the scene as resolved: a key set on the command line, and one left at its default */
     cJSON *sr = cJSON_GetObjectItem(j, "scene_resolved");
-    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "sample"), "particles")), "200");
-    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "run"), "dt_safety")), "0.20000000000000001");
-    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "environment"), "gravity")), "0 -9.8100000000000005");
+    assert_string_equal(
+        cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "sample"), "particles")),
+        "200");
+    assert_string_equal(
+        cJSON_GetStringValue(cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "run"), "dt_safety")),
+        "0.20000000000000001");
+    assert_string_equal(cJSON_GetStringValue(
+                            cJSON_GetObjectItem(cJSON_GetObjectItem(sr, "environment"), "gravity")),
+                        "0 -9.8100000000000005");
     cJSON *t0 = cJSON_GetArrayItem(cJSON_GetObjectItem(j, "tests"), 0);
-    const char *tk[] = {"sigma3", "void_ratio_initial", "peak_q", "peak_axial_strain", "peak_phi_deg", "residual_phi_deg", "max_dilatancy_deg"};
-    for (size_t k = 0; k < sizeof tk / sizeof tk[0]; k++) assert_non_null(cJSON_GetObjectItem(t0, tk[k]));
+    const char *tk[] = {
+        "sigma3",       "void_ratio_initial", "peak_q",           "peak_axial_strain",
+        "peak_phi_deg", "residual_phi_deg",   "max_dilatancy_deg"};
+    for (size_t k = 0; k < sizeof tk / sizeof tk[0]; k++)
+        assert_non_null(cJSON_GetObjectItem(t0, tk[k]));
     assert_null(cJSON_GetObjectItem(j, "strength")); /* one test: no envelope */
     cJSON_Delete(j);
     no_temporaries(a);
@@ -281,10 +302,14 @@ static void unsafe_time_step(void **st) {
     run("mkdir -p %s", dir);
     snprintf(path, sizeof path, "%s/history.csv", dir);
     write_file(path, "earlier\n");
-    assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=1.5", dir, quick), 2);
+    assert_int_equal(
+        run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=1.5", dir, quick), 2);
     expect_in("dt_safety = 1.5 is above 1");
     expect_in("--unsafe");
-    assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=3 --unsafe --quiet", dir, quick), 1);
+    assert_int_equal(
+        run("./regolith run scenes/small.scene -o %s %s --set run.dt_safety=3 --unsafe --quiet",
+            dir, quick),
+        1);
     expect_in("numerical blow-up at step ");
     expect_in("particle");
     char *kept = test_read_file(path, NULL);
@@ -302,10 +327,14 @@ static void interrupted_run(void **st) {
     run("mkdir -p %s", dir);
     snprintf(path, sizeof path, "%s/history.csv", dir);
     write_file(path, "earlier\n");
-    int rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -INT $pid; wait $pid", dir);
+    int rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -INT "
+                 "$pid; wait $pid",
+                 dir);
     assert_int_equal(rc, 130);
     expect_in("interrupted");
-    rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -TERM $pid; wait $pid", dir);
+    rc = run("./regolith run scenes/small.scene -o %s --quiet & pid=$!; sleep 1; kill -TERM $pid; "
+             "wait $pid",
+             dir);
     assert_int_equal(rc, 143);
     expect_in("interrupted");
     char *kept = test_read_file(path, NULL);
@@ -321,9 +350,10 @@ static void free_scene_outputs(void **st) {
     snprintf(csv, sizeof csv, "%s/two.csv", tmp);
     write_file(csv, "x,y,r,vx,vy,omega\n0,0,1e-3,0.1,0,0\n0.0025,0,1e-3,-0.1,0,0\n");
     snprintf(scn, sizeof scn, "%s/two.scene", tmp);
-    write_file(scn, "[scene]\nname = two\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\n"
-                    "[material]\nlocal_damping = 0\nkn = 1e7\n[particles]\nfile = two.csv\n"
-                    "[run]\nduration = 0.02\noutput_every = 500\n");
+    write_file(scn,
+               "[scene]\nname = two\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\n"
+               "[material]\nlocal_damping = 0\nkn = 1e7\n[particles]\nfile = two.csv\n"
+               "[run]\nduration = 0.02\noutput_every = 500\n");
     snprintf(dir, sizeof dir, "%s/two", tmp);
     assert_int_equal(run("./regolith run %s -o %s --quiet", scn, dir), 0);
     snprintf(p, sizeof p, "%s/trajectory.csv", dir);
@@ -349,9 +379,11 @@ static void free_scene_outputs(void **st) {
      * positions, radii, velocities and spins (trajectory.csv's step-0 rows) */
     snprintf(scn, sizeof scn, "%s/again.scene", tmp);
     char text[1200];
-    snprintf(text, sizeof text, "[scene]\nname = again\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\n"
+    snprintf(text, sizeof text,
+             "[scene]\nname = again\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\n"
              "[material]\nlocal_damping = 0\nkn = 1e7\n[particles]\nfile = %s/final_particles.csv\n"
-             "[run]\nduration = 1e-5\noutput_every = 1000000\n", dir);
+             "[run]\nduration = 1e-5\noutput_every = 1000000\n",
+             dir);
     write_file(scn, text);
     assert_int_equal(run("./regolith run %s -o %s/again --quiet", scn, tmp), 0);
     snprintf(p, sizeof p, "%s/again/trajectory.csv", tmp);
@@ -367,7 +399,8 @@ static void free_scene_outputs(void **st) {
             b += *b == ',' || *b == '\n';
         }
         const int same[] = {2, 3, 4, 5, 6, 7, 9}; /* id, x, y, vx, vy, omega, r: bit for bit */
-        for (size_t c = 0; c < sizeof same / sizeof same[0]; c++) assert_true(va[same[c]] == vb[same[c]]);
+        for (size_t c = 0; c < sizeof same / sizeof same[0]; c++)
+            assert_true(va[same[c]] == vb[same[c]]);
         assert_true(vb[0] == 0 && vb[8] == 0); /* a new run: step 0, no rotation yet */
     }
     free(t2);
@@ -395,10 +428,13 @@ static void frames_written(void **st) {
     run("mkdir -p %s", dir);
     snprintf(stale, sizeof stale, "%s/frame_00099.png", dir);
     write_file(stale, "old");
-    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s --quiet --set sample.particles=200 "
-                         "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.004 "
-                         "--set biaxial.strain_rate=3 --set render.strain_interval=0.001 "
-                         "--set render.width=320 --set render.height=180", dir), 0);
+    assert_int_equal(
+        run("./regolith run scenes/earth_vs_moon.scene -o %s --quiet --set sample.particles=200 "
+            "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.004 "
+            "--set biaxial.strain_rate=3 --set render.strain_interval=0.001 "
+            "--set render.width=320 --set render.height=180",
+            dir),
+        0);
     for (int k = 0; k < 5; k++) {
         snprintf(p, sizeof p, "%s/frame_%05d.png", dir, k);
         size_t n;
@@ -414,15 +450,20 @@ static void frames_written(void **st) {
     /* --no-render: no frames at all */
     char dir2[400];
     snprintf(dir2, sizeof dir2, "%s/noframes", tmp);
-    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s --quiet --no-render --set sample.particles=200 "
-                         "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3", dir2), 0);
+    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s --quiet --no-render "
+                         "--set sample.particles=200 "
+                         "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 --set "
+                         "biaxial.strain_rate=3",
+                         dir2),
+                     0);
     snprintf(p, sizeof p, "%s/frame_00000.png", dir2);
     assert_int_equal(access(p, F_OK), -1);
     /* a bad [render] key is named with its file and line */
     char scn[400];
     snprintf(scn, sizeof scn, "%s/badrender.scene", tmp);
     write_file(scn, "[scene]\nname = br\n[render]\nwidth = 640\ncolouring = sepia\n");
-    assert_int_equal(run("./regolith run %s -o %s/br", scn, tmp), 2); /* bad input, before any work */
+    assert_int_equal(run("./regolith run %s -o %s/br", scn, tmp),
+                     2); /* bad input, before any work */
     expect_in("badrender.scene:5: [render]");
     expect_in("sepia");
 }

@@ -50,8 +50,8 @@ static dem_world *packing(int threads, int periodic, int vdw, int damping) {
 /* schedule: b's thread count at step s (NULL: always 2); b_policy: where b's pair loop takes
  * the per-entry constants from (a always reads them from the arrays); b_keep: b's
  * keep.forces (0: b consumes its forces where it integrates them, a keeps them). */
-static void compare_keep(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
-                         int b_simd, int b_rs, int b_keep) {
+static void compare_keep(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy,
+                         int a_simd, int b_simd, int b_rs, int b_keep) {
     dem_world *a = packing(1, periodic, vdw, damping), *b = packing(2, periodic, vdw, damping);
     a->pk_policy = DEM_PK_STORED;
     b->pk_policy = b_policy;
@@ -103,8 +103,8 @@ static void compare_keep(int periodic, int vdw, int damping, int (*schedule)(int
 }
 
 /* Both worlds run the pair loops the CPU is best at (AVX-512 where it has it, dem_world.c). */
-static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy, int a_simd,
-                         int b_simd, int b_rs) {
+static void compare_full(int periodic, int vdw, int damping, int (*schedule)(int), int b_policy,
+                         int a_simd, int b_simd, int b_rs) {
     compare_keep(periodic, vdw, damping, schedule, b_policy, a_simd, b_simd, b_rs, 1);
 }
 
@@ -116,7 +116,9 @@ static void compare_policy(int periodic, int vdw, int damping, int (*schedule)(i
 static void compare_schedule(int periodic, int vdw, int damping, int (*schedule)(int)) {
     compare_policy(periodic, vdw, damping, schedule, DEM_PK_STORED);
 }
-static void compare(int periodic, int vdw, int damping) { compare_schedule(periodic, vdw, damping, NULL); }
+static void compare(int periodic, int vdw, int damping) {
+    compare_schedule(periodic, vdw, damping, NULL);
+}
 
 /* The step may change its team between steps (dem_step.c picks one thread while it is
  * faster): 1, 2 and 3 threads in turn, the plan remade at each change, still the same bits. */

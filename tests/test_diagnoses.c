@@ -29,8 +29,11 @@ static void soft_impact_is_not_a_blow_up(void **st) {
     snprintf(path, sizeof path, "%s/s.scene", dir);
     f = fopen(path, "w");
     assert_non_null(f);
-    fputs("[scene]\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\nvdw = off\n[material]\n"
-          "density = 2650\nkn = 1e5\nmu = 0\nlocal_damping = 0\n[particles]\nfile = p.csv\n[run]\nduration = 0.01\n", f);
+    fputs("[scene]\ntype = free\n[environment]\npreset = custom\ngravity = 0 0\nvdw = "
+          "off\n[material]\n"
+          "density = 2650\nkn = 1e5\nmu = 0\nlocal_damping = 0\n[particles]\nfile = "
+          "p.csv\n[run]\nduration = 0.01\n",
+          f);
     fclose(f);
     scene s;
     assert_int_equal(scene_load(path, NULL, 0, &s, err, sizeof err), 0);
@@ -66,7 +69,8 @@ static void chatter_names_its_cause(void **st) {
     bx_servo_watch w;
     char msg[400];
     bx_servo_watch_init(&w);
-    for (int k = 0; k < 1000 && !bx_servo_watch_push(&w, 0.3 * sin(2 * M_PI * k / 6.0)); k++) continue;
+    for (int k = 0; k < 1000 && !bx_servo_watch_push(&w, 0.3 * sin(2 * M_PI * k / 6.0)); k++)
+        continue;
     bx_servo_watch_message(&w, 0.8, 3.0, msg, sizeof msg);
     assert_non_null(strstr(msg, "the time step is 3.00 x the critical estimate"));
     assert_non_null(strstr(msg, "not the cause"));

@@ -77,20 +77,26 @@ static void time_step_above_critical(void **st) {
     (void)st;
     char dir[400], p[600];
     snprintf(dir, sizeof dir, "%s/drop", tmp);
-    assert_int_equal(run("./regolith run scenes/study/drop.scene -o %s --quiet --set run.dt_safety=3", dir), 2); /* refused before any work: bad input */
+    assert_int_equal(
+        run("./regolith run scenes/study/drop.scene -o %s --quiet --set run.dt_safety=3", dir),
+        2); /* refused before any work: bad input */
     expect_in("dt_safety = 3 is above 1");
     expect_in("--unsafe");
     snprintf(p, sizeof p, "%s/frame_00000.png", dir);
     assert_int_equal(access(p, F_OK), -1);
 
     /* the step it will take: dt from check */
-    assert_int_equal(run("./regolith check scenes/study/drop.scene --unsafe --set run.dt_safety=3"), 0);
+    assert_int_equal(run("./regolith check scenes/study/drop.scene --unsafe --set run.dt_safety=3"),
+                     0);
     const char *c = strstr(out, "chosen ");
     assert_non_null(c);
     const double dt = strtod(c + 7, NULL);
     assert_true(dt > 0);
 
-    assert_int_equal(run("./regolith run scenes/study/drop.scene -o %s --quiet --unsafe --set run.dt_safety=3", dir), 1);
+    assert_int_equal(
+        run("./regolith run scenes/study/drop.scene -o %s --quiet --unsafe --set run.dt_safety=3",
+            dir),
+        1);
     expect_in("numerical blow-up at step ");
     expect_in("particle");
     /* and before the first step, a warning that names the mode the step cannot resolve */
@@ -114,7 +120,8 @@ static void time_step_above_critical(void **st) {
     assert_true(frames >= 5);            /* the fall was drawn */
     assert_int_equal(frames, last + 1);  /* no gap */
     if (!(last * interval <= t_blow)) {
-        print_error("frame %d (t = %g s) written after the blow-up at t = %g s\n", last, last * interval, t_blow);
+        print_error("frame %d (t = %g s) written after the blow-up at t = %g s\n", last,
+                    last * interval, t_blow);
         fail();
     }
     run("ls -a %s | grep -c '\\.tmp' || true", dir);
@@ -180,7 +187,7 @@ static void rolling_spring_too_stiff(void **st) {
     assert_true(caught > 0 && caught < 2000);  /* within 64 checks of it starting */
     assert_int_equal(r.i, 0);                  /* the disk ... */
     assert_int_equal(r.j, -1);                 /* ... against wall 0 */
-    assert_true(fabs(dem_world_bodies(w)[0].w) > 0.1);         /* the garbage it would have produced */
+    assert_true(fabs(dem_world_bodies(w)[0].w) > 0.1); /* the garbage it would have produced */
     dem_watch_roll_free(&r);
     dem_world_destroy(w);
 
@@ -221,11 +228,14 @@ static void rolling_spring_too_stiff(void **st) {
     snprintf(csv, sizeof csv, "%s/one.csv", tmp);
     write_file(csv, "x,y,r,vx,vy,omega\n0,0.00099999,0.001,0,0,0.001\n");
     snprintf(scn, sizeof scn, "%s/roll.scene", tmp);
-    write_file(scn, "[scene]\nname = roll\ntype = free\n[environment]\npreset = custom\ngravity = 0 -9.81\n"
-                    "[material]\ndensity = 2650\nkn = 1e7\nmu = 0.5\nbeta = 1.5\nlocal_damping = 0\n"
-                    "[particles]\nfile = one.csv\n[wall]\nfrom = -1 0\nto = 1 0\nmu = 0.5\nrolling = on\n"
-                    "[run]\ndt = 4e-5\nduration = 0.01\ntrajectory = off\n");
-    assert_int_equal(run("./regolith run %s -o %s/roll --quiet", scn, tmp), 2); /* refused before any work */
+    write_file(
+        scn,
+        "[scene]\nname = roll\ntype = free\n[environment]\npreset = custom\ngravity = 0 -9.81\n"
+        "[material]\ndensity = 2650\nkn = 1e7\nmu = 0.5\nbeta = 1.5\nlocal_damping = 0\n"
+        "[particles]\nfile = one.csv\n[wall]\nfrom = -1 0\nto = 1 0\nmu = 0.5\nrolling = on\n"
+        "[run]\ndt = 4e-5\nduration = 0.01\ntrajectory = off\n");
+    assert_int_equal(run("./regolith run %s -o %s/roll --quiet", scn, tmp),
+                     2); /* refused before any work */
     expect_in("[run] dt = 4e-05 s is above the critical time step estimate");
     expect_in("--unsafe");
     assert_int_equal(run("./regolith check %s --unsafe", scn), 0);
@@ -233,7 +243,8 @@ static void rolling_spring_too_stiff(void **st) {
 }
 
 /* Two lunar grains approach head on at v each; returns the restitution (undamped: 1). */
-static double adhesive_impact(double v, double dt_over_crit, dem_watch_modes_t *md, double *crossing) {
+static double adhesive_impact(double v, double dt_over_crit, dem_watch_modes_t *md,
+                              double *crossing) {
     const double R = 0.3e-3, KN = 1e8;
     dem_world *w = dem_world_create(2);
     dem_world_edit_material(w)->density = 3100;
@@ -327,13 +338,15 @@ static void inertial_number_above_1e_2(void **st) {
     (void)st;
     char dir[400], p[500];
     snprintf(dir, sizeof dir, "%s/fast", tmp);
-    const char *small = "--set sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.01 "
+    const char *small = "--set sample.particles=200 --set sample.void_ratio=0.26 --set "
+                        "biaxial.max_axial_strain=0.01 "
                         "--set run.output_every=200";
     for (int fast = 1; fast >= 0; fast--) {
         /* I = rate d_mean sqrt(rho / sigma3) = rate x 6e-4 x 0.557: 40 /s gives 0.0134 */
-        assert_int_equal(run("./regolith run scenes/small.scene -o %s %s --set biaxial.strain_rate=%s --quiet", dir,
-                             small, fast ? "40" : "1"),
-                         0);
+        assert_int_equal(
+            run("./regolith run scenes/small.scene -o %s %s --set biaxial.strain_rate=%s --quiet",
+                dir, small, fast ? "40" : "1"),
+            0);
         if (fast) {
             expect_in("warning");
             expect_in("inertial number");

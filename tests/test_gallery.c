@@ -38,7 +38,8 @@ static const char scene_text[] =
     "[wall]\nfrom = 0.05 0\nto = 0.12 0\nmu = 0.6\n"
     "[probe]\nname = front\ntype = front\naxis = x\n"
     "[probe]\nname = top\ntype = height\nrange = -1 1\n"
-    "[check]\nname = it starts highest\nprobe = top\nstat = max\nexpect = 0.0324656\ntolerance = 1e-6\n"
+    "[check]\nname = it starts highest\nprobe = top\nstat = max\nexpect = 0.0324656\ntolerance = "
+    "1e-6\n"
     "[check]\nname = impossible\nprobe = front\nexpect = 10\ntolerance = 0.001\nformula = 5 + 5\n"
     "[run]\nduration = 0.1\noutput_every = 2000\n"
     "[render]\nwidth = 320\nheight = 180\ntime_interval = 0.01\n";
@@ -72,7 +73,9 @@ static void probes_checks_poster_no_ffmpeg(void **st) {
     char scn[400], p[600];
     snprintf(scn, sizeof scn, "%s/probed.scene", tmp);
     write_scene(scn);
-    assert_int_equal(run("REGOLITH_FFMPEG=/nonexistent/ffmpeg ./regolith run %s -o %s/probed --movie", scn, tmp), 0);
+    assert_int_equal(
+        run("REGOLITH_FFMPEG=/nonexistent/ffmpeg ./regolith run %s -o %s/probed --movie", scn, tmp),
+        0);
     expect_in(out, "movie: skipped: no ffmpeg");
     expect_in(out, "checks: 1 of 2 pass");
     snprintf(p, sizeof p, "%s/probed/probes.csv", tmp);
@@ -100,8 +103,10 @@ static void probes_deterministic(void **st) {
     char scn[400];
     snprintf(scn, sizeof scn, "%s/probed.scene", tmp);
     assert_int_equal(run("./regolith run %s -o %s/again --quiet", scn, tmp), 0);
-    assert_int_equal(run("cmp %s/probed/probes.csv %s/again/probes.csv && cmp %s/probed/checks.json %s/again/checks.json",
-                         tmp, tmp, tmp, tmp), 0);
+    assert_int_equal(run("cmp %s/probed/probes.csv %s/again/probes.csv && cmp "
+                         "%s/probed/checks.json %s/again/checks.json",
+                         tmp, tmp, tmp, tmp),
+                     0);
 }
 
 /* With ffmpeg on the machine the same run writes movie.mp4 (skipped where there is none). */
@@ -141,7 +146,8 @@ static void gallery_index(void **st) {
     expect_in(h, "&#10007; fail");
     expect_in(h, "<td class=\"formula\">5 + 5</td>");
     expect_in(h, "Checks against the physics: 1 of 2 pass");
-    expect_in(h, "it starts highest<br><span class=\"stat\">highest</span>"); /* stat = max, in words */
+    expect_in(
+        h, "it starts highest<br><span class=\"stat\">highest</span>"); /* stat = max, in words */
     assert_null(strstr(h, "Not part of the caption"));
     free(h);
     /* a scene that has not run is named */
@@ -157,32 +163,43 @@ static void gallery_index(void **st) {
  * expected, in kPa, with the law it comes from. Without checks.json the strength alone. */
 static void gallery_biaxial_card(void **st) {
     (void)st;
-    assert_int_equal(run("mkdir -p %s/bx && printf x > %s/bx/poster.png && printf '%%s' '{\"tests\": "
-                         "[{\"environment\": \"moon\", \"sigma3\": 5000, \"peak_q\": 31270, "
-                         "\"peak_phi_deg\": 49.2, \"residual_phi_deg\": 37.21}]}' > %s/bx/summary.json && "
-                         "printf '[scene]\\nname = bx\\n' > %s/bx.scene", tmp, tmp, tmp, tmp), 0);
+    assert_int_equal(
+        run("mkdir -p %s/bx && printf x > %s/bx/poster.png && printf '%%s' '{\"tests\": "
+            "[{\"environment\": \"moon\", \"sigma3\": 5000, \"peak_q\": 31270, "
+            "\"peak_phi_deg\": 49.2, \"residual_phi_deg\": 37.21}]}' > %s/bx/summary.json && "
+            "printf '[scene]\\nname = bx\\n' > %s/bx.scene",
+            tmp, tmp, tmp, tmp),
+        0);
     assert_int_equal(run("./regolith gallery -o %s %s/bx.scene", tmp, tmp), 0);
     char p[600];
     snprintf(p, sizeof p, "%s/index.html", tmp);
     char *h = test_read_file(p, NULL);
-    expect_in(h, "<td>biaxial test</td><td><span class=\"moon\">Moon</span></td><td>5</td><td>31.3</td>"
-                 "<td>49.2</td><td>37.2</td>");
+    expect_in(
+        h, "<td>biaxial test</td><td><span class=\"moon\">Moon</span></td><td>5</td><td>31.3</td>"
+           "<td>49.2</td><td>37.2</td>");
     assert_null(strstr(h, "Checks against the physics"));
     free(h);
-    assert_int_equal(run("printf '%%s' '{\"checks\": [{\"name\": \"Moon peak\", \"quantity\": \"peak_q\", "
-                         "\"env\": \"moon\", \"sigma3\": 5000, \"value\": 31270, \"expect\": 30412.6, "
-                         "\"tolerance\": 1920.1, \"formula\": \"q = 2 (c cos phi + s3 sin phi) / (1 - sin phi)\", "
-                         "\"unit\": \"Pa\", \"pass\": true}, {\"name\": \"Moon less Earth\", \"env\": "
-                         "\"difference\", \"sigma3\": 5000, \"value\": 9000, \"expect\": 5042, \"tolerance\": "
-                         "994, \"formula\": \"\", \"unit\": \"Pa\", \"pass\": false}]}' > %s/bx/checks.json", tmp), 0);
+    assert_int_equal(
+        run("printf '%%s' '{\"checks\": [{\"name\": \"Moon peak\", \"quantity\": \"peak_q\", "
+            "\"env\": \"moon\", \"sigma3\": 5000, \"value\": 31270, \"expect\": 30412.6, "
+            "\"tolerance\": 1920.1, \"formula\": \"q = 2 (c cos phi + s3 sin phi) / (1 - sin "
+            "phi)\", "
+            "\"unit\": \"Pa\", \"pass\": true}, {\"name\": \"Moon less Earth\", \"env\": "
+            "\"difference\", \"sigma3\": 5000, \"value\": 9000, \"expect\": 5042, \"tolerance\": "
+            "994, \"formula\": \"\", \"unit\": \"Pa\", \"pass\": false}]}' > %s/bx/checks.json",
+            tmp),
+        0);
     assert_int_equal(run("./regolith gallery -o %s %s/bx.scene", tmp, tmp), 0);
     h = test_read_file(p, NULL);
     expect_in(h, "<td>31.3</td>"); /* the strength table stays */
     expect_in(h, "Checks against the physics: 1 of 2 pass");
-    expect_in(h, "<tr class=\"pass\"><td>Moon peak</td><td><span class=\"moon\">Moon</span>, &sigma;<sub>3</sub> = "
+    expect_in(h, "<tr class=\"pass\"><td>Moon peak</td><td><span class=\"moon\">Moon</span>, "
+                 "&sigma;<sub>3</sub> = "
                  "5 kPa</td><td>31.3&nbsp;kPa</td><td>30.4&nbsp;kPa &plusmn; 1.92&nbsp;kPa</td>"
-                 "<td class=\"formula\">q = 2 (c cos phi + s3 sin phi) / (1 - sin phi)</td><td>&#10003; pass</td></tr>");
-    expect_in(h, "<tr class=\"fail\"><td>Moon less Earth</td><td>Moon &minus; Earth, &sigma;<sub>3</sub> = 5 kPa</td>"
+                 "<td class=\"formula\">q = 2 (c cos phi + s3 sin phi) / (1 - sin "
+                 "phi)</td><td>&#10003; pass</td></tr>");
+    expect_in(h, "<tr class=\"fail\"><td>Moon less Earth</td><td>Moon &minus; Earth, "
+                 "&sigma;<sub>3</sub> = 5 kPa</td>"
                  "<td>9.00&nbsp;kPa</td><td>5.04&nbsp;kPa &plusmn; 0.994&nbsp;kPa</td>");
     free(h);
 }
@@ -194,8 +211,9 @@ static void gallery_biaxial_card(void **st) {
  * one summary.json reports; the run says how many pass, twice the same bits. */
 static void biaxial_checks_run(void **st) {
     (void)st;
-    const char *args = "--quiet --no-render --set sample.particles=200 --set sample.void_ratio=0.26 "
-                       "--set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3";
+    const char *args =
+        "--quiet --no-render --set sample.particles=200 --set sample.void_ratio=0.26 "
+        "--set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3";
     assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun %s", tmp, args), 0);
     char p[600];
     snprintf(p, sizeof p, "%s/bxrun/checks.json", tmp);
@@ -207,7 +225,8 @@ static void biaxial_checks_run(void **st) {
     cJSON *c = cJSON_Parse(js), *s = cJSON_Parse(sj);
     free(js);
     free(sj);
-    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(c, "checks"), *tests = cJSON_GetObjectItemCaseSensitive(s, "tests");
+    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(c, "checks"),
+                *tests = cJSON_GetObjectItemCaseSensitive(s, "tests");
     assert_int_equal(cJSON_GetArraySize(arr), 3);
     const double phi = 45.83 * M_PI / 180.0, coh = 1023, s3 = 5000;
     const double q_mc = 2 * (coh * cos(phi) + s3 * sin(phi)) / (1 - sin(phi));
@@ -219,31 +238,43 @@ static void biaxial_checks_run(void **st) {
     double peak[2] = {0, 0}; /* earth, moon */
     const cJSON *t;
     cJSON_ArrayForEach(t, tests) {
-        const int m = !strcmp(cJSON_GetObjectItemCaseSensitive(t, "environment")->valuestring, "moon");
+        const int m =
+            !strcmp(cJSON_GetObjectItemCaseSensitive(t, "environment")->valuestring, "moon");
         peak[m] = cJSON_GetObjectItemCaseSensitive(t, "peak_q")->valuedouble;
     }
-    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "value")->valuedouble, peak[1], 1e-9 * peak[1]);
-    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 1), "value")->valuedouble, peak[0],
-                 1e-9 * peak[0]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "value")->valuedouble, peak[1],
+                 1e-9 * peak[1]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 1), "value")->valuedouble,
+                 peak[0], 1e-9 * peak[0]);
     assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 2), "value")->valuedouble,
                  peak[1] - peak[0], 1e-9 * peak[1]);
     cJSON_Delete(c);
     cJSON_Delete(s);
-    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun2 %s && cmp %s/bxrun/checks.json "
-                         "%s/bxrun2/checks.json", tmp, args, tmp, tmp), 0);
+    assert_int_equal(
+        run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun2 %s && cmp %s/bxrun/checks.json "
+            "%s/bxrun2/checks.json",
+            tmp, args, tmp, tmp),
+        0);
     assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun3 --no-render --set "
-                         "sample.particles=200 --set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.002 "
-                         "--set biaxial.strain_rate=3", tmp), 0);
+                         "sample.particles=200 --set sample.void_ratio=0.26 --set "
+                         "biaxial.max_axial_strain=0.002 "
+                         "--set biaxial.strain_rate=3",
+                         tmp),
+                     0);
     expect_in(out, "checks: ");
     expect_in(out, " of 3 pass");
     /* a scene without checks run into the same folder leaves no earlier verdicts behind */
-    assert_int_equal(run("./regolith run scenes/moon.scene -o %s/bxrun2 %s --set biaxial.confining=5000", tmp, args), 0);
+    assert_int_equal(
+        run("./regolith run scenes/moon.scene -o %s/bxrun2 %s --set biaxial.confining=5000", tmp,
+            args),
+        0);
     snprintf(p, sizeof p, "%s/bxrun2/checks.json", tmp);
     assert_int_equal(access(p, F_OK), -1);
     /* regolith check says what each check expects before the run: the same circle */
     assert_int_equal(run("./regolith check scenes/earth_vs_moon.scene"), 0);
     char line[200];
-    snprintf(line, sizeof line, "check 1         moon, peak q at sigma3 = 5000 Pa: expect %.4g +- ", q_mc / 1e3);
+    snprintf(line, sizeof line, "check 1         moon, peak q at sigma3 = 5000 Pa: expect %.4g +- ",
+             q_mc / 1e3);
     expect_in(out, line);
 }
 

@@ -55,7 +55,9 @@ static void print_stands_on_the_moon_and_slumps_on_earth(void **st) {
     const char *dir = "build/tests/gallery_bootprint";
     char cmd[1024];
     snprintf(cmd, sizeof cmd,
-             "./regolith run scenes/gallery/bootprint.scene --no-render -q -o %s --set run.duration=0.34", dir);
+             "./regolith run scenes/gallery/bootprint.scene --no-render -q -o %s --set "
+             "run.duration=0.34",
+             dir);
     assert_int_equal(system(cmd), 0);
     series e, m;
     read_probes(dir, &e, &m);
@@ -67,8 +69,9 @@ static void print_stands_on_the_moon_and_slumps_on_earth(void **st) {
     assert_close(m.deepest, 0.020, 0.002);
     assert_close(e.sinkage, -0.001, 1e-9);
     assert_close(m.sinkage, -0.001, 1e-9);
-    print_message("walls: Earth %.1f deg, Moon %.1f deg; print depth: Earth %.1f mm, Moon %.1f mm\n", e.wall, m.wall,
-                  1e3 * e.print_depth, 1e3 * m.print_depth);
+    print_message(
+        "walls: Earth %.1f deg, Moon %.1f deg; print depth: Earth %.1f mm, Moon %.1f mm\n", e.wall,
+        m.wall, 1e3 * e.print_depth, 1e3 * m.print_depth);
     /* Moon: h = 20 mm < H_c = 2.7 m, the walls stand steeper than phi, and the print keeps
      * its depth (the floor where the footing left it, within a grain diameter) */
     assert_true(m.wall > PHI);
@@ -78,6 +81,7 @@ static void print_stands_on_the_moon_and_slumps_on_earth(void **st) {
 }
 
 int main(void) {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(print_stands_on_the_moon_and_slumps_on_earth)};
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(print_stands_on_the_moon_and_slumps_on_earth)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -75,10 +75,12 @@ static double check_value(const char *dir, const char *name, const char *env) {
 }
 
 /* The trench at half size: a 0.18 m box, the cut at x = 0.09 m, a 5 cm bed; 0.3 s. */
-#define TRENCH_SMALL                                                                                          \
-    "--set 'bed.region=0.001 0.001 0.179 0.14' --set bed.count=400 --set 'bed.remove=0.09 -0.01 0.4 0.4' "     \
-    "--set 'wall.1.points=0 0.13 0 0 0.18 0' --set 'wall.2.from=0.18 0' --set 'wall.2.to=0.18 0.13' "          \
-    "--set 'probe.1.range=0.075 0.09' --set 'probe.2.range=0.05 0.14' --set probe.3.origin=0.09 "              \
+#define TRENCH_SMALL                                                                               \
+    "--set 'bed.region=0.001 0.001 0.179 0.14' --set bed.count=400 --set 'bed.remove=0.09 -0.01 "  \
+    "0.4 0.4' "                                                                                    \
+    "--set 'wall.1.points=0 0.13 0 0 0.18 0' --set 'wall.2.from=0.18 0' --set 'wall.2.to=0.18 "    \
+    "0.13' "                                                                                       \
+    "--set 'probe.1.range=0.075 0.09' --set 'probe.2.range=0.05 0.14' --set probe.3.origin=0.09 "  \
     "--set run.duration=0.3"
 
 /* H < H_c: the Moon's cut (van der Waals on, the moon preset) stands, its crest settles by less
@@ -88,12 +90,15 @@ static void trench_stands_on_the_moon(void **st) {
     (void)st;
     char dir[400];
     snprintf(dir, sizeof dir, "%s/trench", tmp);
-    assert_int_equal(run("./regolith run scenes/gallery/trench.scene -q --no-render -o %s " TRENCH_SMALL, dir), 0);
+    assert_int_equal(
+        run("./regolith run scenes/gallery/trench.scene -q --no-render -o %s " TRENCH_SMALL, dir),
+        0);
     const double moon = check_value(dir, "Moon: crest settlement", "moon");
     const double earth = check_value(dir, "Earth: crest settlement", "earth");
     if (!(fabs(moon) < 0.003 && earth < -0.0045)) {
-        print_error("crest settlement: Moon %g m (|.| < 0.003 expected), Earth %g m (< -0.0045 expected)\n", moon,
-                    earth);
+        print_error(
+            "crest settlement: Moon %g m (|.| < 0.003 expected), Earth %g m (< -0.0045 expected)\n",
+            moon, earth);
         fail();
     }
 }
@@ -104,15 +109,17 @@ static void trench_slumps_without_cohesion(void **st) {
     (void)st;
     char dir[400];
     snprintf(dir, sizeof dir, "%s/trench_novdw", tmp);
-    assert_int_equal(run("./regolith run scenes/gallery/trench.scene -q --no-render -o %s " TRENCH_SMALL
-                         " --set 'scene.compare=earth moon_no_vdw' --set check.2.env=moon_no_vdw",
-                         dir),
-                     0);
+    assert_int_equal(
+        run("./regolith run scenes/gallery/trench.scene -q --no-render -o %s " TRENCH_SMALL
+            " --set 'scene.compare=earth moon_no_vdw' --set check.2.env=moon_no_vdw",
+            dir),
+        0);
     const double moon = check_value(dir, "Moon: crest settlement", "moon_no_vdw");
     const double earth = check_value(dir, "Earth: crest settlement", "earth");
     if (!(moon < -0.0045 && earth < -0.0045)) {
-        print_error("crest settlement without cohesion: Moon %g m, Earth %g m (both < -0.0045 expected)\n", moon,
-                    earth);
+        print_error(
+            "crest settlement without cohesion: Moon %g m, Earth %g m (both < -0.0045 expected)\n",
+            moon, earth);
         fail();
     }
 }
@@ -133,12 +140,15 @@ static void column_scales_with_sqrt_h_over_g(void **st) {
     const double runout = check_value(dir, "Earth: runout (Lube 2005)", "earth");
     const double ratio = check_value(dir, "runout, Moon over Earth", "ratio");
     const double t_ratio = check_value(dir, "collapse half-time t50, Moon over Earth", "ratio");
-    const double end_ratio = check_value(dir, "collapse time (energy < 2 % of peak), Moon over Earth", "ratio");
+    const double end_ratio =
+        check_value(dir, "collapse time (energy < 2 % of peak), Moon over Earth", "ratio");
     const double expect_t = sqrt(9.81 / 1.62);
     if (!(fabs(ratio - 1.0) * runout <= 3 * 4.5e-3 && fabs(t_ratio - expect_t) <= 0.1 * expect_t &&
           fabs(end_ratio - expect_t) <= 0.1 * expect_t)) {
-        print_error("runout %g m, Moon/Earth %g (1 within 3 d); t50 Moon/Earth %g, end of motion Moon/Earth %g (%g "
-                    "within 10 %%)\n", runout, ratio, t_ratio, end_ratio, expect_t);
+        print_error("runout %g m, Moon/Earth %g (1 within 3 d); t50 Moon/Earth %g, end of motion "
+                    "Moon/Earth %g (%g "
+                    "within 10 %%)\n",
+                    runout, ratio, t_ratio, end_ratio, expect_t);
         fail();
     }
 }
@@ -150,7 +160,8 @@ static void column_with_adhesion_runs_out_shorter(void **st) {
     (void)st;
     char dir[400];
     snprintf(dir, sizeof dir, "%s/column_vdw", tmp);
-    assert_int_equal(run("./regolith run " COLUMN_SCENE " -o %s --set 'scene.compare=earth moon' --set run.duration=0.3",
+    assert_int_equal(run("./regolith run " COLUMN_SCENE
+                         " -o %s --set 'scene.compare=earth moon' --set run.duration=0.3",
                          dir),
                      0);
     const double ratio = check_value(dir, "runout, Moon over Earth", "ratio");
@@ -163,14 +174,16 @@ static void column_with_adhesion_runs_out_shorter(void **st) {
 /* The crater at a fifth of the grains: a 0.2 m tray 6 cm deep, 3 m/s (kn = 1.5e8 keeps the
  * overlaps under 5 %), 0.4 s, both worlds. The scene's own checks (each within 1 %) are read
  * back, and each world must have had flights to measure (more than 10). */
-#define CRATER_SMALL                                                                                          \
-    "--set 'bed.region=-0.1 0.001 0.1 0.2' --set bed.count=400 --set bed.settle_time=0.3 "                      \
-    "--set 'wall.1.points=-0.1 0.065 -0.1 0 0.1 0 0.1 0.065' --set 'wall.2.from=-1 0.06' "                      \
-    "--set 'wall.2.to=-0.1 0.06' --set 'wall.3.from=0.1 0.06' --set 'wall.3.to=1 0.06' "                        \
-    "--set 'wall.4.from=-0.1 0.065' --set 'wall.5.from=0.1 0.065' --set 'body.1.center=0 0.09' "                \
-    "--set 'body.1.velocity=0 -3' --set material.kn=1.5e8 --set run.duration=0.4 "                              \
-    "--set 'probe.1.range=-0.1 0.1' --set 'probe.2.range=-0.1 0.1' --set 'probe.3.range=-0.1 0.1' "             \
-    "--set 'probe.4.range=-0.1 0.1' --set 'probe.5.range=-0.1 0.1' --set 'probe.6.range=-0.1 0.1' "             \
+#define CRATER_SMALL                                                                               \
+    "--set 'bed.region=-0.1 0.001 0.1 0.2' --set bed.count=400 --set bed.settle_time=0.3 "         \
+    "--set 'wall.1.points=-0.1 0.065 -0.1 0 0.1 0 0.1 0.065' --set 'wall.2.from=-1 0.06' "         \
+    "--set 'wall.2.to=-0.1 0.06' --set 'wall.3.from=0.1 0.06' --set 'wall.3.to=1 0.06' "           \
+    "--set 'wall.4.from=-0.1 0.065' --set 'wall.5.from=0.1 0.065' --set 'body.1.center=0 0.09' "   \
+    "--set 'body.1.velocity=0 -3' --set material.kn=1.5e8 --set run.duration=0.4 "                 \
+    "--set 'probe.1.range=-0.1 0.1' --set 'probe.2.range=-0.1 0.1' --set 'probe.3.range=-0.1 "     \
+    "0.1' "                                                                                        \
+    "--set 'probe.4.range=-0.1 0.1' --set 'probe.5.range=-0.1 0.1' --set 'probe.6.range=-0.1 "     \
+    "0.1' "                                                                                        \
     "--set 'probe.7.range=-0.1 0.1' --set 'probe.8.range=-0.1 0.1'"
 
 /* The last value of probe `col` of environment env in dir/probes.csv. */
@@ -205,15 +218,20 @@ static void crater_ejecta_fly_ballistically(void **st) {
     (void)st;
     char dir[400];
     snprintf(dir, sizeof dir, "%s/crater", tmp);
-    assert_int_equal(run("./regolith run scenes/gallery/crater.scene -q --no-render -o %s " CRATER_SMALL, dir), 0);
-    const double ratio = check_value(dir, "ejecta range per v^2 sin 2 theta, Moon over Earth", "ratio");
+    assert_int_equal(
+        run("./regolith run scenes/gallery/crater.scene -q --no-render -o %s " CRATER_SMALL, dir),
+        0);
+    const double ratio =
+        check_value(dir, "ejecta range per v^2 sin 2 theta, Moon over Earth", "ratio");
     const double ge = check_value(dir, "gravity from the ejecta's flights, Earth", "earth");
     const double gm = check_value(dir, "gravity from the ejecta's flights, Moon", "moon");
     const double ne = last_probe(dir, "flights", "earth"), nm = last_probe(dir, "flights", "moon");
-    if (!(fabs(ratio - 9.81 / 1.62) <= 0.01 * 9.81 / 1.62 && fabs(ge - 9.81) <= 0.0981 && fabs(gm - 1.62) <= 0.0162 &&
-          ne > 10 && nm > 10)) {
-        print_error("range per v^2 sin 2 theta Moon/Earth %g (6.056 within 1 %%), g_eff %g and %g (9.81, 1.62 within "
-                    "1 %%), flights %g and %g (> 10)\n", ratio, ge, gm, ne, nm);
+    if (!(fabs(ratio - 9.81 / 1.62) <= 0.01 * 9.81 / 1.62 && fabs(ge - 9.81) <= 0.0981 &&
+          fabs(gm - 1.62) <= 0.0162 && ne > 10 && nm > 10)) {
+        print_error("range per v^2 sin 2 theta Moon/Earth %g (6.056 within 1 %%), g_eff %g and %g "
+                    "(9.81, 1.62 within "
+                    "1 %%), flights %g and %g (> 10)\n",
+                    ratio, ge, gm, ne, nm);
         fail();
     }
 }

@@ -62,8 +62,9 @@ static void mass_dashpots_follow_the_pair(void **state) {
         const double mi = rho * M_PI * ri * ri, mj = rho * M_PI * rj * rj;
         const double Ii = 0.5 * mi * ri * ri, Ij = 0.5 * mj * rj * rj;
         const double m_star = mi * mj / (mi + mj), r_star = ri * rj / (ri + rj);
-        const dem_contact_pair k1 = dem_contact_pair_of(&p, law_common_radius(ri, rj), 1.0 / (1.0 / mi + 1.0 / mj),
-                                                        1.0 / (1.0 / Ii + 1.0 / Ij));
+        const dem_contact_pair k1 =
+            dem_contact_pair_of(&p, law_common_radius(ri, rj), 1.0 / (1.0 / mi + 1.0 / mj),
+                                1.0 / (1.0 / Ii + 1.0 / Ij));
         assert_close(k1.cn, 7906.0 * m_star, 1e-14 * k1.cn);
         assert_true(k1.ct == 0.5 * k1.cn);
         assert_close(k1.cr, gamma * r_star * r_star, 1e-14 * k1.cr);

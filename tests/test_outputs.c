@@ -42,16 +42,19 @@ static int teardown(void **state) {
 }
 
 /* A small side-by-side biaxial run with frames; longer with more strain. */
-static const char scene_args[] = "scenes/earth_vs_moon.scene --quiet --set sample.particles=200 "
-                                 "--set sample.void_ratio=0.26 --set biaxial.strain_rate=3 "
-                                 "--set render.strain_interval=0.001 --set render.width=320 --set render.height=180";
+static const char scene_args[] =
+    "scenes/earth_vs_moon.scene --quiet --set sample.particles=200 "
+    "--set sample.void_ratio=0.26 --set biaxial.strain_rate=3 "
+    "--set render.strain_interval=0.001 --set render.width=320 --set render.height=180";
 
 /* md5 of every file in dir (names and bytes, hidden ones too): the folder's state. */
 /* Every file's checksum but the state files (*.state): a stopped run writes its samples and
  * checkpoints on purpose, for --resume (docs/interop.md); every other output must be kept. */
 static void folder_state(const char *dir, char *buf, size_t n) {
-    run("cd %s && ls -A | sort | grep -v '\\.state$' | while read f; do [ -f \"$f\" ] && md5sum \"$f\"; "
-        "[ -d \"$f\" ] && echo \"dir $f\"; done", dir);
+    run("cd %s && ls -A | sort | grep -v '\\.state$' | while read f; do [ -f \"$f\" ] && md5sum "
+        "\"$f\"; "
+        "[ -d \"$f\" ] && echo \"dir $f\"; done",
+        dir);
     snprintf(buf, n, "%s", out);
 }
 
@@ -61,7 +64,8 @@ static pid_t start(const char *dir, const char *extra) {
     assert_true(pid >= 0);
     if (pid == 0) {
         char cmd[2048];
-        snprintf(cmd, sizeof cmd, "exec ./regolith run %s -o %s %s > /dev/null 2>&1", scene_args, dir, extra);
+        snprintf(cmd, sizeof cmd, "exec ./regolith run %s -o %s %s > /dev/null 2>&1", scene_args,
+                 dir, extra);
         execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
         _exit(127);
     }
@@ -97,7 +101,8 @@ static void signals_keep_earlier_results(void **st) {
     (void)st;
     char dir[400], before[16384], after[16384];
     snprintf(dir, sizeof dir, "%s/kept", tmp);
-    assert_int_equal(run("./regolith run %s -o %s --set biaxial.max_axial_strain=0.003", scene_args, dir), 0);
+    assert_int_equal(
+        run("./regolith run %s -o %s --set biaxial.max_axial_strain=0.003", scene_args, dir), 0);
     folder_state(dir, before, sizeof before);
     assert_non_null(strstr(before, "history.csv"));
     assert_non_null(strstr(before, "frame_00002.png"));
@@ -121,7 +126,8 @@ static void signals_keep_earlier_results(void **st) {
             folder_state(dir, after, sizeof after);
         }
         if (strcmp(before, after)) {
-            print_error("signal %d changed the folder:\nbefore\n%s\nafter\n%s\n", sigs[i], before, after);
+            print_error("signal %d changed the folder:\nbefore\n%s\nafter\n%s\n", sigs[i], before,
+                        after);
             fail();
         }
     }
@@ -131,8 +137,10 @@ static void signals_keep_earlier_results(void **st) {
     kill(pid, SIGKILL);
     waitpid(pid, NULL, 0);
     run("touch %s/history.csv.tmp.%ld", dir, (long)pid);
-    assert_int_equal(run("./regolith run %s -o %s --set biaxial.max_axial_strain=0.002", scene_args, dir), 0);
-    run("ls -A %s | grep -c -e '\\.tmp\\.' -e '^\\.frames\\.new\\.' -e '^\\.commit\\.' || true", dir);
+    assert_int_equal(
+        run("./regolith run %s -o %s --set biaxial.max_axial_strain=0.002", scene_args, dir), 0);
+    run("ls -A %s | grep -c -e '\\.tmp\\.' -e '^\\.frames\\.new\\.' -e '^\\.commit\\.' || true",
+        dir);
     assert_int_equal(atoi(out), 0);
     /* and that run replaced every frame: none of the earlier, longer run's is left */
     char p[500];
@@ -153,8 +161,10 @@ static void full_and_read_only_disks(void **st) {
         print_message("skipped: cannot mount a tmpfs here (%s)\n", out);
         skip();
     }
-    int rc = run("./regolith run %s -o %s --set biaxial.max_axial_strain=0.05 --set render.width=1280 "
-                 "--set render.height=720", scene_args, mnt);
+    int rc =
+        run("./regolith run %s -o %s --set biaxial.max_axial_strain=0.05 --set render.width=1280 "
+            "--set render.height=720",
+            scene_args, mnt);
     char copy[sizeof out];
     memcpy(copy, out, sizeof out);
     run("ls -A %s", mnt);
@@ -179,17 +189,25 @@ static void full_and_read_only_disks(void **st) {
  * and line; the smallest accepted size draws. */
 static void small_frames_refused_or_drawn(void **st) {
     (void)st;
-    assert_int_equal(run("./regolith run %s -o %s/w --set biaxial.max_axial_strain=0.002 --set render.width=40", scene_args,
-                         tmp), 2); /* bad input: nothing was run */
+    assert_int_equal(
+        run("./regolith run %s -o %s/w --set biaxial.max_axial_strain=0.002 --set render.width=40",
+            scene_args, tmp),
+        2); /* bad input: nothing was run */
     expect_in("width: '40' is not a whole number of pixels in 64..8192");
-    assert_int_equal(run("./regolith run %s -o %s/w --set biaxial.max_axial_strain=0.002 --set render.width=64 "
-                         "--set render.height=64", scene_args, tmp), 0);
+    assert_int_equal(
+        run("./regolith run %s -o %s/w --set biaxial.max_axial_strain=0.002 --set render.width=64 "
+            "--set render.height=64",
+            scene_args, tmp),
+        0);
     char p[500];
     snprintf(p, sizeof p, "%s/w/frame_00000.png", tmp);
     assert_int_equal(access(p, F_OK), 0);
     /* an over-long REGOLITH_SHADERS is refused, not silently replaced by the default */
-    assert_int_equal(run("REGOLITH_SHADERS=$(head -c 5000 /dev/zero | tr '\\0' a) ./regolith run %s -o %s/w "
-                         "--set biaxial.max_axial_strain=0.002", scene_args, tmp), 1);
+    assert_int_equal(
+        run("REGOLITH_SHADERS=$(head -c 5000 /dev/zero | tr '\\0' a) ./regolith run %s -o %s/w "
+            "--set biaxial.max_axial_strain=0.002",
+            scene_args, tmp),
+        1);
     expect_in("REGOLITH_SHADERS is 5000 characters long");
 }
 
@@ -197,7 +215,9 @@ static void small_frames_refused_or_drawn(void **st) {
  * limit; check estimates without allocating the run (it used to take 4.5 GB and 108 s here). */
 static void estimates_refuse(void **st) {
     (void)st;
-    assert_int_equal(run("/usr/bin/time -f 'rss %%M kB' ./regolith check scenes/earth.scene --set sample.particles=50000000"), 1);
+    assert_int_equal(run("/usr/bin/time -f 'rss %%M kB' ./regolith check scenes/earth.scene --set "
+                         "sample.particles=50000000"),
+                     1);
     expect_in("GB of memory");
     expect_in("days");
     expect_in("available");
@@ -205,13 +225,15 @@ static void estimates_refuse(void **st) {
     const char *rss = strstr(out, "rss ");
     assert_non_null(rss);
     assert_true(atol(rss + 4) < 500000); /* kB: a 200,000-disk draw at most, not 50 million */
-    assert_int_equal(run("./regolith run scenes/earth.scene --set sample.particles=50000000 -o %s/big", tmp), 2);
+    assert_int_equal(
+        run("./regolith run scenes/earth.scene --set sample.particles=50000000 -o %s/big", tmp), 2);
     expect_in("GB of memory");
     char p[500];
     snprintf(p, sizeof p, "%s/big", tmp);
     assert_int_equal(access(p, F_OK), -1); /* nothing made */
     /* --force: check reports and lets it pass */
-    assert_int_equal(run("./regolith check scenes/earth.scene --force --set sample.particles=50000000"), 0);
+    assert_int_equal(
+        run("./regolith check scenes/earth.scene --force --set sample.particles=50000000"), 0);
     expect_in("resources       about 4e+04 MB");
 }
 

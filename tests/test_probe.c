@@ -211,7 +211,8 @@ static void flight_g_is_the_ballistic_law(void **st) {
         f.x1 = 0.1 + vx * t, f.y1 = 0.05 + vy * t - 0.5 * g * t * t;
         assert_rel(probe_flight_g(&f), g, 1e-12);
     }
-    probe_flight up = {0, 0, 0, 1, 0, 0, 0.03, 0, 0, 0, 0}; /* straight up: no range to solve with */
+    probe_flight up = {0,    0, 0, 1, 0, 0,
+                       0.03, 0, 0, 0, 0}; /* straight up: no range to solve with */
     assert_true(isnan(probe_flight_g(&up)));
 }
 
@@ -221,7 +222,8 @@ static void surface_is_the_nearest_filled_bin(void **st) {
     const double top0[4] = {NAN, 1.0, NAN, 3.0}; /* bins of 1 m over [0, 4) */
     assert_close(probe_surface_at(top0, 4, 0, 4, 0.5), 1.0, 0);
     assert_close(probe_surface_at(top0, 4, 0, 4, 1.5), 1.0, 0);
-    assert_close(probe_surface_at(top0, 4, 0, 4, 2.5), 1.0, 0); /* bin 1 and 3 equally near: the lower */
+    assert_close(probe_surface_at(top0, 4, 0, 4, 2.5), 1.0,
+                 0); /* bin 1 and 3 equally near: the lower */
     assert_close(probe_surface_at(top0, 4, 0, 4, 9.0), 3.0, 0);
     assert_close(probe_surface_at(top0, 4, 0, 4, -1e300), 1.0, 0);
     assert_close(probe_surface_at(top0, 4, 0, 4, NAN), 1.0, 0);
@@ -247,7 +249,8 @@ static void flights_followed_from_launch_to_landing(void **st) {
         /* slot 1: identity 0, the clean flight; slot 2: identity 1, knocked at t = 0.05 */
         x[1] = vx * t, y[1] = r + vy * t - 0.5 * g * t * t, u[1] = vx, w[1] = vy - g * t;
         const double vx1 = t < 0.05 - 1e-12 ? vx : 0.3 * vx;
-        x[2] = 1 + (t < 0.05 ? vx * t : vx * 0.05 + vx1 * (t - 0.05)), y[2] = y[1], u[2] = vx1, w[2] = w[1];
+        x[2] = 1 + (t < 0.05 ? vx * t : vx * 0.05 + vx1 * (t - 0.05)), y[2] = y[1], u[2] = vx1,
+        w[2] = w[1];
         x[0] = 2, y[0] = r, u[0] = 0, w[0] = 0;
         if (y[1] < r) y[1] = y[2] = r, w[1] = w[2] = 0; /* landed */
         const probe_view v = {3, 1, x, y, r3, 3000, 0, NULL, u, w, NULL};
@@ -269,7 +272,8 @@ static void flights_followed_from_launch_to_landing(void **st) {
     assert_close(probe_flights_measure(pf, PROBE_M_FLIGHTS, 0), 2, 0);
     assert_close(probe_flights_measure(pf, PROBE_M_STRUCK, 0), 1, 0);
     /* reach: the 90th percentile (nearest rank: the larger of two) of |xe - 0.5| */
-    assert_close(probe_flights_measure(pf, PROBE_M_REACH, 0.5), fmax(fabs(f0->xe - 0.5), fabs(f1->xe - 0.5)), 1e-15);
+    assert_close(probe_flights_measure(pf, PROBE_M_REACH, 0.5),
+                 fmax(fabs(f0->xe - 0.5), fabs(f1->xe - 0.5)), 1e-15);
     /* speed: the median of the two launch speeds, the same launch */
     assert_rel(probe_flights_measure(pf, PROBE_M_SPEED, 0), hypot(f0->vx0, f0->vy0), 1e-15);
     /* a view without velocities, or an identity out of range, is refused */
@@ -308,9 +312,14 @@ static double launched_range_per_v2(double g) {
     for (long k = 0; k < 200000 && probe_flights_count(pf) == 0; k++) {
         if (k % 200 == 0) {
             const dem_body *b = dem_world_bodies(w);
-            const probe_view pv = {1, sizeof(dem_body) / sizeof(double), &b[0].x, &b[0].y, &b[0].r, 3100, 0, NULL,
-                                   &b[0].vx, &b[0].vy, &b[0].w};
-            assert_int_equal(probe_flights_sample(pf, &pv, &id, top0, 2, -1, 1, R, dem_world_time(w)), 0);
+            const probe_view pv = {1,        sizeof(dem_body) / sizeof(double),
+                                   &b[0].x,  &b[0].y,
+                                   &b[0].r,  3100,
+                                   0,        NULL,
+                                   &b[0].vx, &b[0].vy,
+                                   &b[0].w};
+            assert_int_equal(
+                probe_flights_sample(pf, &pv, &id, top0, 2, -1, 1, R, dem_world_time(w)), 0);
         }
         assert_int_equal(dem_world_step(w), DEM_OK);
     }
@@ -349,10 +358,14 @@ static int load_text(const char *text, char *err, size_t n) {
 static void probe_and_check_keys(void **st) {
     (void)st;
     char err[2048];
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = out\ntype = flow\nfrom = 0 0\nto = 1 0\nwindow = 0.1\n"
-                               "[probe]\nname = runout\ntype = front\naxis = -x\nabove = 0.002\nevery = 50\n"
-                               "[check]\nprobe = runout\nstat = max\nexpect = 1.5\ntolerance = 0.1\n"
-                               "env = ratio\nformula = sqrt(9.81 / 1.62)\n", err, sizeof err), 0);
+    assert_int_equal(
+        load_text(FREE_HEAD
+                  "[probe]\nname = out\ntype = flow\nfrom = 0 0\nto = 1 0\nwindow = 0.1\n"
+                  "[probe]\nname = runout\ntype = front\naxis = -x\nabove = 0.002\nevery = 50\n"
+                  "[check]\nprobe = runout\nstat = max\nexpect = 1.5\ntolerance = 0.1\n"
+                  "env = ratio\nformula = sqrt(9.81 / 1.62)\n",
+                  err, sizeof err),
+        0);
     assert_int_equal(S.n_probes, 2);
     assert_int_equal(S.probes[0].type, PROBE_FLOW);
     assert_close(S.probes[0].to[0], 1.0, 0);
@@ -370,52 +383,84 @@ static void probe_and_check_keys(void **st) {
     assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = slope\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "probe_test.scene:7"));
     assert_non_null(strstr(err, "flow front height angle crater ejecta"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = flow\nfrom = 0 0\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(FREE_HEAD "[probe]\nname = a\ntype = flow\nfrom = 0 0\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "needs from"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = angle\nrange = 0 1\nwindow = 2\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = a\ntype = angle\nrange = 0 1\nwindow = 2\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "for type = flow"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\n", err, sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\n", err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "at = x or range"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a b\ntype = height\n", err, sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a b\ntype = height\n", err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "CSV column"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[probe]\nname = a\ntype = front\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = a\ntype = front\n[probe]\nname = a\ntype = front\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "used twice"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[check]\nprobe = b\nexpect = 1\n"
-                               "tolerance = 1\n", err, sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = a\ntype = front\n[check]\nprobe = b\nexpect = 1\n"
+                               "tolerance = 1\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "not a [probe]"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\n[check]\nprobe = a\nexpect = 1\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = a\ntype = front\n[check]\nprobe = a\nexpect = 1\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "tolerance"));
     /* a key the type does not use is refused, not ignored */
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\nat = 0\naxis = y\n", err, sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\nat = 0\naxis = y\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "axis is for type = front"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\nbins = 5\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(FREE_HEAD "[probe]\nname = a\ntype = front\nbins = 5\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "bins is for"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = angle\nrange = 0 1\nmeasure = width\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = a\ntype = angle\nrange = 0 1\nmeasure = width\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "measure is for type = crater"));
     /* gap (front only), kinetic (no band), fraction (tdecay only) */
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\ngap = 0.004\n[probe]\nname = k\n"
-                               "type = kinetic\n[check]\nprobe = k\nstat = tdecay\nfraction = 0.05\nexpect = 1\n"
-                               "tolerance = 1\n", err, sizeof err), 0);
+    assert_int_equal(
+        load_text(FREE_HEAD
+                  "[probe]\nname = a\ntype = front\ngap = 0.004\n[probe]\nname = k\n"
+                  "type = kinetic\n[check]\nprobe = k\nstat = tdecay\nfraction = 0.05\nexpect = 1\n"
+                  "tolerance = 1\n",
+                  err, sizeof err),
+        0);
     assert_close(S.probes[0].gap, 0.004, 0);
     assert_int_equal(S.probes[1].type, PROBE_KINETIC);
     assert_int_equal(S.checks[0].stat, CHECK_TDECAY);
     assert_close(S.checks[0].fraction, 0.05, 0);
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\nat = 0\ngap = 0.004\n", err, sizeof err),
+    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = height\nat = 0\ngap = 0.004\n",
+                               err, sizeof err),
                      -1);
     assert_non_null(strstr(err, "gap is for type = front"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = front\ngap = -1\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(FREE_HEAD "[probe]\nname = a\ntype = front\ngap = -1\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "gap"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\nrange = 0 1\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\nrange = 0 1\n", err, sizeof err),
+        -1);
     assert_non_null(strstr(err, "not for type = kinetic"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nfraction = 0.1\n"
-                               "expect = 1\ntolerance = 1\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(FREE_HEAD
+                  "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nfraction = 0.1\n"
+                  "expect = 1\ntolerance = 1\n",
+                  err, sizeof err),
+        -1);
     assert_non_null(strstr(err, "fraction is for stat = tdecay"));
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nstat = tdecay\n"
-                               "fraction = 1.5\nexpect = 1\ntolerance = 1\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(FREE_HEAD "[probe]\nname = k\ntype = kinetic\n[check]\nprobe = k\nstat = tdecay\n"
+                            "fraction = 1.5\nexpect = 1\ntolerance = 1\n",
+                  err, sizeof err),
+        -1);
     assert_non_null(strstr(err, "fraction"));
     /* ejecta: farthest (the default) or a flight statistic; the others' measures are refused */
 #define EJ FREE_HEAD "[probe]\nname = a\ntype = ejecta\nrange = 0 1\nabove = 0.005\n"
@@ -428,11 +473,15 @@ static void probe_and_check_keys(void **st) {
     assert_int_equal(load_text(EJ "measure = depth\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "type = ejecta measures farthest, g_eff"));
 #undef EJ
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = reach\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = reach\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "crater measures depth, width or wall"));
     /* a biaxial scene has no probes */
-    assert_int_equal(load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text("[scene]\ntype = biaxial\n[probe]\nname = a\ntype = front\n", err, sizeof err),
+        -1);
     assert_non_null(strstr(err, "for free scenes"));
 }
 
@@ -462,9 +511,12 @@ static void body_readings(void **st) {
 static void body_probe_sampled(void **st) {
     (void)st;
     char err[2048];
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = d\ntype = body\nbody = 1\nmeasure = depth\n"
+    assert_int_equal(load_text(BODY_HEAD
+                               "[probe]\nname = d\ntype = body\nbody = 1\nmeasure = depth\n"
                                "[probe]\nname = p\ntype = body\nbody = 1\nmeasure = pressure\n"
-                               "[probe]\nname = s\ntype = body\nbody = 1\n", err, sizeof err), 0);
+                               "[probe]\nname = s\ntype = body\nbody = 1\n",
+                               err, sizeof err),
+                     0);
     assert_int_equal(S.probes[0].body, 1);
     probe_set *ps = probe_set_create(&S, 0.1, err, sizeof err);
     assert_non_null(ps);
@@ -497,23 +549,33 @@ static void body_probe_keys(void **st) {
     char err[2048];
     assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "needs body = N"));
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 2\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 2\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "probe_test.scene:9"));
     assert_non_null(strstr(err, "scene's 1 [body]"));
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = width\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(BODY_HEAD
+                               "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = width\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "type = body measures"));
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = g_eff\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(BODY_HEAD
+                               "[probe]\nname = a\ntype = body\nbody = 1\nmeasure = g_eff\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "type = body measures"));
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = force\n", err,
-                               sizeof err), -1);
+    assert_int_equal(load_text(BODY_HEAD
+                               "[probe]\nname = a\ntype = crater\nrange = 0 1\nmeasure = force\n",
+                               err, sizeof err),
+                     -1);
     assert_non_null(strstr(err, "crater measures depth, width or wall"));
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = front\nbody = 1\n", err, sizeof err), -1);
+    assert_int_equal(
+        load_text(BODY_HEAD "[probe]\nname = a\ntype = front\nbody = 1\n", err, sizeof err), -1);
     assert_non_null(strstr(err, "body is for type = body"));
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nrange = 0 1\n", err,
-                               sizeof err), -1);
-    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nbins = 4\n", err, sizeof err),
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nrange = 0 1\n",
+                               err, sizeof err),
+                     -1);
+    assert_int_equal(load_text(BODY_HEAD "[probe]\nname = a\ntype = body\nbody = 1\nbins = 4\n",
+                               err, sizeof err),
                      -1);
     assert_non_null(strstr(err, "bins is for"));
 }
@@ -524,13 +586,18 @@ static void compare_keeps_a_given_vdw(void **st) {
     (void)st;
     char err[2048];
     scene m;
-    assert_int_equal(load_text("[scene]\ntype = free\ncompare = earth moon\n[environment]\nvdw = off\n"
-                               "[particles]\nfile = ../../scenes/free/slope.csv\n", err, sizeof err), 0);
+    assert_int_equal(
+        load_text("[scene]\ntype = free\ncompare = earth moon\n[environment]\nvdw = off\n"
+                  "[particles]\nfile = ../../scenes/free/slope.csv\n",
+                  err, sizeof err),
+        0);
     scene_with_preset(&S, "moon", &m);
     assert_int_equal(m.vdw, 0);
     assert_close(m.gravity[1], -1.62, 0);
     assert_int_equal(load_text("[scene]\ntype = free\ncompare = earth moon\n"
-                               "[particles]\nfile = ../../scenes/free/slope.csv\n", err, sizeof err), 0);
+                               "[particles]\nfile = ../../scenes/free/slope.csv\n",
+                               err, sizeof err),
+                     0);
     scene_with_preset(&S, "moon", &m);
     assert_int_equal(m.vdw, 1);
 }
@@ -540,8 +607,11 @@ static void compare_keeps_a_given_vdw(void **st) {
 static void set_samples_flow_by_id(void **st) {
     (void)st;
     char err[2048];
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = q\ntype = flow\nfrom = 0 0\nto = 1 0\nwindow = 0.2\n"
-                               "[probe]\nname = top\ntype = height\nrange = -5 5\n", err, sizeof err), 0);
+    assert_int_equal(
+        load_text(FREE_HEAD "[probe]\nname = q\ntype = flow\nfrom = 0 0\nto = 1 0\nwindow = 0.2\n"
+                            "[probe]\nname = top\ntype = height\nrange = -5 5\n",
+                  err, sizeof err),
+        0);
     probe_set *ps = probe_set_create(&S, 0.1, err, sizeof err);
     assert_non_null(ps);
     assert_int_equal(probe_set_count(ps), 2);
@@ -680,8 +750,11 @@ static void tdecay_after_the_peak(void **st) {
 static void front_gap_sampled(void **st) {
     (void)st;
     char err[2048];
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = runout\ntype = front\norigin = 0.25\ngap = 0.125\n"
-                               "[probe]\nname = e\ntype = kinetic\n", err, sizeof err), 0);
+    assert_int_equal(load_text(FREE_HEAD
+                               "[probe]\nname = runout\ntype = front\norigin = 0.25\ngap = 0.125\n"
+                               "[probe]\nname = e\ntype = kinetic\n",
+                               err, sizeof err),
+                     0);
     probe_set *ps = probe_set_create(&S, 0.1, err, sizeof err);
     assert_non_null(ps);
     static grains g;
@@ -704,14 +777,18 @@ static void front_gap_sampled(void **st) {
 static void outputs_written(void **st) {
     (void)st;
     char err[2048];
-    assert_int_equal(load_text(FREE_HEAD "[probe]\nname = top\ntype = height\nrange = -5 5\n"
-                               "[check]\nname = ratio of tops\nprobe = top\nenv = ratio\nexpect = 0.5\n"
-                               "tolerance = 0.01\nformula = 1 / 2\n"
-                               "[check]\nprobe = top\nenv = earth\nexpect = 3\ntolerance = 0.1\n"
-                               "[check]\nprobe = top\nenv = moon\nstat = tdecay\nfraction = 0.25\nexpect = 0\n"
-                               "tolerance = 1\n", err, sizeof err),
-                     0);
-    probe_set *ps[2] = {probe_set_create(&S, 0, err, sizeof err), probe_set_create(&S, 0, err, sizeof err)};
+    assert_int_equal(
+        load_text(FREE_HEAD
+                  "[probe]\nname = top\ntype = height\nrange = -5 5\n"
+                  "[check]\nname = ratio of tops\nprobe = top\nenv = ratio\nexpect = 0.5\n"
+                  "tolerance = 0.01\nformula = 1 / 2\n"
+                  "[check]\nprobe = top\nenv = earth\nexpect = 3\ntolerance = 0.1\n"
+                  "[check]\nprobe = top\nenv = moon\nstat = tdecay\nfraction = 0.25\nexpect = 0\n"
+                  "tolerance = 1\n",
+                  err, sizeof err),
+        0);
+    probe_set *ps[2] = {probe_set_create(&S, 0, err, sizeof err),
+                        probe_set_create(&S, 0, err, sizeof err)};
     assert_non_null(ps[0]);
     assert_non_null(ps[1]);
     static grains g;
@@ -728,16 +805,19 @@ static void outputs_written(void **st) {
     const char *envs[2] = {"earth", "moon"};
     const char *dir = "build/tests/probe_out";
     assert_int_equal(system("mkdir -p build/tests/probe_out"), 0);
-    assert_int_equal(probe_out_csv("build/tests/probe_out/probes.csv", (const probe_set *const *)ps, envs, 2, err,
-                                   sizeof err), 0);
+    assert_int_equal(probe_out_csv("build/tests/probe_out/probes.csv", (const probe_set *const *)ps,
+                                   envs, 2, err, sizeof err),
+                     0);
     char *csv = test_read_file("build/tests/probe_out/probes.csv", NULL);
     assert_non_null(csv);
     assert_string_equal(csv, "time,environment,top\n0,earth,2\n1,earth,3\n2,earth,4\n"
                              "0,moon,1\n1,moon,1.5\n2,moon,2\n");
     free(csv);
     int n_fail = -1;
-    assert_int_equal(probe_out_checks("build/tests/probe_out/checks.json", &S, (const probe_set *const *)ps, envs, 2,
-                                      &n_fail, err, sizeof err), 0);
+    assert_int_equal(probe_out_checks("build/tests/probe_out/checks.json", &S,
+                                      (const probe_set *const *)ps, envs, 2, &n_fail, err,
+                                      sizeof err),
+                     0);
     (void)dir;
     /* final Earth top 4, expected 3 +- 0.1; the Moon's tops rise to their peak at the end, so
      * they never fall below a quarter of it: no tdecay, a failed check with no value */
@@ -758,18 +838,29 @@ static void outputs_written(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(flow_counts_mass_crossing), cmocka_unit_test(front_is_the_farthest_edge),
-        cmocka_unit_test(height_at_and_in_a_band),   cmocka_unit_test(angle_of_a_laid_slope),
-        cmocka_unit_test(crater_depth_and_width),    cmocka_unit_test(ejecta_counts_only_airborne_grains),
-        cmocka_unit_test(probe_and_check_keys),      cmocka_unit_test(set_samples_flow_by_id),
-        cmocka_unit_test(checks_evaluate),           cmocka_unit_test(outputs_written),
-        cmocka_unit_test(body_readings),             cmocka_unit_test(body_probe_sampled),
-        cmocka_unit_test(body_probe_keys),           cmocka_unit_test(compare_keeps_a_given_vdw),
-        cmocka_unit_test(change_and_t95),            cmocka_unit_test(front_with_gap_ends_at_the_first_wide_gap),
-        cmocka_unit_test(kinetic_energy_of_translation_and_spin), cmocka_unit_test(tdecay_after_the_peak),
+        cmocka_unit_test(flow_counts_mass_crossing),
+        cmocka_unit_test(front_is_the_farthest_edge),
+        cmocka_unit_test(height_at_and_in_a_band),
+        cmocka_unit_test(angle_of_a_laid_slope),
+        cmocka_unit_test(crater_depth_and_width),
+        cmocka_unit_test(ejecta_counts_only_airborne_grains),
+        cmocka_unit_test(probe_and_check_keys),
+        cmocka_unit_test(set_samples_flow_by_id),
+        cmocka_unit_test(checks_evaluate),
+        cmocka_unit_test(outputs_written),
+        cmocka_unit_test(body_readings),
+        cmocka_unit_test(body_probe_sampled),
+        cmocka_unit_test(body_probe_keys),
+        cmocka_unit_test(compare_keeps_a_given_vdw),
+        cmocka_unit_test(change_and_t95),
+        cmocka_unit_test(front_with_gap_ends_at_the_first_wide_gap),
+        cmocka_unit_test(kinetic_energy_of_translation_and_spin),
+        cmocka_unit_test(tdecay_after_the_peak),
         cmocka_unit_test(front_gap_sampled),
-        cmocka_unit_test(change_and_t95),            cmocka_unit_test(flight_g_is_the_ballistic_law),
-        cmocka_unit_test(surface_is_the_nearest_filled_bin), cmocka_unit_test(flights_followed_from_launch_to_landing),
+        cmocka_unit_test(change_and_t95),
+        cmocka_unit_test(flight_g_is_the_ballistic_law),
+        cmocka_unit_test(surface_is_the_nearest_filled_bin),
+        cmocka_unit_test(flights_followed_from_launch_to_landing),
         cmocka_unit_test(flights_measure_the_worlds_gravity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,7 +16,9 @@ static long body_pixels(render_ctx *ctx, int w, int h) {
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             const unsigned char *p = px + (size_t)y * stride + 3 * x;
-            if (abs(p[0] - BODY_RGB[0]) <= 3 && abs(p[1] - BODY_RGB[1]) <= 3 && abs(p[2] - BODY_RGB[2]) <= 3) n++;
+            if (abs(p[0] - BODY_RGB[0]) <= 3 && abs(p[1] - BODY_RGB[1]) <= 3 &&
+                abs(p[2] - BODY_RGB[2]) <= 3)
+                n++;
         }
     return n;
 }
@@ -34,7 +36,8 @@ static void fill(snap_frame *f, int mask) {
     p->n_walls = 0;
     p->view_xmin = 0, p->view_ymin = 0, p->view_xmax = 1, p->view_ymax = 1;
     p->n_bodies = 0;
-    if (mask & 1) p->bodies[p->n_bodies++] = (snap_rbody){.shape = 0, .x = 0.3f, .y = 0.5f, .r = 0.1f};
+    if (mask & 1)
+        p->bodies[p->n_bodies++] = (snap_rbody){.shape = 0, .x = 0.3f, .y = 0.5f, .r = 0.1f};
     if (mask & 2) {
         snap_rbody b = {.shape = 1, .n_pts = 4, .closed = 1};
         const float xs[4] = {0.6f, 0.8f, 0.8f, 0.6f}, ys[4] = {0.4f, 0.4f, 0.6f, 0.6f};
@@ -72,8 +75,9 @@ static void bodies_drawn(void **state) {
     assert_non_null(ctx);
     snap_frame *f = snap_frame_create();
     assert_non_null(f);
-    const long none = draw(ctx, f, 0, W, H), disk = draw(ctx, f, 1, W, H), square = draw(ctx, f, 2, W, H),
-               line = draw(ctx, f, 4, W, H), all = draw(ctx, f, 7, W, H);
+    const long none = draw(ctx, f, 0, W, H), disk = draw(ctx, f, 1, W, H),
+               square = draw(ctx, f, 2, W, H), line = draw(ctx, f, 4, W, H),
+               all = draw(ctx, f, 7, W, H);
     assert_int_equal(none, 0);
     assert_true(disk > 100);
     /* the disk's interior is pi (0.1 s)^2 pixels (less its rim): the square's (0.2 s)^2 is

@@ -11,7 +11,8 @@ static void keys_parse_and_refuse(void **st) {
     char err[512] = "";
     assert_string_equal(c.title, "");
     assert_string_equal(c.caption, "");
-    assert_int_equal(render_config_set(&c, "title", "Trench wall: Earth beside Moon", err, sizeof err), 0);
+    assert_int_equal(
+        render_config_set(&c, "title", "Trench wall: Earth beside Moon", err, sizeof err), 0);
     assert_int_equal(render_config_set(&c, "caption", "the lunar wall stands", err, sizeof err), 0);
     assert_string_equal(c.title, "Trench wall: Earth beside Moon");
     assert_string_equal(c.caption, "the lunar wall stands");
@@ -57,7 +58,8 @@ static void caption_is_drawn_only_when_given(void **st) {
     assert_non_null(before);
     memcpy(before, render_pixels(plain, &stride), n);
     render_destroy(plain);
-    assert_int_equal(render_config_set(&c, "caption", "a caption line under the title", err, sizeof err), 0);
+    assert_int_equal(
+        render_config_set(&c, "caption", "a caption line under the title", err, sizeof err), 0);
     render_ctx *cap = render_create(&c, err, sizeof err);
     assert_non_null(cap);
     assert_int_equal(render_frame(cap, f, err, sizeof err), 0);

@@ -51,7 +51,8 @@ static void test_shader_compile_error(void **state) {
         copy_file(src, dst);
     }
     snprintf(dst, sizeof dst, "%s/disk.frag", dir);
-    write_text(dst, "#version 450 core\nout vec4 frag;\nvoid main() { frag = undeclared_thing; }\n");
+    write_text(dst,
+               "#version 450 core\nout vec4 frag;\nvoid main() { frag = undeclared_thing; }\n");
     snprintf(cfg.shader_dir, sizeof cfg.shader_dir, "%s", dir);
     render_ctx *ctx = render_create(&cfg, err, sizeof err);
     assert_null(ctx);
@@ -77,7 +78,8 @@ static void test_missing_font(void **state) {
     char err[1024] = "";
     render_config cfg;
     trt_config(&cfg, 64, 64);
-    assert_int_equal(render_config_set(&cfg, "font", "/nonexistent/DejaVuSans.ttf", err, sizeof err), 0);
+    assert_int_equal(
+        render_config_set(&cfg, "font", "/nonexistent/DejaVuSans.ttf", err, sizeof err), 0);
     assert_null(render_create(&cfg, err, sizeof err));
     assert_contains(err, "/nonexistent/DejaVuSans.ttf");
     assert_contains(err, "font");
@@ -234,7 +236,8 @@ static void test_png_roundtrip(void **state) {
         assert_non_null(back);
         assert_int_equal(rw, w);
         assert_int_equal(rh, h);
-        for (int y = 0; y < h; y++) assert_memory_equal(back + y * w * 3, px + y * stride, (size_t)w * 3);
+        for (int y = 0; y < h; y++)
+            assert_memory_equal(back + y * w * 3, px + y * stride, (size_t)w * 3);
         free(back);
     }
     assert_int_equal(trt_count_suffix(dir, ".tmp"), 0);

@@ -65,8 +65,10 @@ static int run_cmd(const char *cmd, char *out, size_t n) {
 /* The command that runs the scene's tiny variant into dir: the movie off first (a snapshot
  * is one frame), then the scene's own [snapshot] overrides, which may say otherwise.
  * Returns -1 when a value cannot be quoted for the shell or the command does not fit. */
-static int snapshot_command(const scene *s, const char *path, const char *dir, char *cmd, size_t n) {
-    size_t u = (size_t)snprintf(cmd, n, "./regolith run '%s' -o '%s' --quiet --set render.movie=none", path, dir);
+static int snapshot_command(const scene *s, const char *path, const char *dir, char *cmd,
+                            size_t n) {
+    size_t u = (size_t)snprintf(
+        cmd, n, "./regolith run '%s' -o '%s' --quiet --set render.movie=none", path, dir);
     for (int i = 0; i < s->n_snapshot && u < n; i++) {
         const scene_kv *kv = &s->snapshot[i];
         if (strchr(kv->key, '\'') || strchr(kv->value, '\'')) return -1;
@@ -84,7 +86,8 @@ static int last_frame(const char *dir, char *out, size_t n) {
     while ((e = readdir(d))) {
         long k;
         char tail[8];
-        if (sscanf(e->d_name, "frame_%5ld%7s", &k, tail) == 2 && !strcmp(tail, ".png") && k > best) best = k;
+        if (sscanf(e->d_name, "frame_%5ld%7s", &k, tail) == 2 && !strcmp(tail, ".png") && k > best)
+            best = k;
     }
     closedir(d);
     if (best < 0) return -1;
@@ -120,8 +123,8 @@ static int say_why(char *msg, size_t n, const char *fmt, ...) {
 
 /* Compares the frame at got with golden NAME in gdir (say: print what an update did). 0 when it matches (or, updating, when
  * the golden was written); otherwise -1 with the reason in msg, which says what to do. */
-static int compare_golden(const char *got, const char *gdir, const char *name, int update, int say, char *msg,
-                          size_t n) {
+static int compare_golden(const char *got, const char *gdir, const char *name, int update, int say,
+                          char *msg, size_t n) {
     char path[1024];
     snprintf(path, sizeof path, "%s/gallery_%s.png", gdir, name);
     int w, h, gw = 0, gh = 0;
@@ -138,23 +141,31 @@ static int compare_golden(const char *got, const char *gdir, const char *name, i
             else if (say && !g)
                 printf("snapshot gallery_%-14s new (%dx%d)\n", name, w, h);
             else if (say)
-                printf("snapshot gallery_%-14s changed: max channel diff %d, %.3f %% of pixels differ\n", name,
-                       d.max_diff, 100.0 * d.share_diff);
+                printf("snapshot gallery_%-14s changed: max channel diff %d, %.3f %% of pixels "
+                       "differ\n",
+                       name, d.max_diff, 100.0 * d.share_diff);
         } else if (say) {
             printf("snapshot gallery_%-14s unchanged\n", name);
         }
     } else if (!g) {
-        rc = say_why(msg, n, "no golden image %s for this scene: create it with `make snapshots` "
-                      "(REGOLITH_UPDATE_GOLDEN=1 build/tests/test_render_gallery), look at it, and commit it",
-                      path);
+        rc = say_why(
+            msg, n,
+            "no golden image %s for this scene: create it with `make snapshots` "
+            "(REGOLITH_UPDATE_GOLDEN=1 build/tests/test_render_gallery), look at it, and commit it",
+            path);
     } else if (gw != w || gh != h) {
-        rc = say_why(msg, n, "golden %s is %dx%d, the frame is %dx%d: run `make snapshots` if the [snapshot] "
-                      "size changed on purpose", path, gw, gh, w, h);
+        rc = say_why(
+            msg, n,
+            "golden %s is %dx%d, the frame is %dx%d: run `make snapshots` if the [snapshot] "
+            "size changed on purpose",
+            path, gw, gh, w, h);
     } else {
         trt_diff d = trt_compare(a, g, w, h, 3 * w);
         if (d.max_diff > MAX_DIFF || d.share_diff > MAX_SHARE)
-            rc = say_why(msg, n, "max channel diff %d (allowed %d), %.3f %% of pixels differ (allowed %.2f %%)",
-                          d.max_diff, MAX_DIFF, 100.0 * d.share_diff, 100.0 * MAX_SHARE);
+            rc = say_why(
+                msg, n,
+                "max channel diff %d (allowed %d), %.3f %% of pixels differ (allowed %.2f %%)",
+                d.max_diff, MAX_DIFF, 100.0 * d.share_diff, 100.0 * MAX_SHARE);
     }
     free(a);
     free(g);
@@ -175,9 +186,11 @@ static void test_scene_snapshot(void **state) {
     }
     if (s->n_snapshot == 0) {
         free(s);
-        print_error("%s has no [snapshot] section: give it the overrides of a tiny variant, one a line "
-                    "(section.key = value: a few hundred grains, a few frames at 320x180), as "
-                    "scenes/gallery/hopper.scene does\n", path);
+        print_error(
+            "%s has no [snapshot] section: give it the overrides of a tiny variant, one a line "
+            "(section.key = value: a few hundred grains, a few frames at 320x180), as "
+            "scenes/gallery/hopper.scene does\n",
+            path);
         fail();
     }
     char dir[256], cmd[8192], out[8192], frame[1100], msg[1200];
@@ -204,8 +217,10 @@ static void test_scene_snapshot(void **state) {
         char keep[512];
         snprintf(keep, sizeof keep, "build/tests/gallery_%s.actual.png", name);
         copy_file(frame, keep);
-        print_error("%s: %s; the frame it got is %s. If the change is intended, run `make snapshots`.\n"
-                    "  (the run: %s)\n", path, msg, keep, cmd);
+        print_error(
+            "%s: %s; the frame it got is %s. If the change is intended, run `make snapshots`.\n"
+            "  (the run: %s)\n",
+            path, msg, keep, cmd);
     }
     trt_rmtree(dir);
     if (bad) fail();
@@ -244,7 +259,9 @@ static int gallery_scenes(char paths[][512], int max) {
     struct dirent *e;
     while ((e = readdir(d)) && n < max) {
         size_t l = strlen(e->d_name);
-        if (e->d_name[0] == '_' || e->d_name[0] == '.' || l < 7 || strcmp(e->d_name + l - 6, ".scene")) continue;
+        if (e->d_name[0] == '_' || e->d_name[0] == '.' || l < 7 ||
+            strcmp(e->d_name + l - 6, ".scene"))
+            continue;
         snprintf(paths[n++], 512, "%s/%s", gallery_dir(), e->d_name);
     }
     closedir(d);
@@ -262,7 +279,8 @@ int main(void) {
     static char paths[MAX_SCENES][512];
     const int n = gallery_scenes(paths, MAX_SCENES);
     if (n == 0) {
-        fprintf(stderr, "test_render_gallery: no scenes in %s (run from the top folder)\n", gallery_dir());
+        fprintf(stderr, "test_render_gallery: no scenes in %s (run from the top folder)\n",
+                gallery_dir());
         return 1;
     }
     struct CMUnitTest tests[MAX_SCENES + 1];

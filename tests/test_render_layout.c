@@ -47,7 +47,8 @@ static void centroid(render_ctx *ctx, unsigned rgb, double *mx, double *my) {
     for (int y = 0; y < H; y++)
         for (int x = 0; x < W; x++) {
             const unsigned char *p = px + (size_t)y * stride + 3 * (size_t)x;
-            if (abs(p[0] - r) < 40 && abs(p[1] - g) < 40 && abs(p[2] - b) < 40) sx += x, sy += y, n++;
+            if (abs(p[0] - r) < 40 && abs(p[1] - g) < 40 && abs(p[2] - b) < 40)
+                sx += x, sy += y, n++;
         }
     assert_true(n > 100);
     *mx = sx / n;
@@ -71,7 +72,8 @@ static void stacked_puts_the_moon_below(void **st) {
         render_config c;
         trt_config(&c, W, H);
         c.layers = RENDER_LAYER_DISKS | RENDER_LAYER_WALLS | RENDER_LAYER_LABELS;
-        assert_int_equal(render_config_set(&c, "panels", stack ? "stacked" : "side", err, sizeof err), 0);
+        assert_int_equal(
+            render_config_set(&c, "panels", stack ? "stacked" : "side", err, sizeof err), 0);
         render_ctx *ctx = render_create(&c, err, sizeof err);
         assert_non_null(ctx);
         assert_int_equal(render_frame(ctx, f, err, sizeof err), 0);

@@ -101,7 +101,8 @@ static void probes_make_a_plot(void **state) {
         render_write_png(fx->ctx, keep, err, sizeof err);
     }
     if (!(with > none + 150)) {
-        print_error("Earth-blue pixels in the plot column: %ld without probes, %ld with\n", none, with);
+        print_error("Earth-blue pixels in the plot column: %ld without probes, %ld with\n", none,
+                    with);
         fail();
     }
 }

@@ -73,7 +73,8 @@ static void check_golden(render_ctx *ctx, const char *name) {
             } else {
                 printf("snapshot %-22s changed: max channel diff %d, %.3f %% of pixels differ\n",
                        name, d.max_diff, 100.0 * d.share_diff);
-                assert_int_equal(png_write_rgb_atomic(path, px, w, h, stride, 9, err, sizeof err), 0);
+                assert_int_equal(png_write_rgb_atomic(path, px, w, h, stride, 9, err, sizeof err),
+                                 0);
             }
         } else {
             printf("snapshot %-22s %s (%dx%d)\n", name, g ? "new size" : "new", w, h);

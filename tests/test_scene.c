@@ -20,7 +20,9 @@ static int teardown(void **state) {
     return test_dir_remove(dir);
 }
 
-static const char *write_file(const char *name, const char *text) { return test_dir_file(dir, name, text); }
+static const char *write_file(const char *name, const char *text) {
+    return test_dir_file(dir, name, text);
+}
 
 static scene S;
 
@@ -35,7 +37,8 @@ static void expect_error(const char *text, const char *const *sets, int n_sets, 
         fail();
     }
     if (!strstr(err, frag1) || (frag2 && !strstr(err, frag2))) {
-        print_error("error message '%s' lacks '%s'%s%s\n", err, frag1, frag2 ? " or " : "", frag2 ? frag2 : "");
+        print_error("error message '%s' lacks '%s'%s%s\n", err, frag1, frag2 ? " or " : "",
+                    frag2 ? frag2 : "");
         fail();
     }
 }
@@ -52,12 +55,14 @@ static void loads(const char *text, const char *const *sets, int n_sets) {
 
 static void unknown_section(void **st) {
     (void)st;
-    expect_error("[scene]\nname = a\n\n[materal]\nmu = 0.3\n", NULL, 0, "t.scene:4:", "unknown section [materal] (did you mean 'material'?)");
+    expect_error("[scene]\nname = a\n\n[materal]\nmu = 0.3\n", NULL, 0,
+                 "t.scene:4:", "unknown section [materal] (did you mean 'material'?)");
 }
 
 static void unknown_key(void **st) {
     (void)st;
-    expect_error("[material]\ndensty = 3000\n", NULL, 0, "t.scene:2:", "unknown key 'densty' in [material] (did you mean 'density'?)");
+    expect_error("[material]\ndensty = 3000\n", NULL, 0,
+                 "t.scene:2:", "unknown key 'densty' in [material] (did you mean 'density'?)");
 }
 
 static void bad_number(void **st) {
@@ -82,7 +87,8 @@ static void bad_on_off(void **st) {
 
 static void bad_preset_and_type(void **st) {
     (void)st;
-    expect_error("[environment]\npreset = mars\n", NULL, 0, "t.scene:2:", "expected earth, moon, moon_no_vdw, earth_vdw or custom");
+    expect_error("[environment]\npreset = mars\n", NULL, 0,
+                 "t.scene:2:", "expected earth, moon, moon_no_vdw, earth_vdw or custom");
     expect_error("[scene]\ntype = triaxial\n", NULL, 0, "t.scene:2:", "expected biaxial or free");
 }
 
@@ -96,7 +102,8 @@ static void dashpot_forms(void **st) {
     expect_error("[material]\neta_n = 8000\n", NULL, 0, "t.scene:", "need dashpot = mass");
     const char *sets[] = {"material.gamma_roll=10"};
     expect_error("[material]\nrolling_damping = 0.1\n", sets, 1, "t.scene:", "need dashpot = mass");
-    loads("[material]\ndashpot = mass\neta_n = 7906\neta_t_over_n = 0.5\ngamma_roll = 10.6\n", NULL, 0);
+    loads("[material]\ndashpot = mass\neta_n = 7906\neta_t_over_n = 0.5\ngamma_roll = 10.6\n", NULL,
+          0);
     assert_int_equal(S.dashpot, SCENE_DASHPOT_MASS);
     assert_true(S.eta_n == 7906 && S.eta_t_over_n == 0.5 && S.gamma_roll == 10.6);
     loads("[material]\nzeta_n = 0.2\n", NULL, 0);
@@ -117,7 +124,8 @@ static void missing_file(void **st) {
 
 static void syntax_error(void **st) {
     (void)st;
-    expect_error("[scene]\nname = a\nthis line has no equals sign\n", NULL, 0, "t.scene:3:", "syntax error");
+    expect_error("[scene]\nname = a\nthis line has no equals sign\n", NULL, 0,
+                 "t.scene:3:", "syntax error");
 }
 
 static void key_before_section(void **st) {
@@ -127,20 +135,23 @@ static void key_before_section(void **st) {
 
 static void radius_min_above_max(void **st) {
     (void)st;
-    expect_error("[sample]\nradius_min = 5e-4\nradius_max = 4e-4\n", NULL, 0, "t.scene", "radius_min = 0.0005 is larger than radius_max = 0.0004");
+    expect_error("[sample]\nradius_min = 5e-4\nradius_max = 4e-4\n", NULL, 0, "t.scene",
+                 "radius_min = 0.0005 is larger than radius_max = 0.0004");
 }
 
 static void impossible_void_ratio(void **st) {
     (void)st;
-    expect_error("[sample]\nvoid_ratio = 0.08\n", NULL, 0, "no packing of disks has a void ratio below 0.1027", NULL);
+    expect_error("[sample]\nvoid_ratio = 0.08\n", NULL, 0,
+                 "no packing of disks has a void ratio below 0.1027", NULL);
     expect_error("[sample]\nvoid_ratio = 1.5\n", NULL, 0, "cannot stand", NULL);
 }
 
 static void section_for_the_other_type(void **st) {
     (void)st;
-    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[sample]\nparticles = 10\n", NULL, 0,
-                 "[sample] is for biaxial scenes", NULL);
-    expect_error("[scene]\ntype = biaxial\n[wall]\nfrom = 0 0\nto = 1 0\n", NULL, 0, "[wall] is for free scenes", NULL);
+    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[sample]\nparticles = 10\n",
+                 NULL, 0, "[sample] is for biaxial scenes", NULL);
+    expect_error("[scene]\ntype = biaxial\n[wall]\nfrom = 0 0\nto = 1 0\n", NULL, 0,
+                 "[wall] is for free scenes", NULL);
 }
 
 static void free_scene_needs_particles(void **st) {
@@ -151,8 +162,10 @@ static void free_scene_needs_particles(void **st) {
 static void wall_needs_both_ends(void **st) {
     (void)st;
     write_file("p.csv", "x,y,r,vx,vy,omega\n0,0,1e-3,0,0,0\n");
-    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\n", NULL, 0, "t.scene:5:", "needs both from");
-    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1\n", NULL, 0, "t.scene:7:", "expected two numbers");
+    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\n", NULL, 0,
+                 "t.scene:5:", "needs both from");
+    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1\n",
+                 NULL, 0, "t.scene:7:", "expected two numbers");
 }
 
 static void duplicate_confining(void **st) {
@@ -164,16 +177,20 @@ static void duplicate_confining(void **st) {
 static void overrides(void **st) {
     (void)st;
     const char *sets1[] = {"material.densty=3"};
-    expect_error("[material]\nmu = 0.3\n", sets1, 1, "--set material.densty=3", "unknown key 'densty'");
+    expect_error("[material]\nmu = 0.3\n", sets1, 1, "--set material.densty=3",
+                 "unknown key 'densty'");
     const char *sets2[] = {"material.mu"};
-    expect_error("[material]\nmu = 0.3\n", sets2, 1, "--set material.mu", "expected section.key=value");
+    expect_error("[material]\nmu = 0.3\n", sets2, 1, "--set material.mu",
+                 "expected section.key=value");
     write_file("p.csv", "x,y,r,vx,vy,omega\n0,0,1e-3,0,0,0\n");
     const char *sets3[] = {"wall.3.mu=0.1"};
-    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\n", sets3, 1,
-                 "--set wall.3.mu=0.1", "there is no wall 3");
+    expect_error("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\n",
+                 sets3, 1, "--set wall.3.mu=0.1", "there is no wall 3");
     const char *sets4[] = {"wall.1.mu=0.1", "wall.2.rolling=off", "material.mu=0.7"};
-    loads("[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\nmu = 0.4\n"
-          "[wall]\nfrom = 0 0\nto = 0 1\n[material]\nmu = 0.3\n", sets4, 3);
+    loads(
+        "[scene]\ntype = free\n[particles]\nfile = p.csv\n[wall]\nfrom = 0 0\nto = 1 0\nmu = 0.4\n"
+        "[wall]\nfrom = 0 0\nto = 0 1\n[material]\nmu = 0.3\n",
+        sets4, 3);
     assert_int_equal(S.n_walls, 2);
     assert_close(S.walls[0].mu, 0.1, 0);
     assert_int_equal(S.walls[1].rolling, 0);
@@ -212,7 +229,8 @@ static void presets(void **st) {
     assert_string_equal(w.preset, "moon_no_vdw");
     assert_close(w.gravity[1], -1.62, 0);
     assert_int_equal(w.vdw, 0);
-    expect_error("[scene]\ncompare = earth mars\n", NULL, 0, "t.scene:2:", "moon_no_vdw or earth_vdw");
+    expect_error("[scene]\ncompare = earth mars\n", NULL, 0,
+                 "t.scene:2:", "moon_no_vdw or earth_vdw");
     /* comments anywhere, blank lines, indentation */
     loads("# a comment\n[biaxial]   # trailing\n   confining = 2500 5000 10000  # Pa\n\n", NULL, 0);
     assert_int_equal(S.n_confining, 3);
@@ -242,8 +260,8 @@ static void compare_keeps_given_adhesion(void **st) {
     scene_with_preset(&S, "moon", &w);
     assert_int_equal(w.vdw, 1);
     assert_close(w.micro_separation, 20e-9, 0);
-    expect_error("[scene]\ncompare = earth moon\n[environment]\ngravity = 0 -3.7\n", NULL, 0, "t.scene:4",
-                 "brings its own gravity");
+    expect_error("[scene]\ncompare = earth moon\n[environment]\ngravity = 0 -3.7\n", NULL, 0,
+                 "t.scene:4", "brings its own gravity");
 }
 
 /* [snapshot]: overrides, one a line, kept in order and checked when the scene loads. */
@@ -254,14 +272,16 @@ static void snapshot_section(void **st) {
     assert_string_equal(S.snapshot[1].key, "sample.particles");
     assert_string_equal(S.snapshot[1].value, "200");
     expect_error("[snapshot]\nparticles = 200\n", NULL, 0, "t.scene:2", "section.key = value");
-    expect_error("[snapshot]\nsample.particles = 2\n", NULL, 0, "t.scene:2: [snapshot]", "out of range");
+    expect_error("[snapshot]\nsample.particles = 2\n", NULL, 0, "t.scene:2: [snapshot]",
+                 "out of range");
 }
 
 static void particles_csv(void **st) {
     (void)st;
     char err[1024];
     scene_particles p;
-    const char *path = write_file("a.csv", "x,y,r,vx,vy,omega\n0,0,1e-3,0.5,0,0\n2e-3,0,1e-3,-0.5,0,1\n");
+    const char *path =
+        write_file("a.csv", "x,y,r,vx,vy,omega\n0,0,1e-3,0.5,0,0\n2e-3,0,1e-3,-0.5,0,1\n");
     assert_int_equal(scene_particles_load(path, &p, err, sizeof err), 0);
     assert_int_equal(p.n, 2);
     assert_close(p.vx[1], -0.5, 0);
@@ -291,14 +311,17 @@ static void particles_csv_by_column_name(void **st) {
     (void)st;
     char err[1024];
     scene_particles p;
-    const char *path = write_file("f.csv", "step,time,id,x,y,vx,vy,omega,theta,r\n7,0.5,0,1,2,3,4,5,6,1e-3\n");
+    const char *path =
+        write_file("f.csv", "step,time,id,x,y,vx,vy,omega,theta,r\n7,0.5,0,1,2,3,4,5,6,1e-3\n");
     assert_int_equal(scene_particles_load(path, &p, err, sizeof err), 0);
     assert_int_equal(p.n, 1);
-    assert_true(p.x[0] == 1 && p.y[0] == 2 && p.vx[0] == 3 && p.vy[0] == 4 && p.omega[0] == 5 && p.r[0] == 1e-3);
+    assert_true(p.x[0] == 1 && p.y[0] == 2 && p.vx[0] == 3 && p.vy[0] == 4 && p.omega[0] == 5 &&
+                p.r[0] == 1e-3);
     scene_particles_free(&p);
     path = write_file("g.csv", "omega,vy,vx,r,y,x\n6,5,4,1e-3,2,1\n");
     assert_int_equal(scene_particles_load(path, &p, err, sizeof err), 0);
-    assert_true(p.x[0] == 1 && p.y[0] == 2 && p.vx[0] == 4 && p.vy[0] == 5 && p.omega[0] == 6 && p.r[0] == 1e-3);
+    assert_true(p.x[0] == 1 && p.y[0] == 2 && p.vx[0] == 4 && p.vy[0] == 5 && p.omega[0] == 6 &&
+                p.r[0] == 1e-3);
     scene_particles_free(&p);
     path = write_file("h.csv", "x,y,r,vx,vy,omega,x\n");
     assert_int_equal(scene_particles_load(path, &p, err, sizeof err), -1);
@@ -328,7 +351,8 @@ static void keys_resolved(void **st) {
         }
         if (scene_key_resolved(&S, k, 0, &sec, &key, v, sizeof v) != 0) fail();
         assert_true(strlen(sec) > 0 && strlen(key) > 0);
-        if (!strcmp(sec, "material") && !strcmp(key, "mu")) found_mu = !strcmp(v, "0.29999999999999999");
+        if (!strcmp(sec, "material") && !strcmp(key, "mu"))
+            found_mu = !strcmp(v, "0.29999999999999999");
         if (!strcmp(sec, "material") && !strcmp(key, "beta")) {
             char want[64];
             snprintf(want, sizeof want, "%.17g", d.beta);
@@ -337,7 +361,8 @@ static void keys_resolved(void **st) {
         if (!strcmp(sec, "wall") && !strcmp(key, "mu")) {
             assert_int_equal(scene_key_resolved(&S, k, 1, &sec, &key, v, sizeof v), 0);
             walls_mu = !strcmp(v, "0.25");
-            assert_int_equal(scene_key_resolved(&S, k, 2, &sec, &key, v, sizeof v), -1); /* two walls */
+            assert_int_equal(scene_key_resolved(&S, k, 2, &sec, &key, v, sizeof v),
+                             -1); /* two walls */
         }
     }
     assert_true(found_mu);
@@ -348,8 +373,8 @@ static void keys_resolved(void **st) {
 
 static void shipped_scenes_load(void **st) {
     (void)st;
-    const char *names[] = {"../scenes/moon.scene", "../scenes/earth.scene", "../scenes/earth_vs_moon.scene",
-                           "../scenes/small.scene"};
+    const char *names[] = {"../scenes/moon.scene", "../scenes/earth.scene",
+                           "../scenes/earth_vs_moon.scene", "../scenes/small.scene"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         char path[512], err[2048];
         snprintf(path, sizeof path, "%s", names[i] + 3); /* tests run from the top folder */

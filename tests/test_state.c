@@ -51,9 +51,12 @@ static void same_world(const dem_world *a, const dem_world *b) {
     const double ta = dem_world_time(a), tb = dem_world_time(b);
     assert_memory_equal(&ta, &tb, sizeof ta);
     assert_int_equal(dem_world_count(a), dem_world_count(b));
-    assert_memory_equal(dem_world_ids(a), dem_world_ids(b), (size_t)dem_world_count(a) * sizeof *dem_world_ids(a));
-    assert_memory_equal(dem_world_bodies(a), dem_world_bodies(b), (size_t)dem_world_count(a) * sizeof(dem_body));
-    assert_memory_equal(dem_world_rotations(a), dem_world_rotations(b), (size_t)dem_world_count(a) * sizeof(double));
+    assert_memory_equal(dem_world_ids(a), dem_world_ids(b),
+                        (size_t)dem_world_count(a) * sizeof *dem_world_ids(a));
+    assert_memory_equal(dem_world_bodies(a), dem_world_bodies(b),
+                        (size_t)dem_world_count(a) * sizeof(dem_body));
+    assert_memory_equal(dem_world_rotations(a), dem_world_rotations(b),
+                        (size_t)dem_world_count(a) * sizeof(double));
     assert_int_equal(dem_world_entry_count(a), dem_world_entry_count(b));
     for (int i = 0; i < dem_world_count(a); i++) {
         int fa, ea, fb, eb;
@@ -104,7 +107,8 @@ static void restart_same_bits(int periodic) {
     steps(c, N / 2);
     /* rebuilds (and reorderings) before the save and after it */
     if (!(rebuilds_half >= 3 && dem_world_rebuilds(a) >= rebuilds_half + 2))
-        print_error("rebuilds: %ld before the save, %ld at the end\n", rebuilds_half, dem_world_rebuilds(a));
+        print_error("rebuilds: %ld before the save, %ld at the end\n", rebuilds_half,
+                    dem_world_rebuilds(a));
     assert_true(rebuilds_half >= 3 && dem_world_rebuilds(a) >= rebuilds_half + 2);
     same_world(a, c);
     /* and the run goes on to the same bits after that */
@@ -168,7 +172,8 @@ static size_t section_at(const unsigned char *d, size_t n, const char *tag) {
 static void refused(const char *needle) {
     char err[1024] = "";
     io_state *s = io_state_read(path, err, sizeof err);
-    if (s || !strstr(err, needle)) print_error("expected a refusal with '%s', got '%s'\n", needle, err);
+    if (s || !strstr(err, needle))
+        print_error("expected a refusal with '%s', got '%s'\n", needle, err);
     assert_null(s);
     assert_non_null(strstr(err, path));
 }
@@ -205,7 +210,8 @@ static void lying_counts_refused(void **st) {
     size_t n;
     unsigned char *d = saved(&n);
     assert_non_null(d);
-    const size_t part = section_at(d, n, "PART"), nbrs = section_at(d, n, "NBRS"), wall = section_at(d, n, "WALL");
+    const size_t part = section_at(d, n, "PART"), nbrs = section_at(d, n, "NBRS"),
+                 wall = section_at(d, n, "WALL");
     assert_true(part > 0 && nbrs > 0 && wall > 0);
     char err[1024];
     static const struct {
@@ -213,11 +219,12 @@ static void lying_counts_refused(void **st) {
         size_t off;
         uint32_t v;
         const char *needle;
-    } lies[] = {{"PART", 0, 0x7fffffff, "particle section"},
-                {"NBRS", 4, 0x7fffffff, "neighbour section"},
-                {"NBRS", 8 + 4 * 10, 0x40000000, "neighbour list is inconsistent"}, /* nb_start[10] */
-                {"WALL", 0, 3, "wall count differs"},
-                {"WALL", 4 + 88, 0xffffffff, "wall's contact list"}};
+    } lies[] = {
+        {"PART", 0, 0x7fffffff, "particle section"},
+        {"NBRS", 4, 0x7fffffff, "neighbour section"},
+        {"NBRS", 8 + 4 * 10, 0x40000000, "neighbour list is inconsistent"}, /* nb_start[10] */
+        {"WALL", 0, 3, "wall count differs"},
+        {"WALL", 4 + 88, 0xffffffff, "wall's contact list"}};
     for (size_t k = 0; k < sizeof lies / sizeof lies[0]; k++) {
         unsigned char *e = malloc(n);
         assert_non_null(e);

@@ -26,7 +26,8 @@ static void matrix_limits_match_theory(void **state) {
     const double zetas[] = {0.0, 0.1, 0.3, 0.5, 0.9};
     for (int m = 0; m < STUDY_N_METHODS; m++)
         for (int z = 0; z < 5; z++) {
-            const double th = study_spring_limit_theory(m, zetas[z]), mx = study_spring_limit_matrix(m, zetas[z]);
+            const double th = study_spring_limit_theory(m, zetas[z]),
+                         mx = study_spring_limit_matrix(m, zetas[z]);
             assert_close(mx, th, 1e-5);
         }
     /* the two named in the issue */
@@ -36,7 +37,8 @@ static void matrix_limits_match_theory(void **state) {
     assert_close(study_spring_radius(STUDY_EULER, 0.3, 0.0), sqrt(1.09), 1e-12);
     /* semi-implicit Euler and the leapfrog are one map */
     for (double h = 0.1; h < 3; h += 0.1)
-        assert_close(study_spring_radius(STUDY_SEMI_IMPLICIT, h, 0.4), study_spring_radius(STUDY_LEAPFROG, h, 0.4), 0);
+        assert_close(study_spring_radius(STUDY_SEMI_IMPLICIT, h, 0.4),
+                     study_spring_radius(STUDY_LEAPFROG, h, 0.4), 0);
 }
 
 /* The recurrences measured by power iteration agree with the matrices. */
@@ -85,8 +87,9 @@ static dem_world *box_world(void) {
     for (int i = 0; i < n; i++) {
         const int ix = i % 10, iy = i / 10;
         const double r = 1e-3 * (0.8 + 0.2 * dem_rng_uniform(&g));
-        dem_world_add(w, 2.2e-3 * ix + 1.2e-3, 2.2e-3 * iy + 1.2e-3, r, 0.2 * (dem_rng_uniform(&g) - 0.5),
-                      0.2 * (dem_rng_uniform(&g) - 0.5), 10 * (dem_rng_uniform(&g) - 0.5));
+        dem_world_add(w, 2.2e-3 * ix + 1.2e-3, 2.2e-3 * iy + 1.2e-3, r,
+                      0.2 * (dem_rng_uniform(&g) - 0.5), 0.2 * (dem_rng_uniform(&g) - 0.5),
+                      10 * (dem_rng_uniform(&g) - 0.5));
     }
     const double W = 22.4e-3;
     dem_world_add_wall(w, 0, 0, W, 0);
@@ -127,17 +130,20 @@ static void leapfrog_matches_core_bit_for_bit(void **state) {
         assert_int_equal(study_world_step(b, STUDY_LEAPFROG), 0);
         assert_int_equal(study_world_step(c, STUDY_SEMI_IMPLICIT), 0);
     }
-    assert_true(dem_world_rebuilds(a) > 2); /* the lists were rebuilt, slots reordered, along the way */
+    assert_true(dem_world_rebuilds(a) >
+                2); /* the lists were rebuilt, slots reordered, along the way */
     assert_same_state(a, b);
     assert_same_state(a, c);
-    for (int k = 0; k < dem_world_wall_count(a); k++) assert_true(dem_world_walls(a)[k].x1 == dem_world_walls(b)[k].x1);
+    for (int k = 0; k < dem_world_wall_count(a); k++)
+        assert_true(dem_world_walls(a)[k].x1 == dem_world_walls(b)[k].x1);
     dem_world_destroy(a);
     dem_world_destroy(b);
     dem_world_destroy(c);
 
     static scene s;
     char err[1024];
-    assert_int_equal(scene_load("scenes/study/components_4000.scene", NULL, 0, &s, err, sizeof err), 0);
+    assert_int_equal(scene_load("scenes/study/components_4000.scene", NULL, 0, &s, err, sizeof err),
+                     0);
     scene_particles p;
     assert_int_equal(scene_particles_for(&s, &p, err, sizeof err), 0);
     dem_timestep_info ti;
@@ -202,7 +208,8 @@ static void servo_chatter_detector(void **state) {
     for (k = 0; k < 5000; k++) assert_false(bx_servo_watch_push(&w, 0.005 * ((k & 1) ? 1 : -1)));
     /* a slow oscillation (period 100 steps), large: not chatter */
     bx_servo_watch_init(&w);
-    for (k = 0; k < 5000; k++) assert_false(bx_servo_watch_push(&w, 0.2 * sin(2 * M_PI * k / 100.0)));
+    for (k = 0; k < 5000; k++)
+        assert_false(bx_servo_watch_push(&w, 0.2 * sin(2 * M_PI * k / 100.0)));
     /* a burst that dies out within two windows is not reported */
     bx_servo_watch_init(&w);
     for (k = 0; k < 5000; k++) {

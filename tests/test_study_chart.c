@@ -123,8 +123,9 @@ static void speed_accuracy_csv_complete(void **st) {
     char p[400];
     snprintf(p, sizeof p, "%s/speed_accuracy.csv", dir);
     assert_int_equal(csv_load(&c, p), 0);
-    const char *need[] = {"sweep", "parameter", "value", "wall_seconds", "particle_steps", "error_peak_phi_deg",
-                          "error_curve_pct", "reference", "status"};
+    const char *need[] = {"sweep",           "parameter",      "value",
+                          "wall_seconds",    "particle_steps", "error_peak_phi_deg",
+                          "error_curve_pct", "reference",      "status"};
     for (size_t k = 0; k < sizeof need / sizeof need[0]; k++) col(&c, need[k]);
     for (int r = 0; r < c.n; r++) assert_int_equal(c.ncol[r], c.nhead);
     /* the quick plan: 6 steps + the chaos floor, 4 rates + the chaos floor, 1 mass scaling,
@@ -162,7 +163,8 @@ static void step_past_the_limit_is_not_silent(void **st) {
     double err_default = NAN, err_big = NAN;
     int big_failed = 0;
     for (int r = 0; r < c.n; r++) {
-        if (strcmp(get(&c, r, "sweep"), "timestep") || strstr(get(&c, r, "variant"), "floor")) continue;
+        if (strcmp(get(&c, r, "sweep"), "timestep") || strstr(get(&c, r, "variant"), "floor"))
+            continue;
         const double v = num(&c, r, "value");
         const char *status = get(&c, r, "status");
         if (v <= 1.0) assert_int_equal(strncmp(status, "ok", 2), 0);

@@ -65,8 +65,8 @@ static const char base_text[] =
     "[biaxial]\nconfining = 1500 3000 6000\nmax_axial_strain = 0.06\n";
 
 /* Load base_text + extra; returns 0 or -1 with err. */
-static int load(const char *extra, const char *const *sets, int n_sets, int quick, sweep_spec *sp, char *err,
-                size_t n) {
+static int load(const char *extra, const char *const *sets, int n_sets, int quick, sweep_spec *sp,
+                char *err, size_t n) {
     static char text[4096];
     snprintf(text, sizeof text, "%s%s", base_text, extra);
     const char *path = write_scene("s.scene", text);
@@ -81,7 +81,8 @@ static void expect_error(const char *extra, const char *const *sets, int n_sets,
     char err[2048] = "";
     int rc = load(extra, sets, n_sets, 0, &sp, err, sizeof err);
     if (rc == 0 || !strstr(err, where) || !strstr(err, what))
-        print_error("extra = '%s'\n  got rc %d, err '%s'\n  wanted '%s' and '%s'\n", extra, rc, err, where, what);
+        print_error("extra = '%s'\n  got rc %d, err '%s'\n  wanted '%s' and '%s'\n", extra, rc, err,
+                    where, what);
     assert_int_equal(rc, -1);
     assert_non_null(strstr(err, where));
     assert_non_null(strstr(err, what));
@@ -92,30 +93,38 @@ static void errors_name_file_and_line(void **state) {
     (void)state;
     char where[600];
     snprintf(where, sizeof where, "%s/s.scene:14", tmpdir);
-    expect_error("[sweep]\nmode = one_at_a_time\nmu = 0.1 abc\n", NULL, 0, where, "'abc' is not a number");
+    expect_error("[sweep]\nmode = one_at_a_time\nmu = 0.1 abc\n", NULL, 0, where,
+                 "'abc' is not a number");
     expect_error("[sweep]\nmode = one_at_a_time\nmu = 0.1 -0.2\n", NULL, 0, where, "out of range");
     expect_error("[sweep]\nmode = one_at_a_time\nmus = 0.1\n", NULL, 0, where, "did you mean 'mu'");
     expect_error("[sweep]\nmode = one_at_a_time\nenvironments = earth mars\n", NULL, 0, where,
                  "'mars' is not an environment");
     expect_error("[sweep]\nmode = one_at_a_time\nbeta = 0 0\n", NULL, 0, where, "lists 0 twice");
-    expect_error("[sweep]\nmode = one_at_a_time\nmode = full\n", NULL, 0, where, "given twice (first at");
-    expect_error("[sweep]\nmode = none\nmu = 0.1\n", NULL, 0, ":13", "expected one_at_a_time, full or points");
-    expect_error("[sweep]\nmode = points\npoint = mu=0.5 colour=red\n", NULL, 0, where, "unknown field 'colour'");
-    expect_error("[sweep]\nmode = points\npoint = mu=0.5 void_ratio=0.05\n", NULL, 0, where, "out of range");
+    expect_error("[sweep]\nmode = one_at_a_time\nmode = full\n", NULL, 0, where,
+                 "given twice (first at");
+    expect_error("[sweep]\nmode = none\nmu = 0.1\n", NULL, 0, ":13",
+                 "expected one_at_a_time, full or points");
+    expect_error("[sweep]\nmode = points\npoint = mu=0.5 colour=red\n", NULL, 0, where,
+                 "unknown field 'colour'");
+    expect_error("[sweep]\nmode = points\npoint = mu=0.5 void_ratio=0.05\n", NULL, 0, where,
+                 "out of range");
     expect_error("[sweep]\nmode = points\npoint = mu=0.5 prepare_vdw=no\n", NULL, 0, where,
                  "prepare_vdw = 'no' should be on or off");
-    expect_error("[sweep]\nmode = one_at_a_time\nvoid_ratio = 0.23 0.25 1.5\n", NULL, 0, where, "out of range");
+    expect_error("[sweep]\nmode = one_at_a_time\nvoid_ratio = 0.23 0.25 1.5\n", NULL, 0, where,
+                 "out of range");
     expect_error("[sweep]\nmode = one_at_a_time\nquick_confining = 1000 2000\n", NULL, 0, where,
                  "three or more confining stresses");
     expect_error("[sweep]\nmode = one_at_a_time\ncompare_confining = 7000\n", NULL, 0, where,
                  "not one of [biaxial] confining");
-    expect_error("[sweep]\nmode = points\n", NULL, 0, "s.scene", "needs one or more 'point = ...' lines");
+    expect_error("[sweep]\nmode = points\n", NULL, 0, "s.scene",
+                 "needs one or more 'point = ...' lines");
     /* fewer than three confining stresses */
     const char *one[] = {"biaxial.confining=1000 2000"};
     expect_error("[sweep]\nmode = one_at_a_time\n", one, 1, "s.scene", "needs three or more");
     /* an override names itself */
     const char *bad[] = {"sweep.beta=0 x"};
-    expect_error("[sweep]\nmode = one_at_a_time\n", bad, 1, "--set sweep.beta=0 x", "'x' is not a number");
+    expect_error("[sweep]\nmode = one_at_a_time\n", bad, 1, "--set sweep.beta=0 x",
+                 "'x' is not a number");
     /* no [sweep] section at all */
     expect_error("", NULL, 0, "s.scene", "no [sweep] section");
 }
@@ -136,9 +145,11 @@ static void the_grid(void **state) {
     (void)state;
     static sweep_spec sp;
     char err[2048];
-    assert_int_equal(load("[sweep]\nenvironments = earth moon moon_no_vdw earth_vdw\nmu = 0.1 0.3 0.5 0.7\n"
-                          "beta = 0 0.25 0.5 1.0 1.5\nvoid_ratio = 0.24 0.26 0.28\n",
-                          NULL, 0, 0, &sp, err, sizeof err), 0);
+    assert_int_equal(
+        load("[sweep]\nenvironments = earth moon moon_no_vdw earth_vdw\nmu = 0.1 0.3 0.5 0.7\n"
+             "beta = 0 0.25 0.5 1.0 1.5\nvoid_ratio = 0.24 0.26 0.28\n",
+             NULL, 0, 0, &sp, err, sizeof err),
+        0);
     sweep_plan pl;
     assert_int_equal(sweep_plan_make(&sp, &pl, err, sizeof err), 0);
     /* per environment: centre + 4 mu + 5 beta + 2 void ratios = 12 */
@@ -255,7 +266,8 @@ static void the_cache(void **state) {
     assert_int_equal(back.n_rows, 50);
     assert_memory_equal(back.rows, r.rows, 50 * sizeof *r.rows);
     assert_memory_equal(&back.sum, &r.sum, sizeof r.sum);
-    assert_true(back.dt == r.dt && back.steps == r.steps && back.void_ratio_initial == r.void_ratio_initial);
+    assert_true(back.dt == r.dt && back.steps == r.steps &&
+                back.void_ratio_initial == r.void_ratio_initial);
     sweep_test_result_free(&back);
     /* read with another key: not used */
     assert_int_equal(sweep_cache_read(path, k2, &c, 0, &back), 0);
@@ -292,7 +304,21 @@ static void the_cache(void **state) {
 
 /* --- the trends, measured ------------------------------------------------------------- */
 
-enum { MOON0, MOON1, MOON2, EARTH0, EARTH1, EARTH2, MU01, BETA0, LOOSE, NOVDW0, NOVDW1, NOVDW2, N_TREND };
+enum {
+    MOON0,
+    MOON1,
+    MOON2,
+    EARTH0,
+    EARTH1,
+    EARTH2,
+    MU01,
+    BETA0,
+    LOOSE,
+    NOVDW0,
+    NOVDW1,
+    NOVDW2,
+    N_TREND
+};
 
 /* 1000 disks (smaller Earth samples now and then jam in a column for a moment, doubling q:
  * measured at 400 disks, seed 3, 3 kPa), 4 % axial strain (the dense peaks come by 2 %), the
@@ -314,9 +340,11 @@ static const char trend_grid[] =
 static void the_runner_under_a_sanitizer(void) {
     static sweep_spec sp;
     char err[2048];
-    const char *sets[] = {"sample.particles=200", "sample.void_ratio=0.27", "biaxial.max_axial_strain=0.004"};
-    assert_int_equal(load("[sweep]\nmode = points\npoint = label=a environment=moon\n", sets, 3, 0, &sp, err,
-                          sizeof err), 0);
+    const char *sets[] = {"sample.particles=200", "sample.void_ratio=0.27",
+                          "biaxial.max_axial_strain=0.004"};
+    assert_int_equal(load("[sweep]\nmode = points\npoint = label=a environment=moon\n", sets, 3, 0,
+                          &sp, err, sizeof err),
+                     0);
     sweep_plan pl;
     assert_int_equal(sweep_plan_make(&sp, &pl, err, sizeof err), 0);
     sweep_plan q = pl;
@@ -402,19 +430,25 @@ static void the_trends_of_the_paper(void **state) {
     sweep_point_evaluate(&q, 2, res, &novdw);
     assert_true(moon.ok && earth.ok && novdw.ok);
     const double phi_c = res[EARTH1].sum.peak_phi_deg;
-    printf("  %s; earth, 3 kPa: peak phi %.2f (mu %g, beta %g, e0 %g); mu 0.1: %.2f; beta 0: %.2f; e0 0.28: %.2f\n",
-           seed, phi_c, pl.mu0, pl.beta0, pl.e0, res[MU01].sum.peak_phi_deg, res[BETA0].sum.peak_phi_deg,
-           res[LOOSE].sum.peak_phi_deg);
+    printf("  %s; earth, 3 kPa: peak phi %.2f (mu %g, beta %g, e0 %g); mu 0.1: %.2f; beta 0: %.2f; "
+           "e0 0.28: %.2f\n",
+           seed, phi_c, pl.mu0, pl.beta0, pl.e0, res[MU01].sum.peak_phi_deg,
+           res[BETA0].sum.peak_phi_deg, res[LOOSE].sum.peak_phi_deg);
     for (int k = 0; k < 3; k++)
-        printf("  sigma3 %.1f kPa: peak q moon %.2f kPa, earth %.2f kPa (ratio %.3f); max dilatancy moon %.1f, "
-               "earth %.1f deg\n", res[MOON0 + k].sum.sigma3 / 1e3, res[MOON0 + k].sum.peak_q / 1e3,
-               res[EARTH0 + k].sum.peak_q / 1e3, res[MOON0 + k].sum.peak_q / res[EARTH0 + k].sum.peak_q,
+        printf("  sigma3 %.1f kPa: peak q moon %.2f kPa, earth %.2f kPa (ratio %.3f); max "
+               "dilatancy moon %.1f, "
+               "earth %.1f deg\n",
+               res[MOON0 + k].sum.sigma3 / 1e3, res[MOON0 + k].sum.peak_q / 1e3,
+               res[EARTH0 + k].sum.peak_q / 1e3,
+               res[MOON0 + k].sum.peak_q / res[EARTH0 + k].sum.peak_q,
                res[MOON0 + k].sum.max_dilatancy_deg, res[EARTH0 + k].sum.max_dilatancy_deg);
-    printf("  envelopes: moon phi %.2f c %.3f kPa; earth phi %.2f c %.3f kPa; mean max dilatancy moon %.2f, earth "
-           "%.2f deg\n", moon.env.friction_angle_deg, moon.env.cohesion / 1e3, earth.env.friction_angle_deg,
+    printf("  envelopes: moon phi %.2f c %.3f kPa; earth phi %.2f c %.3f kPa; mean max dilatancy "
+           "moon %.2f, earth "
+           "%.2f deg\n",
+           moon.env.friction_angle_deg, moon.env.cohesion / 1e3, earth.env.friction_angle_deg,
            earth.env.cohesion / 1e3, moon.max_dilatancy_deg, earth.max_dilatancy_deg);
-    printf("  lunar gravity without van der Waals: phi %.2f c %.3f kPa\n", novdw.env.friction_angle_deg,
-           novdw.env.cohesion / 1e3);
+    printf("  lunar gravity without van der Waals: phi %.2f c %.3f kPa\n",
+           novdw.env.friction_angle_deg, novdw.env.cohesion / 1e3);
     /* strength rises with mu and with beta */
     assert_lt(res[MU01].sum.peak_phi_deg + TREND_MU_MARGIN, phi_c);
     assert_lt(res[BETA0].sum.peak_phi_deg + TREND_BETA_MARGIN, phi_c);
@@ -422,7 +456,8 @@ static void the_trends_of_the_paper(void **state) {
     assert_lt(res[LOOSE].sum.peak_phi_deg + TREND_VOID_MARGIN, phi_c);
     /* the Moon is stronger than the Earth at every confining stress */
     for (int k = 0; k < 3; k++)
-        assert_lt(res[EARTH0 + k].sum.peak_q * (1.0 + TREND_MOON_Q_MARGIN), res[MOON0 + k].sum.peak_q);
+        assert_lt(res[EARTH0 + k].sum.peak_q * (1.0 + TREND_MOON_Q_MARGIN),
+                  res[MOON0 + k].sum.peak_q);
     /* cohesion near zero without van der Waals, and well above it with */
     assert_lt(fabs(novdw.env.cohesion), TREND_NO_VDW_C_MAX);
     assert_lt(novdw.env.cohesion + TREND_MOON_C_MARGIN, moon.env.cohesion);

@@ -54,7 +54,8 @@ static char list[8192];
 
 static void list_and_slurm(void **st) {
     (void)st;
-    assert_int_equal(run("./regolith sweep %s/tiny.scene -o %s/sh --set 'material.beta=2' --list", tmp, tmp), 0);
+    assert_int_equal(
+        run("./regolith sweep %s/tiny.scene -o %s/sh --set 'material.beta=2' --list", tmp, tmp), 0);
     snprintf(list, sizeof list, "%s", out);
     int lines = 0;
     for (const char *q = list; (q = strchr(q, '\n')); q++) lines++;
@@ -69,18 +70,20 @@ static void list_and_slurm(void **st) {
     const char *line = list;
     for (int k = 1; k <= 3; k++) {
         const char *nl = strchr(line, '\n');
-        assert_int_equal(run("SLURM_ARRAY_TASK_ID=%d SLURM_SWEEP_DRY=1 REGOLITH=./regolith tools/slurm_sweep.sh "
-                             "%s/tiny.scene -o %s/sh --set 'material.beta=2'",
-                             k, tmp, tmp),
-                         0);
+        assert_int_equal(
+            run("SLURM_ARRAY_TASK_ID=%d SLURM_SWEEP_DRY=1 REGOLITH=./regolith tools/slurm_sweep.sh "
+                "%s/tiny.scene -o %s/sh --set 'material.beta=2'",
+                k, tmp, tmp),
+            0);
         assert_int_equal(strlen(out), (size_t)(nl - line + 1));
         assert_memory_equal(out, line, (size_t)(nl - line + 1));
         line = nl + 1;
     }
-    assert_int_equal(run("SLURM_ARRAY_TASK_ID=4 SLURM_SWEEP_DRY=1 REGOLITH=./regolith tools/slurm_sweep.sh "
-                         "%s/tiny.scene -o %s/sh --set 'material.beta=2'",
-                         tmp, tmp),
-                     1);
+    assert_int_equal(
+        run("SLURM_ARRAY_TASK_ID=4 SLURM_SWEEP_DRY=1 REGOLITH=./regolith tools/slurm_sweep.sh "
+            "%s/tiny.scene -o %s/sh --set 'material.beta=2'",
+            tmp, tmp),
+        1);
     expect_in("has no test 4");
     assert_int_equal(run("./regolith sweep %s/tiny.scene --shard 0/3", tmp), 2);
     expect_in("1 <= I <= N");
@@ -90,14 +93,18 @@ static void list_and_slurm(void **st) {
 static void shards_under_parallel_then_gather(void **st) {
     (void)st;
     if (run("command -v parallel") != 0)
-        run("(apt-get install -y -qq parallel || (apt-get update -qq && apt-get install -y -qq parallel)) "
+        run("(apt-get install -y -qq parallel || (apt-get update -qq && apt-get install -y -qq "
+            "parallel)) "
             ">/dev/null 2>&1");
     if (run("command -v parallel") != 0) {
-        printf("test_sweep_shard: SKIPPED running the shards with GNU parallel: it is not installed and could not be "
+        printf("test_sweep_shard: SKIPPED running the shards with GNU parallel: it is not "
+               "installed and could not be "
                "(apt-get install parallel)\n");
         skip();
     }
-    int rc = run("./regolith sweep %s/tiny.scene -o %s/sh --set 'material.beta=2' --list | parallel -j2", tmp, tmp);
+    int rc =
+        run("./regolith sweep %s/tiny.scene -o %s/sh --set 'material.beta=2' --list | parallel -j2",
+            tmp, tmp);
     if (rc) print_error("%s\n", out);
     assert_int_equal(rc, 0);
     assert_int_equal(run("ls %s/sh/cache | grep -c '\\.txt$'", tmp), 0);
@@ -105,14 +112,16 @@ static void shards_under_parallel_then_gather(void **st) {
     assert_int_equal(run("ls -a %s/sh/cache | grep -c '\\.tmp\\.' || true", tmp), 0);
     assert_int_equal(atoi(out), 0);
     /* gather: nothing computed, the same strength as one sweep in one piece */
-    rc = run("./regolith sweep %s/tiny.scene -o %s/sh --set 'material.beta=2' --no-charts", tmp, tmp);
+    rc = run("./regolith sweep %s/tiny.scene -o %s/sh --set 'material.beta=2' --no-charts", tmp,
+             tmp);
     if (rc) print_error("%s\n", out);
     assert_int_equal(rc, 0);
     expect_in("0 tests computed");
     expect_in("3 read from");
-    assert_int_equal(run("./regolith sweep %s/tiny.scene -o %s/one --set 'material.beta=2' --no-charts --quiet", tmp,
-                         tmp),
-                     0);
+    assert_int_equal(
+        run("./regolith sweep %s/tiny.scene -o %s/one --set 'material.beta=2' --no-charts --quiet",
+            tmp, tmp),
+        0);
     assert_int_equal(run("cmp %s/sh/strength.csv %s/one/strength.csv", tmp, tmp), 0);
 }
 

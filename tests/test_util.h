@@ -133,7 +133,8 @@ static inline int test_run(char *out, size_t n, const char *fmt, ...) {
  * the side ones squeezing at 0.02 m/s, mu 0.3 against them. A thin skin (0.02 r): many
  * rebuilds and slot reorderings in a short run. w was made with room for nx ny disks and its
  * material set (the masses follow the density); it is left prepared, at dt = 2e-7 s. */
-static inline void test_packing_fill(dem_world *w, int nx, int ny, int periodic, int vdw, uint64_t seed) {
+static inline void test_packing_fill(dem_world *w, int nx, int ny, int periodic, int vdw,
+                                     uint64_t seed) {
     const int n = nx * ny;
     const double r = 2e-4, h = (periodic ? 2.01 : 1.995) * r, hy = h * 0.8660254037844386;
     const double Lx = nx * h, Ly = ny * hy;
@@ -149,8 +150,8 @@ static inline void test_packing_fill(dem_world *w, int nx, int ny, int periodic,
         int ix = i % nx, iy = i / nx;
         double rr = r * (1.0 + 0.004 * (dem_rng_uniform(&g) - 0.5));
         double x = (ix + 0.5 + 0.5 * (iy % 2)) * h, y = (iy + 0.5) * hy;
-        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5), 0.4 * (dem_rng_uniform(&g) - 0.5),
-                      100 * (dem_rng_uniform(&g) - 0.5));
+        dem_world_add(w, x, y, rr, 0.4 * (dem_rng_uniform(&g) - 0.5),
+                      0.4 * (dem_rng_uniform(&g) - 0.5), 100 * (dem_rng_uniform(&g) - 0.5));
     }
     if (periodic) {
         const dem_cell cell = {.on = 1, .lx = Lx, .ly = Ly, .rate_x = -50.0, .rate_y = 50.0};

@@ -48,18 +48,21 @@ static void write_scene(void) {
     fputs("x,y,r,vx,vy,omega\n", f);
     for (int k = 0; k < 96; k++) {
         const double r = 0.500e-3 + 0.001e-3 * ((k * 37) % 10);
-        fprintf(f, "%.17g,%.17g,%.17g,0,0,0\n", 0.5e-3 + 1.0e-3 * (k % 12), 0.5e-3 + 1.0e-3 * (k / 12), r);
+        fprintf(f, "%.17g,%.17g,%.17g,0,0,0\n", 0.5e-3 + 1.0e-3 * (k % 12),
+                0.5e-3 + 1.0e-3 * (k / 12), r);
     }
     fclose(f);
     snprintf(path, sizeof path, "%s/pile.scene", tmp);
     f = fopen(path, "w");
     assert_non_null(f);
-    fprintf(f, "[scene]\nname = pile\ntype = free\n[environment]\npreset = moon\nmicro_separation = %g\n"
-               "[material]\nkn = %g\nbeta = %g\nzeta_n = 0.3\n[particles]\nfile = pile.csv\n"
-               "[wall]\nfrom = -0.0001 0\nto = 0.0121 0\n[wall]\nfrom = 0 0\nto = 0 0.01\n"
-               "[wall]\nfrom = 0.012 0\nto = 0.012 0.01\n"
-               "[run]\nduration = 3e-4\noutput_every = 4000\ntrajectory = off\n[output]\nvtk = on\n",
-            D, kn, beta);
+    fprintf(
+        f,
+        "[scene]\nname = pile\ntype = free\n[environment]\npreset = moon\nmicro_separation = %g\n"
+        "[material]\nkn = %g\nbeta = %g\nzeta_n = 0.3\n[particles]\nfile = pile.csv\n"
+        "[wall]\nfrom = -0.0001 0\nto = 0.0121 0\n[wall]\nfrom = 0 0\nto = 0 0.01\n"
+        "[wall]\nfrom = 0.012 0\nto = 0.012 0.01\n"
+        "[run]\nduration = 3e-4\noutput_every = 4000\ntrajectory = off\n[output]\nvtk = on\n",
+        D, kn, beta);
     fclose(f);
 }
 
@@ -103,7 +106,8 @@ static void check_layout(const char *path, long *n_points) {
 
 static int have_vtk_python(void) {
     if (run(PY " -c 'import vtk' ") == 0) return 1;
-    run("(apt-get install -y -qq python3-vtk9 || (apt-get update -qq && apt-get install -y -qq python3-vtk9)) "
+    run("(apt-get install -y -qq python3-vtk9 || (apt-get update -qq && apt-get install -y -qq "
+        "python3-vtk9)) "
         ">/dev/null 2>&1");
     return run(PY " -c 'import vtk' ") == 0;
 }
@@ -131,20 +135,23 @@ static void free_scene_series(void **st) {
     assert_int_equal(np, 96);
     snprintf(path, sizeof path, "%s/out/vtk/moon/contacts_000004000.vtp", tmp);
     check_layout(path, &np);
-    assert_true(np > 2 * 96); /* two points per contact; a settled pile has more than one per grain */
+    assert_true(np >
+                2 * 96); /* two points per contact; a settled pile has more than one per grain */
     snprintf(path, sizeof path, "%s/out/vtk/moon/walls_000004000.vtp", tmp);
     check_layout(path, &np);
     assert_int_equal(np, 6);
-    assert_int_equal(run("ls -a %s/out/vtk %s/out/vtk/moon | grep -c '\\.tmp\\.' || true", tmp, tmp), 0);
+    assert_int_equal(
+        run("ls -a %s/out/vtk %s/out/vtk/moon | grep -c '\\.tmp\\.' || true", tmp, tmp), 0);
     assert_int_equal(atoi(out), 0);
 
     if (!have_vtk_python()) {
-        printf("test_vtk: SKIPPED reading back with VTK: python3-vtk9 is not installed and could not be "
+        printf("test_vtk: SKIPPED reading back with VTK: python3-vtk9 is not installed and could "
+               "not be "
                "installed (apt-get install python3-vtk9)\n");
         skip();
     }
-    rc = run(PY " tests/vtk_check.py %s/out moon %s/pile.csv %g %g %g %g %g 3", tmp, tmp, kn, beta, hamaker, D,
-             cutf);
+    rc = run(PY " tests/vtk_check.py %s/out moon %s/pile.csv %g %g %g %g %g 3", tmp, tmp, kn, beta,
+             hamaker, D, cutf);
     printf("%s", out);
     assert_int_equal(rc, 0);
     /* the scene is meant to show adhesion: some contacts must be held in tension */
@@ -153,11 +160,13 @@ static void free_scene_series(void **st) {
 
 static void biaxial_series_per_test(void **st) {
     (void)st;
-    int rc = run("./regolith run scenes/small.scene -o %s/bx --quiet --no-render --set sample.particles=100 "
-                 "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.004 --set biaxial.strain_rate=3 "
-                 "--set 'biaxial.confining=5e3 10e3' --set run.output_every=500 --set output.vtk=on "
-                 "--set output.vtk_every=5000",
-                 tmp);
+    int rc = run(
+        "./regolith run scenes/small.scene -o %s/bx --quiet --no-render --set sample.particles=100 "
+        "--set sample.void_ratio=0.26 --set biaxial.max_axial_strain=0.004 --set "
+        "biaxial.strain_rate=3 "
+        "--set 'biaxial.confining=5e3 10e3' --set run.output_every=500 --set output.vtk=on "
+        "--set output.vtk_every=5000",
+        tmp);
     if (rc) print_error("%s\n", out);
     assert_int_equal(rc, 0);
     char path[600];

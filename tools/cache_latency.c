@@ -37,7 +37,8 @@ int main(void) {
         const double t0 = now();
         for (size_t k = 0; k < loads; k++) p = next[p];
         const double t = now() - t0;
-        printf("%7zu KB: %6.1f ns per dependent load%s\n", kb, 1e9 * t / loads, p == (size_t)-1 ? " " : "");
+        printf("%7zu KB: %6.1f ns per dependent load%s\n", kb, 1e9 * t / loads,
+               p == (size_t)-1 ? " " : "");
         free(next);
         free(perm);
     }

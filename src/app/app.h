@@ -27,7 +27,7 @@ typedef struct {
     int movie;                  /* --movie: movie.mp4 beside the frames ([render] movie = mp4) */
     int force;                  /* --force: run what the memory and time estimates refuse */
     const char *command_line;   /* the whole command line, for summary.json */
-    const char *resume;         /* --resume DIR: go on from DIR/checkpoint.state (app_checkpoint.h) */
+    const char *resume; /* --resume DIR: go on from DIR/checkpoint.state (app_checkpoint.h) */
 } app_options;
 
 /* Set by the signal handler to the signal's number; read by the run loops. A signal handler

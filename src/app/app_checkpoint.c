@@ -27,7 +27,8 @@ static void output_params(const scene *s, double v[4]) {
     v[2] = s->vtk;
     v[3] = (double)(s->vtk_every > 0 ? s->vtk_every : s->output_every);
 }
-static const char *const output_names[4] = {"run.output_every", "run.trajectory", "output.vtk", "output.vtk_every"};
+static const char *const output_names[4] = {"run.output_every", "run.trajectory", "output.vtk",
+                                            "output.vtk_every"};
 
 int app_ckpt_due(const scene *s, const dem_world *w) {
     if (s->checkpoint_steps > 0) return dem_world_steps(w) % s->checkpoint_steps == 0;
@@ -52,8 +53,9 @@ static int copy_prefix(const char *from, FILE *fp, int64_t n, char *err, size_t 
     }
     fclose(in);
     if (left > 0)
-        return snprintf(err, errlen, "%s is shorter than the checkpoint says (%lld bytes missing)", from,
-                        (long long)left), -1;
+        return snprintf(err, errlen, "%s is shorter than the checkpoint says (%lld bytes missing)",
+                        from, (long long)left),
+               -1;
     return 0;
 }
 
@@ -71,7 +73,8 @@ int app_ckpt_save_free(const scene *s, const char *dir, const dem_world *w, long
         rs.traj_bytes = (int64_t)ftell(traj->fp);
         io_file f;
         snprintf(path, sizeof path, "%s/checkpoint.trajectory", dir);
-        if (io_open(&f, path, err, sizeof err) || copy_prefix(traj->tmp, f.fp, rs.traj_bytes, err, sizeof err) ||
+        if (io_open(&f, path, err, sizeof err) ||
+            copy_prefix(traj->tmp, f.fp, rs.traj_bytes, err, sizeof err) ||
             io_commit(&f, err, sizeof err)) {
             io_abort(&f);
             fprintf(stderr, "regolith: %s\n", err);
@@ -103,8 +106,8 @@ int app_ckpt_save_free(const scene *s, const char *dir, const dem_world *w, long
     return 0;
 }
 
-int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nsteps, io_file *traj, io_vtk *vtk,
-                         long *k) {
+int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nsteps, io_file *traj,
+                         io_vtk *vtk, long *k) {
     char err[1400], path[1200];
     snprintf(path, sizeof path, "%s/checkpoint.state", dir);
     io_state *st = io_state_read(path, err, sizeof err);
@@ -117,7 +120,8 @@ int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nst
     const void *blob = io_state_blob(st, "RUNF", &len);
     run_free_state rs;
     if (strcmp(io_state_kind(st), "free") || !blob || len != sizeof rs) {
-        fprintf(stderr, "regolith: --resume: %s is a state of a %s run, not of a free scene's run\n", path,
+        fprintf(stderr,
+                "regolith: --resume: %s is a state of a %s run, not of a free scene's run\n", path,
                 io_state_kind(st));
         goto out;
     }
@@ -127,14 +131,18 @@ int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nst
     for (int q = 0; q < 4; q++) {
         double had;
         if (io_state_param(st, output_names[q], &had) || had != v[q]) {
-            fprintf(stderr, "regolith: --resume: %s was made with %s = %g, this scene has %g: the outputs would "
-                    "not continue the same files\n", path, output_names[q], had, v[q]);
+            fprintf(stderr,
+                    "regolith: --resume: %s was made with %s = %g, this scene has %g: the outputs "
+                    "would "
+                    "not continue the same files\n",
+                    path, output_names[q], had, v[q]);
             goto out;
         }
     }
     if (rs.k < 0 || rs.k > nsteps) {
-        fprintf(stderr, "regolith: --resume: %s is at step %lld, past this scene's duration (%ld steps)\n", path,
-                (long long)rs.k, nsteps);
+        fprintf(stderr,
+                "regolith: --resume: %s is at step %lld, past this scene's duration (%ld steps)\n",
+                path, (long long)rs.k, nsteps);
         goto out;
     }
     if (io_state_apply(st, w, err, sizeof err)) {
@@ -151,7 +159,9 @@ int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nst
     }
     blob = io_state_blob(st, "VTKS", &len);
     if (vtk && (!blob || io_vtk_state_set(vtk, blob, len))) {
-        fprintf(stderr, "regolith: --resume: %s/checkpoint.state holds no usable ParaView series state\n", dir);
+        fprintf(stderr,
+                "regolith: --resume: %s/checkpoint.state holds no usable ParaView series state\n",
+                dir);
         goto out;
     }
     *k = (long)rs.k;
@@ -161,8 +171,8 @@ out:
     return rc;
 }
 
-void app_ckpt_biaxial_files(const app_options *o, const scene *s, const char *sample, const char *ckpt,
-                            bx_files *f) {
+void app_ckpt_biaxial_files(const app_options *o, const scene *s, const char *sample,
+                            const char *ckpt, bx_files *f) {
     memset(f, 0, sizeof *f);
     f->save_sample = sample;
     f->from_sample = s->sample_from[0] ? s->sample_from : NULL;

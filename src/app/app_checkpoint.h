@@ -30,13 +30,13 @@ int app_ckpt_save_free(const scene *s, const char *dir, const dem_world *w, long
 /* Go on from DIR/checkpoint.state: restore w (built from the scene, not yet stepped), write the
  * saved trajectory rows into traj (open, holding at most its header), restore vtk, and set *k
  * to the loop counter to go on from. Returns 0, or -1 after printing why not. */
-int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nsteps, io_file *traj, io_vtk *vtk,
-                         long *k);
+int app_ckpt_resume_free(const scene *s, const char *dir, dem_world *w, long nsteps, io_file *traj,
+                         io_vtk *vtk, long *k);
 
 /* The files of one biaxial test (bx_files): its sample saved at sample, [sample] from, its
  * shear checkpoints at ckpt with the scene's cadence; with --resume, the checkpoint when there
  * is one, else the test's own sample when there is one (either goes on to the same bits). */
-void app_ckpt_biaxial_files(const app_options *o, const scene *s, const char *sample, const char *ckpt,
-                            bx_files *f);
+void app_ckpt_biaxial_files(const app_options *o, const scene *s, const char *sample,
+                            const char *ckpt, bx_files *f);
 
 #endif

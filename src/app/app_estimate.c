@@ -51,7 +51,8 @@ double app_measure_rate(const scene *s) {
          * packing's four or so, so the estimate errs on the long side */
         int ix = i % side, iy = i / side;
         double jitter = 1e-3 * r * (dem_rng_uniform(&g) - 0.5);
-        dem_world_add(w, (ix + 0.5 * (iy % 2)) * 1.998 * r + jitter, iy * 1.998 * r * 0.8660254037844386, r, 0, 0, 0);
+        dem_world_add(w, (ix + 0.5 * (iy % 2)) * 1.998 * r + jitter,
+                      iy * 1.998 * r * 0.8660254037844386, r, 0, 0, 0);
     }
     dem_world_prepare(w);
     dem_timestep_info ti;
@@ -68,8 +69,8 @@ double app_measure_rate(const scene *s) {
     return rate;
 }
 
-int app_cost_biaxial(const app_options *o, const scene *s, int measure, app_cost *c, double *dt_crit,
-                     double *dt, char *err, size_t errlen) {
+int app_cost_biaxial(const app_options *o, const scene *s, int measure, app_cost *c,
+                     double *dt_crit, double *dt, char *err, size_t errlen) {
     memset(c, 0, sizeof *c);
     const int n_env = s->n_compare > 0 ? s->n_compare : 1, nt = n_env * s->n_confining;
     const int procs = omp_get_num_procs();
@@ -84,11 +85,13 @@ int app_cost_biaxial(const app_options *o, const scene *s, int measure, app_cost
     const char *bind;
     if (bx_estimate(&cfg, dt_crit, dt, &fv0, &kv, &bind, err, errlen)) return -1;
     double steps = 0;
-    for (int t = 0; t < s->n_confining; t++) steps += APP_PREP_STEPS + s->max_axial_strain / (s->strain_rate * *dt);
+    for (int t = 0; t < s->n_confining; t++)
+        steps += APP_PREP_STEPS + s->max_axial_strain / (s->strain_rate * *dt);
     steps *= n_env;
     const double work = steps * (double)s->particles;
     c->seconds = work / APP_FASTEST_RATE / c->par;
-    if (measure || c->seconds > c->time_limit || c->bytes > c->mem_limit) { /* a refusal names the time */
+    if (measure || c->seconds > c->time_limit ||
+        c->bytes > c->mem_limit) { /* a refusal names the time */
         c->rate = app_measure_rate(s);
         if (c->rate > 0) c->seconds = work / c->rate / c->par;
     }
@@ -100,16 +103,20 @@ static void human_bytes(double b, char *buf, size_t n) {
     else snprintf(buf, n, "%.0f MB", b / 1e6);
 }
 
-int app_cost_refuse(const app_options *o, const app_cost *c, const char *what, char *err, size_t errlen) {
+int app_cost_refuse(const app_options *o, const app_cost *c, const char *what, char *err,
+                    size_t errlen) {
     const int mem = c->bytes > c->mem_limit, slow = c->seconds > c->time_limit;
     if ((!mem && !slow) || o->force) return 0;
     char b[32], l[32];
     human_bytes(c->bytes, b, sizeof b);
     human_bytes(c->mem_limit, l, sizeof l);
-    snprintf(err, errlen, "%s: this run needs about %s of memory (%d world%s at once) and %.3g s (%.1f days%s), "
-             "more than this machine %s (%s available, %.0f days at most); refused unless --force is given",
+    snprintf(err, errlen,
+             "%s: this run needs about %s of memory (%d world%s at once) and %.3g s (%.1f days%s), "
+             "more than this machine %s (%s available, %.0f days at most); refused unless --force "
+             "is given",
              what, b, c->par, c->par > 1 ? "s" : "", c->seconds, c->seconds / 86400.0,
-             c->rate > 0 ? "" : " at least", mem ? "has" : "should spend on one run", l, c->time_limit / 86400.0);
+             c->rate > 0 ? "" : " at least", mem ? "has" : "should spend on one run", l,
+             c->time_limit / 86400.0);
     return -1;
 }
 
@@ -144,8 +151,11 @@ dem_world *app_free_world_from(const app_options *o, const scene *s, const scene
     dem_world *w = scene_free_world(s, &p, o->unsafe, ti, err, errlen);
     if (!w) return NULL;
     if (!(dem_world_dt(w) > 0 && isfinite(dem_world_dt(w)))) {
-        snprintf(err, errlen, "%s: the time step dt = %g s is not a positive finite number (the particles' masses "
-                 "or the material's stiffness are out of range)", s->path, dem_world_dt(w));
+        snprintf(
+            err, errlen,
+            "%s: the time step dt = %g s is not a positive finite number (the particles' masses "
+            "or the material's stiffness are out of range)",
+            s->path, dem_world_dt(w));
         dem_world_destroy(w);
         return NULL;
     }

@@ -24,12 +24,13 @@ double app_measure_rate(const scene *s);
 /* A biaxial scene's cost, from its counts and a time step drawn on at most 200,000 disks of
  * its radii (so the estimate never allocates the full run). measure: time it (0.3 s); without,
  * the time is only bounded below. Returns 0 or -1 with err. */
-int app_cost_biaxial(const app_options *o, const scene *s, int measure, app_cost *c, double *dt_crit,
-                     double *dt, char *err, size_t errlen);
+int app_cost_biaxial(const app_options *o, const scene *s, int measure, app_cost *c,
+                     double *dt_crit, double *dt, char *err, size_t errlen);
 
 /* Refuse a cost beyond the machine: 0, or -1 with a message naming both estimates and the
  * limit exceeded (and --force). */
-int app_cost_refuse(const app_options *o, const app_cost *c, const char *what, char *err, size_t errlen);
+int app_cost_refuse(const app_options *o, const app_cost *c, const char *what, char *err,
+                    size_t errlen);
 
 /* A free scene's world, with its cost checked: the particles are read (48 bytes a disk), the
  * memory refused before the world is made, the time before the first step. */

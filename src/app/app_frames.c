@@ -56,7 +56,7 @@ struct app_frames {
     double next_time;       /* free scenes */
     panel_state ps[SNAP_MAX_PANELS];
     double view_w, view_h;  /* common view size (biaxial), set at the first frame */
-    double view[4];         /* free scenes with several panels: xmin ymin xmax ymax of every panel */
+    double view[4]; /* free scenes with several panels: xmin ymin xmax ymax of every panel */
     scene env;              /* free scenes: the environment for the labels */
     const probe_set *probes[SNAP_MAX_PANELS]; /* free scenes: drawn in the plot panel */
     int n_probe_sets;
@@ -73,10 +73,13 @@ static int view_given(const app_frames *f) { return f->cfg.view[2] > f->cfg.view
 app_frames *app_frames_create(const app_options *o, const scene *s, const char *dir, int n_panels,
                               char *err, size_t errlen) {
     (void)o;
-    const char *sd = getenv("REGOLITH_SHADERS"); /* render_config_defaults would fall back silently */
+    const char *sd =
+        getenv("REGOLITH_SHADERS"); /* render_config_defaults would fall back silently */
     if (sd && strlen(sd) >= RENDER_PATH_MAX) {
-        snprintf(err, errlen, "REGOLITH_SHADERS is %zu characters long, more than a shader folder's path may be (%d)",
-                 strlen(sd), RENDER_PATH_MAX - 1);
+        snprintf(
+            err, errlen,
+            "REGOLITH_SHADERS is %zu characters long, more than a shader folder's path may be (%d)",
+            strlen(sd), RENDER_PATH_MAX - 1);
         return NULL;
     }
     app_frames *f = calloc(1, sizeof *f);
@@ -100,12 +103,15 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
     f->n_panels = n_panels < 1 ? 1 : (n_panels > SNAP_MAX_PANELS ? SNAP_MAX_PANELS : n_panels);
     f->biaxial = s->type == SCENE_BIAXIAL;
     f->strain_max = s->max_axial_strain;
-    f->strain_interval = f->cfg.strain_interval > 0 ? f->cfg.strain_interval : s->max_axial_strain / 300.0;
+    f->strain_interval =
+        f->cfg.strain_interval > 0 ? f->cfg.strain_interval : s->max_axial_strain / 300.0;
     f->time_interval = f->cfg.time_interval > 0 ? f->cfg.time_interval : s->duration / 200.0;
     if (f->biaxial) {
         if (s->n_compare > 1 && s->n_confining == 1)
-            snprintf(f->title, sizeof f->title, "Biaxial compression of lunar regolith: Earth and Moon, "
-                     "confining stress %.3g kPa", s->confining[0] / 1e3);
+            snprintf(f->title, sizeof f->title,
+                     "Biaxial compression of lunar regolith: Earth and Moon, "
+                     "confining stress %.3g kPa",
+                     s->confining[0] / 1e3);
         else
             snprintf(f->title, sizeof f->title, "Biaxial compression: %s", s->name);
     } else {
@@ -141,7 +147,8 @@ static void env_label(const scene *env, snap_panel *p) {
 /* The world's rigid bodies as the frame draws them (at most SNAP_MAX_BODIES, each with at most
  * SNAP_BODY_MAX_PTS vertices: the scene's own limits are the same). */
 static void capture_bodies(const dem_world *w, snap_panel *p) {
-    p->n_bodies = dem_world_body_count(w) < SNAP_MAX_BODIES ? dem_world_body_count(w) : SNAP_MAX_BODIES;
+    p->n_bodies =
+        dem_world_body_count(w) < SNAP_MAX_BODIES ? dem_world_body_count(w) : SNAP_MAX_BODIES;
     for (int k = 0; k < p->n_bodies; k++) {
         const dem_body_rigid *b = &dem_world_rigid_bodies(w)[k];
         snap_rbody *o = &p->bodies[k];
@@ -183,7 +190,8 @@ static int capture_world(const dem_world *w, snap_panel *p, double *theta_ref) {
             double fn, bx, by;
             if (!dem_diag_pair(w, i, q, &fn, &bx, &by) || fn == 0.0) continue;
             const dem_body *b = &bodies[i];
-            p->chains[k++] = (snap_chain){(float)b->x, (float)b->y, (float)(b->x + bx), (float)(b->y + by), (float)fn};
+            p->chains[k++] = (snap_chain){(float)b->x, (float)b->y, (float)(b->x + bx),
+                                          (float)(b->y + by), (float)fn};
             if (fn > 0) {
                 sum += fn;
                 npos++;
@@ -257,14 +265,16 @@ static int flush_ready(app_frames *f) {
         fr->plot_strain_max = f->strain_max;
         /* a free scene's probes up to this frame's time: the faster world's later samples
          * are left out, so the frame has the same bits however the threads ran */
-        if (!f->biaxial && fill_series(f, fr, f->env.duration, (double)f->next_frame * f->time_interval)) {
+        if (!f->biaxial &&
+            fill_series(f, fr, f->env.duration, (double)f->next_frame * f->time_interval)) {
             fail_frames(f, "out of memory for a frame");
             return -1;
         }
         for (int k = 0; k < f->n_panels; k++) {
             panel_state *ps = &f->ps[k];
             if (ps->failed || ps->n == 0) {
-                fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls = fr->panel[k].n_bodies = 0;
+                fr->panel[k].n_disks = fr->panel[k].n_chains = fr->panel[k].n_walls =
+                    fr->panel[k].n_bodies = 0;
                 fr->curve[k].n = 0;
                 continue;
             }
@@ -317,7 +327,8 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
     if (st->phase != BX_SHEAR || panel >= f->n_panels) return 0;
     panel_state *ps = &f->ps[panel];
     /* The simulation thread owns its world: capture here, outside the lock. */
-    if (st->axial_strain + 1e-12 < ps->next_mark * f->strain_interval && !(st->new_row && st->axial_strain >= f->strain_max))
+    if (st->axial_strain + 1e-12 < ps->next_mark * f->strain_interval &&
+        !(st->new_row && st->axial_strain >= f->strain_max))
         return 0;
     pthread_mutex_lock(&f->lock);
     int bad = f->error;
@@ -335,9 +346,10 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
     env_label(env, p);
     p->sigma3 = st->cfg->sigma3;
     p->axial_strain = st->axial_strain;
-    p->phi_mobilized_deg = st->sigma1 + st->sigma3 > 0
-                               ? asin((st->sigma1 - st->sigma3) / (st->sigma1 + st->sigma3)) * 180.0 / M_PI
-                               : 0.0;
+    p->phi_mobilized_deg =
+        st->sigma1 + st->sigma3 > 0
+            ? asin((st->sigma1 - st->sigma3) / (st->sigma1 + st->sigma3)) * 180.0 / M_PI
+            : 0.0;
     /* The view: the consolidated sample with room to bulge sideways; same size in every
      * panel (the first panel to get here sets it, wide enough for both). */
     const dem_wall *walls = dem_world_walls(w);
@@ -417,7 +429,8 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
     const int ns = probe_set_count(p0) < SNAP_MAX_SERIES ? probe_set_count(p0) : SNAP_MAX_SERIES;
     for (int k = 0; k < ns; k++) {
         const char *u = probe_set_unit(p0, k);
-        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa"), len = !strcmp(u, "m");
+        const int deg = !strcmp(u, "deg"), force = !strcmp(u, "N/m"), pa = !strcmp(u, "Pa"),
+                  len = !strcmp(u, "m");
         const double scale = len ? 1e3 : pa ? 1e-3 : 1.0;
         const char *shown = deg ? "\u00b0" : force ? "N/m" : pa ? "kPa" : len ? "mm"
                             : !strcmp(u, "kg/s/m") ? "kg/s per m" : !strcmp(u, "m/s2") ? "m/s\u00b2"
@@ -449,7 +462,8 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     panel_state *ps = &f->ps[0];
     snap_frame *fr = render_pipe_acquire(f->pipe);
     if (!fr || ensure_ref(ps, w)) {
-        fail_frames(f, fr ? "out of memory for a frame" : "the renderer stopped (see the message above)");
+        fail_frames(f, fr ? "out of memory for a frame"
+                          : "the renderer stopped (see the message above)");
         return -1;
     }
     if (capture_world(w, &fr->panel[0], ps->theta_ref)) {
@@ -490,7 +504,8 @@ void app_frames_set_view(app_frames *f, const double view[4]) {
     memcpy(f->view, view_given(f) ? f->cfg.view : view, sizeof f->view);
 }
 
-int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids, double time) {
+int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids,
+                             double time) {
     pthread_mutex_lock(&f->lock);
     const int rc = probe_set_sample(ps, v, ids, time);
     pthread_mutex_unlock(&f->lock);
@@ -631,9 +646,10 @@ int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t 
     int failed = f->error || rc;
     if (failed) snprintf(err, errlen, "%s", rc ? perr : f->err);
     if (!failed && !quiet && st.frames > 0)
-        printf("  frames: %ld in %s/ (%dx%d); per frame (median): draw %.1f ms, read-back %.1f ms, encode %.1f ms\n",
-               st.frames, f->final_dir, f->cfg.width, f->cfg.height, st.draw_median_ms, st.readback_median_ms,
-               st.encode_median_ms);
+        printf("  frames: %ld in %s/ (%dx%d); per frame (median): draw %.1f ms, read-back %.1f ms, "
+               "encode %.1f ms\n",
+               st.frames, f->final_dir, f->cfg.width, f->cfg.height, st.draw_median_ms,
+               st.readback_median_ms, st.encode_median_ms);
     for (int k = 0; k < SNAP_MAX_PANELS; k++) {
         panel_state *ps = &f->ps[k];
         for (int i = 0; i < ps->cap; i++) {

@@ -45,7 +45,8 @@ void app_frames_set_view(app_frames *f, const double view[4]);
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w);
 /* probe_set_sample under the frames' lock: a compare run's frames chart every world's probes
  * while the other worlds run on. */
-int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids, double time);
+int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids,
+                             double time);
 /* Wait for the frames in flight (complete = 1: the run finished, its frames stay staged for
  * app_frames_commit; 0: abort the queue and discard them), print the per-frame cost unless
  * quiet, free everything. Returns 0 or -1 with err (the cause: ENOSPC, EROFS ... named).

@@ -136,11 +136,13 @@ static int biaxial_table(FILE *f, const char *dir, const char *name) {
         return 0;
     }
     fputs("<table><tr><th>measured</th><th>environment</th><th>&sigma;<sub>3</sub> (kPa)</th>"
-          "<th>peak q (kPa)</th><th>peak &phi; (&deg;)</th><th>residual &phi; (&deg;)</th></tr>\n", f);
+          "<th>peak q (kPa)</th><th>peak &phi; (&deg;)</th><th>residual &phi; (&deg;)</th></tr>\n",
+          f);
     const cJSON *t;
     cJSON_ArrayForEach(t, arr) {
         const cJSON *env = cJSON_GetObjectItemCaseSensitive(t, "environment");
-        const cJSON *s3 = cJSON_GetObjectItemCaseSensitive(t, "sigma3"), *q = cJSON_GetObjectItemCaseSensitive(t, "peak_q");
+        const cJSON *s3 = cJSON_GetObjectItemCaseSensitive(t, "sigma3"),
+                    *q = cJSON_GetObjectItemCaseSensitive(t, "peak_q");
         fputs("<tr><td>biaxial test</td><td>", f);
         env_name(f, cJSON_IsString(env) ? env->valuestring : "?");
         fputs("</td><td>", f);
@@ -180,9 +182,13 @@ static void value(FILE *f, const cJSON *v, double scale, const char *unit) {
 
 /* What a check's statistic means, in words, with its time window when it has one. */
 static void stat_words(FILE *f, const cJSON *c) {
-    static const char *const st[][2] = {{"final", "at the end"},  {"max", "highest"}, {"min", "lowest"},
-                                        {"mean", "mean"},         {"change", "change"},
-                                        {"t95", "time to 95 % of the change"}, {"t50", "time to half the change"}};
+    static const char *const st[][2] = {{"final", "at the end"},
+                                        {"max", "highest"},
+                                        {"min", "lowest"},
+                                        {"mean", "mean"},
+                                        {"change", "change"},
+                                        {"t95", "time to 95 % of the change"},
+                                        {"t50", "time to half the change"}};
     const cJSON *s = cJSON_GetObjectItemCaseSensitive(c, "stat");
     if (!cJSON_IsString(s)) return;
     const char *w = s->valuestring;
@@ -194,7 +200,8 @@ static void stat_words(FILE *f, const cJSON *c) {
         fprintf(f, "first time below %g %% of its peak", 100 * fr->valuedouble);
     else
         html(f, w);
-    const cJSON *a = cJSON_GetObjectItemCaseSensitive(c, "from"), *b = cJSON_GetObjectItemCaseSensitive(c, "to");
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(c, "from"),
+                *b = cJSON_GetObjectItemCaseSensitive(c, "to");
     if (cJSON_IsNumber(a) && cJSON_IsNumber(b) && (a->valuedouble > 0 || b->valuedouble < 1e6))
         fprintf(f, ", %g to %g s", a->valuedouble, b->valuedouble);
     fputs("</span>", f);
@@ -202,7 +209,8 @@ static void stat_words(FILE *f, const cJSON *c) {
 
 /* The environment of a check, and a biaxial test's sigma3. */
 static void env_cell(FILE *f, const cJSON *c) {
-    const cJSON *env = cJSON_GetObjectItemCaseSensitive(c, "env"), *s3 = cJSON_GetObjectItemCaseSensitive(c, "sigma3");
+    const cJSON *env = cJSON_GetObjectItemCaseSensitive(c, "env"),
+                *s3 = cJSON_GetObjectItemCaseSensitive(c, "sigma3");
     env_name(f, cJSON_IsString(env) ? env->valuestring : "");
     if (cJSON_IsNumber(s3)) fprintf(f, ", &sigma;<sub>3</sub> = %.3g kPa", s3->valuedouble / 1e3);
 }
@@ -226,11 +234,15 @@ static int checks_table(FILE *f, const char *dir, const char *name) {
         passed += cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "pass"));
     }
     fprintf(f, "<p class=\"verdict %s\">Checks against the physics: %d of %d pass%s</p>\n",
-            passed == n ? "pass" : "fail", passed, n, passed == n ? "" : " (the failed ones are marked)");
-    fputs("<table><tr><th>check</th><th>environment</th><th>measured</th><th>expected</th><th>the law it comes "
-          "from</th><th>verdict</th></tr>\n", f);
+            passed == n ? "pass" : "fail", passed, n,
+            passed == n ? "" : " (the failed ones are marked)");
+    fputs("<table><tr><th>check</th><th>environment</th><th>measured</th><th>expected</th><th>the "
+          "law it comes "
+          "from</th><th>verdict</th></tr>\n",
+          f);
     cJSON_ArrayForEach(c, arr) {
-        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(c, "name"), *fo = cJSON_GetObjectItemCaseSensitive(c, "formula"),
+        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(c, "name"),
+                    *fo = cJSON_GetObjectItemCaseSensitive(c, "formula"),
                     *un = cJSON_GetObjectItemCaseSensitive(c, "unit");
         const int pass = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(c, "pass"));
         double scale;
@@ -247,7 +259,8 @@ static int checks_table(FILE *f, const char *dir, const char *name) {
         fputs(" &plusmn; ", f);
         const cJSON *tol = cJSON_GetObjectItemCaseSensitive(c, "tolerance");
         if (cJSON_IsNumber(tol)) /* as the scene gives it: 0.05, not 0.0500 */
-            fprintf(f, "%.3g%s%s", tol->valuedouble * scale, !strcmp(unit, "&deg;") || !unit[0] ? "" : "&nbsp;", unit);
+            fprintf(f, "%.3g%s%s", tol->valuedouble * scale,
+                    !strcmp(unit, "&deg;") || !unit[0] ? "" : "&nbsp;", unit);
         else
             fputs("&mdash;", f);
         fputs("</td><td class=\"formula\">", f);
@@ -268,26 +281,36 @@ static void measurements(FILE *f, const char *dir, const char *name) {
 static const char page_head[] =
     "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     "<title>regolith gallery: Earth and Moon side by side</title>\n<style>\n"
-    "body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;margin:2em auto;max-width:1100px;color:#222;"
+    "body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;margin:2em "
+    "auto;max-width:1100px;color:#222;"
     "background:#f7f5f0}\n"
-    "h1{font-weight:normal}\n.card{background:#fff;border:1px solid #ddd;border-radius:6px;padding:1em 1.4em;"
+    "h1{font-weight:normal}\n.card{background:#fff;border:1px solid "
+    "#ddd;border-radius:6px;padding:1em 1.4em;"
     "margin:1.5em 0}\n"
-    ".card img,.card video{width:100%;height:auto;border:1px solid #ccc}\n.caption{font-size:1.05em;"
+    ".card img,.card video{width:100%;height:auto;border:1px solid "
+    "#ccc}\n.caption{font-size:1.05em;"
     "line-height:1.45}\n"
-    "table{border-collapse:collapse;margin-top:.6em;width:100%}\nth,td{text-align:left;padding:.3em .6em;"
+    "table{border-collapse:collapse;margin-top:.6em;width:100%}\nth,td{text-align:left;padding:."
+    "3em .6em;"
     "border-bottom:1px solid #eee}\n"
     "tr.pass td:last-child{color:#0a7a3a;font-weight:bold}\ntr.fail td:last-child{color:#b2182b;"
     "font-weight:bold}\ntr.fail{background:#fbeaea}\n"
-    "p.verdict{font-weight:bold;margin-bottom:0}\np.verdict.pass{color:#0a7a3a}\np.verdict.fail{color:#b2182b}\n"
-    "td.formula{font-size:.9em}\n.formula,.stat,.none{color:#555}\n.earth{color:#0072B2}\n.moon{color:#D55E00}\n</style>\n</head>\n<body>\n"
-    "<h1>regolith gallery: <span class=\"earth\">Earth</span> and <span class=\"moon\">Moon</span> side by "
+    "p.verdict{font-weight:bold;margin-bottom:0}\np.verdict.pass{color:#0a7a3a}\np.verdict.fail{"
+    "color:#b2182b}\n"
+    "td.formula{font-size:.9em}\n.formula,.stat,.none{color:#555}\n.earth{color:#0072B2}\n.moon{"
+    "color:#D55E00}\n</style>\n</head>\n<body>\n"
+    "<h1>regolith gallery: <span class=\"earth\">Earth</span> and <span class=\"moon\">Moon</span> "
+    "side by "
     "side</h1>\n"
-    "<p>Each experiment runs in both environments at once, from the same grains, and measures the quantity it "
-    "is about; the table under it compares the measurement with the physics a textbook gives.</p>\n";
+    "<p>Each experiment runs in both environments at once, from the same grains, and measures the "
+    "quantity it "
+    "is about; the table under it compares the measurement with the physics a textbook "
+    "gives.</p>\n";
 
 static const char usage_gallery[] =
     "Usage: regolith gallery [-o DIR] SCENE...\n"
-    "Write DIR/index.html (default frames/gallery): each scene's poster, clip, caption and checks,\n"
+    "Write DIR/index.html (default frames/gallery): each scene's poster, clip, caption and "
+    "checks,\n"
     "from the outputs the scenes have already written into DIR/<name>/ (make gallery runs them).\n"
     "\n"
     "  -o, --output=DIR  the gallery folder\n"
@@ -335,11 +358,15 @@ int app_gallery_main(int argc, char **argv) {
         html(f.fp, title ? title : name);
         fputs("</h2>\n", f.fp);
         if (!exists(dir, name, "poster.png")) {
-            fprintf(stderr, "regolith: gallery: %s/%s/poster.png is missing (run the scene first)\n", dir, name);
+            fprintf(stderr,
+                    "regolith: gallery: %s/%s/poster.png is missing (run the scene first)\n", dir,
+                    name);
             missing++;
         }
         if (exists(dir, name, "movie.mp4")) {
-            fprintf(f.fp, "<video controls preload=\"none\" poster=\"%s/poster.png\" src=\"%s/movie.mp4\"></video>\n",
+            fprintf(f.fp,
+                    "<video controls preload=\"none\" poster=\"%s/poster.png\" "
+                    "src=\"%s/movie.mp4\"></video>\n",
                     name, name);
         } else {
             fprintf(f.fp, "<img src=\"%s/poster.png\" alt=\"", name);
@@ -352,7 +379,9 @@ int app_gallery_main(int argc, char **argv) {
             fputs("</p>\n", f.fp);
         }
         measurements(f.fp, dir, name);
-        fprintf(f.fp, "<p class=\"none\">Outputs: <a href=\"%s/\">%s/</a> (frames, CSVs, summary.json)</p>\n</div>\n",
+        fprintf(f.fp,
+                "<p class=\"none\">Outputs: <a href=\"%s/\">%s/</a> (frames, CSVs, "
+                "summary.json)</p>\n</div>\n",
                 name, name);
     }
     fputs("</body>\n</html>\n", f.fp);

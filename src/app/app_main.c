@@ -14,7 +14,8 @@
 
 static const char usage_main[] =
     "Usage: regolith COMMAND [OPTION]...\n"
-    "Grain-by-grain simulation of lunar and terrestrial soil: a 2D discrete element model of disks\n"
+    "Grain-by-grain simulation of lunar and terrestrial soil: a 2D discrete element model of "
+    "disks\n"
     "with the contact model of Jiang et al. (2013), biaxial tests and free scenes, Earth and Moon\n"
     "side by side.\n"
     "\n"
@@ -60,8 +61,10 @@ static const char usage_run[] =
     "      --unsafe           allow [run] dt_safety above 1 (stability studies)\n"
     "  -j, --threads=N        threads per simulated world, 1 to 64 (default: [run] threads)\n"
     "      --movie            also make a movie of the frames\n"
-    "      --resume=DIR       go on from DIR/checkpoint.state ([run] checkpoint_every or Ctrl-C writes\n"
-    "                         it) to the same bits as the run not interrupted; DIR is the output folder\n"
+    "      --resume=DIR       go on from DIR/checkpoint.state ([run] checkpoint_every or Ctrl-C "
+    "writes\n"
+    "                         it) to the same bits as the run not interrupted; DIR is the output "
+    "folder\n"
     "      --force            run even what the estimates say this machine cannot do\n"
     "  -h, --help             this text\n"
     "\n"
@@ -75,7 +78,8 @@ static const char usage_check[] =
     "\n"
     "  -s, --set=SECTION.KEY=VALUE  override a key of the scene (at most 256)\n"
     "      --unsafe           allow [run] dt_safety above 1\n"
-    "  -o, --output=DIR, -q, --no-render, -j, --threads=N, --movie, --force: as for run (no effect)\n"
+    "  -o, --output=DIR, -q, --no-render, -j, --threads=N, --movie, --force: as for run (no "
+    "effect)\n"
     "  -h, --help             this text\n"
     "\n"
     "Exit status: 0 the scene is valid, 2 it is not (the message names file, line and key).\n";
@@ -110,7 +114,8 @@ static int parse_count(const char *cmd, const char *opt, const char *v, int lo, 
     char *end;
     long n = strtol(v, &end, 10);
     if (end == v || *end || n < lo || n > hi) {
-        fprintf(stderr, "regolith: %s: %s needs a whole number from %d to %d, not '%s'\n", cmd, opt, lo, hi, v);
+        fprintf(stderr, "regolith: %s: %s needs a whole number from %d to %d, not '%s'\n", cmd, opt,
+                lo, hi, v);
         return -1;
     }
     *out = (int)n;
@@ -137,20 +142,22 @@ static int parse_run(const char *cmd, int argc, char **argv, app_options *o) {
         switch (c) {
         case 'o':
             if (!*optarg) {
-                fprintf(stderr, "regolith: %s: -o/--output needs a folder name, not an empty one\n", cmd);
+                fprintf(stderr, "regolith: %s: -o/--output needs a folder name, not an empty one\n",
+                        cmd);
                 return -1;
             }
             if (strlen(optarg) > APP_OUT_DIR_MAX) {
-                fprintf(stderr, "regolith: %s: the output folder's name is %zu characters; at most %d\n", cmd,
-                        strlen(optarg), APP_OUT_DIR_MAX);
+                fprintf(stderr,
+                        "regolith: %s: the output folder's name is %zu characters; at most %d\n",
+                        cmd, strlen(optarg), APP_OUT_DIR_MAX);
                 return -1;
             }
             o->out_dir = optarg;
             break;
         case 's':
             if (o->n_sets >= APP_MAX_SETS) {
-                fprintf(stderr, "regolith: %s: at most %d --set overrides; '%s' is one too many\n", cmd,
-                        APP_MAX_SETS, optarg);
+                fprintf(stderr, "regolith: %s: at most %d --set overrides; '%s' is one too many\n",
+                        cmd, APP_MAX_SETS, optarg);
                 return -1;
             }
             o->sets[o->n_sets++] = optarg;
@@ -169,18 +176,19 @@ static int parse_run(const char *cmd, int argc, char **argv, app_options *o) {
             break;
         case 'h': return 1;
         case ':':
-            fprintf(stderr, "regolith: %s: option '%s' needs a value (try: regolith %s --help)\n", cmd,
-                    argv[optind - 1], cmd);
+            fprintf(stderr, "regolith: %s: option '%s' needs a value (try: regolith %s --help)\n",
+                    cmd, argv[optind - 1], cmd);
             return -1;
         default:
-            fprintf(stderr, "regolith: %s: unknown option '%s' (try: regolith %s --help)\n", cmd, argv[optind - 1],
-                    cmd);
+            fprintf(stderr, "regolith: %s: unknown option '%s' (try: regolith %s --help)\n", cmd,
+                    argv[optind - 1], cmd);
             return -1;
         }
     }
     for (int i = optind; i < argc; i++) {
         if (o->scene_path) {
-            fprintf(stderr, "regolith: %s: one scene at a time ('%s' and '%s')\n", cmd, o->scene_path, argv[i]);
+            fprintf(stderr, "regolith: %s: one scene at a time ('%s' and '%s')\n", cmd,
+                    o->scene_path, argv[i]);
             return -1;
         }
         o->scene_path = argv[i];
@@ -279,7 +287,9 @@ static int cmd_help(int argc, char **argv, const char *command_line) {
     }
     const command *c = find_command(argv[1]);
     if (!c) {
-        fprintf(stderr, "regolith: help: unknown command '%s' (the commands: run, check, chart, sweep, gallery, help)\n",
+        fprintf(stderr,
+                "regolith: help: unknown command '%s' (the commands: run, check, chart, sweep, "
+                "gallery, help)\n",
                 argv[1]);
         return APP_EXIT_USAGE;
     }
@@ -303,8 +313,8 @@ int main(int argc, char **argv) {
     }
     const command *c = find_command(name);
     if (!c) {
-        fprintf(stderr, "regolith: unknown %s '%s' (try: regolith --help)\n", name[0] == '-' ? "option" : "command",
-                name);
+        fprintf(stderr, "regolith: unknown %s '%s' (try: regolith --help)\n",
+                name[0] == '-' ? "option" : "command", name);
         return APP_EXIT_USAGE;
     }
     char line[8192];

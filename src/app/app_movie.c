@@ -60,14 +60,35 @@ int app_movie_write(const char *frames, const char *dir, int fps, char *err, siz
     snprintf(out, sizeof out, "%s/movie.mp4", dir);
     snprintf(tmp, sizeof tmp, "%s/movie.tmp.%ld.mp4", dir, (long)getpid());
     snprintf(rate, sizeof rate, "%d", fps);
-    char *const argv[] = {(char *)ffmpeg, "-y", "-loglevel", "error", "-framerate", rate, "-start_number", "0",
-                          "-i", in, "-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt",
-                          "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-movflags", "+faststart", tmp,
+    char *const argv[] = {(char *)ffmpeg,
+                          "-y",
+                          "-loglevel",
+                          "error",
+                          "-framerate",
+                          rate,
+                          "-start_number",
+                          "0",
+                          "-i",
+                          in,
+                          "-c:v",
+                          "libx264",
+                          "-preset",
+                          "veryfast",
+                          "-crf",
+                          "20",
+                          "-pix_fmt",
+                          "yuv420p",
+                          "-vf",
+                          "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                          "-movflags",
+                          "+faststart",
+                          tmp,
                           NULL};
     int rc = run_argv(argv);
     if (rc != 0) {
         unlink(tmp);
-        return snprintf(err, errlen, "movie: %s exited with status %d encoding %s", ffmpeg, rc, in), -1;
+        return snprintf(err, errlen, "movie: %s exited with status %d encoding %s", ffmpeg, rc, in),
+               -1;
     }
     if (rename(tmp, out)) {
         unlink(tmp);

@@ -41,16 +41,20 @@ int app_path_plugin(char *buf, size_t n, char *err, size_t errlen) {
     if (!e) e = env("REGOLITH_RENDER_SO");
     if (e) {
         if ((size_t)snprintf(buf, n, "%s", e) >= n)
-            return snprintf(err, errlen, "REGOLITH_PLUGIN is longer than %zu characters", n - 1), -1;
+            return snprintf(err, errlen, "REGOLITH_PLUGIN is longer than %zu characters", n - 1),
+                   -1;
         return 0;
     }
     char dir[4096];
     if (exe_dir(dir, sizeof dir))
-        return snprintf(err, errlen, "cannot tell where the program is (/proc/self/exe); set REGOLITH_PLUGIN"), -1;
+        return snprintf(err, errlen,
+                        "cannot tell where the program is (/proc/self/exe); set REGOLITH_PLUGIN"),
+               -1;
     if (found(buf, n, dir, REGOLITH_BUILD_PLUGIN, R_OK)) return 0;
     if (found(buf, n, dir, "../lib/regolith/regolith_render.so", R_OK)) return 0;
     snprintf(err, errlen,
-             "cannot find the renderer plugin: looked for %s%s%s and %s/../lib/regolith/regolith_render.so "
+             "cannot find the renderer plugin: looked for %s%s%s and "
+             "%s/../lib/regolith/regolith_render.so "
              "(make builds it, make install installs it; REGOLITH_PLUGIN names it)",
              REGOLITH_BUILD_PLUGIN[0] == '/' ? "" : dir, REGOLITH_BUILD_PLUGIN[0] == '/' ? "" : "/",
              REGOLITH_BUILD_PLUGIN, dir);

@@ -21,7 +21,8 @@ static void load(void) {
     if (app_path_plugin(path, sizeof path, loaded.err, sizeof loaded.err)) return;
     void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (!h) {
-        snprintf(loaded.err, sizeof loaded.err, "cannot load the renderer %s (make builds it): %s", path, dlerror());
+        snprintf(loaded.err, sizeof loaded.err, "cannot load the renderer %s (make builds it): %s",
+                 path, dlerror());
         return;
     }
     app_plugin *f = &loaded.fn;

@@ -58,11 +58,13 @@ void app_progress_update(app_progress *p, int k, const char *phase, double fract
             for (int i = 0; i < p->n && used < (int)sizeof line - 40; i++) {
                 const app_task_progress *q = &p->task[i];
                 if (!strcmp(q->phase, "shear"))
-                    used += snprintf(line + used, sizeof line - used, " %d:shear %.1f%%", i + 1, 100 * q->strain);
+                    used += snprintf(line + used, sizeof line - used, " %d:shear %.1f%%", i + 1,
+                                     100 * q->strain);
                 else
                     used += snprintf(line + used, sizeof line - used, " %d:%s", i + 1, q->phase);
             }
-            snprintf(line + used, sizeof line - used, " | %.1f M particle-steps/s | %.0f%% | %s left",
+            snprintf(line + used, sizeof line - used,
+                     " | %.1f M particle-steps/s | %.0f%% | %s left",
                      el > 0 ? total * (double)p->particles / el / 1e6 : 0.0, 100 * frac, left);
             if (p->tty)
                 fprintf(stderr, "\r%-150.150s", line);

@@ -62,7 +62,8 @@ void render_config_defaults(render_config *cfg) {
         memset(cfg, 0, sizeof *cfg);
 }
 
-int render_config_set(render_config *cfg, const char *key, const char *value, char *err, size_t errlen) {
+int render_config_set(render_config *cfg, const char *key, const char *value, char *err,
+                      size_t errlen) {
     return loaded(err, errlen) ? plugin.fn->config_set(cfg, key, value, err, errlen) : -1;
 }
 
@@ -110,11 +111,12 @@ int render_pipe_finish(render_pipe *rp, render_stats *st, char *err, size_t errl
         double maxw = 0.0;
         for (int k = 0; k < n; k++) maxw = plugin.waited[k] > maxw ? plugin.waited[k] : maxw;
         qsort(plugin.held, (size_t)n, sizeof *plugin.held, cmp_double);
-        fprintf(stderr,
-                "frame-stats frames=%d held_median_ms=%.2f held_max_ms=%.2f acquire_wait_max_ms=%.2f "
-                "interval_mean_ms=%.1f",
-                n, plugin.held[n / 2], plugin.held[n - 1], maxw,
-                n > 1 ? (plugin.t_last - plugin.t_first) / (n - 1) : 0.0);
+        fprintf(
+            stderr,
+            "frame-stats frames=%d held_median_ms=%.2f held_max_ms=%.2f acquire_wait_max_ms=%.2f "
+            "interval_mean_ms=%.1f",
+            n, plugin.held[n / 2], plugin.held[n - 1], maxw,
+            n > 1 ? (plugin.t_last - plugin.t_first) / (n - 1) : 0.0);
         if (st)
             fprintf(stderr, " draw_median_ms=%.1f readback_median_ms=%.1f encode_median_ms=%.1f",
                     st->draw_median_ms, st->readback_median_ms, st->encode_median_ms);

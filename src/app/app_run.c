@@ -40,7 +40,8 @@ void app_out_dir(const app_options *o, const scene *s, char *buf, size_t n) {
 /* After the frames: poster.png always, movie.mp4 when asked (--movie or [render] movie = mp4).
  * A movie that cannot be made for want of ffmpeg is skipped with a message; the run still
  * succeeds. 0 or -1 (an error already printed). */
-static int movie_and_poster(const app_options *o, const app_frames_info *fi, const probe_set *ps, const char *dir) {
+static int movie_and_poster(const app_options *o, const app_frames_info *fi, const probe_set *ps,
+                            const char *dir) {
     char err[1400];
     if (fi->frames <= 0) return 0;
     char stage[1100]; /* the frames are still staged: they move into dir last (app_frames_commit) */
@@ -58,14 +59,15 @@ static int movie_and_poster(const app_options *o, const app_frames_info *fi, con
         return -1;
     }
     if (rc > 0) fprintf(stderr, "regolith: %s\n", err);
-    else if (!o->quiet) printf("  movie: %s/movie.mp4 (%ld frames at %d fps)\n", dir, fi->frames, fi->fps);
+    else if (!o->quiet)
+        printf("  movie: %s/movie.mp4 (%ld frames at %d fps)\n", dir, fi->frames, fi->fps);
     return 0;
 }
 
 /* probes.csv and checks.json of a free scene's probes (one set per environment), and each
  * check's verdict. 0 or -1 (printed). */
-static int write_probes(const app_options *o, const scene *s, const probe_set *const *sets, const char *const *env,
-                        int n_env, const char *dir) {
+static int write_probes(const app_options *o, const scene *s, const probe_set *const *sets,
+                        const char *const *env, int n_env, const char *dir) {
     char err[1400], path[1200];
     snprintf(path, sizeof path, "%s/probes.csv", dir);
     if (probe_out_csv(path, sets, env, n_env, err, sizeof err)) {
@@ -80,8 +82,8 @@ static int write_probes(const app_options *o, const scene *s, const probe_set *c
         return -1;
     }
     if (!o->quiet)
-        printf("  checks: %d of %d pass (%s)\n", s->n_checks - failed < 0 ? 0 : s->n_checks - failed, s->n_checks,
-               path);
+        printf("  checks: %d of %d pass (%s)\n",
+               s->n_checks - failed < 0 ? 0 : s->n_checks - failed, s->n_checks, path);
     return 0;
 }
 
@@ -106,7 +108,8 @@ static int bx_watch_fn(void *user, const bx_state *st) {
     double frac;
     long steps = dem_world_steps(st->world);
     if (st->phase == BX_SHEAR) {
-        double done_prep = (double)(steps - 0) - st->axial_strain / st->cfg->max_axial_strain * wt->expected_shear;
+        double done_prep =
+            (double)(steps - 0) - st->axial_strain / st->cfg->max_axial_strain * wt->expected_shear;
         if (done_prep < 0) done_prep = 0;
         frac = (done_prep + st->axial_strain / st->cfg->max_axial_strain * wt->expected_shear) /
                (done_prep + wt->expected_shear);
@@ -114,10 +117,13 @@ static int bx_watch_fn(void *user, const bx_state *st) {
         frac = fmin(0.3, steps / (prep_guess + wt->expected_shear));
     }
     app_progress_update(wt->prog, wt->k, bx_phase_name(st->phase), frac, st->axial_strain, steps);
-    if (wt->frames && wt->k < SNAP_MAX_PANELS && app_frames_biaxial(wt->frames, wt->k, wt->env, st)) return 1;
-    if (wt->vtk && (st->new_row ? st->axial_strain >= st->cfg->max_axial_strain : steps % wt->vtk_every == 0)) {
+    if (wt->frames && wt->k < SNAP_MAX_PANELS && app_frames_biaxial(wt->frames, wt->k, wt->env, st))
+        return 1;
+    if (wt->vtk && (st->new_row ? st->axial_strain >= st->cfg->max_axial_strain
+                                : steps % wt->vtk_every == 0)) {
         char err[1024];
-        if (io_vtk_write(wt->vtk, st->world, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), 1;
+        if (io_vtk_write(wt->vtk, st->world, err, sizeof err))
+            return fprintf(stderr, "regolith: %s\n", err), 1;
     }
     /* Last: a checkpoint taken on this stop then holds this step's outputs. */
     return app_interrupted ? 1 : 0;
@@ -182,20 +188,25 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
             status = APP_EXIT_USAGE; /* a setting refused before any work */
             goto done;
         }
-        double I = cfg[t].strain_rate * (s->radius_min + s->radius_max) * sqrt(s->density / cfg[t].sigma3);
+        double I =
+            cfg[t].strain_rate * (s->radius_min + s->radius_max) * sqrt(s->density / cfg[t].sigma3);
         if (I > 1e-2)
-            fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                    "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
-                    t, cfg[t].sigma3, I);
+            fprintf(
+                stderr,
+                "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
+                t, cfg[t].sigma3, I);
         else if (I > 1e-3)
-            fprintf(stderr, "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+            fprintf(stderr,
+                    "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
                     "1e-3, the quasi-static bound (docs/model.md); the summary marks it so\n",
                     t, cfg[t].sigma3, I);
         watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
     }
     if (!o->no_render && app_frames_wanted(s)) {
         char err[1024];
-        frames = app_frames_create(o, s, dir, nt < SNAP_MAX_PANELS ? nt : SNAP_MAX_PANELS, err, sizeof err);
+        frames = app_frames_create(o, s, dir, nt < SNAP_MAX_PANELS ? nt : SNAP_MAX_PANELS, err,
+                                   sizeof err);
         if (!frames) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
@@ -212,13 +223,13 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         watch[t].k = t;
         watch[t].frames = frames;
         watch[t].env = &plan.env[t / plan.n_conf];
-        if (app_vtk_open(s, dir, watch[t].env->preset, t / plan.n_conf, cfg[t].sigma3, &watch[t].vtk,
-                         &watch[t].vtk_every))
+        if (app_vtk_open(s, dir, watch[t].env->preset, t / plan.n_conf, cfg[t].sigma3,
+                         &watch[t].vtk, &watch[t].vtk_every))
             goto done;
-        snprintf(watch[t].sample, sizeof watch[t].sample, "%s/sample_%s_%gkPa.state", dir, watch[t].env->preset,
-                 cfg[t].sigma3 / 1e3);
-        snprintf(watch[t].ckpt, sizeof watch[t].ckpt, "%s/checkpoint_%s_%gkPa.state", dir, watch[t].env->preset,
-                 cfg[t].sigma3 / 1e3);
+        snprintf(watch[t].sample, sizeof watch[t].sample, "%s/sample_%s_%gkPa.state", dir,
+                 watch[t].env->preset, cfg[t].sigma3 / 1e3);
+        snprintf(watch[t].ckpt, sizeof watch[t].ckpt, "%s/checkpoint_%s_%gkPa.state", dir,
+                 watch[t].env->preset, cfg[t].sigma3 / 1e3);
         app_ckpt_biaxial_files(o, s, watch[t].sample, watch[t].ckpt, &watch[t].files);
         if (watch[t].vtk) { /* the series goes on with a resumed test */
             watch[t].files.extra = watch[t].vtk;
@@ -229,9 +240,10 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
-        rc[t] = bx_run_files(&cfg[t], &res[t], bx_watch_fn, &watch[t], app_vtk_observe_every(watch[t].vtk_every, 2000),
-                             &watch[t].files);
-        if (rc[t] == 0) app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
+        rc[t] = bx_run_files(&cfg[t], &res[t], bx_watch_fn, &watch[t],
+                             app_vtk_observe_every(watch[t].vtk_every, 2000), &watch[t].files);
+        if (rc[t] == 0)
+            app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
         else if (frames) app_frames_panel_failed(frames, t);
     }
     const double wall = app_now() - t0;
@@ -243,7 +255,8 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
         int ok = 1;
         for (int t = 0; t < nt; t++) ok &= rc[t] == 0;
         app_frames_get_info(frames, &finfo);
-        frames_failed = app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
+        frames_failed =
+            app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
         frames = NULL;
     }
     if (frames_failed) { /* first: a frame error stops the tests, whose message would hide it */
@@ -253,12 +266,14 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     for (int t = 0; t < nt; t++) {
         if (rc[t]) {
             if (app_interrupted)
-                fprintf(stderr, "regolith: interrupted; earlier results in %s are left as they were; the tests "
-                        "go on from their checkpoints and samples there: regolith run %s --resume %s\n", dir, s->path,
-                        dir);
+                fprintf(
+                    stderr,
+                    "regolith: interrupted; earlier results in %s are left as they were; the tests "
+                    "go on from their checkpoints and samples there: regolith run %s --resume %s\n",
+                    dir, s->path, dir);
             else
-                fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t, env_name[t],
-                        cfg[t].sigma3, res[t].err);
+                fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t,
+                        env_name[t], cfg[t].sigma3, res[t].err);
             goto done;
         }
     }
@@ -284,25 +299,28 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     }
     snprintf(path, sizeof path, "%s/summary.json", dir);
     const io_provenance prov = {app_version(), o->command_line};
-    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, env_ols, have_env, wall, &prov,
-                                 err, sizeof err)) {
+    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, env_ols,
+                                 have_env, wall, &prov, err, sizeof err)) {
         fprintf(stderr, "regolith: %s\n", err);
         goto done;
     }
     if (!o->quiet) {
-        printf("%s: %d biaxial test%s, %d disks, dt = %.3g s (%.2f x critical %.3g s)\n", s->name, nt,
-               nt > 1 ? "s" : "", s->particles, res[0].dt, s->dt_safety, res[0].dt_crit);
-        printf("  environment  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi  max psi  steps     time\n");
+        printf("%s: %d biaxial test%s, %d disks, dt = %.3g s (%.2f x critical %.3g s)\n", s->name,
+               nt, nt > 1 ? "s" : "", s->particles, res[0].dt, s->dt_safety, res[0].dt_crit);
+        printf("  environment  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi "
+               " max psi  steps     time\n");
         for (int t = 0; t < nt; t++)
-            printf("  %-11s  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n", env_name[t],
-                   sum[t].sigma3 / 1e3, sum[t].void_ratio_initial, sum[t].peak_q / 1e3, sum[t].peak_phi_deg,
-                   sum[t].peak_axial_strain, sum[t].residual_phi_deg, sum[t].max_dilatancy_deg, res[t].steps,
-                   res[t].wall_seconds);
+            printf("  %-11s  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n",
+                   env_name[t], sum[t].sigma3 / 1e3, sum[t].void_ratio_initial, sum[t].peak_q / 1e3,
+                   sum[t].peak_phi_deg, sum[t].peak_axial_strain, sum[t].residual_phi_deg,
+                   sum[t].max_dilatancy_deg, res[t].steps, res[t].wall_seconds);
         for (int e = 0; e < plan.n_env; e++)
             if (have_env[e])
-                printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa (r^2 = %.4f; "
-                       "unweighted: %.2f deg, %.3f kPa)\n", plan.env[e].preset, env[e].friction_angle_deg,
-                       env[e].cohesion / 1e3, env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
+                printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa "
+                       "(r^2 = %.4f; "
+                       "unweighted: %.2f deg, %.3f kPa)\n",
+                       plan.env[e].preset, env[e].friction_angle_deg, env[e].cohesion / 1e3,
+                       env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
         printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
     }
     snprintf(path, sizeof path, "%s/checks.json", dir);
@@ -313,7 +331,8 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
         }
-        if (!o->quiet) printf("  checks: %d of %d pass (%s)\n", n_entries - failed, n_entries, path);
+        if (!o->quiet)
+            printf("  checks: %d of %d pass (%s)\n", n_entries - failed, n_entries, path);
     }
     if (movie_and_poster(o, &finfo, NULL, dir)) goto done;
     status = 0;
@@ -380,8 +399,8 @@ static int free_build(const app_options *o, const scene *s, free_plan *pl) {
         fe->has_bed = s->bed.on;
     }
     const int shared = s->bed.on && multi && s->bed.settle == SCENE_SETTLE_SHARED;
-    if (shared && scene_bed_particles(&pl->e[0].env, o->unsafe, &pl->shared, &pl->e[0].bed, pl->e[0].err,
-                                      sizeof pl->e[0].err)) {
+    if (shared && scene_bed_particles(&pl->e[0].env, o->unsafe, &pl->shared, &pl->e[0].bed,
+                                      pl->e[0].err, sizeof pl->e[0].err)) {
         fprintf(stderr, "regolith: %s\n", pl->e[0].err);
         return -1;
     }
@@ -395,12 +414,14 @@ static int free_build(const app_options *o, const scene *s, free_plan *pl) {
         } else if (s->bed.on) {
             scene_particles p;
             fe->w = NULL;
-            if (scene_bed_particles(&fe->env, o->unsafe, &p, &fe->bed, fe->err, sizeof fe->err) == 0) {
+            if (scene_bed_particles(&fe->env, o->unsafe, &p, &fe->bed, fe->err, sizeof fe->err) ==
+                0) {
                 fe->w = app_free_world_from(o, &fe->env, &p, &fe->ti, fe->err, sizeof fe->err);
                 scene_particles_free(&p);
             }
         } else {
-            fe->w = app_free_world(o, &fe->env, &fe->ti, fe->err, sizeof fe->err); /* its cost checked */
+            fe->w = app_free_world(o, &fe->env, &fe->ti, fe->err,
+                                   sizeof fe->err); /* its cost checked */
         }
     }
     for (int k = 0; k < pl->n; k++) {
@@ -410,9 +431,11 @@ static int free_build(const app_options *o, const scene *s, free_plan *pl) {
         scene_gates_init(&fe->env, &fe->gates);
         fe->nsteps = (long)ceil(s->duration / dem_world_dt(fe->w) - 1e-9);
         if (fe->has_bed && !o->quiet)
-            printf("%s%s: bed of %d grains (%d cut) settled in %.3g s simulated, %ld steps, %.2f s%s\n", s->name,
-                   fe->suffix, fe->bed.n_generated, fe->bed.n_removed, fe->bed.sim_time, fe->bed.steps,
-                   fe->bed.wall_seconds, fe->bed.at_rest ? "" : " (settle_time reached before rest)");
+            printf("%s%s: bed of %d grains (%d cut) settled in %.3g s simulated, %ld steps, %.2f "
+                   "s%s\n",
+                   s->name, fe->suffix, fe->bed.n_generated, fe->bed.n_removed, fe->bed.sim_time,
+                   fe->bed.steps, fe->bed.wall_seconds,
+                   fe->bed.at_rest ? "" : " (settle_time reached before rest)");
     }
     return 0;
 }
@@ -439,8 +462,8 @@ static void free_warn_step(const scene *s, const free_env *fe) {
     dem_watch_modes(fe->w, s->coordination, 0.0, wall_rolling, &m);
     char msg[1024];
     if (dem_watch_modes_message(&m, dem_world_dt(fe->w), msg, sizeof msg))
-        fprintf(stderr, "regolith: warning: %s: the step is %.3g x the critical estimate; %s\n", s->path,
-                dem_world_dt(fe->w) / fe->ti.dt_crit, msg);
+        fprintf(stderr, "regolith: warning: %s: the step is %.3g x the critical estimate; %s\n",
+                s->path, dem_world_dt(fe->w) / fe->ti.dt_crit, msg);
 }
 
 /* The window every panel shows when several worlds are drawn: all grains, walls and bodies of
@@ -464,7 +487,8 @@ static void free_view(const free_plan *pl, double v[4]) {
             v[2] = fmax(v[2], fmax(wl->x1, wl->x2));
             v[3] = fmax(v[3], fmax(wl->y1, wl->y2));
         }
-        for (int j = 0; j < dem_world_body_count(w); j++) { /* a body's box: its centre +- its bound */
+        for (int j = 0; j < dem_world_body_count(w);
+             j++) { /* a body's box: its centre +- its bound */
             dem_body_state b;
             dem_world_body_state(w, j, &b);
             const dem_body_rigid *rb = &dem_world_rigid_bodies(w)[j];
@@ -484,8 +508,8 @@ static void free_view(const free_plan *pl, double v[4]) {
 
 /* One world's run: gates, steps, trajectory, frames (panel k of several, or the only one).
  * Runs on its own thread with [scene] compare. */
-static void free_loop(const app_options *o, const scene *s, free_env *fe, int k, int multi, app_frames *frames,
-                      app_progress *prog) {
+static void free_loop(const app_options *o, const scene *s, free_env *fe, int k, int multi,
+                      app_frames *frames, app_progress *prog) {
     dem_world *w = fe->w;
     const double t0 = app_now();
     fe->rc = -1;
@@ -505,8 +529,10 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
         }
         if (st > fe->k0 && app_interrupted) {
             if (fe->ckpt)
-                snprintf(fe->err, sizeof fe->err, "interrupted at step %ld; %s/checkpoint.state goes on from here: "
-                         "regolith run %s --resume %s", dem_world_steps(w), fe->dir, s->path, fe->dir);
+                snprintf(fe->err, sizeof fe->err,
+                         "interrupted at step %ld; %s/checkpoint.state goes on from here: "
+                         "regolith run %s --resume %s",
+                         dem_world_steps(w), fe->dir, s->path, fe->dir);
             else
                 snprintf(fe->err, sizeof fe->err, "interrupted");
             return;
@@ -517,22 +543,36 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
         }
         if (fe->probes && probe_set_due(fe->probes, dem_world_steps(w), dem_world_time(w))) {
             dem_body_state bs[SCENE_MAX_BODIES];
-            const int nb = dem_world_body_count(w) < SCENE_MAX_BODIES ? dem_world_body_count(w) : SCENE_MAX_BODIES;
+            const int nb = dem_world_body_count(w) < SCENE_MAX_BODIES ? dem_world_body_count(w)
+                                                                      : SCENE_MAX_BODIES;
             for (int j = 0; j < nb; j++) dem_world_body_state(w, j, &bs[j]);
             const dem_body *bd = dem_world_bodies(w);
-            const probe_view pv = {dem_world_count(w), sizeof(dem_body) / sizeof(double), &bd[0].x, &bd[0].y, &bd[0].r,
-                                   dem_world_material(w)->density, nb, bs, &bd[0].vx, &bd[0].vy, &bd[0].w};
-            if (frames && multi ? app_frames_sample_probes(frames, fe->probes, &pv, dem_world_ids(w), dem_world_time(w))
-                                : probe_set_sample(fe->probes, &pv, dem_world_ids(w), dem_world_time(w))) {
+            const probe_view pv = {dem_world_count(w),
+                                   sizeof(dem_body) / sizeof(double),
+                                   &bd[0].x,
+                                   &bd[0].y,
+                                   &bd[0].r,
+                                   dem_world_material(w)->density,
+                                   nb,
+                                   bs,
+                                   &bd[0].vx,
+                                   &bd[0].vy,
+                                   &bd[0].w};
+            if (frames && multi
+                    ? app_frames_sample_probes(frames, fe->probes, &pv, dem_world_ids(w),
+                                               dem_world_time(w))
+                    : probe_set_sample(fe->probes, &pv, dem_world_ids(w), dem_world_time(w))) {
                 snprintf(fe->err, sizeof fe->err, "%s: out of memory for the probes", s->path);
                 return;
             }
         }
-        if (frames && (multi ? app_frames_free_panel(frames, k, &fe->env, w) : app_frames_free(frames, w, fe->nsteps))) {
+        if (frames && (multi ? app_frames_free_panel(frames, k, &fe->env, w)
+                             : app_frames_free(frames, w, fe->nsteps))) {
             snprintf(fe->err, sizeof fe->err, "frames stopped");
             return;
         }
-        if (fe->vtk && (st % fe->vtk_every == 0 || st == fe->nsteps) && io_vtk_write(fe->vtk, w, err, sizeof err)) {
+        if (fe->vtk && (st % fe->vtk_every == 0 || st == fe->nsteps) &&
+            io_vtk_write(fe->vtk, w, err, sizeof err)) {
             snprintf(fe->err, sizeof fe->err, "%s", err);
             return;
         }
@@ -543,7 +583,8 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             return;
         }
         if (st % 1000 == 0)
-            app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps, dem_world_steps(w));
+            app_progress_update(prog, k, "run", (double)st / fe->nsteps, (double)st / fe->nsteps,
+                                dem_world_steps(w));
     }
     app_progress_update(prog, k, "done", 1.0, 1.0, dem_world_steps(w));
     fe->wall = app_now() - t0;
@@ -551,12 +592,14 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
     fe->rc = 0;
 }
 
-static int free_write(const app_options *o, const scene *s, const char *dir, free_plan *pl, double wall) {
+static int free_write(const app_options *o, const scene *s, const char *dir, free_plan *pl,
+                      double wall) {
     char err[1024], path[1200];
     const io_provenance prov = {app_version(), o->command_line};
     for (int k = 0; k < pl->n; k++) {
         free_env *fe = &pl->e[k];
-        if (fe->traj.fp && io_commit(&fe->traj, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), -1;
+        if (fe->traj.fp && io_commit(&fe->traj, err, sizeof err))
+            return fprintf(stderr, "regolith: %s\n", err), -1;
         io_file fin;
         snprintf(path, sizeof path, "%s/final_particles%s.csv", dir, fe->suffix);
         if (io_open(&fin, path, err, sizeof err)) return fprintf(stderr, "regolith: %s\n", err), -1;
@@ -568,19 +611,30 @@ static int free_write(const app_options *o, const scene *s, const char *dir, fre
     snprintf(path, sizeof path, "%s/summary.json", dir);
     if (pl->n == 1) {
         const free_env *fe = &pl->e[0];
-        if (io_write_summary_free(path, s, dem_world_count(fe->w), dem_world_dt(fe->w), fe->ti.dt_crit,
-                                  dem_world_steps(fe->w), fe->wall, fe->loop,
-                                  &prov, err, sizeof err))
+        if (io_write_summary_free(path, s, dem_world_count(fe->w), dem_world_dt(fe->w),
+                                  fe->ti.dt_crit, dem_world_steps(fe->w), fe->wall, fe->loop, &prov,
+                                  err, sizeof err))
             return fprintf(stderr, "regolith: %s\n", err), -1;
         return 0;
     }
     io_free_env ie[4];
     for (int k = 0; k < pl->n && k < 4; k++) {
         const free_env *fe = &pl->e[k];
-        ie[k] = (io_free_env){&fe->env, fe->suffix, dem_world_count(fe->w), dem_world_dt(fe->w), fe->ti.dt_crit,
-                              dem_world_steps(fe->w), fe->wall,
-                              fe->loop, fe->has_bed, fe->bed.n_generated, fe->bed.n_removed, fe->bed.steps,
-                              fe->bed.sim_time, fe->bed.wall_seconds, fe->bed.at_rest};
+        ie[k] = (io_free_env){&fe->env,
+                              fe->suffix,
+                              dem_world_count(fe->w),
+                              dem_world_dt(fe->w),
+                              fe->ti.dt_crit,
+                              dem_world_steps(fe->w),
+                              fe->wall,
+                              fe->loop,
+                              fe->has_bed,
+                              fe->bed.n_generated,
+                              fe->bed.n_removed,
+                              fe->bed.steps,
+                              fe->bed.sim_time,
+                              fe->bed.wall_seconds,
+                              fe->bed.at_rest};
     }
     if (io_write_summary_free_compare(path, s, ie, pl->n, wall, &prov, err, sizeof err))
         return fprintf(stderr, "regolith: %s\n", err), -1;
@@ -591,13 +645,15 @@ static int free_write(const app_options *o, const scene *s, const char *dir, fre
  * particles, contacts and walls, not a second environment's world, bodies, probe series or
  * the gates' schedule. 1, or 0 with the reason in why. */
 static int free_ckpt_supported(const scene *s, char *why, size_t n) {
-    const char *no = s->n_compare > 1 ? "not with [scene] compare (a checkpoint holds one world)"
-                     : s->n_bodies > 0 ? "not with [body] sections (a checkpoint holds no rigid body)"
-                     : s->n_probes > 0 ? "not with [probe] sections (a checkpoint holds no probe series)"
-                                       : NULL;
+    const char *no =
+        s->n_compare > 1  ? "not with [scene] compare (a checkpoint holds one world)"
+        : s->n_bodies > 0 ? "not with [body] sections (a checkpoint holds no rigid body)"
+        : s->n_probes > 0 ? "not with [probe] sections (a checkpoint holds no probe series)"
+                          : NULL;
     for (int i = 0; !no && i < s->n_walls; i++)
         if (s->walls[i].remove_at >= 0 || s->walls[i].lift_at >= 0)
-            no = "not with a gate ([wall] remove_at or lift_at: a checkpoint holds no gate schedule)";
+            no = "not with a gate ([wall] remove_at or lift_at: a checkpoint holds no gate "
+                 "schedule)";
     if (no) snprintf(why, n, "%s", no);
     return no == NULL;
 }
@@ -610,7 +666,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     app_frames *frames = NULL;
     app_frames_info finfo = {0};
     if (free_build(o, s, &pl)) {
-        status = APP_EXIT_USAGE; /* the particle file, the bed or a setting refused before any work */
+        status =
+            APP_EXIT_USAGE; /* the particle file, the bed or a setting refused before any work */
         goto done;
     }
     const int multi = pl.n > 1;
@@ -642,8 +699,11 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     }
     if (!o->no_render && app_frames_wanted(s)) {
         if (pl.n > SNAP_MAX_PANELS) {
-            fprintf(stderr, "regolith: %s: frames show at most %d environments side by side; [scene] compare "
-                    "lists %d\n", s->path, SNAP_MAX_PANELS, pl.n);
+            fprintf(
+                stderr,
+                "regolith: %s: frames show at most %d environments side by side; [scene] compare "
+                "lists %d\n",
+                s->path, SNAP_MAX_PANELS, pl.n);
             goto done;
         }
         frames = app_frames_create(o, s, dir, pl.n, err, sizeof err);
@@ -662,8 +722,8 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     const char *env_names[SNAP_MAX_PANELS + 2];
     for (int k = 0; k < pl.n && s->n_probes > 0; k++) {
         /* sampled at the frame cadence unless a [probe] every says otherwise */
-        pl.e[k].probes = probe_set_create(&pl.e[k].env, frames ? finfo.interval : s->duration / 200.0, err,
-                                          sizeof err);
+        pl.e[k].probes = probe_set_create(
+            &pl.e[k].env, frames ? finfo.interval : s->duration / 200.0, err, sizeof err);
         if (!pl.e[k].probes) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
@@ -674,10 +734,12 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     if (frames && s->n_probes > 0) app_frames_set_probes(frames, sets, pl.n);
     for (int k = 0; k < pl.n; k++) {
         free_env *fe = &pl.e[k];
-        if (app_vtk_open(&fe->env, dir, fe->env.preset, k, 0.0, &fe->vtk, &fe->vtk_every)) goto done;
+        if (app_vtk_open(&fe->env, dir, fe->env.preset, k, 0.0, &fe->vtk, &fe->vtk_every))
+            goto done;
         fe->ckpt = ckpt_ok;
         fe->dir = dir;
-        if (o->resume && app_ckpt_resume_free(&fe->env, dir, fe->w, fe->nsteps, &fe->traj, fe->vtk, &fe->k0))
+        if (o->resume &&
+            app_ckpt_resume_free(&fe->env, dir, fe->w, fe->nsteps, &fe->traj, fe->vtk, &fe->k0))
             goto done;
     }
     app_progress prog;
@@ -693,9 +755,12 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     for (int k = 0; k < pl.n; k++)
         if (pl.e[k].rc) {
             if (app_interrupted && pl.e[k].ckpt)
-                fprintf(stderr, "\nregolith: %s; earlier results in %s are left as they were\n", pl.e[k].err, dir);
+                fprintf(stderr, "\nregolith: %s; earlier results in %s are left as they were\n",
+                        pl.e[k].err, dir);
             else if (app_interrupted)
-                fprintf(stderr, "\nregolith: interrupted; earlier results in %s are left as they were\n", dir);
+                fprintf(stderr,
+                        "\nregolith: interrupted; earlier results in %s are left as they were\n",
+                        dir);
             else
                 fprintf(stderr, "regolith: %s\n", pl.e[k].err);
             goto done;
@@ -715,16 +780,20 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     for (int k = 0; k < pl.n && !o->quiet; k++) {
         const free_env *fe = &pl.e[k];
         const dem_world *w = fe->w;
-        printf("%s%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g particle-steps/s; "
-               "wrote %s/\n", s->name, fe->suffix, dem_world_count(w), dem_world_steps(w), dem_world_dt(w),
+        printf("%s%s: %d particles, %ld steps of %.3g s (critical %.3g s, %s binds), %.2f s, %.3g "
+               "particle-steps/s; "
+               "wrote %s/\n",
+               s->name, fe->suffix, dem_world_count(w), dem_world_steps(w), dem_world_dt(w),
                fe->ti.dt_crit, fe->ti.binding, fe->wall,
-               fe->wall > 0 ? dem_world_steps(w) * (double)dem_world_count(w) / fe->wall : 0.0, dir);
+               fe->wall > 0 ? dem_world_steps(w) * (double)dem_world_count(w) / fe->wall : 0.0,
+               dir);
     }
     status = 0;
 done:
     if (frames) {
         char e2[512];
-        if (app_frames_finish(frames, 0, 1, e2, sizeof e2)) fprintf(stderr, "regolith: frames: %s\n", e2);
+        if (app_frames_finish(frames, 0, 1, e2, sizeof e2))
+            fprintf(stderr, "regolith: frames: %s\n", e2);
     }
     free_plan_free(&pl);
     return status;
@@ -735,12 +804,15 @@ int app_run(const app_options *o, const scene *s) {
     app_out_dir(o, s, dir, sizeof dir);
     /* what killed runs left: their temporaries and staged frames */
     if (io_clean_stale(dir))
-        fprintf(stderr, "regolith: warning: an earlier run was killed while moving its frames into %s; "
-                "its frames may be mixed with an older run's until this run replaces them\n", dir);
+        fprintf(stderr,
+                "regolith: warning: an earlier run was killed while moving its frames into %s; "
+                "its frames may be mixed with an older run's until this run replaces them\n",
+                dir);
     if (s->type == SCENE_BIAXIAL) { /* the cost before anything is allocated */
         app_cost c;
         double dtc, dt;
-        if (app_cost_biaxial(o, s, 0, &c, &dtc, &dt, err, sizeof err) || app_cost_refuse(o, &c, s->path, err, sizeof err)) {
+        if (app_cost_biaxial(o, s, 0, &c, &dtc, &dt, err, sizeof err) ||
+            app_cost_refuse(o, &c, s->path, err, sizeof err)) {
             fprintf(stderr, "regolith: %s\n", err);
             return APP_EXIT_USAGE; /* refused before any work */
         }

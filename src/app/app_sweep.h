@@ -16,8 +16,8 @@ int app_sweep_main(int argc, char **argv);
  * more points), earth_vs_moon_curves.png, envelopes.png and strength_map.png. Writes the names
  * written into `written` (space separated). Returns 0 or -1 with err. */
 int app_sweep_charts(const sweep_spec *sp, const sweep_plan *pl, const sweep_test_result *res,
-                     const sweep_point_result *pr, const char *dir, char *written, size_t wlen, char *err,
-                     size_t errlen);
+                     const sweep_point_result *pr, const char *dir, char *written, size_t wlen,
+                     char *err, size_t errlen);
 
 /* The point of the plan at the centre (mu0, beta0, D0, e0) in environment env, or -1. */
 int app_sweep_centre(const sweep_plan *pl, sweep_env env);

@@ -30,8 +30,8 @@ static const chart_marker env_marker[SWEEP_N_ENV] = {CHART_MARKER_CIRCLE, CHART_
 int app_sweep_centre(const sweep_plan *pl, sweep_env env) {
     for (int i = 0; i < pl->n_points; i++) {
         const sweep_point *p = &pl->points[i];
-        if (p->env == env && p->mu == pl->mu0 && p->beta == pl->beta0 && p->micro_separation == pl->d0 &&
-            p->void_ratio == pl->e0 && !*p->label)
+        if (p->env == env && p->mu == pl->mu0 && p->beta == pl->beta0 &&
+            p->micro_separation == pl->d0 && p->void_ratio == pl->e0 && !*p->label)
             return i;
     }
     return -1;
@@ -67,7 +67,8 @@ typedef struct {
     char note[200];
 } drawer;
 
-static int draw(drawer *d, const chart_figure *fig, int w, int h, const char *name, char *err, size_t n) {
+static int draw(drawer *d, const chart_figure *fig, int w, int h, const char *name, char *err,
+                size_t n) {
     char path[1200];
     snprintf(path, sizeof path, "%s/%s", d->dir, name);
     if (d->g.figure_png(d->ctx, fig, w, h, path, err, n)) return -1;
@@ -81,7 +82,10 @@ static int draw(drawer *d, const chart_figure *fig, int w, int h, const char *na
 typedef enum { F_MU, F_BETA, F_VOID, F_D } factor;
 
 static double fval(const sweep_point *p, factor f) {
-    return f == F_MU ? p->mu : f == F_BETA ? p->beta : f == F_VOID ? p->void_ratio : p->micro_separation * 1e9;
+    return f == F_MU     ? p->mu
+           : f == F_BETA ? p->beta
+           : f == F_VOID ? p->void_ratio
+                         : p->micro_separation * 1e9;
 }
 
 /* On factor f's line: the other three at the centre. */
@@ -121,9 +125,11 @@ static int factor_chart(drawer *d, factor f, char *err, size_t n) {
         if (m > longest) longest = m;
     }
     if (longest < 2) return 0; /* no line to draw */
-    static const char *const xlabel[] = {"interparticle friction μ", "shape parameter β (contact width B = β r)",
+    static const char *const xlabel[] = {"interparticle friction μ",
+                                         "shape parameter β (contact width B = β r)",
                                          "initial void ratio e_{0}", "micro-separation D (nm)"};
-    static const char *const file[] = {"strength_vs_mu.png", "strength_vs_beta.png", "strength_vs_void_ratio.png",
+    static const char *const file[] = {"strength_vs_mu.png", "strength_vs_beta.png",
+                                       "strength_vs_void_ratio.png",
                                        "strength_vs_micro_separation.png"};
     texts t;
     t.n = 0;
@@ -160,7 +166,11 @@ static int factor_chart(drawer *d, factor f, char *err, size_t n) {
     else if (f == F_VOID) fixed = tx(&t, "μ = %g, β = %g", p->mu0, p->beta0);
     else fixed = tx(&t, "μ = %g, β = %g, e_{0} = %g", p->mu0, p->beta0, p->e0);
     const char *title = tx(&t, "Peak strength against %s (%s; %s)",
-                           f == F_MU ? "μ" : f == F_BETA ? "β" : f == F_VOID ? "void ratio" : "D", fixed, d->note);
+                           f == F_MU     ? "μ"
+                           : f == F_BETA ? "β"
+                           : f == F_VOID ? "void ratio"
+                                         : "D",
+                           fixed, d->note);
     chart_figure fig = {title, 1, 2, c};
     return draw(d, &fig, 1100, 520, file[f], err, n);
 }
@@ -175,7 +185,8 @@ static int curves_chart(drawer *d, char *err, size_t n) {
     double s3 = d->sp->compare_confining;
     if (!(s3 > 0)) {
         s3 = INFINITY;
-        for (int k = 0; k < pl->points[pe].n_tests; k++) s3 = fmin(s3, pl->tests[pl->points[pe].test[k]].cfg.sigma3);
+        for (int k = 0; k < pl->points[pe].n_tests; k++)
+            s3 = fmin(s3, pl->tests[pl->points[pe].test[k]].cfg.sigma3);
     }
     int te = -1, tm = -1;
     for (int k = 0; k < pl->points[pe].n_tests; k++)
@@ -218,8 +229,8 @@ static int curves_chart(drawer *d, char *err, size_t n) {
             chart_series *se = &c[a].series[i];
             d->g.series_init(se);
             const sweep_test_result *r = &d->res[tt[i]];
-            se->label = tx(&t, "%s: peak q %.1f kPa, ψ_{max} %.1f°", sweep_env_title(ee[i]), r->sum.peak_q / 1e3,
-                           r->sum.max_dilatancy_deg);
+            se->label = tx(&t, "%s: peak q %.1f kPa, ψ_{max} %.1f°", sweep_env_title(ee[i]),
+                           r->sum.peak_q / 1e3, r->sum.max_dilatancy_deg);
             se->colour = env_colour[ee[i]];
             se->x = buf[i][0];
             se->y = buf[i][1 + a];
@@ -230,12 +241,14 @@ static int curves_chart(drawer *d, char *err, size_t n) {
         c[a].n_series = 2;
         c[a].legend = a == 0 ? CHART_LEGEND_LOWER_RIGHT : CHART_LEGEND_NONE;
         if (a == 1) {
-            c[a].refs[0] = (chart_ref){.vertical = 0, .value = 0.0, .label = NULL, .colour = 0x888888, .solid = 1};
+            c[a].refs[0] = (chart_ref){
+                .vertical = 0, .value = 0.0, .label = NULL, .colour = 0x888888, .solid = 1};
             c[a].n_refs = 1;
         }
     }
-    const char *title = tx(&t, "Earth against Moon at σ_{3} = %g kPa (μ = %g, β = %g, e_{0} = %g, %d disks)", s3 / 1e3,
-                           pl->mu0, pl->beta0, pl->e0, pl->tests[te].cfg.particles);
+    const char *title =
+        tx(&t, "Earth against Moon at σ_{3} = %g kPa (μ = %g, β = %g, e_{0} = %g, %d disks)",
+           s3 / 1e3, pl->mu0, pl->beta0, pl->e0, pl->tests[te].cfg.particles);
     chart_figure fig = {title, 1, 2, c};
     int rc = draw(d, &fig, 1100, 520, "earth_vs_moon_curves.png", err, n);
     for (int i = 0; i < 2; i++)
@@ -253,8 +266,8 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
     t.n = 0;
     chart_desc c;
     d->g.desc_init(&c);
-    c.title = tx(&t, "Mohr-Coulomb envelopes at the peak (μ = %g, β = %g, e_{0} = %g; %s)", pl->mu0, pl->beta0,
-                 pl->e0, d->note);
+    c.title = tx(&t, "Mohr-Coulomb envelopes at the peak (μ = %g, β = %g, e_{0} = %g; %s)", pl->mu0,
+                 pl->beta0, pl->e0, d->note);
     c.x.label = "s = (σ_{1} + σ_{3}) / 2 (kPa)";
     c.y.label = "t = (σ_{1} - σ_{3}) / 2 (kPa)";
     c.x.from_zero = c.y.from_zero = 1;
@@ -272,7 +285,8 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
             pt[k][j] = su->peak_t / 1e3;
             smax = fmax(smax, ps[k][j]);
         }
-        const double phi = d->pr[p].env.friction_angle_deg * M_PI / 180.0, coh = d->pr[p].env.cohesion / 1e3;
+        const double phi = d->pr[p].env.friction_angle_deg * M_PI / 180.0,
+                     coh = d->pr[p].env.cohesion / 1e3;
         ls[k][0] = 0.0;
         ls[k][1] = 1.05 * smax;
         lt[k][0] = coh * cos(phi);
@@ -288,7 +302,8 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
         m->marker_size = 6.0f;
         chart_series *l = &c.series[s++];
         d->g.series_init(l);
-        l->label = tx(&t, "%s: φ = %.1f°, c = %.2f kPa", sweep_env_title(env), d->pr[p].env.friction_angle_deg, coh);
+        l->label = tx(&t, "%s: φ = %.1f°, c = %.2f kPa", sweep_env_title(env),
+                      d->pr[p].env.friction_angle_deg, coh);
         l->colour = env_colour[env];
         l->x = ls[k];
         l->y = lt[k];
@@ -297,7 +312,8 @@ static int envelope_chart(drawer *d, char *err, size_t n) {
     }
     if (s == 0) return 0;
     c.n_series = s;
-    c.note = "markers: each test's peak (one per confining stress); lines: the fit t = s sin φ + c cos φ, least squares weighted by 1/s²";
+    c.note = "markers: each test's peak (one per confining stress); lines: the fit t = s sin φ + c "
+             "cos φ, least squares weighted by 1/s²";
     chart_figure fig = {NULL, 1, 1, &c};
     return draw(d, &fig, 860, 620, "envelopes.png", err, n);
 }
@@ -317,12 +333,15 @@ static int map_chart(drawer *d, char *err, size_t n) {
     c.y.from_zero = 1;
     c.legend = CHART_LEGEND_OUTSIDE_RIGHT;
     /* Table 1 of Jiang et al. (2013), ranges */
-    static const struct { double c0, c1, p0, p1; const char *label; } tab[4] = {
-        {0.44, 0.62, 41, 43, "0-15 cm"}, {0.74, 1.1, 44, 47, "0-30 cm"}, {2.4, 3.8, 52, 55, "30-60 cm"},
-        {1.3, 1.9, 48, 51, "0-60 cm"}};
+    static const struct { double c0, c1, p0, p1; const char *label;
+    } tab[4] = {{0.44, 0.62, 41, 43, "0-15 cm"},
+                {0.74, 1.1, 44, 47, "0-30 cm"},
+                {2.4, 3.8, 52, 55, "30-60 cm"},
+                {1.3, 1.9, 48, 51, "0-60 cm"}};
     static const unsigned box_colour[4] = {0x7f7f7f, 0x8e6c3a, 0x5b4a8a, 0x3a7f8e};
     for (int b = 0; b < 4; b++)
-        c.boxes[b] = (chart_box){tab[b].p0, tab[b].p1, tab[b].c0, tab[b].c1, tab[b].label, box_colour[b]};
+        c.boxes[b] =
+            (chart_box){tab[b].p0, tab[b].p1, tab[b].c0, tab[b].c1, tab[b].label, box_colour[b]};
     c.n_boxes = 4;
     /* Labelled points (mode = points, e.g. the Table 1 search): one series per label;
      * the others: one series per environment. */
@@ -357,12 +376,14 @@ static int map_chart(drawer *d, char *err, size_t n) {
     }
     /* The Moon's points by the line they lie on (which parameters reach which depth), the
      * other environments' points one series each, open markers. */
-    static const chart_marker fmark[] = {CHART_MARKER_DIAMOND, CHART_MARKER_CIRCLE, CHART_MARKER_TRIANGLE,
-                                         CHART_MARKER_SQUARE, CHART_MARKER_OPEN_CIRCLE, CHART_MARKER_CIRCLE};
+    static const chart_marker fmark[] = {CHART_MARKER_DIAMOND,     CHART_MARKER_CIRCLE,
+                                         CHART_MARKER_TRIANGLE,    CHART_MARKER_SQUARE,
+                                         CHART_MARKER_OPEN_CIRCLE, CHART_MARKER_CIRCLE};
     for (int k = 0; k < d->sp->n_env && s < CHART_MAX_SERIES; k++) {
         const sweep_env env = d->sp->env[k];
         const int by_factor = env == SWEEP_MOON;
-        for (int f = SWEEP_F_CENTRE; f <= (by_factor ? SWEEP_F_FULL : SWEEP_F_CENTRE) && s < CHART_MAX_SERIES; f++) {
+        for (int f = SWEEP_F_CENTRE;
+             f <= (by_factor ? SWEEP_F_FULL : SWEEP_F_CENTRE) && s < CHART_MAX_SERIES; f++) {
             int m = 0;
             double lo = INFINITY, hi = -INFINITY;
             for (int i = 0; i < pl->n_points; i++) {
@@ -383,15 +404,24 @@ static int map_chart(drawer *d, char *err, size_t n) {
             if (!by_factor)
                 se->label = tx(&t, "%s (%d points)", sweep_env_title(env), m);
             else if (f == SWEEP_F_CENTRE)
-                se->label = tx(&t, "Moon, centre: μ %g, β %g, e_{0} %g", pl->mu0, pl->beta0, pl->e0);
+                se->label =
+                    tx(&t, "Moon, centre: μ %g, β %g, e_{0} %g", pl->mu0, pl->beta0, pl->e0);
             else if (f == SWEEP_F_FULL)
                 se->label = tx(&t, "Moon (%d points)", m);
             else if (lo < hi)
-                se->label = tx(&t, "Moon, %s = %g to %g", f == SWEEP_F_MU ? "μ" : f == SWEEP_F_BETA ? "β"
-                               : f == SWEEP_F_VOID ? "e_{0}" : "D (nm)", lo, hi);
+                se->label = tx(&t, "Moon, %s = %g to %g",
+                               f == SWEEP_F_MU     ? "μ"
+                               : f == SWEEP_F_BETA ? "β"
+                               : f == SWEEP_F_VOID ? "e_{0}"
+                                                   : "D (nm)",
+                               lo, hi);
             else
-                se->label = tx(&t, "Moon, %s = %g", f == SWEEP_F_MU ? "μ" : f == SWEEP_F_BETA ? "β"
-                               : f == SWEEP_F_VOID ? "e_{0}" : "D (nm)", lo);
+                se->label = tx(&t, "Moon, %s = %g",
+                               f == SWEEP_F_MU     ? "μ"
+                               : f == SWEEP_F_BETA ? "β"
+                               : f == SWEEP_F_VOID ? "e_{0}"
+                                                   : "D (nm)",
+                               lo);
             se->colour = env_colour[env];
             se->marker = by_factor ? fmark[f] : env == SWEEP_MOON_NO_VDW ? CHART_MARKER_OPEN_SQUARE
                                                                          : CHART_MARKER_OPEN_CIRCLE;
@@ -405,14 +435,16 @@ static int map_chart(drawer *d, char *err, size_t n) {
     }
     if (s == 0) return 0;
     c.n_series = s;
-    c.note = "boxes: Table 1 ranges of real lunar regolith (Jiang et al. 2013, after Mitchell et al.); "
-             "markers: one sweep point each";
+    c.note =
+        "boxes: Table 1 ranges of real lunar regolith (Jiang et al. 2013, after Mitchell et al.); "
+        "markers: one sweep point each";
     chart_figure fig = {NULL, 1, 1, &c};
     return draw(d, &fig, 1100, 620, "strength_map.png", err, n);
 }
 
 int app_sweep_charts(const sweep_spec *sp, const sweep_plan *pl, const sweep_test_result *res,
-                     const sweep_point_result *pr, const char *dir, char *written, size_t wlen, char *err, size_t n) {
+                     const sweep_point_result *pr, const char *dir, char *written, size_t wlen,
+                     char *err, size_t n) {
     static drawer d;
     memset(&d, 0, sizeof d);
     written[0] = 0;
@@ -438,7 +470,8 @@ int app_sweep_charts(const sweep_spec *sp, const sweep_plan *pl, const sweep_tes
         lo = fmin(lo, sp->base.confining[k]);
         hi = fmax(hi, sp->base.confining[k]);
     }
-    snprintf(d.note, sizeof d.note, "%d disks, σ_{3} = %g-%g kPa", c0->particles, lo / 1e3, hi / 1e3);
+    snprintf(d.note, sizeof d.note, "%d disks, σ_{3} = %g-%g kPa", c0->particles, lo / 1e3,
+             hi / 1e3);
     int rc = 0;
     for (int f = F_MU; f <= F_D && !rc; f++) rc = factor_chart(&d, (factor)f, err, n);
     if (!rc) rc = curves_chart(&d, err, n);

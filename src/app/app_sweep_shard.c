@@ -18,7 +18,9 @@ int app_sweep_shard_parse(const char *arg, int *shard, int *n) {
             return 0;
         }
     }
-    fprintf(stderr, "regolith: sweep: --shard %s: expected I/N with 1 <= I <= N (the I-th of N shares)\n", arg);
+    fprintf(stderr,
+            "regolith: sweep: --shard %s: expected I/N with 1 <= I <= N (the I-th of N shares)\n",
+            arg);
     return -1;
 }
 
@@ -46,8 +48,10 @@ int app_sweep_list(FILE *fp, const char *scene_path, const char *dir, int quick,
     char exe[PATH_MAX], scn[PATH_MAX + 8], out[PATH_MAX + 8];
     const ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (len <= 0 || absolute(scene_path, scn, sizeof scn) || absolute(dir, out, sizeof out)) {
-        fprintf(stderr, "regolith: sweep --list: cannot make the program's, the scene's or the folder's path "
-                "absolute\n");
+        fprintf(
+            stderr,
+            "regolith: sweep --list: cannot make the program's, the scene's or the folder's path "
+            "absolute\n");
         return -1;
     }
     exe[len] = 0;

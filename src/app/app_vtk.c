@@ -3,8 +3,8 @@
 
 #include <stdio.h>
 
-int app_vtk_open(const scene *s, const char *dir, const char *env, int env_id, double sigma3, io_vtk **v,
-                 long *every) {
+int app_vtk_open(const scene *s, const char *dir, const char *env, int env_id, double sigma3,
+                 io_vtk **v, long *every) {
     *v = NULL;
     *every = 0;
     if (!s->vtk) return 0;
@@ -32,4 +32,6 @@ long app_vtk_observe_every(long vtk_every, long fallback) {
 
 size_t app_vtk_extra_size(const void *vtk) { return io_vtk_state_size(vtk); }
 void app_vtk_extra_get(const void *vtk, void *out) { io_vtk_state_get(vtk, out); }
-int app_vtk_extra_set(void *vtk, const void *in, size_t len) { return io_vtk_state_set(vtk, in, len); }
+int app_vtk_extra_set(void *vtk, const void *in, size_t len) {
+    return io_vtk_state_set(vtk, in, len);
+}

@@ -10,8 +10,8 @@
  * scene's world (sigma3 = 0, named ENV) in DIR/vtk, when the scene asks for one; *every gets
  * the cadence in steps ([output] vtk_every, else [run] output_every). *v stays NULL when the
  * scene has vtk = off. Returns 0, or -1 after printing the error. */
-int app_vtk_open(const scene *s, const char *dir, const char *env, int env_id, double sigma3, io_vtk **v,
-                 long *every);
+int app_vtk_open(const scene *s, const char *dir, const char *env, int env_id, double sigma3,
+                 io_vtk **v, long *every);
 
 /* The biaxial observer's cadence: the largest divisor of vtk_every not above fallback (so every
  * multiple of vtk_every is observed), or fallback when there is no series (vtk_every = 0). */

@@ -38,7 +38,8 @@
 /* q_peak of the envelope (phi in degrees, c and sigma3 in Pa), and its first-order scatter
  * for the envelope's scatters dphi (degrees) and dc (Pa). */
 double bx_check_mc_peak_q(double sigma3, double phi_deg, double c);
-double bx_check_mc_peak_q_scatter(double sigma3, double phi_deg, double c, double dphi_deg, double dc);
+double bx_check_mc_peak_q_scatter(double sigma3, double phi_deg, double c, double dphi_deg,
+                                  double dc);
 
 /* The cohesion's share of q_peak, 2 c cos phi / (1 - sin phi), and its first-order scatter. */
 double bx_check_mc_cohesion_share(double phi_deg, double c);
@@ -57,7 +58,7 @@ double bx_check_value(const scene_check *c, const bx_summary *sum);
 /* Evaluate s's checks over the tests (sum[t] ran in environment env[t]) and write them to path;
  * *n_failed counts the entries that failed or could not be evaluated (a ratio without both
  * environments). 0 or -1 with err (the file could not be written). */
-int bx_check_write(const char *path, const scene *s, const bx_summary *sum, const char *const *env, int n_tests,
-                   int *n_entries, int *n_failed, char *err, size_t errlen);
+int bx_check_write(const char *path, const scene *s, const bx_summary *sum, const char *const *env,
+                   int n_tests, int *n_entries, int *n_failed, char *err, size_t errlen);
 
 #endif

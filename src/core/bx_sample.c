@@ -18,8 +18,9 @@ static void sample_params(const bx_config *c, double v[6]) {
     v[4] = c->void_ratio;
     v[5] = c->aspect;
 }
-static const char *const sample_names[6] = {"sample.particles", "sample.seed", "sample.radius_min",
-                                            "sample.radius_max", "sample.void_ratio", "sample.aspect"};
+static const char *const sample_names[6] = {"sample.particles",  "sample.seed",
+                                            "sample.radius_min", "sample.radius_max",
+                                            "sample.void_ratio", "sample.aspect"};
 
 /* The loading a checkpoint of the shear phase must go on with. */
 static void loading_params(const bx_config *c, double v[6]) {
@@ -30,13 +31,15 @@ static void loading_params(const bx_config *c, double v[6]) {
     v[4] = c->output_every;
     v[5] = c->static_tolerance;
 }
-static const char *const loading_names[6] = {"biaxial.sigma3", "biaxial.strain_rate", "biaxial.max_axial_strain",
-                                             "biaxial.servo_gain", "run.output_every", "biaxial.static_tolerance"};
+static const char *const loading_names[6] = {
+    "biaxial.sigma3",     "biaxial.strain_rate", "biaxial.max_axial_strain",
+    "biaxial.servo_gain", "run.output_every",    "biaxial.static_tolerance"};
 
 int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, const bx_config *c,
-                        const bx_sample_info *info, const void *servo_v, const void *servo_h, size_t servo_len,
-                        const void *shear, size_t shear_len, const void *rows, size_t rows_len,
-                        const void *extra, size_t extra_len, char *err, size_t errlen) {
+                        const bx_sample_info *info, const void *servo_v, const void *servo_h,
+                        size_t servo_len, const void *shear, size_t shear_len, const void *rows,
+                        size_t rows_len, const void *extra, size_t extra_len, char *err,
+                        size_t errlen) {
     io_state_out *o = io_state_begin(kind);
     double v[6];
     sample_params(c, v);
@@ -54,15 +57,17 @@ int bx_sample_save_kind(const char *path, const char *kind, const dem_world *w, 
     return io_state_commit(o, w, path, err, errlen);
 }
 
-int bx_sample_save(const char *path, const dem_world *w, const bx_config *c, const bx_sample_info *info,
-                   const void *servo_v, const void *servo_h, size_t servo_len, char *err, size_t errlen) {
-    return bx_sample_save_kind(path, "biaxial-sample", w, c, info, servo_v, servo_h, servo_len, NULL, 0, NULL, 0,
-                               NULL, 0, err, errlen);
+int bx_sample_save(const char *path, const dem_world *w, const bx_config *c,
+                   const bx_sample_info *info, const void *servo_v, const void *servo_h,
+                   size_t servo_len, char *err, size_t errlen) {
+    return bx_sample_save_kind(path, "biaxial-sample", w, c, info, servo_v, servo_h, servo_len,
+                               NULL, 0, NULL, 0, NULL, 0, err, errlen);
 }
 
-int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
-                         void *servo_h, size_t servo_len, void *shear, size_t shear_len, void **rows,
-                         size_t *rows_len, void **extra, size_t *extra_len, char *err, size_t errlen) {
+int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info,
+                         void *servo_v, void *servo_h, size_t servo_len, void *shear,
+                         size_t shear_len, void **rows, size_t *rows_len, void **extra,
+                         size_t *extra_len, char *err, size_t errlen) {
     io_state *s = io_state_read(path, err, errlen);
     if (!s) return -1;
     int rc = -1;
@@ -70,9 +75,11 @@ int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_
     const void *bi = io_state_blob(s, "BXSI", &li), *bv = io_state_blob(s, "BXSV", &lv),
                *bh = io_state_blob(s, "BXSH", &lh), *bs = io_state_blob(s, "BXSS", &ls),
                *br = io_state_blob(s, "BXRW", &lr);
-    if (strcmp(io_state_kind(s), "biaxial-shear") || !bi || li != sizeof *info || !bv || lv != servo_len || !bh ||
-        lh != servo_len || !bs || ls != shear_len || !br || lr % sizeof(bx_row)) {
-        snprintf(err, errlen, "%s: not a checkpoint of a biaxial test's shearing (a state of kind '%s')", path,
+    if (strcmp(io_state_kind(s), "biaxial-shear") || !bi || li != sizeof *info || !bv ||
+        lv != servo_len || !bh || lh != servo_len || !bs || ls != shear_len || !br ||
+        lr % sizeof(bx_row)) {
+        snprintf(err, errlen,
+                 "%s: not a checkpoint of a biaxial test's shearing (a state of kind '%s')", path,
                  io_state_kind(s));
         goto out;
     }
@@ -84,8 +91,9 @@ int bx_sample_load_shear(const char *path, dem_world *w, const bx_config *c, bx_
         const double want = k < 6 ? v[k] : u[k - 6];
         double had;
         if (io_state_param(s, nm, &had) || had != want) {
-            snprintf(err, errlen, "%s: the checkpoint was made with %s = %.17g, this test has %.17g", path, nm, had,
-                     want);
+            snprintf(err, errlen,
+                     "%s: the checkpoint was made with %s = %.17g, this test has %.17g", path, nm,
+                     had, want);
             goto out;
         }
     }
@@ -119,17 +127,19 @@ out:
     return rc;
 }
 
-int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info, void *servo_v,
-                   void *servo_h, size_t servo_len, int *same, char *err, size_t errlen) {
+int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample_info *info,
+                   void *servo_v, void *servo_h, size_t servo_len, int *same, char *err,
+                   size_t errlen) {
     io_state *s = io_state_read(path, err, errlen);
     if (!s) return -1;
     int rc = -1;
     size_t li = 0, lv = 0, lh = 0;
     const void *bi = io_state_blob(s, "BXSI", &li), *bv = io_state_blob(s, "BXSV", &lv),
                *bh = io_state_blob(s, "BXSH", &lh);
-    if (strcmp(io_state_kind(s), "biaxial-sample") || !bi || li != sizeof *info || !bv || lv != servo_len || !bh ||
-        lh != servo_len) {
-        snprintf(err, errlen, "%s: not a biaxial sample (a state of kind '%s')", path, io_state_kind(s));
+    if (strcmp(io_state_kind(s), "biaxial-sample") || !bi || li != sizeof *info || !bv ||
+        lv != servo_len || !bh || lh != servo_len) {
+        snprintf(err, errlen, "%s: not a biaxial sample (a state of kind '%s')", path,
+                 io_state_kind(s));
         goto out;
     }
     double v[6];
@@ -137,7 +147,8 @@ int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample
     for (int k = 0; k < 6; k++) {
         double had;
         if (io_state_param(s, sample_names[k], &had) || had != v[k]) {
-            snprintf(err, errlen, "%s: the sample was prepared with %s = %.17g, this test has %.17g", path,
+            snprintf(err, errlen,
+                     "%s: the sample was prepared with %s = %.17g, this test has %.17g", path,
                      sample_names[k], had, v[k]);
             goto out;
         }
@@ -155,8 +166,9 @@ int bx_sample_load(const char *path, dem_world *w, const bx_config *c, bx_sample
     io_state_param(s, "environment.micro_separation", &D);
     io_state_param(s, "environment.cut_fraction", &f);
     const dem_env *e = &w->env;
-    *same = gx == e->gx && gy == e->gy && vdw == e->vdw && ham == e->hamaker && D == e->micro_separation &&
-            f == e->cut_fraction && info->dt == w->dt && info->sigma3 == c->sigma3;
+    *same = gx == e->gx && gy == e->gy && vdw == e->vdw && ham == e->hamaker &&
+            D == e->micro_separation && f == e->cut_fraction && info->dt == w->dt &&
+            info->sigma3 == c->sigma3;
     memcpy(servo_v, bv, servo_len);
     memcpy(servo_h, bh, servo_len);
     rc = 0;

@@ -10,7 +10,8 @@ int bx_servo_chatter(const double *e, int n, double *rms, double *rate) {
     int crossings = 0;
     for (int i = 0; i < n; i++) {
         s2 += e[i] * e[i];
-        if (i > 0 && ((e[i] > 0.0 && e[i - 1] < 0.0) || (e[i] < 0.0 && e[i - 1] > 0.0))) crossings++;
+        if (i > 0 && ((e[i] > 0.0 && e[i - 1] < 0.0) || (e[i] < 0.0 && e[i - 1] > 0.0)))
+            crossings++;
     }
     const double r = n > 0 ? sqrt(s2 / n) : 0.0;
     const double c = n > 1 ? (double)crossings / (n - 1) : 0.0;
@@ -38,21 +39,33 @@ int bx_servo_watch_push(bx_servo_watch *w, double rel_err) {
     return w->chatter;
 }
 
-void bx_servo_watch_message(const bx_servo_watch *w, double gain, double dt_ratio, char *buf, size_t n) {
+void bx_servo_watch_message(const bx_servo_watch *w, double gain, double dt_ratio, char *buf,
+                            size_t n) {
     const double period = w->rate > 0 ? 2.0 / w->rate : 0.0;
     char head[160];
-    snprintf(head, sizeof head, "the wall force oscillates by %.0f %% of its target with a period of about %.0f "
-             "steps (%d steps in a row)", 100.0 * w->rms * sqrt(2.0), period, BX_SERVO_WINDOW * BX_SERVO_WINDOWS);
+    snprintf(head, sizeof head,
+             "the wall force oscillates by %.0f %% of its target with a period of about %.0f "
+             "steps (%d steps in a row)",
+             100.0 * w->rms * sqrt(2.0), period, BX_SERVO_WINDOW * BX_SERVO_WINDOWS);
     if (dt_ratio > 1.0)
         /* Above the estimate the contacts themselves are unresolved: the walls chatter
          * whatever the gain, so the step is the cause to name. */
-        snprintf(buf, n, "the time step is %.2f x the critical estimate: the contacts are not resolved and %s; "
-                 "keep [run] dt_safety at or below 1 (the servo gain %g is not the cause)", dt_ratio, head, gain);
+        snprintf(
+            buf, n,
+            "the time step is %.2f x the critical estimate: the contacts are not resolved and %s; "
+            "keep [run] dt_safety at or below 1 (the servo gain %g is not the cause)",
+            dt_ratio, head, gain);
     else if (gain > 0.8)
-        snprintf(buf, n, "servo chatter: %s; the servo gain %g is too high (G = a / (K dt) needs a <= 0.8; "
-                 "biaxial.servo_gain)", head, gain);
+        snprintf(buf, n,
+                 "servo chatter: %s; the servo gain %g is too high (G = a / (K dt) needs a <= 0.8; "
+                 "biaxial.servo_gain)",
+                 head, gain);
     else
-        snprintf(buf, n, "servo chatter: %s, with the servo gain %g within a <= 0.8 (G = a / (K dt)) and the step "
-                 "within its estimate: the loading is too fast for the walls (biaxial.strain_rate) or the walls "
-                 "too stiff (walls.kn)", head, gain);
+        snprintf(buf, n,
+                 "servo chatter: %s, with the servo gain %g within a <= 0.8 (G = a / (K dt)) and "
+                 "the step "
+                 "within its estimate: the loading is too fast for the walls (biaxial.strain_rate) "
+                 "or the walls "
+                 "too stiff (walls.kn)",
+                 head, gain);
 }

@@ -50,6 +50,7 @@ void bx_servo_watch_init(bx_servo_watch *w);
 int bx_servo_watch_push(bx_servo_watch *w, double rel_err);
 /* "servo chatter: the wall force oscillates ..." naming the gain, the amplitude and the period. */
 /* dt_ratio: the step over its critical estimate; above 1 the step, not the gain, is named. */
-void bx_servo_watch_message(const bx_servo_watch *w, double gain, double dt_ratio, char *buf, size_t n);
+void bx_servo_watch_message(const bx_servo_watch *w, double gain, double dt_ratio, char *buf,
+                            size_t n);
 
 #endif

@@ -272,14 +272,24 @@ static double now_s(void) {
 }
 
 static int check_config(const bx_config *c, char *err, size_t n) {
-    if (c->particles < 4) return snprintf(err, n, "particles = %d: a biaxial sample needs at least 4", c->particles), -1;
+    if (c->particles < 4)
+        return snprintf(err, n, "particles = %d: a biaxial sample needs at least 4", c->particles),
+               -1;
     if (!(c->radius_min > 0) || !(c->radius_max >= c->radius_min))
-        return snprintf(err, n, "radius_min = %g, radius_max = %g: need 0 < radius_min <= radius_max", c->radius_min, c->radius_max), -1;
-    if (!(c->sigma3 > 0)) return snprintf(err, n, "confining stress %g Pa: must be positive", c->sigma3), -1;
-    if (!(c->dt_safety > 0)) return snprintf(err, n, "dt_safety = %g: must be positive", c->dt_safety), -1;
+        return snprintf(err, n,
+                        "radius_min = %g, radius_max = %g: need 0 < radius_min <= radius_max",
+                        c->radius_min, c->radius_max),
+               -1;
+    if (!(c->sigma3 > 0))
+        return snprintf(err, n, "confining stress %g Pa: must be positive", c->sigma3), -1;
+    if (!(c->dt_safety > 0))
+        return snprintf(err, n, "dt_safety = %g: must be positive", c->dt_safety), -1;
     if (c->dt_safety > 1.0 && !c->unsafe)
-        return snprintf(err, n, "dt_safety = %g is above 1 (the critical time step estimate); refused "
-                        "unless --unsafe is given (for stability studies)", c->dt_safety), -1;
+        return snprintf(err, n,
+                        "dt_safety = %g is above 1 (the critical time step estimate); refused "
+                        "unless --unsafe is given (for stability studies)",
+                        c->dt_safety),
+               -1;
     return 0;
 }
 
@@ -377,7 +387,8 @@ static int save_checkpoint(run_ctx *x);
 static int checkpoint_due(const bx_files *f, const dem_world *w) {
     if (f->checkpoint_steps > 0) return w->step % f->checkpoint_steps == 0;
     if (f->checkpoint_seconds > 0)
-        return floor(w->time / f->checkpoint_seconds) != floor((w->time - w->dt) / f->checkpoint_seconds);
+        return floor(w->time / f->checkpoint_seconds) !=
+               floor((w->time - w->dt) / f->checkpoint_seconds);
     return 0;
 }
 
@@ -385,7 +396,8 @@ static int step(run_ctx *x) {
     dem_world *w = x->w;
     set_damp_frame(w);
     if (dem_world_step(w) != DEM_OK) {
-        snprintf(x->res->err, sizeof x->res->err, "%s (during %s)", w->err, bx_phase_name(x->phase));
+        snprintf(x->res->err, sizeof x->res->err, "%s (during %s)", w->err,
+                 bx_phase_name(x->phase));
         return -1;
     }
     const bx_servo_watch *sw = x->servo_h.watch.chatter ? &x->servo_h.watch
@@ -399,8 +411,9 @@ static int step(run_ctx *x) {
     }
     int stop = x->stop_requested;
     if (x->observe && x->observe_every > 0 && w->step % x->observe_every == 0 &&
-        call_observer(x->observe, x->user, w, x->phase, x->c, x->res,
-                      x->phase == BX_SHEAR ? (x->res->height0 - measure(w).H) / x->res->height0 : 0.0, 0))
+        call_observer(
+            x->observe, x->user, w, x->phase, x->c, x->res,
+            x->phase == BX_SHEAR ? (x->res->height0 - measure(w).H) / x->res->height0 : 0.0, 0))
         stop = 1;
     /* After the step the shear loop stands where its next iteration starts: a checkpoint here
      * goes on from there (bx_files). */
@@ -408,7 +421,8 @@ static int step(run_ctx *x) {
         save_checkpoint(x))
         return -1;
     if (stop) {
-        snprintf(x->res->err, sizeof x->res->err, "interrupted during %s%s", bx_phase_name(x->phase),
+        snprintf(x->res->err, sizeof x->res->err, "interrupted during %s%s",
+                 bx_phase_name(x->phase),
                  x->phase == BX_SHEAR && x->files->checkpoint ? " (checkpoint written)" : "");
         return -1;
     }
@@ -418,8 +432,10 @@ static int step(run_ctx *x) {
 /* Walls long enough to close a W0 x H0 box whatever it does: bottom, top, left, right. */
 static int add_box(dem_world *w, const bx_config *c, double W0, double H0) {
     const double ext = W0 + H0;
-    if (dem_world_add_wall(w, -ext, 0.0, W0 + ext, 0.0) < 0 || dem_world_add_wall(w, W0 + ext, H0, -ext, H0) < 0 ||
-        dem_world_add_wall(w, 0.0, H0 + ext, 0.0, -ext) < 0 || dem_world_add_wall(w, W0, -ext, W0, H0 + ext) < 0)
+    if (dem_world_add_wall(w, -ext, 0.0, W0 + ext, 0.0) < 0 ||
+        dem_world_add_wall(w, W0 + ext, H0, -ext, H0) < 0 ||
+        dem_world_add_wall(w, 0.0, H0 + ext, 0.0, -ext) < 0 ||
+        dem_world_add_wall(w, W0, -ext, W0, H0 + ext) < 0)
         return -1;
     for (int k = 0; k < 4; k++) {
         w->walls[k].kn = c->wall_kn;
@@ -442,7 +458,8 @@ static int build_sample(run_ctx *x, double e_g, double *s0_out) {
     if (!px || !py || place_rsa(c, x->r, s0, W0, H0, px, py)) {
         free(px);
         free(py);
-        snprintf(x->res->err, sizeof x->res->err, "could not place %d disks at random in the initial box", n);
+        snprintf(x->res->err, sizeof x->res->err,
+                 "could not place %d disks at random in the initial box", n);
         return -1;
     }
     dem_world *w = make_world(c, x->r, x->res->err, sizeof x->res->err);
@@ -500,7 +517,8 @@ static int grow(run_ctx *x, double s0) {
     /* The growth lasts a fixed time, 3000 undamped critical steps (15000 steps at the default
      * dt_safety): a fixed number of steps would grow faster in time when a dashpot or a
      * smaller dt_safety shortens the step, and jam. */
-    const double zeta = dem_timestep_zeta(&c->mat, c->mat.density * M_PI * c->radius_min * c->radius_min);
+    const double zeta =
+        dem_timestep_zeta(&c->mat, c->mat.density * M_PI * c->radius_min * c->radius_min);
     /* Grown without adhesion, the time is the contacts' own: the van der Waals tail, which
      * can set the critical step (three times shorter at D = 7 nm than at 14 nm), is not
      * acting, and a growth timed by it ran so fast in physical time that at D = 6.5 nm two
@@ -512,7 +530,8 @@ static int grow(run_ctx *x, double s0) {
         double dtc_q, dt_q, fv0, kv;
         const char *bind;
         char e[64];
-        if (!bx_estimate(&q, &dtc_q, &dt_q, &fv0, &kv, &bind, e, sizeof e) && dtc_q > dt_grow) dt_grow = dtc_q;
+        if (!bx_estimate(&q, &dtc_q, &dt_q, &fv0, &kv, &bind, e, sizeof e) && dtc_q > dt_grow)
+            dt_grow = dtc_q;
     }
     const double dt_undamped = dt_grow / (zeta > 0 ? sqrt(1.0 + zeta * zeta) - zeta : 1.0);
     const long steps = (long)ceil(3000.0 * dt_undamped / w->dt);
@@ -693,7 +712,8 @@ static int shear(run_ctx *x) {
         w->walls[WB].vy = v;
         w->walls[WT].vy = -v;
         box_state b = measure(w);
-        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H), &x->servo_h);
+        servo_pair(w, WL, WR, 0, c->sigma3 * b.H, c->servo_gain, x->vcap, KMIN(x, b.H),
+                   &x->servo_h);
         const double eps = (sh->H0 - b.H) / sh->H0;
         const int last = eps >= c->max_axial_strain;
         const long k = w->step - sh->start;
@@ -733,7 +753,8 @@ static int shear(run_ctx *x) {
                     snprintf(res->err, sizeof res->err, "interrupted during shear");
                     return -1;
                 }
-                x->stop_requested = 1; /* checkpointed after the step, where the loop stands whole */
+                x->stop_requested =
+                    1; /* checkpointed after the step, where the loop stands whole */
             }
         }
         if (last) break;
@@ -758,11 +779,20 @@ static void record_consolidated(run_ctx *x) {
 
 static int save_sample(run_ctx *x, const char *path, long steps_before) {
     const bx_result *res = x->res;
-    bx_sample_info info = {res->dt, res->dt_crit, steps_before + x->w->step, steps_before,
-                           res->void_ratio_initial, res->grown_void_ratio, res->width0, res->height0,
-                           res->love_weber_sigma1, res->love_weber_sigma3, x->c->sigma3};
+    bx_sample_info info = {res->dt,
+                           res->dt_crit,
+                           steps_before + x->w->step,
+                           steps_before,
+                           res->void_ratio_initial,
+                           res->grown_void_ratio,
+                           res->width0,
+                           res->height0,
+                           res->love_weber_sigma1,
+                           res->love_weber_sigma3,
+                           x->c->sigma3};
     char err[600];
-    if (!bx_sample_save(path, x->w, x->c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, err, sizeof err))
+    if (!bx_sample_save(path, x->w, x->c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, err,
+                        sizeof err))
         return 0;
     snprintf(x->res->err, sizeof x->res->err, "%s", err);
     return -1;
@@ -778,12 +808,13 @@ static int load_sample(run_ctx *x, const char *path, long *steps_before) {
     if (!w) return -1;
     w->dt = res->dt;
     x->w = w;
-    if (add_box(w, c, 1.0, 1.0)) return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
+    if (add_box(w, c, 1.0, 1.0))
+        return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
     w->mat.local_damping = fmax(c->mat.local_damping, 0.7); /* as the consolidation leaves it */
     bx_sample_info info;
     int same = 0;
-    if (bx_sample_load(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &same, res->err,
-                       sizeof res->err))
+    if (bx_sample_load(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &same,
+                       res->err, sizeof res->err))
         return -1;
     *steps_before = info.steps_before;
     res->grown_void_ratio = info.grown_void_ratio;
@@ -806,18 +837,27 @@ static int load_sample(run_ctx *x, const char *path, long *steps_before) {
  * so far, under kind "biaxial-shear". */
 static int save_checkpoint(run_ctx *x) {
     const bx_result *res = x->res;
-    bx_sample_info info = {res->dt, res->dt_crit, x->steps_before + x->w->step, x->steps_before,
-                           res->void_ratio_initial, res->grown_void_ratio, res->width0, res->height0,
-                           res->love_weber_sigma1, res->love_weber_sigma3, x->c->sigma3};
+    bx_sample_info info = {res->dt,
+                           res->dt_crit,
+                           x->steps_before + x->w->step,
+                           x->steps_before,
+                           res->void_ratio_initial,
+                           res->grown_void_ratio,
+                           res->width0,
+                           res->height0,
+                           res->love_weber_sigma1,
+                           res->love_weber_sigma3,
+                           x->c->sigma3};
     char err[600];
     const bx_files *f = x->files;
     const size_t nx = f->extra_size ? f->extra_size(f->extra) : 0;
     void *xb = f->extra_size ? malloc(nx + 1) : NULL;
     if (f->extra_size && !xb) return snprintf(x->res->err, sizeof x->res->err, "out of memory"), -1;
     if (xb) f->extra_get(f->extra, xb);
-    const int rc = bx_sample_save_kind(f->checkpoint, "biaxial-shear", x->w, x->c, &info, &x->servo_v, &x->servo_h,
-                                       sizeof x->servo_v, &x->sh, sizeof x->sh, res->rows,
-                                       (size_t)res->n_rows * sizeof *res->rows, xb, nx, err, sizeof err);
+    const int rc =
+        bx_sample_save_kind(f->checkpoint, "biaxial-shear", x->w, x->c, &info, &x->servo_v,
+                            &x->servo_h, sizeof x->servo_v, &x->sh, sizeof x->sh, res->rows,
+                            (size_t)res->n_rows * sizeof *res->rows, xb, nx, err, sizeof err);
     free(xb);
     if (!rc) return 0;
     snprintf(x->res->err, sizeof x->res->err, "%s", err);
@@ -832,20 +872,24 @@ static int resume_checkpoint(run_ctx *x, const char *path) {
     if (!w) return -1;
     w->dt = res->dt;
     x->w = w;
-    if (add_box(w, c, 1.0, 1.0)) return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
+    if (add_box(w, c, 1.0, 1.0))
+        return snprintf(res->err, sizeof res->err, "out of memory for the walls"), -1;
     w->mat.local_damping = c->mat.local_damping; /* as the shear phase runs */
     bx_sample_info info;
     void *rows = NULL, *extra = NULL;
     size_t rows_len = 0, extra_len = 0;
-    if (bx_sample_load_shear(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &x->sh, sizeof x->sh,
-                             &rows, &rows_len, &extra, &extra_len, res->err, sizeof res->err))
+    if (bx_sample_load_shear(path, w, c, &info, &x->servo_v, &x->servo_h, sizeof x->servo_v, &x->sh,
+                             sizeof x->sh, &rows, &rows_len, &extra, &extra_len, res->err,
+                             sizeof res->err))
         return -1;
     const bx_files *f = x->files;
     const int bad_extra = f->extra_set && (!extra || f->extra_set(f->extra, extra, extra_len));
     free(extra);
     if (bad_extra) {
         free(rows);
-        return snprintf(res->err, sizeof res->err, "%s holds no usable state of this run's outputs", path), -1;
+        return snprintf(res->err, sizeof res->err, "%s holds no usable state of this run's outputs",
+                        path),
+               -1;
     }
     const int n_rows = (int)(rows_len / sizeof *res->rows);
     res->rows = rows;
@@ -867,8 +911,8 @@ int bx_run(const bx_config *c, bx_result *res, bx_observer observe, void *user,
     return bx_run_files(c, res, observe, user, observe_every, &none);
 }
 
-int bx_run_files(const bx_config *c, bx_result *res, bx_observer observe, void *user, long observe_every,
-                 const bx_files *files) {
+int bx_run_files(const bx_config *c, bx_result *res, bx_observer observe, void *user,
+                 long observe_every, const bx_files *files) {
     const char *save = files->save_sample, *from = files->from_sample;
     memset(res, 0, sizeof *res);
     const double t_start = now_s();

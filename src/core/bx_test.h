@@ -138,8 +138,8 @@ typedef struct {
 } bx_files;
 
 /* bx_run with samples and checkpoints. */
-int bx_run_files(const bx_config *cfg, bx_result *res, bx_observer observe, void *user, long observe_every,
-                 const bx_files *files);
+int bx_run_files(const bx_config *cfg, bx_result *res, bx_observer observe, void *user,
+                 long observe_every, const bx_files *files);
 
 /* The time step this configuration will use (dt_crit and the chosen dt), without running.
  * Builds the grains to know r_min and masses. Returns 0 or -1 with err. */

@@ -21,8 +21,8 @@ enum { SERVO_INTEGRAL_STEPS = 400 };
  *   J_0 = 1/12 sum c_k (x_k^2 + x_k x_k+1 + x_k+1^2 + y_k^2 + y_k y_k+1 + y_k+1^2),
  * c_k = x_k y_k+1 - x_k+1 y_k, and J = J_0 - A |C|^2 (parallel axes). |A| and J come out
  * positive for either orientation. */
-static void polygon_mass(const double *x, const double *y, int n, double *area, double *cx, double *cy,
-                         double *j) {
+static void polygon_mass(const double *x, const double *y, int n, double *area, double *cx,
+                         double *cy, double *j) {
     double a = 0.0, sx = 0.0, sy = 0.0, j0 = 0.0;
     for (int k = 0; k < n; k++) {
         const int l = (k + 1) % n;
@@ -30,7 +30,8 @@ static void polygon_mass(const double *x, const double *y, int n, double *area, 
         a += c;
         sx += (x[k] + x[l]) * c;
         sy += (y[k] + y[l]) * c;
-        j0 += c * (x[k] * x[k] + x[k] * x[l] + x[l] * x[l] + y[k] * y[k] + y[k] * y[l] + y[l] * y[l]);
+        j0 +=
+            c * (x[k] * x[k] + x[k] * x[l] + x[l] * x[l] + y[k] * y[k] + y[k] * y[l] + y[l] * y[l]);
     }
     a *= 0.5;
     *area = fabs(a);
@@ -41,8 +42,8 @@ static void polygon_mass(const double *x, const double *y, int n, double *area, 
 
 /* Length, centroid and second moment per unit length of the open polyline as thin rods:
  * a segment a -> b of length L about c contributes L (|a - c|^2 + (a - c).(b - a) + |b - a|^2 / 3). */
-static void polyline_mass(const double *x, const double *y, int n, double *len, double *cx, double *cy,
-                          double *j_per_len) {
+static void polyline_mass(const double *x, const double *y, int n, double *len, double *cx,
+                          double *cy, double *j_per_len) {
     double L = 0.0, sx = 0.0, sy = 0.0;
     for (int k = 0; k + 1 < n; k++) {
         const double l = hypot(x[k + 1] - x[k], y[k + 1] - y[k]);
@@ -103,7 +104,8 @@ static int polyline_shape(dem_world *w, const dem_body_spec *sp, dem_body_rigid 
     double size, cx, cy, j;
     if (closed) polygon_mass(b->px, b->py, n, &size, &cx, &cy, &j);
     else polyline_mass(b->px, b->py, n, &size, &cx, &cy, &j);
-    if (!(size > 0)) return body_error(w, "a polyline body's points coincide (or its outline has no area)");
+    if (!(size > 0))
+        return body_error(w, "a polyline body's points coincide (or its outline has no area)");
     if (sp->mass > 0) {
         b->mass = sp->mass;
         b->inertia = sp->mass * (closed ? j / size : j);
@@ -111,8 +113,9 @@ static int polyline_shape(dem_world *w, const dem_body_spec *sp, dem_body_rigid 
         b->mass = sp->density * size;
         b->inertia = sp->density * j;
     } else {
-        return body_error(w, "an open polyline body has no area: give its mass (kg per metre of depth), "
-                             "or close the outline by repeating the first point");
+        return body_error(
+            w, "an open polyline body has no area: give its mass (kg per metre of depth), "
+               "or close the outline by repeating the first point");
     }
     double xmin = INFINITY, xmax = -INFINITY;
     b->bound = 0.0;
@@ -202,7 +205,8 @@ void dem_world_body_state(const dem_world *w, int k, dem_body_state *o) {
 /* --- lists of grains within reach --------------------------------------------------- */
 
 /* The closest point of edge e to (px, py): parameter s in [0, 1] and the point. */
-static double edge_closest(const dem_body_rigid *b, int e, double px, double py, double *qx, double *qy) {
+static double edge_closest(const dem_body_rigid *b, int e, double px, double py, double *qx,
+                           double *qy) {
     const int f = (e + 1) % b->n_pts;
     const double ex = b->wx[f] - b->wx[e], ey = b->wy[f] - b->wy[e];
     const double l2 = ex * ex + ey * ey;
@@ -237,10 +241,12 @@ static int rebuild_body(dem_world *w, dem_body_rigid *b, int *hist_at) {
     for (int i = 0; i < n; i++) hist_at[i] = -1;
     dem_body_nb *old = b->nb;
     const int n_old = b->n_nb;
-    for (int k = n_old - 1; k >= 0; k--) hist_at[w->inv_perm[old[k].i]] = k; /* first entry of each grain */
+    for (int k = n_old - 1; k >= 0; k--)
+        hist_at[w->inv_perm[old[k].i]] = k; /* first entry of each grain */
     b->nb = NULL;
     b->n_nb = b->cap_nb = 0;
-    double x0 = b->x - b->radius, x1 = b->x + b->radius, y0 = b->y - b->radius, y1 = b->y + b->radius;
+    double x0 = b->x - b->radius, x1 = b->x + b->radius, y0 = b->y - b->radius,
+           y1 = b->y + b->radius;
     for (int k = 0; k < b->n_pts; k++) {
         x0 = fmin(x0, b->wx[k]), x1 = fmax(x1, b->wx[k]);
         y0 = fmin(y0, b->wy[k]), y1 = fmax(y1, b->wy[k]);
@@ -307,8 +313,8 @@ double dem_body_moved(const dem_world *w) {
 
 /* The contact point q of entry en on the body and the overlap, or 0 when this entry makes
  * no contact (out of range, or a corner another entry owns). */
-static int contact_point(const dem_world *w, const dem_body_rigid *b, const dem_body_nb *en, double reach,
-                         double *qx, double *qy, double *nx, double *ny, double *un) {
+static int contact_point(const dem_world *w, const dem_body_rigid *b, const dem_body_nb *en,
+                         double reach, double *qx, double *qy, double *nx, double *ny, double *un) {
     const dem_body *g = &w->b[en->i];
     double dx, dy, d;
     if (b->shape == DEM_BODY_DISK) {
@@ -329,7 +335,8 @@ static int contact_point(const dem_world *w, const dem_body_rigid *b, const dem_
         double rx, ry;                                         /* interior */
         const double sp = edge_closest(b, pe, g->x, g->y, &rx, &ry);
         const double l = g->r + reach;
-        if (sp > 0.0 && sp < 1.0 && (rx - g->x) * (rx - g->x) + (ry - g->y) * (ry - g->y) < l * l) return 0;
+        if (sp > 0.0 && sp < 1.0 && (rx - g->x) * (rx - g->x) + (ry - g->y) * (ry - g->y) < l * l)
+            return 0;
     }
     dx = *qx - g->x, dy = *qy - g->y;
     d = sqrt(dx * dx + dy * dy);
@@ -371,7 +378,8 @@ static double body_forces(dem_world *w, dem_body_rigid *b) {
         c.wj = b->w;
         c.ri = g->r;
         c.rj = 0.0; /* the body's spin is in dv already */
-        c.rc = b->shape == DEM_BODY_DISK ? law_common_radius(g->r, b->radius) : law_common_radius_wall(g->r);
+        c.rc = b->shape == DEM_BODY_DISK ? law_common_radius(g->r, b->radius)
+                                         : law_common_radius_wall(g->r);
         const double mi = 1.0 / g->inv_m, ii = 1.0 / g->inv_i;
         c.m_eff = recoils ? mi * b->mass / (mi + b->mass) : mi;
         c.i_eff = recoils && b->rotation ? ii * b->inertia / (ii + b->inertia) : ii;
@@ -529,7 +537,8 @@ double dem_body_advance(dem_world *w) {
         b->theta += b->w * dt;
         if (b->n_pts) place_vertices(b);
         /* A disk's outline does not move when it spins. */
-        const double v = hypot(b->vx, b->vy) + (b->shape == DEM_BODY_DISK ? 0.0 : fabs(b->w) * b->bound);
+        const double v =
+            hypot(b->vx, b->vy) + (b->shape == DEM_BODY_DISK ? 0.0 : fabs(b->w) * b->bound);
         b->moved += v * dt;
         vmax = fmax(vmax, v);
     }

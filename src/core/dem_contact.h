@@ -98,8 +98,8 @@ typedef struct {
 /* The pair constants given B and the dashpot coefficients: the rolling stiffness kn B^2 / 12
  * and Fv0 = A B / (6 pi D^3) follow from B alone (the force loop stores B, cn, ct, cr and
  * forms the other two here, with the same expressions and so the same bits). */
-DEM_INLINE dem_contact_pair dem_contact_pair_from(const dem_contact_params *p, double B, double cn, double ct,
-                                                  double cr) {
+DEM_INLINE dem_contact_pair dem_contact_pair_from(const dem_contact_params *p, double B, double cn,
+                                                  double ct, double cr) {
     dem_contact_pair k;
     k.B = B;
     k.cn = cn;
@@ -122,21 +122,24 @@ DEM_INLINE double dem_contact_cn(const dem_contact_params *p, double m_eff) {
                                        : law_normal_dashpot_coef(p->zeta_n, m_eff, p->kn);
 }
 
-DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, double rc, double m_eff,
-                                                double i_eff) {
+DEM_INLINE dem_contact_pair dem_contact_pair_of(const dem_contact_params *p, double rc,
+                                                double m_eff, double i_eff) {
     const double B = law_contact_width(p->beta, rc);
     const double cn = dem_contact_cn(p, m_eff);
     if (p->damping == DEM_DAMP_MASS) return dem_contact_pair_from(p, B, cn, 0.0, 0.0);
-    const double ct = p->damping && p->damp_t ? law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks) : 0.0;
+    const double ct =
+        p->damping && p->damp_t ? law_normal_dashpot_coef(p->zeta_t, m_eff, p->ks) : 0.0;
     dem_contact_pair k = dem_contact_pair_from(p, B, cn, ct, 0.0);
-    if (p->rolling && p->damping && p->damp_r) k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
+    if (p->rolling && p->damping && p->damp_r)
+        k.cr = law_normal_dashpot_coef(p->zeta_roll, i_eff, k.kr);
     return k;
 }
 
 /* Evaluate one contact within range with its pair constants k and update its history (*h).
  * c->rc, c->m_eff and c->i_eff are not read (k carries what follows from them). */
-DEM_INLINE dem_contact_out dem_contact_eval_pair(const dem_contact_params *p, const dem_contact_pair *k,
-                                                 const dem_contact_in *c, dem_contact_hist *h) {
+DEM_INLINE dem_contact_out dem_contact_eval_pair(const dem_contact_params *p,
+                                                 const dem_contact_pair *k, const dem_contact_in *c,
+                                                 dem_contact_hist *h) {
     dem_contact_out o;
     const double B = k->B;
     const double fs = law_normal_spring(p->kn, c->un);
@@ -159,7 +162,8 @@ DEM_INLINE dem_contact_out dem_contact_eval_pair(const dem_contact_params *p, co
     int at_cap = 0;
     if (p->rolling) {
         const double dw = c->wj - c->wi;
-        h->mr = law_rolling_spring(h->mr, k->kr, dw, c->dt, law_rolling_cap(p->zeta_r, fs, B), &at_cap);
+        h->mr =
+            law_rolling_spring(h->mr, k->kr, dw, c->dt, law_rolling_cap(p->zeta_r, fs, B), &at_cap);
         mr = h->mr;
         if (p->damping && p->damp_r && !at_cap) mr -= k->cr * dw;
     }

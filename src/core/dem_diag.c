@@ -150,7 +150,8 @@ double dem_diag_worst_overlap(const dem_world *w, int *a, int *c) {
     return worst;
 }
 
-int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double *omega_dt, double *kn_needed) {
+int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double *omega_dt,
+                            double *kn_needed) {
     if (a < 0) return -1;
     const dem_body *bi = &w->b[a];
     double dx, dy, dvx, dvy, minv, kn, rmin;
@@ -182,7 +183,8 @@ int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double
     /* The step's velocities are v(t - dt/2) against positions at t (central difference,
      * dem_integrate.h): the separation rate at t is vn(t - dt/2) + an dt / 2, the spring's
      * acceleration an = kn un / m* pushing the pair apart. */
-    const double vn = (d > 0 ? (dvx * dx + dvy * dy) / d : 0.0) + 0.5 * w->dt * kn * fmax(un, 0.0) / m;
+    const double vn =
+        (d > 0 ? (dvx * dx + dvy * dy) / d : 0.0) + 0.5 * w->dt * kn * fmax(un, 0.0) / m;
     *omega_dt = sqrt(kn / m) * w->dt;
     const double e = 0.5 * kn * un * un + 0.5 * m * vn * vn;
     *kn_needed = 2.0 * e / ((lim * rmin) * (lim * rmin));
@@ -197,7 +199,8 @@ int dem_diag_find_runaway(const dem_world *w) {
     double vmax = -1.0;
     for (int k = 0; k < w->n; k++) {
         const dem_body *b = &w->b[k];
-        double v = fmax(fmax(fabs(b->vx), fabs(b->vy)), fmax(fabs(b->w) * b->r, fmax(fabs(b->x), fabs(b->y))));
+        double v = fmax(fmax(fabs(b->vx), fabs(b->vy)),
+                        fmax(fabs(b->w) * b->r, fmax(fabs(b->x), fabs(b->y))));
         if (v > vmax) {
             vmax = v;
             best = k;

@@ -40,7 +40,8 @@ double dem_diag_worst_overlap(const dem_world *w, int *a, int *c);
  * the pair's normal energy E = kn un^2 / 2 + m* vn^2 / 2 (vn its normal relative speed at the
  * positions' time)
  * within the limit lim: kn' = 2 E / (lim r_min)^2. Returns 0, or -1 when a < 0. */
-int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double *omega_dt, double *kn_needed);
+int dem_diag_overlap_energy(const dem_world *w, int a, int c, double lim, double *omega_dt,
+                            double *kn_needed);
 /* A particle whose state overflows the kinetic energy (a position, velocity or spin that is
  * not finite, or whose square is not): never -1 when n > 0. */
 int dem_diag_find_runaway(const dem_world *w);

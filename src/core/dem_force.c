@@ -87,18 +87,21 @@ static int pair_consts_all(dem_world *w) {
     pair_needs(&w->pp, &nB, &ncn, &nct, &ncr);
     const int per_entry = (int)sizeof(double) * (nB + ncn + nct + ncr);
     /* What one step streams through: the particles' arrays, the list, the constants. */
-    const double step_bytes = (double)n * (sizeof(dem_body) + sizeof(dem_force) + 3 * sizeof(double)) +
-                              (double)ne * (sizeof(dem_nb) + per_entry);
+    const double step_bytes =
+        (double)n * (sizeof(dem_body) + sizeof(dem_force) + 3 * sizeof(double)) +
+        (double)ne * (sizeof(dem_nb) + per_entry);
     const int cheap = w->pp.damping == DEM_DAMP_MASS;
-    w->pk_formed = per_entry > 0 && (w->pk_policy == DEM_PK_FORMED ||
-                                     (w->pk_policy == DEM_PK_AUTO &&
-                                      (cheap ? step_bytes > PK_FORM_CHEAP_BYTES
-                                             : per_entry >= PK_FORM_ENTRY_BYTES && step_bytes > PK_FORM_TOTAL_BYTES)));
+    w->pk_formed =
+        per_entry > 0 &&
+        (w->pk_policy == DEM_PK_FORMED ||
+         (w->pk_policy == DEM_PK_AUTO &&
+          (cheap ? step_bytes > PK_FORM_CHEAP_BYTES
+                 : per_entry >= PK_FORM_ENTRY_BYTES && step_bytes > PK_FORM_TOTAL_BYTES)));
     if (w->pk_formed) nB = ncn = nct = ncr = 0;
     int cap = w->pk_cap > 0 ? w->pk_cap : 256;
     while (cap < ne + 1) cap *= 2;
-    if (pk_array(&w->pk_B, nB, cap) || pk_array(&w->pk_cn, ncn, cap) || pk_array(&w->pk_ct, nct, cap) ||
-        pk_array(&w->pk_cr, ncr, cap))
+    if (pk_array(&w->pk_B, nB, cap) || pk_array(&w->pk_cn, ncn, cap) ||
+        pk_array(&w->pk_ct, nct, cap) || pk_array(&w->pk_cr, ncr, cap))
         return -1;
     w->pk_cap = cap;
     w->pk_stale = 0;
@@ -107,7 +110,8 @@ static int pair_consts_all(dem_world *w) {
         const dem_body *bi = &w->b[i];
         for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
             const dem_body *bj = &w->b[w->nb[p].j];
-            const dem_contact_pair k = dem_pair_of_bodies(&w->pp, bi->r, bj->r, bi->inv_m, bj->inv_m, bi->inv_i, bj->inv_i);
+            const dem_contact_pair k = dem_pair_of_bodies(&w->pp, bi->r, bj->r, bi->inv_m,
+                                                          bj->inv_m, bi->inv_i, bj->inv_i);
             if (nB) w->pk_B[p] = k.B;
             if (ncn) w->pk_cn[p] = k.cn;
             if (nct) w->pk_ct[p] = k.ct;
@@ -126,7 +130,8 @@ int dem_force_plan(dem_world *w, int T) {
     if (T < 1) T = 1;
     if (T > 64) T = 64;
     if (pair_consts_all(w)) return -1;
-    w->row_sums = w->rs_policy == DEM_RS_ON || (w->rs_policy == DEM_RS_AUTO && n / T >= ROW_SUMS_MIN_ROWS);
+    w->row_sums =
+        w->rs_policy == DEM_RS_ON || (w->rs_policy == DEM_RS_AUTO && n / T >= ROW_SUMS_MIN_ROWS);
 
     /* Walls: their particles are integrated after the wall forces. */
     unsigned char *fl = w->pflag;
@@ -228,7 +233,8 @@ static int variant(const dem_world *w) {
 
 /* The loop for the world's physics and instruction set (w->simd, dem_world.c). */
 static dem_rows_fn rows_for(const dem_world *w, int mode) {
-    return w->simd == DEM_SIMD_AVX512 ? dem_rows_get_avx512(variant(w), mode) : dem_rows_get(variant(w), mode);
+    return w->simd == DEM_SIMD_AVX512 ? dem_rows_get_avx512(variant(w), mode)
+                                      : dem_rows_get(variant(w), mode);
 }
 
 double dem_force_pairs(dem_world *w, int i0, int i1, int store) {
@@ -252,9 +258,10 @@ double dem_force_step_rows(dem_world *w, int t, const dem_integ *q, dem_integ_ac
         rows_for(w, DEM_MODE_FUSED)(w, 0, 0, w->n, q, acc, &worst);
         return worst;
     }
-    if (clear) memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
-    rows_for(w, w->plan_threads > 1 ? DEM_MODE_SPLIT : DEM_MODE_FUSED)(w, t, w->chunk[t], w->chunk[t + 1], q, acc,
-                                                                     &worst);
+    if (clear)
+        memset(w->f + w->chunk[t], 0, (size_t)(w->chunk[t + 1] - w->chunk[t]) * sizeof *w->f);
+    rows_for(w, w->plan_threads > 1 ? DEM_MODE_SPLIT : DEM_MODE_FUSED)(
+        w, t, w->chunk[t], w->chunk[t + 1], q, acc, &worst);
     return worst;
 }
 

@@ -12,6 +12,8 @@
 
 DEM_INLINE double dem_min(double a, double b) { return a < b ? a : b; }
 DEM_INLINE double dem_max(double a, double b) { return a > b ? a : b; }
-DEM_INLINE double dem_clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+DEM_INLINE double dem_clamp(double x, double lo, double hi) {
+    return x < lo ? lo : (x > hi ? hi : x);
+}
 
 #endif

@@ -53,8 +53,8 @@ DEM_INLINE double dem_sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
 /* Integrate particle p (with its reference position *x0p, *y0p and rotation *thp) under force
  * (fx, fy) and torque t. Callers keep q and acc in locals so that they stay in registers. */
 DEM_INLINE void dem_integrate_body(dem_body *restrict p, double *restrict x0p, double *restrict y0p,
-                                   double *restrict thp, const dem_integ *q, double fx, double fy, double t,
-                                   dem_integ_acc *acc) {
+                                   double *restrict thp, const dem_integ *q, double fx, double fy,
+                                   double t, dem_integ_acc *acc) {
     const double dt = q->dt;
     double ax = fx * p->inv_m + q->gx;
     double ay = fy * p->inv_m + q->gy;
@@ -93,8 +93,8 @@ DEM_INLINE void dem_integrate_body(dem_body *restrict p, double *restrict x0p, d
 }
 
 /* The same for slot i of w. */
-DEM_INLINE void dem_integrate_one(dem_world *restrict w, const dem_integ *q, int i, double fx, double fy,
-                                  double t, dem_integ_acc *acc) {
+DEM_INLINE void dem_integrate_one(dem_world *restrict w, const dem_integ *q, int i, double fx,
+                                  double fy, double t, dem_integ_acc *acc) {
     dem_integ_acc a = *acc;
     const dem_integ qq = *q;
     dem_integrate_body(&w->b[i], &w->x0[i], &w->y0[i], &w->theta[i], &qq, fx, fy, t, &a);

@@ -15,7 +15,8 @@ static double sgn(double v) { return (double)((v > 0.0) - (v < 0.0)); }
 /* The integration of one particle: the same expressions, in the same order, as the core's
  * (dem_integrate.h), so the leapfrog reproduces dem_world_step to the bit. Explicit Euler
  * moves the position with the velocity it had before the kick. */
-static void integrate(dem_world *w, int i, int euler, double sx, double sy, int per, double *maxd2) {
+static void integrate(dem_world *w, int i, int euler, double sx, double sy, int per,
+                      double *maxd2) {
     dem_body *p = &w->b[i];
     const double dt = w->dt;
     double ax = w->f[i].fx * p->inv_m + w->env.gx;
@@ -86,7 +87,8 @@ int dem_world_step_with(dem_world *w, dem_integrator m) {
      * moved into the skin, or the cell shrank into it. */
     double dmax = sqrt(maxd2), wmax = 0.0;
     for (int k = 0; k < w->n_walls; k++) wmax = fmax(wmax, w->walls[k].moved);
-    double shrink = w->cell.on ? (1.0 - w->cell_shrink) * (2.0 * w->r_max + w->reach + w->skin) : 0.0;
+    double shrink =
+        w->cell.on ? (1.0 - w->cell_shrink) * (2.0 * w->r_max + w->reach + w->skin) : 0.0;
     if (2.0 * dmax + shrink >= w->skin || dmax + wmax >= w->skin) w->force_rebuild = 1;
     return 0;
 }

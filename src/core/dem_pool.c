@@ -71,7 +71,8 @@ static void wait_change(dem_pool *p, _Atomic unsigned *word, unsigned old) {
 }
 
 static void wake(dem_pool *p, _Atomic unsigned *word) {
-    if (atomic_load(&p->sleepers) > 0) syscall(SYS_futex, (unsigned *)word, FUTEX_WAKE_PRIVATE, INT_MAX, NULL, NULL, 0);
+    if (atomic_load(&p->sleepers) > 0)
+        syscall(SYS_futex, (unsigned *)word, FUTEX_WAKE_PRIVATE, INT_MAX, NULL, NULL, 0);
 }
 
 void dem_pool_barrier(dem_pool *p) {

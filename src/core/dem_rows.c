@@ -79,8 +79,8 @@ DEM_INLINE dem_integ_acc rows_acc(const dem_integ_acc *acc, int mode) {
  * for phase, so that the two can be compared line by line (and bit for bit, ROWS_BODY above). */
 static inline __attribute__((always_inline)) void
 rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
-             const int kin, const int sums) {
+             double *worst_out, const int roll, const int vdw, const int damp, const int per,
+             const int mode, const int kin, const int sums) {
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -130,7 +130,8 @@ rows_generic(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
                 continue;
             }
             const dem_contact_pair k =
-                kin ? dem_pair_of_bodies(&pp, bi.r, bj->r, bi.inv_m, bj->inv_m, bi.inv_i, bj->inv_i) : dem_pair_stored(w, &pp, p);
+                kin ? dem_pair_of_bodies(&pp, bi.r, bj->r, bi.inv_m, bj->inv_m, bi.inv_i, bj->inv_i)
+                    : dem_pair_stored(w, &pp, p);
             const double d = sqrt(d2);
             const double inv_d = 1.0 / d;
             dem_contact_in c;
@@ -233,7 +234,8 @@ DEM_INLINE void blk_slice(double *restrict dst, const double *restrict src, int 
 /* Phase 3 for in-range entry e of the block (entry p of the list): its history back to the
  * list, its force on j added to f[j], or stored for the band when j is another thread's. */
 DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, double *restrict pf,
-                              const int *restrict dst, const blk_t *restrict s, int p, int e, const int split) {
+                              const int *restrict dst, const blk_t *restrict s, int p, int e,
+                              const int split) {
     nb[p].ft = s->ft[e];
     nb[p].mr = s->mr[e];
     nb[p].flags = (short)s->flags[e];
@@ -251,8 +253,9 @@ DEM_INLINE void scatter_entry(dem_nb *restrict nb, dem_force *restrict f, double
 }
 
 static inline __attribute__((always_inline)) void
-blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach, double dt,
-            double lim, double erx, double ery, const int per, const int kin, const int sums) {
+blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, double reach,
+            double dt, double lim, double erx, double ery, const int per, const int kin,
+            const int sums) {
     const dem_contact_params pp = *ppp;
 #pragma omp simd
     for (int e = 0; e < cnt; e++) {
@@ -281,9 +284,10 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
         c.dt = dt;
         c.rc = c.m_eff = c.i_eff = 0.0; /* not read: the pair constants carry them */
         const int ine = pp.damping != DEM_DAMP_MASS; /* the gather left iii, iij unset otherwise */
-        const dem_contact_pair k = kin ? dem_pair_of_bodies(&pp, c.ri, c.rj, s->imi[e], s->imj[e], ine ? s->iii[e] : 1.0,
-                                                            ine ? s->iij[e] : 1.0)
-                                       : dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
+        const dem_contact_pair k =
+            kin ? dem_pair_of_bodies(&pp, c.ri, c.rj, s->imi[e], s->imj[e], ine ? s->iii[e] : 1.0,
+                                     ine ? s->iij[e] : 1.0)
+                : dem_contact_pair_from(&pp, s->B[e], s->cn[e], s->ct[e], s->cr[e]);
         dem_contact_hist h = {s->ft[e], s->mr[e]};
         const dem_contact_out o = dem_contact_eval_pair(&pp, &k, &c, &h);
         const double fx = o.fn * c.nx - o.ft * c.ny;
@@ -320,8 +324,8 @@ blk_compute(blk_t *restrict s, int cnt, const dem_contact_params *restrict ppp, 
  * row state in registers, and a call between them would spill both in the hottest loop. */
 static inline __attribute__((always_inline)) void
 rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-             double *worst_out, const int roll, const int vdw, const int damp, const int per, const int mode,
-             const int kin, const int sums) {
+             double *worst_out, const int roll, const int vdw, const int damp, const int per,
+             const int mode, const int kin, const int sums) {
     dem_body *restrict b = w->b;
     dem_force *restrict f = w->f;
     dem_nb *restrict nb = w->nb;
@@ -355,23 +359,24 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     /* Phase 3's row: the next row to finish and its sums so far. */
     int row = i0;
     double afx = 0.0, afy = 0.0, at = 0.0;
-#define FINISH_ROW()                                                                            \
-    do {                                                                                        \
-        if (mode == DEM_MODE_SPLIT && (fl[row] & DEM_P_BAND)) {                                     \
-            own[band_next].fx = afx;                                                            \
-            own[band_next].fy = afy;                                                            \
-            own[band_next].t = at;                                                              \
-            band_next++;                                                                        \
-        } else {                                                                                \
-            const double fx_ = f[row].fx + afx, fy_ = f[row].fy + afy, tq_ = f[row].t + at;      \
-            const int now_ = mode != DEM_MODE_FORCES && !(fl[row] & DEM_P_WALL);                  \
-            f[row].fx = consume && now_ ? 0.0 : fx_;                                            \
-            f[row].fy = consume && now_ ? 0.0 : fy_;                                            \
-            f[row].t = consume && now_ ? 0.0 : tq_;                                             \
-            if (now_) dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
-        }                                                                                       \
-        afx = afy = at = 0.0;                                                                   \
-        row++;                                                                                  \
+#define FINISH_ROW()                                                                               \
+    do {                                                                                           \
+        if (mode == DEM_MODE_SPLIT && (fl[row] & DEM_P_BAND)) {                                    \
+            own[band_next].fx = afx;                                                               \
+            own[band_next].fy = afy;                                                               \
+            own[band_next].t = at;                                                                 \
+            band_next++;                                                                           \
+        } else {                                                                                   \
+            const double fx_ = f[row].fx + afx, fy_ = f[row].fy + afy, tq_ = f[row].t + at;        \
+            const int now_ = mode != DEM_MODE_FORCES && !(fl[row] & DEM_P_WALL);                   \
+            f[row].fx = consume && now_ ? 0.0 : fx_;                                               \
+            f[row].fy = consume && now_ ? 0.0 : fy_;                                               \
+            f[row].t = consume && now_ ? 0.0 : tq_;                                                \
+            if (now_)                                                                              \
+                dem_integrate_body(&b[row], &x0[row], &y0[row], &th[row], &qq, fx_, fy_, tq_, &a); \
+        }                                                                                          \
+        afx = afy = at = 0.0;                                                                      \
+        row++;                                                                                     \
     } while (0)
 
     const int p_end = start[i1];
@@ -498,7 +503,6 @@ rows_blocked(dem_world *restrict w, int t, int i0, int i1, const dem_integ *q, d
     if (mode != DEM_MODE_FORCES) *acc = a;
 }
 
-
 #ifndef ROWS_BODY
 #define ROWS_BODY rows_blocked
 #endif
@@ -523,15 +527,16 @@ ROWS_V(1)
 
 #define E(R, V, D, P) {rows_##R##V##D##P##0, rows_##R##V##D##P##1, rows_##R##V##D##P##2}
 /* In dem_rows_variant's order: rolling, vdw, damping (off, ratio, mass), periodic. */
-#define E_D(R, V) E(R, V, 0, 0), E(R, V, 0, 1), E(R, V, 1, 0), E(R, V, 1, 1), E(R, V, 2, 0), E(R, V, 2, 1)
+#define E_D(R, V)                                                                                  \
+    E(R, V, 0, 0), E(R, V, 0, 1), E(R, V, 1, 0), E(R, V, 1, 1), E(R, V, 2, 0), E(R, V, 2, 1)
 static const dem_rows_fn table[DEM_ROWS_VARIANTS][3] = {E_D(0, 0), E_D(0, 1), E_D(1, 0), E_D(1, 1)};
 
 dem_rows_fn DEM_ROWS_GET(int variant, int mode) { return table[variant][mode]; }
 
 #ifdef DEM_ROWS_AVX512
 int dem_rows_avx512_available(void) {
-#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512BW__) && defined(__AVX512VL__) && \
-    defined(__x86_64__)
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512BW__) &&                      \
+    defined(__AVX512VL__) && defined(__x86_64__)
     return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
            __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
            __builtin_cpu_supports("avx512cd");

@@ -14,8 +14,8 @@ enum {
 
 /* Rows [i0, i1) of thread t: forces (and in FUSED and SPLIT the integration with q, its sums
  * in *acc); *worst: the largest overlap excess seen. */
-typedef void (*dem_rows_fn)(dem_world *w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
-                            double *worst);
+typedef void (*dem_rows_fn)(dem_world *w, int t, int i0, int i1, const dem_integ *q,
+                            dem_integ_acc *acc, double *worst);
 
 /* The loop index of a set of components: damping is DEM_DAMP_* (off, ratio or mass). */
 DEM_INLINE int dem_rows_variant(int rolling, int vdw, int damping, int periodic) {

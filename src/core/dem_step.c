@@ -60,7 +60,8 @@ static void step_threads(void *ctx, int t, int nt) {
     step_ctx *sc = ctx;
     dem_world *w = sc->w;
     const int T = w->plan_threads;
-    for (int c = t; c < T; c += nt) sc->worst_t[c] = dem_force_step_rows(w, c, &sc->q, &sc->acc_t[c]);
+    for (int c = t; c < T; c += nt)
+        sc->worst_t[c] = dem_force_step_rows(w, c, &sc->q, &sc->acc_t[c]);
     dem_pool_barrier(w->pool);
     for (int c = t; c < T; c += nt) dem_force_gather_band(w, c, &sc->q, &sc->acc_t[c]);
     if (w->n_walls > 0 || w->n_bodies > 0) {
@@ -214,7 +215,8 @@ static double step_forces(dem_world *w, int T, dem_integ_acc *acc) {
 
 /* Stage 6, blow-ups: a non-finite state, an overlap above the limit, a particle outrunning
  * the skin, kinetic energy growing geometrically. */
-static dem_status step_check_blowup(dem_world *w, double worst, double v_body, const dem_integ_acc *acc) {
+static dem_status step_check_blowup(dem_world *w, double worst, double v_body,
+                                    const dem_integ_acc *acc) {
     const dem_integ_acc res = *acc;
     if (!isfinite(res.check)) {
         int i = dem_diag_find_runaway(w);
@@ -237,20 +239,25 @@ static dem_status step_check_blowup(dem_world *w, double worst, double v_body, c
                      "(particle %d and body %d overlap most now: %.1f %%); the time step "
                      "(dt = %.3g s) is too large or the body too fast",
                      w->step, 100.0 * w->overlap_limit, w->id[bs], bk + 1, 100.0 * bfrac, w->dt);
-        else if (dem_diag_overlap_energy(w, a, c, w->overlap_limit, &wdt, &kn_need) == 0 && wdt < 1.0) {
+        else if (dem_diag_overlap_energy(w, a, c, w->overlap_limit, &wdt, &kn_need) == 0 &&
+                 wdt < 1.0) {
             /* The step resolves the spring (omega dt < 1, stable below 2): nothing diverges;
              * the contact is simply softer than the impact needs. */
             snprintf(w->err, sizeof w->err,
-                     "overlap beyond the linear model's range at step %ld: %s %d and %s %d overlap by %.1f %% "
-                     "of the smaller radius (limit %.0f %%); nothing diverges (omega dt = %.2f): kn >= %.3g "
+                     "overlap beyond the linear model's range at step %ld: %s %d and %s %d overlap "
+                     "by %.1f %% "
+                     "of the smaller radius (limit %.0f %%); nothing diverges (omega dt = %.2f): "
+                     "kn >= %.3g "
                      "(now %.3g) would keep this contact's energy under the limit",
-                     w->step, "particle", w->id[a], c >= 0 ? "particle" : "wall", c >= 0 ? w->id[c] : -c - 1,
-                     100.0 * frac, 100.0 * w->overlap_limit, wdt, kn_need, c >= 0 ? w->pp.kn : w->walls[-c - 1].kn);
+                     w->step, "particle", w->id[a], c >= 0 ? "particle" : "wall",
+                     c >= 0 ? w->id[c] : -c - 1, 100.0 * frac, 100.0 * w->overlap_limit, wdt,
+                     kn_need, c >= 0 ? w->pp.kn : w->walls[-c - 1].kn);
         } else if (a < 0)
-            snprintf(w->err, sizeof w->err,
-                     "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius; the "
-                     "time step (dt = %.3g s) is too large or the loading too fast",
-                     w->step, 100.0 * w->overlap_limit, w->dt);
+            snprintf(
+                w->err, sizeof w->err,
+                "numerical blow-up at step %ld: an overlap went above %.0f %% of a radius; the "
+                "time step (dt = %.3g s) is too large or the loading too fast",
+                w->step, 100.0 * w->overlap_limit, w->dt);
         else if (c >= 0)
             snprintf(w->err, sizeof w->err,
                      "numerical blow-up at step %ld: an overlap went above %.0f %% of the smaller "
@@ -323,17 +330,19 @@ static dem_status step_check_rolling(dem_world *w) {
         if (dem_watch_rolling_chatter(w->roll_watch)) {
             const dem_watch_roll *r = w->roll_watch;
             if (r->j >= 0)
-                snprintf(w->err, sizeof w->err,
-                         "rolling chatter at step %ld: rolling moments flip from one cap to the other "
-                         "every step (last seen between particles %d and %d); the rolling spring "
-                         "kr = kn B^2 / 12 is too stiff for dt = %.3g s: lower run.dt_safety (or beta)",
-                         w->step, r->i, r->j, w->dt);
+                snprintf(
+                    w->err, sizeof w->err,
+                    "rolling chatter at step %ld: rolling moments flip from one cap to the other "
+                    "every step (last seen between particles %d and %d); the rolling spring "
+                    "kr = kn B^2 / 12 is too stiff for dt = %.3g s: lower run.dt_safety (or beta)",
+                    w->step, r->i, r->j, w->dt);
             else
-                snprintf(w->err, sizeof w->err,
-                         "rolling chatter at step %ld: rolling moments flip from one cap to the other "
-                         "every step (last seen between particle %d and wall %d); the rolling spring "
-                         "kr = kn B^2 / 12 is too stiff for dt = %.3g s: lower run.dt_safety (or beta)",
-                         w->step, r->i, -r->j - 1, w->dt);
+                snprintf(
+                    w->err, sizeof w->err,
+                    "rolling chatter at step %ld: rolling moments flip from one cap to the other "
+                    "every step (last seen between particle %d and wall %d); the rolling spring "
+                    "kr = kn B^2 / 12 is too stiff for dt = %.3g s: lower run.dt_safety (or beta)",
+                    w->step, r->i, -r->j - 1, w->dt);
             return fail(w, DEM_ERR_ROLLING);
         }
     }

@@ -20,7 +20,8 @@ void dem_watch_modes(const dem_world *w, double coordination, double kn_walls_ma
     const double mass = m->density * M_PI * r * r, inertia = 0.5 * mass * r * r;
     const double Z = coordination > 0 ? coordination : 4.0;
     const double kn = fmax(m->kn, kn_walls_max);
-    const double ks = fmax(m->ks, kn_walls_max > 0 && m->kn > 0 ? m->ks / m->kn * kn_walls_max : 0.0);
+    const double ks =
+        fmax(m->ks, kn_walls_max > 0 && m->kn > 0 ? m->ks / m->kn * kn_walls_max : 0.0);
     double rc = law_common_radius(r, rmax);
     if (wall_rolling) rc = law_common_radius_wall(r);
     const int rolling = m->rolling && m->beta > 0.0;
@@ -28,8 +29,8 @@ void dem_watch_modes(const dem_world *w, double coordination, double kn_walls_ma
     double kvdw = 0.0;
     if (w->pp.vdw) {
         const double B = law_contact_width(m->beta, law_common_radius(r, rmax));
-        kvdw = law_vdw_stiffness(law_vdw_fv0(w->env.hamaker, B, w->env.micro_separation), w->env.micro_separation,
-                                 w->env.cut_fraction);
+        kvdw = law_vdw_stiffness(law_vdw_fv0(w->env.hamaker, B, w->env.micro_separation),
+                                 w->env.micro_separation, w->env.cut_fraction);
     }
     const double dt = w->dt;
     const double zeta = dem_timestep_zeta(m, mass);
@@ -55,18 +56,24 @@ int dem_watch_modes_message(const dem_watch_modes_t *m, double dt, char *buf, si
     size_t len = 0;
     len += (size_t)snprintf(buf + len, n - len, "dt = %.3g s leaves unresolved:", dt);
     if ((m->exceeded & DEM_MODE_NORMAL) && len < n)
-        len += (size_t)snprintf(buf + len, n - len, " the normal springs (omega dt = %.2f > %.2f: they blow up; "
-                                "dt must be below %.3g s)", m->h_normal, m->limit, m->dt_normal);
+        len += (size_t)snprintf(buf + len, n - len,
+                                " the normal springs (omega dt = %.2f > %.2f: they blow up; "
+                                "dt must be below %.3g s)",
+                                m->h_normal, m->limit, m->dt_normal);
     if ((m->exceeded & DEM_MODE_VDW) && !(m->exceeded & DEM_MODE_NORMAL) && len < n)
-        len += (size_t)snprintf(buf + len, n - len, " the van der Waals tail (omega dt = %.2f > %.2f: adhesive "
-                                "contacts gain or lose energy without any blow-up; dt must be below %.3g s)",
-                                m->h_vdw, m->limit, m->dt_vdw);
+        len += (size_t)snprintf(
+            buf + len, n - len,
+            " the van der Waals tail (omega dt = %.2f > %.2f: adhesive "
+            "contacts gain or lose energy without any blow-up; dt must be below %.3g s)",
+            m->h_vdw, m->limit, m->dt_vdw);
     if ((m->exceeded & DEM_MODE_ROTATION) && len < n)
-        len += (size_t)snprintf(buf + len, n - len, "%s the rotations (omega dt = %.2f > %.2f%s: the moments chatter "
-                                "at their caps without any blow-up; dt must be below %.3g s)",
-                                (m->exceeded & (DEM_MODE_NORMAL | DEM_MODE_VDW)) ? ";" : "", m->h_rotation, m->limit,
-                                (m->exceeded & DEM_MODE_ROLLING) ? ", the rolling springs alone too" : "",
-                                m->dt_rotation);
+        len += (size_t)snprintf(
+            buf + len, n - len,
+            "%s the rotations (omega dt = %.2f > %.2f%s: the moments chatter "
+            "at their caps without any blow-up; dt must be below %.3g s)",
+            (m->exceeded & (DEM_MODE_NORMAL | DEM_MODE_VDW)) ? ";" : "", m->h_rotation, m->limit,
+            (m->exceeded & DEM_MODE_ROLLING) ? ", the rolling springs alone too" : "",
+            m->dt_rotation);
     return 1;
 }
 

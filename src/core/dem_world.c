@@ -21,8 +21,8 @@ static int env_choice(const char *var, const char *const names[3]) {
     if (!e || !*e) return 0;
     for (int k = 0; k < 3; k++)
         if (!strcmp(e, names[k])) return k;
-    fprintf(stderr, "regolith: %s=%s is not %s, %s or %s: using %s\n", var, e, names[1], names[2], names[0],
-            names[0]);
+    fprintf(stderr, "regolith: %s=%s is not %s, %s or %s: using %s\n", var, e, names[1], names[2],
+            names[0], names[0]);
     return 0;
 }
 
@@ -61,15 +61,18 @@ dem_world *dem_world_create(int cap) {
         const char *fixed = getenv("REGOLITH_FIXED_THREADS");
         w->adapt_threads = !(fixed && *fixed && strcmp(fixed, "0"));
     }
-    w->pk_policy = env_choice("REGOLITH_PAIR_CONSTANTS", (const char *const[]){"auto", "stored", "formed"});
+    w->pk_policy =
+        env_choice("REGOLITH_PAIR_CONSTANTS", (const char *const[]){"auto", "stored", "formed"});
     w->rs_policy = env_choice("REGOLITH_ROW_SUMS", (const char *const[]){"auto", "on", "off"});
     {
         /* The pair loops' AVX-512 build where the CPU runs it: wider vectors for the contact law,
          * the same bits (no FMA in either build). REGOLITH_SIMD=base keeps the ARCH build. */
-        const int pick = env_choice("REGOLITH_SIMD", (const char *const[]){"auto", "base", "avx512"});
+        const int pick =
+            env_choice("REGOLITH_SIMD", (const char *const[]){"auto", "base", "avx512"});
         const int can = dem_rows_avx512_available();
         if (pick == 2 && !can)
-            fprintf(stderr, "regolith: REGOLITH_SIMD=avx512, but this build or CPU has no AVX-512: using base\n");
+            fprintf(stderr, "regolith: REGOLITH_SIMD=avx512, but this build or CPU has no AVX-512: "
+                            "using base\n");
         w->simd = can && pick != 1 ? DEM_SIMD_AVX512 : DEM_SIMD_BASE;
     }
     w->ad_team = 2; /* start with the requested threads (dem_step.c, adaptive team) */
@@ -273,7 +276,9 @@ const int *dem_world_slots(const dem_world *w) { return w->slot_of_id; }
 double dem_world_radius_min(const dem_world *w) { return w->r_min; }
 long dem_world_rebuilds(const dem_world *w) { return w->rebuilds; }
 int dem_world_entry_count(const dem_world *w) { return w->nb_n; }
-const char *dem_world_pair_loops(const dem_world *w) { return w->simd == DEM_SIMD_AVX512 ? "avx512" : "base"; }
+const char *dem_world_pair_loops(const dem_world *w) {
+    return w->simd == DEM_SIMD_AVX512 ? "avx512" : "base";
+}
 double dem_world_skin(const dem_world *w) { return w->skin; }
 void dem_world_set_skin(dem_world *w, double skin) { w->skin = skin; }
 void dem_world_set_cell(dem_world *w, const dem_cell *c) { w->cell = *c; }

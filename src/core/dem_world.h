@@ -99,7 +99,7 @@ typedef struct {
 typedef struct {
     int on;
     double lx, ly;
-    double rate_x, rate_y;  /* true strain rates d ln(l)/dt (1/s): pure shear has rate_x = -rate_y */
+    double rate_x, rate_y; /* true strain rates d ln(l)/dt (1/s): pure shear has rate_x = -rate_y */
 } dem_cell;
 
 /* What the step keeps track of beyond the physics (switched per scene). */
@@ -197,7 +197,7 @@ const int *dem_world_slots(const dem_world *w);           /* slot of each id: de
 double dem_world_radius_min(const dem_world *w);          /* smallest radius at dem_world_prepare */
 long dem_world_rebuilds(const dem_world *w);              /* neighbour-list rebuilds so far */
 int dem_world_entry_count(const dem_world *w);            /* entries of the neighbour list */
-const char *dem_world_pair_loops(const dem_world *w);     /* the pair loops' build: "avx512", "base" */
+const char *dem_world_pair_loops(const dem_world *w); /* the pair loops' build: "avx512", "base" */
 /* The set-up knobs, for use before the first step (the scene sets them from its keys): */
 double dem_world_skin(const dem_world *w);                /* neighbour skin (m) */
 void dem_world_set_skin(dem_world *w, double skin);       /* 0: 0.3 r_min at dem_world_prepare */

@@ -101,9 +101,9 @@ struct dem_world {
     int pk_stale;
     int pk_policy;          /* DEM_PK_AUTO (default), _STORED or _FORMED: REGOLITH_PAIR_CONSTANTS */
     int pk_formed;          /* this list: no arrays, the loop forms the constants from the bodies */
-    int simd;               /* DEM_SIMD_AVX512 when the CPU has it (default), or REGOLITH_SIMD=base */
+    int simd; /* DEM_SIMD_AVX512 when the CPU has it (default), or REGOLITH_SIMD=base */
     int rs_policy;          /* DEM_RS_AUTO (default), _ON or _OFF: REGOLITH_ROW_SUMS */
-    int row_sums;           /* this plan: the scatter finishes rows from per-block sums (dem_rows.c) */
+    int row_sums; /* this plan: the scatter finishes rows from per-block sums (dem_rows.c) */
     unsigned char *pflag;   /* per slot: DEM_P_BAND, DEM_P_WALL */
     unsigned char *row_mk;  /* per entry p: how many rows start at p (capped at 255; more
                              * than one when rows are empty), the pair loop's way to each
@@ -114,7 +114,7 @@ struct dem_world {
                              * a step of a small world is shorter than the threads' handshakes */
     int plan_threads;       /* the thread count the plan below was made for (0: none) */
     int chunk[65];          /* rows [chunk[t], chunk[t + 1]) belong to thread t */
-    int band_first[65];     /* band particles of thread t: band indices [band_first[t], ..[t + 1]) */
+    int band_first[65]; /* band particles of thread t: band indices [band_first[t], ..[t + 1]) */
     int n_band, band_cap;
     int *band;              /* band index -> slot (slot order) */
     int *bt_start;          /* band index -> first stored position of its contributions */

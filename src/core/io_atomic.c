@@ -75,7 +75,8 @@ int io_mkdirs(const char *dir, char *err, size_t errlen) {
         }
         struct stat st;
         if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
-            snprintf(err, errlen, "cannot create the output folder %s: a file of that name is in the way", buf);
+            snprintf(err, errlen,
+                     "cannot create the output folder %s: a file of that name is in the way", buf);
             return -1;
         }
         buf[i] = c;
@@ -108,7 +109,9 @@ static long pid_after(const char *name, const char *tag) {
 }
 
 /* A process with this PID exists (EPERM: it does, another user's). */
-static int alive(long pid) { return pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno == EPERM; }
+static int alive(long pid) {
+    return pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno == EPERM;
+}
 
 int io_clean_stale(const char *dir) {
     DIR *d = opendir(dir);

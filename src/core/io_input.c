@@ -32,13 +32,14 @@ FILE *io_input_open(const char *path, const char *what, long long max_bytes, lon
         return NULL;
     }
     if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errlen, "%s: is %s; the %s must be a regular file", path, kind_of(st.st_mode), what);
+        snprintf(err, errlen, "%s: is %s; the %s must be a regular file", path, kind_of(st.st_mode),
+                 what);
         close(fd);
         return NULL;
     }
     if ((long long)st.st_size > max_bytes) {
-        snprintf(err, errlen, "%s: the %s is %lld bytes, more than the %lld a %s may hold", path, what,
-                 (long long)st.st_size, max_bytes, what);
+        snprintf(err, errlen, "%s: the %s is %lld bytes, more than the %lld a %s may hold", path,
+                 what, (long long)st.st_size, max_bytes, what);
         close(fd);
         return NULL;
     }

@@ -14,14 +14,17 @@ int io_write_history(const char *path, const bx_result *res, const bx_config *cf
     io_file f;
     if (io_open(&f, path, err, errlen)) return -1;
     fputs("test,step,time,axial_strain,volumetric_strain,sigma1,sigma3,q,p,phi_mobilized_deg,"
-          "void_ratio,coordination,sliding_fraction,kinetic_energy,environment,sigma3_target\n", f.fp);
+          "void_ratio,coordination,sliding_fraction,kinetic_energy,environment,sigma3_target\n",
+          f.fp);
     for (int t = 0; t < n_tests; t++) {
         for (int i = 0; i < res[t].n_rows; i++) {
             const bx_row *r = &res[t].rows[i];
-            fprintf(f.fp, "%d,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g\n",
-                    t, r->step, r->time, r->axial_strain, r->volumetric_strain, r->sigma1, r->sigma3, r->q,
-                    r->p, r->phi_mobilized_deg, r->void_ratio, r->coordination, r->sliding_fraction,
-                    r->kinetic_energy, env_name[t], cfg[t].sigma3);
+            fprintf(f.fp,
+                    "%d,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%."
+                    "17g,%s,%.17g\n",
+                    t, r->step, r->time, r->axial_strain, r->volumetric_strain, r->sigma1,
+                    r->sigma3, r->q, r->p, r->phi_mobilized_deg, r->void_ratio, r->coordination,
+                    r->sliding_fraction, r->kinetic_energy, env_name[t], cfg[t].sigma3);
         }
     }
     return io_commit(&f, err, errlen);
@@ -48,7 +51,8 @@ static cJSON *scene_resolved(const scene *s) {
             if (scene_key_repeated(k)) {
                 cJSON *arr = cJSON_GetObjectItemCaseSensitive(o, sec);
                 if (!arr) arr = cJSON_AddArrayToObject(o, sec);
-                while (cJSON_GetArraySize(arr) <= i) cJSON_AddItemToArray(arr, cJSON_CreateObject());
+                while (cJSON_GetArraySize(arr) <= i)
+                    cJSON_AddItemToArray(arr, cJSON_CreateObject());
                 so = cJSON_GetArrayItem(arr, i);
             } else {
                 so = cJSON_GetObjectItemCaseSensitive(o, sec);
@@ -59,7 +63,8 @@ static cJSON *scene_resolved(const scene *s) {
     }
     if (s->n_render > 0) {
         cJSON *r = cJSON_AddObjectToObject(o, "render");
-        for (int i = 0; i < s->n_render; i++) cJSON_AddStringToObject(r, s->render[i].key, s->render[i].value);
+        for (int i = 0; i < s->n_render; i++)
+            cJSON_AddStringToObject(r, s->render[i].key, s->render[i].value);
     }
     return o;
 }
@@ -181,7 +186,8 @@ int io_write_summary_free(const char *path, const scene *s, int particles, doubl
 }
 
 int io_write_summary_free_compare(const char *path, const scene *s, const io_free_env *e, int n,
-                                  double wall_seconds, const io_provenance *prov, char *err, size_t errlen) {
+                                  double wall_seconds, const io_provenance *prov, char *err,
+                                  size_t errlen) {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddItemToObject(o, "regolith_version", str_or_null(prov ? prov->version : NULL));
     cJSON_AddItemToObject(o, "command_line", str_or_null(prov ? prov->command_line : NULL));
@@ -190,7 +196,8 @@ int io_write_summary_free_compare(const char *path, const scene *s, const io_fre
     cJSON *cmp = cJSON_AddArrayToObject(o, "compare");
     for (int k = 0; k < n; k++) cJSON_AddItemToArray(cmp, cJSON_CreateString(e[k].env->preset));
     if (s->bed.on)
-        cJSON_AddStringToObject(o, "bed_settle", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each");
+        cJSON_AddStringToObject(o, "bed_settle",
+                                s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each");
     cJSON_AddItemToObject(o, "wall_seconds", num(wall_seconds));
     cJSON *arr = cJSON_AddArrayToObject(o, "environments");
     for (int k = 0; k < n; k++) {
@@ -226,7 +233,7 @@ void io_write_particles(FILE *fp, const dem_world *w) {
     for (int id = 0; id < w->n; id++) {
         int i = w->slot_of_id[id];
         const dem_body *b = &w->b[i];
-        fprintf(fp, "%ld,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w->step, w->time, id, b->x,
-                b->y, b->vx, b->vy, b->w, w->theta[i], b->r);
+        fprintf(fp, "%ld,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w->step, w->time,
+                id, b->x, b->y, b->vx, b->vy, b->w, w->theta[i], b->r);
     }
 }

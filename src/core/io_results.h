@@ -53,7 +53,8 @@ typedef struct {
 
 /* summary.json of a free scene with [scene] compare: one entry per environment. */
 int io_write_summary_free_compare(const char *path, const scene *s, const io_free_env *e, int n,
-                                  double wall_seconds, const io_provenance *prov, char *err, size_t errlen);
+                                  double wall_seconds, const io_provenance *prov, char *err,
+                                  size_t errlen);
 
 /* summary.json of a free scene. */
 int io_write_summary_free(const char *path, const scene *s, int particles, double dt,

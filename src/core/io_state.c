@@ -259,8 +259,9 @@ static void put_world(buf *b, const dem_world *w) {
     put_u32(b, (uint32_t)w->n_walls);
     for (int k = 0; k < w->n_walls; k++) {
         const dem_wall *wl = &w->walls[k];
-        const double v[11] = {wl->x1, wl->y1, wl->x2, wl->y2, wl->vx, wl->vy, wl->fx, wl->fy, wl->kn_sum,
-                              (double)wl->n_contacts, wl->moved};
+        const double v[11] = {wl->x1,   wl->y1, wl->x2, wl->y2,     wl->vx,
+                              wl->vy,   wl->fx, wl->fy, wl->kn_sum, (double)wl->n_contacts,
+                              wl->moved};
         put(b, v, sizeof v);
         put_u32(b, (uint32_t)wl->n_nb);
         for (int e = 0; e < wl->n_nb; e++) {
@@ -273,7 +274,8 @@ static void put_world(buf *b, const dem_world *w) {
     sec_end(b, at);
 }
 
-int io_state_commit(io_state_out *o, const dem_world *w, const char *path, char *err, size_t errlen) {
+int io_state_commit(io_state_out *o, const dem_world *w, const char *path, char *err,
+                    size_t errlen) {
     if (!o) return snprintf(err, errlen, "%s: out of memory", path), -1;
     buf b = {0};
     named_list wp = {0}, ck = {0};
@@ -410,8 +412,10 @@ static int fail_read(io_state *s, char *err, size_t errlen, const char *what) {
 
 /* Check the envelope (size, magic, version, byte order, checksum) and split the sections. */
 static int parse(io_state *s, char *err, size_t errlen) {
-    if (s->size < HEAD + 8) return fail_read(s, err, errlen, "shorter than its header (truncated?)");
-    if (memcmp(s->data, magic, 8)) return fail_read(s, err, errlen, "it does not start with RGLSTATE");
+    if (s->size < HEAD + 8)
+        return fail_read(s, err, errlen, "shorter than its header (truncated?)");
+    if (memcmp(s->data, magic, 8))
+        return fail_read(s, err, errlen, "it does not start with RGLSTATE");
     uint32_t ver, mark;
     uint64_t payload, sum;
     memcpy(&ver, s->data + 8, 4);
@@ -421,7 +425,8 @@ static int parse(io_state *s, char *err, size_t errlen) {
         return fail_read(s, err, errlen, "it was written on a machine of the other byte order");
     if (ver != IO_STATE_FORMAT) {
         char m[160];
-        snprintf(m, sizeof m, "format version %u; this regolith reads version %d", ver, IO_STATE_FORMAT);
+        snprintf(m, sizeof m, "format version %u; this regolith reads version %d", ver,
+                 IO_STATE_FORMAT);
         return fail_read(s, err, errlen, m);
     }
     if (payload != (uint64_t)s->size - HEAD - 8) {
@@ -433,23 +438,27 @@ static int parse(io_state *s, char *err, size_t errlen) {
     }
     memcpy(&sum, s->data + s->size - 8, 8);
     if (sum != fnv1a(s->data, s->size - 8))
-        return fail_read(s, err, errlen, "its checksum does not match its contents (the file is corrupted)");
+        return fail_read(s, err, errlen,
+                         "its checksum does not match its contents (the file is corrupted)");
     rd r = {s->data + HEAD, s->data + s->size - 8, 0};
     while (r.p < r.end) {
-        if (s->n_sec >= (int)(sizeof s->sec / sizeof s->sec[0])) return fail_read(s, err, errlen, "too many sections");
+        if (s->n_sec >= (int)(sizeof s->sec / sizeof s->sec[0]))
+            return fail_read(s, err, errlen, "too many sections");
         section *c = &s->sec[s->n_sec++];
         get(&r, c->tag, 4);
         c->tag[4] = 0;
         uint64_t len;
         get(&r, &len, 8);
-        if (r.bad || len > (uint64_t)(r.end - r.p)) return fail_read(s, err, errlen, "a section runs past the end");
+        if (r.bad || len > (uint64_t)(r.end - r.p))
+            return fail_read(s, err, errlen, "a section runs past the end");
         c->p = r.p;
         c->len = len;
         r.p += len;
     }
     const section *k = find_sec(s, "KIND"), *cd = find_sec(s, "CODE"), *pm = find_sec(s, "PARM"),
                   *cl = find_sec(s, "CLOK");
-    if (!k || !cd || !pm || !cl || !find_sec(s, "PART") || !find_sec(s, "NBRS") || !find_sec(s, "WALL"))
+    if (!k || !cd || !pm || !cl || !find_sec(s, "PART") || !find_sec(s, "NBRS") ||
+        !find_sec(s, "WALL"))
         return fail_read(s, err, errlen, "a section is missing");
     rd a = {k->p, k->p + k->len, 0};
     get_str(&a, s->kind, sizeof s->kind);
@@ -460,8 +469,10 @@ static int parse(io_state *s, char *err, size_t errlen) {
     if (a.bad || b.bad || get_named(&c, &s->params) || get_named(&d, &s->clock))
         return fail_read(s, err, errlen, "a header section is malformed");
     if (strcmp(s->code, io_state_code_id())) {
-        snprintf(err, errlen, "%s: written by another build of regolith (code %s; this one is %s): only the "
-                 "code that wrote a state continues it to the same bits", s->path, s->code, io_state_code_id());
+        snprintf(err, errlen,
+                 "%s: written by another build of regolith (code %s; this one is %s): only the "
+                 "code that wrote a state continues it to the same bits",
+                 s->path, s->code, io_state_code_id());
         return -1;
     }
     return 0;
@@ -480,7 +491,8 @@ io_state *io_state_read(const char *path, char *err, size_t errlen) {
         return NULL;
     }
     if ((uint64_t)st.st_size > MAX_FILE_BYTES) {
-        snprintf(err, errlen, "%s: %lld bytes, larger than any state regolith writes", path, (long long)st.st_size);
+        snprintf(err, errlen, "%s: %lld bytes, larger than any state regolith writes", path,
+                 (long long)st.st_size);
         fclose(f);
         free(s);
         return NULL;
@@ -488,7 +500,8 @@ io_state *io_state_read(const char *path, char *err, size_t errlen) {
     s->size = (size_t)st.st_size;
     s->data = malloc(s->size + 1);
     if (!s->data || fread(s->data, 1, s->size, f) != s->size) {
-        snprintf(err, errlen, "cannot read the state file %s: %s", path, s->data ? "short read" : "out of memory");
+        snprintf(err, errlen, "cannot read the state file %s: %s", path,
+                 s->data ? "short read" : "out of memory");
         fclose(f);
         io_state_free(s);
         return NULL;
@@ -509,7 +522,9 @@ long io_state_step(const io_state *s) {
     return (long)v;
 }
 
-int io_state_param(const io_state *s, const char *name, double *v) { return named_get(&s->params, name, v); }
+int io_state_param(const io_state *s, const char *name, double *v) {
+    return named_get(&s->params, name, v);
+}
 
 const void *io_state_blob(const io_state *s, const char *tag, size_t *len) {
     const section *c = find_sec(s, tag);
@@ -530,22 +545,27 @@ void io_state_free(io_state *s) {
 
 /* Every parameter the world has must be in the state with the same bits, and the other way
  * round for the world's own (caller parameters are checked by the caller). */
-static int check_params(const io_state *s, const dem_world *w, const char *const *skip, int n_skip, char *err,
-                        size_t errlen) {
+static int check_params(const io_state *s, const dem_world *w, const char *const *skip, int n_skip,
+                        char *err, size_t errlen) {
     named_list wp = {0};
     if (world_params(w, &wp)) return snprintf(err, errlen, "out of memory"), -1;
     int rc = 0;
     for (int k = 0; k < wp.n && !rc; k++) {
         double v;
         int skipped = 0;
-        for (int q = 0; q < n_skip; q++) skipped |= !strncmp(wp.e[k].name, skip[q], strlen(skip[q]));
+        for (int q = 0; q < n_skip; q++)
+            skipped |= !strncmp(wp.e[k].name, skip[q], strlen(skip[q]));
         if (skipped) continue;
         if (named_get(&s->params, wp.e[k].name, &v)) {
-            snprintf(err, errlen, "%s: the state has no %s (the scene has %.17g)", s->path, wp.e[k].name, wp.e[k].v);
+            snprintf(err, errlen, "%s: the state has no %s (the scene has %.17g)", s->path,
+                     wp.e[k].name, wp.e[k].v);
             rc = -1;
         } else if (memcmp(&v, &wp.e[k].v, sizeof v)) {
-            snprintf(err, errlen, "%s: the state was made with %s = %.17g, this scene has %.17g: it cannot go on "
-                     "from it", s->path, wp.e[k].name, v, wp.e[k].v);
+            snprintf(
+                err, errlen,
+                "%s: the state was made with %s = %.17g, this scene has %.17g: it cannot go on "
+                "from it",
+                s->path, wp.e[k].name, v, wp.e[k].v);
             rc = -1;
         }
     }
@@ -574,20 +594,23 @@ static void restored_free(restored *r, int n_walls) {
     free(r->wv);
 }
 
-static int read_arrays(const io_state *s, const dem_world *w, restored *o, char *err, size_t errlen) {
+static int read_arrays(const io_state *s, const dem_world *w, restored *o, char *err,
+                       size_t errlen) {
     const int n = w->n;
     const section *sp = find_sec(s, "PART"), *sn = find_sec(s, "NBRS"), *sw = find_sec(s, "WALL");
     rd r = {sp->p, sp->p + sp->len, 0};
     const size_t per = sizeof(dem_body) + sizeof(dem_force) + sizeof(int) + 4 * sizeof(double);
     if (get_u32(&r) != (uint32_t)n || (size_t)(r.end - r.p) != (size_t)n * per)
-        return fail_read((io_state *)s, err, errlen, "the particle section's size does not match its count");
+        return fail_read((io_state *)s, err, errlen,
+                         "the particle section's size does not match its count");
     o->part = r.p;
     rd q = {sn->p, sn->p + sn->len, 0};
     o->has_list = (int)get_u32(&q);
     const uint32_t ne = get_u32(&q);
     const uint64_t need = o->has_list ? (uint64_t)(n + 1) * 4 + (uint64_t)ne * 24 : 0;
     if (q.bad || o->has_list > 1 || (uint64_t)(q.end - q.p) != need || ne > (uint64_t)INT32_MAX)
-        return fail_read((io_state *)s, err, errlen, "the neighbour section's size does not match its count");
+        return fail_read((io_state *)s, err, errlen,
+                         "the neighbour section's size does not match its count");
     o->ne = (int)ne;
     if (o->has_list) {
         o->nb_start = malloc((size_t)(n + 1) * sizeof *o->nb_start);
@@ -610,10 +633,12 @@ static int read_arrays(const io_state *s, const dem_world *w, restored *o, char 
                 o->nb[p].mr = get_f64(&q);
                 ok = j > i && j < n && img >= 0 && img < 9;
             }
-        if (!ok || q.bad) return fail_read((io_state *)s, err, errlen, "the neighbour list is inconsistent");
+        if (!ok || q.bad)
+            return fail_read((io_state *)s, err, errlen, "the neighbour list is inconsistent");
     }
     rd t = {sw->p, sw->p + sw->len, 0};
-    if (get_u32(&t) != (uint32_t)w->n_walls) return fail_read((io_state *)s, err, errlen, "the wall count differs");
+    if (get_u32(&t) != (uint32_t)w->n_walls)
+        return fail_read((io_state *)s, err, errlen, "the wall count differs");
     const int nw = w->n_walls;
     o->wnb = calloc((size_t)nw + 1, sizeof *o->wnb);
     o->wn = calloc((size_t)nw + 1, sizeof *o->wn);
@@ -633,16 +658,19 @@ static int read_arrays(const io_state *s, const dem_world *w, restored *o, char 
             o->wnb[k][e].i = i;
             o->wnb[k][e].ft = get_f64(&t);
             o->wnb[k][e].mr = get_f64(&t);
-            if (i < 0 || i >= n) return fail_read((io_state *)s, err, errlen, "a wall contact names no particle");
+            if (i < 0 || i >= n)
+                return fail_read((io_state *)s, err, errlen, "a wall contact names no particle");
         }
     }
-    if (t.bad || t.p != t.end) return fail_read((io_state *)s, err, errlen, "the wall section is malformed");
+    if (t.bad || t.p != t.end)
+        return fail_read((io_state *)s, err, errlen, "the wall section is malformed");
     return 0;
 }
 
 static int clock_get(const io_state *s, const char *name, double *v, char *err, size_t errlen) {
     if (!named_get(&s->clock, name, v)) return 0;
-    snprintf(err, errlen, "%s: not a usable regolith state file: its clock has no %s", s->path, name);
+    snprintf(err, errlen, "%s: not a usable regolith state file: its clock has no %s", s->path,
+             name);
     return -1;
 }
 
@@ -650,13 +678,15 @@ int io_state_apply(const io_state *s, dem_world *w, char *err, size_t errlen) {
     return io_state_apply_except(s, w, NULL, 0, err, errlen);
 }
 
-int io_state_apply_except(const io_state *s, dem_world *w, const char *const *prefixes, int n_prefixes, char *err,
-                          size_t errlen) {
+int io_state_apply_except(const io_state *s, dem_world *w, const char *const *prefixes,
+                          int n_prefixes, char *err, size_t errlen) {
     if (check_params(s, w, prefixes, n_prefixes, err, errlen)) return -1;
-    static const char *const names[] = {"step", "time", "rebuilds", "force_rebuild", "cell_shrink", "skin",
-                                        "reorder", "f_zero", "r_max", "r_min", "ke_last", "ke_growth_checks",
-                                        "ke_check_every", "cell.lx", "cell.ly", "damp.on", "damp.cx", "damp.cy",
-                                        "damp.rate_x", "damp.rate_y"};
+    static const char *const names[] = {
+        "step",           "time",    "rebuilds",    "force_rebuild",
+        "cell_shrink",    "skin",    "reorder",     "f_zero",
+        "r_max",          "r_min",   "ke_last",     "ke_growth_checks",
+        "ke_check_every", "cell.lx", "cell.ly",     "damp.on",
+        "damp.cx",        "damp.cy", "damp.rate_x", "damp.rate_y"};
     enum { NC = sizeof names / sizeof names[0] };
     double c[NC];
     for (int k = 0; k < NC; k++)

@@ -34,7 +34,8 @@ void io_state_put_param(io_state_out *o, const char *name, double v);
 /* An opaque section (tag: up to 4 characters) read back with io_state_blob. */
 void io_state_put_blob(io_state_out *o, const char *tag, const void *data, size_t len);
 /* Add the world and write the file atomically. Frees o. Returns 0 or -1 with err. */
-int io_state_commit(io_state_out *o, const dem_world *w, const char *path, char *err, size_t errlen);
+int io_state_commit(io_state_out *o, const dem_world *w, const char *path, char *err,
+                    size_t errlen);
 
 /* --- reading --- */
 typedef struct io_state io_state;
@@ -55,8 +56,8 @@ int io_state_apply(const io_state *s, dem_world *w, char *err, size_t errlen);
 /* io_state_apply without comparing the parameters whose names start with one of the n
  * prefixes (e.g. "environment." to take a sample prepared under one environment into
  * another): w keeps its own values of those. */
-int io_state_apply_except(const io_state *s, dem_world *w, const char *const *prefixes, int n, char *err,
-                          size_t errlen);
+int io_state_apply_except(const io_state *s, dem_world *w, const char *const *prefixes, int n,
+                          char *err, size_t errlen);
 void io_state_free(io_state *s);
 
 /* The code id states are stamped with: a hash of the physics' sources (the build sets it),

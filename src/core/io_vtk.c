@@ -65,28 +65,34 @@ static void array_xml(FILE *fp, const vtk_array *a, uint64_t offset) {
     fprintf(fp, " format=\"appended\" offset=\"%llu\"/>\n", (unsigned long long)offset);
 }
 
-static uint64_t array_bytes(const vtk_array *a) { return (uint64_t)a->count * (uint64_t)a->ncomp * a->elsize; }
+static uint64_t array_bytes(const vtk_array *a) {
+    return (uint64_t)a->count * (uint64_t)a->ncomp * a->elsize;
+}
 
 /* Write a PolyData file of npoints points and ncells cells of one kind ("Verts" or "Lines")
  * from the arrays (any order; grouped here by section). */
-static int write_vtp(const char *path, size_t npoints, size_t ncells, const char *kind, const vtk_array *arr,
-                     int narr, char *err, size_t errlen) {
+static int write_vtp(const char *path, size_t npoints, size_t ncells, const char *kind,
+                     const vtk_array *arr, int narr, char *err, size_t errlen) {
     io_file f;
     if (io_open(&f, path, err, errlen)) return -1;
     FILE *fp = f.fp;
-    static const char *const open_tag[SEC_N] = {"    <FieldData>\n", "      <PointData>\n", "      <CellData>\n",
-                                                "      <Points>\n", NULL};
+    static const char *const open_tag[SEC_N] = {"    <FieldData>\n", "      <PointData>\n",
+                                                "      <CellData>\n", "      <Points>\n", NULL};
     static const char *const close_tag[SEC_N] = {"    </FieldData>\n", "      </PointData>\n",
                                                  "      </CellData>\n", "      </Points>\n", NULL};
-    fprintf(fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"%s\" "
-                "header_type=\"UInt64\">\n  <PolyData>\n", byte_order());
+    fprintf(fp,
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"%s\" "
+            "header_type=\"UInt64\">\n  <PolyData>\n",
+            byte_order());
     uint64_t offset = 0;
     int order[64], n_order = 0;
     for (int sec = 0; sec < SEC_N; sec++) {
         if (sec == SEC_POINT) /* the piece holds every section after the field data */
-            fprintf(fp, "    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" NumberOfLines=\"%zu\" "
-                        "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
-                    npoints, strcmp(kind, "Verts") ? (size_t)0 : ncells, strcmp(kind, "Lines") ? (size_t)0 : ncells);
+            fprintf(fp,
+                    "    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" NumberOfLines=\"%zu\" "
+                    "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+                    npoints, strcmp(kind, "Verts") ? (size_t)0 : ncells,
+                    strcmp(kind, "Lines") ? (size_t)0 : ncells);
         int any = 0;
         for (int k = 0; k < narr; k++) any |= arr[k].sec == sec;
         if (!any) continue;
@@ -142,8 +148,8 @@ static int64_t *cell_index(size_t n, int per, int64_t **offs) {
     return c;
 }
 
-static int write_particles(io_vtk *v, const dem_world *w, const vtk_stamp *st, const char *path, char *err,
-                           size_t errlen) {
+static int write_particles(io_vtk *v, const dem_world *w, const vtk_stamp *st, const char *path,
+                           char *err, size_t errlen) {
     const size_t n = (size_t)w->n;
     double *pts = malloc((3 * n + 1) * sizeof *pts), *vel = malloc((3 * n + 1) * sizeof *vel);
     double *rad = malloc((n + 1) * sizeof *rad), *spin = malloc((n + 1) * sizeof *spin);
@@ -220,7 +226,8 @@ out:
 
 /* Pairs within contact range (touching, or in the van der Waals gap) as lines from i's centre
  * to j's (its periodic image: the line never crosses the cell). */
-static int write_contacts(const dem_world *w, const vtk_stamp *st, const char *path, char *err, size_t errlen) {
+static int write_contacts(const dem_world *w, const vtk_stamp *st, const char *path, char *err,
+                          size_t errlen) {
     size_t m = 0;
     for (int i = 0; i < w->n; i++)
         for (int p = w->nb_start[i]; p < w->nb_start[i + 1]; p++) {
@@ -286,7 +293,8 @@ out:
     return rc;
 }
 
-static int write_walls(const dem_world *w, const vtk_stamp *st, const char *path, char *err, size_t errlen) {
+static int write_walls(const dem_world *w, const vtk_stamp *st, const char *path, char *err,
+                       size_t errlen) {
     const size_t m = (size_t)w->n_walls;
     double *pts = malloc((6 * m + 1) * sizeof *pts), *vel = malloc((3 * m + 1) * sizeof *vel);
     double *force = malloc((3 * m + 1) * sizeof *force);
@@ -340,12 +348,15 @@ static int write_collection(const io_vtk *v, char *err, size_t errlen) {
     snprintf(path, sizeof path, "%s/%s.pvd", v->dir, v->name);
     io_file f;
     if (io_open(&f, path, err, errlen)) return -1;
-    fprintf(f.fp, "<?xml version=\"1.0\"?>\n<!-- regolith: environment %d (%s) -->\n"
-                  "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"%s\">\n  <Collection>\n",
+    fprintf(f.fp,
+            "<?xml version=\"1.0\"?>\n<!-- regolith: environment %d (%s) -->\n"
+            "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"%s\">\n  <Collection>\n",
             v->env_id, v->env_name, byte_order());
     for (int s = 0; s < v->n_steps; s++)
         for (int p = 0; p < 3; p++)
-            fprintf(f.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"%d\" name=\"%s\" file=\"%s/%s_%09ld.vtp\"/>\n",
+            fprintf(f.fp,
+                    "    <DataSet timestep=\"%.17g\" group=\"\" part=\"%d\" name=\"%s\" "
+                    "file=\"%s/%s_%09ld.vtp\"/>\n",
                     v->time[s], p, part_name[p], v->name, part_name[p], v->step[s]);
     fputs("  </Collection>\n</VTKFile>\n", f.fp);
     return io_commit(&f, err, errlen);
@@ -379,7 +390,8 @@ int io_vtk_write(io_vtk *v, const dem_world *w, char *err, size_t errlen) {
         if (s) v->step = s;
         double *t = realloc(v->time, (size_t)c * sizeof *t);
         if (t) v->time = t;
-        if (!s || !t) return snprintf(err, errlen, "out of memory for the VTK series %s", v->name), -1;
+        if (!s || !t)
+            return snprintf(err, errlen, "out of memory for the VTK series %s", v->name), -1;
         v->cap_steps = c;
     }
     const vtk_stamp st = {w->time, (int64_t)w->step};

@@ -19,8 +19,8 @@ static double side(double ax, double ay, double bx, double by, double px, double
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
 }
 
-double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double ax, double ay, double bx,
-                          double by) {
+double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double ax, double ay,
+                          double bx, double by) {
     double m = 0.0;
     const int n = prev->n < cur->n ? prev->n : cur->n;
     for (int i = 0; i < n; i++) {
@@ -55,7 +55,8 @@ static int by_low_end(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-double probe_front_gap(const probe_view *v, int axis, double above, double origin, double gap, double *scratch) {
+double probe_front_gap(const probe_view *v, int axis, double above, double origin, double gap,
+                       double *scratch) {
     /* u: the coordinate along the axis, increasing forwards; each grain covers [u - r, u + r] */
     const double sgn = axis % 2 == 0 ? 1.0 : -1.0;
     int m = 0;
@@ -84,7 +85,8 @@ double probe_kinetic(const probe_view *v) {
         const size_t j = (size_t)i * v->stride;
         const double r = VR(v, i), m = v->density * M_PI * r * r;
         /* m v^2 / 2 + I w^2 / 2, I = m r^2 / 2 for a disk */
-        e += 0.5 * m * (v->vx[j] * v->vx[j] + v->vy[j] * v->vy[j]) + 0.25 * m * r * r * v->w[j] * v->w[j];
+        e += 0.5 * m * (v->vx[j] * v->vx[j] + v->vy[j] * v->vy[j]) +
+             0.25 * m * r * r * v->w[j] * v->w[j];
     }
     return e;
 }
@@ -150,8 +152,8 @@ double probe_angle(const probe_view *v, double x0, double x1, int nb, double *sc
     return atan(fabs(sxy / sxx)) * 180.0 / M_PI;
 }
 
-void probe_crater(const double *top0, const double *top, int nb, double x0, double x1, double min_drop,
-                  double *depth, double *width) {
+void probe_crater(const double *top0, const double *top, int nb, double x0, double x1,
+                  double min_drop, double *depth, double *width) {
     double d = 0.0;
     int first = -1, last = -1;
     for (int k = 0; k < nb; k++) {
@@ -169,8 +171,8 @@ void probe_crater(const double *top0, const double *top, int nb, double x0, doub
     *width = first < 0 ? 0.0 : (last - first + 1) * (x1 - x0) / nb;
 }
 
-double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
-                    double above) {
+double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1,
+                    double origin, double above) {
     double best = -1.0;
     for (int i = 0; i < v->n; i++) {
         const double x = VX(v, i), surface = probe_surface_at(top0, nb, x0, x1, x);
@@ -237,10 +239,12 @@ probe_set *probe_set_create(const scene *s, double interval, char *err, size_t e
                              : p->cfg.type == PROBE_EJECTA ? PROBE_M_FARTHEST : PROBE_M_DEPTH;
         if (isnan(p->cfg.origin)) p->cfg.origin = 0;
         if (p->cfg.bins <= 0) p->cfg.bins = 20;
-        if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every)) ps->every = p->cfg.every;
+        if (p->cfg.every > 0 && (ps->every == 0 || p->cfg.every < ps->every))
+            ps->every = p->cfg.every;
         p->reach = -1.0;
         const int nb = p->cfg.bins;
-        if (p->cfg.type == PROBE_ANGLE || p->cfg.type == PROBE_CRATER || p->cfg.type == PROBE_EJECTA) {
+        if (p->cfg.type == PROBE_ANGLE || p->cfg.type == PROBE_CRATER ||
+            p->cfg.type == PROBE_EJECTA) {
             p->scratch = malloc(2 * (size_t)nb * sizeof(double));
             p->top0 = malloc((size_t)nb * sizeof(double));
             if (p->cfg.type == PROBE_EJECTA && p->cfg.measure != PROBE_M_FARTHEST)
@@ -412,7 +416,8 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
         *out = probe_kinetic(v);
         return 0;
     case PROBE_HEIGHT:
-        *out = isnan(c->at) ? probe_height_band(v, c->range[0], c->range[1]) : probe_height_at(v, c->at);
+        *out = isnan(c->at) ? probe_height_band(v, c->range[0], c->range[1])
+                            : probe_height_at(v, c->at);
         return 0;
     case PROBE_ANGLE:
         *out = probe_angle(v, c->range[0], c->range[1], nb, p->scratch);
@@ -432,13 +437,15 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
         probe_profile(v, c->range[0], c->range[1], nb, p->scratch, NULL);
         const double drop = isnan(c->above) ? mean_diameter(v) : c->above;
         probe_crater(p->top0, p->scratch, nb, c->range[0], c->range[1], drop, &depth, &width);
-        *out = c->measure == PROBE_M_WIDTH  ? width
-               : c->measure == PROBE_M_WALL ? probe_wall_angle(v, c->range[0], c->range[1], nb, drop, p->scratch)
-                                            : depth;
+        *out = c->measure == PROBE_M_WIDTH ? width
+               : c->measure == PROBE_M_WALL
+                   ? probe_wall_angle(v, c->range[0], c->range[1], nb, drop, p->scratch)
+                   : depth;
         return 0;
     }
     if (p->flights) {
-        if (probe_flights_sample(p->flights, v, ids, p->top0, nb, c->range[0], c->range[1], c->above, time))
+        if (probe_flights_sample(p->flights, v, ids, p->top0, nb, c->range[0], c->range[1],
+                                 c->above, time))
             return -1;
         *out = probe_flights_measure(p->flights, c->measure, c->origin);
         return 0;
@@ -483,7 +490,9 @@ const char *probe_set_unit(const probe_set *ps, int k) {
     case PROBE_KINETIC: return "J/m";
     case PROBE_EJECTA: return probe_flights_unit(ps->p[k].cfg.measure);
     case PROBE_BODY:
-        return ps->p[k].cfg.measure == PROBE_M_FORCE ? "N/m" : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa" : "m";
+        return ps->p[k].cfg.measure == PROBE_M_FORCE      ? "N/m"
+               : ps->p[k].cfg.measure == PROBE_M_PRESSURE ? "Pa"
+                                                          : "m";
     default: return "m";
     }
 }

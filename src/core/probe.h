@@ -69,15 +69,16 @@ typedef struct {
 
 /* Mass that crossed the segment (ax, ay) -> (bx, by) between two positions of the same grains
  * (prev and cur in the same order, same n), signed as above. */
-double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double ax, double ay, double bx,
-                          double by);
+double probe_flow_crossed(const probe_view *prev, const probe_view *cur, double ax, double ay,
+                          double bx, double by);
 /* axis: 0 = +x, 1 = -x, 2 = +y, 3 = -y. Only grains with y > above. NAN if none. */
 double probe_front(const probe_view *v, int axis, double above);
 /* The end of the deposit from origin along axis (probe.h, front with gap): the grains with
  * y > above (NAN: all) whose extents join origin across empty gaps of at most gap. A position
  * like probe_front's (origin itself when no grain reaches past it); NAN if no grain is above.
  * scratch holds 2 n doubles. */
-double probe_front_gap(const probe_view *v, int axis, double above, double origin, double gap, double *scratch);
+double probe_front_gap(const probe_view *v, int axis, double above, double origin, double gap,
+                       double *scratch);
 /* The kinetic energy of the grains, J per metre of thickness; NAN without velocities. */
 double probe_kinetic(const probe_view *v);
 /* The highest disk surface over the vertical x = at; NAN if none reaches it. */
@@ -93,11 +94,11 @@ double probe_angle(const probe_view *v, double x0, double x1, int nb, double *sc
 /* Depth and width of the drop of top below top0 (nb bins over [x0, x1)); width spans the
  * first to the last bin that dropped by more than min_drop (or was emptied), depth is the
  * largest drop of a bin still holding grains. */
-void probe_crater(const double *top0, const double *top, int nb, double x0, double x1, double min_drop,
-                  double *depth, double *width);
+void probe_crater(const double *top0, const double *top, int nb, double x0, double x1,
+                  double min_drop, double *depth, double *width);
 /* Farthest |x - origin| of a grain whose bottom is above top0 (nearest bin) + above. -1 if none. */
-double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1, double origin,
-                    double above);
+double probe_ejecta(const probe_view *v, const double *top0, int nb, double x0, double x1,
+                    double origin, double above);
 
 /* A body's reading: measure is PROBE_M_DEPTH (surface0 - lowest; NAN without a surface),
  * _SINKAGE, _FORCE (fy), _PRESSURE (fy / width; NAN for a body without width), _X or _Y. */

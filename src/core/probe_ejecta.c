@@ -20,7 +20,9 @@
 
 double probe_surface_at(const double *top0, int nb, double x0, double x1, double x) {
     const double kd = floor((x - x0) / ((x1 - x0) / nb));
-    const int k = !(kd >= 0) ? 0 : kd >= nb ? nb - 1 : (int)kd; /* clamped before the cast; NAN: 0 */
+    const int k = !(kd >= 0) ? 0
+                  : kd >= nb ? nb - 1
+                             : (int)kd; /* clamped before the cast; NAN: 0 */
     for (int d = 0; d < nb; d++) {
         if (k - d >= 0 && !isnan(top0[k - d])) return top0[k - d];
         if (k + d < nb && !isnan(top0[k + d])) return top0[k + d];
@@ -86,8 +88,8 @@ static int land(probe_flights *pf, const probe_flight *f) {
     return 0;
 }
 
-int probe_flights_sample(probe_flights *pf, const probe_view *v, const int *ids, const double *top0, int nb,
-                         double x0, double x1, double above, double time) {
+int probe_flights_sample(probe_flights *pf, const probe_view *v, const int *ids, const double *top0,
+                         int nb, double x0, double x1, double above, double time) {
     if (!v->vx || !v->vy || grow_grains(pf, v->n)) return -1;
     for (int i = 0; i < v->n; i++)
         if (ids[i] < 0 || ids[i] >= v->n) return -1; /* identities are 0..n-1 */
@@ -100,7 +102,8 @@ int probe_flights_sample(probe_flights *pf, const probe_view *v, const int *ids,
         if (pf->flying[id]) {
             if (up) {
                 /* the first contact ends the free part; the flight goes on to the landing */
-                if (!f->struck && fabs(vx - f->vx0) > STRUCK_REL * fmax(fabs(f->vx0), STRUCK_ABS)) f->struck = 1;
+                if (!f->struck && fabs(vx - f->vx0) > STRUCK_REL * fmax(fabs(f->vx0), STRUCK_ABS))
+                    f->struck = 1;
                 if (!f->struck) f->x1 = x, f->y1 = y, f->t1 = time;
                 f->xe = x, f->ye = y;
                 continue;

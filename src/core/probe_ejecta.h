@@ -63,8 +63,8 @@ void probe_flights_destroy(probe_flights *pf);
 /* One sample: each grain's state (v must carry vx, vy) against the surface top0 (nb bins over
  * [x0, x1)) raised by above. ids[i] is grain i's identity, 0..v->n-1. 0, or -1 (no memory, an
  * identity out of range, or a view without velocities). */
-int probe_flights_sample(probe_flights *pf, const probe_view *v, const int *ids, const double *top0, int nb,
-                         double x0, double x1, double above, double time);
+int probe_flights_sample(probe_flights *pf, const probe_view *v, const int *ids, const double *top0,
+                         int nb, double x0, double x1, double above, double time);
 int probe_flights_count(const probe_flights *pf);
 const probe_flight *probe_flights_get(const probe_flights *pf, int k);
 /* The measure (PROBE_M_G_EFF ... PROBE_M_STRUCK) over the flights landed so far, distances

@@ -32,7 +32,8 @@ static double time_to_50(const double *t, const double *v, const int *idx, int m
 /* tdecay: the first sample time after the series' peak at which it is below fraction of that
  * peak. On the kinetic energy it is the time a collapse comes to rest, set by the whole flow
  * stopping, where t95 of a front waits for its last grain. -1 when it never falls that far. */
-static int time_to_decay(const double *t, const double *v, const int *idx, int m, double fraction, double *out) {
+static int time_to_decay(const double *t, const double *v, const int *idx, int m, double fraction,
+                         double *out) {
     int top = 0;
     for (int k = 1; k < m; k++)
         if (v[idx[k]] > v[idx[top]]) top = k;
@@ -48,7 +49,8 @@ int probe_check_stat(const scene_check *c, const double *t, const double *v, int
         if (!idx) return -1;
         for (int i = 0; i < n; i++)
             if (t[i] >= c->t_from && t[i] <= c->t_to && !isnan(v[i])) idx[m++] = i;
-        const int rc = m >= 2 ? time_to_decay(t, v, idx, m, isnan(c->fraction) ? 0.02 : c->fraction, out) : -1;
+        const int rc =
+            m >= 2 ? time_to_decay(t, v, idx, m, isnan(c->fraction) ? 0.02 : c->fraction, out) : -1;
         free(idx);
         return rc;
     }
@@ -80,8 +82,8 @@ int probe_check_stat(const scene_check *c, const double *t, const double *v, int
     return 0;
 }
 
-int probe_out_csv(const char *path, const probe_set *const *sets, const char *const *env, int n_env, char *err,
-                  size_t errlen) {
+int probe_out_csv(const char *path, const probe_set *const *sets, const char *const *env, int n_env,
+                  char *err, size_t errlen) {
     io_file f;
     if (io_open(&f, path, err, errlen)) return -1;
     const int np = probe_set_count(sets[0]);
@@ -116,23 +118,26 @@ static double stat_in(const scene_check *c, const probe_set *ps, int e) {
     (void)e;
     const int k = probe_set_find(ps, c->probe);
     double v;
-    if (k < 0 || probe_check_stat(c, probe_set_times(ps), probe_set_values(ps, k), probe_set_rows(ps), &v))
+    if (k < 0 ||
+        probe_check_stat(c, probe_set_times(ps), probe_set_values(ps, k), probe_set_rows(ps), &v))
         return NAN;
     return v;
 }
 
 static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
 
-static void add_result(cJSON *arr, const scene_check *c, const char *env, double value, const char *unit,
-                       int *n_failed) {
-    static const char *const stat[] = {"final", "max", "min", "mean", "change", "t95", "t50", "tdecay"};
+static void add_result(cJSON *arr, const scene_check *c, const char *env, double value,
+                       const char *unit, int *n_failed) {
+    static const char *const stat[] = {"final",  "max", "min", "mean",
+                                       "change", "t95", "t50", "tdecay"};
     const int pass = isfinite(value) && fabs(value - c->expect) <= c->tolerance;
     if (!pass) (*n_failed)++;
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "name", c->name[0] ? c->name : c->probe);
     cJSON_AddStringToObject(o, "probe", c->probe);
     cJSON_AddStringToObject(o, "stat", stat[c->stat]);
-    if (c->stat == CHECK_TDECAY) cJSON_AddNumberToObject(o, "fraction", isnan(c->fraction) ? 0.02 : c->fraction);
+    if (c->stat == CHECK_TDECAY)
+        cJSON_AddNumberToObject(o, "fraction", isnan(c->fraction) ? 0.02 : c->fraction);
     cJSON_AddStringToObject(o, "env", env);
     cJSON_AddItemToObject(o, "from", num(c->t_from));
     cJSON_AddItemToObject(o, "to", num(c->t_to));
@@ -145,8 +150,8 @@ static void add_result(cJSON *arr, const scene_check *c, const char *env, double
     cJSON_AddItemToArray(arr, o);
 }
 
-int probe_out_checks(const char *path, const scene *s, const probe_set *const *sets, const char *const *env,
-                     int n_env, int *n_failed, char *err, size_t errlen) {
+int probe_out_checks(const char *path, const scene *s, const probe_set *const *sets,
+                     const char *const *env, int n_env, int *n_failed, char *err, size_t errlen) {
     *n_failed = 0;
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "scene", s->name);
@@ -159,7 +164,8 @@ int probe_out_checks(const char *path, const scene *s, const probe_set *const *s
         const char *unit = timed ? "s" : k >= 0 ? probe_set_unit(sets[0], k) : "";
         if (!strcmp(c->env, "ratio")) {
             const int ie = env_index(env, n_env, "earth"), im = env_index(env, n_env, "moon");
-            const double v = ie < 0 || im < 0 ? NAN : stat_in(c, sets[im], im) / stat_in(c, sets[ie], ie);
+            const double v =
+                ie < 0 || im < 0 ? NAN : stat_in(c, sets[im], im) / stat_in(c, sets[ie], ie);
             add_result(arr, c, "ratio", v, "", n_failed);
             total++;
         } else if (c->env[0]) {
@@ -169,7 +175,8 @@ int probe_out_checks(const char *path, const scene *s, const probe_set *const *s
             add_result(arr, c, c->env, e < 0 ? NAN : stat_in(c, sets[e], e), unit, n_failed);
             total++;
         } else {
-            for (int e = 0; e < n_env; e++, total++) add_result(arr, c, env[e], stat_in(c, sets[e], e), unit, n_failed);
+            for (int e = 0; e < n_env; e++, total++)
+                add_result(arr, c, env[e], stat_in(c, sets[e], e), unit, n_failed);
         }
     }
     cJSON_AddNumberToObject(root, "passed", total - *n_failed);

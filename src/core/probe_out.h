@@ -29,11 +29,11 @@
 int probe_check_stat(const scene_check *c, const double *t, const double *v, int n, double *out);
 
 /* sets[e] sampled in the environment env[e] ("earth", "moon", ...). 0 or -1 with err. */
-int probe_out_csv(const char *path, const probe_set *const *sets, const char *const *env, int n_env, char *err,
-                  size_t errlen);
+int probe_out_csv(const char *path, const probe_set *const *sets, const char *const *env, int n_env,
+                  char *err, size_t errlen);
 /* Evaluate s's checks and write them; *n_failed counts the checks that failed or could not be
  * evaluated. 0 or -1 with err (the file could not be written). */
-int probe_out_checks(const char *path, const scene *s, const probe_set *const *sets, const char *const *env,
-                     int n_env, int *n_failed, char *err, size_t errlen);
+int probe_out_checks(const char *path, const scene *s, const probe_set *const *sets,
+                     const char *const *env, int n_env, int *n_failed, char *err, size_t errlen);
 
 #endif

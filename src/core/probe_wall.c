@@ -46,7 +46,8 @@ static double wall_slope(const double *xs, const double *h, int from, int to, do
     return atan2(0.6 * H, fabs(x_top - x_foot)) * 180.0 / M_PI;
 }
 
-double probe_wall_angle(const probe_view *v, double x0, double x1, int nb, double min_height, double *scratch) {
+double probe_wall_angle(const probe_view *v, double x0, double x1, int nb, double min_height,
+                        double *scratch) {
     if (nb < 8 || !(x1 > x0)) return NAN;
     const double w = (x1 - x0) / nb;
     double *h = scratch, *xs = scratch + nb;
@@ -55,7 +56,8 @@ double probe_wall_angle(const probe_view *v, double x0, double x1, int nb, doubl
         h[k] = probe_height_at(v, xs[k]);
     }
     const int mid = nb / 2;
-    const double a = wall_slope(xs, h, mid - 1, 0, min_height), b = wall_slope(xs, h, mid, nb - 1, min_height);
+    const double a = wall_slope(xs, h, mid - 1, 0, min_height),
+                 b = wall_slope(xs, h, mid, nb - 1, min_height);
     if (isnan(a)) return b;
     return isnan(b) ? a : 0.5 * (a + b);
 }

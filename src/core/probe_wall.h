@@ -22,6 +22,7 @@
 
 /* The walls' mean slope (deg) over nb >= 8 samples of [x0, x1); scratch holds 2 nb doubles.
  * NAN when neither half holds a wall of min_height or more (no print yet). */
-double probe_wall_angle(const probe_view *v, double x0, double x1, int nb, double min_height, double *scratch);
+double probe_wall_angle(const probe_view *v, double x0, double x1, int nb, double min_height,
+                        double *scratch);
 
 #endif

@@ -50,7 +50,7 @@ typedef struct {
     size_t off;
     int lo_kind;
     double lo, hi;
-    const char *unit;       /* K_CHOICE: its words, space-separated; K_WORD, K_TEXT: the size in lo */
+    const char *unit; /* K_CHOICE: its words, space-separated; K_WORD, K_TEXT: the size in lo */
 } keydef;
 
 #define SO(f) offsetof(scene, f)
@@ -140,7 +140,8 @@ static const keydef keys[] = {
     {S_BED, "remove", K_VEC4, SO(bed.remove), GE, -1e9, 1e9, "m"},
     {S_BED, "settle", K_SETTLE, SO(bed.settle), GE, 0, 0, ""},
     {S_PROBE, "name", K_WORD, PO(name), GE, sizeof(((scene_probe *)0)->name), 0, ""},
-    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0, "flow front height angle crater ejecta body kinetic"},
+    {S_PROBE, "type", K_CHOICE, PO(type), GE, 0, 0,
+     "flow front height angle crater ejecta body kinetic"},
     {S_PROBE, "from", K_VEC2, PO(from), GE, -1e9, 1e9, "m"},
     {S_PROBE, "to", K_VEC2, PO(to), GE, -1e9, 1e9, "m"},
     {S_PROBE, "axis", K_CHOICE, PO(axis), GE, 0, 0, "x -x y -y"},
@@ -153,7 +154,8 @@ static const keydef keys[] = {
     {S_PROBE, "origin", K_DOUBLE, PO(origin), GE, -1e9, 1e9, "m"},
     {S_PROBE, "every", K_LONG, PO(every), GE, 1, 1e12, "steps"},
     {S_PROBE, "measure", K_CHOICE, PO(measure), GE, 0, 0,
-     "depth width sinkage force pressure x y wall farthest g_eff range_per_v2 reach speed flights struck"},
+     "depth width sinkage force pressure x y wall farthest g_eff range_per_v2 reach speed flights "
+     "struck"},
     {S_PROBE, "body", K_INT, PO(body), GE, 1, SCENE_MAX_BODIES, ""},
     {S_CHECK, "name", K_TEXT, CO(name), GE, sizeof(((scene_check *)0)->name), 0, ""},
     {S_CHECK, "probe", K_WORD, CO(probe), GE, sizeof(((scene_check *)0)->probe), 0, ""},
@@ -165,7 +167,8 @@ static const keydef keys[] = {
     {S_CHECK, "expect", K_DOUBLE, CO(expect), GE, -1e12, 1e12, ""},
     {S_CHECK, "tolerance", K_DOUBLE, CO(tolerance), GE, 0, 1e12, ""},
     {S_CHECK, "formula", K_TEXT, CO(formula), GE, sizeof(((scene_check *)0)->formula), 0, ""},
-    {S_CHECK, "quantity", K_CHOICE, CO(quantity), GE, 0, 0, "peak_q peak_phi residual_phi max_dilatancy"},
+    {S_CHECK, "quantity", K_CHOICE, CO(quantity), GE, 0, 0,
+     "peak_q peak_phi residual_phi max_dilatancy"},
     {S_CHECK, "friction_angle", K_VEC2, CO(friction_angle), GE, 0, 89, "deg"},
     {S_CHECK, "cohesion", K_VEC2, CO(cohesion), GE, -1e9, 1e9, "Pa"},
     /* [body]: defaults in body_defaults (below). */
@@ -340,7 +343,8 @@ static void list_keys(int sec, char *buf, size_t n) {
     size_t used = 0;
     for (size_t k = 0; k < N_KEYS; k++) {
         if (keys[k].sec != sec) continue;
-        used += (size_t)snprintf(buf + used, used < n ? n - used : 0, "%s%s", used ? ", " : "", keys[k].key);
+        used += (size_t)snprintf(buf + used, used < n ? n - used : 0, "%s%s", used ? ", " : "",
+                                 keys[k].key);
         if (used >= n) break;
     }
 }
@@ -371,7 +375,8 @@ static const char *range_text(const keydef *k, char *buf, size_t n) {
     if (k->lo_kind == GT)
         snprintf(buf, n, "must be > %g and <= %g%s%s", k->lo, k->hi, *k->unit ? " " : "", k->unit);
     else
-        snprintf(buf, n, "must be between %g and %g%s%s", k->lo, k->hi, *k->unit ? " " : "", k->unit);
+        snprintf(buf, n, "must be between %g and %g%s%s", k->lo, k->hi, *k->unit ? " " : "",
+                 k->unit);
     return buf;
 }
 
@@ -990,8 +995,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
      * must be the same, or the two disagree about a line and nothing here can be trusted. */
     const int sec = p->cur_sec;
     if (sec < 0 || strcmp(section, section_names[sec])) {
-        fail_at(p, "the section of '%s' is unclear (the line reader saw [%s], the INI parser [%s])", name,
-                sec < 0 ? "" : section_names[sec], section);
+        fail_at(p, "the section of '%s' is unclear (the line reader saw [%s], the INI parser [%s])",
+                name, sec < 0 ? "" : section_names[sec], section);
         return 1;
     }
     set_value(p, sec, name, value);
@@ -1059,7 +1064,9 @@ static void body_defaults(scene_body *b, int line) {
 static void strip_lead(char *str) {
     char *q = str;
     for (;;) {
-        if ((unsigned char)q[0] == 0xEF && (unsigned char)q[1] == 0xBB && (unsigned char)q[2] == 0xBF) q += 3;
+        if ((unsigned char)q[0] == 0xEF && (unsigned char)q[1] == 0xBB &&
+            (unsigned char)q[2] == 0xBF)
+            q += 3;
         else if (*q && isspace((unsigned char)*q)) q++;
         else break;
     }
@@ -1156,16 +1163,19 @@ static void apply_set(parse_ctx *p, const char *set) {
         return;
     }
     if (sec == S_WALL || sec == S_PROBE || sec == S_CHECK) {
-        const int count = sec == S_WALL ? p->s->n_walls : sec == S_PROBE ? p->s->n_probes : p->s->n_checks;
+        const int count = sec == S_WALL    ? p->s->n_walls
+                          : sec == S_PROBE ? p->s->n_probes
+                                           : p->s->n_checks;
         char *end;
         long idx = strtol(k0, &end, 10);
         if (end == k0 || *end != '.') {
-            fail_at(p, "an override of a repeated section names it: %s.N.key=value (N from 1)", section_names[sec]);
+            fail_at(p, "an override of a repeated section names it: %s.N.key=value (N from 1)",
+                    section_names[sec]);
             return;
         }
         if (idx < 1 || idx > count) {
-            fail_at(p, "there is no %s %ld (the scene has %d [%s] sections)", section_names[sec], idx, count,
-                    section_names[sec]);
+            fail_at(p, "there is no %s %ld (the scene has %d [%s] sections)", section_names[sec],
+                    idx, count, section_names[sec]);
             return;
         }
         if (sec == S_WALL) p->wall_index = (int)idx - 1;
@@ -1181,7 +1191,8 @@ static void apply_set(parse_ctx *p, const char *set) {
             return;
         }
         if (idx < 1 || idx > p->s->n_bodies) {
-            fail_at(p, "there is no body %ld (the scene has %d [body] sections)", idx, p->s->n_bodies);
+            fail_at(p, "there is no body %ld (the scene has %d [body] sections)", idx,
+                    p->s->n_bodies);
             return;
         }
         p->body_index = (int)idx - 1;
@@ -1207,106 +1218,177 @@ static void apply_set(parse_ctx *p, const char *set) {
 /* Each [probe] has a unique name, a type and the keys its type needs, and no key it ignores;
  * each [check] names a probe and an expected value with a tolerance. */
 static int validate_probes(const scene *s, const char *file, char *err, size_t n) {
-    static const char *const tname[] = {"flow", "front", "height", "angle", "crater", "ejecta", "body", "kinetic"};
+    static const char *const tname[] = {"flow",   "front",  "height", "angle",
+                                        "crater", "ejecta", "body",   "kinetic"};
     for (int i = 0; i < s->n_probes; i++) {
         const scene_probe *q = &s->probes[i];
         const int L = q->line;
-        if (!q->name[0]) return snprintf(err, n, "%s:%d: [probe] needs name = a column name", file, L), -1;
+        if (!q->name[0])
+            return snprintf(err, n, "%s:%d: [probe] needs name = a column name", file, L), -1;
         for (int j = 0; j < i; j++)
             if (!strcmp(s->probes[j].name, q->name))
-                return snprintf(err, n, "%s:%d: [probe] name = %s is used twice", file, L, q->name), -1;
+                return snprintf(err, n, "%s:%d: [probe] name = %s is used twice", file, L, q->name),
+                       -1;
         if (q->type < 0)
-            return snprintf(err, n, "%s:%d: [probe] %s needs type = flow, front, height, angle, crater, ejecta, body "
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s needs type = flow, front, height, angle, crater, "
+                            "ejecta, body "
                             "or kinetic",
-                            file, L, q->name), -1;
+                            file, L, q->name),
+                   -1;
         const int t = q->type;
         const int has_seg = !isnan(q->from[0]) || !isnan(q->to[0]), has_range = !isnan(q->range[0]);
         if (t == PROBE_FLOW && (isnan(q->from[0]) || isnan(q->to[0]) || !(q->window > 0)))
-            return snprintf(err, n, "%s:%d: [probe] %s: type = flow needs from = x y, to = x y and window = "
-                            "seconds", file, L, q->name), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [probe] %s: type = flow needs from = x y, to = x y and window = "
+                       "seconds",
+                       file, L, q->name),
+                   -1;
         if (t == PROBE_FLOW && q->from[0] == q->to[0] && q->from[1] == q->to[1])
-            return snprintf(err, n, "%s:%d: [probe] %s: from and to are the same point", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: from and to are the same point", file, L,
+                            q->name),
+                   -1;
         if (t != PROBE_FLOW && (has_seg || q->window > 0))
-            return snprintf(err, n, "%s:%d: [probe] %s: from, to and window are for type = flow, not %s", file, L,
-                            q->name, tname[t]), -1;
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s: from, to and window are for type = flow, not %s",
+                            file, L, q->name, tname[t]),
+                   -1;
         if (t == PROBE_HEIGHT && isnan(q->at) == !has_range)
-            return snprintf(err, n, "%s:%d: [probe] %s: type = height needs either at = x or range = x0 x1", file,
-                            L, q->name), -1;
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s: type = height needs either at = x or range = x0 x1",
+                            file, L, q->name),
+                   -1;
         if ((t == PROBE_ANGLE || t == PROBE_CRATER || t == PROBE_EJECTA) && !has_range)
-            return snprintf(err, n, "%s:%d: [probe] %s: type = %s needs range = x0 x1", file, L, q->name,
-                            tname[t]), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: type = %s needs range = x0 x1", file, L,
+                            q->name, tname[t]),
+                   -1;
         if (has_range && !(q->range[1] > q->range[0]))
-            return snprintf(err, n, "%s:%d: [probe] %s: range = %g %g must increase", file, L, q->name,
-                            q->range[0], q->range[1]), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: range = %g %g must increase", file, L,
+                            q->name, q->range[0], q->range[1]),
+                   -1;
         if (t != PROBE_HEIGHT && !isnan(q->at))
-            return snprintf(err, n, "%s:%d: [probe] %s: at is for type = height", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: at is for type = height", file, L, q->name),
+                   -1;
         if (t == PROBE_EJECTA && isnan(q->above))
-            return snprintf(err, n, "%s:%d: [probe] %s: type = ejecta needs above = the height (m) a grain "
-                            "must rise above the initial surface", file, L, q->name), -1;
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s: type = ejecta needs above = the height (m) a grain "
+                            "must rise above the initial surface",
+                            file, L, q->name),
+                   -1;
         if (t == PROBE_BODY && has_range)
-            return snprintf(err, n, "%s:%d: [probe] %s: range is not for type = body (it reads the body under "
-                            "its own width)", file, L, q->name), -1;
-        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE || t == PROBE_BODY || t == PROBE_KINETIC) &&
+            return snprintf(
+                       err, n,
+                       "%s:%d: [probe] %s: range is not for type = body (it reads the body under "
+                       "its own width)",
+                       file, L, q->name),
+                   -1;
+        if ((t == PROBE_FLOW || t == PROBE_HEIGHT || t == PROBE_ANGLE || t == PROBE_BODY ||
+             t == PROBE_KINETIC) &&
             !isnan(q->above))
-            return snprintf(err, n, "%s:%d: [probe] %s: above is for front, crater and ejecta", file, L,
-                            q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: above is for front, crater and ejecta",
+                            file, L, q->name),
+                   -1;
         if (t == PROBE_KINETIC && has_range)
-            return snprintf(err, n, "%s:%d: [probe] %s: range is not for type = kinetic (it sums every grain)", file,
-                            L, q->name), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [probe] %s: range is not for type = kinetic (it sums every grain)",
+                       file, L, q->name),
+                   -1;
         if (t != PROBE_FRONT && !isnan(q->gap))
-            return snprintf(err, n, "%s:%d: [probe] %s: gap is for type = front", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: gap is for type = front", file, L, q->name),
+                   -1;
         if (t != PROBE_FRONT && q->axis >= 0)
-            return snprintf(err, n, "%s:%d: [probe] %s: axis is for type = front", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: axis is for type = front", file, L,
+                            q->name),
+                   -1;
         if (t != PROBE_CRATER && t != PROBE_BODY && t != PROBE_EJECTA && q->measure >= 0)
-            return snprintf(err, n, "%s:%d: [probe] %s: measure is for type = crater, ejecta and body", file, L,
-                            q->name), -1;
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s: measure is for type = crater, ejecta and body",
+                            file, L, q->name),
+                   -1;
         if (t == PROBE_EJECTA && q->measure >= 0 && q->measure < PROBE_M_FARTHEST)
-            return snprintf(err, n, "%s:%d: [probe] %s: type = ejecta measures farthest, g_eff, range_per_v2, "
-                            "reach, speed, flights or struck", file, L, q->name), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [probe] %s: type = ejecta measures farthest, g_eff, range_per_v2, "
+                       "reach, speed, flights or struck",
+                       file, L, q->name),
+                   -1;
         if (t == PROBE_CRATER && q->measure > PROBE_M_WIDTH && q->measure != PROBE_M_WALL)
-            return snprintf(err, n, "%s:%d: [probe] %s: type = crater measures depth, width or wall", file, L,
-                            q->name), -1;
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s: type = crater measures depth, width or wall", file,
+                            L, q->name),
+                   -1;
         if (q->measure == PROBE_M_WALL && q->bins > 0 && q->bins < 8)
-            return snprintf(err, n, "%s:%d: [probe] %s: measure = wall needs bins >= 8 (a floor and two rims)",
-                            file, L, q->name), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [probe] %s: measure = wall needs bins >= 8 (a floor and two rims)",
+                       file, L, q->name),
+                   -1;
         if (t == PROBE_BODY && (q->measure == PROBE_M_WIDTH || q->measure > PROBE_M_Y))
-            return snprintf(err, n, "%s:%d: [probe] %s: type = body measures depth, sinkage, force, pressure, x "
-                            "or y", file, L, q->name), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [probe] %s: type = body measures depth, sinkage, force, pressure, x "
+                       "or y",
+                       file, L, q->name),
+                   -1;
         if (t != PROBE_BODY && q->body > 0)
-            return snprintf(err, n, "%s:%d: [probe] %s: body is for type = body", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: body is for type = body", file, L, q->name),
+                   -1;
         if (t == PROBE_BODY && (q->body < 1 || q->body > s->n_bodies))
-            return snprintf(err, n, "%s:%d: [probe] %s: type = body needs body = N, one of the scene's %d [body] "
-                            "sections (1-based)", file, L, q->name, s->n_bodies), -1;
+            return snprintf(err, n,
+                            "%s:%d: [probe] %s: type = body needs body = N, one of the scene's %d "
+                            "[body] "
+                            "sections (1-based)",
+                            file, L, q->name, s->n_bodies),
+                   -1;
         if (t != PROBE_FRONT && t != PROBE_EJECTA && !isnan(q->origin))
-            return snprintf(err, n, "%s:%d: [probe] %s: origin is for front and ejecta", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: origin is for front and ejecta", file, L,
+                            q->name),
+                   -1;
         if (t != PROBE_ANGLE && t != PROBE_CRATER && t != PROBE_EJECTA && q->bins > 0)
-            return snprintf(err, n, "%s:%d: [probe] %s: bins is for angle, crater and ejecta", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: bins is for angle, crater and ejecta", file,
+                            L, q->name),
+                   -1;
         if (t == PROBE_HEIGHT && has_range && !isnan(q->at))
-            return snprintf(err, n, "%s:%d: [probe] %s: give at or range, not both", file, L, q->name), -1;
+            return snprintf(err, n, "%s:%d: [probe] %s: give at or range, not both", file, L,
+                            q->name),
+                   -1;
     }
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
         if (c->quantity >= 0 || !isnan(c->friction_angle[0]) || !isnan(c->cohesion[0]))
-            return snprintf(err, n, "%s:%d: [check] quantity, friction_angle and cohesion are for biaxial scenes; "
-                            "a free scene's check reads a probe", file, c->line), -1;
+            return snprintf(err, n,
+                            "%s:%d: [check] quantity, friction_angle and cohesion are for biaxial "
+                            "scenes; "
+                            "a free scene's check reads a probe",
+                            file, c->line),
+                   -1;
         int found = 0;
         for (int j = 0; j < s->n_probes; j++) found |= !strcmp(s->probes[j].name, c->probe);
         if (!found)
-            return snprintf(err, n, "%s:%d: [check] probe = '%s' is not a [probe] of this scene", file, c->line,
-                            c->probe), -1;
+            return snprintf(err, n, "%s:%d: [check] probe = '%s' is not a [probe] of this scene",
+                            file, c->line, c->probe),
+                   -1;
         if (isnan(c->expect) || isnan(c->tolerance))
-            return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value", file, c->line), -1;
-        if (c->env[0] && strcmp(c->env, "earth") && strcmp(c->env, "moon") && strcmp(c->env, "moon_no_vdw") &&
-            strcmp(c->env, "earth_vdw") && strcmp(c->env, "ratio"))
+            return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value",
+                            file, c->line),
+                   -1;
+        if (c->env[0] && strcmp(c->env, "earth") && strcmp(c->env, "moon") &&
+            strcmp(c->env, "moon_no_vdw") && strcmp(c->env, "earth_vdw") && strcmp(c->env, "ratio"))
             return snprintf(err, n,
-                            "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw or ratio "
+                            "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, "
+                            "earth_vdw or ratio "
                             "(the Moon's over the Earth's)",
-                            file, c->line, c->env), -1;
+                            file, c->line, c->env),
+                   -1;
         if (c->stat != CHECK_TDECAY && !isnan(c->fraction))
-            return snprintf(err, n, "%s:%d: [check] fraction is for stat = tdecay", file, c->line), -1;
+            return snprintf(err, n, "%s:%d: [check] fraction is for stat = tdecay", file, c->line),
+                   -1;
         if (!(c->t_to > c->t_from))
-            return snprintf(err, n, "%s:%d: [check] from = %g s must be before to = %g s", file, c->line,
-                            c->t_from, c->t_to), -1;
+            return snprintf(err, n, "%s:%d: [check] from = %g s must be before to = %g s", file,
+                            c->line, c->t_from, c->t_to),
+                   -1;
     }
     return 0;
 }
@@ -1316,19 +1398,31 @@ static int validate_schedule(const scene_body *b, const char *file, char *err, s
     const int ln = b->line;
     if (!(b->press_depth > 0)) {
         if (!isnan(b->hold) || b->lift_speed > 0)
-            return snprintf(err, n, "%s:%d: [body] hold and lift_speed follow a press: give press_depth = d "
-                            "(m below the first contact)", file, ln), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [body] hold and lift_speed follow a press: give press_depth = d "
+                       "(m below the first contact)",
+                       file, ln),
+                   -1;
         return 0;
     }
     if (b->drive == SCENE_DRIVE_FREE)
-        return snprintf(err, n, "%s:%d: [body] press_depth ends a velocity or force drive, not drive = free",
-                        file, ln), -1;
+        return snprintf(
+                   err, n,
+                   "%s:%d: [body] press_depth ends a velocity or force drive, not drive = free",
+                   file, ln),
+               -1;
     if (b->drive == SCENE_DRIVE_VELOCITY && !(b->velocity[1] < 0))
-        return snprintf(err, n, "%s:%d: [body] press_depth needs a downward velocity (velocity = vx vy, vy < 0)",
-                        file, ln), -1;
+        return snprintf(
+                   err, n,
+                   "%s:%d: [body] press_depth needs a downward velocity (velocity = vx vy, vy < 0)",
+                   file, ln),
+               -1;
     if (!isnan(b->hold) && !(b->lift_speed > 0))
-        return snprintf(err, n, "%s:%d: [body] hold is the pause before the lift: give lift_speed (m/s)", file,
-                        ln), -1;
+        return snprintf(err, n,
+                        "%s:%d: [body] hold is the pause before the lift: give lift_speed (m/s)",
+                        file, ln),
+               -1;
     return 0;
 }
 
@@ -1336,34 +1430,55 @@ static int validate_schedule(const scene_body *b, const char *file, char *err, s
 static int validate_body(const scene_body *b, const char *file, char *err, size_t n) {
     const int ln = b->line;
     if (b->shape < 0)
-        return snprintf(err, n, "%s:%d: [body] needs shape = disk (with center and radius) or polyline "
-                        "(with points)", file, ln), -1;
+        return snprintf(err, n,
+                        "%s:%d: [body] needs shape = disk (with center and radius) or polyline "
+                        "(with points)",
+                        file, ln),
+               -1;
     if (b->shape == SCENE_BODY_DISK) {
         if (isnan(b->center[0]) || isnan(b->radius))
-            return snprintf(err, n, "%s:%d: [body] shape = disk needs center = x y and radius", file, ln), -1;
+            return snprintf(err, n, "%s:%d: [body] shape = disk needs center = x y and radius",
+                            file, ln),
+                   -1;
         if (b->n_points)
-            return snprintf(err, n, "%s:%d: [body] points is for shape = polyline, not disk", file, ln), -1;
+            return snprintf(err, n, "%s:%d: [body] points is for shape = polyline, not disk", file,
+                            ln),
+                   -1;
     } else {
         if (b->n_points < 2)
-            return snprintf(err, n, "%s:%d: [body] shape = polyline needs points = x1 y1 x2 y2 ... (two "
-                            "points or more)", file, ln), -1;
+            return snprintf(err, n,
+                            "%s:%d: [body] shape = polyline needs points = x1 y1 x2 y2 ... (two "
+                            "points or more)",
+                            file, ln),
+                   -1;
         if (!isnan(b->center[0]) || !isnan(b->radius))
-            return snprintf(err, n, "%s:%d: [body] center and radius are for shape = disk; a polyline's "
-                            "points place it", file, ln), -1;
+            return snprintf(err, n,
+                            "%s:%d: [body] center and radius are for shape = disk; a polyline's "
+                            "points place it",
+                            file, ln),
+                   -1;
     }
     if (b->density > 0 && b->mass > 0)
         return snprintf(err, n, "%s:%d: [body] give density or mass, not both", file, ln), -1;
     if (b->drive == SCENE_DRIVE_FORCE) {
         if (b->load > 0 && b->pressure > 0)
-            return snprintf(err, n, "%s:%d: [body] give load (N/m) or pressure (Pa), not both", file, ln), -1;
+            return snprintf(err, n, "%s:%d: [body] give load (N/m) or pressure (Pa), not both",
+                            file, ln),
+                   -1;
         if (!(b->load > 0 || b->pressure > 0))
-            return snprintf(err, n, "%s:%d: [body] drive = force needs load = F (N/m) or pressure = p (Pa)",
-                            file, ln), -1;
+            return snprintf(err, n,
+                            "%s:%d: [body] drive = force needs load = F (N/m) or pressure = p (Pa)",
+                            file, ln),
+                   -1;
         if (b->velocity[1] != 0)
-            return snprintf(err, n, "%s:%d: [body] drive = force servos the vertical velocity: velocity "
-                            "gives vx only (velocity = vx 0)", file, ln), -1;
+            return snprintf(err, n,
+                            "%s:%d: [body] drive = force servos the vertical velocity: velocity "
+                            "gives vx only (velocity = vx 0)",
+                            file, ln),
+                   -1;
     } else if (b->load > 0 || b->pressure > 0) {
-        return snprintf(err, n, "%s:%d: [body] load and pressure are for drive = force", file, ln), -1;
+        return snprintf(err, n, "%s:%d: [body] load and pressure are for drive = force", file, ln),
+               -1;
     }
     return validate_schedule(b, file, err, n);
 }
@@ -1371,7 +1486,8 @@ static int validate_body(const scene_body *b, const char *file, char *err, size_
 /* Where a key was set ("file:line" or "--set ..."), or NULL when it was not. */
 static const char *key_at(const parse_ctx *p, int sec, const char *name) {
     for (size_t k = 0; k < N_KEYS; k++)
-        if (keys[k].sec == sec && !strcmp(keys[k].key, name)) return p->key_where[k][0] ? p->key_where[k] : NULL;
+        if (keys[k].sec == sec && !strcmp(keys[k].key, name))
+            return p->key_where[k][0] ? p->key_where[k] : NULL;
     return NULL;
 }
 
@@ -1388,11 +1504,14 @@ static int validate_type(const scene *s, const parse_ctx *p, char *err, size_t n
         if (s->type == SCENE_BIAXIAL && (fre & bit)) kind = "free";
         if (!kind) continue;
         if (p->sec_key[sec][0])
-            return snprintf(err, n, "%s: [%s] %s: [%s] is for %s scenes, but [scene] type = %s", p->sec_where[sec],
-                            section_names[sec], p->sec_key[sec], section_names[sec], kind,
-                            s->type == SCENE_FREE ? "free" : "biaxial"), -1;
-        return snprintf(err, n, "%s: [%s] is for %s scenes, but [scene] type = %s", p->sec_where[sec],
-                        section_names[sec], kind, s->type == SCENE_FREE ? "free" : "biaxial"), -1;
+            return snprintf(err, n, "%s: [%s] %s: [%s] is for %s scenes, but [scene] type = %s",
+                            p->sec_where[sec], section_names[sec], p->sec_key[sec],
+                            section_names[sec], kind, s->type == SCENE_FREE ? "free" : "biaxial"),
+                   -1;
+        return snprintf(err, n, "%s: [%s] is for %s scenes, but [scene] type = %s",
+                        p->sec_where[sec], section_names[sec], kind,
+                        s->type == SCENE_FREE ? "free" : "biaxial"),
+               -1;
     }
     /* keys of shared sections that only free scenes read */
     static const char *const free_run_keys[] = {"dt", "trajectory"};
@@ -1400,8 +1519,10 @@ static int validate_type(const scene *s, const parse_ctx *p, char *err, size_t n
         for (size_t i = 0; i < sizeof free_run_keys / sizeof free_run_keys[0]; i++) {
             const char *at = key_at(p, S_RUN, free_run_keys[i]);
             if (at)
-                return snprintf(err, n, "%s: [run] %s is for free scenes, but [scene] type = biaxial", at,
-                                free_run_keys[i]), -1;
+                return snprintf(err, n,
+                                "%s: [run] %s is for free scenes, but [scene] type = biaxial", at,
+                                free_run_keys[i]),
+                       -1;
         }
     return 0;
 }
@@ -1411,35 +1532,62 @@ static int validate_bed(const scene *s, const parse_ctx *p, char *err, size_t n)
     const scene_bed *b = &s->bed;
     const char *at;
     if (*s->particles_file)
-        return snprintf(err, n, "%s: [particles] file and a [bed] are two sources of grains; give one (the bed "
-                        "is at %s)", key_at(p, S_PARTICLES, "file") ? key_at(p, S_PARTICLES, "file") : s->path,
-                        p->sec_where[S_BED]), -1;
+        return snprintf(
+                   err, n,
+                   "%s: [particles] file and a [bed] are two sources of grains; give one (the bed "
+                   "is at %s)",
+                   key_at(p, S_PARTICLES, "file") ? key_at(p, S_PARTICLES, "file") : s->path,
+                   p->sec_where[S_BED]),
+               -1;
     int has_rect = !isnan(b->region[0]), has_poly = b->polygon.n > 0;
     if (has_rect == has_poly)
-        return snprintf(err, n, "%s: [bed] needs one of region = xmin ymin xmax ymax or polygon = x1 y1 x2 y2 ...",
-                        has_rect ? key_at(p, S_BED, "polygon") : p->sec_where[S_BED]), -1;
+        return snprintf(err, n,
+                        "%s: [bed] needs one of region = xmin ymin xmax ymax or polygon = x1 y1 x2 "
+                        "y2 ...",
+                        has_rect ? key_at(p, S_BED, "polygon") : p->sec_where[S_BED]),
+               -1;
     if (has_poly && b->polygon.n < 3)
-        return snprintf(err, n, "%s: [bed] polygon needs at least three points", key_at(p, S_BED, "polygon")), -1;
+        return snprintf(err, n, "%s: [bed] polygon needs at least three points",
+                        key_at(p, S_BED, "polygon")),
+               -1;
     if (b->radius_min > b->radius_max)
-        return snprintf(err, n, "%s: [bed] radius_min = %g is larger than radius_max = %g", p->sec_where[S_BED],
-                        b->radius_min, b->radius_max), -1;
+        return snprintf(err, n, "%s: [bed] radius_min = %g is larger than radius_max = %g",
+                        p->sec_where[S_BED], b->radius_min, b->radius_max),
+               -1;
     if (b->distribution == SCENE_BED_UNIFORM) {
         if ((at = key_at(p, S_BED, "radius_median")) || (at = key_at(p, S_BED, "radius_sigma")))
-            return snprintf(err, n, "%s: [bed] radius_median and radius_sigma are for distribution = lognormal "
-                            "(the default, uniform, takes radius_min and radius_max)", at), -1;
+            return snprintf(
+                       err, n,
+                       "%s: [bed] radius_median and radius_sigma are for distribution = lognormal "
+                       "(the default, uniform, takes radius_min and radius_max)",
+                       at),
+                   -1;
     } else {
         if (!(b->radius_median > 0) || !(b->radius_sigma > 0))
-            return snprintf(err, n, "%s: [bed] distribution = lognormal needs radius_median and radius_sigma",
-                            key_at(p, S_BED, "distribution")), -1;
+            return snprintf(
+                       err, n,
+                       "%s: [bed] distribution = lognormal needs radius_median and radius_sigma",
+                       key_at(p, S_BED, "distribution")),
+                   -1;
         if (b->radius_median < b->radius_min || b->radius_median > b->radius_max)
-            return snprintf(err, n, "%s: [bed] radius_median = %g lies outside [radius_min, radius_max] = [%g, %g]",
-                            key_at(p, S_BED, "radius_median"), b->radius_median, b->radius_min, b->radius_max), -1;
+            return snprintf(err, n,
+                            "%s: [bed] radius_median = %g lies outside [radius_min, radius_max] = "
+                            "[%g, %g]",
+                            key_at(p, S_BED, "radius_median"), b->radius_median, b->radius_min,
+                            b->radius_max),
+                   -1;
     }
     if ((b->count > 0) == (b->fill > 0))
-        return snprintf(err, n, "%s: [bed] needs one of count = N or fill = area fraction", p->sec_where[S_BED]), -1;
+        return snprintf(err, n, "%s: [bed] needs one of count = N or fill = area fraction",
+                        p->sec_where[S_BED]),
+               -1;
     if ((at = key_at(p, S_BED, "settle")) && s->n_compare < 2)
-        return snprintf(err, n, "%s: [bed] settle chooses how the environments of [scene] compare share the bed; "
-                        "this scene compares none", at), -1;
+        return snprintf(err, n,
+                        "%s: [bed] settle chooses how the environments of [scene] compare share "
+                        "the bed; "
+                        "this scene compares none",
+                        at),
+               -1;
     return 0;
 }
 
@@ -1448,26 +1596,42 @@ static int validate_walls(const scene *s, const char *file, char *err, size_t n)
         const scene_wall *w = &s->walls[i];
         int seg = !isnan(w->from[0]) || !isnan(w->to[0]);
         if (seg && w->points.n > 0)
-            return snprintf(err, n, "%s:%d: [wall] takes from/to (a segment) or points (a polyline), not both",
-                            file, w->line), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [wall] takes from/to (a segment) or points (a polyline), not both",
+                       file, w->line),
+                   -1;
         if (w->points.n > 0) {
             for (int k = 1; k < w->points.n; k++)
-                if (w->points.xy[2 * k] == w->points.xy[2 * k - 2] && w->points.xy[2 * k + 1] == w->points.xy[2 * k - 1])
-                    return snprintf(err, n, "%s:%d: [wall] points: point %d repeats point %d", file, w->line, k + 1,
-                                    k), -1;
+                if (w->points.xy[2 * k] == w->points.xy[2 * k - 2] &&
+                    w->points.xy[2 * k + 1] == w->points.xy[2 * k - 1])
+                    return snprintf(err, n, "%s:%d: [wall] points: point %d repeats point %d", file,
+                                    w->line, k + 1, k),
+                           -1;
         } else {
             if (isnan(w->from[0]) || isnan(w->to[0]))
-                return snprintf(err, n, "%s:%d: [wall] needs both from = x y and to = x y (or points = x1 y1 x2 y2 ...)",
-                                file, w->line), -1;
+                return snprintf(err, n,
+                                "%s:%d: [wall] needs both from = x y and to = x y (or points = x1 "
+                                "y1 x2 y2 ...)",
+                                file, w->line),
+                       -1;
             if (w->from[0] == w->to[0] && w->from[1] == w->to[1])
-                return snprintf(err, n, "%s:%d: [wall] from and to are the same point", file, w->line), -1;
+                return snprintf(err, n, "%s:%d: [wall] from and to are the same point", file,
+                                w->line),
+                       -1;
         }
         if ((w->lift_velocity[0] != 0 || w->lift_velocity[1] != 0) && w->lift_at < 0)
-            return snprintf(err, n, "%s:%d: [wall] lift_velocity needs lift_at = t (when the wall starts moving)",
-                            file, w->line), -1;
+            return snprintf(err, n,
+                            "%s:%d: [wall] lift_velocity needs lift_at = t (when the wall starts "
+                            "moving)",
+                            file, w->line),
+                   -1;
         if (w->lift_at >= 0 && w->remove_at >= 0 && w->remove_at <= w->lift_at)
-            return snprintf(err, n, "%s:%d: [wall] remove_at = %g comes before lift_at = %g: the wall would never move",
-                            file, w->line, w->remove_at, w->lift_at), -1;
+            return snprintf(err, n,
+                            "%s:%d: [wall] remove_at = %g comes before lift_at = %g: the wall "
+                            "would never move",
+                            file, w->line, w->remove_at, w->lift_at),
+                   -1;
     }
     return 0;
 }
@@ -1480,8 +1644,11 @@ static int validate_bx_checks(const scene *s, const parse_ctx *p, char *err, siz
     for (size_t i = 0; s->n_checks > 0 && i < sizeof probe_keys / sizeof probe_keys[0]; i++) {
         const char *at = key_at(p, S_CHECK, probe_keys[i]);
         if (at)
-            return snprintf(err, n, "%s: [check] %s is for free scenes' probes; a biaxial check names "
-                            "quantity = peak_q, peak_phi, residual_phi or max_dilatancy", at, probe_keys[i]), -1;
+            return snprintf(err, n,
+                            "%s: [check] %s is for free scenes' probes; a biaxial check names "
+                            "quantity = peak_q, peak_phi, residual_phi or max_dilatancy",
+                            at, probe_keys[i]),
+                   -1;
     }
     for (int i = 0; i < s->n_checks; i++) {
         const scene_check *c = &s->checks[i];
@@ -1490,34 +1657,69 @@ static int validate_bx_checks(const scene *s, const parse_ctx *p, char *err, siz
         const int has_phi = !isnan(c->friction_angle[0]), has_c = !isnan(c->cohesion[0]);
         const int has_expect = !isnan(c->expect) || !isnan(c->tolerance);
         if (c->quantity < 0)
-            return snprintf(err, n, "%s:%d: [check] needs quantity = peak_q, peak_phi, residual_phi or "
-                            "max_dilatancy", file, L), -1;
+            return snprintf(err, n,
+                            "%s:%d: [check] needs quantity = peak_q, peak_phi, residual_phi or "
+                            "max_dilatancy",
+                            file, L),
+                   -1;
         if (has_phi != has_c)
-            return snprintf(err, n, "%s:%d: [check] an envelope needs both friction_angle = deg scatter and "
-                            "cohesion = Pa scatter", file, L), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] an envelope needs both friction_angle = deg scatter and "
+                       "cohesion = Pa scatter",
+                       file, L),
+                   -1;
         if (has_phi && has_expect)
-            return snprintf(err, n, "%s:%d: [check] give an envelope (friction_angle, cohesion) or expect and "
-                            "tolerance, not both: the envelope gives them", file, L), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] give an envelope (friction_angle, cohesion) or expect and "
+                       "tolerance, not both: the envelope gives them",
+                       file, L),
+                   -1;
         if (!has_phi && (isnan(c->expect) || isnan(c->tolerance)))
-            return snprintf(err, n, "%s:%d: [check] needs expect = value and tolerance = value, or an envelope "
-                            "(friction_angle = deg scatter, cohesion = Pa scatter)", file, L), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] needs expect = value and tolerance = value, or an envelope "
+                       "(friction_angle = deg scatter, cohesion = Pa scatter)",
+                       file, L),
+                   -1;
         if (has_phi && c->quantity != CHECK_Q_PEAK_Q && c->quantity != CHECK_Q_PEAK_PHI)
-            return snprintf(err, n, "%s:%d: [check] an envelope gives the peak strength: quantity = peak_q or "
-                            "peak_phi", file, L), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] an envelope gives the peak strength: quantity = peak_q or "
+                       "peak_phi",
+                       file, L),
+                   -1;
         if (has_phi && (c->cohesion[1] < 0 || !(c->friction_angle[0] > 0)))
-            return snprintf(err, n, "%s:%d: [check] friction_angle must be above 0 deg and the cohesion's "
-                            "scatter at least 0", file, L), -1;
+            return snprintf(err, n,
+                            "%s:%d: [check] friction_angle must be above 0 deg and the cohesion's "
+                            "scatter at least 0",
+                            file, L),
+                   -1;
         if (has_phi && !strcmp(c->env, "ratio"))
-            return snprintf(err, n, "%s:%d: [check] env = ratio takes expect and tolerance (an envelope is one "
-                            "environment's)", file, L), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] env = ratio takes expect and tolerance (an envelope is one "
+                       "environment's)",
+                       file, L),
+                   -1;
         if (has_phi && !strcmp(c->env, "difference") && c->quantity != CHECK_Q_PEAK_Q)
-            return snprintf(err, n, "%s:%d: [check] env = difference with an envelope is the cohesion's share "
-                            "of the peak: quantity = peak_q", file, L), -1;
-        if (c->env[0] && strcmp(c->env, "ratio") && strcmp(c->env, "difference") && strcmp(c->env, "earth") &&
-            strcmp(c->env, "moon") && strcmp(c->env, "moon_no_vdw") && strcmp(c->env, "earth_vdw"))
-            return snprintf(err, n, "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw, "
-                            "ratio (the Moon's over the Earth's) or difference (the Moon's less the Earth's)",
-                            file, L, c->env), -1;
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] env = difference with an envelope is the cohesion's share "
+                       "of the peak: quantity = peak_q",
+                       file, L),
+                   -1;
+        if (c->env[0] && strcmp(c->env, "ratio") && strcmp(c->env, "difference") &&
+            strcmp(c->env, "earth") && strcmp(c->env, "moon") && strcmp(c->env, "moon_no_vdw") &&
+            strcmp(c->env, "earth_vdw"))
+            return snprintf(
+                       err, n,
+                       "%s:%d: [check] env = '%s': expected earth, moon, moon_no_vdw, earth_vdw, "
+                       "ratio (the Moon's over the Earth's) or difference (the Moon's less the "
+                       "Earth's)",
+                       file, L, c->env),
+                   -1;
     }
     return 0;
 }
@@ -1528,49 +1730,88 @@ static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
     if (validate_type(s, p, err, n)) return -1;
     const char *at = key_at(p, S_ENV, "gravity");
     if (at && s->n_compare > 0)
-        return snprintf(err, n, "%s: [environment] gravity: each environment of [scene] compare brings its own "
-                        "gravity; give the adhesion keys (vdw, hamaker, micro_separation) to change them all", at), -1;
-    if (s->dashpot == SCENE_DASHPOT_MASS && (s->zeta_n > 0 || s->zeta_t > 0 || s->rolling_damping > 0))
-        return snprintf(err, n, "%s: [material] zeta_n, zeta_t and rolling_damping are damping ratios, for "
-                        "dashpot = ratio; dashpot = mass takes eta_n, eta_t_over_n and gamma_roll", file), -1;
-    if (s->dashpot == SCENE_DASHPOT_RATIO && (s->eta_n > 0 || s->eta_t_over_n > 0 || s->gamma_roll > 0))
-        return snprintf(err, n, "%s: [material] eta_n, eta_t_over_n and gamma_roll need dashpot = mass "
-                        "(the default, dashpot = ratio, takes zeta_n, zeta_t and rolling_damping)", file), -1;
+        return snprintf(
+                   err, n,
+                   "%s: [environment] gravity: each environment of [scene] compare brings its own "
+                   "gravity; give the adhesion keys (vdw, hamaker, micro_separation) to change "
+                   "them all",
+                   at),
+               -1;
+    if (s->dashpot == SCENE_DASHPOT_MASS &&
+        (s->zeta_n > 0 || s->zeta_t > 0 || s->rolling_damping > 0))
+        return snprintf(err, n,
+                        "%s: [material] zeta_n, zeta_t and rolling_damping are damping ratios, for "
+                        "dashpot = ratio; dashpot = mass takes eta_n, eta_t_over_n and gamma_roll",
+                        file),
+               -1;
+    if (s->dashpot == SCENE_DASHPOT_RATIO &&
+        (s->eta_n > 0 || s->eta_t_over_n > 0 || s->gamma_roll > 0))
+        return snprintf(err, n,
+                        "%s: [material] eta_n, eta_t_over_n and gamma_roll need dashpot = mass "
+                        "(the default, dashpot = ratio, takes zeta_n, zeta_t and rolling_damping)",
+                        file),
+               -1;
     if (s->vdw && !(s->hamaker > 0))
         return snprintf(err, n, "%s: [environment] vdw = on needs hamaker > 0", file), -1;
     if (s->type == SCENE_BIAXIAL) {
         if (s->radius_min > s->radius_max)
-            return snprintf(err, n, "%s: [sample] radius_min = %g is larger than radius_max = %g", file,
-                            s->radius_min, s->radius_max), -1;
+            return snprintf(err, n, "%s: [sample] radius_min = %g is larger than radius_max = %g",
+                            file, s->radius_min, s->radius_max),
+                   -1;
         /* No disk packing is denser than the hexagonal one, area fraction pi / sqrt(12):
          * e = (1 - 0.9069) / 0.9069 = 0.1027. Random packings stay well above it. */
         const double e_hex = (1.0 - M_PI / sqrt(12.0)) / (M_PI / sqrt(12.0));
         if (s->void_ratio <= e_hex)
-            return snprintf(err, n, "%s: [sample] void_ratio = %g is impossible: no packing of disks has a "
-                            "void ratio below %.4f (the hexagonal packing)", file, s->void_ratio, e_hex), -1;
+            return snprintf(err, n,
+                            "%s: [sample] void_ratio = %g is impossible: no packing of disks has a "
+                            "void ratio below %.4f (the hexagonal packing)",
+                            file, s->void_ratio, e_hex),
+                   -1;
         if (s->void_ratio > 1.0)
-            return snprintf(err, n, "%s: [sample] void_ratio = %g is impossible: disks cannot stand in a "
-                            "packing that loose (2D random packings lie between about 0.19 and 0.4)", file,
-                            s->void_ratio), -1;
+            return snprintf(
+                       err, n,
+                       "%s: [sample] void_ratio = %g is impossible: disks cannot stand in a "
+                       "packing that loose (2D random packings lie between about 0.19 and 0.4)",
+                       file, s->void_ratio),
+                   -1;
         for (int i = 0; i < s->n_confining; i++)
             for (int j = 0; j < i; j++)
                 if (s->confining[i] == s->confining[j])
-                    return snprintf(err, n, "%s: [biaxial] confining lists %g Pa twice", file, s->confining[i]), -1;
+                    return snprintf(err, n, "%s: [biaxial] confining lists %g Pa twice", file,
+                                    s->confining[i]),
+                           -1;
         if (validate_bx_checks(s, p, err, n)) return -1;
     } else {
         if (s->bed.on) {
             if (validate_bed(s, p, err, n)) return -1;
         } else if (!*s->particles_file) {
-            return snprintf(err, n, "%s: a free scene needs [particles] file = a CSV of x,y,r,vx,vy,omega, or a "
-                            "[bed]", file), -1;
+            return snprintf(
+                       err, n,
+                       "%s: a free scene needs [particles] file = a CSV of x,y,r,vx,vy,omega, or a "
+                       "[bed]",
+                       file),
+                   -1;
         }
         if (s->bed.on && (s->periodic || s->replicate[0] > 1 || s->replicate[1] > 1))
-            return snprintf(err, n, "%s: a [bed] is deposited under gravity between walls; [cell] periodic and "
-                            "[particles] replicate are for particle files", file), -1;
+            return snprintf(
+                       err, n,
+                       "%s: a [bed] is deposited under gravity between walls; [cell] periodic and "
+                       "[particles] replicate are for particle files",
+                       file),
+                   -1;
         if ((s->replicate[0] > 1 || s->replicate[1] > 1) && !s->periodic)
-            return snprintf(err, n, "%s: [particles] replicate needs a periodic cell ([cell] periodic = on)", file), -1;
-        if (s->periodic && s->particles_format != SCENE_LAMMPS && !(s->cell_size[0] > 0 && s->cell_size[1] > 0))
-            return snprintf(err, n, "%s: [cell] periodic = on needs size = lx ly (or a LAMMPS data file's box)", file), -1;
+            return snprintf(
+                       err, n,
+                       "%s: [particles] replicate needs a periodic cell ([cell] periodic = on)",
+                       file),
+                   -1;
+        if (s->periodic && s->particles_format != SCENE_LAMMPS &&
+            !(s->cell_size[0] > 0 && s->cell_size[1] > 0))
+            return snprintf(
+                       err, n,
+                       "%s: [cell] periodic = on needs size = lx ly (or a LAMMPS data file's box)",
+                       file),
+                   -1;
         if (!s->periodic && (s->cell_rate[0] != 0 || s->cell_rate[1] != 0))
             return snprintf(err, n, "%s: [cell] strain_rate needs periodic = on", file), -1;
         if (validate_walls(s, file, err, n)) return -1;
@@ -1581,11 +1822,13 @@ static int validate(const scene *s, const parse_ctx *p, char *err, size_t n) {
     return 0;
 }
 
-static int load(const char *path, const char *const *sets, int n_sets, scene *s, char *err, size_t errlen);
+static int load(const char *path, const char *const *sets, int n_sets, scene *s, char *err,
+                size_t errlen);
 
 /* The [snapshot] overrides must make a valid scene too: loaded once more with them after the
  * caller's, so a typo there is reported by check and run, not first by the snapshot test. */
-static int validate_snapshot(const scene *s, const char *const *sets, int n_sets, char *err, size_t errlen) {
+static int validate_snapshot(const scene *s, const char *const *sets, int n_sets, char *err,
+                             size_t errlen) {
     if (s->n_snapshot == 0) return 0;
     enum { L = sizeof s->snapshot[0].key + sizeof s->snapshot[0].value + 2 };
     const int n = n_sets + s->n_snapshot;
@@ -1604,7 +1847,9 @@ static int validate_snapshot(const scene *s, const char *const *sets, int n_sets
     }
     char inner[1024];
     rc = load(s->path, all, n, v, inner, sizeof inner);
-    if (rc) snprintf(err, errlen, "%s: [snapshot], the scene's tiny variant: %s", s->snapshot[0].where, inner);
+    if (rc)
+        snprintf(err, errlen, "%s: [snapshot], the scene's tiny variant: %s", s->snapshot[0].where,
+                 inner);
 out:
     free(buf);
     free(all);
@@ -1612,12 +1857,14 @@ out:
     return rc;
 }
 
-int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, char *err, size_t errlen) {
+int scene_load(const char *path, const char *const *sets, int n_sets, scene *s, char *err,
+               size_t errlen) {
     if (load(path, sets, n_sets, s, err, errlen)) return -1;
     return validate_snapshot(s, sets, n_sets, err, errlen);
 }
 
-static int load(const char *path, const char *const *sets, int n_sets, scene *s, char *err, size_t errlen) {
+static int load(const char *path, const char *const *sets, int n_sets, scene *s, char *err,
+                size_t errlen) {
     scene_defaults(s);
     snprintf(s->path, sizeof s->path, "%s", path);
     const char *slash = strrchr(path, '/');
@@ -1647,7 +1894,9 @@ static int load(const char *path, const char *const *sets, int n_sets, scene *s,
         goto done;
     }
     if (prc > 0) {
-        snprintf(err, errlen, "%s:%d: syntax error: expected 'key = value', '[section]' or a # comment", path, prc);
+        snprintf(err, errlen,
+                 "%s:%d: syntax error: expected 'key = value', '[section]' or a # comment", path,
+                 prc);
         io_escape_inplace(err, errlen);
         goto done;
     }
@@ -1659,7 +1908,8 @@ static int load(const char *path, const char *const *sets, int n_sets, scene *s,
     if (p->n_keys == 0 && s->sections_seen == 0) {
         /* An empty file is a mistake (a wrong path, a truncated copy), not a request for the
          * defaults: those would start a full biaxial test nobody asked for. */
-        snprintf(err, errlen, "%s: the scene file is empty (no [section] and no key = value)", path);
+        snprintf(err, errlen, "%s: the scene file is empty (no [section] and no key = value)",
+                 path);
         io_escape_inplace(err, errlen);
         goto done;
     }
@@ -1737,18 +1987,26 @@ static int check_disk(const char *path, int ln, double x, double y, double r, do
     if (!(r > 0))
         return snprintf(err, errlen, "%s:%d: radius r = %g must be positive", path, ln, r), -1;
     if (r < DISK_R_MIN || r > DISK_R_MAX)
-        return snprintf(err, errlen, "%s:%d: radius r = %g m is outside %g to %g m (its mass or the time "
-                        "step would not be a finite number)", path, ln, r, DISK_R_MIN, DISK_R_MAX), -1;
+        return snprintf(err, errlen,
+                        "%s:%d: radius r = %g m is outside %g to %g m (its mass or the time "
+                        "step would not be a finite number)",
+                        path, ln, r, DISK_R_MIN, DISK_R_MAX),
+               -1;
     if (!(fabs(x) <= DISK_X_MAX && fabs(y) <= DISK_X_MAX))
-        return snprintf(err, errlen, "%s:%d: position %g %g m is beyond %g m", path, ln, x, y, DISK_X_MAX), -1;
+        return snprintf(err, errlen, "%s:%d: position %g %g m is beyond %g m", path, ln, x, y,
+                        DISK_X_MAX),
+               -1;
     if (!(fabs(vx) <= DISK_V_MAX && fabs(vy) <= DISK_V_MAX && fabs(om) <= DISK_W_MAX))
-        return snprintf(err, errlen, "%s:%d: velocity %g %g m/s or spin %g rad/s is beyond %g m/s or %g rad/s",
-                        path, ln, vx, vy, om, DISK_V_MAX, DISK_W_MAX), -1;
+        return snprintf(err, errlen,
+                        "%s:%d: velocity %g %g m/s or spin %g rad/s is beyond %g m/s or %g rad/s",
+                        path, ln, vx, vy, om, DISK_V_MAX, DISK_W_MAX),
+               -1;
     return 0;
 }
 
 /* Room for n + 1 disks in every array (grown by doubling), at most SCENE_MAX_PARTICLES. */
-static int grow_particles(scene_particles *p, int *cap, const char *path, char *err, size_t errlen) {
+static int grow_particles(scene_particles *p, int *cap, const char *path, char *err,
+                          size_t errlen) {
     if (p->n < *cap) return 0;
     if (p->n >= SCENE_MAX_PARTICLES)
         return snprintf(err, errlen, "%s: more than %d particles", path, SCENE_MAX_PARTICLES), -1;
@@ -1765,9 +2023,14 @@ static int grow_particles(scene_particles *p, int *cap, const char *path, char *
 }
 
 /* A line of a particles file that cannot be read as text: NUL bytes, or too long. */
-static int line_flags_error(const char *path, int ln, int flags, int max, char *err, size_t errlen) {
-    if (flags & IO_LINE_NUL) return snprintf(err, errlen, "%s:%d: a NUL byte in the line (the file is text)", path, ln), -1;
-    if (flags & IO_LINE_LONG) return snprintf(err, errlen, "%s:%d: line too long (at most %d characters)", path, ln, max), -1;
+static int line_flags_error(const char *path, int ln, int flags, int max, char *err,
+                            size_t errlen) {
+    if (flags & IO_LINE_NUL)
+        return snprintf(err, errlen, "%s:%d: a NUL byte in the line (the file is text)", path, ln),
+               -1;
+    if (flags & IO_LINE_LONG)
+        return snprintf(err, errlen, "%s:%d: line too long (at most %d characters)", path, ln, max),
+               -1;
     return 0;
 }
 
@@ -1775,28 +2038,35 @@ static int line_flags_error(const char *path, int ln, int flags, int max, char *
  * x, y, r, vx, vy, omega. Extra columns are an error, not ignored: a line with more numbers
  * than the header names is another layout, and reading part of it would give wrong disks
  * without a word. */
-static int csv_disk(const char *path, int ln, char *q, const char *header, const int col[6], int ncol, double v[6],
-                    char *err, size_t errlen) {
+static int csv_disk(const char *path, int ln, char *q, const char *header, const int col[6],
+                    int ncol, double v[6], char *err, size_t errlen) {
     double all[PCOL_MAX];
     int k = 0;
     char *save = NULL;
     for (char *t = strtok_r(q, ",\r\n", &save); t; t = strtok_r(NULL, ",\r\n", &save)) {
         if (k >= ncol)
-            return snprintf(err, errlen, "%s:%d: more than the header's %d columns (%s)", path, ln, ncol, header), -1;
+            return snprintf(err, errlen, "%s:%d: more than the header's %d columns (%s)", path, ln,
+                            ncol, header),
+                   -1;
         while (*t == ' ') t++;
         if (parse_double(t, &all[k]))
-            return snprintf(err, errlen, "%s:%d: column %d: '%s' is not a number", path, ln, k + 1, t), -1;
+            return snprintf(err, errlen, "%s:%d: column %d: '%s' is not a number", path, ln, k + 1,
+                            t),
+                   -1;
         k++;
     }
     if (k != ncol)
-        return snprintf(err, errlen, "%s:%d: expected %d numbers (%s), found %d", path, ln, ncol, header, k), -1;
+        return snprintf(err, errlen, "%s:%d: expected %d numbers (%s), found %d", path, ln, ncol,
+                        header, k),
+               -1;
     for (int c = 0; c < 6; c++) v[c] = all[col[c]];
     return check_disk(path, ln, v[0], v[1], v[2], v[3], v[4], v[5], err, errlen);
 }
 
 int scene_particles_load(const char *path, scene_particles *p, char *err, size_t errlen) {
     memset(p, 0, sizeof *p);
-    FILE *f = io_input_open(path, "particles file", SCENE_MAX_PARTICLES_FILE_BYTES, NULL, err, errlen);
+    FILE *f =
+        io_input_open(path, "particles file", SCENE_MAX_PARTICLES_FILE_BYTES, NULL, err, errlen);
     if (!f) return io_escape_inplace(err, errlen), -1;
     char line[1024], header[1024];
     int ln = 1, cap = 0, rc = -1, flags, col[6], ncol = 0;
@@ -1811,8 +2081,11 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
         size_t l = strlen(q);
         while (l && (q[l - 1] == '\n' || q[l - 1] == '\r' || q[l - 1] == ' ')) q[--l] = 0;
         if (header_columns(q, col, &ncol)) {
-            snprintf(err, errlen, "%s:1: the header must be x,y,r,vx,vy,omega, or name those six among at most %d "
-                     "columns, as final_particles.csv does (got '%s')", path, PCOL_MAX, q);
+            snprintf(
+                err, errlen,
+                "%s:1: the header must be x,y,r,vx,vy,omega, or name those six among at most %d "
+                "columns, as final_particles.csv does (got '%s')",
+                path, PCOL_MAX, q);
             goto done;
         }
         snprintf(header, sizeof header, "%s", q);
@@ -1824,7 +2097,9 @@ int scene_particles_load(const char *path, scene_particles *p, char *err, size_t
         while (*q == ' ' || *q == '\t') q++;
         if (*q == '\n' || *q == '\r' || *q == 0 || *q == '#') continue;
         double v[6];
-        if (csv_disk(path, ln, q, header, col, ncol, v, err, errlen) || grow_particles(p, &cap, path, err, errlen)) goto done;
+        if (csv_disk(path, ln, q, header, col, ncol, v, err, errlen) ||
+            grow_particles(p, &cap, path, err, errlen))
+            goto done;
         p->x[p->n] = v[0];
         p->y[p->n] = v[1];
         p->r[p->n] = v[2];
@@ -1869,26 +2144,39 @@ static long long lammps_count(const char *q) {
 }
 
 /* One atom line (atom_style sphere): id type diameter density x y z, every number finite. */
-static int lammps_atom(const char *path, int ln, const char *q, long long natoms, scene_particles *p,
-                       char *err, size_t errlen) {
+static int lammps_atom(const char *path, int ln, const char *q, long long natoms,
+                       scene_particles *p, char *err, size_t errlen) {
     char *end;
     errno = 0;
     long long id = strtoll(q, &end, 10);
     if (end == q || errno == ERANGE || !isspace((unsigned char)*end))
-        return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln), -1;
+        return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path,
+                        ln),
+               -1;
     const char *t = end;
     strtol(t, &end, 10); /* the type, unused */
-    if (end == t) return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln), -1;
+    if (end == t)
+        return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path,
+                        ln),
+               -1;
     double v[5];
     for (int k = 0; k < 5; k++) {
         t = end;
         v[k] = strtod(t, &end);
-        if (end == t) return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'", path, ln), -1;
+        if (end == t)
+            return snprintf(err, errlen, "%s:%d: expected 'id type diameter density x y z ...'",
+                            path, ln),
+                   -1;
         if (!isfinite(v[k]))
-            return snprintf(err, errlen, "%s:%d: column %d is not a finite number", path, ln, k + 3), -1;
+            return snprintf(err, errlen, "%s:%d: column %d is not a finite number", path, ln,
+                            k + 3),
+                   -1;
     }
     if (id < 1 || id > natoms || p->r[id - 1] >= 0 || !(v[0] > 0))
-        return snprintf(err, errlen, "%s:%d: atom id %lld is out of range, repeated, or has no diameter", path, ln, id), -1;
+        return snprintf(err, errlen,
+                        "%s:%d: atom id %lld is out of range, repeated, or has no diameter", path,
+                        ln, id),
+               -1;
     if (check_disk(path, ln, v[2], v[3], 0.5 * v[0], 0, 0, 0, err, errlen)) return -1;
     p->x[id - 1] = v[2];
     p->y[id - 1] = v[3];
@@ -1911,7 +2199,8 @@ static int lammps_bounds(const char *q, const char *tag, double *lo, double *hi)
 int scene_particles_load_lammps(const char *path, scene_particles *p, char *err, size_t errlen) {
     memset(p, 0, sizeof *p);
     long long fsize = 0;
-    FILE *f = io_input_open(path, "LAMMPS data file", SCENE_MAX_PARTICLES_FILE_BYTES, &fsize, err, errlen);
+    FILE *f = io_input_open(path, "LAMMPS data file", SCENE_MAX_PARTICLES_FILE_BYTES, &fsize, err,
+                            errlen);
     if (!f) return io_escape_inplace(err, errlen), -1;
     char line[1024];
     int ln = 0, rc = -1, flags;
@@ -1925,10 +2214,12 @@ int scene_particles_load_lammps(const char *path, scene_particles *p, char *err,
         while (*q == ' ' || *q == '\t') q++;
         if (!in_atoms) {
             long long na = lammps_count(q);
-            int bx = lammps_bounds(q, "xlo xhi", &xlo, &xhi), by = lammps_bounds(q, "ylo yhi", &ylo, &yhi);
+            int bx = lammps_bounds(q, "xlo xhi", &xlo, &xhi),
+                by = lammps_bounds(q, "ylo yhi", &ylo, &yhi);
             if (na < 0 || bx < 0 || by < 0) {
-                snprintf(err, errlen, "%s:%d: %s", path, ln, na < 0 ? "the atom count must be a whole number from 1"
-                                                                   : "expected two finite numbers before 'xlo xhi' / 'ylo yhi'");
+                snprintf(err, errlen, "%s:%d: %s", path, ln,
+                         na < 0 ? "the atom count must be a whole number from 1"
+                                : "expected two finite numbers before 'xlo xhi' / 'ylo yhi'");
                 goto done;
             }
             if (na > 0) natoms = na;
@@ -1938,7 +2229,9 @@ int scene_particles_load_lammps(const char *path, scene_particles *p, char *err,
                 goto done;
             }
             if (!strstr(q, "sphere") && strstr(q, "#")) {
-                snprintf(err, errlen, "%s:%d: expected 'Atoms # sphere' (id type diameter density x y z)", path, ln);
+                snprintf(err, errlen,
+                         "%s:%d: expected 'Atoms # sphere' (id type diameter density x y z)", path,
+                         ln);
                 goto done;
             }
             if (natoms > SCENE_MAX_PARTICLES || natoms > fsize / LAMMPS_MIN_ATOM_LINE) {
@@ -1969,11 +2262,12 @@ int scene_particles_load_lammps(const char *path, scene_particles *p, char *err,
         if (++got == natoms) break;
     }
     if (!in_atoms || got != natoms) {
-        snprintf(err, errlen, "%s: expected %lld atoms in an 'Atoms # sphere' section, found %lld", path, natoms, got);
+        snprintf(err, errlen, "%s: expected %lld atoms in an 'Atoms # sphere' section, found %lld",
+                 path, natoms, got);
         goto done;
     }
-    if (!isfinite(xlo) || !isfinite(xhi) || !isfinite(ylo) || !isfinite(yhi) || !(xhi > xlo) || !(yhi > ylo) ||
-        xhi - xlo > 2 * DISK_X_MAX || yhi - ylo > 2 * DISK_X_MAX) {
+    if (!isfinite(xlo) || !isfinite(xhi) || !isfinite(ylo) || !isfinite(yhi) || !(xhi > xlo) ||
+        !(yhi > ylo) || xhi - xlo > 2 * DISK_X_MAX || yhi - ylo > 2 * DISK_X_MAX) {
         snprintf(err, errlen, "%s: no valid 'xlo xhi' and 'ylo yhi' box lines", path);
         goto done;
     }
@@ -1994,8 +2288,9 @@ done:
 }
 
 int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t errlen) {
-    int rc = s->particles_format == SCENE_LAMMPS ? scene_particles_load_lammps(s->particles_file, p, err, errlen)
-                                                 : scene_particles_load(s->particles_file, p, err, errlen);
+    int rc = s->particles_format == SCENE_LAMMPS
+                 ? scene_particles_load_lammps(s->particles_file, p, err, errlen)
+                 : scene_particles_load(s->particles_file, p, err, errlen);
     if (rc) return rc;
     double lx = s->cell_size[0], ly = s->cell_size[1], x0 = 0, y0 = 0;
     if (p->has_box) {
@@ -2013,8 +2308,9 @@ int scene_particles_for(const scene *s, scene_particles *p, char *err, size_t er
         long n2 = (long)p->n * rx * ry;
         if (n2 > SCENE_MAX_PARTICLES) {
             scene_particles_free(p);
-            return snprintf(err, errlen, "%s: replicate %d %d makes %ld particles, more than %d", s->path, rx, ry,
-                            n2, SCENE_MAX_PARTICLES), -1;
+            return snprintf(err, errlen, "%s: replicate %d %d makes %ld particles, more than %d",
+                            s->path, rx, ry, n2, SCENE_MAX_PARTICLES),
+                   -1;
         }
         scene_particles q;
         memset(&q, 0, sizeof q);
@@ -2089,8 +2385,8 @@ int scene_key_instances(const scene *s, size_t k) {
 }
 
 int scene_key_repeated(size_t k) {
-    return k < N_KEYS && (keys[k].sec == S_WALL || keys[k].sec == S_PROBE || keys[k].sec == S_CHECK ||
-                          keys[k].sec == S_BODY);
+    return k < N_KEYS && (keys[k].sec == S_WALL || keys[k].sec == S_PROBE ||
+                          keys[k].sec == S_CHECK || keys[k].sec == S_BODY);
 }
 
 /* Where instance i of a section's struct starts. */
@@ -2102,8 +2398,8 @@ static const char *section_base(const scene *s, int sec, int i) {
                             : (const char *)s;
 }
 
-int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key, char *buf,
-                       size_t n) {
+int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key,
+                       char *buf, size_t n) {
     if (k >= N_KEYS || index < 0 || index >= scene_key_instances(s, k)) return -1;
     const keydef *d = &keys[k];
     *section = section_names[d->sec];
@@ -2133,8 +2429,12 @@ int scene_key_resolved(const scene *s, size_t k, int index, const char **section
             u += (size_t)snprintf(buf + u, n - u, "%s%s", i ? " " : "", s->compare[i]);
         break;
     case K_PATH: snprintf(buf, n, "%s", s->particles_file); break;
-    case K_FORMAT: snprintf(buf, n, "%s", s->particles_format == SCENE_LAMMPS ? "lammps" : "csv"); break;
-    case K_DASHPOT: snprintf(buf, n, "%s", s->dashpot == SCENE_DASHPOT_MASS ? "mass" : "ratio"); break;
+    case K_FORMAT:
+        snprintf(buf, n, "%s", s->particles_format == SCENE_LAMMPS ? "lammps" : "csv");
+        break;
+    case K_DASHPOT:
+        snprintf(buf, n, "%s", s->dashpot == SCENE_DASHPOT_MASS ? "mass" : "ratio");
+        break;
     case K_WORD:
     case K_TEXT: snprintf(buf, n, "%s", (const char *)src); break;
     case K_CHOICE: choice_word(d->unit, *(const int *)src, buf, n); break;
@@ -2145,28 +2445,40 @@ int scene_key_resolved(const scene *s, size_t k, int index, const char **section
     case K_POINTS: {
         const scene_points *pt = src;
         for (int i = 0; i < pt->n && u < n; i++)
-            u += (size_t)snprintf(buf + u, n - u, "%s%.17g %.17g", i ? " " : "", pt->xy[2 * i], pt->xy[2 * i + 1]);
+            u += (size_t)snprintf(buf + u, n - u, "%s%.17g %.17g", i ? " " : "", pt->xy[2 * i],
+                                  pt->xy[2 * i + 1]);
         break;
     }
     case K_COUNT: break; /* not a type */
-    case K_DIST: snprintf(buf, n, "%s", s->bed.distribution == SCENE_BED_LOGNORMAL ? "lognormal" : "uniform"); break;
+    case K_DIST:
+        snprintf(buf, n, "%s",
+                 s->bed.distribution == SCENE_BED_LOGNORMAL ? "lognormal" : "uniform");
+        break;
     case K_METHOD: snprintf(buf, n, "deposit"); break;
-    case K_SETTLE: snprintf(buf, n, "%s", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each"); break;
+    case K_SETTLE:
+        snprintf(buf, n, "%s", s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each");
+        break;
     case K_FILE: snprintf(buf, n, "%s", (const char *)src); break;
     case K_EVERY:
         if (s->checkpoint_seconds > 0) snprintf(buf, n, "%.17g s", s->checkpoint_seconds);
         else snprintf(buf, n, "%ld", s->checkpoint_steps);
         break;
-    case K_SHAPE: snprintf(buf, n, "%s", *(const int *)src == SCENE_BODY_POLYLINE ? "polyline" : "disk"); break;
+    case K_SHAPE:
+        snprintf(buf, n, "%s", *(const int *)src == SCENE_BODY_POLYLINE ? "polyline" : "disk");
+        break;
     case K_DRIVE: {
         const int dv = *(const int *)src;
-        snprintf(buf, n, "%s", dv == SCENE_DRIVE_VELOCITY ? "velocity" : dv == SCENE_DRIVE_FORCE ? "force" : "free");
+        snprintf(buf, n, "%s",
+                 dv == SCENE_DRIVE_VELOCITY ? "velocity"
+                 : dv == SCENE_DRIVE_FORCE  ? "force"
+                                            : "free");
         break;
     }
     case K_BPOINTS: {
         const scene_body *b = (const scene_body *)base;
         for (int i = 0; i < b->n_points && u < n; i++)
-            u += (size_t)snprintf(buf + u, n - u, "%s%.17g %.17g", i ? " " : "", b->points[2 * i], b->points[2 * i + 1]);
+            u += (size_t)snprintf(buf + u, n - u, "%s%.17g %.17g", i ? " " : "", b->points[2 * i],
+                                  b->points[2 * i + 1]);
         break;
     }
     }
@@ -2188,10 +2500,12 @@ static const keydoc key_docs[] = {
     {S_SCENE, "name", "output folder name (`frames/<name>/`)"},
     {S_SCENE, "type", "`biaxial` (a sample made and sheared) or `free` (particles from a file)"},
     {S_SCENE, "seed", "random seed of the sample"},
-    {S_SCENE, "compare", "run once per environment preset listed, e.g. `earth moon`: side by side"
-                         " in the frames"},
-    {S_ENV, "preset", "`earth` (g 9.81 m/s^2, no van der Waals), `moon` (g 1.62 m/s^2, van der "
-                      "Waals with D = 10 nm) or `custom`; keys after it override it"},
+    {S_SCENE, "compare",
+     "run once per environment preset listed, e.g. `earth moon`: side by side"
+     " in the frames"},
+    {S_ENV, "preset",
+     "`earth` (g 9.81 m/s^2, no van der Waals), `moon` (g 1.62 m/s^2, van der "
+     "Waals with D = 10 nm) or `custom`; keys after it override it"},
     {S_ENV, "gravity", "gx gy"},
     {S_ENV, "vdw", "van der Waals attraction between grains"},
     {S_ENV, "hamaker", "Hamaker constant A"},
@@ -2206,13 +2520,15 @@ static const keydoc key_docs[] = {
     {S_MATERIAL, "zeta_n", "normal dashpot damping ratio (`dashpot = ratio`)"},
     {S_MATERIAL, "zeta_t", "tangential dashpot damping ratio (`dashpot = ratio`)"},
     {S_MATERIAL, "rolling_damping", "rolling dashpot damping ratio (`dashpot = ratio`)"},
-    {S_MATERIAL, "dashpot", "`ratio`: c = 2 zeta sqrt(m* k), the three ratios above; `mass`: c "
-                            "proportional to the pair's mass (LAMMPS's `damping mass_velocity`"
-                            " and `rolling sds`), the three keys below"},
+    {S_MATERIAL, "dashpot",
+     "`ratio`: c = 2 zeta sqrt(m* k), the three ratios above; `mass`: c "
+     "proportional to the pair's mass (LAMMPS's `damping mass_velocity`"
+     " and `rolling sds`), the three keys below"},
     {S_MATERIAL, "eta_n", "`dashpot = mass`: normal dashpot cn = eta_n m*"},
     {S_MATERIAL, "eta_t_over_n", "`dashpot = mass`: tangential dashpot ct = eta_t_over_n cn"},
-    {S_MATERIAL, "gamma_roll", "`dashpot = mass`: rolling moment gamma_roll R*^2 (wj - wi), "
-                               "R* = ri rj / (ri + rj)"},
+    {S_MATERIAL, "gamma_roll",
+     "`dashpot = mass`: rolling moment gamma_roll R*^2 (wj - wi), "
+     "R* = ri rj / (ri + rj)"},
     {S_MATERIAL, "local_damping", "Cundall's non-viscous damping alpha, against the mean flow"},
     {S_MATERIAL, "rolling", "rolling resistance at all"},
     {S_WALLS, "kn", "stiffness of the platens and lateral walls"},
@@ -2220,11 +2536,13 @@ static const keydoc key_docs[] = {
     {S_SAMPLE, "particles", "number of disks"},
     {S_SAMPLE, "radius_min", "smallest radius (uniform distribution)"},
     {S_SAMPLE, "radius_max", "largest radius"},
-    {S_SAMPLE, "void_ratio", "target e0 after consolidation, within 0.005; e = (A_box - A_solid) "
-                             "/ A_solid"},
+    {S_SAMPLE, "void_ratio",
+     "target e0 after consolidation, within 0.005; e = (A_box - A_solid) "
+     "/ A_solid"},
     {S_SAMPLE, "aspect", "height / width"},
-    {S_SAMPLE, "prepare_vdw", "van der Waals while the sample is grown and compacted; `off` packs "
-                              "it without adhesion, then consolidates and shears with it"},
+    {S_SAMPLE, "prepare_vdw",
+     "van der Waals while the sample is grown and compacted; `off` packs "
+     "it without adhesion, then consolidates and shears with it"},
     {S_BIAXIAL, "confining", "sigma3, one or more: one test each, one per core"},
     {S_BIAXIAL, "strain_rate", "axial strain rate (engineering)"},
     {S_BIAXIAL, "max_axial_strain", "end of the test"},
@@ -2237,8 +2555,9 @@ static const keydoc key_docs[] = {
     {S_RUN, "dt", "a fixed time step instead of dt_safety x the estimate (0: none)"},
     {S_RUN, "trajectory", "write trajectory.csv (free scenes)"},
     {S_RUN, "overlap_limit", "overlap counted as a blow-up, fraction of the smaller radius"},
-    {S_PARTICLES, "file", "CSV `x,y,r,vx,vy,omega` or a LAMMPS data file (`Atoms # sphere`), "
-                          "relative to the scene file"},
+    {S_PARTICLES, "file",
+     "CSV `x,y,r,vx,vy,omega` or a LAMMPS data file (`Atoms # sphere`), "
+     "relative to the scene file"},
     {S_PARTICLES, "format", "`csv` or `lammps` (default from the extension: `.data` is LAMMPS)"},
     {S_PARTICLES, "replicate", "nx ny copies of the set (periodic cells)"},
     {S_CELL, "periodic", "a periodic rectangular cell"},
@@ -2253,8 +2572,10 @@ static const keydoc key_docs[] = {
     {S_WALL, "remove_at", "a gate: the wall vanishes at this simulated time (-1: never)"},
     {S_WALL, "lift_at", "a gate: the wall starts moving at lift_velocity at this time (-1: never)"},
     {S_WALL, "lift_velocity", "vx vy of a lifted gate"},
-    {S_SAMPLE, "from", "a saved sample (sample_ENV_SIGMAkPa.state) to shear instead of preparing one"},
-    {S_RUN, "checkpoint_every", "a state file every N steps or `T s` of simulated time, for `--resume`"},
+    {S_SAMPLE, "from",
+     "a saved sample (sample_ENV_SIGMAkPa.state) to shear instead of preparing one"},
+    {S_RUN, "checkpoint_every",
+     "a state file every N steps or `T s` of simulated time, for `--resume`"},
     {S_OUTPUT, "vtk", "a ParaView series of particles, contacts and walls (vtk/ENV.pvd)"},
     {S_OUTPUT, "vtk_every", "steps between VTK steps (0: output_every)"},
     {S_BED, "region", "the rectangle the grains are generated in: xmin ymin xmax ymax"},
@@ -2279,35 +2600,45 @@ static const keydoc key_docs[] = {
     {S_PROBE, "window", "flow: smoothing window"},
     {S_PROBE, "axis", "front: x, -x, y or -y"},
     {S_PROBE, "above", "front: grains above this y; crater, ejecta: the drop or rise that counts"},
-    {S_PROBE, "gap", "front: the deposit ends at the first empty gap wider than this (default: the farthest grain)"},
+    {S_PROBE, "gap",
+     "front: the deposit ends at the first empty gap wider than this (default: the farthest "
+     "grain)"},
     {S_PROBE, "at", "height: the x of the vertical"},
     {S_PROBE, "range", "x0 x1 of the band (height, angle, crater, ejecta)"},
     {S_PROBE, "bins", "bins over range"},
     {S_PROBE, "origin", "front, ejecta: measured from"},
     {S_PROBE, "every", "steps between samples (default: the frame interval)"},
-    {S_PROBE, "measure", "crater: depth, width or wall (the print's wall slope); ejecta: farthest, or the flights' "
-                         "g_eff, range_per_v2, reach (90th percentile), speed, flights or struck; body: depth, "
-                         "sinkage, force, pressure, x or y"},
+    {S_PROBE, "measure",
+     "crater: depth, width or wall (the print's wall slope); ejecta: farthest, or the flights' "
+     "g_eff, range_per_v2, reach (90th percentile), speed, flights or struck; body: depth, "
+     "sinkage, force, pressure, x or y"},
     {S_PROBE, "body", "body: which [body] it reads, from 1"},
     {S_CHECK, "name", "the check's text on the gallery page"},
     {S_CHECK, "probe", "free scenes: the probe it reads (required)"},
     {S_CHECK, "stat", "final, max, min, mean, change, t50, t95 or tdecay of the series"},
-    {S_CHECK, "fraction", "tdecay: the first time after the peak below this fraction of it (default 0.02)"},
+    {S_CHECK, "fraction",
+     "tdecay: the first time after the peak below this fraction of it (default 0.02)"},
     {S_CHECK, "from", "start of the time window"},
     {S_CHECK, "to", "end of the time window"},
-    {S_CHECK, "env", "earth, moon, ratio (Moon over Earth) or, biaxial, difference (Moon less Earth)"},
-    {S_CHECK, "expect", "the value the physics gives (required, but for a biaxial check with an envelope)"},
+    {S_CHECK, "env",
+     "earth, moon, ratio (Moon over Earth) or, biaxial, difference (Moon less Earth)"},
+    {S_CHECK, "expect",
+     "the value the physics gives (required, but for a biaxial check with an envelope)"},
     {S_CHECK, "tolerance", "pass when within this of expect (required with expect)"},
     {S_CHECK, "formula", "where expect comes from, shown beside it"},
-    {S_CHECK, "quantity", "biaxial scenes: peak_q (Pa), peak_phi, residual_phi or max_dilatancy (deg) of each "
-                          "test (required)"},
-    {S_CHECK, "friction_angle", "biaxial, peak_q or peak_phi: a Mohr-Coulomb envelope's angle and its scatter (deg); "
-                                "with cohesion, gives expect and tolerance at each test's sigma3"},
-    {S_CHECK, "cohesion", "biaxial, with friction_angle: the envelope's cohesion and its scatter (Pa)"},
+    {S_CHECK, "quantity",
+     "biaxial scenes: peak_q (Pa), peak_phi, residual_phi or max_dilatancy (deg) of each "
+     "test (required)"},
+    {S_CHECK, "friction_angle",
+     "biaxial, peak_q or peak_phi: a Mohr-Coulomb envelope's angle and its scatter (deg); "
+     "with cohesion, gives expect and tolerance at each test's sigma3"},
+    {S_CHECK, "cohesion",
+     "biaxial, with friction_angle: the envelope's cohesion and its scatter (Pa)"},
     {S_BODY, "shape", "`disk` (center, radius) or `polyline` (points) (required)"},
     {S_BODY, "center", "disk: x y"},
     {S_BODY, "radius", "disk: radius"},
-    {S_BODY, "points", "polyline: x1 y1 x2 y2 ...; repeated lines append; the first point again closes it"},
+    {S_BODY, "points",
+     "polyline: x1 y1 x2 y2 ...; repeated lines append; the first point again closes it"},
     {S_BODY, "density", "density (default the grains')"},
     {S_BODY, "mass", "or the mass per metre of depth"},
     {S_BODY, "rotation", "free to rotate (default: disks yes, polylines no)"},
@@ -2319,10 +2650,12 @@ static const keydoc key_docs[] = {
     {S_BODY, "pressure", "force drive: or the target pressure over the body's width"},
     {S_BODY, "gain", "force drive: the servo gain"},
     {S_BODY, "max_speed", "force drive: the servo's speed cap"},
-    {S_BODY, "press_depth", "velocity or force drive: stop at this sinkage below the first contact"},
+    {S_BODY, "press_depth",
+     "velocity or force drive: stop at this sinkage below the first contact"},
     {S_BODY, "hold", "after the press: stand still this long, then lift"},
     {S_BODY, "lift_speed", "after the hold: rise at this speed to the starting height, then stand"},
-    {S_BODY, "above_bed", "set the body this far above the bed under it (its y moves; default: as given)"},
+    {S_BODY, "above_bed",
+     "set the body this far above the bed under it (its y moves; default: as given)"},
     {S_BODY, "mu", "friction against the grains"},
     {S_BODY, "rolling", "rolling resistance against the grains"},
     {S_BODY, "vdw", "van der Waals between the body and the grains"},

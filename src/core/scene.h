@@ -54,12 +54,35 @@ typedef struct {
 } scene_wall;
 
 /* One [probe] section (probe.h says what each type measures). */
-enum { PROBE_FLOW, PROBE_FRONT, PROBE_HEIGHT, PROBE_ANGLE, PROBE_CRATER, PROBE_EJECTA, PROBE_BODY, PROBE_KINETIC };
+enum {
+    PROBE_FLOW,
+    PROBE_FRONT,
+    PROBE_HEIGHT,
+    PROBE_ANGLE,
+    PROBE_CRATER,
+    PROBE_EJECTA,
+    PROBE_BODY,
+    PROBE_KINETIC
+};
 /* measure: crater depth, width, wall; body depth, sinkage, force, pressure, x, y; ejecta farthest
  * and the flights' g_eff, range_per_v2, reach, speed, flights, struck (probe_ejecta.h) */
-enum { PROBE_M_DEPTH, PROBE_M_WIDTH, PROBE_M_SINKAGE, PROBE_M_FORCE, PROBE_M_PRESSURE, PROBE_M_X, PROBE_M_Y,
-       PROBE_M_WALL, PROBE_M_FARTHEST, PROBE_M_G_EFF, PROBE_M_RANGE_V2, PROBE_M_REACH, PROBE_M_SPEED,
-       PROBE_M_FLIGHTS, PROBE_M_STRUCK };
+enum {
+    PROBE_M_DEPTH,
+    PROBE_M_WIDTH,
+    PROBE_M_SINKAGE,
+    PROBE_M_FORCE,
+    PROBE_M_PRESSURE,
+    PROBE_M_X,
+    PROBE_M_Y,
+    PROBE_M_WALL,
+    PROBE_M_FARTHEST,
+    PROBE_M_G_EFF,
+    PROBE_M_RANGE_V2,
+    PROBE_M_REACH,
+    PROBE_M_SPEED,
+    PROBE_M_FLIGHTS,
+    PROBE_M_STRUCK
+};
 typedef struct {
     char name[32];
     int type;               /* PROBE_* */
@@ -80,7 +103,16 @@ typedef struct {
 
 /* One [check]: a statistic of a probe's series (free scenes) or a quantity of each biaxial test
  * (biaxial scenes, bx_check.h) compared with an expected value after the run. */
-enum { CHECK_FINAL, CHECK_MAX, CHECK_MIN, CHECK_MEAN, CHECK_CHANGE, CHECK_T95, CHECK_T50, CHECK_TDECAY };
+enum {
+    CHECK_FINAL,
+    CHECK_MAX,
+    CHECK_MIN,
+    CHECK_MEAN,
+    CHECK_CHANGE,
+    CHECK_T95,
+    CHECK_T50,
+    CHECK_TDECAY
+};
 enum { CHECK_Q_PEAK_Q, CHECK_Q_PEAK_PHI, CHECK_Q_RESIDUAL_PHI, CHECK_Q_MAX_DILATANCY };
 typedef struct {
     char name[64];
@@ -89,7 +121,8 @@ typedef struct {
     double fraction;        /* tdecay: of the peak (NAN: not given, 0.02) */
     double t_from, t_to;
     int quantity;           /* biaxial: CHECK_Q_*; -1 not given */
-    double friction_angle[2];   /* biaxial: the envelope's angle and its scatter (deg); NAN: not given */
+    double
+        friction_angle[2]; /* biaxial: the envelope's angle and its scatter (deg); NAN: not given */
     double cohesion[2];     /* biaxial: the envelope's cohesion and its scatter (Pa) */
     char env[16];           /* the environment: earth, moon, or "ratio" (moon over earth) */
     double expect, tolerance;   /* pass when |value - expect| <= tolerance */
@@ -255,10 +288,15 @@ void scene_defaults(scene *s);
 size_t scene_key_count(void);
 int scene_key_repeated(size_t k);
 int scene_key_instances(const scene *s, size_t k);
-int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key, char *buf,
-                       size_t n);
+int scene_key_resolved(const scene *s, size_t k, int index, const char **section, const char **key,
+                       char *buf, size_t n);
 
-enum { SCENE_ENV_VDW = 1, SCENE_ENV_HAMAKER = 2, SCENE_ENV_MICRO_SEPARATION = 4, SCENE_ENV_CUT_FRACTION = 8 };
+enum {
+    SCENE_ENV_VDW = 1,
+    SCENE_ENV_HAMAKER = 2,
+    SCENE_ENV_MICRO_SEPARATION = 4,
+    SCENE_ENV_CUT_FRACTION = 8
+};
 
 /* A copy of s with the environment preset p applied (for [scene] compare), then the adhesion
  * keys s was given (env_given): `compare = earth moon` with `vdw = off` is both gravities

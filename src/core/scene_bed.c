@@ -28,7 +28,8 @@ static const double LATTICE_GAP = 0.03;
 static int in_polygon(const scene_points *pg, double x, double y) {
     int in = 0;
     for (int i = 0, j = pg->n - 1; i < pg->n; j = i++) {
-        double xi = pg->xy[2 * i], yi = pg->xy[2 * i + 1], xj = pg->xy[2 * j], yj = pg->xy[2 * j + 1];
+        double xi = pg->xy[2 * i], yi = pg->xy[2 * i + 1], xj = pg->xy[2 * j],
+               yj = pg->xy[2 * j + 1];
         if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
     }
     return in;
@@ -45,7 +46,8 @@ static double seg_distance(double px, double py, double ax, double ay, double bx
 /* Does a disk of radius h at (x, y) lie inside the bed's region? */
 static int site_fits(const scene_bed *b, double x, double y, double h) {
     if (b->polygon.n == 0)
-        return x - h >= b->region[0] && x + h <= b->region[2] && y - h >= b->region[1] && y + h <= b->region[3];
+        return x - h >= b->region[0] && x + h <= b->region[2] && y - h >= b->region[1] &&
+               y + h <= b->region[3];
     if (!in_polygon(&b->polygon, x, y)) return 0;
     for (int i = 0, j = b->polygon.n - 1; i < b->polygon.n; j = i++)
         if (seg_distance(x, y, b->polygon.xy[2 * i], b->polygon.xy[2 * i + 1], b->polygon.xy[2 * j],
@@ -107,11 +109,16 @@ int scene_bed_generate(const scene *s, scene_particles *p, char *err, size_t err
     memset(p, 0, sizeof *p);
     double box[4], area;
     region_box(b, box, &area);
-    const double a = 2.0 * b->radius_max * (1.0 + LATTICE_GAP), h = 0.5 * a, dy = a * sqrt(3.0) / 2.0;
-    const double rows_d = floor((box[3] - box[1] - a) / dy) + 1, cols_d = floor((box[2] - box[0]) / a) + 1;
+    const double a = 2.0 * b->radius_max * (1.0 + LATTICE_GAP), h = 0.5 * a,
+                 dy = a * sqrt(3.0) / 2.0;
+    const double rows_d = floor((box[3] - box[1] - a) / dy) + 1,
+                 cols_d = floor((box[2] - box[0]) / a) + 1;
     if (!(rows_d >= 1 && cols_d >= 1) || rows_d * cols_d > 5e7)
-        return snprintf(err, errlen, "%s: [bed] the region holds no grain of radius_max = %g m (or is "
-                        "too large for it)", s->path, b->radius_max), -1;
+        return snprintf(err, errlen,
+                        "%s: [bed] the region holds no grain of radius_max = %g m (or is "
+                        "too large for it)",
+                        s->path, b->radius_max),
+               -1;
     const long rows = (long)rows_d, cols = (long)cols_d;
     const double target = b->fill > 0 ? b->fill * area : 0.0;
     dem_rng rng;
@@ -132,7 +139,8 @@ int scene_bed_generate(const scene *s, scene_particles *p, char *err, size_t err
                 }
             }
             const double rad = draw_radius(b, &rng);
-            const double jr = (h - rad) * sqrt(dem_rng_uniform(&rng)), ja = 2.0 * M_PI * dem_rng_uniform(&rng);
+            const double jr = (h - rad) * sqrt(dem_rng_uniform(&rng)),
+                         ja = 2.0 * M_PI * dem_rng_uniform(&rng);
             p->x[p->n] = x + jr * cos(ja);
             p->y[p->n] = y + jr * sin(ja);
             p->r[p->n] = rad;
@@ -145,9 +153,12 @@ int scene_bed_generate(const scene *s, scene_particles *p, char *err, size_t err
     if (!done) {
         int n = p->n;
         scene_particles_free(p);
-        return snprintf(err, errlen, "%s: [bed] the region holds %d grains on the loose lattice (area fraction "
-                        "%.2f), fewer than %s asks for: make the region taller (the deposition compacts it)",
-                        s->path, n, covered / area, b->count > 0 ? "count" : "fill"), -1;
+        return snprintf(err, errlen,
+                        "%s: [bed] the region holds %d grains on the loose lattice (area fraction "
+                        "%.2f), fewer than %s asks for: make the region taller (the deposition "
+                        "compacts it)",
+                        s->path, n, covered / area, b->count > 0 ? "count" : "fill"),
+               -1;
     }
     return 0;
 }
@@ -160,13 +171,15 @@ static double now_s(void) {
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info, char *err,
-                     size_t errlen) {
+int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info,
+                     char *err, size_t errlen) {
     const double t0 = now_s();
     const double g = hypot(s->gravity[0], s->gravity[1]);
     if (!(g > 0))
-        return snprintf(err, errlen, "%s: [bed] is deposited under gravity, but [environment] gravity is 0 0",
-                        s->path), -1;
+        return snprintf(err, errlen,
+                        "%s: [bed] is deposited under gravity, but [environment] gravity is 0 0",
+                        s->path),
+               -1;
     /* The settling world: the scene's material and environment, its walls and bodies standing
      * still (a body is an obstacle until the scene starts: a footing would otherwise press, a
      * projectile strike, the bed while it forms), the walls closed, and Cundall's local
@@ -249,8 +262,8 @@ int scene_bed_cut(const scene *s, scene_particles *p) {
     return removed;
 }
 
-int scene_bed_particles(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info, char *err,
-                        size_t errlen) {
+int scene_bed_particles(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info,
+                        char *err, size_t errlen) {
     scene_bed_info local;
     if (!info) info = &local;
     memset(info, 0, sizeof *info);

@@ -28,15 +28,15 @@ int scene_bed_generate(const scene *s, scene_particles *p, char *err, size_t err
 /* Deposit p in place under s's environment, its walls held still (gates closed), with
  * [bed] settle_damping, until the mean kinetic energy per grain is below the threshold or
  * settle_time has passed. Velocities are zeroed at the end. 0, or -1 with err. */
-int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info, char *err,
-                     size_t errlen);
+int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info,
+                     char *err, size_t errlen);
 
 /* Remove the grains whose centres lie in [bed] remove; returns how many. */
 int scene_bed_cut(const scene *s, scene_particles *p);
 
 /* generate + settle + cut: the grains a world of s starts from. */
-int scene_bed_particles(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info, char *err,
-                        size_t errlen);
+int scene_bed_particles(const scene *s, int unsafe, scene_particles *p, scene_bed_info *info,
+                        char *err, size_t errlen);
 
 /* The area fraction covered by the disks of p inside the window xmin ymin xmax ymax,
  * measured on a grid of nx x ny points (for the packing checks). */

@@ -83,7 +83,8 @@ static double placement_shift(const scene_body *sb, const dem_world *w) {
     if (isnan(sb->above_bed)) return 0.0;
     double x0, x1, low;
     if (sb->shape == SCENE_BODY_DISK) {
-        x0 = sb->center[0] - sb->radius, x1 = sb->center[0] + sb->radius, low = sb->center[1] - sb->radius;
+        x0 = sb->center[0] - sb->radius, x1 = sb->center[0] + sb->radius,
+        low = sb->center[1] - sb->radius;
     } else {
         x0 = x1 = sb->points[0], low = sb->points[1];
         for (int i = 1; i < sb->n_points; i++) {
@@ -143,8 +144,10 @@ int scene_add_body(const scene *s, int k, dem_world *w, char *err, size_t errlen
 dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe,
                             dem_timestep_info *ti, char *err, size_t errlen) {
     if (s->dt_safety > 1.0 && !unsafe) {
-        snprintf(err, errlen, "%s: [run] dt_safety = %g is above 1 (the critical time step estimate); "
-                 "refused unless --unsafe is given (for stability studies)", s->path, s->dt_safety);
+        snprintf(err, errlen,
+                 "%s: [run] dt_safety = %g is above 1 (the critical time step estimate); "
+                 "refused unless --unsafe is given (for stability studies)",
+                 s->path, s->dt_safety);
         return NULL;
     }
     dem_world *w = dem_world_create(p->n);
@@ -157,7 +160,8 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     w->threads = s->threads;
     w->overlap_limit = s->overlap_limit;
     w->keep.forces = 0; /* nothing a free scene writes or draws reads the particles' forces */
-    for (int i = 0; i < p->n; i++) dem_world_add(w, p->x[i], p->y[i], p->r[i], p->vx[i], p->vy[i], p->omega[i]);
+    for (int i = 0; i < p->n; i++)
+        dem_world_add(w, p->x[i], p->y[i], p->r[i], p->vx[i], p->vy[i], p->omega[i]);
     int wall_rolling = 0;
     for (int k = 0; k < s->n_walls; k++) {
         const scene_wall *sw = &s->walls[k];
@@ -203,9 +207,10 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     for (int k = 0; k < w->n_bodies; k++) {
         const double m_min = w->mat.density * M_PI * w->r_min * w->r_min;
         if (w->bodies[k].drive == DEM_DRIVE_FREE && w->n > 0 && w->bodies[k].mass < m_min) {
-            snprintf(err, errlen, "%s:%d: [body] its mass %g kg/m is below the lightest grain's %g kg/m: the "
-                     "time step is estimated for the grains; make it heavier or larger", s->path,
-                     s->bodies[k].line, w->bodies[k].mass, m_min);
+            snprintf(err, errlen,
+                     "%s:%d: [body] its mass %g kg/m is below the lightest grain's %g kg/m: the "
+                     "time step is estimated for the grains; make it heavier or larger",
+                     s->path, s->bodies[k].line, w->bodies[k].mass, m_min);
             dem_world_destroy(w);
             return NULL;
         }
@@ -213,8 +218,10 @@ dem_world *scene_free_world(const scene *s, const scene_particles *p, int unsafe
     dem_timestep_estimate(w, s->coordination, 0.0, wall_rolling, ti);
     if (s->dt_fixed > 0) {
         if (s->dt_fixed > ti->dt_crit && !unsafe) {
-            snprintf(err, errlen, "%s: [run] dt = %g s is above the critical time step estimate %g s; refused "
-                     "unless --unsafe is given (for stability studies)", s->path, s->dt_fixed, ti->dt_crit);
+            snprintf(err, errlen,
+                     "%s: [run] dt = %g s is above the critical time step estimate %g s; refused "
+                     "unless --unsafe is given (for stability studies)",
+                     s->path, s->dt_fixed, ti->dt_crit);
             dem_world_destroy(w);
             return NULL;
         }

@@ -215,16 +215,20 @@ static void draw_series(const chart_style *st, const chart_desc *d, const frame2
                     float ylo = ok_val(lo, f->ylog) ? map_y(f, lo) : f->py1 + 2;
                     float yhi = map_y(f, hi);
                     render_seg(ctx, px, ylo, px, yhi, 0.4f * lw, c, RENDER_CAP_BUTT, 0, 0);
-                    render_seg(ctx, px - cap, ylo, px + cap, ylo, 0.4f * lw, c, RENDER_CAP_BUTT, 0, 0);
-                    render_seg(ctx, px - cap, yhi, px + cap, yhi, 0.4f * lw, c, RENDER_CAP_BUTT, 0, 0);
+                    render_seg(ctx, px - cap, ylo, px + cap, ylo, 0.4f * lw, c, RENDER_CAP_BUTT, 0,
+                               0);
+                    render_seg(ctx, px - cap, yhi, px + cap, yhi, 0.4f * lw, c, RENDER_CAP_BUTT, 0,
+                               0);
                 }
                 if (se->xerr && isfinite(se->xerr[i])) {
                     double lo = se->x[i] - fabs(se->xerr[i]), hi = se->x[i] + fabs(se->xerr[i]);
                     float xlo = ok_val(lo, f->xlog) ? map_x(f, lo) : f->px0 - 2;
                     float xhi = map_x(f, hi);
                     render_seg(ctx, xlo, py, xhi, py, 0.4f * lw, c, RENDER_CAP_BUTT, 0, 0);
-                    render_seg(ctx, xlo, py - cap, xlo, py + cap, 0.4f * lw, c, RENDER_CAP_BUTT, 0, 0);
-                    render_seg(ctx, xhi, py - cap, xhi, py + cap, 0.4f * lw, c, RENDER_CAP_BUTT, 0, 0);
+                    render_seg(ctx, xlo, py - cap, xlo, py + cap, 0.4f * lw, c, RENDER_CAP_BUTT, 0,
+                               0);
+                    render_seg(ctx, xhi, py - cap, xhi, py + cap, 0.4f * lw, c, RENDER_CAP_BUTT, 0,
+                               0);
                 }
             }
         }
@@ -566,8 +570,8 @@ int chart_draw_aligned(render_ctx *ctx, const chart_desc *d, float x, float y, f
     if (d->legend == CHART_LEGEND_ABOVE && n_leg) {
         for (int s2 = 0; s2 < d->n_series; s2++)
             if (in_legend(&d->series[s2]))
-                above_w += sample_len + 0.4f * fp + render_text_width(ctx, small, d->series[s2].label) +
-                           1.2f * fp;
+                above_w += sample_len + 0.4f * fp +
+                           render_text_width(ctx, small, d->series[s2].label) + 1.2f * fp;
         above_y = top + 0.5f * slh;
         top += 1.3f * slh;
     }

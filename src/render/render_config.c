@@ -41,7 +41,8 @@ void render_config_defaults(render_config *cfg) {
                      * simulation waits for them (56 ms a frame against 1.5 ms at 0) */
     cfg->fps = 30;
     cfg->poster = -1;
-    if (text_font_find("DejaVu Sans", cfg->font_path, sizeof cfg->font_path)) copy_path(cfg->font_path, DEFAULT_FONT);
+    if (text_font_find("DejaVu Sans", cfg->font_path, sizeof cfg->font_path))
+        copy_path(cfg->font_path, DEFAULT_FONT);
     const char *sd = getenv("REGOLITH_SHADERS");
     if (!sd || !*sd || copy_path(cfg->shader_dir, sd)) copy_path(cfg->shader_dir, "shaders");
 }
@@ -117,7 +118,17 @@ static int parse_double(const char *v, double lo, double hi, double *out) {
 
 /* The [render] keys, like scene.c's table: each key's kind, field, range and what the error
  * says it must be. Aliases (alias = 1) are accepted and not listed among the known keys. */
-typedef enum { RK_INT, RK_DOUBLE, RK_PATH, RK_LAYERS, RK_COLOURING, RK_MOVIE, RK_TEXT, RK_VIEW, RK_PANELS } rkind;
+typedef enum {
+    RK_INT,
+    RK_DOUBLE,
+    RK_PATH,
+    RK_LAYERS,
+    RK_COLOURING,
+    RK_MOVIE,
+    RK_TEXT,
+    RK_VIEW,
+    RK_PANELS
+} rkind;
 
 typedef struct {
     const char *key;
@@ -180,7 +191,8 @@ static int set_colouring(render_colouring *c, const char *key, const char *value
 }
 
 /* view = x0 y0 x1 y1: four numbers (m), the window increasing in x and in y. */
-static int set_view(double *view, const render_key *k, const char *value, char *err, size_t errlen) {
+static int set_view(double *view, const render_key *k, const char *value, char *err,
+                    size_t errlen) {
     double v[4];
     const char *p = value;
     for (int i = 0; i < 4; i++) {
@@ -196,7 +208,8 @@ static int set_view(double *view, const render_key *k, const char *value, char *
             return 0;
         }
     }
-    set_err(err, errlen, "%s: '%s' is not x0 y0 x1 y1, the world window in metres (x1 > x0, y1 > y0)", k->key,
+    set_err(err, errlen,
+            "%s: '%s' is not x0 y0 x1 y1, the world window in metres (x1 > x0, y1 > y0)", k->key,
             value);
     return -1;
 }
@@ -226,8 +239,9 @@ static int set_key(render_config *cfg, const render_key *k, const char *value, c
     case RK_VIEW: return set_view((double *)field, k, value, err, errlen);
     case RK_PANELS:
         if (strcmp(value, "side") && strcmp(value, "stacked")) {
-            set_err(err, errlen, "%s: '%s': expected side (side by side) or stacked (one above the other)", k->key,
-                    value);
+            set_err(err, errlen,
+                    "%s: '%s': expected side (side by side) or stacked (one above the other)",
+                    k->key, value);
             return -1;
         }
         *(int *)field = value[0] == 's' && value[1] == 't';

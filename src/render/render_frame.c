@@ -88,7 +88,8 @@ static void world_window(const snap_panel *p, double *x0, double *y0, double *x1
             c = fmax(c, o->x + o->r), d = fmax(d, o->y + o->r);
         }
         for (int k = 0; k < o->n_pts; k++)
-            a = fmin(a, o->px[k]), b = fmin(b, o->py[k]), c = fmax(c, o->px[k]), d = fmax(d, o->py[k]);
+            a = fmin(a, o->px[k]), b = fmin(b, o->py[k]), c = fmax(c, o->px[k]),
+            d = fmax(d, o->py[k]);
     }
     if (p->periodic) {
         a = fmin(a, p->cell_xmin), b = fmin(b, p->cell_ymin);
@@ -140,7 +141,8 @@ static void fill_outline(render_ctx *ctx, const float *x, const float *y, int n,
                 xs[b] = xs[b - 1];
                 xs[b - 1] = t;
             }
-        for (int a = 0; a + 1 < m; a += 2) render_seg(ctx, xs[a], yy, xs[a + 1], yy, 1.25f, c, RENDER_CAP_BUTT, 0, 0);
+        for (int a = 0; a + 1 < m; a += 2)
+            render_seg(ctx, xs[a], yy, xs[a + 1], yy, 1.25f, c, RENDER_CAP_BUTT, 0, 0);
     }
 }
 
@@ -154,7 +156,8 @@ static void draw_bodies(render_ctx *ctx, const snap_panel *p, const panel_view *
     for (int i = 0; i < p->n_bodies; i++) {
         const snap_rbody *o = &p->bodies[i];
         if (o->shape == 0) {
-            const float X = (float)(v->ox + (o->x - v->x0) * s), Y = (float)(v->oy + (v->y1 - o->y) * s);
+            const float X = (float)(v->ox + (o->x - v->x0) * s),
+                        Y = (float)(v->oy + (v->y1 - o->y) * s);
             render_disk(ctx, X, Y, (float)(o->r * s) + rim, 0, edge, 0);
             render_disk(ctx, X, Y, (float)(o->r * s), o->theta, fill, mark);
             continue;
@@ -171,8 +174,8 @@ static void draw_bodies(render_ctx *ctx, const snap_panel *p, const panel_view *
         for (int pass = o->closed; pass < 2; pass++)
             for (int k = 0; k < ne; k++) {
                 const int l = (k + 1) % o->n_pts;
-                render_seg(ctx, X[k], Y[k], X[l], Y[l], pass == 0 ? hw + rim : hw, pass == 0 || o->closed ? edge : fill,
-                           RENDER_CAP_ROUND, 0, 0);
+                render_seg(ctx, X[k], Y[k], X[l], Y[l], pass == 0 ? hw + rim : hw,
+                           pass == 0 || o->closed ? edge : fill, RENDER_CAP_ROUND, 0, 0);
             }
     }
 }
@@ -227,7 +230,8 @@ static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p
                 int kind = c->fn < 0 ? 2 : c->fn > mean ? 1 : 0;
                 if (kind != pass) continue;
                 float hw = base * (float)(fabs(c->fn) / mean);
-                if (kind == 2 && hw < 0.12f * v->r_mean) hw = 0.12f * v->r_mean; /* rare: keep visible */
+                if (kind == 2 && hw < 0.12f * v->r_mean)
+                    hw = 0.12f * v->r_mean; /* rare: keep visible */
                 if (kind == 2 && hw < 0.6f) hw = 0.6f;
                 if (hw > cap) hw = cap;
                 if (hw < 0.15f) hw = 0.15f;
@@ -255,12 +259,14 @@ static void draw_panel(render_ctx *ctx, const snap_frame *f, const snap_panel *p
                        RENDER_CAP_ROUND, 0, 0);
         }
     }
-    if ((L & RENDER_LAYER_WALLS) && p->n_bodies) draw_bodies(ctx, p, v, (L & RENDER_LAYER_ROTATION) != 0);
+    if ((L & RENDER_LAYER_WALLS) && p->n_bodies)
+        draw_bodies(ctx, p, v, (L & RENDER_LAYER_ROTATION) != 0);
 #undef WX
 #undef WY
     render_noclip(ctx);
     float bw = 0.8f + 0.002f * ctx->h;
-    render_rect_stroke(ctx, X0, Y0, X1, Y1, bw, f->n_panels > 1 ? v->colour : render_hex(0x999999, 1));
+    render_rect_stroke(ctx, X0, Y0, X1, Y1, bw,
+                       f->n_panels > 1 ? v->colour : render_hex(0x999999, 1));
 }
 
 /* The label block above a panel: the environment's name, gravity and van der Waals, and the
@@ -302,7 +308,8 @@ static void label_texts(const snap_frame *f, const snap_panel *p, label_text *t)
 static float label_width(render_ctx *ctx, const label_text *t, int form, float px) {
     int sh = form > 0;
     float nw = render_text_width(ctx, 1.1f * px, t->name), gap = 0.6f * px;
-    float ew = render_text_width(ctx, px, t->env[sh]), sw = render_text_width(ctx, px, t->state[sh]);
+    float ew = render_text_width(ctx, px, t->env[sh]),
+          sw = render_text_width(ctx, px, t->state[sh]);
     float l1 = form == 2 ? fmaxf(nw, ew) : nw + gap + ew;
     return fmaxf(l1, sw);
 }
@@ -356,7 +363,8 @@ typedef struct {
 } legend_items;
 
 static int legend_rows(const legend_items *it) {
-    return it->chains * (1 + it->weak) + it->tension + it->walls + it->periodic + it->marks + it->bodies;
+    return it->chains * (1 + it->weak) + it->tension + it->walls + it->periodic + it->marks +
+           it->bodies;
 }
 
 static float legend_width(render_ctx *ctx, const legend_items *it, float sp) {
@@ -486,7 +494,8 @@ static void draw_colourbar(render_ctx *ctx, float x, float y, float w, float sp)
 static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x,
                      float y, float w, float h, float fp) {
     size_t need = 0;
-    for (int i = 0; i < f->n_panels; i++) need += 3 * (size_t)(f->curve[i].n > 0 ? f->curve[i].n : 0);
+    for (int i = 0; i < f->n_panels; i++)
+        need += 3 * (size_t)(f->curve[i].n > 0 ? f->curve[i].n : 0);
     if (need > ctx->scratch_cap) {
         double *nb = realloc(ctx->scratch, need * sizeof(double));
         if (!nb) return -1;
@@ -556,7 +565,8 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
         q.y.fixed = ev.y.fixed = 1;
     }
     ev.legend = CHART_LEGEND_NONE; /* one legend (in the q chart) is enough */
-    ev.refs[0] = (chart_ref){0, 0.0, "\xe2\x86\x91 compaction   \xe2\x86\x93 dilation", 0x888888, 1};
+    ev.refs[0] =
+        (chart_ref){0, 0.0, "\xe2\x86\x91 compaction   \xe2\x86\x93 dilation", 0x888888, 1};
     ev.n_refs = 1;
     float gap = 0.3f * fp;
     float h1 = 0.5f * (h - gap);
@@ -579,12 +589,13 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
  * as the biaxial plot's do. */
 /* The probes' curves, one chart per probe: stacked in the side column (their y axes aligned),
  * or side by side in the band under the panels (across). */
-static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x, float y,
-                            float w, float h, float fp, int across) {
+static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x,
+                            float y, float w, float h, float fp, int across) {
     const int ns = f->n_series < SNAP_MAX_SERIES ? f->n_series : SNAP_MAX_SERIES;
     size_t need = 0;
     for (int k = 0; k < ns; k++)
-        for (int i = 0; i < f->n_panels; i++) need += 2 * (size_t)(f->series[k][i].n > 0 ? f->series[k][i].n : 0);
+        for (int i = 0; i < f->n_panels; i++)
+            need += 2 * (size_t)(f->series[k][i].n > 0 ? f->series[k][i].n : 0);
     if (need > ctx->scratch_cap) {
         double *nb = realloc(ctx->scratch, need * sizeof(double));
         if (!nb) return -1;
@@ -618,7 +629,9 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
             for (int j = 0; j < n; j++) {
                 xs[j] = c->t[j];
                 ys[j] = c->v[j];
-                if (isfinite(ys[j])) ctx->s_lo[k] = fmin(ctx->s_lo[k], ys[j]), ctx->s_hi[k] = fmax(ctx->s_hi[k], ys[j]);
+                if (isfinite(ys[j]))
+                    ctx->s_lo[k] = fmin(ctx->s_lo[k], ys[j]),
+                    ctx->s_hi[k] = fmax(ctx->s_hi[k], ys[j]);
             }
             unsigned col = ((unsigned)lroundf(views[i].colour.r * 255) << 16) |
                            ((unsigned)lroundf(views[i].colour.g * 255) << 8) |
@@ -648,7 +661,8 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
         render_mark_t mk;
         render_mark(ctx, &mk);
         int fits = 1;
-        for (int k = 0; k < ns && fits; k++) fits = !chart_draw(ctx, &d[k], x + k * (wk + gap), y, wk, h, fp);
+        for (int k = 0; k < ns && fits; k++)
+            fits = !chart_draw(ctx, &d[k], x + k * (wk + gap), y, wk, h, fp);
         render_rollback(ctx, &mk);
         if (!fits) return 0; /* too small a picture for the plots: leave them out */
         for (int k = 0; k < ns; k++)

@@ -32,7 +32,8 @@ static int make_current(render_ctx *ctx, int w, int h, char *err, size_t errlen)
     if (need > (size_t)ctx->buf_cap_px) {
         unsigned char *nb = malloc(need * 4);
         if (!nb) {
-            if (err && errlen) snprintf(err, errlen, "render: out of memory for a %dx%d image", w, h);
+            if (err && errlen)
+                snprintf(err, errlen, "render: out of memory for a %dx%d image", w, h);
             return -1;
         }
         free(ctx->buf);
@@ -281,7 +282,8 @@ const unsigned char *render_pixels(render_ctx *ctx, int *stride) {
 }
 
 int render_reconfigure(render_ctx *ctx, const render_config *cfg, char *err, size_t errlen) {
-    if (strcmp(cfg->font_path, ctx->cfg.font_path) || strcmp(cfg->shader_dir, ctx->cfg.shader_dir)) {
+    if (strcmp(cfg->font_path, ctx->cfg.font_path) ||
+        strcmp(cfg->shader_dir, ctx->cfg.shader_dir)) {
         if (err && errlen)
             snprintf(err, errlen, "render: font and shader folder need a new context "
                                   "(render_destroy + render_create)");

@@ -27,7 +27,8 @@ static char *read_file(const char *path, char *err, size_t errlen) {
             if (!nb) {
                 free(buf);
                 fclose(fp);
-                if (err && errlen) snprintf(err, errlen, "shader: out of memory reading '%s'", path);
+                if (err && errlen)
+                    snprintf(err, errlen, "shader: out of memory reading '%s'", path);
                 return NULL;
             }
             buf = nb;

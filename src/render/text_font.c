@@ -53,7 +53,8 @@ text_font *text_font_open(const char *path, char *err, size_t errlen) {
     }
     fclose(probe);
     if (FT_New_Face(f->lib, path, 0, &f->face)) {
-        if (err && errlen) snprintf(err, errlen, "font: '%s' is not a font FreeType can read", path);
+        if (err && errlen)
+            snprintf(err, errlen, "font: '%s' is not a font FreeType can read", path);
         text_font_close(f);
         return NULL;
     }

@@ -11,10 +11,11 @@
 #include "scene.h"
 #include "scene_build.h"
 
-static const char *keys[STUDY_N_COMP] = {"base", "rolling", "vdw", "gravity", "dashpot", "local_damping",
-                                         "rotation_tracking", "all"};
-static const char *names[STUDY_N_COMP] = {"all off", "rolling resistance", "van der Waals", "gravity",
-                                          "dashpot", "local damping", "rotation tracking", "all on"};
+static const char *keys[STUDY_N_COMP] = {
+    "base", "rolling", "vdw", "gravity", "dashpot", "local_damping", "rotation_tracking", "all"};
+static const char *names[STUDY_N_COMP] = {
+    "all off", "rolling resistance", "van der Waals",     "gravity",
+    "dashpot", "local damping",      "rotation tracking", "all on"};
 
 const char *study_component_key(int c) { return c >= 0 && c < STUDY_N_COMP ? keys[c] : "?"; }
 const char *study_component_name(int c) { return c >= 0 && c < STUDY_N_COMP ? names[c] : "?"; }
@@ -26,7 +27,8 @@ static double now_s(void) {
 }
 
 /* The scene's world with component c switched on (all others as the scene has them: off). */
-static dem_world *variant_world(const scene *s, const scene_particles *p, int c, char *err, size_t errlen) {
+static dem_world *variant_world(const scene *s, const scene_particles *p, int c, char *err,
+                                size_t errlen) {
     dem_timestep_info ti;
     dem_world *w = scene_free_world(s, p, 0, &ti, err, errlen);
     if (!w) return NULL;
@@ -66,12 +68,13 @@ static int cmp_d(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-int study_component_costs(const char *scene_path, long steps, int repeats, study_cost *out, char *err,
-                          size_t errlen) {
+int study_component_costs(const char *scene_path, long steps, int repeats, study_cost *out,
+                          char *err, size_t errlen) {
     static _Thread_local scene s; /* large: not on the stack */
     if (scene_load(scene_path, NULL, 0, &s, err, errlen)) return -1;
     if (s.type != SCENE_FREE) {
-        snprintf(err, errlen, "%s: the component benchmark needs a free scene (a packing)", scene_path);
+        snprintf(err, errlen, "%s: the component benchmark needs a free scene (a packing)",
+                 scene_path);
         return -1;
     }
     scene_particles p;
@@ -120,8 +123,10 @@ int study_component_costs(const char *scene_path, long steps, int repeats, study
     }
     for (int c = 0; c < STUDY_N_COMP; c++) {
         qsort(sec + c * repeats, (size_t)repeats, sizeof *sec, cmp_d);
-        const double med = repeats % 2 ? sec[c * repeats + repeats / 2]
-                                       : 0.5 * (sec[c * repeats + repeats / 2 - 1] + sec[c * repeats + repeats / 2]);
+        const double med =
+            repeats % 2
+                ? sec[c * repeats + repeats / 2]
+                : 0.5 * (sec[c * repeats + repeats / 2 - 1] + sec[c * repeats + repeats / 2]);
         out[c].component = c;
         out[c].disks = disks;
         out[c].steps = steps;

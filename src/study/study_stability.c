@@ -227,7 +227,8 @@ double study_world_energy(const dem_world *w) { return dem_world_energy(w); }
 int study_pack_relax(dem_world *w, long steps) {
     dem_material *mat = dem_world_edit_material(w);
     const double alpha = mat->local_damping, zeta = mat->zeta_n;
-    const double rx = dem_world_cell(w)->rate_x, ry = dem_world_cell(w)->rate_y, dt = dem_world_dt(w);
+    const double rx = dem_world_cell(w)->rate_x, ry = dem_world_cell(w)->rate_y,
+                 dt = dem_world_dt(w);
     mat->local_damping = 0.7;
     mat->zeta_n = 0.0;
     dem_world_set_cell_rate(w, 0.0, 0.0);
@@ -292,7 +293,8 @@ int study_pack_stability(const dem_world *proto, study_method m, double zeta_n, 
     out->steps_run = k < steps ? k + 1 : steps;
     out->ke_ratio = isfinite(e) ? e / e0 : INFINITY;
     if (out->ke_ratio > 1e12) out->ke_ratio = INFINITY;
-    out->growth = isfinite(out->ke_ratio) ? pow(out->ke_ratio, 0.5 / (double)out->steps_run) : INFINITY;
+    out->growth =
+        isfinite(out->ke_ratio) ? pow(out->ke_ratio, 0.5 / (double)out->steps_run) : INFINITY;
     out->unstable = !(out->ke_ratio <= 1.1);
     dem_world_destroy(w);
     return 0;

@@ -89,11 +89,21 @@ void study_report_free(study_report *rep) {
 
 /* --- the biaxial sweeps ---------------------------------------------------------------- */
 
-enum { SW_TIMESTEP, SW_FLOOR, SW_RATE, SW_RATE_FLOOR, SW_MASS, SW_DAMPING, SW_DASHPOT, SW_SIZE, SW_COMPONENT };
+enum {
+    SW_TIMESTEP,
+    SW_FLOOR,
+    SW_RATE,
+    SW_RATE_FLOOR,
+    SW_MASS,
+    SW_DAMPING,
+    SW_DASHPOT,
+    SW_SIZE,
+    SW_COMPONENT
+};
 
 static const char *sweep_name(int k) {
-    static const char *n[] = {"timestep", "timestep", "rate", "rate", "mass_scaling", "damping", "dashpot", "size",
-                              "component"};
+    static const char *n[] = {"timestep", "timestep", "rate", "rate",     "mass_scaling",
+                              "damping",  "dashpot",  "size", "component"};
     return n[k];
 }
 
@@ -156,8 +166,14 @@ static int n_confining(const char *path) {
 }
 
 #define ENV_MAX 8
-static const char *env_names[ENV_MAX] = {"full model", "rolling resistance", "van der Waals", "gravity",
-                                         "local damping", "dashpot", "", ""};
+static const char *env_names[ENV_MAX] = {"full model",
+                                         "rolling resistance",
+                                         "van der Waals",
+                                         "gravity",
+                                         "local damping",
+                                         "dashpot",
+                                         "",
+                                         ""};
 static const char *env_keys[ENV_MAX] = {"full", "rolling_off", "vdw_off", "gravity_off",
                                         "local_damping_off", "dashpot_on", "", ""};
 
@@ -432,8 +448,8 @@ static void job_done(void *user, int k, const study_job *j, const study_result *
     run_ctx *x = user;
     x->done++;
     const spec *s = &x->p->s[k];
-    say(x->o, "[%d/%d] %s %s=%g (%s, %d disks): %.1f s, %s", x->done, x->p->n, sweep_name(s->kind), s->param,
-        s->value, s->variant, j->cfg.particles, r->wall_seconds, r->ok ? "ok" : r->err);
+    say(x->o, "[%d/%d] %s %s=%g (%s, %d disks): %.1f s, %s", x->done, x->p->n, sweep_name(s->kind),
+        s->param, s->value, s->variant, j->cfg.particles, r->wall_seconds, r->ok ? "ok" : r->err);
 }
 
 static void fill_common(study_row *row, const spec *s, const study_job *j, const study_result *r) {
@@ -469,9 +485,12 @@ static void reference_text(char *buf, size_t n, const spec *s, const plan *p, co
     case SW_MASS:
     case SW_DAMPING:
     case SW_DASHPOT:
-        snprintf(buf, n, "I=%g run (local damping %g) of the same sample", p->s[s->ref].value, rj->cfg.mat.local_damping);
+        snprintf(buf, n, "I=%g run (local damping %g) of the same sample", p->s[s->ref].value,
+                 rj->cfg.mat.local_damping);
         break;
-    case SW_SIZE: snprintf(buf, n, "%d-disk run (seed %lu)", rj->cfg.particles, rj->cfg.seed); break;
+    case SW_SIZE:
+        snprintf(buf, n, "%d-disk run (seed %lu)", rj->cfg.particles, rj->cfg.seed);
+        break;
     default: buf[0] = 0; break;
     }
 }
@@ -491,8 +510,8 @@ static int make_rows(study_report *rep, const plan *p, study_result *res, int n_
             reference_text(row->reference, sizeof row->reference, s, p, &p->j[s->ref]);
             if (r->ok && rr->ok) {
                 row->error_peak_phi_deg = fabs(r->sum.peak_phi_deg - rr->sum.peak_phi_deg);
-                row->error_curve_pct =
-                    100.0 * study_curve_error(r->eps, r->q, r->n, rr->eps, rr->q, rr->n, rr->sum.peak_q);
+                row->error_curve_pct = 100.0 * study_curve_error(r->eps, r->q, r->n, rr->eps, rr->q,
+                                                                 rr->n, rr->sum.peak_q);
             } else if (r->ok && !rr->ok) {
                 snprintf(row->status, sizeof row->status, "ok; its reference failed: %s", rr->err);
             }
@@ -561,7 +580,8 @@ static int make_rows(study_report *rep, const plan *p, study_result *res, int n_
                 cs[ne] = row->cohesion_kpa;
                 ne++;
             } else {
-                snprintf(row->status, sizeof row->status, "no envelope: %s", why[0] ? why : "fit failed");
+                snprintf(row->status, sizeof row->status, "no envelope: %s",
+                         why[0] ? why : "fit failed");
             }
         }
         study_row *row = new_row(rep);
@@ -569,15 +589,18 @@ static int make_rows(study_report *rep, const plan *p, study_result *res, int n_
         snprintf(row->sweep, sizeof row->sweep, "component");
         snprintf(row->parameter, sizeof row->parameter, "%s", env_keys[v]);
         row->value = v;
-        snprintf(row->variant, sizeof row->variant, "envelope: %s", v == 0 ? "full model" : env_names[v]);
+        snprintf(row->variant, sizeof row->variant, "envelope: %s",
+                 v == 0 ? "full model" : env_names[v]);
         row->particles = particles;
         row->wall_seconds = wall;
         row->particle_steps = ps;
         row->shear_seconds = sw;
         row->shear_particle_steps = sps;
-        snprintf(row->reference, sizeof row->reference, "the full model's envelopes (mean of %d seeds)", seeds);
+        snprintf(row->reference, sizeof row->reference,
+                 "the full model's envelopes (mean of %d seeds)", seeds);
         if (ne == seeds && ne > 0) {
-            double mp = 0, mc = 0, lo_p = INFINITY, hi_p = -INFINITY, lo_c = INFINITY, hi_c = -INFINITY;
+            double mp = 0, mc = 0, lo_p = INFINITY, hi_p = -INFINITY, lo_c = INFINITY,
+                   hi_c = -INFINITY;
             for (int q = 0; q < ne; q++) {
                 mp += phis[q] / ne;
                 mc += cs[q] / ne;
@@ -601,7 +624,8 @@ static int make_rows(study_report *rep, const plan *p, study_result *res, int n_
                 row->error_cohesion_kpa = fabs(mc - full_c);
             }
         } else {
-            snprintf(row->status, sizeof row->status, "no envelope for every seed: %s", why[0] ? why : "fit failed");
+            snprintf(row->status, sizeof row->status, "no envelope for every seed: %s",
+                     why[0] ? why : "fit failed");
         }
     }
     (void)full_sphi;
@@ -635,7 +659,8 @@ static int run_restitution(const study_options *o, study_report *rep) {
             row->particle_steps = pt.particle_steps;
             row->restitution = pt.e_mean;
             row->error_restitution = pt.error_rms;
-            snprintf(row->reference, sizeof row->reference, z ? "exact clipped-dashpot e = %.6f" : "exact e = %.0f",
+            snprintf(row->reference, sizeof row->reference,
+                     z ? "exact clipped-dashpot e = %.6f" : "exact e = %.0f",
                      study_restitution_exact(zetas[z]));
             /* the order from the asymptotic range (10 steps per contact and more) */
             if (Ns[k] >= 10) {
@@ -652,7 +677,8 @@ static int run_restitution(const study_options *o, study_report *rep) {
         row->value = rep->order[z];
         snprintf(row->variant, sizeof row->variant, z ? "zeta_n=%g" : "elastic", zetas[z]);
         row->particles = 2;
-        snprintf(row->reference, sizeof row->reference, "theory %d (fitted over 10 steps per contact and more)", z ? 1 : 2);
+        snprintf(row->reference, sizeof row->reference,
+                 "theory %d (fitted over 10 steps per contact and more)", z ? 1 : 2);
     }
     return 0;
 }
@@ -722,8 +748,9 @@ static int run_stability(const study_options *o, study_report *rep, char *err, s
                 snprintf(r->method, sizeof r->method, "%s", study_method_key(m));
                 r->zeta_n = zetas[z];
                 r->omega_dt = h;
-                r->growth = world ? study_spring_world_growth(m, h, zetas[z], 4000, m == STUDY_LEAPFROG)
-                                  : study_spring_run(m, h, zetas[z], 400);
+                r->growth =
+                    world ? study_spring_world_growth(m, h, zetas[z], 4000, m == STUDY_LEAPFROG)
+                          : study_spring_run(m, h, zetas[z], 400);
                 r->unstable = !(r->growth <= 1.0 + 1e-4);
                 r->limit_theory = study_spring_limit_theory(m, zetas[z]);
                 if (r->unstable && isnan(first_unstable)) first_unstable = h;
@@ -733,8 +760,9 @@ static int run_stability(const study_options *o, study_report *rep, char *err, s
     /* the dense packing */
     dem_world *proto = pack_world(o->pack_scene, err, errlen);
     if (!proto) return -1;
-    static const double g_full[] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4,
-                                    1.5, 1.6, 1.7, 1.8, 1.85, 1.9, 1.95, 2.0, 2.1, 2.2, 2.5};
+    static const double g_full[] = {0.05, 0.1,  0.2, 0.3,  0.4, 0.5, 0.6, 0.7, 0.8,
+                                    0.9,  1.0,  1.1, 1.2,  1.3, 1.4, 1.5, 1.6, 1.7,
+                                    1.8,  1.85, 1.9, 1.95, 2.0, 2.1, 2.2, 2.5};
     static const double g_quick[] = {0.1, 0.5, 1.0, 1.3, 1.6, 1.8, 2.0, 2.2};
     const double *grid = o->quick ? g_quick : g_full;
     const int ng = o->quick ? 8 : 26, steps = o->quick ? 400 : 1000;
@@ -803,12 +831,13 @@ int study_run(const study_options *o, study_report *rep, char *err, size_t errle
 
     /* The component costs first, alone on the machine (as alone as it gets): timings. */
     say(o, "timing each component on %s", o->pack_scene);
-    if (study_component_costs(o->pack_scene, o->quick ? 500 : 1500, o->quick ? 3 : 7, rep->costs, err, errlen))
+    if (study_component_costs(o->pack_scene, o->quick ? 500 : 1500, o->quick ? 3 : 7, rep->costs,
+                              err, errlen))
         goto out;
     rep->have_costs = 1;
     for (int c = 1; c < STUDY_N_COMP; c++)
-        say(o, "  %-20s %+6.1f %% per step (%.3g particle-steps/s)", study_component_name(c), rep->costs[c].cost_pct,
-            rep->costs[c].particle_steps_per_s);
+        say(o, "  %-20s %+6.1f %% per step (%.3g particle-steps/s)", study_component_name(c),
+            rep->costs[c].cost_pct, rep->costs[c].particle_steps_per_s);
     if (o->stop && *o->stop) goto interrupted;
 
     say(o, "restitution against steps per contact");
@@ -816,7 +845,8 @@ int study_run(const study_options *o, study_report *rep, char *err, size_t errle
         snprintf(err, errlen, "the restitution runs failed");
         goto out;
     }
-    say(o, "  measured order %.2f elastic (theory 2), %.2f with the dashpot (theory 1)", rep->order[0], rep->order[1]);
+    say(o, "  measured order %.2f elastic (theory 2), %.2f with the dashpot (theory 1)",
+        rep->order[0], rep->order[1]);
     say(o, "stability map (single spring, dense packing)");
     if (run_stability(o, rep, err, errlen)) goto out;
     if (o->stop && *o->stop) goto interrupted;
@@ -848,7 +878,8 @@ out:
 }
 
 int study_retime(const study_options *o, study_report *rep, char *err, size_t errlen) {
-    if (study_component_costs(o->pack_scene, o->quick ? 500 : 1500, o->quick ? 3 : 7, rep->costs, err, errlen))
+    if (study_component_costs(o->pack_scene, o->quick ? 500 : 1500, o->quick ? 3 : 7, rep->costs,
+                              err, errlen))
         return -1;
     rep->have_costs = 1;
     return 0;
@@ -881,9 +912,12 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
     io_file f;
     snprintf(path, sizeof path, "%s/speed_accuracy.csv", dir);
     if (io_open(&f, path, err, errlen)) return -1;
-    fputs("sweep,parameter,value,variant,particles,seed,inertial_number,dt_safety,wall_seconds,particle_steps,"
-          "shear_wall_seconds,shear_particle_steps,void_ratio,peak_axial_strain,peak_phi_deg,error_peak_phi_deg,"
-          "error_curve_pct,seed_scatter_deg,cohesion_kpa,error_cohesion_kpa,cohesion_scatter_kpa,restitution,"
+    fputs("sweep,parameter,value,variant,particles,seed,inertial_number,dt_safety,wall_seconds,"
+          "particle_steps,"
+          "shear_wall_seconds,shear_particle_steps,void_ratio,peak_axial_strain,peak_phi_deg,error_"
+          "peak_phi_deg,"
+          "error_curve_pct,seed_scatter_deg,cohesion_kpa,error_cohesion_kpa,cohesion_scatter_kpa,"
+          "restitution,"
           "error_restitution,reference,status\n",
           f.fp);
     for (int i = 0; i < rep->n_rows; i++) {
@@ -935,7 +969,9 @@ int study_write_csv(const study_report *rep, const char *dir, char *err, size_t 
     if (rep->have_costs) {
         snprintf(path, sizeof path, "%s/components.csv", dir);
         if (io_open(&f, path, err, errlen)) return -1;
-        fputs("component,disks,steps,repeats,seconds_median,seconds_min,particle_steps_per_s,cost_pct\n", f.fp);
+        fputs("component,disks,steps,repeats,seconds_median,seconds_min,particle_steps_per_s,cost_"
+              "pct\n",
+              f.fp);
         for (int c = 0; c < STUDY_N_COMP; c++) {
             const study_cost *k = &rep->costs[c];
             fprintf(f.fp, "%s,%d,%ld,%d,", study_component_key(c), k->disks, k->steps, k->repeats);
@@ -988,10 +1024,12 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
         snprintf(r->variant, sizeof r->variant, "%s", cells[3]);
         r->particles = atoi(cells[4]);
         r->seed = *cells[5] ? atol(cells[5]) : -1;
-        double *f[] = {&r->inertial_number, &r->dt_safety, &r->wall_seconds, &r->particle_steps, &r->shear_seconds,
-                       &r->shear_particle_steps, &r->void_ratio, &r->peak_axial_strain, &r->peak_phi_deg,
-                       &r->error_peak_phi_deg, &r->error_curve_pct, &r->seed_scatter_deg, &r->cohesion_kpa,
-                       &r->error_cohesion_kpa, &r->cohesion_scatter_kpa, &r->restitution, &r->error_restitution};
+        double *f[] = {&r->inertial_number,    &r->dt_safety,          &r->wall_seconds,
+                       &r->particle_steps,     &r->shear_seconds,      &r->shear_particle_steps,
+                       &r->void_ratio,         &r->peak_axial_strain,  &r->peak_phi_deg,
+                       &r->error_peak_phi_deg, &r->error_curve_pct,    &r->seed_scatter_deg,
+                       &r->cohesion_kpa,       &r->error_cohesion_kpa, &r->cohesion_scatter_kpa,
+                       &r->restitution,        &r->error_restitution};
         for (int k = 0; k < 17; k++) *f[k] = cell_num(cells[6 + k]);
         snprintf(r->reference, sizeof r->reference, "%s", cells[23]);
         snprintf(r->status, sizeof r->status, "%s", cells[24]);
@@ -1010,8 +1048,9 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
     if (!b) return snprintf(err, errlen, "cannot read %s", path), -1;
     p = b;
     io_csv_split(&p, cells, 32);
-    for (int m = 0; m < 4; m++) rep->spring_limit[m][0] = rep->spring_limit[m][1] = rep->pack_limit[m][0] =
-                                     rep->pack_limit[m][1] = NAN;
+    for (int m = 0; m < 4; m++)
+        rep->spring_limit[m][0] = rep->spring_limit[m][1] = rep->pack_limit[m][0] =
+            rep->pack_limit[m][1] = NAN;
     while (*p) {
         if (io_csv_split(&p, cells, 32) != 8) continue;
         study_stab_row *r = new_stab(rep);
@@ -1036,8 +1075,9 @@ int study_read_csv(study_report *rep, const char *dir, char *err, size_t errlen)
         if (m < 0 || !r->unstable) continue;
         const int z = r->zeta_n > 0;
         double *lim = !strcmp(r->system, "packing") ? &rep->pack_limit[m][z]
-                      : (!strcmp(r->system, "spring_world") || !strcmp(r->system, "spring_run")) ? &rep->spring_limit[m][z]
-                                                                                                 : NULL;
+                      : (!strcmp(r->system, "spring_world") || !strcmp(r->system, "spring_run"))
+                          ? &rep->spring_limit[m][z]
+                          : NULL;
         if (lim && (isnan(*lim) || r->omega_dt < *lim)) *lim = r->omega_dt;
     }
     rep->pack_limit[STUDY_SEMI_IMPLICIT][0] = rep->pack_limit[STUDY_LEAPFROG][0];

@@ -53,7 +53,8 @@ typedef struct {
     double inertial_number, dt_safety;
     double wall_seconds, particle_steps;            /* the whole test */
     double shear_seconds, shear_particle_steps;     /* its shearing (what the sweep changes) */
-    double void_ratio, peak_axial_strain;           /* the sample's e after consolidation, the peak's strain */
+    double void_ratio,
+        peak_axial_strain; /* the sample's e after consolidation, the peak's strain */
     double peak_phi_deg, error_peak_phi_deg, error_curve_pct, seed_scatter_deg;
     double cohesion_kpa, error_cohesion_kpa, cohesion_scatter_kpa;
     double restitution, error_restitution;

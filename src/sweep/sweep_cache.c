@@ -47,7 +47,8 @@ typedef struct {
 } sbuf;
 
 static void put(sbuf *s, const char *name, double v) {
-    int k = snprintf(s->b + (s->len < s->n ? s->len : s->n), s->len < s->n ? s->n - s->len : 0, "%s %.17g\n", name, v);
+    int k = snprintf(s->b + (s->len < s->n ? s->len : s->n), s->len < s->n ? s->n - s->len : 0,
+                     "%s %.17g\n", name, v);
     if (k > 0) s->len += (size_t)k;
 }
 
@@ -121,7 +122,8 @@ void sweep_cache_path(const char *dir, const char *key, char *path, size_t n) {
 
 /* --- the file ----------------------------------------------------------------------------- */
 
-int sweep_cache_write(const char *path, const char *key, const sweep_test_result *r, char *err, size_t n) {
+int sweep_cache_write(const char *path, const char *key, const sweep_test_result *r, char *err,
+                      size_t n) {
     io_file f;
     if (io_open(&f, path, err, n)) return -1;
     FILE *fp = f.fp;
@@ -136,20 +138,25 @@ int sweep_cache_write(const char *path, const char *key, const sweep_test_result
             if (*c == '\n') *c = ' ';
         fprintf(fp, "status failed %s\n", e);
     }
-    fprintf(fp, "void_ratio_initial %.17g\ndt %.17g\ndt_crit %.17g\nwall_seconds %.17g\nmax_servo_error %.17g\n"
-            "inertial_number %.17g\nsteps %ld\nshear_steps %ld\nrows %d\n", r->void_ratio_initial, r->dt, r->dt_crit,
-            r->wall_seconds, r->max_servo_error, r->inertial_number, r->steps, r->shear_steps, r->n_rows);
+    fprintf(fp,
+            "void_ratio_initial %.17g\ndt %.17g\ndt_crit %.17g\nwall_seconds "
+            "%.17g\nmax_servo_error %.17g\n"
+            "inertial_number %.17g\nsteps %ld\nshear_steps %ld\nrows %d\n",
+            r->void_ratio_initial, r->dt, r->dt_crit, r->wall_seconds, r->max_servo_error,
+            r->inertial_number, r->steps, r->shear_steps, r->n_rows);
     for (int i = 0; i < r->n_rows; i++) {
         const bx_row *w = &r->rows[i];
-        fprintf(fp, "%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", w->step, w->time,
-                w->axial_strain, w->volumetric_strain, w->sigma1, w->sigma3, w->q, w->p, w->phi_mobilized_deg,
-                w->void_ratio, w->coordination, w->sliding_fraction, w->kinetic_energy);
+        fprintf(fp, "%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                w->step, w->time, w->axial_strain, w->volumetric_strain, w->sigma1, w->sigma3, w->q,
+                w->p, w->phi_mobilized_deg, w->void_ratio, w->coordination, w->sliding_fraction,
+                w->kinetic_energy);
     }
     fprintf(fp, "end\n");
     return io_commit(&f, err, n);
 }
 
-int sweep_cache_read(const char *path, const char *key, const bx_config *c, int any_code, sweep_test_result *r) {
+int sweep_cache_read(const char *path, const char *key, const bx_config *c, int any_code,
+                     sweep_test_result *r) {
     memset(r, 0, sizeof *r);
     FILE *fp = fopen(path, "r");
     if (!fp) return 0;
@@ -179,10 +186,12 @@ int sweep_cache_read(const char *path, const char *key, const bx_config *c, int 
     } else {
         goto done;
     }
-    if (fscanf(fp, " void_ratio_initial %lf dt %lf dt_crit %lf wall_seconds %lf max_servo_error %lf "
-               "inertial_number %lf steps %ld shear_steps %ld rows %d", &r->void_ratio_initial, &r->dt, &r->dt_crit,
-               &r->wall_seconds, &r->max_servo_error, &r->inertial_number, &r->steps, &r->shear_steps,
-               &r->n_rows) != 9 || r->n_rows < 0 || r->n_rows > 100000000)
+    if (fscanf(fp,
+               " void_ratio_initial %lf dt %lf dt_crit %lf wall_seconds %lf max_servo_error %lf "
+               "inertial_number %lf steps %ld shear_steps %ld rows %d",
+               &r->void_ratio_initial, &r->dt, &r->dt_crit, &r->wall_seconds, &r->max_servo_error,
+               &r->inertial_number, &r->steps, &r->shear_steps, &r->n_rows) != 9 ||
+        r->n_rows < 0 || r->n_rows > 100000000)
         goto done;
     if (r->n_rows) {
         r->rows = calloc((size_t)r->n_rows, sizeof *r->rows);
@@ -190,9 +199,10 @@ int sweep_cache_read(const char *path, const char *key, const bx_config *c, int 
     }
     for (int i = 0; i < r->n_rows; i++) {
         bx_row *w = &r->rows[i];
-        if (fscanf(fp, "%ld %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &w->step, &w->time, &w->axial_strain,
-                   &w->volumetric_strain, &w->sigma1, &w->sigma3, &w->q, &w->p, &w->phi_mobilized_deg, &w->void_ratio,
-                   &w->coordination, &w->sliding_fraction, &w->kinetic_energy) != 13)
+        if (fscanf(fp, "%ld %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &w->step, &w->time,
+                   &w->axial_strain, &w->volumetric_strain, &w->sigma1, &w->sigma3, &w->q, &w->p,
+                   &w->phi_mobilized_deg, &w->void_ratio, &w->coordination, &w->sliding_fraction,
+                   &w->kinetic_energy) != 13)
             goto done;
     }
     if (fscanf(fp, " %1023s", line) != 1 || strcmp(line, "end")) goto done; /* written whole */

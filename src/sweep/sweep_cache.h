@@ -56,7 +56,8 @@ void sweep_cache_path(const char *dir, const char *key, char *path, size_t n);
 
 /* 1: found (r filled, r->cached = 1, r->other_code when its code line differs, which only
  * any_code accepts), 0: no valid entry for this key. */
-int sweep_cache_read(const char *path, const char *key, const bx_config *c, int any_code, sweep_test_result *r);
+int sweep_cache_read(const char *path, const char *key, const bx_config *c, int any_code,
+                     sweep_test_result *r);
 /* Returns 0 or -1 with err. */
 int sweep_cache_write(const char *path, const char *key, const sweep_test_result *r, char *err,
                       size_t errlen);

@@ -55,7 +55,13 @@
 typedef enum { SWEEP_ONE_AT_A_TIME = 0, SWEEP_FULL, SWEEP_POINTS } sweep_mode;
 
 /* The four environments of the paper's study. */
-typedef enum { SWEEP_EARTH = 0, SWEEP_MOON, SWEEP_MOON_NO_VDW, SWEEP_EARTH_VDW, SWEEP_N_ENV } sweep_env;
+typedef enum {
+    SWEEP_EARTH = 0,
+    SWEEP_MOON,
+    SWEEP_MOON_NO_VDW,
+    SWEEP_EARTH_VDW,
+    SWEEP_N_ENV
+} sweep_env;
 
 const char *sweep_env_name(sweep_env e);
 /* What the CSV and the charts call it, e.g. "lunar gravity, no vdW". */

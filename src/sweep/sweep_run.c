@@ -51,7 +51,8 @@ static void report(run_state *rs, int force) {
     rs->prog.elapsed = t - rs->t0;
     double w = 0.0;
     for (int s = 0; s < rs->prog.n_running; s++)
-        if (rs->prog.running[s] >= 0) w += rs->prog.running_fraction[s] * rs->cost[rs->prog.running[s]];
+        if (rs->prog.running[s] >= 0)
+            w += rs->prog.running_fraction[s] * rs->cost[rs->prog.running[s]];
     sweep_progress p = rs->prog;
     p.work_done += w;
     rs->o->progress(rs->o->user, &p);
@@ -64,7 +65,8 @@ static int observe(void *user, const bx_state *st) {
     double frac;
     const double all = wt->prep_steps + wt->shear_steps;
     if (st->phase == BX_SHEAR)
-        frac = (wt->prep_steps + st->axial_strain / st->cfg->max_axial_strain * wt->shear_steps) / all;
+        frac =
+            (wt->prep_steps + st->axial_strain / st->cfg->max_axial_strain * wt->shear_steps) / all;
     else
         frac = fmin((double)dem_world_steps(st->world), wt->prep_steps) / all;
     if (frac > 1.0) frac = 1.0;
@@ -77,8 +79,8 @@ static int observe(void *user, const bx_state *st) {
     return stop && *stop;
 }
 
-int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test_result *res, char *err,
-                    size_t n) {
+int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test_result *res,
+                    char *err, size_t n) {
     const int nt = pl->n_tests;
     memset(res, 0, (size_t)nt * sizeof *res);
     if (o->cache_dir && io_mkdirs(o->cache_dir, err, n)) return -1;
@@ -178,8 +180,11 @@ int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test
     }
     int rc = 0;
     if (o->stop && *o->stop) {
-        snprintf(err, n, "interrupted: %d of %d tests computed this time are in the cache; run the same command "
-                 "again to continue", rs.prog.n_done, ntodo);
+        snprintf(
+            err, n,
+            "interrupted: %d of %d tests computed this time are in the cache; run the same command "
+            "again to continue",
+            rs.prog.n_done, ntodo);
         rc = -1;
     } else if (write_failed) {
         snprintf(err, n, "the cache: %s", werr);
@@ -193,7 +198,8 @@ int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test
 
 /* --- points ------------------------------------------------------------------------------- */
 
-void sweep_point_evaluate(const sweep_plan *pl, int point, const sweep_test_result *res, sweep_point_result *o) {
+void sweep_point_evaluate(const sweep_plan *pl, int point, const sweep_test_result *res,
+                          sweep_point_result *o) {
     memset(o, 0, sizeof *o);
     const sweep_point *p = &pl->points[point];
     o->env.friction_angle_deg = o->env.cohesion = o->env.fit_r2 = NAN;
@@ -206,7 +212,8 @@ void sweep_point_evaluate(const sweep_plan *pl, int point, const sweep_test_resu
         o->wall_seconds += r->wall_seconds;
         o->n_cached += r->cached;
         if (!r->ok) {
-            snprintf(o->status, sizeof o->status, "sigma3 = %g Pa: %s", c->sigma3, *r->err ? r->err : "not run");
+            snprintf(o->status, sizeof o->status, "sigma3 = %g Pa: %s", c->sigma3,
+                     *r->err ? r->err : "not run");
             return;
         }
         s[k] = r->sum.peak_s;
@@ -245,20 +252,24 @@ static void num(FILE *f, double v) {
     else fputc(',', f);
 }
 
-int sweep_write_csv(const char *dir, const sweep_plan *pl, const sweep_test_result *res, const sweep_point_result *pr,
-                    char *err, size_t n) {
+int sweep_write_csv(const char *dir, const sweep_plan *pl, const sweep_test_result *res,
+                    const sweep_point_result *pr, char *err, size_t n) {
     char path[1200];
     io_file f;
     snprintf(path, sizeof path, "%s/strength.csv", dir);
     if (io_open(&f, path, err, n)) return -1;
-    fputs("mu,beta,environment,void_ratio,friction_angle_deg,cohesion,fit_r2,softening,max_dilatancy_deg,"
-          "micro_separation,gravity,vdw,factor,label,particles,confining,void_ratio_reached,status\n", f.fp);
+    fputs(
+        "mu,beta,environment,void_ratio,friction_angle_deg,cohesion,fit_r2,softening,max_dilatancy_"
+        "deg,"
+        "micro_separation,gravity,vdw,factor,label,particles,confining,void_ratio_reached,status\n",
+        f.fp);
     for (int i = 0; i < pl->n_points; i++) {
         const sweep_point *p = &pl->points[i];
         const sweep_point_result *r = &pr[i];
         const bx_config *c0 = &pl->tests[p->test[0]].cfg;
         /* inputs as given (15 digits: 0.8, not 0.80000000000000004); results at 17 */
-        fprintf(f.fp, "%.15g,%.15g,%s,%.15g", p->mu, p->beta, sweep_env_name(p->env), p->void_ratio);
+        fprintf(f.fp, "%.15g,%.15g,%s,%.15g", p->mu, p->beta, sweep_env_name(p->env),
+                p->void_ratio);
         num(f.fp, r->env.friction_angle_deg);
         num(f.fp, r->env.cohesion);
         num(f.fp, r->env.fit_r2);
@@ -278,25 +289,29 @@ int sweep_write_csv(const char *dir, const sweep_plan *pl, const sweep_test_resu
     if (io_commit(&f, err, n)) return -1;
     snprintf(path, sizeof path, "%s/tests.csv", dir);
     if (io_open(&f, path, err, n)) return -1;
-    fputs("point,mu,beta,environment,void_ratio,micro_separation,sigma3,peak_q,peak_axial_strain,peak_phi_deg,"
-          "peak_s,peak_t,residual_q,residual_phi_deg,softening,max_dilatancy_deg,void_ratio_initial,max_servo_error,"
-          "inertial_number,steps,wall_seconds,cached,status\n", f.fp);
+    fputs("point,mu,beta,environment,void_ratio,micro_separation,sigma3,peak_q,peak_axial_strain,"
+          "peak_phi_deg,"
+          "peak_s,peak_t,residual_q,residual_phi_deg,softening,max_dilatancy_deg,void_ratio_"
+          "initial,max_servo_error,"
+          "inertial_number,steps,wall_seconds,cached,status\n",
+          f.fp);
     for (int i = 0; i < pl->n_points; i++) {
         const sweep_point *p = &pl->points[i];
         for (int k = 0; k < p->n_tests; k++) {
             const sweep_test_result *r = &res[p->test[k]];
             const bx_summary *s = &r->sum;
-            fprintf(f.fp, "%d,%.15g,%.15g,%s,%.15g,%.15g,%.15g", i, p->mu, p->beta, sweep_env_name(p->env),
-                    p->void_ratio, p->micro_separation, pl->tests[p->test[k]].cfg.sigma3);
+            fprintf(f.fp, "%d,%.15g,%.15g,%s,%.15g,%.15g,%.15g", i, p->mu, p->beta,
+                    sweep_env_name(p->env), p->void_ratio, p->micro_separation,
+                    pl->tests[p->test[k]].cfg.sigma3);
             if (r->ok) {
-                fprintf(f.fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", s->peak_q, s->peak_axial_strain,
-                        s->peak_phi_deg, s->peak_s, s->peak_t, s->residual_q, s->residual_phi_deg,
-                        s->peak_q / s->residual_q, s->max_dilatancy_deg);
+                fprintf(f.fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", s->peak_q,
+                        s->peak_axial_strain, s->peak_phi_deg, s->peak_s, s->peak_t, s->residual_q,
+                        s->residual_phi_deg, s->peak_q / s->residual_q, s->max_dilatancy_deg);
             } else {
                 fputs(",,,,,,,,,", f.fp);
             }
-            fprintf(f.fp, ",%.17g,%.17g,%.17g,%ld,%.17g,%d,", r->void_ratio_initial, r->max_servo_error,
-                    r->inertial_number, r->steps, r->wall_seconds, r->cached);
+            fprintf(f.fp, ",%.17g,%.17g,%.17g,%ld,%.17g,%d,", r->void_ratio_initial,
+                    r->max_servo_error, r->inertial_number, r->steps, r->wall_seconds, r->cached);
             csv_text(f.fp, r->ok ? "ok" : *r->err ? r->err : "not run");
             fputc('\n', f.fp);
         }

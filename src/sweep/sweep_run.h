@@ -45,8 +45,8 @@ typedef struct {
 
 /* Run (or read back) every test of the plan. res: n_tests results. Returns 0 when every test
  * has a result (some may have failed: res[k].ok = 0 with err), -1 when interrupted (err). */
-int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test_result *res, char *err,
-                    size_t errlen);
+int sweep_run_tests(const sweep_plan *pl, const sweep_run_options *o, sweep_test_result *res,
+                    char *err, size_t errlen);
 
 typedef struct {
     int ok;                     /* every test ran and the envelope was fitted */

@@ -10,13 +10,15 @@
  * components that are off, which a sanitizer build does not need. */
 #include "dem_rows.h"
 
-static void rows_rt(dem_world *w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc, double *worst,
-                    int roll, int vdw, int damp, int per, int mode, int kin, int sums);
+static void rows_rt(dem_world *w, int t, int i0, int i1, const dem_integ *q, dem_integ_acc *acc,
+                    double *worst, int roll, int vdw, int damp, int per, int mode, int kin,
+                    int sums);
 #define ROWS_BODY rows_rt
 #include "../dem_rows.c"
 
-static __attribute__((noinline)) void rows_rt(dem_world *w, int t, int i0, int i1, const dem_integ *q,
-                                              dem_integ_acc *acc, double *worst, int roll, int vdw, int damp,
-                                              int per, int mode, int kin, int sums) {
+static __attribute__((noinline)) void rows_rt(dem_world *w, int t, int i0, int i1,
+                                              const dem_integ *q, dem_integ_acc *acc, double *worst,
+                                              int roll, int vdw, int damp, int per, int mode,
+                                              int kin, int sums) {
     rows_blocked(w, t, i0, i1, q, acc, worst, roll, vdw, damp, per, mode, kin, sums);
 }
