@@ -2437,18 +2437,18 @@ void scene_print_reference(FILE *out) {
         [S_SWEEP] = "A parameter study for `regolith sweep`; its keys are validated by the sweep: "
                     "docs/paper_study.md, \"Scene keys: [sweep]\".",
         [S_PROBE] = "Free scenes, repeatable: a named measurement sampled while the scene runs, "
-                    "into probes.csv and the plot panel (docs/gallery.md).",
+                    "into probes.csv and the plot panel (docs/building_blocks.md).",
         [S_CHECK] = "Repeatable: what a probe (free scenes) or each test's peak, residual or "
                     "dilatancy (biaxial scenes, quantity) should come to, from the physics; the "
-                    "verdicts land in checks.json (docs/gallery.md).",
+                    "verdicts land in checks.json (docs/building_blocks.md).",
         [S_BED] = "Free scenes: grains generated in a region and deposited under gravity, instead "
-                  "of a particles file (docs/gallery.md, \"Building blocks\").",
+                  "of a particles file (docs/building_blocks.md, \"Generated beds\").",
         [S_BODY] = "Free scenes, repeatable: a rigid body (disk or polyline) acting on the grains "
-                   "(docs/gallery.md, \"Bodies\").",
+                   "(docs/building_blocks.md, \"Bodies\").",
         [S_OUTPUT] = "Any scene: the ParaView series (docs/interop.md).",
         [S_SNAPSHOT] = "The tiny variant of a gallery scene that `make test` renders and compares "
                        "with its golden image: `section.key = value` overrides, one a line "
-                       "(docs/gallery.md).",
+                       "(docs/building_blocks.md).",
     };
     scene s;
     scene_defaults(&s);

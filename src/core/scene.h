@@ -119,7 +119,7 @@ typedef struct {
     int settle;             /* SCENE_SETTLE_EACH or _SHARED (with [scene] compare) */
 } scene_bed;
 /* One [body] section of a free scene: a rigid body acting on the grains (dem_body.h,
- * docs/gallery.md "Bodies"). NAN / 0 / -1 mark what was not given. */
+ * docs/building_blocks.md "Bodies"). NAN / 0 / -1 mark what was not given. */
 #define SCENE_MAX_BODIES 16
 #define SCENE_MAX_BODY_POINTS 64
 enum { SCENE_BODY_DISK = 0, SCENE_BODY_POLYLINE = 1 };
