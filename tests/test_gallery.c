@@ -204,17 +204,23 @@ static void gallery_biaxial_card(void **st) {
     free(h);
 }
 
-/* A biaxial scene's checks as a user runs them: the demo at 200 disks to 0.2 % strain writes
- * checks.json with one entry per check (a single sigma3), the Moon's expected peak the
- * Mohr-Coulomb circle of its [check]'s envelope, q = 2 (c cos phi + sigma3 sin phi) /
- * (1 - sin phi) at phi = 45.83 deg, c = 1023 Pa, sigma3 = 5 kPa, and each measured value the
- * one summary.json reports; the run says how many pass, twice the same bits. */
+/* A biaxial scene's checks as a user runs them: the demo at 200 disks to 0.2 % strain, with one
+ * more check given as an envelope, writes checks.json with one entry per check (a single
+ * sigma3): the demo's three as its scene gives them (Earth, Moon, their difference), and the
+ * envelope's expected peak the Mohr-Coulomb circle q = 2 (c cos phi + sigma3 sin phi) /
+ * (1 - sin phi) at phi = 45.83 deg, c = 1023 Pa, sigma3 = 5 kPa; each measured value the one
+ * summary.json reports; the run says how many pass, twice the same bits. */
 static void biaxial_checks_run(void **st) {
     (void)st;
     const char *args =
         "--quiet --no-render --set sample.particles=200 --set sample.void_ratio=0.26 "
         "--set biaxial.max_axial_strain=0.002 --set biaxial.strain_rate=3";
-    assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun %s", tmp, args), 0);
+    assert_int_equal(run("cp scenes/earth_vs_moon.scene %s/bx4.scene && printf '[check]\\nname = "
+                         "envelope\\nquantity = peak_q\\nenv = moon\\nfriction_angle = 45.83 1.0\\n"
+                         "cohesion = 1023 200\\n' >> %s/bx4.scene",
+                         tmp, tmp),
+                     0);
+    assert_int_equal(run("./regolith run %s/bx4.scene -o %s/bxrun %s", tmp, tmp, args), 0);
     char p[600];
     snprintf(p, sizeof p, "%s/bxrun/checks.json", tmp);
     char *js = test_read_file(p, NULL);
@@ -227,13 +233,16 @@ static void biaxial_checks_run(void **st) {
     free(sj);
     const cJSON *arr = cJSON_GetObjectItemCaseSensitive(c, "checks"),
                 *tests = cJSON_GetObjectItemCaseSensitive(s, "tests");
-    assert_int_equal(cJSON_GetArraySize(arr), 3);
+    assert_int_equal(cJSON_GetArraySize(arr), 4);
     const double phi = 45.83 * M_PI / 180.0, coh = 1023, s3 = 5000;
     const double q_mc = 2 * (coh * cos(phi) + s3 * sin(phi)) / (1 - sin(phi));
-    const cJSON *moon = cJSON_GetArrayItem(arr, 0);
+    const cJSON *env = cJSON_GetArrayItem(arr, 3), *moon = cJSON_GetArrayItem(arr, 1);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(env, "env")->valuestring, "moon");
+    assert_close(cJSON_GetObjectItemCaseSensitive(env, "expect")->valuedouble, q_mc, 1e-6 * q_mc);
+    assert_close(cJSON_GetObjectItemCaseSensitive(env, "sigma3")->valuedouble, s3, 0);
     assert_string_equal(cJSON_GetObjectItemCaseSensitive(moon, "env")->valuestring, "moon");
-    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "expect")->valuedouble, q_mc, 1e-6 * q_mc);
-    assert_close(cJSON_GetObjectItemCaseSensitive(moon, "sigma3")->valuedouble, s3, 0);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 0), "env")->valuestring,
+                        "earth");
     /* the values are summary.json's peaks: Moon, Earth, and their difference */
     double peak[2] = {0, 0}; /* earth, moon */
     const cJSON *t;
@@ -244,16 +253,18 @@ static void biaxial_checks_run(void **st) {
     }
     assert_close(cJSON_GetObjectItemCaseSensitive(moon, "value")->valuedouble, peak[1],
                  1e-9 * peak[1]);
-    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 1), "value")->valuedouble,
+    assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 0), "value")->valuedouble,
                  peak[0], 1e-9 * peak[0]);
+    assert_close(cJSON_GetObjectItemCaseSensitive(env, "value")->valuedouble, peak[1],
+                 1e-9 * peak[1]);
     assert_close(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(arr, 2), "value")->valuedouble,
                  peak[1] - peak[0], 1e-9 * peak[1]);
     cJSON_Delete(c);
     cJSON_Delete(s);
     assert_int_equal(
-        run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun2 %s && cmp %s/bxrun/checks.json "
+        run("./regolith run %s/bx4.scene -o %s/bxrun2 %s && cmp %s/bxrun/checks.json "
             "%s/bxrun2/checks.json",
-            tmp, args, tmp, tmp),
+            tmp, tmp, args, tmp, tmp),
         0);
     assert_int_equal(run("./regolith run scenes/earth_vs_moon.scene -o %s/bxrun3 --no-render --set "
                          "sample.particles=200 --set sample.void_ratio=0.26 --set "
@@ -262,7 +273,7 @@ static void biaxial_checks_run(void **st) {
                          tmp),
                      0);
     expect_in(out, "checks: ");
-    expect_in(out, " of 3 pass");
+    expect_in(out, " of 3 pass"); /* the demo's own three */
     /* a scene without checks run into the same folder leaves no earlier verdicts behind */
     assert_int_equal(
         run("./regolith run scenes/moon.scene -o %s/bxrun2 %s --set biaxial.confining=5000", tmp,
@@ -271,9 +282,9 @@ static void biaxial_checks_run(void **st) {
     snprintf(p, sizeof p, "%s/bxrun2/checks.json", tmp);
     assert_int_equal(access(p, F_OK), -1);
     /* regolith check says what each check expects before the run: the same circle */
-    assert_int_equal(run("./regolith check scenes/earth_vs_moon.scene"), 0);
+    assert_int_equal(run("./regolith check %s/bx4.scene", tmp), 0);
     char line[200];
-    snprintf(line, sizeof line, "check 1         moon, peak q at sigma3 = 5000 Pa: expect %.4g +- ",
+    snprintf(line, sizeof line, "check 4         moon, peak q at sigma3 = 5000 Pa: expect %.4g +- ",
              q_mc / 1e3);
     expect_in(out, line);
 }
