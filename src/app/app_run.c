@@ -149,28 +149,207 @@ static void plan_tests(const scene *s, bx_plan *p) {
     p->n = p->n_env * p->n_conf;
 }
 
+/* A biaxial scene's run: its plan and, per test, the configuration, result, watcher, summary
+ * and status (heap arrays of plan.n). */
+typedef struct {
+    bx_plan plan;
+    bx_config *cfg;
+    bx_result *res;
+    bx_watch *watch;
+    bx_summary *sum;
+    const char **env_name;
+    int *rc;
+    app_frames *frames;
+} biaxial_run;
+
+static void biaxial_run_free(biaxial_run *r) {
+    if (r->frames) {
+        char e2[256];
+        app_frames_finish(r->frames, 0, 1, e2, sizeof e2);
+    }
+    if (r->res)
+        for (int t = 0; t < r->plan.n; t++) bx_result_free(&r->res[t]);
+    if (r->watch)
+        for (int t = 0; t < r->plan.n; t++) io_vtk_close(r->watch[t].vtk);
+    free(r->cfg);
+    free(r->res);
+    free(r->watch);
+    free(r->sum);
+    free(r->rc);
+    free(r->env_name);
+    free(r);
+}
+
+/* The plan and every test's configuration; NULL when out of memory. */
+static biaxial_run *biaxial_run_create(const app_options *o, const scene *s) {
+    biaxial_run *r = calloc(1, sizeof *r);
+    if (!r) return NULL;
+    plan_tests(s, &r->plan);
+    const size_t nt = (size_t)r->plan.n;
+    r->cfg = calloc(nt, sizeof *r->cfg);
+    r->res = calloc(nt, sizeof *r->res);
+    r->watch = calloc(nt, sizeof *r->watch);
+    r->sum = calloc(nt, sizeof *r->sum);
+    r->env_name = calloc(nt, sizeof *r->env_name);
+    r->rc = calloc(nt, sizeof *r->rc);
+    if (!r->cfg || !r->res || !r->watch || !r->sum || !r->rc || !r->env_name) {
+        biaxial_run_free(r);
+        return NULL;
+    }
+    for (int t = 0; t < r->plan.n; t++) {
+        const scene *se = &r->plan.env[t / r->plan.n_conf];
+        scene_bx_config(se, t % r->plan.n_conf, o->unsafe, &r->cfg[t]);
+        r->env_name[t] = se->preset;
+        if (o->threads > 0) r->cfg[t].threads = o->threads;
+    }
+    return r;
+}
+
+/* Refuse a bad time step before any work, with the scene named; warn of a loading too fast to
+ * be quasi-static (inertial number I = rate d sqrt(rho / sigma3), docs/model.md). */
+static int check_steps(const scene *s, biaxial_run *r) {
+    for (int t = 0; t < r->plan.n; t++) {
+        const bx_config *c = &r->cfg[t];
+        double dtc, dt, fv0, kv;
+        const char *bind;
+        char err[512];
+        if (bx_estimate(c, &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
+            fprintf(stderr, "regolith: %s: %s\n", s->path, err);
+            return APP_EXIT_USAGE; /* a setting refused before any work */
+        }
+        double I = c->strain_rate * (s->radius_min + s->radius_max) * sqrt(s->density / c->sigma3);
+        if (I > 1e-2)
+            fprintf(
+                stderr,
+                "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
+                t, c->sigma3, I);
+        else if (I > 1e-3)
+            fprintf(stderr,
+                    "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
+                    "1e-3, the quasi-static bound (docs/model.md); the summary marks it so\n",
+                    t, c->sigma3, I);
+        r->watch[t].expected_shear = c->max_axial_strain / (c->strain_rate * dt);
+    }
+    return 0;
+}
+
+/* Each test's watcher: progress, frames, its VTK series, its sample and checkpoint files. */
+static int prepare_watches(const app_options *o, const scene *s, const char *dir, biaxial_run *r,
+                           app_progress *prog) {
+    for (int t = 0; t < r->plan.n; t++) {
+        bx_watch *w = &r->watch[t];
+        w->prog = prog;
+        w->k = t;
+        w->frames = r->frames;
+        w->env = &r->plan.env[t / r->plan.n_conf];
+        if (app_vtk_open(s, dir, w->env->preset, t / r->plan.n_conf, r->cfg[t].sigma3, &w->vtk,
+                         &w->vtk_every))
+            return -1;
+        snprintf(w->sample, sizeof w->sample, "%s/sample_%s_%gkPa.state", dir, w->env->preset,
+                 r->cfg[t].sigma3 / 1e3);
+        snprintf(w->ckpt, sizeof w->ckpt, "%s/checkpoint_%s_%gkPa.state", dir, w->env->preset,
+                 r->cfg[t].sigma3 / 1e3);
+        app_ckpt_biaxial_files(o, s, w->sample, w->ckpt, &w->files);
+        if (w->vtk) { /* the series goes on with a resumed test */
+            w->files.extra = w->vtk;
+            w->files.extra_size = app_vtk_extra_size;
+            w->files.extra_get = app_vtk_extra_get;
+            w->files.extra_set = app_vtk_extra_set;
+        }
+    }
+    return 0;
+}
+
+/* The first failed test, named (or how to go on after an interruption); 0 when none failed. */
+static int report_failure(const scene *s, const char *dir, const biaxial_run *r) {
+    for (int t = 0; t < r->plan.n; t++) {
+        if (!r->rc[t]) continue;
+        if (app_interrupted)
+            fprintf(stderr,
+                    "regolith: interrupted; earlier results in %s are left as they were; the tests "
+                    "go on from their checkpoints and samples there: regolith run %s --resume %s\n",
+                    dir, s->path, dir);
+        else
+            fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t,
+                    r->env_name[t], r->cfg[t].sigma3, r->res[t].err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The table of the tests and each environment's envelope, on stdout. */
+static void print_results(const scene *s, const char *dir, const biaxial_run *r,
+                          const bx_envelope *env, const bx_envelope *env_ols, const int *have_env,
+                          double wall) {
+    const int nt = r->plan.n;
+    const bx_summary *sum = r->sum;
+    printf("%s: %d biaxial test%s, %d disks, dt = %.3g s (%.2f x critical %.3g s)\n", s->name, nt,
+           nt > 1 ? "s" : "", s->particles, r->res[0].dt, s->dt_safety, r->res[0].dt_crit);
+    printf("  environment  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi "
+           " max psi  steps     time\n");
+    for (int t = 0; t < nt; t++)
+        printf("  %-11s  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n",
+               r->env_name[t], sum[t].sigma3 / 1e3, sum[t].void_ratio_initial, sum[t].peak_q / 1e3,
+               sum[t].peak_phi_deg, sum[t].peak_axial_strain, sum[t].residual_phi_deg,
+               sum[t].max_dilatancy_deg, r->res[t].steps, r->res[t].wall_seconds);
+    for (int e = 0; e < r->plan.n_env; e++)
+        if (have_env[e])
+            printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa "
+                   "(r^2 = %.4f; unweighted: %.2f deg, %.3f kPa)\n",
+                   r->plan.env[e].preset, env[e].friction_angle_deg, env[e].cohesion / 1e3,
+                   env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
+    printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
+}
+
+/* Summaries, envelopes (three or more confining stresses), history.csv, summary.json, the
+ * table and the checks. */
+static int write_results(const app_options *o, const scene *s, const char *dir, biaxial_run *r,
+                         double wall) {
+    const int nt = r->plan.n, n_conf = r->plan.n_conf;
+    bx_envelope env[4], env_ols[4];
+    int have_env[4] = {0, 0, 0, 0};
+    for (int t = 0; t < nt; t++)
+        bx_summarize(r->res[t].rows, r->res[t].n_rows, r->cfg[t].sigma3,
+                     r->res[t].void_ratio_initial, &r->sum[t]);
+    for (int e = 0; e < r->plan.n_env; e++) {
+        double ss[SCENE_MAX_CONFINING], tt[SCENE_MAX_CONFINING];
+        for (int k = 0; k < n_conf; k++) {
+            ss[k] = r->sum[e * n_conf + k].peak_s;
+            tt[k] = r->sum[e * n_conf + k].peak_t;
+        }
+        have_env[e] = n_conf >= 3 && bx_mohr_coulomb(ss, tt, n_conf, &env[e]) == 0 &&
+                      bx_mohr_coulomb_unweighted(ss, tt, n_conf, &env_ols[e]) == 0;
+    }
+    char err[1024], path[1200];
+    snprintf(path, sizeof path, "%s/history.csv", dir);
+    if (io_write_history(path, r->res, r->cfg, r->env_name, nt, err, sizeof err))
+        return fprintf(stderr, "regolith: %s\n", err), -1;
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    const io_provenance prov = {app_version(), o->command_line};
+    if (io_write_summary_biaxial(path, s, r->res, r->sum, r->env_name, nt, r->plan.n_env, env,
+                                 env_ols, have_env, wall, &prov, err, sizeof err))
+        return fprintf(stderr, "regolith: %s\n", err), -1;
+    if (!o->quiet) print_results(s, dir, r, env, env_ols, have_env, wall);
+    snprintf(path, sizeof path, "%s/checks.json", dir);
+    if (s->n_checks == 0) remove(path); /* an earlier run's verdicts would stand for this one's */
+    if (s->n_checks > 0) { /* [check]: each test against its law (bx_check.h) */
+        int n_entries, failed;
+        if (bx_check_write(path, s, r->sum, r->env_name, nt, &n_entries, &failed, err, sizeof err))
+            return fprintf(stderr, "regolith: %s\n", err), -1;
+        if (!o->quiet)
+            printf("  checks: %d of %d pass (%s)\n", n_entries - failed, n_entries, path);
+    }
+    return 0;
+}
+
+/* The tests side by side, one per core: prepare (or read) each sample, shear it, then the
+ * results, the frames' movie and poster. */
 static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
-    static bx_plan plan;
-    plan_tests(s, &plan);
-    const int nt = plan.n;
-    bx_config *cfg = calloc((size_t)nt, sizeof *cfg);
-    bx_result *res = calloc((size_t)nt, sizeof *res);
-    bx_watch *watch = calloc((size_t)nt, sizeof *watch);
-    bx_summary *sum = calloc((size_t)nt, sizeof *sum);
-    const char **env_name = calloc((size_t)nt, sizeof *env_name);
-    int *rc = calloc((size_t)nt, sizeof *rc);
+    biaxial_run *r = biaxial_run_create(o, s);
+    if (!r) return fprintf(stderr, "regolith: out of memory\n"), 1;
+    const int nt = r->plan.n;
     int status = 1;
-    app_frames *frames = NULL;
-    if (!cfg || !res || !watch || !sum || !rc || !env_name) {
-        fprintf(stderr, "regolith: out of memory\n");
-        goto done;
-    }
-    for (int t = 0; t < nt; t++) {
-        const scene *se = &plan.env[t / plan.n_conf];
-        scene_bx_config(se, t % plan.n_conf, o->unsafe, &cfg[t]);
-        env_name[t] = se->preset;
-        if (o->threads > 0) cfg[t].threads = o->threads;
-    }
     {
         char err[1024];
         if (io_mkdirs(dir, err, sizeof err)) { /* before any work, not after it */
@@ -178,36 +357,13 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
             goto done;
         }
     }
-    /* Refuse a bad time step before any work, with the scene named. */
-    for (int t = 0; t < nt; t++) {
-        double dtc, dt, fv0, kv;
-        const char *bind;
-        char err[512];
-        if (bx_estimate(&cfg[t], &dtc, &dt, &fv0, &kv, &bind, err, sizeof err)) {
-            fprintf(stderr, "regolith: %s: %s\n", s->path, err);
-            status = APP_EXIT_USAGE; /* a setting refused before any work */
-            goto done;
-        }
-        double I =
-            cfg[t].strain_rate * (s->radius_min + s->radius_max) * sqrt(s->density / cfg[t].sigma3);
-        if (I > 1e-2)
-            fprintf(
-                stderr,
-                "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                "1e-2: the loading is far too fast to be quasi-static; the summary marks it so\n",
-                t, cfg[t].sigma3, I);
-        else if (I > 1e-3)
-            fprintf(stderr,
-                    "regolith: warning: test %d (sigma3 = %g Pa): inertial number %.3g is above "
-                    "1e-3, the quasi-static bound (docs/model.md); the summary marks it so\n",
-                    t, cfg[t].sigma3, I);
-        watch[t].expected_shear = cfg[t].max_axial_strain / (cfg[t].strain_rate * dt);
-    }
+    if ((status = check_steps(s, r)) != 0) goto done;
+    status = 1;
     if (!o->no_render && app_frames_wanted(s)) {
         char err[1024];
-        frames = app_frames_create(o, s, dir, nt < SNAP_MAX_PANELS ? nt : SNAP_MAX_PANELS, err,
-                                   sizeof err);
-        if (!frames) {
+        r->frames = app_frames_create(o, s, dir, nt < SNAP_MAX_PANELS ? nt : SNAP_MAX_PANELS, err,
+                                      sizeof err);
+        if (!r->frames) {
             fprintf(stderr, "regolith: %s\n", err);
             goto done;
         }
@@ -218,139 +374,39 @@ static int run_biaxial(const app_options *o, const scene *s, const char *dir) {
     int procs = omp_get_num_procs();
     int par = nt < procs ? nt : procs;
     if (par < 1) par = 1;
-    for (int t = 0; t < nt; t++) {
-        watch[t].prog = &prog;
-        watch[t].k = t;
-        watch[t].frames = frames;
-        watch[t].env = &plan.env[t / plan.n_conf];
-        if (app_vtk_open(s, dir, watch[t].env->preset, t / plan.n_conf, cfg[t].sigma3,
-                         &watch[t].vtk, &watch[t].vtk_every))
-            goto done;
-        snprintf(watch[t].sample, sizeof watch[t].sample, "%s/sample_%s_%gkPa.state", dir,
-                 watch[t].env->preset, cfg[t].sigma3 / 1e3);
-        snprintf(watch[t].ckpt, sizeof watch[t].ckpt, "%s/checkpoint_%s_%gkPa.state", dir,
-                 watch[t].env->preset, cfg[t].sigma3 / 1e3);
-        app_ckpt_biaxial_files(o, s, watch[t].sample, watch[t].ckpt, &watch[t].files);
-        if (watch[t].vtk) { /* the series goes on with a resumed test */
-            watch[t].files.extra = watch[t].vtk;
-            watch[t].files.extra_size = app_vtk_extra_size;
-            watch[t].files.extra_get = app_vtk_extra_get;
-            watch[t].files.extra_set = app_vtk_extra_set;
-        }
-    }
+    if (prepare_watches(o, s, dir, r, &prog)) goto done;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(par)
     for (int t = 0; t < nt; t++) {
-        rc[t] = bx_run_files(&cfg[t], &res[t], bx_watch_fn, &watch[t],
-                             app_vtk_observe_every(watch[t].vtk_every, 2000), &watch[t].files);
-        if (rc[t] == 0)
-            app_progress_update(&prog, t, "done", 1.0, cfg[t].max_axial_strain, res[t].steps);
-        else if (frames) app_frames_panel_failed(frames, t);
+        r->rc[t] = bx_run_files(&r->cfg[t], &r->res[t], bx_watch_fn, &r->watch[t],
+                                app_vtk_observe_every(r->watch[t].vtk_every, 2000),
+                                &r->watch[t].files);
+        if (r->rc[t] == 0)
+            app_progress_update(&prog, t, "done", 1.0, r->cfg[t].max_axial_strain,
+                                r->res[t].steps);
+        else if (r->frames) app_frames_panel_failed(r->frames, t);
     }
     const double wall = app_now() - t0;
     app_progress_finish(&prog);
     char ferr[1024] = "";
     int frames_failed = 0;
     app_frames_info finfo = {0};
-    if (frames) {
+    if (r->frames) {
         int ok = 1;
-        for (int t = 0; t < nt; t++) ok &= rc[t] == 0;
-        app_frames_get_info(frames, &finfo);
+        for (int t = 0; t < nt; t++) ok &= r->rc[t] == 0;
+        app_frames_get_info(r->frames, &finfo);
         frames_failed =
-            app_frames_finish(frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
-        frames = NULL;
+            app_frames_finish(r->frames, ok && !app_interrupted, o->quiet, ferr, sizeof ferr);
+        r->frames = NULL;
     }
     if (frames_failed) { /* first: a frame error stops the tests, whose message would hide it */
         fprintf(stderr, "regolith: frames: %s\n", ferr);
         goto done;
     }
-    for (int t = 0; t < nt; t++) {
-        if (rc[t]) {
-            if (app_interrupted)
-                fprintf(
-                    stderr,
-                    "regolith: interrupted; earlier results in %s are left as they were; the tests "
-                    "go on from their checkpoints and samples there: regolith run %s --resume %s\n",
-                    dir, s->path, dir);
-            else
-                fprintf(stderr, "regolith: %s: test %d (%s, sigma3 = %g Pa): %s\n", s->path, t,
-                        env_name[t], cfg[t].sigma3, res[t].err);
-            goto done;
-        }
-    }
-
-    bx_envelope env[4], env_ols[4];
-    int have_env[4] = {0, 0, 0, 0};
-    for (int t = 0; t < nt; t++)
-        bx_summarize(res[t].rows, res[t].n_rows, cfg[t].sigma3, res[t].void_ratio_initial, &sum[t]);
-    for (int e = 0; e < plan.n_env; e++) {
-        double ss[SCENE_MAX_CONFINING], tt[SCENE_MAX_CONFINING];
-        for (int k = 0; k < plan.n_conf; k++) {
-            ss[k] = sum[e * plan.n_conf + k].peak_s;
-            tt[k] = sum[e * plan.n_conf + k].peak_t;
-        }
-        have_env[e] = plan.n_conf >= 3 && bx_mohr_coulomb(ss, tt, plan.n_conf, &env[e]) == 0 &&
-                      bx_mohr_coulomb_unweighted(ss, tt, plan.n_conf, &env_ols[e]) == 0;
-    }
-    char err[1024], path[1200];
-    snprintf(path, sizeof path, "%s/history.csv", dir);
-    if (io_write_history(path, res, cfg, env_name, nt, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        goto done;
-    }
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    const io_provenance prov = {app_version(), o->command_line};
-    if (io_write_summary_biaxial(path, s, res, sum, env_name, nt, plan.n_env, env, env_ols,
-                                 have_env, wall, &prov, err, sizeof err)) {
-        fprintf(stderr, "regolith: %s\n", err);
-        goto done;
-    }
-    if (!o->quiet) {
-        printf("%s: %d biaxial test%s, %d disks, dt = %.3g s (%.2f x critical %.3g s)\n", s->name,
-               nt, nt > 1 ? "s" : "", s->particles, res[0].dt, s->dt_safety, res[0].dt_crit);
-        printf("  environment  sigma3(kPa)  e0      peak q(kPa)  peak phi  at strain  residual phi "
-               " max psi  steps     time\n");
-        for (int t = 0; t < nt; t++)
-            printf("  %-11s  %10.2f  %.4f  %11.3f  %7.2f   %8.4f   %11.2f  %7.2f  %8ld  %6.1fs\n",
-                   env_name[t], sum[t].sigma3 / 1e3, sum[t].void_ratio_initial, sum[t].peak_q / 1e3,
-                   sum[t].peak_phi_deg, sum[t].peak_axial_strain, sum[t].residual_phi_deg,
-                   sum[t].max_dilatancy_deg, res[t].steps, res[t].wall_seconds);
-        for (int e = 0; e < plan.n_env; e++)
-            if (have_env[e])
-                printf("  %s: Mohr-Coulomb envelope: friction angle %.2f deg, cohesion %.3f kPa "
-                       "(r^2 = %.4f; "
-                       "unweighted: %.2f deg, %.3f kPa)\n",
-                       plan.env[e].preset, env[e].friction_angle_deg, env[e].cohesion / 1e3,
-                       env[e].fit_r2, env_ols[e].friction_angle_deg, env_ols[e].cohesion / 1e3);
-        printf("  wrote %s/history.csv and %s/summary.json (%.1f s)\n", dir, dir, wall);
-    }
-    snprintf(path, sizeof path, "%s/checks.json", dir);
-    if (s->n_checks == 0) remove(path); /* an earlier run's verdicts would stand for this one's */
-    if (s->n_checks > 0) { /* [check]: each test against its law (bx_check.h) */
-        int n_entries, failed;
-        if (bx_check_write(path, s, sum, env_name, nt, &n_entries, &failed, err, sizeof err)) {
-            fprintf(stderr, "regolith: %s\n", err);
-            goto done;
-        }
-        if (!o->quiet)
-            printf("  checks: %d of %d pass (%s)\n", n_entries - failed, n_entries, path);
-    }
+    if (report_failure(s, dir, r) || write_results(o, s, dir, r, wall)) goto done;
     if (movie_and_poster(o, &finfo, NULL, dir)) goto done;
     status = 0;
 done:
-    if (frames) {
-        char e2[256];
-        app_frames_finish(frames, 0, 1, e2, sizeof e2);
-    }
-    if (res)
-        for (int t = 0; t < nt; t++) bx_result_free(&res[t]);
-    if (watch)
-        for (int t = 0; t < nt; t++) io_vtk_close(watch[t].vtk);
-    free(cfg);
-    free(res);
-    free(watch);
-    free(sum);
-    free(rc);
-    free(env_name);
+    biaxial_run_free(r);
     return status;
 }
 
