@@ -159,16 +159,5 @@ int bx_check_write(const char *path, const scene *s, const bx_summary *sum, cons
         eval_check(arr, &s->checks[i], sum, env, n_tests, n_entries, n_failed);
     cJSON_AddNumberToObject(root, "passed", *n_entries - *n_failed);
     cJSON_AddNumberToObject(root, "failed", *n_failed);
-    char *text = cJSON_Print(root);
-    cJSON_Delete(root);
-    if (!text) return snprintf(err, errlen, "%s: out of memory", path), -1;
-    io_file f;
-    if (io_open(&f, path, err, errlen)) {
-        free(text);
-        return -1;
-    }
-    fputs(text, f.fp);
-    fputc('\n', f.fp);
-    free(text);
-    return io_commit(&f, err, errlen);
+    return io_write_json(path, root, err, errlen);
 }

@@ -1,6 +1,7 @@
 /* io_atomic.c - see io_atomic.h. */
 #include "io_atomic.h"
 
+#include <cJSON.h>
 #include <dirent.h>
 #include <errno.h>
 #include <signal.h>
@@ -132,4 +133,19 @@ int io_clean_stale(const char *dir) {
     }
     closedir(d);
     return killed_commit;
+}
+
+int io_write_json(const char *path, struct cJSON *root, char *err, size_t errlen) {
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (!text) return snprintf(err, errlen, "%s: out of memory", path), -1;
+    io_file f;
+    if (io_open(&f, path, err, errlen)) {
+        cJSON_free(text);
+        return -1;
+    }
+    fputs(text, f.fp);
+    fputc('\n', f.fp);
+    cJSON_free(text);
+    return io_commit(&f, err, errlen);
 }

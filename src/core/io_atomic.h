@@ -21,6 +21,10 @@ int io_open(io_file *f, const char *path, char *err, size_t errlen);
 int io_commit(io_file *f, char *err, size_t errlen);
 /* Close and remove the temporary; the earlier file at path is untouched. Safe to call twice. */
 void io_abort(io_file *f);
+struct cJSON;
+/* A JSON document, printed (two-space indents, a final newline) and written as above; root is
+ * deleted either way. Returns 0 or -1 with a message naming the path. */
+int io_write_json(const char *path, struct cJSON *root, char *err, size_t errlen);
 /* Remove what runs that no longer exist left in dir: "NAME.tmp.PID" files and
  * ".frames.new.PID" folders (a run's frames before they are moved into place) whose PID is
  * not a live process (SIGKILL gives a run no chance to clean up). A ".commit.PID" marker of a

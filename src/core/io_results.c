@@ -98,21 +98,6 @@ static void add_common(cJSON *o, const scene *s, int particles, double dt, doubl
     cJSON_AddItemToObject(o, "scene_resolved", scene_resolved(s));
 }
 
-static int write_json(const char *path, cJSON *root, char *err, size_t errlen) {
-    char *text = cJSON_Print(root);
-    cJSON_Delete(root);
-    if (!text) return snprintf(err, errlen, "out of memory writing %s", path), -1;
-    io_file f;
-    if (io_open(&f, path, err, errlen)) {
-        cJSON_free(text);
-        return -1;
-    }
-    fputs(text, f.fp);
-    fputc('\n', f.fp);
-    cJSON_free(text);
-    return io_commit(&f, err, errlen);
-}
-
 static cJSON *envelope_json(const bx_envelope *env) {
     cJSON *st = cJSON_CreateObject();
     cJSON_AddItemToObject(st, "friction_angle_deg", num(env->friction_angle_deg));
@@ -164,7 +149,7 @@ int io_write_summary_biaxial(const char *path, const scene *s, const bx_result *
                 cJSON_AddItemToObject(by, env_name[e * (n_tests / n_env)], both);
             }
     }
-    return write_json(path, o, err, errlen);
+    return io_write_json(path, o, err, errlen);
 }
 
 double io_peak_rss_mb(void) {
@@ -182,7 +167,7 @@ int io_write_summary_free(const char *path, const scene *s, int particles, doubl
     cJSON_AddItemToObject(o, "particle_steps_per_second",
                           num(loop_seconds > 0 ? steps * (double)particles / loop_seconds : NAN));
     cJSON_AddItemToObject(o, "peak_rss_mb", num(io_peak_rss_mb()));
-    return write_json(path, o, err, errlen);
+    return io_write_json(path, o, err, errlen);
 }
 
 int io_write_summary_free_compare(const char *path, const scene *s, const io_free_env *e, int n,
@@ -226,7 +211,7 @@ int io_write_summary_free_compare(const char *path, const scene *s, const io_fre
         cJSON_AddItemToArray(arr, x);
     }
     cJSON_AddItemToObject(o, "peak_rss_mb", num(io_peak_rss_mb()));
-    return write_json(path, o, err, errlen);
+    return io_write_json(path, o, err, errlen);
 }
 
 void io_write_particles(FILE *fp, const dem_world *w) {

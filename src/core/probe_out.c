@@ -181,16 +181,5 @@ int probe_out_checks(const char *path, const scene *s, const probe_set *const *s
     }
     cJSON_AddNumberToObject(root, "passed", total - *n_failed);
     cJSON_AddNumberToObject(root, "failed", *n_failed);
-    char *text = cJSON_Print(root);
-    cJSON_Delete(root);
-    if (!text) return snprintf(err, errlen, "%s: out of memory", path), -1;
-    io_file f;
-    if (io_open(&f, path, err, errlen)) {
-        free(text);
-        return -1;
-    }
-    fputs(text, f.fp);
-    fputc('\n', f.fp);
-    free(text);
-    return io_commit(&f, err, errlen);
+    return io_write_json(path, root, err, errlen);
 }
