@@ -1,4 +1,4 @@
-/* bench_components.c - what each physics component costs per step (issue 4), for
+/* bench_components.c - what each physics component costs per step, for
  * tools/bench_components.sh and `make bench-components`: the dense 4,000-disk periodic
  * packing of scenes/study/components_4000.scene with every component off, then each switched
  * on alone (study_components.h says which values), runs interleaved, medians.

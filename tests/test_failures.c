@@ -1,4 +1,4 @@
-/* test_failures.c - each way the methods fail, provoked, and what regolith says (issue 4):
+/* test_failures.c - each way the methods fail, provoked, and what regolith says:
  * a time step above the critical one (refused; with --unsafe the blow-up is caught, the run
  * stops naming step and particle, and no frame after it is written), a rolling spring too
  * stiff for the step, the van der Waals tail unresolved by the step, a servo gain above 1,

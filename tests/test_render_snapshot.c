@@ -152,7 +152,7 @@ static void test_free_scene(void **state) {
     snap_frame_case(*state, "free_scene", RENDER_DEMO_FREE, 0, "all", "plain");
 }
 
-/* A chart like issue 4's: log x, error bars, a labelled reference line, a labelled box. */
+/* A chart like the speed-accuracy study's: log x, error bars, a labelled reference line, a labelled box. */
 static void fill_chart(chart_desc *d, double *x, double *y, double *y2, double *e) {
     for (int i = 0; i < 9; i++) {
         x[i] = pow(10.0, -5 + 0.5 * i);

@@ -1,4 +1,4 @@
-/* test_study.c - the speed-accuracy study's own machinery (issue 4): the integrators'
+/* test_study.c - the speed-accuracy study's own machinery: the integrators'
  * amplification matrices against their closed-form limits, the same integrators run on a
  * world (the core's step included) going unstable where theory says, the study's leapfrog
  * reproducing dem_world_step bit for bit, the restitution's order of convergence, the servo

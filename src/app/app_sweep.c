@@ -1,5 +1,5 @@
 /* app_sweep.c - `regolith sweep SCENE [--quick] [-o DIR]`: the paper's parameter study
- * (issue 6). Reads the grid from the scene's [sweep] section (sweep_grid.h), runs every test
+ * (docs/paper_study.md). Reads the grid from the scene's [sweep] section (sweep_grid.h), runs every test
  * one per core with a progress line over the whole grid, reads back what the cache already
  * holds (sweep_cache.h: an interrupted sweep continues where it stopped), and writes
  * strength.csv, tests.csv and the charts. */
