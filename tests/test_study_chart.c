@@ -1,4 +1,4 @@
-/* test_study_chart.c - `regolith chart --quick` as a user runs it (issue 4): it writes the
+/* test_study_chart.c - `regolith chart --quick` as a user runs it: it writes the
  * three CSVs and three PNGs, complete, with a row for every run of every sweep; the errors
  * behave (the loading error grows with the inertial number, a step past the limit is never
  * silent: it is caught or its error shows, the restitution converges at its theoretical

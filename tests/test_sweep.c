@@ -1,4 +1,4 @@
-/* test_sweep.c - `regolith sweep` (issue 6): the [sweep] section's errors, the grid it
+/* test_sweep.c - `regolith sweep`: the [sweep] section's errors, the grid it
  * expands to, the cache that makes a sweep resumable, and the trends the paper reports,
  * asserted on measured runs of a reduced grid:
  *
