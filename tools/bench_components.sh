@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench_components.sh - what each physics component of regolith costs per step (issue 4):
+# bench_components.sh - what each physics component of regolith costs per step:
 # the dense 4,000-disk periodic packing of scenes/study/components_4000.scene (the benchmark
 # packing of scenes/bench/hooke_4000.scene, under the same pure shear) with every component
 # off, and with each switched on alone: rolling resistance, van der Waals, gravity, a dashpot,
