@@ -25,12 +25,7 @@ static void write_file(const char *path, const char *text) {
     fclose(f);
 }
 
-static void expect_in(const char *needle) {
-    if (!strstr(out, needle)) {
-        print_error("output lacks '%s':\n%s\n", needle, out);
-        fail();
-    }
-}
+#define expect_in(needle) test_expect_in(out, needle)
 
 /* No temporary files left in a folder. */
 static void no_temporaries(const char *dir) {

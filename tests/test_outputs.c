@@ -18,12 +18,7 @@ static char out[65536];
 
 #define run(...) test_run(out, sizeof out, __VA_ARGS__)
 
-static void expect_in(const char *needle) {
-    if (!strstr(out, needle)) {
-        print_error("output lacks '%s':\n%s\n", needle, out);
-        fail();
-    }
-}
+#define expect_in(needle) test_expect_in(out, needle)
 
 static int setup(void **state) {
     (void)state;

@@ -17,12 +17,7 @@ static char out[65536];
 
 #define run(...) test_run(out, sizeof out, __VA_ARGS__)
 
-static void expect_in(const char *needle) {
-    if (!strstr(out, needle)) {
-        print_error("output lacks '%s':\n%s\n", needle, out);
-        fail();
-    }
-}
+#define expect_in(needle) test_expect_in(out, needle)
 
 /* 96 disks pressed together between a floor and two walls under lunar gravity with van der
  * Waals (tests/test_vtk.c's pile), 15,790 steps, a checkpoint every 5000. */

@@ -19,12 +19,7 @@ static char out[65536];
 
 #define run(...) test_run(out, sizeof out, __VA_ARGS__)
 
-static void expect_in(const char *needle) {
-    if (!strstr(out, needle)) {
-        print_error("output lacks '%s':\n%s\n", needle, out);
-        fail();
-    }
-}
+#define expect_in(needle) test_expect_in(out, needle)
 
 /* One point, three confining stresses, 100 disks to 0.4 % strain: three tests of a second or two. */
 static int setup(void **state) {

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 #include <sys/wait.h>
 
@@ -81,6 +82,15 @@ static inline int test_run(char *out, size_t n, const char *fmt, ...) {
     out[got] = 0;
     int st = pclose(p);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* Fails the test, printing both, unless text contains needle (a command's output). The tests
+ * that wrap test_run as run(...) wrap this as expect_in(needle) over the same buffer. */
+static inline void test_expect_in(const char *text, const char *needle) {
+    if (!strstr(text, needle)) {
+        print_error("output lacks '%s':\n%s\n", needle, text);
+        fail();
+    }
 }
 
 /* |actual - expected| <= tol, printing all three when it fails. */

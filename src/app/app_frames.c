@@ -55,7 +55,6 @@ struct app_frames {
     long next_frame;        /* index of the next frame to submit */
     double next_time;       /* free scenes */
     panel_state ps[SNAP_MAX_PANELS];
-    double view_w, view_h;  /* common view size (biaxial), set at the first frame */
     double view[4]; /* free scenes with several panels: xmin ymin xmax ymax of every panel */
     scene env;              /* free scenes: the environment for the labels */
     const probe_set *probes[SNAP_MAX_PANELS]; /* free scenes: drawn in the plot panel */
@@ -242,6 +241,27 @@ static void fail_frames(app_frames *f, const char *msg) {
 
 static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max);
 
+/* A biaxial frame's panels at one size, the largest of the panels' own (each captured in its
+ * own, about its centre and with its bottom platen's starting height in place): known only
+ * once every panel has been captured, so the picture does not depend on which thread ran
+ * ahead. */
+static void common_view(const app_frames *f, snap_frame *fr) {
+    double vw = 0, vh = 0;
+    for (int k = 0; k < f->n_panels; k++)
+        if (fr->panel[k].n_disks > 0)
+            vw = fmax(vw, f->ps[k].view_w), vh = fmax(vh, f->ps[k].view_h);
+    for (int k = 0; k < f->n_panels; k++) {
+        snap_panel *p = &fr->panel[k];
+        if (p->n_disks == 0) continue;
+        const double cx = 0.5 * (p->view_xmin + p->view_xmax);
+        const double y0 = p->view_ymin + 0.03 * f->ps[k].view_h;
+        p->view_xmin = cx - 0.5 * vw;
+        p->view_xmax = cx + 0.5 * vw;
+        p->view_ymin = y0 - 0.03 * vh;
+        p->view_ymax = p->view_ymin + vh;
+    }
+}
+
 /* Submit every frame for which all live panels have a queued capture. Lock held. */
 static int flush_ready(app_frames *f) {
     for (;;) {
@@ -286,6 +306,7 @@ static int flush_ready(app_frames *f) {
             ps->head++;
             ps->n--; /* head stays: a reserved entry may sit at head + n */
         }
+        if (f->biaxial) common_view(f, fr);
         char path[1200];
         snprintf(path, sizeof path, "%s/frame_%05ld.png", f->dir, f->next_frame);
         if (render_pipe_submit(f->pipe, fr, path)) {
@@ -350,8 +371,9 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
         st->sigma1 + st->sigma3 > 0
             ? asin((st->sigma1 - st->sigma3) / (st->sigma1 + st->sigma3)) * 180.0 / M_PI
             : 0.0;
-    /* The view: the consolidated sample with room to bulge sideways; same size in every
-     * panel (the first panel to get here sets it, wide enough for both). */
+    /* The view: the consolidated sample with room to bulge sideways, in the panel's own size
+     * here; flush_ready gives every panel of a frame the largest (common_view), when all of
+     * them are known whatever the threads' pace. */
     const dem_wall *walls = dem_world_walls(w);
     const double xl = walls[st->walls[2]].x1, xr = walls[st->walls[3]].x1;
     const double yb = walls[st->walls[0]].y1, yt = walls[st->walls[1]].y1;
@@ -359,13 +381,8 @@ int app_frames_biaxial(app_frames *f, int panel, const scene *env, const bx_stat
         ps->view_w = 1.25 * st->res->width0;
         ps->view_h = 1.06 * st->res->height0;
     }
-    pthread_mutex_lock(&f->lock);
-    if (f->view_w == 0 || ps->view_w > f->view_w) f->view_w = ps->view_w;
-    if (f->view_h == 0 || ps->view_h > f->view_h) f->view_h = ps->view_h;
-    const double vw = f->view_w, vh = f->view_h;
-    pthread_mutex_unlock(&f->lock);
-    const double cx = 0.5 * (xl + xr), cy = 0.5 * (yb + yt);
-    (void)cy;
+    const double vw = ps->view_w, vh = ps->view_h;
+    const double cx = 0.5 * (xl + xr);
     p->view_xmin = cx - 0.5 * vw;
     p->view_xmax = cx + 0.5 * vw;
     /* keep the bottom platen's starting height fixed in the picture */
