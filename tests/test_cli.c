@@ -39,18 +39,13 @@ static const char quick[] =
 
 static int setup(void **state) {
     (void)state;
-    snprintf(tmp, sizeof tmp, "/tmp/regolith_test_cli_%ld", (long)getpid());
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
-    if (system(cmd)) return -1;
+    if (test_dir_make(tmp, sizeof tmp, "test_cli")) return -1;
     return access("./regolith", X_OK); /* run from the top folder, after make */
 }
 
 static int teardown(void **state) {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-    return system(cmd);
+    return test_dir_remove(tmp);
 }
 
 static void help_and_usage_errors(void **st) {

@@ -39,18 +39,13 @@ static void write_file(const char *path, const char *text) {
 
 static int setup(void **state) {
     (void)state;
-    snprintf(tmp, sizeof tmp, "/tmp/regolith_test_failures_%ld", (long)getpid());
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
-    if (system(cmd)) return -1;
+    if (test_dir_make(tmp, sizeof tmp, "test_failures")) return -1;
     return access("./regolith", X_OK);
 }
 
 static int teardown(void **state) {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-    return system(cmd);
+    return test_dir_remove(tmp);
 }
 
 /* A complete PNG: the signature and, at the end, the IEND chunk. */

@@ -22,18 +22,13 @@ static char out[65536];
 
 static int setup(void **state) {
     (void)state;
-    snprintf(tmp, sizeof tmp, "/tmp/regolith_test_outputs_%ld", (long)getpid());
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
-    if (system(cmd)) return -1;
+    if (test_dir_make(tmp, sizeof tmp, "test_outputs")) return -1;
     return access("./regolith", X_OK);
 }
 
 static int teardown(void **state) {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-    return system(cmd);
+    return test_dir_remove(tmp);
 }
 
 /* A small side-by-side biaxial run with frames; longer with more strain. */

@@ -23,10 +23,8 @@ static char out[65536];
  * Waals (tests/test_vtk.c's pile), 15,790 steps, a checkpoint every 5000. */
 static int setup(void **state) {
     (void)state;
-    snprintf(tmp, sizeof tmp, "/tmp/regolith_test_resume_%ld", (long)getpid());
+    if (test_dir_make(tmp, sizeof tmp, "test_resume")) return -1;
     char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
-    if (system(cmd)) return -1;
     char path[400];
     snprintf(path, sizeof path, "%s/pile.csv", tmp);
     FILE *f = fopen(path, "w");
@@ -58,9 +56,7 @@ static int setup(void **state) {
 
 static int teardown(void **state) {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-    return system(cmd);
+    return test_dir_remove(tmp);
 }
 
 /* The outputs of run a and run b are the same bytes: trajectory, final particles, the ParaView

@@ -24,10 +24,8 @@ static char out[65536];
 /* One point, three confining stresses, 100 disks to 0.4 % strain: three tests of a second or two. */
 static int setup(void **state) {
     (void)state;
-    snprintf(tmp, sizeof tmp, "/tmp/regolith_test_shard_%ld", (long)getpid());
+    if (test_dir_make(tmp, sizeof tmp, "test_shard")) return -1;
     char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
-    if (system(cmd)) return -1;
     snprintf(cmd, sizeof cmd, "%s/tiny.scene", tmp);
     FILE *f = fopen(cmd, "w");
     if (!f) return -1;
@@ -40,9 +38,7 @@ static int setup(void **state) {
 
 static int teardown(void **state) {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-    return system(cmd);
+    return test_dir_remove(tmp);
 }
 
 static char list[8192];

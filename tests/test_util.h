@@ -43,7 +43,7 @@ static inline char *test_read_file(const char *path, size_t *len) {
 static inline int test_dir_make(char *dir, size_t n, const char *name) {
     snprintf(dir, n, "/tmp/regolith_%s_%ld", name, (long)getpid());
     char cmd[600];
-    snprintf(cmd, sizeof cmd, "mkdir -p %s", dir);
+    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir); /* empty: a reused pid's leftovers go */
     return system(cmd);
 }
 

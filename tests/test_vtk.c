@@ -20,18 +20,13 @@ static char out[65536];
 
 static int setup(void **state) {
     (void)state;
-    snprintf(tmp, sizeof tmp, "/tmp/regolith_test_vtk_%ld", (long)getpid());
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
-    if (system(cmd)) return -1;
+    if (test_dir_make(tmp, sizeof tmp, "test_vtk")) return -1;
     return access("./regolith", X_OK);
 }
 
 static int teardown(void **state) {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-    return system(cmd);
+    return test_dir_remove(tmp);
 }
 
 /* The pile: 12 x 8 disks of radius 0.500 to 0.509 mm on a square lattice 1 mm apart, between a
