@@ -28,6 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bearing.h"
 #include "scene.h"
 #include "strength.h"
 #include "validate.h"
@@ -104,20 +105,12 @@ typedef struct {
     double q_v, q_m, q_h, q_local;       /* the predictions (Pa) */
 } prediction;
 
-static double n_q(double phi) {
-    const double t = tan(M_PI / 4 + phi / 2);
-    return exp(M_PI * tan(phi)) * t * t;
-}
-
-/* The bearing capacity equation (above) for B with c, phi (rad), gamma. */
+/* The bearing capacity equation (bearing.h) for B with c, phi (deg), gamma. */
 static void predict(double c, double phi_deg, double gamma, double B, prediction *o) {
-    const double phi = phi_deg * M_PI / 180, nq = n_q(phi), nc = (nq - 1) / tan(phi);
+    bearing_capacity q;
+    bearing_surface(c, phi_deg, gamma, B, &q);
     o->c = c, o->phi = phi_deg, o->gamma = gamma;
-    o->q_v = c * nc + 0.5 * gamma * B * 2 * (nq + 1) * tan(phi);
-    o->q_m = c * nc + 0.5 * gamma * B * (nq - 1) * tan(1.4 * phi);
-    o->q_h = c * nc + 0.5 * gamma * B * 1.5 * (nq - 1) * tan(phi);
-    const double pl = atan(2 * tan(phi) / 3), nql = n_q(pl);
-    o->q_local = 2 * c / 3 * (nql - 1) / tan(pl) + 0.5 * gamma * B * 2 * (nql + 1) * tan(pl);
+    o->q_v = q.vesic, o->q_m = q.meyerhof, o->q_h = q.hansen, o->q_local = q.local;
 }
 
 /* c and phi of the footing's bed in world w at micro_separation D (strength_measure, cached):
