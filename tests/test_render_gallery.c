@@ -9,7 +9,8 @@
  * The comparison covers the whole chain a gallery scene goes through: the scene file, the bed's
  * deposition, walls and gates, both worlds of compare, the probes in the plot panel, the
  * labels and the renderer. A scene without a [snapshot] section, or without its golden image,
- * fails with a message that says how to add one.
+ * fails with a message that says how to add one; so does a scene that colours its grains by a
+ * quantity (rotation) without the colour bar that is its key.
  *
  * REGOLITH_UPDATE_GOLDEN=1 (what `make snapshots` sets) writes the goldens that are missing or
  * changed and says what changed instead of failing. REGOLITH_GOLDEN_DIR overrides tests/golden;
@@ -173,6 +174,23 @@ static int compare_golden(const char *got, const char *gdir, const char *name, i
     return rc;
 }
 
+/* A card that colours its grains by a quantity (colouring = rotation or rotation_increment)
+ * shows the colour bar that reads it: the colourbar layer, with the disks. 0, or -1 with why. */
+static int colour_key_shown(const scene *s, char *msg, size_t n) {
+    render_config cfg;
+    render_config_defaults(&cfg);
+    char err[512];
+    for (int i = 0; i < s->n_render; i++)
+        if (render_config_set(&cfg, s->render[i].key, s->render[i].value, err, sizeof err))
+            return say_why(msg, n, "%s", err);
+    if (cfg.colouring != RENDER_COLOUR_PLAIN && (cfg.layers & RENDER_LAYER_DISKS) &&
+        !(cfg.layers & RENDER_LAYER_COLORBAR))
+        return say_why(msg, n,
+                       "its grains are coloured by a quantity ([render] colouring) but the "
+                       "frame has no key for it: add colourbar to [render] layers");
+    return 0;
+}
+
 /* One gallery scene: its tiny variant against its golden. */
 static void test_scene_snapshot(void **state) {
     const char *path = *state;
@@ -195,6 +213,11 @@ static void test_scene_snapshot(void **state) {
         fail();
     }
     char dir[256], cmd[8192], out[8192], frame[1100], msg[1200];
+    if (colour_key_shown(s, msg, sizeof msg)) {
+        free(s);
+        print_error("%s: %s\n", path, msg);
+        fail();
+    }
     trt_tmpdir(dir, sizeof dir);
     int bad = snapshot_command(s, path, dir, cmd, sizeof cmd);
     free(s);
