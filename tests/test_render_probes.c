@@ -170,6 +170,42 @@ static void charts_under_wide_worlds(void **state) {
     }
 }
 
+/* Grains coloured by their rotation keep the colour bar that reads them when the charts go
+ * to the band under a wide world: it stands in the band's key, at the right, as it stands in
+ * the side column beside a tall one. Counted as the bar's red end (0xB2182B, counter-clockwise)
+ * in the lower right quarter, with the colourbar layer and without it. */
+static void colour_bar_in_the_band(void **state) {
+    fixture *fx = *state;
+    long red[2];
+    for (int bar = 0; bar <= 1; bar++) {
+        render_config cfg;
+        char err[512];
+        trt_config(&cfg, W, H);
+        assert_int_equal(render_config_set(&cfg, "colouring", "rotation", err, sizeof err), 0);
+        assert_int_equal(render_config_set(&cfg, "layers",
+                                           bar ? "disks walls labels plot legend colourbar"
+                                               : "disks walls labels plot legend",
+                                           err, sizeof err),
+                         0);
+        render_ctx *ctx = render_create(&cfg, err, sizeof err);
+        assert_non_null(ctx);
+        assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_FREE, 0, 0.6), 0);
+        fill(fx->f, 2);
+        if (render_frame(ctx, fx->f, err, sizeof err)) {
+            render_destroy(ctx);
+            print_error("render_frame: %s\n", err);
+            fail();
+        }
+        red[bar] = count_in(ctx, W * 3 / 4, H / 2, W, H, 0xB2182B);
+        render_destroy(ctx);
+    }
+    if (!(red[1] - red[0] > 20)) { /* the bar's reddest sixteenth: some 30 pixels at 640 x 360 */
+        print_error("the band's key: %ld pixels of the bar's red end with the colourbar layer, "
+                    "%ld without\n", red[1], red[0]);
+        fail();
+    }
+}
+
 /* A frame that copies another carries its series (snap_frame_copy). */
 static void series_copied(void **state) {
     fixture *fx = *state;
@@ -189,6 +225,7 @@ int main(void) {
         cmocka_unit_test(probes_make_a_plot),
         cmocka_unit_test(both_environments_drawn),
         cmocka_unit_test(charts_under_wide_worlds),
+        cmocka_unit_test(colour_bar_in_the_band),
         cmocka_unit_test(series_copied),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -985,8 +985,9 @@ static int draw_side_column(render_ctx *ctx, const snap_frame *f, const frame_la
     return 0;
 }
 
-/* The band under the panels (across): the probes' charts side by side, the legend at the
- * right. */
+/* The band under the panels (across): the probes' charts side by side, the key at the
+ * right: the environments' curves, the legend, and the colour bar under them when the grains
+ * are coloured by a quantity (as the side column has it). */
 static int draw_band(render_ctx *ctx, const snap_frame *f, const frame_layout *lay, char *err,
                      size_t errlen) {
     const float W = (float)ctx->cfg.width, m = lay->m, fp = lay->fp, sp = lay->sp;
@@ -996,6 +997,7 @@ static int draw_band(render_ctx *ctx, const snap_frame *f, const frame_layout *l
     float leg_w = legend_rows(&lay->it) ? legend_width(ctx, &lay->it, sp) : 0;
     for (int i = 0; i < lay->n; i++)
         leg_w = fmaxf(leg_w, sl + 0.6f * sp + render_text_width(ctx, sp, f->panel[i].env_name));
+    if (lay->want_bar) leg_w = fmaxf(leg_w, 14.0f * sp); /* room for the bar's five ticks */
     leg_w += 2 * m;
     if (draw_series_plot(ctx, f, lay->views, m, lay->band_y, W - 2 * m - leg_w, lay->band_h, fp,
                          1)) {
@@ -1014,7 +1016,9 @@ static int draw_band(render_ctx *ctx, const snap_frame *f, const frame_layout *l
                     f->panel[i].env_name);
     }
     if (legend_rows(&lay->it))
-        draw_legend(ctx, &lay->it, lx, ly + 0.5f * row, leg_w - 2 * m, sp, 0.55f * sp);
+        ly += draw_legend(ctx, &lay->it, lx, ly + 0.5f * row, leg_w - 2 * m, sp, 0.55f * sp) +
+              row;
+    if (lay->want_bar) draw_colourbar(ctx, lx, ly + 0.3f * fp, leg_w - 2 * m - 0.2f * fp, sp);
     return 0;
 }
 
