@@ -83,6 +83,7 @@ typedef struct {
     int ok;              /* the run exited 0 and its checks.json was read */
     int status;          /* its exit status (-1: not run, e.g. another shard's) */
     double seconds;      /* its wall time when it ran (also when read back from the stamp) */
+    double cpu_seconds;  /* its user + system CPU time when it ran (0 in a stamp that predates it) */
     char dir[1100];      /* DIR/runs/STUDY/LABEL */
     struct cJSON *checks;   /* checks.json's "checks" array (NULL when absent) */
     struct cJSON *summary;  /* summary.json (NULL when absent) */

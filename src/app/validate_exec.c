@@ -1,6 +1,6 @@
 /* validate_exec.c - the runs of `regolith validate` as child processes, several at once, each
  * stamped when it ends (DIR/runs/STUDY/LABEL/validate_run.json: its command, the hash of its
- * scene file, the physics code's identity, its exit status and wall time), so that running
+ * scene file, the physics code's identity, its exit status, wall time and CPU time), so that running
  * validate again skips every run whose stamp still matches: the resumability of make paper.
  * A run's stdout and stderr go to log.txt beside its outputs. */
 #include <cJSON.h>
@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -58,14 +59,14 @@ static cJSON *read_json(const char *path) {
 /* 1 when the stamp in rdir matches the command and the scene: the run is done (its status and
  * time into *status, *seconds). */
 static int stamp_matches(const char *rdir, const char *line, const char *hash, int *status,
-                         double *seconds) {
+                         double *seconds, double *cpu) {
     char p[1300];
     snprintf(p, sizeof p, "%s/validate_run.json", rdir);
     cJSON *j = read_json(p);
     if (!j) return 0;
     const cJSON *c = cJSON_GetObjectItem(j, "command"), *h = cJSON_GetObjectItem(j, "scene_hash"),
                 *code = cJSON_GetObjectItem(j, "code"), *st = cJSON_GetObjectItem(j, "status"),
-                *s = cJSON_GetObjectItem(j, "seconds");
+                *s = cJSON_GetObjectItem(j, "seconds"), *u = cJSON_GetObjectItem(j, "cpu_seconds");
     int ok = cJSON_IsString(c) && !strcmp(c->valuestring, line) && cJSON_IsString(h) &&
              !strcmp(h->valuestring, hash) && cJSON_IsString(code) &&
              !strcmp(code->valuestring, VALIDATE_CODE_ID) && cJSON_IsNumber(st) &&
@@ -73,6 +74,7 @@ static int stamp_matches(const char *rdir, const char *line, const char *hash, i
     if (ok) {
         *status = st->valueint;
         *seconds = cJSON_IsNumber(s) ? s->valuedouble : 0.0;
+        *cpu = cJSON_IsNumber(u) ? u->valuedouble : 0.0;
         /* a run that passed must still have its results */
         snprintf(p, sizeof p, "%s/checks.json", rdir);
         if (*status == 0 && access(p, R_OK)) ok = 0;
@@ -82,7 +84,7 @@ static int stamp_matches(const char *rdir, const char *line, const char *hash, i
 }
 
 static int stamp_write(const char *rdir, const char *line, const char *hash, int status,
-                       double seconds, char *err, size_t n) {
+                       double seconds, double cpu, char *err, size_t n) {
     cJSON *j = cJSON_CreateObject();
     if (!j) return snprintf(err, n, "out of memory"), -1;
     cJSON_AddStringToObject(j, "command", line);
@@ -90,6 +92,7 @@ static int stamp_write(const char *rdir, const char *line, const char *hash, int
     cJSON_AddStringToObject(j, "code", VALIDATE_CODE_ID);
     cJSON_AddNumberToObject(j, "status", status);
     cJSON_AddNumberToObject(j, "seconds", seconds);
+    cJSON_AddNumberToObject(j, "cpu_seconds", cpu);
     char p[1300];
     snprintf(p, sizeof p, "%s/validate_run.json", rdir);
     return io_write_json(p, j, err, n);
@@ -163,7 +166,7 @@ int val_exec(const char *exe, const char *dir, const val_plan *all, const int *i
             val_argv_free(argv);
             scene_hash(r->scene, tmp.hash, sizeof tmp.hash);
             if (!fresh && stamp_matches(tmp.dir, tmp.line, tmp.hash, &res[i].status,
-                                        &res[i].seconds)) {
+                                        &res[i].seconds, &res[i].cpu_seconds)) {
                 cached[i] = 1;
                 n_cached++;
                 done++;
@@ -182,8 +185,11 @@ int val_exec(const char *exe, const char *dir, const val_plan *all, const int *i
         /* a signal that came between the poll above and the wait below must not wait for the
          * runs in flight to finish (minutes): stop them now */
         if (rc || running == 0 || app_interrupted) break;
+        /* wait4, not waitpid: the child's user + system time is the run's cost whatever else
+         * shares the machine, where its wall time is not (docs/validate.md, "Cost") */
         int st;
-        const pid_t p = waitpid(-1, &st, 0);
+        struct rusage ru;
+        const pid_t p = wait4(-1, &st, 0, &ru);
         if (p < 0) {
             if (errno == EINTR && app_interrupted) break;
             if (errno == EINTR) continue;
@@ -201,15 +207,17 @@ int val_exec(const char *exe, const char *dir, const val_plan *all, const int *i
         const val_run *r = &all->runs[c[k].run];
         res[c[k].run].status = status;
         res[c[k].run].seconds = app_now() - c[k].t0;
+        res[c[k].run].cpu_seconds = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+                                    (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
         done++;
         char what[200];
-        snprintf(what, sizeof what, "%s/%s %.1f s%s", r->study, r->label, res[c[k].run].seconds,
-                 status ? (status >= APP_EXIT_SIGNAL ? " (stopped)" : " (FAILED)") : "");
+        snprintf(what, sizeof what, "%s/%s %.1f s (%.1f CPU-s)%s", r->study, r->label,
+                 res[c[k].run].seconds, res[c[k].run].cpu_seconds, status ? (status >= APP_EXIT_SIGNAL ? " (stopped)" : " (FAILED)") : "");
         progress(quiet, done, n, n_cached, what);
         /* an interrupted run is not stamped: it runs again next time */
         if (status < APP_EXIT_SIGNAL &&
-            stamp_write(c[k].dir, c[k].line, c[k].hash, status, res[c[k].run].seconds, err,
-                        errlen)) {
+            stamp_write(c[k].dir, c[k].line, c[k].hash, status, res[c[k].run].seconds,
+                        res[c[k].run].cpu_seconds, err, errlen)) {
             rc = -1;
             break;
         }

@@ -69,4 +69,17 @@ int val_out_write(const char *dir, const val_study *st, val_out *o, int charts, 
 /* The checks.csv line(s) of a study's checks. */
 void val_out_checks_csv(val_buf *b, const val_study *st, const val_out *o);
 
+/* The cost (validate_cost.c): the CPU-seconds of the runs and of each study's law. */
+typedef struct {
+    val_buf csv;        /* cost.csv's study lines */
+    double runs, law;   /* totals */
+} val_cost;
+/* This process's user + system CPU time so far (all its threads). */
+double val_cpu_self(void);
+/* Add a study: its runs' CPU-seconds (res[0..p->n)) and its law's. */
+void val_cost_study(val_cost *c, const val_study *st, const val_plan *p, const val_result *res,
+                    double law_cpu);
+/* Write DIR/cost.csv and print the total and the minutes on `cores` free cores; frees c. */
+int val_cost_write(const char *dir, val_cost *c, int cores, int quiet, char *err, size_t n);
+
 #endif

@@ -318,13 +318,14 @@ static int write_text(const char *dir, const char *name, const val_buf *b, char 
 /* runs.csv: every run's command, status, time and whether it was read back. */
 static void runs_csv(val_buf *b, const char *exe, const char *dir, const val_plan *all,
                      const val_result *res, const int *cached) {
-    val_buf_printf(b, "study,run,seed,variable,value,status,seconds,cached,command\n");
+    val_buf_printf(b, "study,run,seed,variable,value,status,seconds,cpu_seconds,cached,command\n");
     for (int i = 0; i < all->n; i++) {
         const val_run *r = &all->runs[i];
         char line[4096];
         val_argv_free(val_run_argv(exe, dir, r, line, sizeof line));
-        val_buf_printf(b, "%s,%s,%u,%s,%.6g,%d,%.1f,%d,\"", r->study, r->label, r->seed, r->var,
-                       r->value, res[i].status, res[i].seconds, cached[i]);
+        val_buf_printf(b, "%s,%s,%u,%s,%.6g,%d,%.1f,%.1f,%d,\"", r->study, r->label, r->seed,
+                       r->var, r->value, res[i].status, res[i].seconds, res[i].cpu_seconds,
+                       cached[i]);
         for (const char *c = line; *c; c++) val_buf_printf(b, *c == '"' ? "\"\"" : "%c", *c);
         val_buf_printf(b, "\"\n");
     }
@@ -332,10 +333,11 @@ static void runs_csv(val_buf *b, const char *exe, const char *dir, const val_pla
 
 /* Each selected study's law over its runs, its outputs, and the summary. */
 static int gather(const args *a, const char *exe, const val_plan *plans, const val_plan *all,
-                  val_result *res, const int *cached) {
+                  val_result *res, const int *cached, int cores) {
     char err[1200];
     int rc = APP_EXIT_OK, off = 0;
     val_buf checks = {0}, runs = {0};
+    val_cost cost = {0};
     val_buf_printf(&checks, "card,study,check,where,seed,variable,value,measured,expected,"
                             "tolerance,low,high,result,formula\n");
     if (io_mkdirs(a->dir, err, sizeof err)) {
@@ -351,11 +353,13 @@ static int gather(const args *a, const char *exe, const val_plan *plans, const v
         memset(&o, 0, sizeof o);
         err[0] = 0;
         tally t = {0, 0};
+        const double cpu0 = val_cpu_self();
         if (st->law(&plans[s], res + off, &o, err, sizeof err) ||
             val_out_write(a->dir, st, &o, a->charts, err, sizeof err)) {
             fprintf(stderr, "regolith: validate: study %s: %s\n", st->name, err);
             rc = APP_EXIT_FAILED;
         }
+        val_cost_study(&cost, st, &plans[s], res + off, val_cpu_self() - cpu0);
         for (int k = 0; k < o.n_checks; k++) {
             t.run++;
             t.passed += o.checks[k].pass;
@@ -381,9 +385,13 @@ static int gather(const args *a, const char *exe, const val_plan *plans, const v
         fprintf(stderr, "regolith: validate: %s\n", err);
         rc = APP_EXIT_FAILED;
     }
+    if (val_cost_write(a->dir, &cost, cores, a->quiet, err, sizeof err)) {
+        fprintf(stderr, "regolith: validate: %s\n", err);
+        rc = APP_EXIT_FAILED;
+    }
     free(checks.s);
     free(runs.s);
-    if (!a->quiet) printf("outputs in %s (checks.csv, summary.json, runs.csv)\n", a->dir);
+    if (!a->quiet) printf("outputs in %s (checks.csv, summary.json, runs.csv, cost.csv)\n", a->dir);
     return rc;
 }
 
@@ -426,7 +434,7 @@ int val_main(int argc, char **argv) {
         } else if (e > 0) rc = e;
         else if (!a.n_shards) {
             for (int i = 0; i < all.n; i++) val_result_read(&res[i]);
-            rc = gather(&a, exe, plans, &all, res, cached);
+            rc = gather(&a, exe, plans, &all, res, cached, jobs);
         } else {
             for (int k = 0; k < n_idx; k++)
                 if (res[idx[k]].status) rc = APP_EXIT_FAILED;
