@@ -86,6 +86,13 @@ static void quick_and_resume(void **st) {
     assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(j, "cards")) >= 1);
     cJSON_Delete(j);
     assert_true(count_lines(runs, ",0,") >= 2); /* runs that ran, exit 0 */
+    /* the cost: a line per study and the total, the runs' CPU-seconds above zero */
+    char *cost = file(dir, "cost.csv");
+    assert_non_null(cost);
+    const char *total = strstr(cost, "\ntotal,,");
+    assert_non_null(total);
+    assert_true(atof(total + strlen("\ntotal,,")) > 0);
+    free(cost);
     /* again: nothing runs, the same bytes */
     assert_int_equal(run("./regolith validate --quick -q -o %s", dir), 0);
     char *runs2 = file(dir, "runs.csv"), *checks2 = file(dir, "checks.csv"),
