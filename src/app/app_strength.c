@@ -46,6 +46,7 @@ static const char usage[] =
     "                         with poster.png; the tests run (the cache is not read)\n"
     "      --movie            with --frames: DIR/movie.mp4 too\n"
     "  -j, --threads=N        threads per test (default 1; the tests run one per core)\n"
+    "      --jobs=N           tests at once (default: one per core; validate's runs: 1)\n"
     "  -q, --quiet            no progress lines\n"
     "  -h, --help             this text\n";
 
@@ -106,6 +107,7 @@ static int parse(int argc, char **argv, strength_args *a) {
                                          {"quick", no_argument, 0, 'Q'},
                                          {"strict", no_argument, 0, 'X'},
                                          {"threads", required_argument, 0, 'j'},
+                                         {"jobs", required_argument, 0, 'J'},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"no-chart", no_argument, 0, 'N'},
                                          {"frames", no_argument, 0, 'F'},
@@ -149,6 +151,13 @@ static int parse(int argc, char **argv, strength_args *a) {
             a->so.threads = (int)strtol(optarg, &end, 10);
             if (*end || a->so.threads < 1 || a->so.threads > 64)
                 return fprintf(stderr, "regolith: strength: --threads '%s': expected 1 to 64\n",
+                               optarg),
+                       -1;
+            break;
+        case 'J':
+            a->so.jobs = (int)strtol(optarg, &end, 10);
+            if (*end || a->so.jobs < 1 || a->so.jobs > 256)
+                return fprintf(stderr, "regolith: strength: --jobs '%s': expected 1 to 256\n",
                                optarg),
                        -1;
             break;

@@ -19,7 +19,8 @@
  * Every run is an ordinary
  *     regolith run SCENE --no-render --quiet --threads 1 -o DIR/runs/STUDY/LABEL
  *                  --set scene.seed=SEED --set KEY=VALUE ...
- * run as a child process, several at once. A run whose DIR/runs/STUDY/LABEL/validate_run.json
+ * (or, for a run added by val_add_strength, `regolith strength SCENE ...` with the same
+ * folder, seed and overrides) run as a child process, several at once. A run whose DIR/runs/STUDY/LABEL/validate_run.json
  * records the same command, the same scene file (its hash) and the same physics code is not
  * run again (resumable, like make paper); --fresh runs everything again.
  *
@@ -44,6 +45,7 @@
 #define VAL_MAX_SETS 16   /* --set overrides per run, besides the seed */
 #define VAL_MAX_PARAM 8   /* numbers a plan keeps with a run for its law */
 #define VAL_MAX_CHARTS 4  /* charts in a study's figure */
+#define VAL_MAX_ARGS 8    /* further command-line arguments per run (val_arg) */
 
 /* One run of a study. */
 typedef struct {
@@ -58,6 +60,10 @@ typedef struct {
     const char *study;                /* set by the framework */
     int bad;                          /* a val_set was refused (the framework says so) */
     int over_seeds;                   /* 1: a check over seeds (val_over_seeds), no seed */
+    char command[16];                 /* the regolith command: "run" (val_add) or "strength"
+                                       * (val_add_strength) */
+    char args[VAL_MAX_ARGS][200];     /* further arguments, one word each (val_arg) */
+    int n_args;
 } val_run;
 
 typedef struct {
@@ -71,6 +77,17 @@ typedef struct {
  * label is not a valid folder name or is taken (a message in p's error, see val_plan_error). */
 val_run *val_add(val_plan *p, const char *scene, const char *label, unsigned seed,
                  const char *var, double value);
+/* A run that is a shear box measurement of the scene's bed (docs/strength.md) rather than a
+ * simulation of the scene: `regolith strength SCENE --quiet --threads 1 --jobs 1 --no-chart
+ * -o DIR --set scene.seed=SEED --set ... ARGS` (val_arg gives --env, --stress, --quick ...),
+ * stamped, resumed and sharded like every run. Its outputs are strength.json, strength.csv,
+ * curves_ENV.csv and checks.json in the run's folder (val_run_json reads strength.json). */
+val_run *val_add_strength(val_plan *p, const char *scene, const char *label, unsigned seed,
+                          const char *var, double value);
+/* One further argument (a single word, printf-style: val_arg(r, "--stress=%g %g %g", ...)),
+ * after the --set overrides. 0 or -1 (more than VAL_MAX_ARGS, or too long). */
+int val_arg(val_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
 /* One --set override, printf-style: val_set(r, "bed.count=%d", 300). Returns 0 or -1 (more
  * than VAL_MAX_SETS, or too long). A plan may return -1 when val_add gives NULL or val_set
  * -1: the framework names the reason. */
@@ -100,6 +117,9 @@ int val_run_probe(val_result *r, const char *env, const char *column, const doub
                   const double **v);
 /* The last value of a probe column for an environment; NaN when absent. */
 double val_run_probe_last(val_result *r, const char *env, const char *column);
+/* A JSON file of the run's folder (e.g. "strength.json"), parsed; the caller frees it with
+ * cJSON_Delete. NULL when absent or unreadable. */
+struct cJSON *val_run_json(const val_result *r, const char *name);
 
 /* What a law writes. The framework owns it; the law only calls the functions below. */
 typedef struct val_out val_out;

@@ -176,9 +176,9 @@ static int plan_all(const args *a, val_plan *plans, int n_st, val_plan *all) {
             val_run *r = &plans[s].runs[i];
             r->study = st->name;
             if (r->bad) {
-                fprintf(stderr, "regolith: validate: study %s, run %s: a --set is too long or "
-                                "there are more than %d\n",
-                        st->name, r->label, VAL_MAX_SETS);
+                fprintf(stderr, "regolith: validate: study %s, run %s: a --set or an argument is "
+                                "too long, or there are more than %d (--set) or %d (arguments)\n",
+                        st->name, r->label, VAL_MAX_SETS, VAL_MAX_ARGS);
                 return -1;
             }
             if (append(all, r)) return fprintf(stderr, "regolith: validate: out of memory\n"), -1;

@@ -49,7 +49,26 @@ val_run *val_add(val_plan *p, const char *scene, const char *label, unsigned see
     snprintf(r->var, sizeof r->var, "%s", var ? var : "");
     r->seed = seed;
     r->value = value;
+    snprintf(r->command, sizeof r->command, "run");
     return r;
+}
+
+val_run *val_add_strength(val_plan *p, const char *scene, const char *label, unsigned seed,
+                          const char *var, double value) {
+    val_run *r = val_add(p, scene, label, seed, var, value);
+    if (r) snprintf(r->command, sizeof r->command, "strength");
+    return r;
+}
+
+int val_arg(val_run *r, const char *fmt, ...) {
+    if (r->n_args >= VAL_MAX_ARGS) return r->bad = 1, -1;
+    va_list ap;
+    va_start(ap, fmt);
+    const int w = vsnprintf(r->args[r->n_args], sizeof r->args[0], fmt, ap);
+    va_end(ap);
+    if (w <= 0 || (size_t)w >= sizeof r->args[0]) return r->bad = 1, -1;
+    r->n_args++;
+    return 0;
 }
 
 int val_set(val_run *r, const char *fmt, ...) {
@@ -109,11 +128,16 @@ char **val_run_argv(const char *exe, const char *dir, const val_run *r, char *li
     val_run_dir(dir, r, out, sizeof out);
     snprintf(seed, sizeof seed, "scene.seed=%u", r->seed);
     /* one thread per world: the runs go several at once, and a compare scene's two worlds
-     * already run side by side */
-    const char *fixed[] = {"run", r->scene, "--no-render", "--quiet", "--threads", "1",
-                           "-o", out, "--set", seed};
-    const int nf = (int)(sizeof fixed / sizeof fixed[0]);
-    char **argv = calloc((size_t)(1 + nf + 2 * r->n_sets + 1), sizeof *argv);
+     * already run side by side; a strength run's tests one after another (--jobs 1), each on
+     * one thread, so that a run is one core's work whatever its kind */
+    const char *sim[] = {"run", r->scene, "--no-render", "--quiet", "--threads", "1",
+                         "-o", out, "--set", seed};
+    const char *box[] = {"strength", r->scene, "--quiet", "--threads", "1", "--jobs", "1",
+                         "--no-chart", "-o", out, "--set", seed};
+    const int strength = !strcmp(r->command, "strength");
+    const char **fixed = strength ? box : sim;
+    const int nf = strength ? (int)(sizeof box / sizeof box[0]) : (int)(sizeof sim / sizeof sim[0]);
+    char **argv = calloc((size_t)(1 + nf + 2 * r->n_sets + r->n_args + 1), sizeof *argv);
     if (!argv) return NULL;
     int k = 0;
     argv[k++] = strdup(exe);
@@ -122,6 +146,7 @@ char **val_run_argv(const char *exe, const char *dir, const val_run *r, char *li
         argv[k++] = strdup("--set");
         argv[k++] = strdup(r->sets[i]);
     }
+    for (int i = 0; i < r->n_args; i++) argv[k++] = strdup(r->args[i]);
     line[0] = 0;
     for (int i = 0; i < k; i++) {
         if (!argv[i]) return val_argv_free(argv), NULL;

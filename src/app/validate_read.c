@@ -57,6 +57,15 @@ void val_result_read(val_result *res) {
     res->ok = res->status == 0 && res->checks != NULL;
 }
 
+cJSON *val_run_json(const val_result *r, const char *name) {
+    char p[1300];
+    snprintf(p, sizeof p, "%s/%s", r->dir, name);
+    char *s = slurp(p);
+    cJSON *j = s ? cJSON_Parse(s) : NULL;
+    free(s);
+    return j;
+}
+
 static void probes_free(val_probes *pr) {
     if (!pr) return;
     for (int i = 0; i < pr->n_got; i++) free(pr->got[i]);

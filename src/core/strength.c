@@ -4,6 +4,7 @@
 #include <cJSON.h>
 #include <errno.h>
 #include <math.h>
+#include <omp.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -407,7 +408,8 @@ static int run_tests(const plan *pl, const strength_options *o, const shear_box_
     /* the tests are independent: one per core, each world on one thread */
     shear_box_config cfg = pl->cfg;
     if (cfg.threads <= 0) cfg.threads = 1;
-#pragma omp parallel for schedule(dynamic, 1)
+    const int jobs = o->jobs > 0 ? o->jobs : omp_get_num_procs();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(jobs)
     for (int i = 0; i < pl->n; i++) {
         errs[i][0] = 0;
         const int watched = o->observe && i == o->observe_point;

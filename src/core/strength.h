@@ -61,6 +61,7 @@ typedef struct {
     int quick;              /* a smaller box and a faster shear (tests, previews): its own key */
     double height;          /* H for the default stresses (m); 0: the scene bed's own height */
     int threads;            /* per world; 0: the scene's */
+    int jobs;               /* tests at once; 0: one per core (a validate run: 1) */
     int unsafe;             /* as --unsafe */
     int quiet;              /* no progress lines on stderr */
     const char *curves_csv; /* NULL, or where to write tau against displacement of every test */
