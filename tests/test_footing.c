@@ -26,11 +26,13 @@
  * (e = 0.30-0.32 against 0.35).
  *
  * The bed's phi: the quick shear box of the same bed (`regolith strength FILE --quick
- * --stress="1000 3000 10000"` on the scene below, seeds 2-9 and 7), the line through the
- * origin (c = 0: no adhesion on Earth) of 8 seeds' 24 points: phi = 47.4 deg, the seeds'
- * standard deviation 7.1 deg, the mean's standard error 2.5 deg. One quick box of 85 grains
- * at this size reads anywhere from 36 to 58 deg (seeds 4 and 6), so the test does not measure
- * phi itself: a single reading would move the bracket by a factor of three. The bracket's ends
+ * --stress="1000 3000 10000"` on the scene below at seeds 2-9; seed 1's sample did not come to
+ * rest under the lid), the line through the origin (c = 0: no adhesion on Earth) of those 8
+ * seeds' 24 points: phi = 47.4 deg, the seeds' standard deviation 7.1 deg, the mean's standard
+ * error 2.5 deg. One quick box of 85 grains at this size reads anywhere from 36 to 58 deg
+ * (seeds 4 and 6; its sample consolidates to e = 0.21-0.27, denser than the bed), so the test
+ * does not measure phi itself: a single reading would move the bracket's upper end by a
+ * factor of ten or more. The bracket's ends
  * are taken at phi -+ 2 standard errors (42.4 and 52.4 deg): 10 kPa to 0.9 MPa for this bed.
  *
  * What the bracket catches, and what not: a footing that is not loaded (q_ult empty, or the
@@ -52,11 +54,11 @@ static char tmp[256], scene_path[400];
 static char out[65536];
 #define run(...) test_run(out, sizeof out, __VA_ARGS__)
 
-#define B_WIDTH 0.045     /* m, the footing (body 1's points) */
+#define B_WIDTH    0.045  /* m, the footing (body 1's points) */
 #define SETTLEMENT 0.0045 /* m, B/10: the probe's criterion */
-#define SEATING 1000.0    /* Pa, the servo's first target */
-#define RHO_S 3100.0      /* kg/m^3, the grains */
-#define PHI_BED 47.4      /* deg, the bed's quick shear box (above) */
+#define SEATING    1000.0 /* Pa, the servo's first target */
+#define RHO_S      3100.0 /* kg/m^3, the grains */
+#define PHI_BED    47.4   /* deg, the bed's quick shear box (above) */
 #define PHI_BED_SE 2.5    /* deg, its standard error over 8 seeds */
 
 /* The card's scene at the coarse size, on Earth only. */
@@ -125,8 +127,8 @@ static void factors_match_tables(void **st) {
 }
 
 typedef struct {
-    double q_ult;     /* the probe's */
-    double q_series;  /* recomputed from the pressure and settlement series */
+    double q_ult;    /* the probe's */
+    double q_series; /* recomputed from the pressure and settlement series */
     double void_ratio;
 } footing_run;
 
@@ -168,6 +170,8 @@ static footing_run run_footing(int seed) {
 
 static void footing_between_local_and_general(void **st) {
     (void)st;
+    /* the card's seed and the next (83 and 74 kPa: the upper half of the nine seeds' 23-84;
+     * the bracket's lower end, 10 kPa, is below all nine) */
     static const int seeds[2] = {7, 8};
     double sum = 0, e = 0;
     for (int k = 0; k < 2; k++) {
@@ -175,7 +179,8 @@ static void footing_between_local_and_general(void **st) {
         /* it plunged by B/10 within the run, under a load the servo raised */
         if (!isfinite(r.q_ult) || !(r.q_ult > 3 * SEATING)) {
             print_error("seed %d: q_ult %g Pa: the footing did not reach B/10 under a rising "
-                        "load\n", seeds[k], r.q_ult);
+                        "load\n",
+                        seeds[k], r.q_ult);
             fail();
         }
         /* the probe's criterion: the largest pressure up to the first sample at B/10 */
@@ -193,8 +198,8 @@ static void footing_between_local_and_general(void **st) {
                     PHI_BED + 2 * PHI_BED_SE);
         fail();
     }
-    printf("footing: q_ult %.1f kPa (two seeds), Terzaghi's bracket %.1f to %.1f kPa\n",
-           q / 1e3, lo.local_low / 1e3, hi.high / 1e3);
+    printf("footing: q_ult %.1f kPa (two seeds), Terzaghi's bracket %.1f to %.1f kPa\n", q / 1e3,
+           lo.local_low / 1e3, hi.high / 1e3);
 }
 
 int main(void) {

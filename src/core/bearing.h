@@ -15,7 +15,7 @@
 #define BEARING_H
 
 typedef struct {
-    double n_q, n_c;                   /* Prandtl-Reissner */
+    double n_q, n_c; /* Prandtl-Reissner */
     double n_g_vesic, n_g_meyerhof, n_g_hansen;
 } bearing_factors;
 
