@@ -101,6 +101,10 @@ static void quick_and_resume(void **st) {
     assert_string_equal(summary, summary2);
     const int n_runs = count_lines(runs2, "run scenes/");
     assert_int_equal(count_lines(runs2, ",1,\"run "), n_runs); /* cached, every one */
+    /* a shear box (the shear study's) is a run too: stamped and read back like the others */
+    const int n_boxes = count_lines(runs2, "strength scenes/");
+    assert_true(n_boxes >= 1);
+    assert_int_equal(count_lines(runs2, ",1,\"strength "), n_boxes);
     /* a stamp whose command differs: that run alone runs again */
     assert_int_equal(run("f=$(ls -d %s/runs/column/*/ | head -1)validate_run.json && "
                          "sed -i 's/\"command\":[[:space:]]*\"run /\"command\": \"old /' $f && "

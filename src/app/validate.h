@@ -121,6 +121,16 @@ double val_run_probe_last(val_result *r, const char *env, const char *column);
  * cJSON_Delete. NULL when absent or unreadable. */
 struct cJSON *val_run_json(const val_result *r, const char *name);
 
+/* One of a card's own checks as the run wrote it (checks.json: name, value, expect,
+ * tolerance, formula, pass), for a study that runs a card at several seeds. */
+typedef struct {
+    double value, expect, tolerance;
+    const char *formula; /* points into the result (valid until the framework frees it) */
+    int pass;
+} val_card;
+/* The check named `name` of run r; 0, or -1 when absent (out's numbers NaN, pass 0). */
+int val_card_check(const val_result *r, const char *name, val_card *out);
+
 /* What a law writes. The framework owns it; the law only calls the functions below. */
 typedef struct val_out val_out;
 

@@ -12,6 +12,9 @@ extern const val_study val_study_trench_threshold;
 extern const val_study val_study_crater;
 extern const val_study val_study_bootprint;
 extern const val_study val_study_trench;
+extern const val_study val_study_shear;
+extern const val_study val_study_biaxial;
+extern const val_study val_study_footing_seeds;
 
 const val_study *const val_studies[] = {
     &val_study_hopper,
@@ -19,7 +22,10 @@ const val_study *const val_studies[] = {
     &val_study_crater,
     &val_study_bootprint,
     &val_study_footing,
+    &val_study_footing_seeds,
     &val_study_trench_threshold,
     &val_study_trench,
+    &val_study_shear,
+    &val_study_biaxial,
     NULL,
 };
