@@ -23,7 +23,7 @@
  * the deepest point, where the surface dropped by more than a mean grain diameter, 5 mm
  * bins) and crater_depth (the deepest drop, under the projectile, which stays in its crater).
  * The card runs without van der Waals (gravity alone); a third arm runs both worlds with the
- * lunar adhesion at U = 4 m/s (three seeds): cohesion is a strength term (Y / (rho g a) against
+ * lunar adhesion at U = 4 m/s (five seeds): cohesion is a strength term (Y / (rho g a) against
  * U^2 / (g a)), so it is checked against the same gravity-regime prediction, to say whether it
  * moves the crater away from it. */
 #include <math.h>
@@ -68,9 +68,9 @@ static int plan(val_plan *p, int quick, char *err, size_t n) {
             if (add(p, U[i], 0.012, 0, seeds[s], 0)) return -1;
         if (add(p, 3, 0.008, 0, seeds[s], 0)) return -1; /* a second projectile size */
     }
-    /* adhesion binds the step (3 Fv0 / D, dem_timestep.c): each run costs three of the
-     * others, so three seeds; it is a comparison with the card's physics, not the card's */
-    for (int s = 0; s < 3; s++)
+    /* adhesion binds the step (3 Fv0 / D, dem_timestep.c): each run costs 1.6 of the others
+     * (36 against 23 CPU-seconds, `make validate`'s cost.csv); the same five seeds */
+    for (int s = 0; s < ns; s++)
         if (add(p, 4, 0.012, 1, seeds[s], 0)) return -1;
     return 0;
 }
