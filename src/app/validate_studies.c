@@ -6,6 +6,7 @@
 #include "validate.h"
 
 extern const val_study val_study_hopper;
+extern const val_study val_study_hopper_clog;
 extern const val_study val_study_column;
 extern const val_study val_study_footing;
 extern const val_study val_study_trench_threshold;
@@ -15,6 +16,7 @@ extern const val_study val_study_trench;
 
 const val_study *const val_studies[] = {
     &val_study_hopper,
+    &val_study_hopper_clog,
     &val_study_column,
     &val_study_crater,
     &val_study_bootprint,
