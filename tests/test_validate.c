@@ -85,6 +85,18 @@ static void quick_and_resume(void **st) {
     }
     assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(j, "cards")) >= 1);
     cJSON_Delete(j);
+    /* the quick clogging run, a 24 d outlet: the Moon's adhesion holds an arch there (Bo = 186)
+     * while both adhesion-free worlds flow (their clogging width is 8-16 d) */
+    char *clog = file(dir, "hopper_clog.csv");
+    assert_non_null(clog);
+    assert_int_equal(count_lines(clog, ",moon,"), 1);
+    const char *mo = strstr(clog, ",moon,"), *me = mo ? strchr(mo, '\n') : NULL;
+    assert_non_null(me);
+    assert_true(!strncmp(me - 2, ",1", 2)); /* clogged */
+    const char *eo = strstr(clog, ",earth,"), *ee = eo ? strchr(eo, '\n') : NULL;
+    assert_non_null(ee);
+    assert_true(!strncmp(ee - 2, ",0", 2)); /* flows */
+    free(clog);
     assert_true(count_lines(runs, ",0,") >= 2); /* runs that ran, exit 0 */
     /* again: nothing runs, the same bytes */
     assert_int_equal(run("./regolith validate --quick -q -o %s", dir), 0);

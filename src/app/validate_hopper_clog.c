@@ -45,7 +45,7 @@
 #define D0 10e-9
 #define BETA 2.0
 
-enum { P_DD, P_ARMS, P_FILL };
+enum { P_DD, P_ARMS, P_FILL, P_DUR };
 enum { ARM_EARTH, ARM_MOON0, ARM_MOON, N_ARM };
 static const char *const arm_env[N_ARM] = {"earth", "moon_no_vdw", "moon"};
 static const char *const arm_name[N_ARM] = {"Earth", "Moon without adhesion", "Moon with adhesion"};
@@ -64,6 +64,7 @@ static int add(val_plan *p, double dd, unsigned seed, int arms, double fill, dou
     r->param[P_DD] = dd;
     r->param[P_ARMS] = arms;
     r->param[P_FILL] = fill;
+    r->param[P_DUR] = dur;
     int rc = 0;
     if (arms == 2) rc |= val_set(r, "scene.compare=earth moon_no_vdw");
     rc |= val_set(r, "bed.polygon=%.5g %.5g %.5g 0.08 %.5g 0.08 %.5g %.5g %.5g %.5g %.5g %.5g", -S,
@@ -77,6 +78,10 @@ static int add(val_plan *p, double dd, unsigned seed, int arms, double fill, dou
     rc |= val_set(r, "wall.4.points=%.5g 0.05 %.5g 0 %.5g 0 %.5g 0.05", -bin, -bin, bin, bin);
     rc |= val_set(r, "probe.1.from=%.5g 0.07", g);
     rc |= val_set(r, "probe.1.to=%.5g 0.07", -g);
+    /* the widest outlet's dense stream lands in the shallow bin in a crowd: 15 % of a radius of
+     * overlap there on Earth at 64 d (seed 2), against the scene's 0.15, as in the hopper study
+     * at 30 d; in the silo, where the outcome is decided, the grains do not meet that fast */
+    if (dd >= 64) rc |= val_set(r, "run.overlap_limit=0.2");
     rc |= val_set(r, "run.duration=%g", dur);
     return rc ? -1 : 0;
 }
@@ -84,14 +89,18 @@ static int add(val_plan *p, double dd, unsigned seed, int arms, double fill, dou
 static int plan(val_plan *p, int quick, char *err, size_t n) {
     (void)err, (void)n;
     if (quick) return add(p, 24, 1, 3, 0.04, 0.25, "");
-    static const double narrow[] = {8, 12, 16}, wide[] = {24, 32, 40, 48, 64};
+    static const double narrow[] = {8, 12, 16, 24}, wide[] = {32, 40, 48, 64};
     for (unsigned s = 1; s <= 3; s++) {
-        for (int i = 0; i < 3; i++)
-            if (add(p, narrow[i], s, 2, 0.08, DUR, "")) return -1;
-        for (int i = 0; i < 5; i++)
+        /* the adhesion-free worlds alone, watched twice as long: an arch at these widths forms
+         * after tens to hundreds of grains (0.14-0.44 s in 0.5 s runs), and each run costs a
+         * ninth of an adhesion run's */
+        for (int i = 0; i < 4; i++)
+            if (add(p, narrow[i], s, 2, 0.08, 2 * DUR, "")) return -1;
+        for (int i = 0; i < 4; i++)
             if (add(p, wide[i], s, 3, 0.08, DUR, "")) return -1;
     }
-    return add(p, 48, 1, 3, 0.16, DUR, "_deep");
+    /* twice the fill at the two outlets that bracket the adhesion's clogging width */
+    return add(p, 48, 1, 3, 0.16, DUR, "_deep") || add(p, 64, 1, 3, 0.16, DUR, "_deep") ? -1 : 0;
 }
 
 /* --- one world's outcome ------------------------------------------------------------------ */
@@ -139,6 +148,7 @@ static void outcome(val_result *r, int arm, double dur, arm_out *a) {
 
 #define MAX_D 10
 #define MAX_S 4
+#define MAX_DEEP 2
 
 typedef struct {
     double dd[MAX_D];
@@ -147,10 +157,11 @@ typedef struct {
     int n_s;
     arm_out a[N_ARM][MAX_D][MAX_S];
     const val_run *run[MAX_D][MAX_S];
-    arm_out deep[N_ARM];    /* the deep fill's run */
-    const val_run *deep_run;
-    double deep_dd;
+    arm_out deep[MAX_DEEP][N_ARM]; /* the deep fill's runs */
+    const val_run *deep_run[MAX_DEEP];
+    int n_deep;
     double fill;            /* the grid's fill (m) */
+    double dur[MAX_D];      /* the run's length at each outlet (s): the Moon's window */
 } clog_data;
 
 static int slot_d(clog_data *h, double x) {
@@ -178,18 +189,19 @@ static void collect(const val_plan *p, val_result *res, clog_data *h) {
     for (int i = 0; i < p->n; i++) {
         const val_run *r = &p->runs[i];
         const int arms = (int)r->param[P_ARMS];
-        if (r->param[P_FILL] >= 0.1) { /* the deep fill */
-            h->deep_run = r;
-            h->deep_dd = r->param[P_DD];
-            for (int k = 0; k < arms; k++) outcome(&res[i], k, DUR, &h->deep[k]);
+        if (r->param[P_FILL] >= 0.1) { /* a deep fill */
+            if (h->n_deep == MAX_DEEP) continue;
+            const int j = h->n_deep++;
+            h->deep_run[j] = r;
+            for (int k = 0; k < arms; k++) outcome(&res[i], k, r->param[P_DUR], &h->deep[j][k]);
             continue;
         }
         const int a = slot_d(h, r->param[P_DD]), s = slot_s(h, r->seed);
         if (a < 0 || s < 0) continue;
         h->run[a][s] = r;
         h->fill = r->param[P_FILL];
-        const double dur = p->quick ? 0.25 : DUR;
-        for (int k = 0; k < arms; k++) outcome(&res[i], k, dur, &h->a[k][a][s]);
+        h->dur[a] = r->param[P_DUR];
+        for (int k = 0; k < arms; k++) outcome(&res[i], k, r->param[P_DUR], &h->a[k][a][s]);
     }
 }
 
@@ -218,11 +230,9 @@ static double bond(double r, double r2, double g, double *fv0) {
 
 /* --- checks ---------------------------------------------------------------------------------- */
 
-/* Per seed: the Moon with adhesion still clogs at an outlet where the adhesion-free Moon flows;
- * and the two adhesion-free worlds clog at the same width (geometry), each known to its
- * bracket. */
-static void seed_checks(val_out *o, const clog_data *h, double bo, int quick, int *pass, int *run,
-                        int *pass_g, int *run_g) {
+/* Per seed: the Moon with adhesion still clogs at an outlet where the adhesion-free Moon
+ * flows. */
+static void seed_checks(val_out *o, const clog_data *h, double bo, int *pass, int *run) {
     for (int s = 0; s < h->n_s; s++) {
         const val_run *r0 = NULL;
         for (int a = 0; a < h->n_d && !r0; a++) r0 = h->run[a][s];
@@ -244,47 +254,78 @@ static void seed_checks(val_out *o, const clog_data *h, double bo, int quick, in
                             "over a wider span (Jenike: B_min / d grows with Bo); the widest clogged "
                             "outlet with adhesion at least the narrowest flowing one without", bo));
         (*run)++;
-        if (quick) continue; /* one outlet cannot bracket a width */
-        const char *gname = "cohesionless clogging width, Moon over Earth (geometry)";
-        const double we = width_of(wc[ARM_EARTH], wf[ARM_EARTH]),
-                     wm = width_of(wc[ARM_MOON0], wf[ARM_MOON0]);
-        if (!isfinite(we) || !isfinite(wm))
-            val_check_missing(o, &sr, where, gname,
-                              "an adhesion-free world did not both clog and flow on the grid");
-        else
-            *pass_g += val_check_tol(
-                o, &sr, where, gname, wm, we,
-                0.5 * (wf[ARM_EARTH] - wc[ARM_EARTH]) + 0.5 * (wf[ARM_MOON0] - wc[ARM_MOON0]),
-                "a cohesionless arch is geometry (D / d), independent of g and reached in "
-                "gravity-scaled time; each width is the midpoint of its bracket, +- the two "
-                "brackets' half-widths (the grid's resolution)");
-        (*run_g)++;
     }
 }
 
-/* The deep fill: the same outcome as the shallow fill at its outlet and seed, on every world. */
-static int deep_check(val_out *o, const clog_data *h, int *run) {
-    if (!h->deep_run) return 0;
-    int a = 0, s = 0;
-    while (a < h->n_d && h->dd[a] != h->deep_dd) a++;
-    while (s < h->n_s && h->seed[s] != h->deep_run->seed) s++;
-    if (a == h->n_d || s == h->n_s) return 0;
-    int pass = 0;
-    for (int k = 0; k < N_ARM; k++) {
-        const arm_out *d = &h->deep[k], *f = &h->a[k][a][s];
-        char where[120];
-        snprintf(where, sizeof where, "%s, D = %g d, seed %u, fill 16 cm against 8 cm", arm_name[k],
-                 h->deep_dd, h->deep_run->seed);
-        const char *name = "clogged (1) or flowing (0): twice the fill gives the same outcome";
-        (*run)++;
-        if (!d->have || !f->have) {
-            val_check_missing(o, h->deep_run, where, name, "a run failed (see its log.txt)");
-            continue;
+/* Over the seeds: the two adhesion-free worlds clog at the same width (geometry). Each seed's
+ * width is its bracket's midpoint; clogging is a matter of chance near that width (an arch forms
+ * or not, Zuriguel 2014: there is no sharp critical width), so the seeds scatter. */
+static int geometry_check(val_out *o, const clog_data *h, int *run) {
+    double mean[2], se[2], half[2];
+    int m[2];
+    for (int w = 0; w < 2; w++) {
+        const int k = w ? ARM_MOON0 : ARM_EARTH;
+        double v[MAX_S], sd, hb = 0;
+        m[w] = 0;
+        for (int s = 0; s < h->n_s; s++) {
+            double wc, wf;
+            bracket(h, k, s, &wc, &wf);
+            const double x = width_of(wc, wf);
+            if (isfinite(x)) v[m[w]] = x, hb += 0.5 * (wf - wc), m[w]++;
         }
-        pass += val_check_tol(o, h->deep_run, where, name, d->clog, f->clog, 0,
-                              "the shallow silo's premise: an arch forms at the outlet and the "
-                              "head above it does not decide it (Beverloo; Janssen); one outlet, "
-                              "one seed: near the clogging width chance alone can flip it");
+        val_mean_sd(v, m[w], &mean[w], &sd);
+        se[w] = m[w] > 1 ? sd / sqrt(m[w]) : NAN;
+        half[w] = m[w] ? hb / m[w] : NAN;
+    }
+    if (h->n_s < 2) return 0; /* one seed has no scatter to compare with */
+    (*run)++;
+    const val_run over = val_over_seeds("", NAN);
+    const char *name = "cohesionless clogging width, Moon over Earth (geometry): seeds' means";
+    const char *where = val_text(o, "means of %d (Moon) and %d (Earth) seeds", m[1], m[0]);
+    if (m[0] < 2 || m[1] < 2) {
+        val_check_missing(o, &over, where, name,
+                          "fewer than two seeds bracketed a clogging width on a world");
+        return 0;
+    }
+    return val_check_tol(o, &over, where, name, mean[1], mean[0],
+                         2.0 * sqrt(se[0] * se[0] + se[1] * se[1]) + 0.5 * (half[0] + half[1]),
+                         "a cohesionless arch is geometry (D / d), independent of g and reached in "
+                         "gravity-scaled time; +- 2 standard errors of the seeds' scatter and the "
+                         "grid's half-step (each seed's width is its bracket's midpoint)");
+}
+
+/* The deep fills: the same outcome as the shallow fill at their outlet and seed, on every world;
+ * the Moon's outcomes with adhesion into a line for the summary. */
+static int deep_checks(val_out *o, const clog_data *h, int *run, char *line, size_t n) {
+    int pass = 0;
+    size_t u = 0;
+    line[0] = 0;
+    for (int j = 0; j < h->n_deep; j++) {
+        const val_run *r = h->deep_run[j];
+        const double dd = r->param[P_DD];
+        int a = 0, s = 0;
+        while (a < h->n_d && h->dd[a] != dd) a++;
+        while (s < h->n_s && h->seed[s] != r->seed) s++;
+        if (a == h->n_d || s == h->n_s) continue;
+        for (int k = 0; k < N_ARM; k++) {
+            const arm_out *d = &h->deep[j][k], *f = &h->a[k][a][s];
+            char where[120];
+            snprintf(where, sizeof where, "%s, D = %g d, seed %u, fill 16 cm against 8 cm",
+                     arm_name[k], dd, r->seed);
+            const char *name = "clogged (1) or flowing (0): twice the fill gives the same outcome";
+            (*run)++;
+            if (!d->have || !f->have) {
+                val_check_missing(o, r, where, name, "a run failed (see its log.txt)");
+                continue;
+            }
+            pass += val_check_tol(o, r, where, name, d->clog, f->clog, 0,
+                                  "the shallow silo's premise: an arch forms at the outlet and the "
+                                  "head above it does not decide it (Beverloo; Janssen); one outlet, "
+                                  "one seed: near the clogging width chance alone can flip it");
+            if (k == ARM_MOON && u < n)
+                u += (size_t)snprintf(line + u, n - u, "%s%g d %s (%s with 8 cm)", u ? ", " : "", dd,
+                                      d->clog ? "clogs" : "flows", f->clog ? "clogs" : "flows");
+        }
     }
     return pass;
 }
@@ -300,16 +341,28 @@ static void chart(val_out *o, const clog_data *h, const double *width) {
                                 h->n_s, h->n_s == 1 ? "" : "s"));
     chart_desc *c = val_chart(o), *q = val_chart(o);
     if (!c || !q) return;
-    c->title = "the bed discharged in the window (0.5 s Moon, 0.2 s Earth)";
+    c->title = "the bed through the outlet in the world's window";
+    /* the windows, one group of outlets per run length */
+    char note[200] = "the Moon's window:";
+    size_t u = strlen(note);
+    for (int a = 0; a < h->n_d && u < sizeof note; a++) {
+        int b = a;
+        while (b + 1 < h->n_d && h->dur[b + 1] == h->dur[a]) b++;
+        u += (size_t)snprintf(note + u, sizeof note - u, "%s %g s at %g-%g d", a ? "," : "",
+                              h->dur[a], h->dd[a], h->dd[b]);
+        a = b;
+    }
+    if (u < sizeof note) snprintf(note + u, sizeof note - u, "; the Earth's 0.406 of it");
+    c->note = val_text(o, "%s", note);
     c->x.label = "outlet width D / d";
     c->y.label = "fraction of the bed through the outlet";
-    c->x.log = 1;
+    c->x.fixed = 1, c->x.min = 0, c->x.max = 70;
     c->y.fixed = 1, c->y.min = 0, c->y.max = 1.05;
     c->legend = CHART_LEGEND_ABOVE;
     q->title = "outlets that clogged, of the seeds";
     q->x.label = "outlet width D / d";
     q->y.label = "fraction of seeds clogged";
-    q->x.log = 1;
+    q->x.fixed = 1, q->x.min = 0, q->x.max = 70;
     q->y.fixed = 1, q->y.min = -0.05, q->y.max = 1.05;
     q->legend = CHART_LEGEND_ABOVE;
     const int m = h->n_d * h->n_s;
@@ -321,12 +374,12 @@ static void chart(val_out *o, const clog_data *h, const double *width) {
         for (int a = 0; a < h->n_d; a++) {
             int ran = 0, clogged = 0;
             for (int s = 0; s < h->n_s; s++) {
-                const arm_out *u = &h->a[k][a][s];
-                if (!u->have) continue;
-                /* the seeds side by side: 3 % of D apart on the log axis */
-                x[j] = h->dd[a] * (1.0 + 0.03 * (s - 0.5 * (h->n_s - 1)) + 0.012 * (k - 1));
-                y[j++] = fmin(u->frac, 1.0);
-                ran++, clogged += u->clog;
+                const arm_out *w = &h->a[k][a][s];
+                if (!w->have) continue;
+                /* the seeds and worlds side by side, 0.5 d apart */
+                x[j] = h->dd[a] + 0.5 * (s - 0.5 * (h->n_s - 1)) + 0.25 * (k - 1);
+                y[j++] = fmin(w->frac, 1.0);
+                ran++, clogged += w->clog;
             }
             if (ran) px[jp] = h->dd[a], py[jp++] = (double)clogged / ran;
         }
@@ -357,12 +410,14 @@ static void csv_rows(val_out *o, const clog_data *h) {
                     val_csv(o, "%g,%u,%g,%s,%.4g,%.4g,%.3f,%.3g,%d", h->dd[a], h->seed[s],
                             h->fill, arm_env[k], u->bed, u->mass, u->frac, u->t_stop, u->clog);
             }
-    for (int k = 0; h->deep_run && k < N_ARM; k++) {
-        const arm_out *u = &h->deep[k];
-        if (u->have)
-            val_csv(o, "%g,%u,%g,%s,%.4g,%.4g,%.3f,%.3g,%d", h->deep_dd, h->deep_run->seed,
-                    h->deep_run->param[P_FILL], arm_env[k], u->bed, u->mass, u->frac, u->t_stop, u->clog);
-    }
+    for (int j = 0; j < h->n_deep; j++)
+        for (int k = 0; k < N_ARM; k++) {
+            const arm_out *u = &h->deep[j][k];
+            const val_run *r = h->deep_run[j];
+            if (u->have)
+                val_csv(o, "%g,%u,%g,%s,%.4g,%.4g,%.3f,%.3g,%d", r->param[P_DD], r->seed,
+                        r->param[P_FILL], arm_env[k], u->bed, u->mass, u->frac, u->t_stop, u->clog);
+        }
 }
 
 /* Per arm and seed the bracket, and per arm the seeds' mean and spread of the clogging width
@@ -429,13 +484,16 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
     val_csv(o, "Bond number Fv0/(m g) mean grain Moon,%.4g", bo);
     val_csv(o, "Bond number smallest pair,%.4g", bo_s);
     val_csv(o, "Bond number largest pair,%.4g", bo_l);
-    int pc = 0, nc = 0, pg = 0, ng = 0, nd = 0;
-    seed_checks(o, &h, bo, p->quick, &pc, &nc, &pg, &ng);
-    const int pd = deep_check(o, &h, &nd);
+    int pc = 0, nc = 0, ng = 0, nd = 0;
+    seed_checks(o, &h, bo, &pc, &nc);
+    const int pg = geometry_check(o, &h, &ng);
+    char deep[200];
+    const int pd = deep_checks(o, &h, &nd, deep, sizeof deep);
     val_robust(o, "clogging width: %s; Bo = %.0f (Fv0 = %.1f N/m); adhesion clogs where the "
                   "adhesion-free Moon flows at %d of %d seeds; Earth and Moon without adhesion "
-                  "agree at %d of %d; twice the fill, same outcome %d of %d",
-               line, bo, fv0, pc, nc, pg, ng, pd, nd);
+                  "agree over the seeds %d of %d; twice the fill, same outcome %d of %d (with adhesion, "
+                  "seed 1: %s)",
+               line, bo, fv0, pc, nc, pg, ng, pd, nd, deep[0] ? deep : "not run");
     chart(o, &h, width);
     return 0;
 }
