@@ -15,14 +15,15 @@
  * to 1 for a plane hopper; in 2D f_c grows as Fv0 / d, so B_min / d grows as Bo.
  *
  * What is run: the shallow silo of the scene (funnel 10 d tall at 45 degrees, 8 cm of fill),
- * each world depositing its own bed under its own gravity and adhesion (settle = each), 0.5 s.
- * The adhesion-free worlds at D = 8, 12, 16 d (where they clog), all three at 24-64 d (where
- * the adhesion's clogging width lies); one run at 48 d with a fill twice as deep, to see that
- * the head does not decide the outcome.
+ * each world depositing its own bed under its own gravity and adhesion (settle = each). The
+ * adhesion-free worlds alone at D = 8-24 d (where they clog) for 1 s, all three at 32-64 d
+ * (where the adhesion's clogging width lies) for 0.5 s; 48 and 64 d again with a fill twice as
+ * deep, to see whether the head decides the outcome.
  *
  * Outcome of one world: clogged when its flow through the outlet is zero from some time t_c to
  * the end of the run (at least 0.05 s) and less than half its bed has passed; t_c within the
- * world's window, 0.5 s on the Moon and the same gravity-scaled time on Earth (0.5 x 0.406 s).
+ * world's window, the run's length on the Moon and the same gravity-scaled time on Earth
+ * (0.406 of it).
  * Otherwise it flows (still flowing at the end, or emptied down to what the funnel holds). */
 #include <cJSON.h>
 #include <math.h>
@@ -323,7 +324,7 @@ static int deep_checks(val_out *o, const clog_data *h, int *run, char *line, siz
                                   "head above it does not decide it (Beverloo; Janssen); one outlet, "
                                   "one seed: near the clogging width chance alone can flip it");
             if (k == ARM_MOON && u < n)
-                u += (size_t)snprintf(line + u, n - u, "%s%g d %s (%s with 8 cm)", u ? ", " : "", dd,
+                u += (size_t)snprintf(line + u, n - u, "%s%g d %s, %s with 8 cm", u ? "; " : "", dd,
                                       d->clog ? "clogs" : "flows", f->clog ? "clogs" : "flows");
         }
     }
@@ -445,8 +446,8 @@ static void widths(val_out *o, const clog_data *h, double *width, char *line, si
             u += (size_t)snprintf(line + u, n - u, "%s%s %.0f", u ? "; " : "", arm_name[k], width[k]);
             if (used > 1 && u < n) u += (size_t)snprintf(line + u, n - u, " +- %.0f", sd);
             if (u < n)
-                u += (size_t)snprintf(line + u, n - u, " d (%d of %d seeds bracketed, %.0f-%.0f d)",
-                                      used, h->n_s, lo, hi);
+                u += (size_t)snprintf(line + u, n - u, " d (%d/%d seeds, %.0f-%.0f)", used, h->n_s,
+                                      lo, hi);
             continue;
         }
         /* no bracket: it clogged at every outlet run, or flowed at every one */
@@ -489,10 +490,9 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
     const int pg = geometry_check(o, &h, &ng);
     char deep[200];
     const int pd = deep_checks(o, &h, &nd, deep, sizeof deep);
-    val_robust(o, "clogging width: %s; Bo = %.0f (Fv0 = %.1f N/m); adhesion clogs where the "
-                  "adhesion-free Moon flows at %d of %d seeds; Earth and Moon without adhesion "
-                  "agree over the seeds %d of %d; twice the fill, same outcome %d of %d (with adhesion, "
-                  "seed 1: %s)",
+    val_robust(o, "clogging width %s; Bo = %.0f (Fv0 = %.1f N/m); adhesion clogs where the "
+                  "Moon without it flows: %d of %d seeds; Earth = Moon without adhesion: %d of %d; "
+                  "twice the fill, same outcome: %d of %d (adhesion, seed 1: %s)",
                line, bo, fv0, pc, nc, pg, ng, pd, nd, deep[0] ? deep : "not run");
     chart(o, &h, width);
     return 0;
