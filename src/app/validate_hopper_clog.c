@@ -250,7 +250,7 @@ static void seed_checks(val_out *o, const clog_data *h, double bo, int *pass, in
                               "an arm has no clogged (with adhesion) or no flowing (without) outlet");
         else
             *pass += val_check_range(
-                o, &sr, where, name, wc[ARM_MOON], wf[ARM_MOON0], 1e9,
+                o, &sr, where, name, wc[ARM_MOON], wf[ARM_MOON0], 1000, /* no upper bound */
                 val_text(o, "cohesion, Bond number Fv0 / (m g) = %.0f: an arch of bound grains holds "
                             "over a wider span (Jenike: B_min / d grows with Bo); the widest clogged "
                             "outlet with adhesion at least the narrowest flowing one without", bo));
