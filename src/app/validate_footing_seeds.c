@@ -136,7 +136,8 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
                 "c N_c + gamma B N_gamma / 2 with the bed's shear-box c, phi (the card's band), "
                 "widened by 2 standard errors of the seeds' mean");
         }
-    val_robust(o,
+    if (p->quick) val_robust(o, "quick plan (a coarse bed): the footing reaches B/10, no physics");
+    else val_robust(o,
                "%d seeds: Earth's q_ult %.1f ± %.1f kPa (mean ± sd), in the predicted band at %d "
                "of %d (mean: %s); the Moon's %.1f ± %.1f kPa, %d of %d (mean: %s); Moon/Earth "
                "%.2f ± %.2f",
