@@ -1,14 +1,16 @@
 /* test_render_shear_card.c - the shear box's gallery card as tools/gallery.sh makes it
  * (./regolith strength SCENE --frames from the top folder), at a tiny size: the frames of
- * both worlds' boxes as they shear, the poster, and the checks of the fitted envelopes in the
- * format the gallery page reads; a scene without [render] refused with exit 2.
+ * both worlds' boxes as they shear, their plot panel (each world's curves of shear stress and
+ * the lid's rise against the displacement, in the world's colour, growing with the frames), the
+ * poster, and the checks of the fitted envelopes in the format the gallery page reads; a scene
+ * without [render] refused with exit 2.
  *
  * The tiny variant (the scene's [snapshot] overrides, the quick box, a softer material and
  * stresses of 1-4 kPa, so that the step is longer and the box shears faster: some 20 s of
  * CPU; softer still, kn = 3e6, blew up against the box at these stresses) tests the card's making, not the numbers: a box of some fifty
  * grains cannot tell the Moon's cohesion from its scatter, so the verdicts are read, not
  * asserted. docs/gallery.md ("Shear box") gives the full card's numbers. */
-#include "test_util.h"
+#include "test_render_util.h"
 
 #include <cJSON.h>
 #include <stdio.h>
@@ -33,6 +35,53 @@ static int png_size(const char *path, int *w, int *h) {
     *w = b[16] << 24 | b[17] << 16 | b[18] << 8 | b[19];
     *h = b[20] << 24 | b[21] << 16 | b[22] << 8 | b[23];
     return 1;
+}
+
+/* The pixels of a PNG within 40 levels of colour rgb (as tests/test_render_probes.c counts a
+ * curve's); -1 when unreadable. */
+static long count_colour(const char *path, unsigned rgb) {
+    int w, h;
+    unsigned char *px = trt_read_png(path, &w, &h);
+    if (!px) return -1;
+    const int r = (rgb >> 16) & 255, g = (rgb >> 8) & 255, b = rgb & 255;
+    long n = 0;
+    for (long i = 0; i < (long)w * h; i++) {
+        const unsigned char *p = px + 3 * i;
+        if (abs(p[0] - r) < 40 && abs(p[1] - g) < 40 && abs(p[2] - b) < 40) n++;
+    }
+    free(px);
+    return n;
+}
+
+/* The plot panel: the panels' outlines and names are drawn in the worlds' colours (Earth blue,
+ * Moon vermillion) in every frame, the same in each, so what a colour gains from the first frame
+ * to a later one is its curves. At the end each world's two curves (shear stress, the lid's
+ * rise) span their charts' x axis, the whole displacement; each chart's plotting area is about
+ * a quarter of the frame wide (side by side under the panels, or stacked in a column beside
+ * them), and a line across it colours at least a pixel per column: W/2 pixels for the two, of
+ * which the test asks 0.3 W (where the two worlds' curves cross, the later covers the earlier).
+ * Half way through the curves span half the axis: a gain of 0.1 W over the first frame and
+ * again to the last (W/4 each without crossings), so the curves grow with the frames rather
+ * than appear whole. At 320 pixels: 168 and 199 gained over the shear, 124 and 131 in its
+ * first half, 44 and 68 in its second (Earth, Moon). */
+static void plot_panel_drawn(const char *dir, int n_frames, int width) {
+    static const unsigned colour[2] = {0x0072B2, 0xD55E00};
+    static const char *const world[2] = {"Earth", "Moon"};
+    char first[512], mid[512], last[512];
+    snprintf(first, sizeof first, "%s/frame_00000.png", dir);
+    snprintf(mid, sizeof mid, "%s/frame_%05d.png", dir, n_frames / 2);
+    snprintf(last, sizeof last, "%s/frame_%05d.png", dir, n_frames - 1);
+    for (int k = 0; k < 2; k++) {
+        const long a = count_colour(first, colour[k]), b = count_colour(mid, colour[k]),
+                   c = count_colour(last, colour[k]);
+        print_message("%s's colour: %ld pixels in the first frame, %ld half way, %ld in the "
+                      "last\n",
+                      world[k], a, b, c);
+        assert_true(a >= 0 && b >= 0 && c >= 0);
+        assert_true(c - a >= 0.3 * width);
+        assert_true(b - a >= 0.1 * width);
+        assert_true(c - b >= 0.1 * width);
+    }
 }
 
 static cJSON *read_json(const char *path) {
@@ -64,6 +113,7 @@ static void card_frames_and_checks(void **st) {
     }
     print_message("%d frames\n", n);
     assert_true(n >= 100 && n <= 200);
+    plot_panel_drawn(dir, n, 320);
     snprintf(path, sizeof path, "%s/poster.png", dir);
     assert_true(png_size(path, &w, &h));
     /* the checks: Earth's cohesion, the Moon's cohesion and friction angle, each a verdict on a

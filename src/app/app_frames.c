@@ -31,6 +31,7 @@ typedef struct {
     snap_panel p;           /* own memory */
     snap_curve c;
     long mark;
+    double clock;           /* the panel's clock at the capture (clock_panel) */
 } queued;
 
 typedef struct {
@@ -59,6 +60,9 @@ struct app_frames {
     scene env;              /* free scenes: the environment for the labels */
     const probe_set *probes[SNAP_MAX_PANELS]; /* free scenes: drawn in the plot panel */
     int n_probe_sets;
+    double plot_x_max;      /* the x axis's end with plot_x, in the probe's unit (0: fitted) */
+    int own_clock;          /* panels on their own clocks (progress): each panel's probes end
+                             * at its capture's clock */
     pthread_mutex_t lock;
     int error;
     char err[512];
@@ -246,7 +250,7 @@ static void fail_frames(app_frames *f, const char *msg) {
     }
 }
 
-static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max);
+static int fill_series(const app_frames *f, snap_frame *fr, double duration, const double *t_max);
 
 /* A biaxial frame's panels at one size, the largest of the panels' own (each captured in its
  * own, about its centre and with its bottom platen's starting height in place): known only
@@ -301,8 +305,15 @@ static int flush_ready(app_frames *f) {
         fr->has_plot = f->biaxial;
         fr->plot_strain_max = f->strain_max;
         /* a free scene's probes up to this frame's time: the faster world's later samples
-         * are left out, so the frame has the same bits however the threads ran */
-        if (!f->biaxial && fill_series(f, fr, f->env.duration, series_end(f))) {
+         * are left out, so the frame has the same bits however the threads ran; panels on
+         * their own clocks (a shear box's displacement) up to their own capture, so that
+         * each curve ends where its picture is */
+        double t_end[SNAP_MAX_PANELS];
+        for (int k = 0; k < SNAP_MAX_PANELS; k++)
+            t_end[k] = f->own_clock && k < f->n_panels && f->ps[k].n > 0
+                           ? f->ps[k].q[f->ps[k].head].clock
+                           : series_end(f);
+        if (!f->biaxial && fill_series(f, fr, f->env.duration, t_end)) {
             fail_frames(f, "out of memory for a frame");
             return -1;
         }
@@ -443,6 +454,11 @@ void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_se
     for (int i = 0; i < f->n_probe_sets; i++) f->probes[i] = sets[i];
 }
 
+void app_frames_set_plot_x(app_frames *f, const char *probe, double x_max) {
+    snprintf(f->cfg.plot_x, sizeof f->cfg.plot_x, "%s", probe);
+    f->plot_x_max = x_max;
+}
+
 void app_frames_get_info(const app_frames *f, app_frames_info *out) {
     out->movie = f->cfg.movie;
     out->fps = f->cfg.fps;
@@ -481,7 +497,8 @@ static int plot_x_probe(const app_frames *f, const probe_set *p0, double *scale,
     return kx;
 }
 
-static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
+static int fill_series(const app_frames *f, snap_frame *fr, double duration,
+                       const double *t_max) {
     fr->n_series = 0;
     fr->plot_x_label[0] = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -504,7 +521,7 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
             const double *t = probe_set_times(ps), *v = probe_set_values(ps, k);
             const double *xv = kx >= 0 ? probe_set_values(ps, kx) : NULL;
             int m = 0;
-            for (int j = 0; j < n && t[j] <= t_max + 1e-12; j++, m++) {
+            for (int j = 0; j < n && t[j] <= t_max[i] + 1e-12; j++, m++) {
                 se->t[j] = (float)(xv ? xv[j] * xscale : t[j]);
                 se->v[j] = (float)(v[j] * scale);
             }
@@ -513,8 +530,9 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
         ns++;
     }
     fr->n_series = ns;
-    /* against a probe the x axis fits the data, as the y axes do */
-    fr->plot_time_max = kx >= 0 ? 0.0 : duration;
+    /* against a probe the x axis fits the data, as the y axes do, or ends where the caller
+     * said the probe will (app_frames_set_plot_x) */
+    fr->plot_time_max = kx >= 0 ? f->plot_x_max * xscale : duration;
     return 0;
 }
 
@@ -546,7 +564,8 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     fr->frame_index = f->next_frame;
     fr->n_panels = 1;
     fr->has_plot = 0;
-    if (fill_series(f, fr, f->env.duration, INFINITY)) {
+    const double t_all[SNAP_MAX_PANELS] = {INFINITY, INFINITY};
+    if (fill_series(f, fr, f->env.duration, t_all)) {
         fail_frames(f, "out of memory for a frame");
         return -1;
     }
@@ -615,10 +634,17 @@ int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, 
     return rc;
 }
 
-/* A panel's capture at each mark of its clock (simulated time, or a test's progress): now on
- * that clock, interval between marks. */
+int app_frames_record_probes(app_frames *f, probe_set *ps, double time, const double *values) {
+    pthread_mutex_lock(&f->lock);
+    const int rc = probe_set_record(ps, time, values);
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
+
+/* A panel's capture at each mark of its clock (simulated time, or a test's progress: own): now
+ * on that clock, interval between marks. */
 static int clock_panel(app_frames *f, int panel, const scene *env, const dem_world *w, double now,
-                       double interval) {
+                       double interval, int own) {
     if (panel >= f->n_panels) return 0;
     panel_state *ps = &f->ps[panel];
     if (now + 1e-15 < ps->next_mark * interval) return 0;
@@ -627,6 +653,7 @@ static int clock_panel(app_frames *f, int panel, const scene *env, const dem_wor
     pthread_mutex_lock(&f->lock);
     int bad = f->error;
     queued *qd = bad ? NULL : reserve_queue(ps);
+    if (own) f->own_clock = 1;
     pthread_mutex_unlock(&f->lock);
     if (bad) return -1;
     if (!qd || ensure_ref(ps, w) || capture_world(w, &qd->p, ps->theta_ref)) {
@@ -647,6 +674,7 @@ static int clock_panel(app_frames *f, int panel, const scene *env, const dem_wor
     p->phi_mobilized_deg = 0;
     qd->c.n = 0;
     qd->mark = ps->next_mark;
+    qd->clock = now;
     while (ps->next_mark * interval <= now + 1e-15) ps->next_mark++;
     pthread_mutex_lock(&f->lock);
     commit_queue(ps);
@@ -656,12 +684,12 @@ static int clock_panel(app_frames *f, int panel, const scene *env, const dem_wor
 }
 
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w) {
-    return clock_panel(f, panel, env, w, dem_world_time(w), f->time_interval);
+    return clock_panel(f, panel, env, w, dem_world_time(w), f->time_interval, 0);
 }
 
 int app_frames_progress_panel(app_frames *f, int panel, const scene *env, const dem_world *w,
                               double now, double interval) {
-    return clock_panel(f, panel, env, w, now, interval);
+    return clock_panel(f, panel, env, w, now, interval, 1);
 }
 
 /* The index of a frame file name ("frame_00042.png"), or -1. */

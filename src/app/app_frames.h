@@ -29,6 +29,9 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps);
 /* The probes to draw in the plot panel of free scenes' frames, one set per panel (kept, not
  * copied: they must live until app_frames_finish). */
 void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_sets);
+/* The probe the plot panel's x axis shows (as [render] plot_x does; the sets must have it) and
+ * where that axis ends, in the probe's unit (0: fitted to the data as it grows). */
+void app_frames_set_plot_x(app_frames *f, const char *probe, double x_max);
 /* What the run asked of its frames ([render] movie, fps, poster, the frame interval) and how
  * many were submitted; call before app_frames_finish. */
 typedef struct {
@@ -48,7 +51,8 @@ void app_frames_view_of(const dem_world *const *worlds, int n, double v[4]);
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w);
 /* As app_frames_free_panel, with frames at each mark of the panel's own clock instead of
  * simulated time: now and interval on that clock (a shear box: the upper half's displacement,
- * so that both environments' frames show the same displacement however fast each is sheared). */
+ * so that both environments' frames show the same displacement however fast each is sheared).
+ * The probes' times are then read on that clock: each panel's curves end at its capture. */
 int app_frames_progress_panel(app_frames *f, int panel, const scene *env, const dem_world *w,
                               double now, double interval);
 /* The probes' view of world w in place (its grains' arrays, velocities and spins), its rigid
@@ -58,6 +62,8 @@ probe_view app_frames_probe_view(dem_world *w, dem_body_state *bs);
  * while the other worlds run on. */
 int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, const int *ids,
                              double time);
+/* probe_set_record under the frames' lock: a test's own readings into a set of given probes. */
+int app_frames_record_probes(app_frames *f, probe_set *ps, double time, const double *values);
 /* Wait for the frames in flight (complete = 1: the run finished, its frames stay staged for
  * app_frames_commit; 0: abort the queue and discard them), print the per-frame cost unless
  * quiet, free everything. Returns 0 or -1 with err (the cause: ENOSPC, EROFS ... named).

@@ -6,7 +6,12 @@
  * drawn once every panel has reached its mark (the first panel's captures wait in the queue).
  * The marks are the upper half's displacement, not time: the two environments shear at
  * different speeds (the speed follows from the inertial number at their stresses), so a mark
- * in displacement shows both boxes at the same stage. */
+ * in displacement shows both boxes at the same stage.
+ *
+ * The plot panel is the frames' probe plot (app_frames_set_probes): each panel's test records
+ * its rows into a set of given probes (probe.h), the displacement of the upper half as the x
+ * axis, the shear stress across the plane and the lid's rise against it, so each curve grows
+ * with its box and ends where the box is drawn. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,9 +24,18 @@
  * frames, five seconds of movie at 30 fps. */
 #define ROWS_PER_FRAME 2
 
+/* The plot's probes, in order: the x axis first (probe.h names are at most 31 bytes). */
+enum { P_DISPLACEMENT, P_TAU, P_RISE, N_PROBES };
+static const char *const probe_names[N_PROBES] = {"displacement of the upper half",
+                                                  "shear stress \u03c4 on the plane",
+                                                  "rise of the lid"};
+static const char *const probe_units[N_PROBES] = {"m", "Pa", "m"};
+
 struct app_strength_card {
     app_frames *f;
     scene *envs; /* each panel's environment, for its label */
+    probe_set *probes[SNAP_MAX_PANELS]; /* each panel's test's rows, for the plot */
+    double lid0[SNAP_MAX_PANELS];       /* the lid's height at the test's first row */
     int n, panel;
     double interval; /* displacement between frames (m), from the first test's first row */
     int view_set;
@@ -51,16 +65,31 @@ app_strength_card *app_strength_card_create(const scene *s, const char *const *e
     c->n = n;
     snprintf(c->dir, sizeof c->dir, "%s", dir);
     c->f = app_frames_create(NULL, s, dir, n, err, errlen);
+    for (int k = 0; c->f && k < n && k < SNAP_MAX_PANELS; k++)
+        if (!(c->probes[k] =
+                  probe_set_create_given(N_PROBES, probe_names, probe_units, err, errlen))) {
+            app_frames_finish(c->f, 0, 1, err + strlen(err), errlen - strlen(err));
+            c->f = NULL;
+        }
     if (!c->f) {
+        for (int k = 0; k < SNAP_MAX_PANELS; k++) probe_set_destroy(c->probes[k]);
         free(c->envs);
         free(c);
         return NULL;
     }
+    app_frames_set_probes(c->f, (const probe_set *const *)c->probes,
+                          n < SNAP_MAX_PANELS ? n : SNAP_MAX_PANELS);
     return c;
 }
 
 static int observe(void *user, const dem_world *w, const shear_box_row *row) {
     app_strength_card *c = user;
+    if (c->panel >= SNAP_MAX_PANELS) return 0;
+    if (probe_set_rows(c->probes[c->panel]) == 0) c->lid0[c->panel] = row->lid_y;
+    /* recorded on the panel's clock, the displacement, before the capture: the frame drawn at
+     * this row has its curves up to this row */
+    const double rec[N_PROBES] = {row->displacement, row->tau, row->lid_y - c->lid0[c->panel]};
+    if (app_frames_record_probes(c->f, c->probes[c->panel], row->displacement, rec)) return -1;
     if (!c->view_set) {
         /* the box now, with room for the upper half's travel (10 % of L) to the right */
         const dem_world *ws[1] = {w};
@@ -69,6 +98,8 @@ static int observe(void *user, const dem_world *w, const shear_box_row *row) {
         v[2] += 0.15 * (v[2] - v[0]);
         app_frames_set_view(c->f, v);
         c->interval = ROWS_PER_FRAME * row->displacement;
+        /* the x axis over the whole shear from the first frame, so it does not move */
+        app_frames_set_plot_x(c->f, probe_names[P_DISPLACEMENT], row->travel);
         c->view_set = 1;
     }
     return app_frames_progress_panel(c->f, c->panel, &c->envs[c->panel], w, row->displacement,
@@ -104,6 +135,7 @@ int app_strength_card_finish(app_strength_card *c, int ok, int movie, int quiet,
     if (rc == 0 && ok && !quiet)
         printf("  frames: %s/frame_*.png (%ld), poster.png%s\n", c->dir, fi.frames,
                movie || fi.movie ? ", movie.mp4" : "");
+    for (int k = 0; k < SNAP_MAX_PANELS; k++) probe_set_destroy(c->probes[k]);
     free(c->envs);
     free(c);
     return rc;

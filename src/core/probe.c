@@ -270,10 +270,12 @@ typedef struct {
     int n_prev;
     double *cross_t, *cross_m;
     int n_cross, cap_cross, head_cross;
+    char unit[16];           /* a given probe's unit ("": a measured one) */
 } probe;
 
 struct probe_set {
     int n;
+    int given;               /* 1: the values are recorded by the caller (probe_set_record) */
     probe p[SCENE_MAX_PROBES];
     long every;              /* steps; 0: interval */
     double interval, next_time;
@@ -339,7 +341,7 @@ void probe_set_destroy(probe_set *ps) {
 int probe_set_count(const probe_set *ps) { return ps->n; }
 
 int probe_set_due(const probe_set *ps, long step, double time) {
-    if (ps->n == 0) return 0;
+    if (ps->n == 0 || ps->given) return 0; /* a given set is recorded, never sampled */
     if (ps->every > 0) return step % ps->every == 0;
     return time + 1e-15 >= ps->next_time;
 }
@@ -536,24 +538,53 @@ static int sample_one(probe *p, const probe_view *v, const int *ids, double time
     return 0;
 }
 
-int probe_set_sample(probe_set *ps, const probe_view *v, const int *ids, double time) {
-    if (ps->rows == ps->cap) {
-        int cap = ps->cap ? 2 * ps->cap : 256;
-        double *t = realloc(ps->times, (size_t)cap * sizeof(double));
-        if (!t) return -1;
-        ps->times = t;
-        for (int k = 0; k < ps->n; k++) {
-            double *a = realloc(ps->p[k].values, (size_t)cap * sizeof(double));
-            if (!a) return -1;
-            ps->p[k].values = a;
-        }
-        ps->cap = cap;
+/* Room for one more row. 0 or -1 (out of memory). */
+static int grow_rows(probe_set *ps) {
+    if (ps->rows < ps->cap) return 0;
+    int cap = ps->cap ? 2 * ps->cap : 256;
+    double *t = realloc(ps->times, (size_t)cap * sizeof(double));
+    if (!t) return -1;
+    ps->times = t;
+    for (int k = 0; k < ps->n; k++) {
+        double *a = realloc(ps->p[k].values, (size_t)cap * sizeof(double));
+        if (!a) return -1;
+        ps->p[k].values = a;
     }
+    ps->cap = cap;
+    return 0;
+}
+
+int probe_set_sample(probe_set *ps, const probe_view *v, const int *ids, double time) {
+    if (ps->given || grow_rows(ps)) return -1;
     for (int k = 0; k < ps->n; k++)
         if (sample_one(&ps->p[k], v, ids, time, &ps->p[k].values[ps->rows])) return -1;
     ps->times[ps->rows++] = time;
     if (ps->interval > 0)
         while (ps->next_time <= time + 1e-15) ps->next_time += ps->interval;
+    return 0;
+}
+
+probe_set *probe_set_create_given(int n, const char *const *names, const char *const *units,
+                                  char *err, size_t errlen) {
+    if (n < 1 || n > SCENE_MAX_PROBES)
+        return snprintf(err, errlen, "%d given probes: 1 to %d can be recorded", n,
+                        SCENE_MAX_PROBES),
+               NULL;
+    probe_set *ps = calloc(1, sizeof *ps);
+    if (!ps) return snprintf(err, errlen, "out of memory for the probes"), NULL;
+    ps->n = n;
+    ps->given = 1;
+    for (int k = 0; k < n; k++) {
+        snprintf(ps->p[k].cfg.name, sizeof ps->p[k].cfg.name, "%s", names[k]);
+        snprintf(ps->p[k].unit, sizeof ps->p[k].unit, "%s", units[k]);
+    }
+    return ps;
+}
+
+int probe_set_record(probe_set *ps, double time, const double *values) {
+    if (!ps->given || grow_rows(ps)) return -1;
+    for (int k = 0; k < ps->n; k++) ps->p[k].values[ps->rows] = values[k];
+    ps->times[ps->rows++] = time;
     return 0;
 }
 
@@ -563,6 +594,7 @@ const double *probe_set_values(const probe_set *ps, int k) { return ps->p[k].val
 const char *probe_set_name(const probe_set *ps, int k) { return ps->p[k].cfg.name; }
 
 const char *probe_set_unit(const probe_set *ps, int k) {
+    if (ps->given) return ps->p[k].unit;
     switch (ps->p[k].cfg.type) {
     case PROBE_FLOW: return "kg/s/m";
     case PROBE_ANGLE: return "deg";

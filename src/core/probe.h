@@ -135,8 +135,17 @@ int probe_set_count(const probe_set *p);
 /* Is a sample due at this step (every = N steps, or every `interval` seconds of time)? */
 int probe_set_due(const probe_set *p, long step, double time);
 /* Take one sample of every probe. ids[i] is grain i's stable identity (0..n-1): flow follows
- * each grain across samples by it. Returns 0 or -1 (out of memory). */
+ * each grain across samples by it. Returns 0 or -1 (out of memory, or a set of given probes). */
 int probe_set_sample(probe_set *p, const probe_view *v, const int *ids, double time);
+/* A set of n probes whose values the caller records instead of measuring them from the grains:
+ * a test's own readings (a shear box's stress and displacement, shear_box.h), kept, charted
+ * and drawn in a frame's plot panel as a scene's probes are. names[k] (at most 31 bytes) and
+ * units[k] ("m", "Pa" ..., as probe_set_unit gives them) are copied. NULL with err. */
+probe_set *probe_set_create_given(int n, const char *const *names, const char *const *units,
+                                  char *err, size_t errlen);
+/* One row of a given set: values[0..n-1] at time (or whatever clock the caller keeps). Returns 0
+ * or -1 (out of memory, or a set of measured probes: probe_set_sample). */
+int probe_set_record(probe_set *ps, double time, const double *values);
 /* The series so far. */
 int probe_set_rows(const probe_set *p);
 const double *probe_set_times(const probe_set *p);

@@ -415,6 +415,7 @@ int shear_box_run(const scene *se, const shear_box_config *c, const shear_box_sa
         plane_stress(w, ys, L - row.displacement, &row.tau, &row.sigma_plane);
         row.sigma_lid = bt.fy / L;
         row.lid_y = bt.lowest;
+        row.travel = r->speed * nsteps * w->dt;
         if (push_row(r, &row))
             rc = -1, snprintf(err, errlen, "out of memory");
         else if (obs && obs(user, w, &row))

@@ -79,6 +79,7 @@ typedef struct {
     double tau_frame;    /* the upper frame's force over L, F_x / L (Pa), ends included */
     double sigma_lid;    /* the lid's measured stress (Pa) */
     double lid_y;        /* the lid's height (m): dilation */
+    double travel;       /* the displacement the shear ends at (m): a live plot's axis */
 } shear_box_row;
 
 typedef struct {
