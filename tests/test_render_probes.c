@@ -170,6 +170,48 @@ static void charts_under_wide_worlds(void **state) {
     }
 }
 
+/* A shear box card's closing frames: with has_envelope the plot panel adds a chart of each
+ * world's envelope, its peak points and its fitted line tau = c + sigma tan phi, in the world's
+ * colour. Drawn once with the chart empty (no points: the layout stays) and once with three
+ * points per world; the difference is the envelopes: a dashed line across the chart's plotting
+ * width (at 640 pixels some 150, dashed: half of them coloured) and three markers each, so at
+ * least 60 pixels of each colour. */
+static void envelope_chart_drawn(void **state) {
+    fixture *fx = *state;
+    assert_int_equal(render_demo_frame(fx->f, RENDER_DEMO_SIDE_BY_SIDE, 120, 0.6), 0);
+    fx->f->has_plot = 0;
+    for (int i = 0; i < fx->f->n_panels; i++) fx->f->panel[i].sigma3 = 0;
+    fill(fx->f, 2);
+    fx->f->has_envelope = 1;
+    memset(fx->f->envelope, 0, sizeof fx->f->envelope);
+    draw(fx);
+    const long earth0 = count_colour(fx->ctx, 0x0072B2), moon0 = count_colour(fx->ctx, 0xD55E00);
+    for (int i = 0; i < 2; i++) {
+        snap_envelope *e = &fx->f->envelope[i];
+        e->n = 3;
+        e->c = i == 0 ? 0.0f : 0.2f;
+        e->phi_deg = i == 0 ? 44.0f : 54.0f;
+        for (int k = 0; k < 3; k++) {
+            e->sigma[k] = 0.5f + (float)k;
+            e->tau[k] = e->c + e->sigma[k] * tanf(e->phi_deg * (float)M_PI / 180.0f);
+        }
+        snprintf(e->label, sizeof e->label, "%s: c = %.2f kPa", i ? "Moon" : "Earth", e->c);
+    }
+    draw(fx);
+    const char *keep = getenv("REGOLITH_KEEP_ENVELOPE_FRAME");
+    if (keep && *keep) {
+        char err[256];
+        render_write_png(fx->ctx, keep, err, sizeof err);
+    }
+    const long earth = count_colour(fx->ctx, 0x0072B2) - earth0;
+    const long moon = count_colour(fx->ctx, 0xD55E00) - moon0;
+    if (!(earth > 60 && moon > 60)) {
+        print_error("envelopes: %ld Earth-blue and %ld Moon-vermillion pixels\n", earth, moon);
+        fail();
+    }
+    fx->f->has_envelope = 0;
+}
+
 /* A frame that copies another carries its series (snap_frame_copy). */
 static void series_copied(void **state) {
     fixture *fx = *state;
@@ -181,6 +223,18 @@ static void series_copied(void **state) {
     assert_int_equal(c->series[2][1].n, 50);
     assert_true(c->series[2][1].v != fx->f->series[2][1].v);
     assert_true(c->series[2][1].v[49] == fx->f->series[2][1].v[49]);
+    /* and the envelopes and the caption of a closing frame */
+    fx->f->has_envelope = 1;
+    fx->f->envelope[1].n = 2;
+    fx->f->envelope[1].tau[1] = 1.5f;
+    snprintf(fx->f->caption, sizeof fx->f->caption, "measured");
+    assert_int_equal(snap_frame_copy(c, fx->f), 0);
+    assert_int_equal(c->has_envelope, 1);
+    assert_int_equal(c->envelope[1].n, 2);
+    assert_true(c->envelope[1].tau[1] == 1.5f);
+    assert_string_equal(c->caption, "measured");
+    fx->f->has_envelope = 0;
+    fx->f->caption[0] = 0;
     snap_frame_destroy(c);
 }
 
@@ -189,6 +243,7 @@ int main(void) {
         cmocka_unit_test(probes_make_a_plot),
         cmocka_unit_test(both_environments_drawn),
         cmocka_unit_test(charts_under_wide_worlds),
+        cmocka_unit_test(envelope_chart_drawn),
         cmocka_unit_test(series_copied),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -2,8 +2,9 @@
  * (./regolith strength SCENE --frames from the top folder), at a tiny size: the frames of
  * both worlds' boxes as they shear, their plot panel (each world's curves of shear stress and
  * the lid's rise against the displacement, in the world's colour, growing with the frames), the
- * poster, and the checks of the fitted envelopes in the format the gallery page reads; a scene
- * without [render] refused with exit 2.
+ * closing frames that add the fitted envelopes (tests/test_render_probes.c checks that chart's
+ * drawing) and the poster that shows them, and the checks of the envelopes in the format the
+ * gallery page reads; a scene without [render] refused with exit 2.
  *
  * The tiny variant (the scene's [snapshot] overrides, the quick box, a softer material and
  * stresses of 1-4 kPa, so that the step is longer and the box shears faster: some 20 s of
@@ -84,6 +85,31 @@ static void plot_panel_drawn(const char *dir, int n_frames, int width) {
     }
 }
 
+/* Do two PNGs hold the same pixels? -1 when one is unreadable. */
+static int same_pixels(const char *a, const char *b) {
+    int wa, ha, wb, hb;
+    unsigned char *pa = trt_read_png(a, &wa, &ha), *pb = trt_read_png(b, &wb, &hb);
+    const int same = pa && pb ? wa == wb && ha == hb && !memcmp(pa, pb, (size_t)wa * ha * 3) : -1;
+    free(pa);
+    free(pb);
+    return same;
+}
+
+/* The closing frames: two seconds at the scene's 30 fps of the last shearing frame with the
+ * envelopes added (app_strength_frames.c), all the same picture, which the poster is; the
+ * last shearing frame is not. */
+#define CLOSING 60
+static void closing_frames(const char *dir, int n) {
+    char last_shear[512], path[512], poster[512];
+    snprintf(last_shear, sizeof last_shear, "%s/frame_%05d.png", dir, n - CLOSING - 1);
+    snprintf(poster, sizeof poster, "%s/poster.png", dir);
+    assert_int_equal(same_pixels(last_shear, poster), 0);
+    for (int k = n - CLOSING; k < n; k += 10) {
+        snprintf(path, sizeof path, "%s/frame_%05d.png", dir, k);
+        assert_int_equal(same_pixels(path, poster), 1);
+    }
+}
+
 static cJSON *read_json(const char *path) {
     FILE *f = fopen(path, "rb");
     assert_non_null(f);
@@ -103,7 +129,8 @@ static void card_frames_and_checks(void **st) {
     const int rc = run("./regolith strength scenes/gallery/shear.scene --frames -o %s " TINY, dir);
     if (rc) print_message("%s\n", out);
     assert_int_equal(rc, 0);
-    /* the frames: about 150 (two rows of the test's 300 per frame), both worlds in each */
+    /* the frames: about 150 of the shear (two rows of the test's 300 per frame), both worlds in
+     * each, and the closing ones */
     int w = 0, h = 0, n = 0;
     for (;; n++) {
         snprintf(path, sizeof path, "%s/frame_%05d.png", dir, n);
@@ -112,8 +139,9 @@ static void card_frames_and_checks(void **st) {
         assert_int_equal(h, 180);
     }
     print_message("%d frames\n", n);
-    assert_true(n >= 100 && n <= 200);
-    plot_panel_drawn(dir, n, 320);
+    assert_true(n - CLOSING >= 100 && n - CLOSING <= 200);
+    plot_panel_drawn(dir, n - CLOSING, 320);
+    closing_frames(dir, n);
     snprintf(path, sizeof path, "%s/poster.png", dir);
     assert_true(png_size(path, &w, &h));
     /* the checks: Earth's cohesion, the Moon's cohesion and friction angle, each a verdict on a

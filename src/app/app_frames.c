@@ -63,6 +63,7 @@ struct app_frames {
     double plot_x_max;      /* the x axis's end with plot_x, in the probe's unit (0: fitted) */
     int own_clock;          /* panels on their own clocks (progress): each panel's probes end
                              * at its capture's clock */
+    snap_frame *last;       /* app_frames_keep_last: a copy of the last frame submitted */
     pthread_mutex_t lock;
     int error;
     char err[512];
@@ -136,14 +137,16 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
 
 /* The panel's name, also its curves' legend: the preset in words (the CSVs keep the preset's
  * own name, moon_no_vdw, as the environment column), "Custom" for gravity set by hand. */
+const char *app_frames_env_name(const char *n) {
+    return !strcmp(n, "earth")         ? "Earth"
+           : !strcmp(n, "moon")        ? "Moon"
+           : !strcmp(n, "moon_no_vdw") ? "Moon (no cohesion)"
+           : !strcmp(n, "earth_vdw")   ? "Earth (with cohesion)"
+                                       : "Custom";
+}
+
 static void env_label(const scene *env, snap_panel *p) {
-    const char *n = env->preset;
-    snprintf(p->env_name, sizeof p->env_name, "%s",
-             !strcmp(n, "earth")         ? "Earth"
-             : !strcmp(n, "moon")        ? "Moon"
-             : !strcmp(n, "moon_no_vdw") ? "Moon (no cohesion)"
-             : !strcmp(n, "earth_vdw")   ? "Earth (with cohesion)"
-                                         : "Custom");
+    snprintf(p->env_name, sizeof p->env_name, "%s", app_frames_env_name(env->preset));
     p->gravity = hypot(env->gravity[0], env->gravity[1]);
     p->vdw_on = env->vdw;
 }
@@ -303,6 +306,8 @@ static int flush_ready(app_frames *f) {
         snprintf(fr->title, sizeof fr->title, "%s", f->title);
         fr->n_panels = f->n_panels;
         fr->has_plot = f->biaxial;
+        fr->has_envelope = 0;
+        fr->caption[0] = 0;
         fr->plot_strain_max = f->strain_max;
         /* a free scene's probes up to this frame's time: the faster world's later samples
          * are left out, so the frame has the same bits however the threads ran; panels on
@@ -334,6 +339,10 @@ static int flush_ready(app_frames *f) {
             ps->n--; /* head stays: a reserved entry may sit at head + n */
         }
         if (f->biaxial) common_view(f, fr);
+        if (f->last && snap_frame_copy(f->last, fr)) {
+            fail_frames(f, "out of memory for a frame");
+            return -1;
+        }
         char path[1200];
         frame_path(f, fr, path, sizeof path);
         if (render_pipe_submit(f->pipe, fr, path)) {
@@ -454,6 +463,42 @@ void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_se
     for (int i = 0; i < f->n_probe_sets; i++) f->probes[i] = sets[i];
 }
 
+int app_frames_keep_last(app_frames *f) {
+    if (!f->last) f->last = snap_frame_create();
+    return f->last ? 0 : -1;
+}
+
+int app_frames_close_with_envelope(app_frames *f, const snap_envelope *env, int n_env,
+                                   const char *caption, int count) {
+    pthread_mutex_lock(&f->lock);
+    int rc = f->error ? -1 : 0;
+    /* nothing drawn, nothing to hold: the closing frames repeat the last one */
+    for (int k = 0; rc == 0 && f->last && f->next_frame > 0 && k < count; k++) {
+        snap_frame *fr = render_pipe_acquire(f->pipe);
+        if (!fr || snap_frame_copy(fr, f->last)) {
+            fail_frames(f, fr ? "out of memory for a frame"
+                              : "the renderer stopped (see the message above)");
+            rc = -1;
+            break;
+        }
+        fr->frame_index = f->next_frame;
+        fr->has_envelope = 1;
+        snprintf(fr->caption, sizeof fr->caption, "%s", caption ? caption : "");
+        for (int i = 0; i < SNAP_MAX_PANELS; i++)
+            fr->envelope[i] = i < n_env ? env[i] : (snap_envelope){0};
+        char path[1200];
+        frame_path(f, fr, path, sizeof path);
+        if (render_pipe_submit(f->pipe, fr, path)) {
+            fail_frames(f, "the renderer stopped (see the message above)");
+            rc = -1;
+            break;
+        }
+        f->next_frame++;
+    }
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
+
 void app_frames_set_plot_x(app_frames *f, const char *probe, double x_max) {
     snprintf(f->cfg.plot_x, sizeof f->cfg.plot_x, "%s", probe);
     f->plot_x_max = x_max;
@@ -564,6 +609,8 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     fr->frame_index = f->next_frame;
     fr->n_panels = 1;
     fr->has_plot = 0;
+    fr->has_envelope = 0;
+    fr->caption[0] = 0;
     const double t_all[SNAP_MAX_PANELS] = {INFINITY, INFINITY};
     if (fill_series(f, fr, f->env.duration, t_all)) {
         fail_frames(f, "out of memory for a frame");
@@ -806,6 +853,7 @@ int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t 
         free(ps->q);
         free(ps->theta_ref);
     }
+    snap_frame_destroy(f->last);
     pthread_mutex_destroy(&f->lock);
     free(f);
     return failed ? -1 : 0;

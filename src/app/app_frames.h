@@ -32,6 +32,19 @@ void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_se
 /* The probe the plot panel's x axis shows (as [render] plot_x does; the sets must have it) and
  * where that axis ends, in the probe's unit (0: fitted to the data as it grows). */
 void app_frames_set_plot_x(app_frames *f, const char *probe, double x_max);
+/* Keep a copy of each frame as it is submitted (before the first), so that the run can close
+ * with it (app_frames_close_with_envelope). 0 or -1 (out of memory). */
+int app_frames_keep_last(app_frames *f);
+/* A preset's name as the frames write it ("moon_no_vdw": "Moon (no cohesion)"; "Custom" for
+ * one they do not know). */
+const char *app_frames_env_name(const char *preset);
+/* count more frames, each the last one again with the envelopes' chart in its plot panel
+ * (env[k] for panel k, n_env of them: what is measured only once every test has run) and
+ * caption (NULL or "": the scene's) under the title, before app_frames_finish: the movie holds
+ * the result and the poster shows it. 0 or -1 with the frames' error (as app_frames_finish
+ * reports it). */
+int app_frames_close_with_envelope(app_frames *f, const snap_envelope *env, int n_env,
+                                   const char *caption, int count);
 /* What the run asked of its frames ([render] movie, fps, poster, the frame interval) and how
  * many were submitted; call before app_frames_finish. */
 typedef struct {

@@ -316,8 +316,8 @@ int app_strength_main(int argc, char **argv) {
         fprintf(stderr, "regolith: %s\n", err);
         rc = APP_EXIT_FAILED;
     }
-    if (card && app_strength_card_finish(card, rc == APP_EXIT_OK, a.movie, a.so.quiet, err,
-                                         sizeof err)) {
+    if (card && app_strength_card_finish(card, r, a.n_envs, rc == APP_EXIT_OK, a.movie,
+                                         a.so.quiet, err, sizeof err)) {
         fprintf(stderr, "regolith: strength: the frames: %s\n", err);
         rc = APP_EXIT_FAILED;
     }

@@ -23,6 +23,9 @@
 /* Rows of the test per frame: the box records about 300 rows over its shear, so some 150
  * frames, five seconds of movie at 30 fps. */
 #define ROWS_PER_FRAME 2
+/* Then the envelopes, known once every test has run, held on the last frame this long (s):
+ * time to read c and phi. */
+#define CLOSING_SECONDS 2
 
 /* The plot's probes, in order: the x axis first (probe.h names are at most 31 bytes). */
 enum { P_DISPLACEMENT, P_TAU, P_RISE, N_PROBES };
@@ -79,6 +82,11 @@ app_strength_card *app_strength_card_create(const scene *s, const char *const *e
     }
     app_frames_set_probes(c->f, (const probe_set *const *)c->probes,
                           n < SNAP_MAX_PANELS ? n : SNAP_MAX_PANELS);
+    if (app_frames_keep_last(c->f)) {
+        snprintf(err, errlen, "out of memory");
+        app_strength_card_finish(c, NULL, 0, 0, 0, 1, err + strlen(err), 0);
+        return NULL;
+    }
     return c;
 }
 
@@ -112,10 +120,48 @@ void app_strength_card_watch(app_strength_card *c, int panel, strength_options *
     so->observe_user = c;
 }
 
-int app_strength_card_finish(app_strength_card *c, int ok, int movie, int quiet, char *err,
-                             size_t errlen) {
+/* Each environment's envelope for the closing frames: its points (sigma_n, peak tau) and its
+ * fit, in kPa, c and phi in the legend (short: it sits inside the chart), and with their
+ * standard errors in the caption. */
+static int envelopes(const strength_result *r, int n, snap_envelope *env, char *caption,
+                     size_t len) {
+    const int m = n < SNAP_MAX_PANELS ? n : SNAP_MAX_PANELS;
+    size_t at = (size_t)snprintf(caption, len, "measured, \u03c4 = c + \u03c3 tan \u03c6:");
+    for (int k = 0; k < m; k++) {
+        snap_envelope *e = &env[k];
+        memset(e, 0, sizeof *e);
+        e->n = r[k].n < SNAP_MAX_POINTS ? r[k].n : SNAP_MAX_POINTS;
+        for (int i = 0; i < e->n; i++) {
+            e->sigma[i] = (float)(r[k].p[i].sigma_n / 1e3);
+            e->tau[i] = (float)(r[k].p[i].tau_peak / 1e3);
+        }
+        e->c = (float)(r[k].cohesion / 1e3);
+        e->phi_deg = (float)r[k].friction_angle;
+        const char *name = app_frames_env_name(r[k].env);
+        snprintf(e->label, sizeof e->label, "%s: c = %.2f kPa, \u03c6 = %.0f\u00b0", name,
+                 r[k].cohesion / 1e3, r[k].friction_angle);
+        if (at < len)
+            at += (size_t)snprintf(caption + at, len - at,
+                                   "%s %s c = %.2f \u00b1 %.2f kPa, \u03c6 = %.1f \u00b1 %.1f\u00b0",
+                                   k ? ";" : "", name, r[k].cohesion / 1e3,
+                                   r[k].cohesion_se / 1e3, r[k].friction_angle,
+                                   r[k].friction_angle_se);
+    }
+    return m;
+}
+
+int app_strength_card_finish(app_strength_card *c, const strength_result *r, int n, int ok,
+                             int movie, int quiet, char *err, size_t errlen) {
     app_frames_info fi;
     app_frames_get_info(c->f, &fi);
+    if (ok && r && n > 0) {
+        snap_envelope env[SNAP_MAX_PANELS];
+        char caption[192];
+        const int m = envelopes(r, n, env, caption, sizeof caption);
+        if (app_frames_close_with_envelope(c->f, env, m, caption, CLOSING_SECONDS * fi.fps))
+            ok = 0;
+        app_frames_get_info(c->f, &fi);
+    }
     int rc = app_frames_finish(c->f, ok, quiet, err, errlen);
     char stage[1100];
     app_frames_stage_dir(c->dir, stage, sizeof stage);

@@ -117,6 +117,7 @@ int snap_curve_copy(snap_curve *d, const snap_curve *s) {
 int snap_frame_copy(snap_frame *dst, const snap_frame *src) {
     dst->frame_index = src->frame_index;
     memcpy(dst->title, src->title, sizeof dst->title);
+    memcpy(dst->caption, src->caption, sizeof dst->caption);
     dst->n_panels = src->n_panels;
     dst->has_plot = src->has_plot;
     dst->plot_strain_max = src->plot_strain_max;
@@ -124,6 +125,8 @@ int snap_frame_copy(snap_frame *dst, const snap_frame *src) {
     dst->plot_time_max = src->plot_time_max;
     memcpy(dst->plot_x_label, src->plot_x_label, sizeof dst->plot_x_label);
     memcpy(dst->series_label, src->series_label, sizeof dst->series_label);
+    dst->has_envelope = src->has_envelope;
+    memcpy(dst->envelope, src->envelope, sizeof dst->envelope);
     for (int i = 0; i < SNAP_MAX_PANELS; i++) {
         if (snap_panel_copy(&dst->panel[i], &src->panel[i])) return -1;
         if (snap_curve_copy(&dst->curve[i], &src->curve[i])) return -1;

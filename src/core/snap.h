@@ -93,9 +93,23 @@ typedef struct {
     float *v;
 } snap_series;
 
+/* A Mohr-Coulomb envelope for the plot panel (a shear box card's closing frames, once every
+ * test is done): one per panel, its tests' peak points and the line fitted to them,
+ * tau = c + sigma tan(phi). Stresses in kPa, as the charts show them; fixed-size, so a frame
+ * copies it with itself. */
+#define SNAP_MAX_POINTS 16
+typedef struct {
+    int n;                   /* points (0: none for this panel) */
+    float sigma[SNAP_MAX_POINTS], tau[SNAP_MAX_POINTS]; /* kPa */
+    float c, phi_deg;        /* kPa, deg */
+    char label[96];          /* legend, e.g. "Moon: c = 0.22 kPa, phi = 54 deg" */
+} snap_envelope;
+
 typedef struct {
     long frame_index;
     char title[160];
+    char caption[192];       /* "": the [render] caption; else this frame's own (a result known
+                              * only at the end, quoted in the closing frames) */
     int n_panels;
     snap_panel panel[SNAP_MAX_PANELS];
     /* Live plot (biaxial): one curve per panel; has_plot = 0 for free scenes. */
@@ -109,6 +123,10 @@ typedef struct {
     snap_series series[SNAP_MAX_SERIES][SNAP_MAX_PANELS];
     double plot_time_max;    /* x-axis end (s): the scene's duration; 0 with plot_x */
     char plot_x_label[96];   /* "": the series' t is time; else the x axis's label (plot_x) */
+    /* With the series: a chart of the envelopes beside theirs (has_envelope = 1), one per
+     * panel in the panel's colour. */
+    int has_envelope;
+    snap_envelope envelope[SNAP_MAX_PANELS];
 } snap_frame;
 
 /* Memory management: capacities grow as needed; a frame is reused from one draw to the next. */

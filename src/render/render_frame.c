@@ -584,14 +584,68 @@ static int draw_plot(render_ctx *ctx, const snap_frame *f, const panel_view *vie
     return 0;
 }
 
+/* A panel's colour as the charts take it, 0xRRGGBB. */
+static unsigned view_hex(const panel_view *v) {
+    return ((unsigned)lroundf(v->colour.r * 255) << 16) |
+           ((unsigned)lroundf(v->colour.g * 255) << 8) | (unsigned)lroundf(v->colour.b * 255);
+}
+
+/* Room for one panel's envelope in the chart: its points (x, y) and its line's two ends. */
+#define ENV_XY (2 * SNAP_MAX_POINTS + 4)
+
+/* The envelopes' chart (a shear box card's closing frames, snap_envelope): each panel's peak
+ * points and its fitted line tau = c + sigma tan(phi), from sigma = 0 (the intercept is c) to
+ * past its largest stress, in the panel's colour, c and phi in the legend. */
+static void envelope_chart(const snap_frame *f, const panel_view *views,
+                           double xy[SNAP_MAX_PANELS][ENV_XY], chart_desc *d) {
+    chart_desc_init(d);
+    d->x.label = "normal stress \xcf\x83_{n} on the plane (kPa)";
+    d->y.label = "peak \xcf\x84 (kPa)";
+    d->x.from_zero = d->y.from_zero = 1;
+    d->legend = CHART_LEGEND_UPPER_LEFT;
+    for (int i = 0; i < f->n_panels; i++) {
+        const snap_envelope *e = &f->envelope[i];
+        const int n = e->n < SNAP_MAX_POINTS ? e->n : SNAP_MAX_POINTS;
+        if (n < 1 || d->n_series + 2 > CHART_MAX_SERIES) continue;
+        double *px = xy[i], *py = px + SNAP_MAX_POINTS, *lx = py + SNAP_MAX_POINTS, *ly = lx + 2;
+        double smax = 0;
+        for (int k = 0; k < n; k++) {
+            px[k] = e->sigma[k];
+            py[k] = e->tau[k];
+            smax = fmax(smax, px[k]);
+        }
+        lx[0] = 0;
+        lx[1] = 1.1 * smax;
+        const double t = tan(e->phi_deg * M_PI / 180.0);
+        ly[0] = e->c;
+        ly[1] = e->c + t * lx[1];
+        chart_series *pt = &d->series[d->n_series++], *ln = &d->series[d->n_series++];
+        pt->label = e->label;
+        pt->colour = ln->colour = view_hex(&views[i]);
+        pt->x = px;
+        pt->y = py;
+        pt->n = n;
+        pt->line = 0;
+        pt->marker = i == 0 ? CHART_MARKER_CIRCLE : CHART_MARKER_SQUARE;
+        pt->marker_size = 6.0f;
+        ln->x = lx;
+        ln->y = ly;
+        ln->n = 2;
+        ln->line = 2;
+        ln->line_width = 1.6f;
+    }
+}
+
 /* The live plot of a free scene: its probes (snap_frame series), one chart each, stacked,
  * one curve per panel in the panel's colour, against time. The axes only grow during a run,
  * as the biaxial plot's do. */
 /* The probes' curves, one chart per probe: stacked in the side column (their y axes aligned),
- * or side by side in the band under the panels (across). */
+ * or side by side in the band under the panels (across); the envelopes' chart after them when
+ * the frame has one. */
 static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_view *views, float x,
                             float y, float w, float h, float fp, int across) {
     const int ns = f->n_series < SNAP_MAX_SERIES ? f->n_series : SNAP_MAX_SERIES;
+    const int nd = ns + (f->has_envelope ? 1 : 0); /* the charts drawn */
     size_t need = 0;
     for (int k = 0; k < ns; k++)
         for (int i = 0; i < f->n_panels; i++)
@@ -607,7 +661,8 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
         for (int k = 0; k < SNAP_MAX_SERIES; k++) ctx->s_lo[k] = INFINITY, ctx->s_hi[k] = -INFINITY;
     }
     ctx->plot_last_index = f->frame_index;
-    chart_desc d[SNAP_MAX_SERIES];
+    chart_desc d[SNAP_MAX_SERIES + 1];
+    double env_xy[SNAP_MAX_PANELS][ENV_XY];
     double *sp = ctx->scratch;
     for (int k = 0; k < ns; k++) {
         chart_desc_init(&d[k]);
@@ -634,12 +689,9 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
                     ctx->s_lo[k] = fmin(ctx->s_lo[k], ys[j]),
                     ctx->s_hi[k] = fmax(ctx->s_hi[k], ys[j]);
             }
-            unsigned col = ((unsigned)lroundf(views[i].colour.r * 255) << 16) |
-                           ((unsigned)lroundf(views[i].colour.g * 255) << 8) |
-                           (unsigned)lroundf(views[i].colour.b * 255);
             chart_series *a = &d[k].series[d[k].n_series++];
             a->label = f->panel[i].env_name;
-            a->colour = col;
+            a->colour = view_hex(&views[i]);
             a->x = xs;
             a->y = ys;
             a->n = n;
@@ -657,33 +709,34 @@ static int draw_series_plot(render_ctx *ctx, const snap_frame *f, const panel_vi
             d[k].y.fixed = 1;
         }
     }
+    if (f->has_envelope) envelope_chart(f, views, env_xy, &d[ns]);
     if (across) {
-        const float gap = 1.2f * fp, wk = (w - gap * (ns - 1)) / ns;
+        const float gap = 1.2f * fp, wk = (w - gap * (nd - 1)) / nd;
         render_mark_t mk;
         render_mark(ctx, &mk);
         int fits = 1;
-        for (int k = 0; k < ns && fits; k++)
+        for (int k = 0; k < nd && fits; k++)
             fits = !chart_draw(ctx, &d[k], x + k * (wk + gap), y, wk, h, fp);
         render_rollback(ctx, &mk);
         if (!fits) return 0; /* too small a picture for the plots: leave them out */
-        for (int k = 0; k < ns; k++)
+        for (int k = 0; k < nd; k++)
             if (chart_draw(ctx, &d[k], x + k * (wk + gap), y, wk, h, fp)) return -1;
         return 0;
     }
-    const float gap = 0.3f * fp, hk = (h - gap * (ns - 1)) / ns;
+    const float gap = 0.3f * fp, hk = (h - gap * (nd - 1)) / nd;
     /* Measure all, roll back, draw all with the widest left margin: aligned y axes. */
     render_mark_t mk;
     render_mark(ctx, &mk);
     float left = 0;
     int fits = 1;
-    for (int k = 0; k < ns && fits; k++) {
+    for (int k = 0; k < nd && fits; k++) {
         float l = 0;
         fits = !chart_draw_aligned(ctx, &d[k], x, y + k * (hk + gap), w, hk, fp, &l);
         left = fmaxf(left, l);
     }
     render_rollback(ctx, &mk);
     if (!fits) return 0; /* too small a picture for the plot: leave it out, draw the rest */
-    for (int k = 0; k < ns; k++)
+    for (int k = 0; k < nd; k++)
         if (chart_draw_aligned(ctx, &d[k], x, y + k * (hk + gap), w, hk, fp, &left)) return -1;
     return 0;
 }
@@ -732,12 +785,13 @@ static float draw_title_band(render_ctx *ctx, const snap_frame *f, const frame_l
         render_text(ctx, 0.5f * W, top + ta, tp, 1, 0, 0, render_hex(0x111111, 1), f->title);
         top += (ta + td) * 1.15f;
     }
-    if (cfg->caption[0]) {
-        /* the scene's caption: a line under the title, in the label size */
-        float cp = fmt_px(fp, 0.6f * fp, W - 2 * m, ctx, cfg->caption);
+    const char *caption = f->caption[0] ? f->caption : cfg->caption;
+    if (caption[0]) {
+        /* the scene's caption (or the frame's own): a line under the title, in the label size */
+        float cp = fmt_px(fp, 0.6f * fp, W - 2 * m, ctx, caption);
         float ca, cd;
         render_text_metrics(ctx, cp, &ca, &cd);
-        render_text(ctx, 0.5f * W, top + ca, cp, 1, 0, 0, render_hex(0x444444, 1), cfg->caption);
+        render_text(ctx, 0.5f * W, top + ca, cp, 1, 0, 0, render_hex(0x444444, 1), caption);
         top += (ca + cd) * 1.2f;
     }
     return top;
