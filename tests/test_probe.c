@@ -547,6 +547,41 @@ static void body_probe_sampled(void **st) {
     probe_set_destroy(ps);
 }
 
+/* A set of given probes (a shear box's readings): the rows the caller records come back as
+ * recorded, past the first growth of the series (256 rows), with the names, units and times
+ * given; it is never due for a sample and refuses one, as a measured set refuses a record;
+ * more probes than a set holds is an error. */
+static void given_probes_recorded(void **st) {
+    (void)st;
+    char err[256];
+    const char *names[2] = {"displacement", "shear stress"}, *units[2] = {"m", "Pa"};
+    probe_set *ps = probe_set_create_given(2, names, units, err, sizeof err);
+    assert_non_null(ps);
+    assert_int_equal(probe_set_count(ps), 2);
+    assert_string_equal(probe_set_name(ps, 1), "shear stress");
+    assert_string_equal(probe_set_unit(ps, 0), "m");
+    assert_string_equal(probe_set_unit(ps, 1), "Pa");
+    assert_int_equal(probe_set_find(ps, "displacement"), 0);
+    for (int i = 0; i < 300; i++)
+        assert_int_equal(probe_set_record(ps, 1e-5 * i, (double[]){1e-5 * i, 100.0 + i}), 0);
+    assert_int_equal(probe_set_rows(ps), 300);
+    assert_true(probe_set_times(ps)[299] == 1e-5 * 299);
+    assert_true(probe_set_values(ps, 0)[299] == 1e-5 * 299);
+    assert_true(probe_set_values(ps, 1)[0] == 100.0 && probe_set_values(ps, 1)[299] == 399.0);
+    assert_int_equal(probe_set_due(ps, 0, 0.0), 0);
+    probe_view v = {0};
+    assert_int_equal(probe_set_sample(ps, &v, NULL, 0.0), -1);
+    assert_int_equal(probe_set_rows(ps), 300);
+    probe_set_destroy(ps);
+    static scene none;
+    probe_set *measured = probe_set_create(&none, 0.1, err, sizeof err);
+    assert_non_null(measured);
+    assert_int_equal(probe_set_record(measured, 0.0, (double[]){1.0}), -1);
+    probe_set_destroy(measured);
+    assert_null(probe_set_create_given(SCENE_MAX_PROBES + 1, names, units, err, sizeof err));
+    assert_non_null(strstr(err, "given probes"));
+}
+
 /* The bearing capacity by the settlement criterion (probe.h), by hand: a footing 20 mm wide
  * read at settlement s = 2 mm. The pressures of the samples (the mean since the previous one)
  * rise to a peak of 6 kPa at 1 mm and fall to 5 kPa at 2 mm: the capacity is the peak, empty
@@ -925,6 +960,7 @@ int main(void) {
         cmocka_unit_test(body_readings),
         cmocka_unit_test(body_probe_sampled),
         cmocka_unit_test(body_bearing_by_settlement),
+        cmocka_unit_test(given_probes_recorded),
         cmocka_unit_test(body_probe_keys),
         cmocka_unit_test(compare_keeps_a_given_vdw),
         cmocka_unit_test(change_and_t95),
