@@ -30,7 +30,7 @@
 /* The plot's probes, in order: the x axis first (probe.h names are at most 31 bytes). */
 enum { P_DISPLACEMENT, P_TAU, P_RISE, N_PROBES };
 static const char *const probe_names[N_PROBES] = {"displacement of the upper half",
-                                                  "shear stress \u03c4 on the plane",
+                                                  "shear stress \u03c4",
                                                   "rise of the lid"};
 static const char *const probe_units[N_PROBES] = {"m", "Pa", "m"};
 
@@ -120,9 +120,15 @@ void app_strength_card_watch(app_strength_card *c, int panel, strength_options *
     so->observe_user = c;
 }
 
+/* A standard error as the caption prints it: whole units from 1 up, else one significant digit
+ * (three points leave one degree of freedom, and an error of 0.04 deg is not 0). */
+static void fmt_se(char *buf, size_t n, double se) {
+    snprintf(buf, n, se >= 1 ? "%.0f" : "%.1g", se);
+}
+
 /* Each environment's envelope for the closing frames: its points (sigma_n, peak tau) and its
  * fit, in kPa, c and phi in the legend (short: it sits inside the chart), and with their
- * standard errors in the caption. */
+ * standard errors in the caption (c in Pa there: the Moon's error is a pascal or less). */
 static int envelopes(const strength_result *r, int n, snap_envelope *env, char *caption,
                      size_t len) {
     const int m = n < SNAP_MAX_PANELS ? n : SNAP_MAX_PANELS;
@@ -140,12 +146,14 @@ static int envelopes(const strength_result *r, int n, snap_envelope *env, char *
         const char *name = app_frames_env_name(r[k].env);
         snprintf(e->label, sizeof e->label, "%s: c = %.2f kPa, \u03c6 = %.0f\u00b0", name,
                  r[k].cohesion / 1e3, r[k].friction_angle);
+        char cse[16], pse[16];
+        fmt_se(cse, sizeof cse, r[k].cohesion_se);
+        fmt_se(pse, sizeof pse, r[k].friction_angle_se);
         if (at < len)
             at += (size_t)snprintf(caption + at, len - at,
-                                   "%s %s c = %.2f \u00b1 %.2f kPa, \u03c6 = %.1f \u00b1 %.1f\u00b0",
-                                   k ? ";" : "", name, r[k].cohesion / 1e3,
-                                   r[k].cohesion_se / 1e3, r[k].friction_angle,
-                                   r[k].friction_angle_se);
+                                   "%s %s c = %.0f \u00b1 %s Pa, \u03c6 = %.1f \u00b1 %s\u00b0",
+                                   k ? ";" : "", name, r[k].cohesion, cse, r[k].friction_angle,
+                                   pse);
     }
     return m;
 }

@@ -595,7 +595,10 @@ static unsigned view_hex(const panel_view *v) {
 
 /* The envelopes' chart (a shear box card's closing frames, snap_envelope): each panel's peak
  * points and its fitted line tau = c + sigma tan(phi), from sigma = 0 (the intercept is c) to
- * past its largest stress, in the panel's colour, c and phi in the legend. */
+ * past its largest stress, in the panel's colour, c and phi in the legend at the upper left.
+ * The points and lines rise from the lower left to the upper right, so the legend would cover
+ * the highest point: the y axis reaches a half again above the data, and the legend's rows sit
+ * in that headroom. */
 static void envelope_chart(const snap_frame *f, const panel_view *views,
                            double xy[SNAP_MAX_PANELS][ENV_XY], chart_desc *d) {
     chart_desc_init(d);
@@ -603,6 +606,7 @@ static void envelope_chart(const snap_frame *f, const panel_view *views,
     d->y.label = "peak \xcf\x84 (kPa)";
     d->x.from_zero = d->y.from_zero = 1;
     d->legend = CHART_LEGEND_UPPER_LEFT;
+    double lo = 0, hi = 0;
     for (int i = 0; i < f->n_panels; i++) {
         const snap_envelope *e = &f->envelope[i];
         const int n = e->n < SNAP_MAX_POINTS ? e->n : SNAP_MAX_POINTS;
@@ -619,6 +623,9 @@ static void envelope_chart(const snap_frame *f, const panel_view *views,
         const double t = tan(e->phi_deg * M_PI / 180.0);
         ly[0] = e->c;
         ly[1] = e->c + t * lx[1];
+        for (int k = 0; k < n; k++) hi = fmax(hi, py[k]);
+        lo = fmin(lo, fmin(ly[0], ly[1]));
+        hi = fmax(hi, fmax(ly[0], ly[1]));
         chart_series *pt = &d->series[d->n_series++], *ln = &d->series[d->n_series++];
         pt->label = e->label;
         pt->colour = ln->colour = view_hex(&views[i]);
@@ -633,6 +640,10 @@ static void envelope_chart(const snap_frame *f, const panel_view *views,
         ln->n = 2;
         ln->line = 2;
         ln->line_width = 1.6f;
+    }
+    if (hi > lo) {
+        chart_axis_fit(&d->y, lo, hi + 0.5 * (hi - lo), 5, &d->y.min, &d->y.max);
+        d->y.fixed = 1;
     }
 }
 
