@@ -31,6 +31,7 @@ typedef struct {
     snap_panel p;           /* own memory */
     snap_curve c;
     long mark;
+    double clock;           /* the panel's clock at the capture (clock_panel) */
 } queued;
 
 typedef struct {
@@ -59,6 +60,10 @@ struct app_frames {
     scene env;              /* free scenes: the environment for the labels */
     const probe_set *probes[SNAP_MAX_PANELS]; /* free scenes: drawn in the plot panel */
     int n_probe_sets;
+    double plot_x_max;      /* the x axis's end with plot_x, in the probe's unit (0: fitted) */
+    int own_clock;          /* panels on their own clocks (progress): each panel's probes end
+                             * at its capture's clock */
+    snap_frame *last;       /* app_frames_keep_last: a copy of the last frame submitted */
     pthread_mutex_t lock;
     int error;
     char err[512];
@@ -132,14 +137,16 @@ app_frames *app_frames_create(const app_options *o, const scene *s, const char *
 
 /* The panel's name, also its curves' legend: the preset in words (the CSVs keep the preset's
  * own name, moon_no_vdw, as the environment column), "Custom" for gravity set by hand. */
+const char *app_frames_env_name(const char *n) {
+    return !strcmp(n, "earth")         ? "Earth"
+           : !strcmp(n, "moon")        ? "Moon"
+           : !strcmp(n, "moon_no_vdw") ? "Moon (no cohesion)"
+           : !strcmp(n, "earth_vdw")   ? "Earth (with cohesion)"
+                                       : "Custom";
+}
+
 static void env_label(const scene *env, snap_panel *p) {
-    const char *n = env->preset;
-    snprintf(p->env_name, sizeof p->env_name, "%s",
-             !strcmp(n, "earth")         ? "Earth"
-             : !strcmp(n, "moon")        ? "Moon"
-             : !strcmp(n, "moon_no_vdw") ? "Moon (no cohesion)"
-             : !strcmp(n, "earth_vdw")   ? "Earth (with cohesion)"
-                                         : "Custom");
+    snprintf(p->env_name, sizeof p->env_name, "%s", app_frames_env_name(env->preset));
     p->gravity = hypot(env->gravity[0], env->gravity[1]);
     p->vdw_on = env->vdw;
 }
@@ -246,7 +253,7 @@ static void fail_frames(app_frames *f, const char *msg) {
     }
 }
 
-static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max);
+static int fill_series(const app_frames *f, snap_frame *fr, double duration, const double *t_max);
 
 /* A biaxial frame's panels at one size, the largest of the panels' own (each captured in its
  * own, about its centre and with its bottom platen's starting height in place): known only
@@ -299,10 +306,19 @@ static int flush_ready(app_frames *f) {
         snprintf(fr->title, sizeof fr->title, "%s", f->title);
         fr->n_panels = f->n_panels;
         fr->has_plot = f->biaxial;
+        fr->has_envelope = 0;
+        fr->caption[0] = 0;
         fr->plot_strain_max = f->strain_max;
         /* a free scene's probes up to this frame's time: the faster world's later samples
-         * are left out, so the frame has the same bits however the threads ran */
-        if (!f->biaxial && fill_series(f, fr, f->env.duration, series_end(f))) {
+         * are left out, so the frame has the same bits however the threads ran; panels on
+         * their own clocks (a shear box's displacement) up to their own capture, so that
+         * each curve ends where its picture is */
+        double t_end[SNAP_MAX_PANELS];
+        for (int k = 0; k < SNAP_MAX_PANELS; k++)
+            t_end[k] = f->own_clock && k < f->n_panels && f->ps[k].n > 0
+                           ? f->ps[k].q[f->ps[k].head].clock
+                           : series_end(f);
+        if (!f->biaxial && fill_series(f, fr, f->env.duration, t_end)) {
             fail_frames(f, "out of memory for a frame");
             return -1;
         }
@@ -323,6 +339,10 @@ static int flush_ready(app_frames *f) {
             ps->n--; /* head stays: a reserved entry may sit at head + n */
         }
         if (f->biaxial) common_view(f, fr);
+        if (f->last && snap_frame_copy(f->last, fr)) {
+            fail_frames(f, "out of memory for a frame");
+            return -1;
+        }
         char path[1200];
         frame_path(f, fr, path, sizeof path);
         if (render_pipe_submit(f->pipe, fr, path)) {
@@ -443,6 +463,47 @@ void app_frames_set_probes(app_frames *f, const probe_set *const *sets, int n_se
     for (int i = 0; i < f->n_probe_sets; i++) f->probes[i] = sets[i];
 }
 
+int app_frames_keep_last(app_frames *f) {
+    if (!f->last) f->last = snap_frame_create();
+    return f->last ? 0 : -1;
+}
+
+int app_frames_close_with_envelope(app_frames *f, const snap_envelope *env, int n_env,
+                                   const char *caption, int count) {
+    pthread_mutex_lock(&f->lock);
+    int rc = f->error ? -1 : 0;
+    /* nothing drawn, nothing to hold: the closing frames repeat the last one */
+    for (int k = 0; rc == 0 && f->last && f->next_frame > 0 && k < count; k++) {
+        snap_frame *fr = render_pipe_acquire(f->pipe);
+        if (!fr || snap_frame_copy(fr, f->last)) {
+            fail_frames(f, fr ? "out of memory for a frame"
+                              : "the renderer stopped (see the message above)");
+            rc = -1;
+            break;
+        }
+        fr->frame_index = f->next_frame;
+        fr->has_envelope = 1;
+        snprintf(fr->caption, sizeof fr->caption, "%s", caption ? caption : "");
+        for (int i = 0; i < SNAP_MAX_PANELS; i++)
+            fr->envelope[i] = i < n_env ? env[i] : (snap_envelope){0};
+        char path[1200];
+        frame_path(f, fr, path, sizeof path);
+        if (render_pipe_submit(f->pipe, fr, path)) {
+            fail_frames(f, "the renderer stopped (see the message above)");
+            rc = -1;
+            break;
+        }
+        f->next_frame++;
+    }
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
+
+void app_frames_set_plot_x(app_frames *f, const char *probe, double x_max) {
+    snprintf(f->cfg.plot_x, sizeof f->cfg.plot_x, "%s", probe);
+    f->plot_x_max = x_max;
+}
+
 void app_frames_get_info(const app_frames *f, app_frames_info *out) {
     out->movie = f->cfg.movie;
     out->fps = f->cfg.fps;
@@ -481,7 +542,8 @@ static int plot_x_probe(const app_frames *f, const probe_set *p0, double *scale,
     return kx;
 }
 
-static int fill_series(const app_frames *f, snap_frame *fr, double duration, double t_max) {
+static int fill_series(const app_frames *f, snap_frame *fr, double duration,
+                       const double *t_max) {
     fr->n_series = 0;
     fr->plot_x_label[0] = 0;
     if (f->n_probe_sets == 0) return 0;
@@ -504,7 +566,7 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
             const double *t = probe_set_times(ps), *v = probe_set_values(ps, k);
             const double *xv = kx >= 0 ? probe_set_values(ps, kx) : NULL;
             int m = 0;
-            for (int j = 0; j < n && t[j] <= t_max + 1e-12; j++, m++) {
+            for (int j = 0; j < n && t[j] <= t_max[i] + 1e-12; j++, m++) {
                 se->t[j] = (float)(xv ? xv[j] * xscale : t[j]);
                 se->v[j] = (float)(v[j] * scale);
             }
@@ -513,8 +575,9 @@ static int fill_series(const app_frames *f, snap_frame *fr, double duration, dou
         ns++;
     }
     fr->n_series = ns;
-    /* against a probe the x axis fits the data, as the y axes do */
-    fr->plot_time_max = kx >= 0 ? 0.0 : duration;
+    /* against a probe the x axis fits the data, as the y axes do, or ends where the caller
+     * said the probe will (app_frames_set_plot_x) */
+    fr->plot_time_max = kx >= 0 ? f->plot_x_max * xscale : duration;
     return 0;
 }
 
@@ -546,7 +609,10 @@ int app_frames_free(app_frames *f, const dem_world *w, long total_steps) {
     fr->frame_index = f->next_frame;
     fr->n_panels = 1;
     fr->has_plot = 0;
-    if (fill_series(f, fr, f->env.duration, INFINITY)) {
+    fr->has_envelope = 0;
+    fr->caption[0] = 0;
+    const double t_all[SNAP_MAX_PANELS] = {INFINITY, INFINITY};
+    if (fill_series(f, fr, f->env.duration, t_all)) {
         fail_frames(f, "out of memory for a frame");
         return -1;
     }
@@ -615,10 +681,17 @@ int app_frames_sample_probes(app_frames *f, probe_set *ps, const probe_view *v, 
     return rc;
 }
 
-/* A panel's capture at each mark of its clock (simulated time, or a test's progress): now on
- * that clock, interval between marks. */
+int app_frames_record_probes(app_frames *f, probe_set *ps, double time, const double *values) {
+    pthread_mutex_lock(&f->lock);
+    const int rc = probe_set_record(ps, time, values);
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
+
+/* A panel's capture at each mark of its clock (simulated time, or a test's progress: own): now
+ * on that clock, interval between marks. */
 static int clock_panel(app_frames *f, int panel, const scene *env, const dem_world *w, double now,
-                       double interval) {
+                       double interval, int own) {
     if (panel >= f->n_panels) return 0;
     panel_state *ps = &f->ps[panel];
     if (now + 1e-15 < ps->next_mark * interval) return 0;
@@ -627,6 +700,7 @@ static int clock_panel(app_frames *f, int panel, const scene *env, const dem_wor
     pthread_mutex_lock(&f->lock);
     int bad = f->error;
     queued *qd = bad ? NULL : reserve_queue(ps);
+    if (own) f->own_clock = 1;
     pthread_mutex_unlock(&f->lock);
     if (bad) return -1;
     if (!qd || ensure_ref(ps, w) || capture_world(w, &qd->p, ps->theta_ref)) {
@@ -647,6 +721,7 @@ static int clock_panel(app_frames *f, int panel, const scene *env, const dem_wor
     p->phi_mobilized_deg = 0;
     qd->c.n = 0;
     qd->mark = ps->next_mark;
+    qd->clock = now;
     while (ps->next_mark * interval <= now + 1e-15) ps->next_mark++;
     pthread_mutex_lock(&f->lock);
     commit_queue(ps);
@@ -656,12 +731,12 @@ static int clock_panel(app_frames *f, int panel, const scene *env, const dem_wor
 }
 
 int app_frames_free_panel(app_frames *f, int panel, const scene *env, const dem_world *w) {
-    return clock_panel(f, panel, env, w, dem_world_time(w), f->time_interval);
+    return clock_panel(f, panel, env, w, dem_world_time(w), f->time_interval, 0);
 }
 
 int app_frames_progress_panel(app_frames *f, int panel, const scene *env, const dem_world *w,
                               double now, double interval) {
-    return clock_panel(f, panel, env, w, now, interval);
+    return clock_panel(f, panel, env, w, now, interval, 1);
 }
 
 /* The index of a frame file name ("frame_00042.png"), or -1. */
@@ -778,6 +853,7 @@ int app_frames_finish(app_frames *f, int complete, int quiet, char *err, size_t 
         free(ps->q);
         free(ps->theta_ref);
     }
+    snap_frame_destroy(f->last);
     pthread_mutex_destroy(&f->lock);
     free(f);
     return failed ? -1 : 0;
