@@ -333,6 +333,20 @@ static void interrupted_run(void **st) {
     no_temporaries(dir);
 }
 
+/* A signal while a bed settles (seconds to a minute before the run's first step) stops it at
+ * once with 143, not when the bed has come to rest: the settling loop polls the flag too. A
+ * run still going 10 s after the signal is killed and fails the test (exit 99). */
+static void interrupted_while_settling(void **st) {
+    (void)st;
+    int rc = run("./regolith run scenes/gallery/footing.scene --no-render --quiet -o %s/settle "
+                 "--set bed.settle_time=30 & pid=$!; sleep 1; kill -TERM $pid; "
+                 "for i in $(seq 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done; "
+                 "if kill -0 $pid 2>/dev/null; then kill -KILL $pid; exit 99; fi; wait $pid",
+                 tmp);
+    assert_int_equal(rc, 143);
+    expect_in("settling stopped by a signal");
+}
+
 /* A free scene: two disks collide head on; trajectory and final state are written. */
 static void free_scene_outputs(void **st) {
     (void)st;
@@ -470,6 +484,7 @@ int main(void) {
         cmocka_unit_test(outputs_and_determinism),
         cmocka_unit_test(unsafe_time_step),
         cmocka_unit_test(interrupted_run),
+        cmocka_unit_test(interrupted_while_settling),
         cmocka_unit_test(free_scene_outputs),
         cmocka_unit_test(unwritable_output_folder),
         cmocka_unit_test(frames_written),

@@ -455,6 +455,7 @@ static int free_build(const app_options *o, const scene *s, free_plan *pl) {
         else fe->env = *s;
         if (multi) snprintf(fe->suffix, sizeof fe->suffix, "_%s", s->compare[k]);
         fe->has_bed = s->bed.on;
+        fe->env.stop = &app_interrupted; /* Ctrl-C while the bed settles stops it (130) */
     }
     const int shared = s->bed.on && multi && s->bed.settle == SCENE_SETTLE_SHARED;
     if (shared && scene_bed_particles(&pl->e[0].env, o->unsafe, &pl->shared, &pl->e[0].bed,
@@ -696,8 +697,9 @@ static int run_free(const app_options *o, const scene *s, const char *dir) {
     app_frames *frames = NULL;
     app_frames_info finfo = {0};
     if (free_build(o, s, &pl)) {
-        status =
-            APP_EXIT_USAGE; /* the particle file, the bed or a setting refused before any work */
+        /* the particle file, the bed or a setting refused before any work; or a signal while
+         * the bed settled */
+        status = app_interrupted ? APP_EXIT_SIGNAL + app_interrupted : APP_EXIT_USAGE;
         goto done;
     }
     const int multi = pl.n > 1;

@@ -11,6 +11,7 @@
 #define SCENE_H
 
 #include <limits.h>
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -297,6 +298,10 @@ typedef struct {
     int n_live;
     /* Which sections appeared (bit per section id), for type checks. */
     unsigned sections_seen;
+    /* Not a key: set by the program. When non-NULL and *stop is non-zero, the long loops the
+     * core runs for a scene before any result exists (a bed's settling and compaction) stop
+     * with an error saying so, as a signal handler's flag asks (app_signal.c). */
+    const volatile sig_atomic_t *stop;
 } scene;
 
 /* Load a scene file and apply the overrides (each "section.key=value", the n-th repeated

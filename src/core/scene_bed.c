@@ -208,6 +208,11 @@ int scene_bed_settle(const scene *s, int unsafe, scene_particles *p, scene_bed_i
     int rc = 0, rest = 0;
     double ke = 0;
     while (w->time < s->bed.settle_time) {
+        if (s->stop && *s->stop) {
+            snprintf(err, errlen, "%s: [bed] settling stopped by a signal", s->path);
+            rc = -1;
+            break;
+        }
         if (dem_world_step(w) != DEM_OK) {
             snprintf(err, errlen, "%s: [bed] while settling: %s", s->path, w->err);
             rc = -1;

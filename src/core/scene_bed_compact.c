@@ -93,10 +93,12 @@ static void set_friction(dem_world *w, const dem_material *m0, const double *wal
 
 /* Step until at rest (mean kinetic energy per grain below rest_ke, after t_min) or until the
  * interior's void ratio reaches e_stop (then 1), or t_cap. *e: the last void ratio read. */
-static int run_stage(dem_world *w, const double *win, double rest_ke, double t_min, double t_cap,
-                     double e_stop, double *e, char *err, size_t errlen) {
+static int run_stage(const scene *s, dem_world *w, const double *win, double rest_ke,
+                     double t_min, double t_cap, double e_stop, double *e, char *err,
+                     size_t errlen) {
     const double t0 = w->time;
     while (w->time - t0 < t_cap) {
+        if (s->stop && *s->stop) return snprintf(err, errlen, "compacting stopped by a signal"), -1;
         if (dem_world_step(w) != DEM_OK)
             return snprintf(err, errlen, "while compacting: %s", w->err), -1;
         if (w->step % 100) continue;
@@ -140,15 +142,18 @@ int scene_bed_compact(const scene *s, dem_world *w, double rest_ke, double t_min
         f = f * MU_STEP < MU_FLOOR ? 0.0 : f * MU_STEP;
         set_friction(w, &m0, wall_mu, f);
         out->stages++;
-        int r = run_stage(w, out->window, rest_ke, t_min, t_cap, e0 + VOID_LEAD, &e, err, errlen);
-        if (r < 0) rc = -1;
+        int r = run_stage(s, w, out->window, rest_ke, t_min, t_cap, e0 + VOID_LEAD, &e, err, errlen);
+        if (r < 0) {
+            rc = -1; /* a blow-up or a stop: no further stage on that world */
+            break;
+        }
         reached = r == 1;
         if (!reached && f == 0.0) break;
     }
     if (rc == 0) {
         out->mu_final = m0.mu * f;
         set_friction(w, &m0, wall_mu, 1.0); /* restored: the packing freezes */
-        if (run_stage(w, out->window, rest_ke, t_min, t_cap, -INFINITY, &e, err, errlen) < 0)
+        if (run_stage(s, w, out->window, rest_ke, t_min, t_cap, -INFINITY, &e, err, errlen) < 0)
             rc = -1;
         e = scene_bed_void_ratio(w, out->window);
         out->e_final = e;
