@@ -14,9 +14,10 @@
 void app_ramp_apply(const scene *env, dem_world *w);
 
 /* After a probe sample: feed the ramp probe's newest value. Prints the failure when it is seen
- * (label: the world's name, e.g. "trench_moon"), unless quiet. */
-void app_ramp_sample(const scene *env, const probe_set *ps, scene_ramp_state *st, const char *label,
-                     int quiet);
+ * (label: the world's name, e.g. "trench_moon"), unless quiet. At the first sample and at the
+ * failure it measures the void ratio of w's standing block and wedge (scene_ramp_state). */
+void app_ramp_sample(const scene *env, const probe_set *ps, const dem_world *w,
+                     scene_ramp_state *st, const char *label, int quiet);
 
 /* ramp.csv: one row per environment (label, its g, the ramp, H, whether and when it failed,
  * g_fail and H_c at the environment's g). 0 or -1 with err. */

@@ -587,7 +587,7 @@ static void free_loop(const app_options *o, const scene *s, free_env *fe, int k,
             }
             char label[96];
             snprintf(label, sizeof label, "%s%s", s->name, fe->suffix);
-            app_ramp_sample(&fe->env, fe->probes, &fe->ramp, label, o->quiet);
+            app_ramp_sample(&fe->env, fe->probes, w, &fe->ramp, label, o->quiet);
         }
         if (frames && (multi ? app_frames_free_panel(frames, k, &fe->env, w)
                              : app_frames_free(frames, w, fe->nsteps))) {

@@ -47,6 +47,11 @@ static const char usage[] =
     "      --movie            with --frames: DIR/movie.mp4 too\n"
     "  -j, --threads=N        threads per test (default 1; the tests run one per core)\n"
     "      --jobs=N           tests at once (default: one per core; validate's runs: 1)\n"
+    "      --block=K          cut the sample from the K-th block of a tiling of the bed (every\n"
+    "                         depth in the first few: replicates to pool; default: the middle of\n"
+    "                         the bed, from its floor up)\n"
+    "      --inertial=I       shear at the band's inertial number I (default 2.5e-4, quick\n"
+    "                         5e-4; quasi-static below 1e-3)\n"
     "  -q, --quiet            no progress lines\n"
     "  -h, --help             this text\n";
 
@@ -108,6 +113,8 @@ static int parse(int argc, char **argv, strength_args *a) {
                                          {"strict", no_argument, 0, 'X'},
                                          {"threads", required_argument, 0, 'j'},
                                          {"jobs", required_argument, 0, 'J'},
+                                         {"block", required_argument, 0, 'B'},
+                                         {"inertial", required_argument, 0, 'I'},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"no-chart", no_argument, 0, 'N'},
                                          {"frames", no_argument, 0, 'F'},
@@ -161,6 +168,21 @@ static int parse(int argc, char **argv, strength_args *a) {
                                optarg),
                        -1;
             break;
+        case 'B':
+            a->so.block = (int)strtol(optarg, &end, 10);
+            if (*end || a->so.block < 1 || a->so.block > 1000)
+                return fprintf(stderr, "regolith: strength: --block '%s': expected 1 to 1000\n",
+                               optarg),
+                       -1;
+            break;
+        case 'I':
+            a->so.inertial = strtod(optarg, &end);
+            if (*end || !(a->so.inertial >= 1e-6 && a->so.inertial <= 1e-1))
+                return fprintf(stderr,
+                               "regolith: strength: --inertial '%s': expected 1e-6 to 0.1\n",
+                               optarg),
+                       -1;
+            break;
         case 'q': a->so.quiet = 1; break;
         case 'h': fputs(usage, stdout); return 1;
         case ':':
@@ -186,6 +208,10 @@ static void print_result(const strength_result *r) {
         "\n%s (%s%s%s): box %.0f mm x %.0f mm, %d grains; void ratio %.3f (the scene's bed %.3f)\n",
         r->env, r->method, r->quick ? ", quick" : "", r->from_cache ? ", from the cache" : "",
         1e3 * r->box_width, 1e3 * r->box_height, r->grains, r->void_ratio, r->bed_void_ratio);
+    if (r->block > 0)
+        printf("  block %d of the bed's %d: cut %.0f mm from its left side, %.0f mm above its "
+               "floor\n",
+               r->block, r->blocks, 1e3 * r->block_x, 1e3 * r->block_y);
     printf("  %10s %10s %10s %10s %10s %10s %7s %9s\n", "target Pa", "lid Pa", "sigma_n Pa",
            "tau_peak", "tau_resid", "frame's", "e", "I");
     for (int i = 0; i < r->n; i++)
@@ -242,6 +268,12 @@ static int write_outputs(const char *dir, const strength_result *r, int n, char 
         cJSON_AddNumberToObject(e, "critical_height", r[k].critical_height);
         cJSON_AddNumberToObject(e, "weight_stress", r[k].weight_stress);
         cJSON_AddNumberToObject(e, "box_width", r[k].box_width);
+        cJSON_AddNumberToObject(e, "box_height", r[k].box_height);
+        cJSON_AddNumberToObject(e, "grains", r[k].grains);
+        cJSON_AddNumberToObject(e, "block", r[k].block);
+        cJSON_AddNumberToObject(e, "blocks", r[k].blocks);
+        cJSON_AddNumberToObject(e, "block_x", r[k].block_x);
+        cJSON_AddNumberToObject(e, "block_y", r[k].block_y);
         cJSON_AddStringToObject(e, "warning", r[k].warning);
         cJSON *pts = cJSON_AddArrayToObject(e, "points");
         for (int i = 0; i < r[k].n; i++) {
@@ -252,6 +284,8 @@ static int write_outputs(const char *dir, const strength_result *r, int n, char 
             cJSON_AddNumberToObject(p, "tau_peak", r[k].p[i].tau_peak);
             cJSON_AddNumberToObject(p, "tau_residual", r[k].p[i].tau_residual);
             cJSON_AddNumberToObject(p, "void_ratio", r[k].p[i].void_ratio);
+            cJSON_AddNumberToObject(p, "inertial_number", r[k].p[i].inertial_number);
+            cJSON_AddNumberToObject(p, "peak_displacement", r[k].p[i].peak_displacement);
             cJSON_AddItemToArray(pts, p);
         }
         cJSON_AddItemToArray(envs, e);

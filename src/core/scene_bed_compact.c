@@ -40,6 +40,34 @@ double scene_bed_void_ratio(const dem_world *w, const double win[4]) {
     return solid > 0 ? (area - solid) / solid : INFINITY;
 }
 
+/* The void ratio of the block that stands behind the cut (the grains left of [bed] remove's
+ * x, or all), inside two largest diameters from its side, floor and top (the crest level y),
+ * and of the wedge, the ramp probe's x range at the same depths (scene_bed_compact.h). */
+void scene_bed_cut_void_ratio(const scene *env, const dem_world *w, double top, double *e_block,
+                              double *e_wedge, double *e_back) {
+    *e_block = *e_wedge = *e_back = NAN;
+    const double d = 2.0 * env->bed.radius_max;
+    const double face = isfinite(env->bed.remove[0]) ? env->bed.remove[0] : INFINITY;
+    double x0 = INFINITY, floor_y = INFINITY;
+    for (int i = 0; i < w->n; i++)
+        if (w->b[i].x < face) {
+            x0 = fmin(x0, w->b[i].x - w->b[i].r);
+            floor_y = fmin(floor_y, w->b[i].y - w->b[i].r);
+        }
+    if (!isfinite(face) || !isfinite(x0) || !isfinite(top)) return;
+    const double win[4] = {x0 + 2 * d, floor_y + 2 * d, face - 2 * d, top - 2 * d};
+    if (win[2] > win[0] && win[3] > win[1]) *e_block = scene_bed_void_ratio(w, win);
+    int k = -1;
+    for (int j = 0; j < env->n_probes; j++)
+        if (!strcmp(env->probes[j].name, env->ramp.probe)) k = j;
+    if (k < 0) return;
+    const double ww[4] = {env->probes[k].range[0], win[1], fmin(env->probes[k].range[1], face - d),
+                          win[3]};
+    if (ww[2] > ww[0] && ww[3] > ww[1]) *e_wedge = scene_bed_void_ratio(w, ww);
+    const double wb[4] = {win[0], win[1], fmin(env->probes[k].range[0], win[2]), win[3]};
+    if (wb[2] > wb[0] && wb[3] > wb[1]) *e_back = scene_bed_void_ratio(w, wb);
+}
+
 int scene_bed_interior(const scene *s, const dem_world *w, double win[4]) {
     const scene_bed *b = &s->bed;
     if (!isnan(b->void_window[0])) {

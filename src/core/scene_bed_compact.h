@@ -28,6 +28,15 @@
 /* The void ratio in win (xmin ymin xmax ymax) of the world's grains. */
 double scene_bed_void_ratio(const dem_world *w, const double win[4]);
 
+/* The void ratio of a cut bed's standing block (the grains left of [bed] remove's x: the
+ * face), inside two largest diameters from its side, floor and top (the crest level `top`),
+ * into *e_block; of its wedge, the x range of [run] ramp_probe at the same depths, into
+ * *e_wedge; and of the block behind the wedge into *e_back (NaN when the scene has no cut or
+ * the window is empty). The gravity ramp measures them as g rises: the state the wall fails
+ * in, the wedge (which shears, and dilates) apart from the rest (which only carries weight). */
+void scene_bed_cut_void_ratio(const scene *env, const dem_world *w, double top, double *e_block,
+                              double *e_wedge, double *e_back);
+
 /* The interior window of a settled bed: [bed] void_window, or the grains' x span less three
  * largest diameters each side, from three diameters above the floor (the lowest grain) to three
  * below the surface (the mean of the highest grain top in bins of two diameters); in a box

@@ -39,6 +39,14 @@ typedef struct {
     double t_fail;    /* s */
     double n_fail;    /* the factor at the failure */
     double drop_fail; /* m: the drop when it was seen */
+    /* The void ratio of the standing block (interior: two largest diameters from its sides,
+     * floor and top) and of its wedge (the ramp probe's x range, the same depths), at the
+     * first sample, at the last sample before the failure (the state that fails: the one the
+     * failure is seen in has already moved by ramp_drop) and at the failure; app_ramp_sample
+     * measures them at every sample (read them only when started, failed) */
+    double e_start, e_before, e_fail, e_wedge_start, e_wedge_before, e_wedge_fail;
+    double e_back_start, e_back_before; /* the block behind the wedge */
+    double e_now, e_wedge_now, e_back_now; /* at the latest sample */
 } scene_ramp_state;
 
 /* One sample of the probe (value y at time t): records the failure at the first sample whose

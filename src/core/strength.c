@@ -142,6 +142,7 @@ static int make_plan(const scene *s, const char *env, const double *sigma_n, int
         pl->cfg.inertial = 5e-4;
         pl->cfg.max_displacement = 0.15;
     }
+    if (o->inertial > 0) pl->cfg.inertial = o->inertial;
     pl->cfg.threads = o->threads;
     pl->cfg.unsafe = o->unsafe;
     pl->n = n;
@@ -155,6 +156,15 @@ static void make_key(const scene *s, const plan *pl, const strength_options *o, 
     snprintf(buf, sizeof buf, "format %d shear_box quick %d H %.17g", STRENGTH_FORMAT, o->quick,
              o->height);
     fnv_add(&f, buf);
+    /* block 0 and the protocol's rate keep the keys they had before either could be chosen */
+    if (o->block > 0) {
+        snprintf(buf, sizeof buf, "block %d", o->block);
+        fnv_add(&f, buf);
+    }
+    if (o->inertial > 0) {
+        snprintf(buf, sizeof buf, "inertial %.17g", o->inertial);
+        fnv_add(&f, buf);
+    }
     hash_scene(&f, &pl->se);
     hash_scene(&f, &pl->sd);
     fnv_add(&f, s->n_compare > 1 && s->bed.settle == SCENE_SETTLE_SHARED ? "shared" : "each");
@@ -197,19 +207,53 @@ static int bed_measure(const plan *pl, const strength_options *o, bed_state *bs,
     return rc;
 }
 
+/* The tiling of the bed by blocks of the box's sample (L by h): nx columns across the bed's
+ * width less two largest diameters a side, ny rows from its floor to two diameters below its
+ * top, each as many as fit when they may overlap by up to half a block (rounded), spread
+ * evenly. Block k (1-based) lies in row j = m % ny and column (m / ny + j) % nx, m = k - 1: the
+ * first ny blocks stand at every depth, each in another column, so that a few replicates
+ * sample the bed's depths and width alike. 0 with *x0, *y0 (lower left), or -1 when k is past
+ * the tiling (*count says how many blocks it holds). */
+static int block_origin(const bed_state *bs, double L, double h, double dmax, int k, double *x0,
+                        double *y0, int *count) {
+    const double w = bs->x1 - bs->x0 - 4 * dmax - L, v = bs->top - bs->floor - 2 * dmax - h;
+    const int nx = w >= 0 ? 1 + (int)floor(w / L + 0.5) : 0,
+              ny = v >= 0 ? 1 + (int)floor(v / h + 0.5) : 0;
+    *count = nx * ny;
+    if (k < 1 || k > *count) return -1;
+    const int m = k - 1, j = m % ny, i = (m / ny + j) % nx;
+    *x0 = bs->x0 + 2 * dmax + (nx > 1 ? w * i / (nx - 1) : 0.5 * w);
+    *y0 = bs->floor + (ny > 1 ? v * j / (ny - 1) : 0.0);
+    return 0;
+}
+
 /* The box's sample: cut from the middle of the bed's width, from its floor up (the box's floor
  * is then the bed's own, not a cut), when the bed is wider than the box by two largest
- * diameters a side and deeper by two; else deposited in the box the way the bed is. A bed
- * rained from a lattice is layered: its void ratio varies by +-0.04 from one centimetre of
- * depth to the next (the trench's bed: 0.305 to 0.393), so a block and the whole bed differ by
- * about 0.01 even when cut well (measured and reported). */
-static int box_sample(const plan *pl, const bed_state *bs, shear_box_sample *smp, int *carved,
-                      char *err, size_t errlen) {
+ * diameters a side and deeper by two; else deposited in the box the way the bed is. With
+ * o->block the k-th block of the bed's tiling (block_origin). A bed rained from a lattice is
+ * layered: its void ratio varies by +-0.04 from one centimetre of depth to the next (the
+ * trench's bed: 0.305 to 0.393), so one block and the whole bed differ by about 0.01 or more
+ * even when cut well (measured and reported): replicates from several depths average it. */
+static int box_sample(const plan *pl, const strength_options *o, const bed_state *bs,
+                      shear_box_sample *smp, int *carved, strength_result *r, char *err,
+                      size_t errlen) {
     const double dmax = 2.0 * pl->sd.bed.radius_max, L = pl->cfg.width, h = pl->cfg.height;
+    double x0 = 0.5 * (bs->x0 + bs->x1 - L), y0 = bs->floor;
+    const int fits = block_origin(bs, L, h, dmax, o->block > 0 ? o->block : 1, &x0, &y0,
+                                  &r->blocks) == 0;
+    if (o->block > 0 && !fits)
+        return r->input_error = 1,
+               snprintf(err, errlen,
+                        "block %d: the bed (%.3g m wide, %.3g m deep) holds %d blocks of the "
+                        "box's sample (%.3g by %.3g m)",
+                        o->block, bs->x1 - bs->x0, bs->top - bs->floor, r->blocks, L, h),
+               -1;
+    if (o->block <= 0) x0 = 0.5 * (bs->x0 + bs->x1 - L), y0 = bs->floor;
     *carved = bs->x1 - bs->x0 >= L + 4 * dmax && bs->top - bs->floor >= h + 2 * dmax;
-    if (*carved)
-        return shear_box_carve(&bs->p, 0.5 * (bs->x0 + bs->x1 - L), bs->floor, &pl->cfg, dmax, smp,
-                               err, errlen);
+    r->block = o->block;
+    r->block_x = *carved ? x0 - bs->x0 : NAN;
+    r->block_y = *carved ? y0 - bs->floor : NAN;
+    if (*carved) return shear_box_carve(&bs->p, x0, y0, &pl->cfg, dmax, smp, err, errlen);
     return shear_box_deposit(&pl->sd, &pl->cfg, smp, err, errlen);
 }
 
@@ -238,7 +282,11 @@ static cJSON *result_json(const strength_result *r, const shear_box_result *t) {
              {"weight_stress", r->weight_stress},
              {"critical_height", r->critical_height},
              {"grains", r->grains},
-             {"wall_seconds", r->wall_seconds}};
+             {"wall_seconds", r->wall_seconds},
+             {"block", r->block},
+             {"block_x", r->block_x},
+             {"block_y", r->block_y},
+             {"blocks", r->blocks}};
     for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) cJSON_AddNumberToObject(j, f[k].k, f[k].v);
     cJSON_AddStringToObject(j, "warning", r->warning);
     cJSON_AddStringToObject(j, "sample", r->sample);
@@ -336,6 +384,10 @@ static int cache_read(const char *path, strength_result *r, const strength_optio
     r->critical_height = num(j, "critical_height");
     r->grains = (int)num(j, "grains");
     r->quick = (int)num(j, "quick");
+    r->block = isnan(num(j, "block")) ? 0 : (int)num(j, "block");
+    r->block_x = num(j, "block_x");
+    r->block_y = num(j, "block_y");
+    r->blocks = isnan(num(j, "blocks")) ? 0 : (int)num(j, "blocks");
     const char *wn = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "warning"));
     snprintf(r->warning, sizeof r->warning, "%s", wn ? wn : "");
     const char *sm = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "sample"));
@@ -435,7 +487,7 @@ static int measure(plan *pl, const strength_options *o, strength_result *r, shea
     if (bed_measure(pl, o, &bs, err, errlen)) return -1;
     shear_box_sample smp;
     int carved = 0;
-    const int rs = box_sample(pl, &bs, &smp, &carved, err, errlen);
+    const int rs = box_sample(pl, o, &bs, &smp, &carved, r, err, errlen);
     scene_particles_free(&bs.p);
     if (rs) return -1;
     snprintf(r->sample, sizeof r->sample, "%s",

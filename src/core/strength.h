@@ -17,7 +17,7 @@
 #define STRENGTH_MAX_POINTS 16
 /* The format of a cache entry; a change of the protocol or of what is stored bumps it, so
  * that older entries miss instead of being read as new ones. */
-#define STRENGTH_FORMAT 9
+#define STRENGTH_FORMAT 10
 
 typedef struct {
     double sigma_n;           /* normal stress across the middle of the shear plane, measured from
@@ -53,6 +53,10 @@ typedef struct {
     char warning[256];            /* "" or why the result needs care (void ratios) */
     int input_error;              /* a failure's cause is the input (bad stress, no bed) */
     char sample[32];              /* "cut from the bed" or "deposited in the box" */
+    int block;                    /* the options' block (0: the middle, floor up) */
+    double block_x, block_y;      /* where the block was cut: its lower left corner in the bed,
+                                   * from the bed's left side and floor (m) */
+    int blocks;                   /* how many blocks the bed's tiling holds */
 } strength_result;
 
 /* How to measure (strength_measure_opt); strength_options_default fills the defaults. */
@@ -62,6 +66,12 @@ typedef struct {
     double height;          /* H for the default stresses (m); 0: the scene bed's own height */
     int threads;            /* per world; 0: the scene's */
     int jobs;               /* tests at once; 0: one per core (a validate run: 1) */
+    /* 0: the sample is cut from the middle of the bed's width, from its floor up; k >= 1: the
+     * k-th block of a tiling of the bed by the box's sample (strength_block_count says how
+     * many), so that replicates cut from different places and depths can be pooled */
+    int block;
+    double inertial; /* the shear band's inertial number the speed is set by; 0: the
+                      * protocol's (2.5e-4, quick 5e-4) */
     int unsafe;             /* as --unsafe */
     int quiet;              /* no progress lines on stderr */
     const char *curves_csv; /* NULL, or where to write tau against displacement of every test */
