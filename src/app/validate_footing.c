@@ -12,7 +12,8 @@
  * and, for a loose bed that fails in local shear, Terzaghi's (1943) reduced strength
  * c* = 2 c / 3, tan phi* = 2 tan phi / 3 in the same equation (Vesic's N_gamma): the lower end
  * of the bracket a loose bed is expected in. c and phi are the bed's, measured by direct shear
- * (strength.h, the quick protocol, cached) on the same scene at 1, 3 and 10 kPa: the normal
+ * (`regolith strength`, the quick protocol, a run of its own per world, cohesion level and bed:
+ * val_add_strength) on the same scene at 1, 3 and 10 kPa: the normal
  * stresses of the footing's failure zone, from the overburden beside it to a fraction of the
  * capacity; gamma = rho_s / (1 + e_bed) g with the bed's own void ratio.
  *
@@ -28,12 +29,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "scene.h"
-#include "strength.h"
+#include <cJSON.h>
+
 #include "validate.h"
 
 #define SCENE "scenes/gallery/footing.scene"
-#define CACHE "frames/strength/cache"
 #define RHO_S 3100.0 /* the grains' density in the scene (kg/m^3) */
 /* The calibrated envelopes (docs/model.md: 6000-disk biaxial samples at e = 0.23, 2.5-20 kPa):
  * the Earth's (no van der Waals, so the Moon without it too) and the Moon's. */
@@ -41,7 +41,7 @@
 #define CAL_PHI_MOON 45.83
 #define CAL_C_MOON 1023.0
 
-enum { P_B, P_D, P_SLOW, P_WORLDS, P_DENSE };
+enum { P_B, P_D, P_SLOW, P_WORLDS, P_DENSE, P_BOX, P_WORLD };
 #define DENSE_E 0.24 /* the calibration's samples' void ratio, 0.23, within the compaction's 0.01 */
 static const char *const worlds[3] = {"earth", "moon", "moon_no_vdw"};
 static const double g_of[3] = {9.81, 1.62, 1.62};
@@ -86,6 +86,26 @@ static int add(val_plan *p, const char *label, double B, double D, int n_worlds,
     return rc;
 }
 
+/* The shear box of the 45 mm scene's bed (whose material and deposition the 60 mm one shares)
+ * in world w at micro_separation D: a `regolith strength` run, the quick box at 1, 3, 10 kPa. */
+static int add_box(val_plan *p, int w, double D, int dense) {
+    char label[64];
+    snprintf(label, sizeof label, "box_%s_d%.2f%s", worlds[w], D * 1e8, dense ? "_dense" : "");
+    val_run *r = val_add_strength(p, SCENE, label, 7, "D", D);
+    if (!r) return -1;
+    r->param[P_D] = D, r->param[P_DENSE] = dense, r->param[P_BOX] = 1, r->param[P_WORLD] = w;
+    int rc = val_set(r, "environment.micro_separation=%g", D);
+    if (dense) rc |= val_set(r, "bed.void_ratio=%g", DENSE_E);
+    rc |= val_arg(r, "--env=%s", worlds[w]);
+    rc |= val_arg(r, "--stress=1000 3000 10000");
+    rc |= val_arg(r, "--quick");
+    return rc;
+}
+
+/* The Earth and the Moon without adhesion have no van der Waals: their strength is the same at
+ * every D, measured once, at the shipped 10 nm. */
+static double box_d(int w, double D) { return w == 1 ? D : 1e-8; }
+
 static int plan(val_plan *p, int quick, char *err, size_t n) {
     (void)err, (void)n;
     if (quick) return add(p, "b45_quick", 0.045, 1e-8, 2, 0, 0, 1);
@@ -96,6 +116,18 @@ static int plan(val_plan *p, int quick, char *err, size_t n) {
         add(p, "b45_d1.00_slow", 0.045, 1e-8, 2, 1, 0, 0) ||
         add(p, "b45_d1.00_dense", 0.045, 1e-8, 3, 0, 1, 0))
         return -1;
+    /* one box per world, cohesion level and bed the footings need */
+    const int n_sim = p->n;
+    for (int i = 0; i < n_sim; i++)
+        for (int w = 0; w < (int)p->runs[i].param[P_WORLDS]; w++) {
+            const double D = box_d(w, p->runs[i].param[P_D]);
+            const int dense = (int)p->runs[i].param[P_DENSE];
+            int have = 0;
+            for (int j = n_sim; j < p->n; j++)
+                have |= p->runs[j].param[P_WORLD] == w && p->runs[j].param[P_D] == D &&
+                        p->runs[j].param[P_DENSE] == dense;
+            if (!have && add_box(p, w, D, dense)) return -1;
+        }
     return 0;
 }
 
@@ -120,27 +152,38 @@ static void predict(double c, double phi_deg, double gamma, double B, prediction
     o->q_local = 2 * c / 3 * (nql - 1) / tan(pl) + 0.5 * gamma * B * 2 * (nql + 1) * tan(pl);
 }
 
-/* c and phi of the footing's bed in world w at micro_separation D (strength_measure, cached):
- * the 45 mm scene's bed, whose material and deposition the 60 mm one shares. */
-static int bed_strength(int w, double D, int dense, strength_result *res, char *err, size_t n) {
-    scene *s = malloc(sizeof *s);
-    if (!s) return snprintf(err, n, "out of memory"), -1;
-    char set[64], bed[64];
-    snprintf(set, sizeof set, "environment.micro_separation=%g", D);
-    snprintf(bed, sizeof bed, "bed.void_ratio=%g", DENSE_E);
-    const char *sets[2] = {set, bed};
-    int rc = scene_load(SCENE, sets, dense ? 2 : 1, s, err, n);
-    if (rc == 0) {
-        static const double sigma[3] = {1000, 3000, 10000};
-        strength_options o;
-        strength_options_default(&o);
-        o.cache_dir = CACHE;
-        o.quick = 1;
-        o.quiet = 1;
-        rc = strength_measure_opt(s, worlds[w], sigma, 3, &o, res, err, n);
+/* The bed's strength as its box run measured it (strength.json). */
+typedef struct {
+    double cohesion, cohesion_se, friction_angle, friction_angle_se, bed_void_ratio;
+} bed_strength_t;
+
+static double jnum(const cJSON *j, const char *k) {
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(j, k);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* The box run of world w at micro_separation D on the (dense) bed: 0, or -1 with err. */
+static int bed_strength(const val_plan *p, const val_result *res, int w, double D, int dense,
+                        bed_strength_t *st, char *err, size_t n) {
+    for (int i = 0; i < p->n; i++) {
+        const val_run *r = &p->runs[i];
+        if (!r->param[P_BOX] || r->param[P_WORLD] != w || r->param[P_D] != D ||
+            r->param[P_DENSE] != dense)
+            continue;
+        cJSON *j = res[i].ok ? val_run_json(&res[i], "strength.json") : NULL;
+        const cJSON *e =
+            j ? cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(j, "environments"), 0) : NULL;
+        if (e) {
+            st->cohesion = jnum(e, "cohesion"), st->cohesion_se = jnum(e, "cohesion_se");
+            st->friction_angle = jnum(e, "friction_angle");
+            st->friction_angle_se = jnum(e, "friction_angle_se");
+            st->bed_void_ratio = jnum(e, "bed_void_ratio");
+        }
+        cJSON_Delete(j);
+        if (e) return 0;
+        return snprintf(err, n, "the shear box %s left no strength", r->label), -1;
     }
-    free(s);
-    return rc;
+    return snprintf(err, n, "no shear box for %s at D = %g m", worlds[w], D), -1;
 }
 
 /* The load-settlement curves of the first run (the shipped footing), one per world. */
@@ -173,6 +216,7 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
     int wof[MAXP], np = 0;
     for (int i = 0; i < p->n; i++) {
         const val_run *r = &p->runs[i];
+        if (r->param[P_BOX]) continue; /* read with the footings that need them */
         const double B = r->param[P_B], D = r->param[P_D];
         for (int w = 0; w < (int)r->param[P_WORLDS]; w++) {
             char where[96];
@@ -187,10 +231,13 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
                 val_check_missing(o, r, where, "q_ult within the N_gamma spread", "the run failed");
                 continue;
             }
-            strength_result st;
-            /* the Earth and the Moon without adhesion have no van der Waals: their strength is
-             * the same at every D (measured once, at the shipped 10 nm) */
-            if (bed_strength(w, w == 1 ? D : 1e-8, (int)r->param[P_DENSE], &st, err, n)) return -1;
+            bed_strength_t st;
+            char why[200];
+            if (bed_strength(p, res, w, box_d(w, D), (int)r->param[P_DENSE], &st, why,
+                             sizeof why)) {
+                val_check_missing(o, r, where, "q_ult within the N_gamma spread", why);
+                continue;
+            }
             prediction pr, pc, pp;
             const double gamma = RHO_S / (1 + st.bed_void_ratio) * g_of[w];
             predict(st.cohesion, st.friction_angle, gamma, B, &pr);

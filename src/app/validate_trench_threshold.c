@@ -11,7 +11,7 @@
  *     H_c = (2 c / gamma) tan(45 deg + phi / 2)       (a tension crack through the active zone)
  * c and phi from the direct shear test of the same bed (`regolith strength`, the quick box: the
  * budget), each bed's boxes runs of their own (val_add_strength), so that they go two at a time
- * and shard like the ramps: BLOCKS blocks cut from different depths and places of the bed
+ * and shard like the ramps: BLOCKS blocks cut side by side from the bed's floor up
  * (--block), each at four normal stresses gamma H {0.1, 0.3, 0.6, 1} with H the pilot
  * threshold below (set before the runs: the stresses are the test's design, not fitted to
  * its result), pooled into one least-squares fit whose standard errors carry the blocks'
@@ -36,8 +36,8 @@
 #define E_DENSE      0.23 /* the biaxial calibration's void ratio */
 #define G_MOON       1.62
 #define STRESS_FLOOR 80.0 /* Pa: above the quick box's upper half's weight (60 Pa, x 1.1) */
-#define BLOCKS       3    /* replicate samples per bed: the first three of the bed's tiling stand
-                           * at its three depths, each in another column */
+#define BLOCKS       3    /* replicate samples per bed: the three blocks side by side along the
+                           * floor of the ramp's 0.24 m bed */
 #define N_STRESS     4
 #define RATE_SLOW    0.5  /* the ramp rate of the rate-independence run (the scene's: 1) */
 /* The biaxial calibration of this material at this state (mu 0.8, beta 2, D = 10 nm, e = 0.23;

@@ -207,23 +207,22 @@ static int bed_measure(const plan *pl, const strength_options *o, bed_state *bs,
     return rc;
 }
 
-/* The tiling of the bed by blocks of the box's sample (L by h): nx columns across the bed's
- * width less two largest diameters a side, ny rows from its floor to two diameters below its
- * top, each as many as fit when they may overlap by up to half a block (rounded), spread
- * evenly. Block k (1-based) lies in row j = m % ny and column (m / ny + j) % nx, m = k - 1: the
- * first ny blocks stand at every depth, each in another column, so that a few replicates
- * sample the bed's depths and width alike. 0 with *x0, *y0 (lower left), or -1 when k is past
- * the tiling (*count says how many blocks it holds). */
+/* The blocks of the bed the box's sample may be cut from (L by h): nx along the bed's floor,
+ * across its width less two largest diameters a side, as many as fit when they may overlap by
+ * up to half a block (rounded), spread evenly; block k (1-based) the k-th from the left. All
+ * stand on the bed's floor: a block cut higher up has a cut underside, ragged by up to a
+ * grain, which a cohesive block bridges on a few grains when set on the box's floor, so that
+ * the lid cannot close it (measured on the trench's loose bed at D = 20 nm: a block cut 31 mm
+ * up read e = 0.36 as cut and 0.46 under the lid; the blocks on the floor 0.34 and 0.36). 0
+ * with *x0, *y0 (lower left), or -1 when k is past them (*count says how many there are). */
 static int block_origin(const bed_state *bs, double L, double h, double dmax, int k, double *x0,
                         double *y0, int *count) {
     const double w = bs->x1 - bs->x0 - 4 * dmax - L, v = bs->top - bs->floor - 2 * dmax - h;
-    const int nx = w >= 0 ? 1 + (int)floor(w / L + 0.5) : 0,
-              ny = v >= 0 ? 1 + (int)floor(v / h + 0.5) : 0;
-    *count = nx * ny;
+    const int nx = w >= 0 && v >= 0 ? 1 + (int)floor(w / L + 0.5) : 0;
+    *count = nx;
     if (k < 1 || k > *count) return -1;
-    const int m = k - 1, j = m % ny, i = (m / ny + j) % nx;
-    *x0 = bs->x0 + 2 * dmax + (nx > 1 ? w * i / (nx - 1) : 0.5 * w);
-    *y0 = bs->floor + (ny > 1 ? v * j / (ny - 1) : 0.0);
+    *x0 = bs->x0 + 2 * dmax + (nx > 1 ? w * (k - 1) / (nx - 1) : 0.5 * w);
+    *y0 = bs->floor;
     return 0;
 }
 
@@ -233,7 +232,7 @@ static int block_origin(const bed_state *bs, double L, double h, double dmax, in
  * o->block the k-th block of the bed's tiling (block_origin). A bed rained from a lattice is
  * layered: its void ratio varies by +-0.04 from one centimetre of depth to the next (the
  * trench's bed: 0.305 to 0.393), so one block and the whole bed differ by about 0.01 or more
- * even when cut well (measured and reported): replicates from several depths average it. */
+ * even when cut well (measured and reported): replicates from several places average it. */
 static int box_sample(const plan *pl, const strength_options *o, const bed_state *bs,
                       shear_box_sample *smp, int *carved, strength_result *r, char *err,
                       size_t errlen) {

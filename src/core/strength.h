@@ -67,8 +67,8 @@ typedef struct {
     int threads;            /* per world; 0: the scene's */
     int jobs;               /* tests at once; 0: one per core (a validate run: 1) */
     /* 0: the sample is cut from the middle of the bed's width, from its floor up; k >= 1: the
-     * k-th block of a tiling of the bed by the box's sample (strength_block_count says how
-     * many), so that replicates cut from different places and depths can be pooled */
+     * k-th of the blocks side by side along the bed's floor (strength_result's blocks says how
+     * many fit), so that replicates cut from different places can be pooled */
     int block;
     double inertial; /* the shear band's inertial number the speed is set by; 0: the
                       * protocol's (2.5e-4, quick 5e-4) */
