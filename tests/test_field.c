@@ -127,7 +127,8 @@ static const char *wall_scene =
     "ramp_drop = 0.0045\n";
 
 /* Runs the wall with the given [run] ramp overrides; returns the Moon's row of ramp.csv:
- * failed (0/1), n_fail, H. */
+ * failed (0/1), n_fail, H, and its void ratios e[0..7] (e_start ... e_back_before). */
+static double wall_e[8];
 static void run_wall(const char *ramp, int *failed, double *n_fail, double *H) {
     const char *path = test_dir_file(dir, "wall.scene", wall_scene);
     static char out[65536];
@@ -144,14 +145,15 @@ static void run_wall(const char *ramp, int *failed, double *n_fail, double *H) {
     assert_non_null(text);
     const char *m = strstr(text, "\nmoon,");
     assert_non_null(m);
-    double v[11] = {0};
+    double v[19] = {0};
     int k = 0;
-    for (const char *q = m + 5; q && k < 11; q = strchr(q + 1, ','))
-        v[k++] = q[1] == ',' || q[1] == '\n' ? NAN : strtod(q + 1, NULL);
+    for (const char *q = m + 5; q && k < 19; q = strchr(q + 1, ','))
+        v[k++] = q[1] == ',' || q[1] == '\n' || q[1] == '\r' ? NAN : strtod(q + 1, NULL);
     assert_true(k >= 7);
     *H = v[5];
     *failed = v[6] == 1.0;
-    *n_fail = k == 11 ? v[8] : NAN;
+    *n_fail = k >= 11 ? v[8] : NAN;
+    for (int j = 0; j < 8; j++) wall_e[j] = k == 19 ? v[11 + j] : NAN;
     free(text);
 }
 
@@ -164,6 +166,13 @@ static void ramp_finds_the_walls_failure(void **st) {
              &n_ramp, &H);
     assert_true(failed);
     assert_true(n_ramp > 0.25 && H > 0.035 && H < 0.06);
+    /* the standing block's void ratio, at the start and before the failure: a packing of disks
+     * (above the densest, e = 2 sqrt(3) / pi - 1 = 0.1027, and below 1) */
+    for (int j = 0; j < 8; j++)
+        if (!(wall_e[j] > 0.1027 && wall_e[j] < 1.0)) {
+            print_error("ramp.csv void ratio %d: %g\n", j, wall_e[j]);
+            fail();
+        }
     /* the same wall cut at a fixed g (a ramp too slow to move: 1e-6 per second, for 0.6 s,
      * some six of the wall's own times sqrt(H / g)): it stands at 0.4 of the ramp's g_fail and
      * fails at 1.5 times it (the instant cut loads it dynamically, so well below and above) */

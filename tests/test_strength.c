@@ -214,6 +214,18 @@ static void bad_input(void **st) {
             scene_path, tmp),
         2);
     expect_in("weighs");
+    /* a block past those the bed holds along its floor is bad input, and says how many */
+    assert_int_equal(run("./regolith strength %s --quick --block 99 --stress \"600 1200 2400\" "
+                         "--cache '' -o %s/o",
+                         scene_path, tmp),
+                     2);
+    expect_in("blocks of the box's sample");
+    assert_int_equal(run("./regolith strength %s --block 0", scene_path), 2);
+    expect_in("--block");
+    assert_int_equal(run("./regolith strength %s --inertial 2", scene_path), 2);
+    expect_in("--inertial");
+    assert_int_equal(run("./regolith strength %s --jobs x", scene_path), 2);
+    expect_in("--jobs");
     assert_int_equal(run("./regolith strength"), 2);
     assert_int_equal(run("./regolith strength --help"), 0);
     expect_in("--stress");

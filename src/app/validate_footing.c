@@ -88,13 +88,18 @@ static int add(val_plan *p, const char *label, double B, double D, int n_worlds,
 
 /* The shear box of the 45 mm scene's bed (whose material and deposition the 60 mm one shares)
  * in world w at micro_separation D: a `regolith strength` run, the quick box at 1, 3, 10 kPa. */
-static int add_box(val_plan *p, int w, double D, int dense) {
+static int add_box(val_plan *p, int w, double D, int dense, int quick) {
     char label[64];
     snprintf(label, sizeof label, "box_%s_d%.2f%s", worlds[w], D * 1e8, dense ? "_dense" : "");
     val_run *r = val_add_strength(p, SCENE, label, 7, "D", D);
     if (!r) return -1;
     r->param[P_D] = D, r->param[P_DENSE] = dense, r->param[P_BOX] = 1, r->param[P_WORLD] = w;
     int rc = val_set(r, "environment.micro_separation=%g", D);
+    if (quick) { /* the quick plan's coarse bed */
+        rc |= val_set(r, "bed.radius_min=2e-3");
+        rc |= val_set(r, "bed.radius_max=3e-3");
+        rc |= val_set(r, "bed.count=1300");
+    }
     if (dense) rc |= val_set(r, "bed.void_ratio=%g", DENSE_E);
     rc |= val_arg(r, "--env=%s", worlds[w]);
     rc |= val_arg(r, "--stress=1000 3000 10000");
@@ -108,7 +113,8 @@ static double box_d(int w, double D) { return w == 1 ? D : 1e-8; }
 
 static int plan(val_plan *p, int quick, char *err, size_t n) {
     (void)err, (void)n;
-    if (quick) return add(p, "b45_quick", 0.045, 1e-8, 2, 0, 0, 1);
+    if (quick) /* the footing, and the Earth's box: the plumbing of both, in seconds */
+        return add(p, "b45_quick", 0.045, 1e-8, 2, 0, 0, 1) || add_box(p, 0, 1e-8, 0, 1) ? -1 : 0;
     if (add(p, "b45_d1.00", 0.045, 1e-8, 3, 0, 0, 0) ||
         add(p, "b45_d1.25", 0.045, 1.25e-8, 2, 0, 0, 0) ||
         add(p, "b45_d1.50", 0.045, 1.5e-8, 2, 0, 0, 0) ||
@@ -126,7 +132,7 @@ static int plan(val_plan *p, int quick, char *err, size_t n) {
             for (int j = n_sim; j < p->n; j++)
                 have |= p->runs[j].param[P_WORLD] == w && p->runs[j].param[P_D] == D &&
                         p->runs[j].param[P_DENSE] == dense;
-            if (!have && add_box(p, w, D, dense)) return -1;
+            if (!have && add_box(p, w, D, dense, 0)) return -1;
         }
     return 0;
 }
@@ -225,6 +231,19 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
             if (p->quick) { /* the footing reached B/10 (q_ult is empty until it does) */
                 val_check_range(o, r, where, "the footing plunges by B/10", q, 0, INFINITY,
                                 "q_ult is read at a settlement of B/10: empty if not reached");
+                bed_strength_t st;
+                char why[200];
+                if (w != 0) continue;
+                /* the box's plumbing: a friction angle read back from its run (its c, from
+                 * three points at 1-10 kPa on 100 coarse grains, scatters by 100-200 Pa) */
+                if (bed_strength(p, res, 0, 1e-8, 0, &st, why, sizeof why))
+                    val_check_missing(o, r, where, "Earth's bed: a frictional angle", why);
+                else
+                    val_check_range(o, r, where, "Earth's bed: a frictional angle",
+                                    st.friction_angle, 25.0, 65.0,
+                                    "the quick box's tau = c + sigma tan phi on the coarse bed: "
+                                    "above the disks' repose angle (25 deg, the trench's slope) "
+                                    "and below 65 deg");
                 continue;
             }
             if (!res[i].ok) {
