@@ -255,7 +255,9 @@ static void chart(val_out *o, const double *pr, const double *pse, const double 
     chart_desc *c = val_chart(o);
     if (!c) return;
     c->title = "Trench: critical height, simulated (gravity ramp) against Rankine";
-    c->x.label = "Rankine (4c/gamma) tan(45+phi/2), c and phi from the shear box, +- 1 s.e. (m)";
+    c->x.label =
+        "Rankine (4c/gamma) tan(45+phi/2), c and phi pooled over the bed's 3 shear boxes, +- 1 s.e. "
+        "(m)";
     c->y.label = "simulated H_c at the Moon's g (m)";
     c->x.log = c->y.log = 1;
     double *x[2], *y[2], *xe[2], *lx = val_array(o, 2), *l1 = val_array(o, 2),
