@@ -78,8 +78,10 @@ int app_ramp_write(const char *dir, const scene *const *envs, const scene_ramp_s
                               b ? st[k]->e_wedge_before : NAN, b ? st[k]->e_wedge_fail : NAN,
                               a ? st[k]->e_back_start : NAN,   b ? st[k]->e_back_before : NAN};
         for (int j = 0; j < 8; j++)
-            if (isfinite(ev[j])) fprintf(f.fp, "%.5f%s", ev[j], j < 7 ? "," : "\n");
-            else fputs(j < 7 ? "," : "\n", f.fp);
+            if (isfinite(ev[j]))
+                fprintf(f.fp, "%.5f%s", ev[j], j < 7 ? "," : "\n");
+            else
+                fputs(j < 7 ? "," : "\n", f.fp);
     }
     return io_commit(&f, err, errlen);
 }

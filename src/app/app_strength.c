@@ -103,24 +103,16 @@ static int parse_stress(const char *v, strength_args *a) {
 
 /* 0, 1 (help printed), -1 (bad usage, said). */
 static int parse(int argc, char **argv, strength_args *a) {
-    static const struct option opts[] = {{"set", required_argument, 0, 's'},
-                                         {"env", required_argument, 0, 'e'},
-                                         {"stress", required_argument, 0, 'S'},
-                                         {"height", required_argument, 0, 'H'},
-                                         {"output", required_argument, 0, 'o'},
-                                         {"cache", required_argument, 0, 'c'},
-                                         {"quick", no_argument, 0, 'Q'},
-                                         {"strict", no_argument, 0, 'X'},
-                                         {"threads", required_argument, 0, 'j'},
-                                         {"jobs", required_argument, 0, 'J'},
-                                         {"block", required_argument, 0, 'B'},
-                                         {"inertial", required_argument, 0, 'I'},
-                                         {"quiet", no_argument, 0, 'q'},
-                                         {"no-chart", no_argument, 0, 'N'},
-                                         {"frames", no_argument, 0, 'F'},
-                                         {"movie", no_argument, 0, 'M'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        {"set", required_argument, 0, 's'},     {"env", required_argument, 0, 'e'},
+        {"stress", required_argument, 0, 'S'},  {"height", required_argument, 0, 'H'},
+        {"output", required_argument, 0, 'o'},  {"cache", required_argument, 0, 'c'},
+        {"quick", no_argument, 0, 'Q'},         {"strict", no_argument, 0, 'X'},
+        {"threads", required_argument, 0, 'j'}, {"jobs", required_argument, 0, 'J'},
+        {"block", required_argument, 0, 'B'},   {"inertial", required_argument, 0, 'I'},
+        {"quiet", no_argument, 0, 'q'},         {"no-chart", no_argument, 0, 'N'},
+        {"frames", no_argument, 0, 'F'},        {"movie", no_argument, 0, 'M'},
+        {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     optind = 1;
     opterr = 0;
     int c;

@@ -36,7 +36,8 @@
 #define E_DENSE      0.23 /* the biaxial calibration's void ratio */
 #define G_MOON       1.62
 #define STRESS_FLOOR 80.0 /* Pa: above the quick box's upper half's weight (60 Pa, x 1.1) */
-#define BLOCKS       3    /* replicate samples per bed: the three blocks side by side along the
+#define BLOCKS                                                                                     \
+    3 /* replicate samples per bed: the three blocks side by side along the
                            * floor of the ramp's 0.24 m bed */
 #define N_STRESS     4
 #define RATE_SLOW    0.5  /* the ramp rate of the rate-independence run (the scene's: 1) */
@@ -86,7 +87,8 @@ static int add(val_plan *p, double D, int dense, double rate, int quick) {
 static void box_stresses(int dense, int k, double *sig) {
     const double gamma = 3100.0 / (1.0 + (dense ? E_DENSE : 0.35)) * G_MOON;
     for (int j = 0; j < N_STRESS; j++)
-        sig[j] = round(fmax(STRESS_F[j] * gamma * PILOT_HC[dense][k], STRESS_FLOOR * (1 + 0.5 * j)));
+        sig[j] =
+            round(fmax(STRESS_F[j] * gamma * PILOT_HC[dense][k], STRESS_FLOOR * (1 + 0.5 * j)));
 }
 
 /* One block of a bed's shear box: `regolith strength` of the ramp's scene with the run's own
@@ -138,8 +140,16 @@ typedef struct {
     int ok, failed;
     double H, n_fail, hc, e[8];
 } ramp_row;
-enum { E_START, E_BEFORE, E_FAIL, E_WEDGE_START, E_WEDGE_BEFORE, E_WEDGE_FAIL, E_BACK_START,
-       E_BACK_BEFORE };
+enum {
+    E_START,
+    E_BEFORE,
+    E_FAIL,
+    E_WEDGE_START,
+    E_WEDGE_BEFORE,
+    E_WEDGE_FAIL,
+    E_BACK_START,
+    E_BACK_BEFORE
+};
 
 static ramp_row read_ramp(const val_result *res) {
     ramp_row rr = {0, 0, NAN, NAN, NAN, {NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN}};
@@ -169,7 +179,7 @@ static ramp_row read_ramp(const val_result *res) {
 
 /* A bed's strength: the points of its BLOCKS boxes (strength.json of each box run) pooled. */
 typedef struct {
-    int blocks, n;              /* boxes read, points pooled */
+    int blocks, n; /* boxes read, points pooled */
     double sigma[BLOCKS * N_STRESS], tau[BLOCKS * N_STRESS];
     double c, c_se, phi, phi_se; /* the pooled fit */
     double e_box, e_lo, e_hi;    /* the consolidated samples' mean and range */
@@ -185,8 +195,8 @@ static double jnum(const cJSON *j, const char *k) {
 
 static void pool_box(const val_result *res, pooled *pl) {
     cJSON *j = res->ok ? val_run_json(res, "strength.json") : NULL;
-    const cJSON *e = j ? cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(j, "environments"), 0)
-                       : NULL;
+    const cJSON *e =
+        j ? cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(j, "environments"), 0) : NULL;
     if (!e) {
         snprintf(pl->why, sizeof pl->why, "the box %s left no strength.json", res->run->label);
         cJSON_Delete(j);
@@ -255,9 +265,9 @@ static void chart(val_out *o, const double *pr, const double *pse, const double 
     chart_desc *c = val_chart(o);
     if (!c) return;
     c->title = "Trench: critical height, simulated (gravity ramp) against Rankine";
-    c->x.label =
-        "Rankine (4c/gamma) tan(45+phi/2), c and phi pooled over the bed's 3 shear boxes, +- 1 s.e. "
-        "(m)";
+    c->x.label = "Rankine (4c/gamma) tan(45+phi/2), c and phi pooled over the bed's 3 shear boxes, "
+                 "+- 1 s.e. "
+                 "(m)";
     c->y.label = "simulated H_c at the Moon's g (m)";
     c->x.log = c->y.log = 1;
     double *x[2], *y[2], *xe[2], *lx = val_array(o, 2), *l1 = val_array(o, 2),
@@ -353,9 +363,11 @@ static int quick_law(const val_plan *p, val_result *res, val_out *o, double *sim
                 val_check_missing(o, r, "Earth, the quick bed", "Earth: no cohesion", pl.why);
                 continue;
             }
-            val_csv(o, "%.6g,loose,box,%.4f,,,,,,,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,%.4g,%.4g,%.6g,,,,,,,,,",
-                    r->param[P_D] * 1e9, pl.e_bed, pl.e_box, pl.e_lo, pl.e_hi, pl.blocks, pl.n,
-                    pl.c, pl.c_se, pl.phi, pl.phi_se, pl.gamma);
+            val_csv(
+                o,
+                "%.6g,loose,box,%.4f,,,,,,,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,%.4g,%.4g,%.6g,,,,,,,,,",
+                r->param[P_D] * 1e9, pl.e_bed, pl.e_box, pl.e_lo, pl.e_hi, pl.blocks, pl.n, pl.c,
+                pl.c_se, pl.phi, pl.phi_se, pl.gamma);
             pass += val_check_tol(o, r, "Earth, the quick bed", "Earth: no cohesion", pl.c, 0.0,
                                   2.0 * pl.c_se,
                                   "tau = c + sigma tan phi over the box's points: no adhesion, "
@@ -374,8 +386,9 @@ static int quick_law(const val_plan *p, val_result *res, val_out *o, double *sim
                                 rr.n_fail, 0.25, 50.0,
                                 "a cohesive wall stands at first and fails once g has risen "
                                 "enough: 0.25 < n_fail (the start) and below the cap");
-        val_csv(o, "%.6g,loose,%.6g,,%.5f,%.5f,,,,,,,,,,,,,,,%.6g,%.6g,%.6g,,,,,,", r->param[P_D] * 1e9,
-                r->param[P_RATE], rr.e[E_START], rr.e[E_BEFORE], rr.H, rr.n_fail, rr.hc);
+        val_csv(o, "%.6g,loose,%.6g,,%.5f,%.5f,,,,,,,,,,,,,,,%.6g,%.6g,%.6g,,,,,,",
+                r->param[P_D] * 1e9, r->param[P_RATE], rr.e[E_START], rr.e[E_BEFORE], rr.H,
+                rr.n_fail, rr.hc);
     }
     val_robust(o, "%d of %d quick checks pass", pass, run);
     return 0;
@@ -408,10 +421,11 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
         pooled pl;
         const int have_box = bed_strength(p, res, r, &pl) == 0;
         if (!res[i].ok || !rr.ok || !rr.failed || !have_box) {
-            const char *why = !res[i].ok ? "the run failed"
+            const char *why = !res[i].ok  ? "the run failed"
                               : !have_box ? pl.why
                                           : "the wall did not fail within the ramp";
-            val_check_missing(o, r, where, "H_c between the tension-crack and Rankine heights", why);
+            val_check_missing(o, r, where, "H_c between the tension-crack and Rankine heights",
+                              why);
             val_check_missing(o, r, where, "the box's sample is the wall's state", why);
             run += 2;
             m++;
@@ -429,9 +443,9 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
                 "%.4g,%.4g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.6g,%.6g",
                 r->param[P_D] * 1e9, dense[m] ? "dense" : "loose", r->param[P_RATE], pl.e_bed,
                 rr.e[E_START], rr.e[E_BEFORE], rr.e[E_WEDGE_START], rr.e[E_WEDGE_BEFORE],
-                rr.e[E_BACK_START], rr.e[E_BACK_BEFORE], pl.e_box, pl.e_lo, pl.e_hi, pl.blocks, pl.n, pl.c,
-                pl.c_se, pl.phi, pl.phi_se, pl.gamma, rr.H, rr.n_fail, rr.hc, q.rankine, q.tension,
-                rr.hc / q.rankine, rr.hc / q.tension, pl.top, pl.gamma * rr.hc);
+                rr.e[E_BACK_START], rr.e[E_BACK_BEFORE], pl.e_box, pl.e_lo, pl.e_hi, pl.blocks,
+                pl.n, pl.c, pl.c_se, pl.phi, pl.phi_se, pl.gamma, rr.H, rr.n_fail, rr.hc, q.rankine,
+                q.tension, rr.hc / q.rankine, rr.hc / q.tension, pl.top, pl.gamma * rr.hc);
         /* The continuum brackets the cut between the tension-crack height (2c/gamma) K and
          * Rankine's (4c/gamma) K; widened by two standard errors of the prediction from the
          * pooled fit. */

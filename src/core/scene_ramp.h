@@ -45,7 +45,7 @@ typedef struct {
      * failure is seen in has already moved by ramp_drop) and at the failure; app_ramp_sample
      * measures them at every sample (read them only when started, failed) */
     double e_start, e_before, e_fail, e_wedge_start, e_wedge_before, e_wedge_fail;
-    double e_back_start, e_back_before; /* the block behind the wedge */
+    double e_back_start, e_back_before;    /* the block behind the wedge */
     double e_now, e_wedge_now, e_back_now; /* at the latest sample */
 } scene_ramp_state;
 

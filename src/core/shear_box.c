@@ -394,8 +394,7 @@ int shear_box_run(const scene *se, const shear_box_config *c, const shear_box_sa
         const double dmax = 2.0 * w->r_max;
         dem_body_state lid;
         dem_world_body_state(w, B_LID, &lid);
-        if (rc == 0)
-            r->void_ratio = sample_void_ratio(&now, L, dmax, lid.lowest);
+        if (rc == 0) r->void_ratio = sample_void_ratio(&now, L, dmax, lid.lowest);
         free(x);
         free(y);
     }

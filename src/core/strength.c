@@ -238,8 +238,8 @@ static int box_sample(const plan *pl, const strength_options *o, const bed_state
                       size_t errlen) {
     const double dmax = 2.0 * pl->sd.bed.radius_max, L = pl->cfg.width, h = pl->cfg.height;
     double x0 = 0.5 * (bs->x0 + bs->x1 - L), y0 = bs->floor;
-    const int fits = block_origin(bs, L, h, dmax, o->block > 0 ? o->block : 1, &x0, &y0,
-                                  &r->blocks) == 0;
+    const int fits =
+        block_origin(bs, L, h, dmax, o->block > 0 ? o->block : 1, &x0, &y0, &r->blocks) == 0;
     if (o->block > 0 && !fits)
         return r->input_error = 1,
                snprintf(err, errlen,

@@ -70,8 +70,9 @@ typedef struct {
      * k-th of the blocks side by side along the bed's floor (strength_result's blocks says how
      * many fit), so that replicates cut from different places can be pooled */
     int block;
-    double inertial; /* the shear band's inertial number the speed is set by; 0: the
-                      * protocol's (2.5e-4, quick 5e-4) */
+    /* the shear band's inertial number the speed is set by; 0: the protocol's (2.5e-4, quick
+     * 5e-4) */
+    double inertial;
     int unsafe;             /* as --unsafe */
     int quiet;              /* no progress lines on stderr */
     const char *curves_csv; /* NULL, or where to write tau against displacement of every test */
