@@ -65,18 +65,6 @@ double shear_box_top(const scene_particles *p, double x0, double x1) {
     return m ? sum / m : NAN;
 }
 
-/* The void ratio of a sample in the box: inside one largest diameter from its sides, its floor
- * and its top (the mean of the highest grain tops, or the lid where that is lower). One
- * diameter, not the bed's two: the quick box is five or six grains tall, and two diameters
- * from floor and top leave a band of two grains on the shear plane, whose void ratio swings by
- * +-0.05 from one block to the next; and the top is the grains', not the lid's, because a
- * cohesive block cut with a ragged top can carry the lid on a few high grains, with a gap under
- * it that is not the sample's porosity. */
-static double sample_void_ratio(const scene_particles *p, double L, double dmax, double lid) {
-    const double top = fmin(shear_box_top(p, 0.0, L), lid);
-    return shear_box_void_ratio(p, dmax, L - dmax, dmax, top - dmax);
-}
-
 /* A wall of the derived scenes: a polyline of n points, frictionless, fixed. */
 static void set_wall(scene_wall *w, const double *xy, int n) {
     memset(w, 0, sizeof *w);
@@ -123,7 +111,8 @@ int shear_box_deposit(const scene *sd, const shear_box_config *c, shear_box_samp
     const double dmax = 2.0 * sd->bed.radius_max;
     out->width = L;
     out->top = shear_box_top(&out->p, 0.0, L);
-    out->void_ratio = sample_void_ratio(&out->p, L, dmax, INFINITY);
+    out->void_ratio =
+        shear_box_void_ratio(&out->p, 2 * dmax, L - 2 * dmax, 2 * dmax, out->top - 2 * dmax);
     if (!(out->top > 4 * dmax))
         return shear_box_sample_free(out),
                snprintf(err, errlen, "the shear box's sample is too thin (top %.3g m)", out->top),
@@ -162,7 +151,8 @@ int shear_box_carve(const scene_particles *bed, double x0, double y0, const shea
     for (int i = 0; i < p->n; i++) p->x[i] -= xmin, p->y[i] -= ymin;
     out->width = xmax - xmin;
     out->top = shear_box_top(p, 0.0, out->width);
-    out->void_ratio = sample_void_ratio(p, out->width, dmax, INFINITY);
+    out->void_ratio =
+        shear_box_void_ratio(p, 2 * dmax, out->width - 2 * dmax, 2 * dmax, out->top - 2 * dmax);
     if (p->n < 20 || !(out->top > 4 * dmax))
         return shear_box_sample_free(out),
                snprintf(err, errlen,
@@ -394,7 +384,9 @@ int shear_box_run(const scene *se, const shear_box_config *c, const shear_box_sa
         const double dmax = 2.0 * w->r_max;
         dem_body_state lid;
         dem_world_body_state(w, B_LID, &lid);
-        if (rc == 0) r->void_ratio = sample_void_ratio(&now, L, dmax, lid.lowest);
+        if (rc == 0)
+            r->void_ratio =
+                shear_box_void_ratio(&now, 2 * dmax, L - 2 * dmax, 2 * dmax, lid.lowest - 2 * dmax);
         free(x);
         free(y);
     }

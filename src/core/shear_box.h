@@ -45,7 +45,7 @@ typedef struct {
     scene_particles p; /* the settled sample (positions, radii) */
     double width;      /* the box's width L (m): the config's, or the cut block's own */
     double top;        /* mean height of its top surface (m) */
-    double void_ratio; /* inside one largest diameter from sides, floor and top */
+    double void_ratio; /* in the interior: 2 largest diameters from every boundary */
     scene_bed_info info;
 } shear_box_sample;
 

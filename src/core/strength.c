@@ -213,7 +213,7 @@ static int bed_measure(const plan *pl, const strength_options *o, bed_state *bs,
  * stand on the bed's floor: a block cut higher up has a cut underside, ragged by up to a
  * grain, which a cohesive block bridges on a few grains when set on the box's floor, so that
  * the lid cannot close it (measured on the trench's loose bed at D = 20 nm: a block cut 31 mm
- * up read e = 0.36 as cut and 0.46 under the lid; the blocks on the floor 0.34 and 0.36). 0
+ * up read e = 0.47 as cut and 0.61-0.73 under the lid, the block on the floor beside it 0.33). 0
  * with *x0, *y0 (lower left), or -1 when k is past them (*count says how many there are). */
 static int block_origin(const bed_state *bs, double L, double h, double dmax, int k, double *x0,
                         double *y0, int *count) {

@@ -17,7 +17,7 @@
 #define STRENGTH_MAX_POINTS 16
 /* The format of a cache entry; a change of the protocol or of what is stored bumps it, so
  * that older entries miss instead of being read as new ones. */
-#define STRENGTH_FORMAT 10
+#define STRENGTH_FORMAT 11
 
 typedef struct {
     double sigma_n;           /* normal stress across the middle of the shear plane, measured from
