@@ -85,6 +85,18 @@ static void quick_and_resume(void **st) {
     }
     assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(j, "cards")) >= 1);
     cJSON_Delete(j);
+    /* the quick clogging run, a 24 d outlet: the Moon's adhesion holds an arch there (Bo = 186)
+     * while both adhesion-free worlds flow (their clogging width is 8-16 d) */
+    char *clog = file(dir, "hopper_clog.csv");
+    assert_non_null(clog);
+    assert_int_equal(count_lines(clog, ",moon,"), 1);
+    const char *mo = strstr(clog, ",moon,"), *me = mo ? strchr(mo, '\n') : NULL;
+    assert_non_null(me);
+    assert_true(!strncmp(me - 2, ",1", 2)); /* clogged */
+    const char *eo = strstr(clog, ",earth,"), *ee = eo ? strchr(eo, '\n') : NULL;
+    assert_non_null(ee);
+    assert_true(!strncmp(ee - 2, ",0", 2)); /* flows */
+    free(clog);
     assert_true(count_lines(runs, ",0,") >= 2); /* runs that ran, exit 0 */
     /* the cost: a line per study and the total, the runs' CPU-seconds above zero */
     char *cost = file(dir, "cost.csv");
@@ -101,6 +113,10 @@ static void quick_and_resume(void **st) {
     assert_string_equal(summary, summary2);
     const int n_runs = count_lines(runs2, "run scenes/");
     assert_int_equal(count_lines(runs2, ",1,\"run "), n_runs); /* cached, every one */
+    /* a shear box (the shear study's) is a run too: stamped and read back like the others */
+    const int n_boxes = count_lines(runs2, "strength scenes/");
+    assert_true(n_boxes >= 1);
+    assert_int_equal(count_lines(runs2, ",1,\"strength "), n_boxes);
     /* a stamp whose command differs: that run alone runs again */
     assert_int_equal(run("f=$(ls -d %s/runs/column/*/ | head -1)validate_run.json && "
                          "sed -i 's/\"command\":[[:space:]]*\"run /\"command\": \"old /' $f && "
