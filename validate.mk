@@ -8,10 +8,14 @@
 
 .PHONY: validate validate-quick
 
-# A run is read back instead of run again only when the physics' code is the same: the stamp
-# holds the hash the sweep cache uses (SWEEP_CODE_ID, paper.mk).
-$(BUILD)/obj/app/validate_exec.o: CFLAGS += -DVALIDATE_CODE_ID='"$(SWEEP_CODE_ID)"'
-$(BUILD)/obj/app/validate_exec.o: $(SWEEP_CODE_SRC)
+# A run is read back instead of run again only when the core's code is the same: every source
+# of src/core, since a study's runs measure with more than the contact laws and the integrator
+# the sweep cache hashes (SWEEP_CODE_ID, paper.mk): the beds' deposition and compaction, the
+# probes, the shear box and the strength fit. A change anywhere there runs every study again.
+VALIDATE_CODE_SRC := $(sort $(wildcard src/core/*.c src/core/*.h))
+VALIDATE_CODE_ID  := $(shell cat $(VALIDATE_CODE_SRC) 2>/dev/null | cksum | tr ' ' '-')
+$(BUILD)/obj/app/validate_exec.o: CFLAGS += -DVALIDATE_CODE_ID='"$(VALIDATE_CODE_ID)"'
+$(BUILD)/obj/app/validate_exec.o: $(VALIDATE_CODE_SRC)
 
 validate: deps
 	@$(MAKE) --no-print-directory regolith
