@@ -3,10 +3,17 @@
 #
 #   make validate        install what is missing, build, run every study of `regolith validate`
 #                        into frames/validate/ (resumable: a run already done is read back)
+#   make validate-laws   the gallery laws' studies only; make validate-field the field comparison
 #   make validate-quick  the --quick plan (one seed, two points per sweep, small beds) into
 #                        frames/validate_quick/ (tests/test_validate.c runs it in make test)
 
-.PHONY: validate validate-quick
+.PHONY: validate validate-quick validate-laws validate-field
+
+# The two halves, for a budget or a cluster of one's own: the gallery's laws over their range
+# and seeds, and the field comparison (the beds' strength, the trench's and the footing's
+# thresholds beside their predictions). `make validate` is both.
+VALIDATE_LAWS  := hopper,hopper_clog,column,crater,bootprint,trench_repose,shear,biaxial,footing_seeds
+VALIDATE_FIELD := trench_threshold,footing
 
 # A run is read back instead of run again only when the core's code is the same: every source
 # of src/core, since a study's runs measure with more than the contact laws and the integrator
@@ -20,6 +27,14 @@ $(BUILD)/obj/app/validate_exec.o: $(VALIDATE_CODE_SRC)
 validate: deps
 	@$(MAKE) --no-print-directory regolith
 	./regolith validate
+
+validate-laws: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith validate --only $(VALIDATE_LAWS)
+
+validate-field: deps
+	@$(MAKE) --no-print-directory regolith
+	./regolith validate --only $(VALIDATE_FIELD)
 
 validate-quick: deps
 	@$(MAKE) --no-print-directory regolith

@@ -152,6 +152,16 @@ static void list_and_shards(void **st) {
     free(runs);
 }
 
+/* make validate-laws and validate-field together name every study, so the two halves are
+ * the whole (a new study left out of both would be run by neither). */
+static void halves_cover_every_study(void **st) {
+    (void)st;
+    assert_int_equal(run("for s in $(./regolith validate --list-studies | tail -n +2 | "
+                         "awk '{print $1}'); do grep -Eq \"^VALIDATE_(LAWS|FIELD) +:= +(.*,)?$s(,|$)\" "
+                         "validate.mk || { echo \"study $s is in neither half\"; exit 1; }; done"),
+                     0);
+}
+
 static void bad_usage(void **st) {
     (void)st;
     assert_int_equal(run("./regolith validate --only nosuch -o %s/x", tmp), 2);
@@ -169,6 +179,7 @@ static void bad_usage(void **st) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(halves_cover_every_study),
         cmocka_unit_test(bad_usage),
         cmocka_unit_test(quick_and_resume),
         cmocka_unit_test(list_and_shards),
