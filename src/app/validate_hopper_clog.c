@@ -1,6 +1,6 @@
 /* validate_hopper_clog.c - where the hopper's outlet clogs, on Earth, on the Moon without
  * adhesion and on the Moon with it (scenes/validate/hopper_clog.scene), over the outlet width D
- * at three seeds.
+ * at five seeds.
  *
  * The physics. A cohesionless bed clogs when an arch of a few grains spans the outlet: that is
  * geometry (D / d, the grains' shape and friction), the same on every world, reached in
@@ -91,7 +91,7 @@ static int plan(val_plan *p, int quick, char *err, size_t n) {
     (void)err, (void)n;
     if (quick) return add(p, 24, 1, 3, 0.04, 0.25, "");
     static const double narrow[] = {8, 12, 16, 24}, wide[] = {32, 40, 48, 64};
-    for (unsigned s = 1; s <= 3; s++) {
+    for (unsigned s = 1; s <= 5; s++) {
         /* the adhesion-free worlds alone, watched twice as long: an arch at these widths forms
          * after tens to hundreds of grains (0.14-0.44 s in 0.5 s runs), and each run costs a
          * ninth of an adhesion run's */
@@ -148,7 +148,7 @@ static void outcome(val_result *r, int arm, double dur, arm_out *a) {
 /* --- the grid of outcomes ------------------------------------------------------------------ */
 
 #define MAX_D 10
-#define MAX_S 4
+#define MAX_S 6
 #define MAX_DEEP 2
 
 typedef struct {
