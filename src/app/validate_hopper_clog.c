@@ -79,10 +79,12 @@ static int add(val_plan *p, double dd, unsigned seed, int arms, double fill, dou
     rc |= val_set(r, "wall.4.points=%.5g 0.05 %.5g 0 %.5g 0 %.5g 0.05", -bin, -bin, bin, bin);
     rc |= val_set(r, "probe.1.from=%.5g 0.07", g);
     rc |= val_set(r, "probe.1.to=%.5g 0.07", -g);
-    /* the widest outlet's dense stream lands in the shallow bin in a crowd: 15 % of a radius of
-     * overlap there on Earth at 64 d (seed 2), against the scene's 0.15, as in the hopper study
-     * at 30 d; in the silo, where the outcome is decided, the grains do not meet that fast */
-    if (dd >= 64) rc |= val_set(r, "run.overlap_limit=0.2");
+    /* the wide outlets' dense stream lands in the shallow bin in a crowd: 15 % of a radius of
+     * overlap there on Earth at 48 d (seed 4) and 64 d (seed 2), against the scene's 0.15, as in
+     * the hopper study at 30 d; in the silo, where the outcome is decided, the grains do not
+     * meet that fast. The limit is the blow-up detector's, not a physics parameter: the bin
+     * lies below the counting line */
+    if (dd >= 48) rc |= val_set(r, "run.overlap_limit=0.2");
     rc |= val_set(r, "run.duration=%g", dur);
     return rc ? -1 : 0;
 }
