@@ -102,6 +102,17 @@ static int parse_stress(const char *v, strength_args *a) {
 }
 
 /* 0, 1 (help printed), -1 (bad usage, said). */
+/* --NAME N, a whole number from 1 to hi, into *out; -1 with a message naming the option. */
+static int int_option(const char *name, const char *v, int hi, int *out) {
+    char *end;
+    const long x = strtol(v, &end, 10);
+    if (end == v || *end || x < 1 || x > hi)
+        return fprintf(stderr, "regolith: strength: --%s '%s': expected 1 to %d\n", name, v, hi),
+               -1;
+    *out = (int)x;
+    return 0;
+}
+
 static int parse(int argc, char **argv, strength_args *a) {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'},     {"env", required_argument, 0, 'e'},
@@ -147,25 +158,13 @@ static int parse(int argc, char **argv, strength_args *a) {
         case 'F': a->frames = 1; break;
         case 'M': a->movie = 1; break;
         case 'j':
-            a->so.threads = (int)strtol(optarg, &end, 10);
-            if (*end || a->so.threads < 1 || a->so.threads > 64)
-                return fprintf(stderr, "regolith: strength: --threads '%s': expected 1 to 64\n",
-                               optarg),
-                       -1;
+            if (int_option("threads", optarg, 64, &a->so.threads)) return -1;
             break;
         case 'J':
-            a->so.jobs = (int)strtol(optarg, &end, 10);
-            if (*end || a->so.jobs < 1 || a->so.jobs > 256)
-                return fprintf(stderr, "regolith: strength: --jobs '%s': expected 1 to 256\n",
-                               optarg),
-                       -1;
+            if (int_option("jobs", optarg, 256, &a->so.jobs)) return -1;
             break;
         case 'B':
-            a->so.block = (int)strtol(optarg, &end, 10);
-            if (*end || a->so.block < 1 || a->so.block > 1000)
-                return fprintf(stderr, "regolith: strength: --block '%s': expected 1 to 1000\n",
-                               optarg),
-                       -1;
+            if (int_option("block", optarg, 1000, &a->so.block)) return -1;
             break;
         case 'I':
             a->so.inertial = strtod(optarg, &end);
