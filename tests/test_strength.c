@@ -2,7 +2,8 @@
  * the fit's standard errors against a known line; a measurement of a small Earth bed that
  * matches the bed's void ratio and whose envelope lies where plane-strain plasticity puts a
  * direct shear envelope against the biaxial one of a sample at the same void ratio; the cache
- * (a second call reads it, a changed material misses it); bad input refused with exit 2. */
+ * (a second call reads it, a changed material misses it); a compacted bed's sample brought to
+ * the bed's void ratio in the box; bad input refused with exit 2. */
 #include "test_util.h"
 
 #include <time.h>
@@ -193,6 +194,40 @@ static void envelope_against_biaxial(void **st) {
 }
 
 /* Bad input: a clear message and exit 2, nothing run. */
+/* A compacted bed's sample is compacted again in the box to the bed's target void ratio
+ * (shear_box.c, compact_in_box: friction lowered by stages under the lid). A sample deposited
+ * in the box as the loose bed is (e about 0.29 consolidated) is given a target 0.04 denser:
+ * the consolidated interior must reach it within 0.01 (the tolerance the bed's compaction and
+ * the strength are held to), having started looser, with the friction lowered to get there
+ * and restored after (the sample is then sheared with the material's own). */
+static void box_compacts_to_target(void **st) {
+    (void)st;
+    static scene s;
+    load(&s, NULL);
+    shear_box_config c;
+    shear_box_config_default(&s, &c);
+    c.width *= 0.6;
+    c.height = 0.5 * c.width;
+    c.max_displacement = 0.02; /* the compaction is the point, not the shear */
+    shear_box_sample smp;
+    shear_box_result loose, dense;
+    char err[1024];
+    if (shear_box_deposit(&s, &c, &smp, err, sizeof err)) fail_msg("%s", err);
+    if (shear_box_run(&s, &c, &smp, sigma[1], &loose, NULL, NULL, err, sizeof err))
+        fail_msg("%s", err);
+    assert_true(isnan(loose.compacted_from)); /* no target: tested as placed */
+    c.target_void_ratio = loose.void_ratio - 0.04;
+    if (shear_box_run(&s, &c, &smp, sigma[1], &dense, NULL, NULL, err, sizeof err))
+        fail_msg("%s", err);
+    assert_true(dense.compacted_from > c.target_void_ratio + 0.02);
+    assert_true(dense.mu_final < 1.0);
+    assert_close(dense.void_ratio, c.target_void_ratio, 0.01);
+    assert_true(dense.n_rows > 10); /* and it was sheared after */
+    shear_box_result_free(&loose);
+    shear_box_result_free(&dense);
+    shear_box_sample_free(&smp);
+}
+
 static void bad_input(void **st) {
     (void)st;
     assert_int_equal(run("./regolith strength %s --stress \"-5 100 200\" --cache ''", scene_path),
@@ -244,6 +279,7 @@ int main(void) {
         cmocka_unit_test(fit_known_line),           cmocka_unit_test(bad_input),
         cmocka_unit_test(measure_then_cache),       cmocka_unit_test(changed_material_misses),
         cmocka_unit_test(envelope_against_biaxial),
+        cmocka_unit_test(box_compacts_to_target),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

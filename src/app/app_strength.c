@@ -203,12 +203,18 @@ static void print_result(const strength_result *r) {
         printf("  block %d of the bed's %d: cut %.0f mm from its left side, %.0f mm above its "
                "floor\n",
                r->block, r->blocks, 1e3 * r->block_x, 1e3 * r->block_y);
-    printf("  %10s %10s %10s %10s %10s %10s %7s %9s\n", "target Pa", "lid Pa", "sigma_n Pa",
-           "tau_peak", "tau_resid", "frame's", "e", "I");
+    printf("  the sample's void ratio as %s: %.3f%s\n",
+           strcmp(r->sample, "deposited in the box") ? "cut" : "deposited", r->placed_void_ratio,
+           isnan(r->p[0].compacted_from)
+               ? ""
+               : "; compacted in the box under the lid to the bed's (column e, from e0)");
+    printf("  %10s %10s %10s %10s %10s %10s %7s %7s %9s\n", "target Pa", "lid Pa", "sigma_n Pa",
+           "tau_peak", "tau_resid", "frame's", "e", "e0", "I");
     for (int i = 0; i < r->n; i++)
-        printf("  %10.1f %10.1f %10.1f %10.1f %10.1f %10.1f %7.3f %9.1e\n", r->p[i].sigma_target,
-               r->p[i].sigma_lid, r->p[i].sigma_n, r->p[i].tau_peak, r->p[i].tau_residual,
-               r->p[i].tau_frame_peak, r->p[i].void_ratio, r->p[i].inertial_number);
+        printf("  %10.1f %10.1f %10.1f %10.1f %10.1f %10.1f %7.3f %7.3f %9.1e\n",
+               r->p[i].sigma_target, r->p[i].sigma_lid, r->p[i].sigma_n, r->p[i].tau_peak,
+               r->p[i].tau_residual, r->p[i].tau_frame_peak, r->p[i].void_ratio,
+               r->p[i].compacted_from, r->p[i].inertial_number);
     printf("  c = %.1f +- %.1f Pa, phi = %.1f +- %.1f deg; rho_bulk = %.0f kg/m^3, gamma = %.0f "
            "N/m^3; Rankine H_c = (4c/gamma) tan(45+phi/2) = %.3g m (an indication)\n",
            r->cohesion, r->cohesion_se, r->friction_angle, r->friction_angle_se, r->bulk_density,
@@ -254,6 +260,7 @@ static int write_outputs(const char *dir, const strength_result *r, int n, char 
         cJSON_AddNumberToObject(e, "friction_angle_se", r[k].friction_angle_se);
         cJSON_AddNumberToObject(e, "void_ratio", r[k].void_ratio);
         cJSON_AddNumberToObject(e, "bed_void_ratio", r[k].bed_void_ratio);
+        cJSON_AddNumberToObject(e, "placed_void_ratio", r[k].placed_void_ratio);
         cJSON_AddNumberToObject(e, "bulk_density", r[k].bulk_density);
         cJSON_AddNumberToObject(e, "gamma", r[k].gamma);
         cJSON_AddNumberToObject(e, "critical_height", r[k].critical_height);
@@ -275,6 +282,7 @@ static int write_outputs(const char *dir, const strength_result *r, int n, char 
             cJSON_AddNumberToObject(p, "tau_peak", r[k].p[i].tau_peak);
             cJSON_AddNumberToObject(p, "tau_residual", r[k].p[i].tau_residual);
             cJSON_AddNumberToObject(p, "void_ratio", r[k].p[i].void_ratio);
+            cJSON_AddNumberToObject(p, "compacted_from", r[k].p[i].compacted_from);
             cJSON_AddNumberToObject(p, "inertial_number", r[k].p[i].inertial_number);
             cJSON_AddNumberToObject(p, "peak_displacement", r[k].p[i].peak_displacement);
             cJSON_AddItemToArray(pts, p);

@@ -10,6 +10,7 @@
 #include "dem_body.h"
 #include "dem_diag.h"
 #include "dem_world_impl.h"
+#include "scene_bed_compact.h"
 #include "scene_build.h"
 
 /* The shear band of a 2D direct shear test is about ten grain diameters thick (the zone where
@@ -282,17 +283,22 @@ static int step_or_fail(dem_world *w, const char *phase, char *err, size_t errle
     return -1;
 }
 
+/* The [bed] rest criterion's default: a mean kinetic energy per grain of 1e-4 m g r of the
+ * mean grain. */
+static double rest_energy(const dem_world *w, const scene *se) {
+    const double g = hypot(se->gravity[0], se->gravity[1]), rm = 0.5 * (w->r_min + w->r_max);
+    return 1e-4 * se->density * M_PI * rm * rm * g * rm;
+}
+
 /* Consolidation: the lid comes down onto the sample and its servo holds sigma_lid; static when
  * the lid's force is within 2 % of its target and the grains' mean kinetic energy is below
  * 1e-4 m g r of the mean grain (the [bed] rest criterion's default), for 0.02 s together. */
 static int consolidate(dem_world *w, const scene *se, double smp_width, double sigma_lid, char *err,
                        size_t errlen) {
-    const double L = smp_width, g = hypot(se->gravity[0], se->gravity[1]);
-    const double rm = 0.5 * (w->r_min + w->r_max);
-    const double thr = 1e-4 * se->density * M_PI * rm * rm * g * rm;
-    const double t_hold = 0.02, t_max = 2.0;
+    const double L = smp_width, thr = rest_energy(w, se);
+    const double t_hold = 0.02, t_max = 2.0, t0 = w->time;
     double since = -1;
-    while (w->time < t_max) {
+    while (w->time - t0 < t_max) {
         if (step_or_fail(w, "consolidating", err, errlen)) return -1;
         if (w->step % 20) continue;
         dem_body_state lid;
@@ -310,6 +316,68 @@ static int consolidate(dem_world *w, const scene *se, double smp_width, double s
                     "shear box: the sample did not come to rest under the lid (%.3g Pa) in %.3g s",
                     sigma_lid, t_max),
            -1;
+}
+
+/* The interior the void ratio is read in: two largest diameters from the box's sides and floor
+ * and from the lid's lowest point. */
+static void box_interior(const dem_world *w, double L, double win[4]) {
+    dem_body_state lid;
+    dem_world_body_state(w, B_LID, &lid);
+    const double d = 2.0 * w->r_max;
+    win[0] = 2 * d, win[1] = 2 * d, win[2] = L - 2 * d, win[3] = lid.lowest - 2 * d;
+}
+
+/* Friction of the grains (sliding and the rolling cap) at f times the material's. */
+static void box_friction(dem_world *w, const dem_material *m0, double f) {
+    w->mat.mu = m0->mu * f;
+    w->mat.zeta_r = m0->zeta_r * f;
+    dem_world_prepare(w);
+}
+
+/* A compacted bed's sample is compacted again in the box, to the bed's target void ratio, under the
+ * lid at the test's stress. A block cut from a dense bed and set in the box has gaps of up to
+ * a grain along its cut sides; under the lid it spreads into them and, being dense, dilates as
+ * it shears (measured on the trench ramp's dense bed, D = 20 nm, the quick box: blocks cut at
+ * e = 0.240, 0.263 and 0.240 read 0.237-0.253, 0.273 and 0.249-0.255 under the lid, the more
+ * the higher the stress, against the bed's 0.233), and a block of a hundred grains reads the
+ * bed's e only to +-0.015 as cut. The bed's own protocol (scene_bed_compact.c) brings it back:
+ * friction lowered by stages (x 0.6 each, to 0 below 0.002 of the material's) until the
+ * interior reaches the target + 0.003 (the lead the bed's compaction restores friction at),
+ * each stage ending at rest or after t_cap, then the friction restored, and the lid keeps its
+ * stress throughout. A sample already at or below the target is left as it is. */
+static int compact_in_box(dem_world *w, const scene *se, double L, double e_target,
+                          shear_box_result *r, char *err, size_t errlen) {
+    const double thr = rest_energy(w, se);
+    static const double LEAD = 0.003, STEP = 0.6, FLOOR = 0.002, T_MIN = 0.05, T_CAP = 1.0;
+    const dem_material m0 = w->mat;
+    double win[4], f = 1.0;
+    box_interior(w, L, win);
+    double e = scene_bed_void_ratio(w, win);
+    r->compacted_from = e;
+    int reached = e <= e_target + LEAD;
+    while (!reached) {
+        f = f * STEP < FLOOR ? 0.0 : f * STEP;
+        box_friction(w, &m0, f);
+        const double t0 = w->time;
+        while (!reached && w->time - t0 < T_CAP) {
+            if (step_or_fail(w, "compacting", err, errlen)) return -1;
+            if (w->step % 100) continue;
+            box_interior(w, L, win);
+            e = scene_bed_void_ratio(w, win);
+            reached = e <= e_target + LEAD;
+            if (w->time - t0 >= T_MIN && dem_world_kinetic_energy(w) / w->n < thr) break;
+        }
+        if (f == 0.0) break;
+    }
+    r->mu_final = f;
+    box_friction(w, &m0, 1.0);
+    if (!reached)
+        return snprintf(err, errlen,
+                        "shear box: the sample did not compact to the bed's void ratio %.3f "
+                        "under the lid (it came to rest at %.3f even without friction)",
+                        e_target, e),
+               -1;
+    return 0;
 }
 
 static void set_speed(dem_world *w, double v) {
@@ -370,6 +438,11 @@ int shear_box_run(const scene *se, const shear_box_config *c, const shear_box_sa
     if (!w) return -1;
     r->grains = w->n;
     int rc = consolidate(w, se, L, r->sigma_lid, err, errlen);
+    r->compacted_from = NAN;
+    r->mu_final = 1.0;
+    if (rc == 0 && c->target_void_ratio > 0)
+        rc = compact_in_box(w, se, L, c->target_void_ratio, r, err, errlen) ||
+             consolidate(w, se, L, r->sigma_lid, err, errlen);
     if (rc == 0) {
         dem_world_index_ids(w);
         scene_particles now = smp->p;

@@ -34,6 +34,10 @@ typedef struct {
     double local_damping;    /* Cundall's, while consolidating and shearing */
     int threads, unsafe;
     int rows; /* rows recorded over the shear (about) */
+    /* > 0: before consolidating, the sample is compacted in the box, under the lid, to this
+     * interior void ratio (the bed's own compaction, friction lowered by stages), as a
+     * compacted bed's sample is (shear_box.c says why); 0: the sample as placed */
+    double target_void_ratio;
 } shear_box_config;
 
 /* L = 20 largest grain diameters (ASTM D3080: at least 10; 2D samples need more grains across a
@@ -90,6 +94,9 @@ typedef struct {
     double sigma_plane;     /* the normal stress across it, mean over the shear (Pa) */
     double tau_frame_peak;  /* the peak of the frame's F_x / L (Pa), for comparison */
     double void_ratio;      /* interior, after consolidation */
+    double compacted_from;  /* with target_void_ratio: the interior's e under the lid before
+                             * the compaction (NAN: none run) */
+    double mu_final;        /* the friction the compaction reached it at (1: none needed) */
     double speed, inertial; /* m/s; I of the band */
     long steps;
     double wall_seconds;

@@ -207,21 +207,37 @@ static int bed_measure(const plan *pl, const strength_options *o, bed_state *bs,
     return rc;
 }
 
-/* The blocks of the bed the box's sample may be cut from (L by h): nx along the bed's floor,
- * across its width less two largest diameters a side, as many as fit when they may overlap by
- * up to half a block (rounded), spread evenly; block k (1-based) the k-th from the left. All
- * stand on the bed's floor: a block cut higher up has a cut underside, ragged by up to a
- * grain, which a cohesive block bridges on a few grains when set on the box's floor, so that
- * the lid cannot close it (measured on the trench's loose bed at D = 20 nm: a block cut 31 mm
- * up read e = 0.47 as cut and 0.61-0.73 under the lid, the block on the floor beside it 0.33). 0
- * with *x0, *y0 (lower left), or -1 when k is past them (*count says how many there are). */
-static int block_origin(const bed_state *bs, double L, double h, double dmax, int k, double *x0,
-                        double *y0, int *count) {
-    const double w = bs->x1 - bs->x0 - 4 * dmax - L, v = bs->top - bs->floor - 2 * dmax - h;
+/* The part of the bed a block may be cut from: the whole width, or, when [bed] remove cuts
+ * the bed down into the blocks' height (a trench), the wider of the parts beside the cut that
+ * stand, since the field's wall is of that part (the trench ramp's loose bed read e = 0.42-0.47
+ * in a block cut where the trench goes, beside the bed's far wall, and 0.32-0.35 in the two
+ * beside it). */
+static void block_span(const scene *s, const bed_state *bs, double h, double *xa, double *xb) {
+    *xa = bs->x0, *xb = bs->x1;
+    const double *rm = s->bed.remove;
+    if (!isfinite(rm[0]) || !(rm[1] < bs->floor + h) || !(rm[3] > bs->floor)) return;
+    const double left = fmin(rm[0], bs->x1) - bs->x0, right = bs->x1 - fmax(rm[2], bs->x0);
+    if (left >= right && left > 0)
+        *xb = bs->x0 + left;
+    else if (right > 0)
+        *xa = bs->x1 - right;
+}
+
+/* The blocks of the bed the box's sample may be cut from (L by h): nx along the bed's floor
+ * between xa and xb, across it less two largest diameters a side, as many as fit when they may
+ * overlap by up to half a block (rounded), spread evenly; block k (1-based) the k-th from the
+ * left. All stand on the bed's floor: a block cut higher up has a cut underside, ragged by up
+ * to a grain, which a cohesive block bridges on a few grains when set on the box's floor, so
+ * that the lid cannot close it (measured on the trench's loose bed at D = 20 nm: a block cut
+ * 31 mm up read e = 0.47 as cut and 0.61-0.73 under the lid, the block on the floor beside it
+ * 0.33). 0 with *x0, *y0 (lower left), or -1 when k is past them (*count says how many). */
+static int block_origin(const bed_state *bs, double xa, double xb, double L, double h,
+                        double dmax, int k, double *x0, double *y0, int *count) {
+    const double w = xb - xa - 4 * dmax - L, v = bs->top - bs->floor - 2 * dmax - h;
     const int nx = w >= 0 && v >= 0 ? 1 + (int)floor(w / L + 0.5) : 0;
     *count = nx;
     if (k < 1 || k > *count) return -1;
-    *x0 = bs->x0 + 2 * dmax + (nx > 1 ? w * (k - 1) / (nx - 1) : 0.5 * w);
+    *x0 = xa + 2 * dmax + (nx > 1 ? w * (k - 1) / (nx - 1) : 0.5 * w);
     *y0 = bs->floor;
     return 0;
 }
@@ -237,15 +253,16 @@ static int box_sample(const plan *pl, const strength_options *o, const bed_state
                       shear_box_sample *smp, int *carved, strength_result *r, char *err,
                       size_t errlen) {
     const double dmax = 2.0 * pl->sd.bed.radius_max, L = pl->cfg.width, h = pl->cfg.height;
-    double x0 = 0.5 * (bs->x0 + bs->x1 - L), y0 = bs->floor;
-    const int fits =
-        block_origin(bs, L, h, dmax, o->block > 0 ? o->block : 1, &x0, &y0, &r->blocks) == 0;
+    double x0 = 0.5 * (bs->x0 + bs->x1 - L), y0 = bs->floor, xa, xb;
+    block_span(&pl->se, bs, h, &xa, &xb);
+    const int fits = block_origin(bs, xa, xb, L, h, dmax, o->block > 0 ? o->block : 1, &x0, &y0,
+                                  &r->blocks) == 0;
     if (o->block > 0 && !fits)
         return r->input_error = 1,
                snprintf(err, errlen,
-                        "block %d: the bed (%.3g m wide, %.3g m deep) holds %d blocks of the "
-                        "box's sample (%.3g by %.3g m)",
-                        o->block, bs->x1 - bs->x0, bs->top - bs->floor, r->blocks, L, h),
+                        "block %d: the bed's standing part (%.3g m wide, %.3g m deep) holds %d "
+                        "blocks of the box's sample (%.3g by %.3g m)",
+                        o->block, xb - xa, bs->top - bs->floor, r->blocks, L, h),
                -1;
     if (o->block <= 0) x0 = 0.5 * (bs->x0 + bs->x1 - L), y0 = bs->floor;
     *carved = bs->x1 - bs->x0 >= L + 4 * dmax && bs->top - bs->floor >= h + 2 * dmax;
@@ -276,6 +293,7 @@ static cJSON *result_json(const strength_result *r, const shear_box_result *t) {
              {"bulk_density", r->bulk_density},
              {"gamma", r->gamma},
              {"bed_void_ratio", r->bed_void_ratio},
+             {"placed_void_ratio", r->placed_void_ratio},
              {"box_width", r->box_width},
              {"box_height", r->box_height},
              {"weight_stress", r->weight_stress},
@@ -297,6 +315,7 @@ static cJSON *result_json(const strength_result *r, const shear_box_result *t) {
         cJSON_AddNumberToObject(o, "tau_peak", p->tau_peak);
         cJSON_AddNumberToObject(o, "tau_residual", p->tau_residual);
         cJSON_AddNumberToObject(o, "void_ratio", p->void_ratio);
+        cJSON_AddNumberToObject(o, "compacted_from", p->compacted_from);
         cJSON_AddNumberToObject(o, "peak_displacement", p->peak_displacement);
         cJSON_AddNumberToObject(o, "sigma_lid", p->sigma_lid);
         cJSON_AddNumberToObject(o, "inertial_number", p->inertial_number);
@@ -377,6 +396,7 @@ static int cache_read(const char *path, strength_result *r, const strength_optio
     r->bulk_density = num(j, "bulk_density");
     r->gamma = num(j, "gamma");
     r->bed_void_ratio = num(j, "bed_void_ratio");
+    r->placed_void_ratio = num(j, "placed_void_ratio");
     r->box_width = num(j, "box_width");
     r->box_height = num(j, "box_height");
     r->weight_stress = num(j, "weight_stress");
@@ -399,6 +419,7 @@ static int cache_read(const char *path, strength_result *r, const strength_optio
         q->tau_peak = num(p, "tau_peak");
         q->tau_residual = num(p, "tau_residual");
         q->void_ratio = num(p, "void_ratio");
+        q->compacted_from = num(p, "compacted_from");
         q->peak_displacement = num(p, "peak_displacement");
         q->sigma_lid = num(p, "sigma_lid");
         q->inertial_number = num(p, "inertial_number");
@@ -492,6 +513,10 @@ static int measure(plan *pl, const strength_options *o, strength_result *r, shea
     snprintf(r->sample, sizeof r->sample, "%s",
              carved ? "cut from the bed" : "deposited in the box");
     r->bed_void_ratio = bs.void_ratio;
+    r->placed_void_ratio = smp.void_ratio;
+    /* a compacted bed's sample is compacted in the box to the void ratio the bed was
+     * (shear_box.c, compact_in_box): the same protocol to the same target */
+    pl->cfg.target_void_ratio = pl->se.bed.void_ratio > 0 ? pl->se.bed.void_ratio : 0.0;
     r->box_width = smp.width;
     r->box_height = smp.top;
     r->grains = smp.p.n;
@@ -546,6 +571,7 @@ static void fill_points(const plan *pl, const shear_box_result *t, strength_resu
         p->tau_peak = t[i].tau_peak;
         p->tau_residual = t[i].tau_residual;
         p->void_ratio = t[i].void_ratio;
+        p->compacted_from = t[i].compacted_from;
         p->peak_displacement = t[i].peak_displacement;
         p->sigma_lid = t[i].sigma_lid;
         p->inertial_number = t[i].inertial;

@@ -17,7 +17,7 @@
 #define STRENGTH_MAX_POINTS 16
 /* The format of a cache entry; a change of the protocol or of what is stored bumps it, so
  * that older entries miss instead of being read as new ones. */
-#define STRENGTH_FORMAT 11
+#define STRENGTH_FORMAT 12
 
 typedef struct {
     double sigma_n;           /* normal stress across the middle of the shear plane, measured from
@@ -25,6 +25,8 @@ typedef struct {
     double tau_peak;          /* peak shear stress across it (Pa; shear_box.c says how) */
     double tau_residual;      /* its mean over the last 30 % of the displacement (Pa) */
     double void_ratio;        /* of the box's interior after consolidation, before shearing */
+    double compacted_from;    /* a compacted bed's sample: its e under the lid before it was
+                               * compacted to the bed's (NAN: not compacted) */
     double peak_displacement; /* m */
     double sigma_lid;         /* what the lid's servo held (Pa) */
     double inertial_number;   /* of the shear band at the test's speed */
@@ -42,6 +44,7 @@ typedef struct {
         gamma; /* mean e; rho_bulk = rho_s (1 - n) kg/m^3; rho_bulk g */
     /* Beyond the fields above: */
     double bed_void_ratio;        /* the scene's own bed, measured in its interior */
+    double placed_void_ratio;     /* the sample's as cut (or deposited), before the lid */
     double box_width, box_height; /* L and the sample's height (m) */
     double weight_stress;         /* upper half's grains' weight / L (Pa), mean */
     double critical_height;       /* Rankine (4c/gamma) tan(45 + phi/2) (m): an indication */
