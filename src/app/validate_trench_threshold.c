@@ -11,14 +11,19 @@
  *     H_c = (2 c / gamma) tan(45 deg + phi / 2)       (a tension crack through the active zone)
  * c and phi from the direct shear test of the same bed (`regolith strength`, the quick box: the
  * budget), each bed's boxes runs of their own (val_add_strength), so that they go two at a time
- * and shard like the ramps: BLOCKS blocks cut side by side from the bed's floor up
- * (--block), each at four normal stresses gamma H {0.1, 0.3, 0.6, 1} with H the pilot
+ * and shard like the ramps: BLOCKS samples, each cut from the floor up in the part of a bed
+ * that stands beside the cut (--block=1: the ramp's 0.24 m bed holds one block there), one
+ * from the ramp's own bed and the others from the same bed deposited at the next seeds
+ * (independent replicates), each at four normal stresses gamma H {0.1, 0.3, 0.6, 1} with H the
+ * pilot
  * threshold below (set before the runs: the stresses are the test's design, not fitted to
  * its result), pooled into one least-squares fit whose standard errors carry the blocks'
  * scatter. gamma = rho_s / (1 + e_bed) g_moon with the bed's own interior void ratio.
  *
- * The ramp's ramp.csv gives the standing block's void ratio at the sample before the failure:
- * the state that fails, set beside the boxes' consolidated samples (checked within 0.01).
+ * The ramp's ramp.csv gives the standing block's void ratio as the ramp starts and at the
+ * sample before the failure: the state that fails, set beside the boxes' samples as cut and as
+ * consolidated (each checked within 0.01). The dense bed's samples are compacted to the bed's
+ * void ratio in the box (shear_box.c, compact_in_box).
  *
  * The ramp's H_c is H n_fail (H_c ~ 1 / g when c and phi do not depend on g, as van der Waals'
  * do not). One more run repeats one wall at half the ramp rate: the rate-independence the
@@ -36,9 +41,8 @@
 #define E_DENSE      0.23 /* the biaxial calibration's void ratio */
 #define G_MOON       1.62
 #define STRESS_FLOOR 80.0 /* Pa: above the quick box's upper half's weight (60 Pa, x 1.1) */
-#define BLOCKS                                                                                     \
-    3 /* replicate samples per bed: the three blocks side by side along the
-                           * floor of the ramp's 0.24 m bed */
+#define SEED0        11 /* the ramp scene's own seed: the first replicate is its bed */
+#define BLOCKS       3  /* replicate samples per bed: seeds SEED0, SEED0 + 1, ... */
 #define N_STRESS     4
 #define RATE_SLOW    0.5  /* the ramp rate of the rate-independence run (the scene's: 1) */
 /* The biaxial calibration of this material at this state (mu 0.8, beta 2, D = 10 nm, e = 0.23;
@@ -96,7 +100,8 @@ static void box_stresses(int dense, int k, double *sig) {
 static int add_box(val_plan *p, int k, int dense, int block, int quick) {
     const double D = quick ? 2.0e-8 : MICRO[k];
     char label[64];
-    snprintf(label, sizeof label, "box_D%g_%s_b%d", D * 1e9, dense ? "dense" : "loose", block);
+    snprintf(label, sizeof label, "box_D%g_%s_s%d", D * 1e9, dense ? "dense" : "loose",
+             SEED0 + block - 1);
     val_run *r = val_add_strength(p, SCENE, label, 11, "D_nm", D * 1e9);
     if (!r) return -1;
     r->param[P_D] = D, r->param[P_DENSE] = dense, r->param[P_RATE] = 1.0;
@@ -114,7 +119,8 @@ static int add_box(val_plan *p, int k, int dense, int block, int quick) {
         r->param[P_TOP] = sig[N_STRESS - 1];
         rc |= val_arg(r, "--env=moon");
         rc |= val_arg(r, "--stress=%g %g %g %g", sig[0], sig[1], sig[2], sig[3]);
-        rc |= val_arg(r, "--block=%d", block);
+        rc |= val_arg(r, "--block=1");
+        if (block > 1) rc |= val_set(r, "scene.seed=%d", SEED0 + block - 1);
     }
     rc |= val_arg(r, "--quick");
     return rc;
@@ -183,6 +189,7 @@ typedef struct {
     double sigma[BLOCKS * N_STRESS], tau[BLOCKS * N_STRESS];
     double c, c_se, phi, phi_se; /* the pooled fit */
     double e_box, e_lo, e_hi;    /* the consolidated samples' mean and range */
+    double e_cut;                /* the samples' mean as cut from their beds */
     double e_bed, gamma, top;    /* the scene's bed (its interior), its unit weight, the highest
                                   * stress asked */
     char why[200];
@@ -203,6 +210,7 @@ static void pool_box(const val_result *res, pooled *pl) {
         return;
     }
     pl->blocks++;
+    pl->e_cut += jnum(e, "placed_void_ratio");
     pl->e_bed = jnum(e, "bed_void_ratio");
     pl->gamma = jnum(e, "gamma");
     const cJSON *pt;
@@ -238,6 +246,7 @@ static int bed_strength(const val_plan *p, const val_result *res, const val_run 
         return -1;
     }
     pl->e_box /= pl->n;
+    pl->e_cut /= pl->blocks;
     if (strength_fit(pl->sigma, pl->tau, pl->n, &pl->c, &pl->c_se, &pl->phi, &pl->phi_se))
         return snprintf(pl->why, sizeof pl->why, "the pooled fit failed"), -1;
     return 0;
@@ -265,9 +274,8 @@ static void chart(val_out *o, const double *pr, const double *pse, const double 
     chart_desc *c = val_chart(o);
     if (!c) return;
     c->title = "Trench: critical height, simulated (gravity ramp) against Rankine";
-    c->x.label = "Rankine (4c/gamma) tan(45+phi/2), c and phi pooled over the bed's 3 shear boxes, "
-                 "+- 1 s.e. "
-                 "(m)";
+    c->x.label = "Rankine (4c/gamma) tan(45+phi/2), c and phi pooled over 3 shear boxes of the bed, "
+                 "+- 1 s.e. (m)";
     c->y.label = "simulated H_c at the Moon's g (m)";
     c->x.log = c->y.log = 1;
     double *x[2], *y[2], *xe[2], *lx = val_array(o, 2), *l1 = val_array(o, 2),
@@ -365,9 +373,9 @@ static int quick_law(const val_plan *p, val_result *res, val_out *o, double *sim
             }
             val_csv(
                 o,
-                "%.6g,loose,box,%.4f,,,,,,,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,%.4g,%.4g,%.6g,,,,,,,,,",
+                "%.6g,loose,box,%.4f,,,,,,,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,%.4g,%.4g,%.6g,,,,,,,,,,%.4f",
                 r->param[P_D] * 1e9, pl.e_bed, pl.e_box, pl.e_lo, pl.e_hi, pl.blocks, pl.n, pl.c,
-                pl.c_se, pl.phi, pl.phi_se, pl.gamma);
+                pl.c_se, pl.phi, pl.phi_se, pl.gamma, pl.e_cut);
             pass += val_check_tol(o, r, "Earth, the quick bed", "Earth: no cohesion", pl.c, 0.0,
                                   2.0 * pl.c_se,
                                   "tau = c + sigma tan phi over the box's points: no adhesion, "
@@ -386,7 +394,7 @@ static int quick_law(const val_plan *p, val_result *res, val_out *o, double *sim
                                 rr.n_fail, 0.25, 50.0,
                                 "a cohesive wall stands at first and fails once g has risen "
                                 "enough: 0.25 < n_fail (the start) and below the cap");
-        val_csv(o, "%.6g,loose,%.6g,,%.5f,%.5f,,,,,,,,,,,,,,,%.6g,%.6g,%.6g,,,,,,",
+        val_csv(o, "%.6g,loose,%.6g,,%.5f,%.5f,,,,,,,,,,,,,,,%.6g,%.6g,%.6g,,,,,,,",
                 r->param[P_D] * 1e9, r->param[P_RATE], rr.e[E_START], rr.e[E_BEFORE], rr.H,
                 rr.n_fail, rr.hc);
     }
@@ -399,7 +407,7 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
                "e_wedge_fail,e_back_start,e_back_fail,e_box,e_box_min,"
                "e_box_max,blocks,points,c_Pa,c_se_Pa,phi_deg,phi_se_deg,gamma_N_m3,H_m,n_fail,"
                "Hc_sim_m,Hc_rankine_m,Hc_tension_m,ratio_rankine,ratio_tension,sigma_top_Pa,"
-               "gamma_Hc_Pa");
+               "gamma_Hc_Pa,e_box_cut");
     double *pr = val_array(o, p->n), *pse = val_array(o, p->n), *sim = val_array(o, p->n);
     int *dense = calloc((size_t)p->n + 1, sizeof *dense), pass = 0, run = 0, i_cal = -1, m = 0;
     double hc_fast = NAN, hc_slow = NAN, gamma_cal = NAN, cal_pred = NAN;
@@ -426,8 +434,9 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
                                           : "the wall did not fail within the ramp";
             val_check_missing(o, r, where, "H_c between the tension-crack and Rankine heights",
                               why);
+            val_check_missing(o, r, where, "the box's sample as cut is the wall's state", why);
             val_check_missing(o, r, where, "the box's sample is the wall's state", why);
-            run += 2;
+            run += 3;
             m++;
             continue;
         }
@@ -440,22 +449,28 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
         if (r->param[P_D] == 1.0e-8 && r->param[P_DENSE]) i_cal = m, gamma_cal = pl.gamma;
         val_csv(o,
                 "%.6g,%s,%.6g,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,"
-                "%.4g,%.4g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.6g,%.6g",
+                "%.4g,%.4g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.6g,%.6g,%.4f",
                 r->param[P_D] * 1e9, dense[m] ? "dense" : "loose", r->param[P_RATE], pl.e_bed,
                 rr.e[E_START], rr.e[E_BEFORE], rr.e[E_WEDGE_START], rr.e[E_WEDGE_BEFORE],
                 rr.e[E_BACK_START], rr.e[E_BACK_BEFORE], pl.e_box, pl.e_lo, pl.e_hi, pl.blocks,
                 pl.n, pl.c, pl.c_se, pl.phi, pl.phi_se, pl.gamma, rr.H, rr.n_fail, rr.hc, q.rankine,
-                q.tension, rr.hc / q.rankine, rr.hc / q.tension, pl.top, pl.gamma * rr.hc);
+                q.tension, rr.hc / q.rankine, rr.hc / q.tension, pl.top, pl.gamma * rr.hc,
+                pl.e_cut);
         /* The continuum brackets the cut between the tension-crack height (2c/gamma) K and
          * Rankine's (4c/gamma) K; widened by two standard errors of the prediction from the
          * pooled fit. */
         const double u = 2.0 * q.rel_se;
-        run += 2;
+        run += 3;
         pass += val_check_range(o, r, where, "H_c between the tension-crack and Rankine heights",
                                 rr.hc, q.tension * fmax(0.0, 1.0 - u), q.rankine * (1.0 + u),
                                 "(2c/gamma) K <= H_c <= (4c/gamma) K, K = tan(45 + phi/2), c and "
                                 "phi pooled over the same bed's shear boxes; +- 2 standard errors "
                                 "of the fit");
+        pass += val_check_tol(o, r, where, "the box's sample as cut is the wall's state",
+                              pl.e_cut, rr.e[E_START], 0.01,
+                              "mean void ratio of the samples as cut from their beds (before the "
+                              "box's lid) against the standing block's as the ramp starts; 0.01: "
+                              "the tolerance the strength is asked for");
         pass += val_check_tol(o, r, where, "the box's sample is the wall's state", pl.e_box,
                               rr.e[E_START], 0.01,
                               "mean void ratio of the boxes' consolidated samples against the "
