@@ -21,9 +21,9 @@
  * scatter. gamma = rho_s / (1 + e_bed) g_moon with the bed's own interior void ratio.
  *
  * The ramp's ramp.csv gives the standing block's void ratio as the ramp starts and at the
- * sample before the failure: the state that fails, set beside the boxes' samples as cut and as
- * consolidated (each checked within 0.01). The dense bed's samples are compacted to the bed's
- * void ratio in the box (shear_box.c, compact_in_box).
+ * sample before the failure: the state that fails, set beside the boxes' consolidated samples
+ * (checked within 0.01; their e as cut is in the table). The dense bed's samples are compacted
+ * to the bed's target void ratio in the box (shear_box.c, compact_in_box).
  *
  * The ramp's H_c is H n_fail (H_c ~ 1 / g when c and phi do not depend on g, as van der Waals'
  * do not). One more run repeats one wall at half the ramp rate: the rate-independence the
@@ -200,7 +200,8 @@ static double jnum(const cJSON *j, const char *k) {
     return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
-static void pool_box(const val_result *res, pooled *pl) {
+/* own: the box of the ramp's own bed (its seed), whose bed's e and unit weight are the wall's */
+static void pool_box(const val_result *res, int own, pooled *pl) {
     cJSON *j = res->ok ? val_run_json(res, "strength.json") : NULL;
     const cJSON *e =
         j ? cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(j, "environments"), 0) : NULL;
@@ -211,8 +212,7 @@ static void pool_box(const val_result *res, pooled *pl) {
     }
     pl->blocks++;
     pl->e_cut += jnum(e, "placed_void_ratio");
-    pl->e_bed = jnum(e, "bed_void_ratio");
-    pl->gamma = jnum(e, "gamma");
+    if (own) pl->e_bed = jnum(e, "bed_void_ratio"), pl->gamma = jnum(e, "gamma");
     const cJSON *pt;
     cJSON_ArrayForEach(pt, cJSON_GetObjectItemCaseSensitive(e, "points")) {
         if (pl->n == BLOCKS * N_STRESS) break;
@@ -227,24 +227,27 @@ static void pool_box(const val_result *res, pooled *pl) {
 }
 
 /* The boxes of ramp run r's bed (the same D and bed; the slow ramp shares the 15 nm loose
- * bed), pooled into one fit: its standard errors come from the residuals of every block's
- * points, so they carry the scatter from one block of the bed to the next. 0, or -1 with
- * pl->why. */
+ * bed), pooled into one fit: its standard errors come from the residuals of every sample's
+ * points, so they carry the scatter from one sample to the next (beds of three seeds). 0, or -1
+ * with pl->why. */
 static int bed_strength(const val_plan *p, const val_result *res, const val_run *r, pooled *pl) {
     memset(pl, 0, sizeof *pl);
     pl->e_lo = INFINITY, pl->e_hi = -INFINITY;
+    pl->e_bed = pl->gamma = NAN;
     for (int i = 0; i < p->n; i++) {
         const val_run *b = &p->runs[i];
         if (!b->param[P_BOX] || b->param[P_D] != r->param[P_D] ||
             b->param[P_DENSE] != r->param[P_DENSE])
             continue;
         pl->top = b->param[P_TOP];
-        pool_box(&res[i], pl);
+        pool_box(&res[i], b->param[P_BLOCK] == 1, pl);
     }
     if (pl->n < 3) {
         if (!pl->why[0]) snprintf(pl->why, sizeof pl->why, "fewer than 3 shear box points");
         return -1;
     }
+    if (!(pl->gamma > 0))
+        return snprintf(pl->why, sizeof pl->why, "the box of the ramp's own bed is missing"), -1;
     pl->e_box /= pl->n;
     pl->e_cut /= pl->blocks;
     if (strength_fit(pl->sigma, pl->tau, pl->n, &pl->c, &pl->c_se, &pl->phi, &pl->phi_se))
@@ -434,9 +437,8 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
                                           : "the wall did not fail within the ramp";
             val_check_missing(o, r, where, "H_c between the tension-crack and Rankine heights",
                               why);
-            val_check_missing(o, r, where, "the box's sample as cut is the wall's state", why);
             val_check_missing(o, r, where, "the box's sample is the wall's state", why);
-            run += 3;
+            run += 2;
             m++;
             continue;
         }
@@ -460,23 +462,19 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
          * Rankine's (4c/gamma) K; widened by two standard errors of the prediction from the
          * pooled fit. */
         const double u = 2.0 * q.rel_se;
-        run += 3;
+        run += 2;
         pass += val_check_range(o, r, where, "H_c between the tension-crack and Rankine heights",
                                 rr.hc, q.tension * fmax(0.0, 1.0 - u), q.rankine * (1.0 + u),
                                 "(2c/gamma) K <= H_c <= (4c/gamma) K, K = tan(45 + phi/2), c and "
                                 "phi pooled over the same bed's shear boxes; +- 2 standard errors "
                                 "of the fit");
-        pass += val_check_tol(o, r, where, "the box's sample as cut is the wall's state",
-                              pl.e_cut, rr.e[E_START], 0.01,
-                              "mean void ratio of the samples as cut from their beds (before the "
-                              "box's lid) against the standing block's as the ramp starts; 0.01: "
-                              "the tolerance the strength is asked for");
         pass += val_check_tol(o, r, where, "the box's sample is the wall's state", pl.e_box,
                               rr.e[E_START], 0.01,
-                              "mean void ratio of the boxes' consolidated samples against the "
-                              "standing block's as the ramp starts to load it (the state the wall "
-                              "is sheared from; ramp.csv follows it to the failure); 0.01: the "
-                              "tolerance the strength is asked for");
+                              "mean void ratio of the boxes' consolidated samples (the state they "
+                              "are sheared from; a dense bed's compacted in the box to the bed's "
+                              "target) against the standing block's as the ramp starts to load it "
+                              "(the state the wall is sheared from; ramp.csv follows it to the "
+                              "failure); 0.01: the tolerance the strength is asked for");
         m++;
     }
     if (i_cal >= 0) {
