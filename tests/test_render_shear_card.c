@@ -144,13 +144,13 @@ static void card_frames_and_checks(void **st) {
     closing_frames(dir, n);
     snprintf(path, sizeof path, "%s/poster.png", dir);
     assert_true(png_size(path, &w, &h));
-    /* the checks: Earth's cohesion, the Moon's cohesion and friction angle, each a verdict on a
-     * measured value with the law's expectation and tolerance */
+    /* the checks: Earth's cohesion and friction angle, the Moon's cohesion and friction angle,
+     * each a verdict on a measured value with the law's expectation and tolerance */
     snprintf(path, sizeof path, "%s/checks.json", dir);
     cJSON *j = read_json(path);
     const cJSON *arr = cJSON_GetObjectItemCaseSensitive(j, "checks"), *c;
-    assert_int_equal(cJSON_GetArraySize(arr), 3);
-    const char *envs[3] = {"earth", "moon", "moon"};
+    assert_int_equal(cJSON_GetArraySize(arr), 4);
+    const char *envs[4] = {"earth", "earth", "moon", "moon"};
     int i = 0;
     cJSON_ArrayForEach(c, arr) {
         assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "env")->valuestring, envs[i]);

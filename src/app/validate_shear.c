@@ -13,11 +13,13 @@
  * card's checks (app_strength_checks.c), at every seed: Earth's c = 0 within two standard
  * errors of the fit (no adhesion); the Moon's c above zero by more than two (van der Waals); the
  * Moon's phi within Davis's (1968) plane-strain bounds of the biaxial test at the bed's void
- * ratio, atan(sin 56.5) to 56.5 deg, widened by two standard errors. Three points leave the fit
+ * ratio, atan(sin 56.5) to 56.5 deg, widened by two standard errors, and the Earth's within
+ * those of the Earth's biaxial test at the e its box consolidates to (0.30: 35.8 deg). Three
+ * points leave the fit
  * one degree of freedom: its standard error is a poor estimate of the box's uncertainty, which
  * is the seeds' scatter (each seed is another bed, another cut, another box). Over the seeds:
  * Earth's mean c is zero within two standard errors of the seeds' mean, the Moon's above zero by
- * two, the Moon's mean phi within the Davis bounds widened by two standard errors of the mean;
+ * two, each world's mean phi within its Davis bounds widened by two standard errors of the mean;
  * the seeds' standard deviations of c and phi beside the fits' mean standard error (reported).
  *
  * The seeds are the trench_repose study's, 11 to 15 (the card's own seed is 11): the same beds
@@ -33,11 +35,14 @@
 
 #define SCENE "scenes/gallery/shear.scene"
 #define BIAXIAL_PHI 56.5 /* the biaxial envelope at the bed's void ratio (docs/strength.md) */
+#define BIAXIAL_PHI_EARTH                                                                          \
+    35.8 /* the Earth's, without adhesion, at the e its box consolidates to (0.30) */
 #define MAXS 16
 
 static const char *const c_earth = "Earth: no cohesion",
                          *const c_moon = "Moon: a cohesion (beyond 2 standard errors of 0)",
-                         *const phi_moon = "Moon: friction angle on the box's plane";
+                         *const phi_moon = "Moon: friction angle on the box's plane",
+                         *const phi_earth = "Earth: friction angle on the box's plane";
 
 static int plan(val_plan *p, int quick, char *err, size_t n) {
     (void)err, (void)n;
@@ -78,12 +83,12 @@ typedef struct {
     double cm[MAXS], csm[MAXS], pm[MAXS], psm[MAXS]; /* the Moon */
 } seeds;
 
-/* The card's three checks at one seed; returns how many passed. */
+/* The card's four checks at one seed; returns how many passed. */
 static int card_checks(val_out *o, const val_run *r, val_result *res) {
     const char *where = val_text(o, "quick box, seed %u", r->seed);
-    static const char *const names[3] = {c_earth, c_moon, phi_moon};
+    static const char *const names[4] = {c_earth, c_moon, phi_moon, phi_earth};
     int passed = 0;
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < 4; k++) {
         val_card c;
         if (!res->ok || val_card_check(res, names[k], &c)) {
             val_check_missing(o, r, where, names[k], res->ok ? "not in checks.json" : "the box failed");
@@ -194,12 +199,19 @@ static int law(const val_plan *p, val_result *res, val_out *o, char *err, size_t
         hi + 2 * spm / root,
         val_text(o, "Davis 1968: atan(sin phi) to phi of the biaxial test at e0 = 0.325 (%.1f to "
                     "%.1f deg), widened by 2 standard errors of the seeds' mean", lo, hi));
+    const double lo_e = atan(sin(BIAXIAL_PHI_EARTH * M_PI / 180)) * 180 / M_PI;
+    mean_pass += val_check_range(
+        o, &over, where, "Earth: friction angle, the seeds' mean", mpe, lo_e - 2 * spe / root,
+        BIAXIAL_PHI_EARTH + 2 * spe / root,
+        val_text(o, "Davis 1968: atan(sin phi) to phi of the Earth's biaxial test at e0 = 0.30 "
+                    "(%.1f to %.1f deg), widened by 2 standard errors of the seeds' mean", lo_e,
+                 BIAXIAL_PHI_EARTH));
     val_robust(o,
                "quick box, %d seeds: the card's checks %d of %d; Earth c = %.0f ± %.0f Pa, φ = "
                "%.1f ± %.1f°; Moon c = %.0f ± %.0f Pa, φ = %.1f ± %.1f° (mean ± sd); the seeds' "
                "sd of c is %.1f (Earth) and %.1f (Moon) times the fits' standard error; the "
-               "means %d of 3",
-               p->n, passed, 3 * p->n, mce, sce, mpe, spe, mcm, scm, mpm, spm, sce / ece,
+               "means %d of 4",
+               p->n, passed, 4 * p->n, mce, sce, mpe, spe, mcm, scm, mpm, spm, sce / ece,
                scm / ecm, mean_pass);
     chart(o, p, v, lo, hi);
     return 0;
