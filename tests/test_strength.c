@@ -255,6 +255,14 @@ static void bad_input(void **st) {
                          scene_path, tmp),
                      2);
     expect_in("blocks of the box's sample");
+    /* blocks are cut only beside a cut that reaches down into them: a trench leaving 48 mm of
+     * the 98 mm bed standing holds no quick block (48 mm plus two largest grains a side) */
+    assert_int_equal(run("./regolith strength %s --quick --block 1 --stress \"600 1200 2400\" "
+                         "--set 'bed.remove=0.049 -0.01 0.2 0.2' --cache '' -o %s/o",
+                         scene_path, tmp),
+                     2);
+    expect_in("standing part");
+    expect_in("holds 0 blocks");
     assert_int_equal(run("./regolith strength %s --block 0", scene_path), 2);
     expect_in("--block");
     assert_int_equal(run("./regolith strength %s --inertial 2", scene_path), 2);
