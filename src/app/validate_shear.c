@@ -134,9 +134,13 @@ static void chart(val_out *o, const val_plan *p, const seeds *v, double lo, doub
                                   .marker = CHART_MARKER_SQUARE, .x = x, .y = v->pm,
                                   .yerr = v->psm, .n = p->n};
     d->n_series = 2;
-    d->refs[0] = (chart_ref){.value = lo, .label = "Davis: atan(sin 56.5°)"};
-    d->refs[1] = (chart_ref){.value = hi, .label = "biaxial φ = 56.5°"};
-    d->n_refs = 2;
+    /* each world's Davis band: atan(sin phi) to phi of its biaxial test at its box's e */
+    d->refs[0] = (chart_ref){.value = lo, .label = "Moon, Davis: atan(sin 56.5°)"};
+    d->refs[1] = (chart_ref){.value = hi, .label = "Moon, biaxial φ = 56.5°"};
+    d->refs[2] = (chart_ref){.value = atan(sin(BIAXIAL_PHI_EARTH * M_PI / 180)) * 180 / M_PI,
+                             .label = "Earth, Davis: atan(sin 35.8°)"};
+    d->refs[3] = (chart_ref){.value = BIAXIAL_PHI_EARTH, .label = "Earth, biaxial φ = 35.8°"};
+    d->n_refs = 4;
     d->legend = CHART_LEGEND_ABOVE;
 }
 
