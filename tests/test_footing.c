@@ -145,12 +145,8 @@ static footing_run run_footing(int seed) {
     const char *v = strstr(out, "void ratio ");
     assert_non_null(v);
     r.void_ratio = atof(v + strlen("void ratio "));
-    char path[512], line[512];
-    snprintf(path, sizeof path, "%s/probes.csv", dir);
-    FILE *f = fopen(path, "r");
-    assert_non_null(f);
-    assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "time,environment,pressure,settlement,target,q_ult\n");
+    char line[512];
+    FILE *f = test_open_probes(dir, "time,environment,pressure,settlement,target,q_ult\n");
     double best = -INFINITY;
     int reached = 0;
     while (fgets(line, sizeof line, f)) {

@@ -24,12 +24,8 @@ typedef struct {
 } series;
 
 static void read_probes(const char *dir, series *earth, series *moon) {
-    char path[512], line[512];
-    snprintf(path, sizeof path, "%s/probes.csv", dir);
-    FILE *f = fopen(path, "r");
-    assert_non_null(f);
-    assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "time,environment,sinkage,pressure,wall,print_depth\n");
+    char line[512];
+    FILE *f = test_open_probes(dir, "time,environment,sinkage,pressure,wall,print_depth\n");
     memset(earth, 0, sizeof *earth);
     memset(moon, 0, sizeof *moon);
     while (fgets(line, sizeof line, f)) {

@@ -93,6 +93,18 @@ static inline void test_expect_in(const char *text, const char *needle) {
     }
 }
 
+/* dir/probes.csv opened, its header line read and checked against header (a run's probe
+ * columns, "time,environment,...\n"); the rows follow. */
+static inline FILE *test_open_probes(const char *dir, const char *header) {
+    char path[512], line[512];
+    snprintf(path, sizeof path, "%s/probes.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, header);
+    return f;
+}
+
 /* |actual - expected| <= tol, printing all three when it fails. */
 #define assert_close(actual, expected, tol)                                                   \
     do {                                                                                      \
