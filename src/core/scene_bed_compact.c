@@ -119,22 +119,57 @@ static void set_friction(dem_world *w, const dem_material *m0, const double *wal
     dem_world_prepare(w);
 }
 
+/* The window to read the void ratio in: fixed, or read again from the world (a lid). */
+typedef struct {
+    double *win;
+    scene_window_fn fn;
+    void *user;
+} window;
+
+static double read_void_ratio(const dem_world *w, const window *v) {
+    if (v->fn) v->fn(w, v->user, v->win);
+    return scene_bed_void_ratio(w, v->win);
+}
+
 /* Step until at rest (mean kinetic energy per grain below rest_ke, after t_min) or until the
- * interior's void ratio reaches e_stop (then 1), or t_cap. *e: the last void ratio read. */
-static int run_stage(const scene *s, dem_world *w, const double *win, double rest_ke,
-                     double t_min, double t_cap, double e_stop, double *e, char *err,
-                     size_t errlen) {
+ * window's void ratio reaches e_stop (then 1), or t_cap. *e: the last void ratio read. */
+static int run_stage(const scene *s, dem_world *w, const window *v, double rest_ke, double t_min,
+                     double t_cap, double e_stop, double *e, char *err, size_t errlen) {
     const double t0 = w->time;
     while (w->time - t0 < t_cap) {
         if (s->stop && *s->stop) return snprintf(err, errlen, "compacting stopped by a signal"), -1;
         if (dem_world_step(w) != DEM_OK)
             return snprintf(err, errlen, "while compacting: %s", w->err), -1;
         if (w->step % 100) continue;
-        *e = scene_bed_void_ratio(w, win);
+        *e = read_void_ratio(w, v);
         if (*e <= e_stop) return 1;
         if (w->time - t0 >= t_min && dem_world_kinetic_energy(w) / w->n < rest_ke) return 0;
     }
     return 0;
+}
+
+int scene_friction_decay(const scene *s, dem_world *w, double win[4], scene_window_fn fn,
+                         void *user, double e_stop, double rest_ke, double t_min, double t_cap,
+                         double *e, double *f, int *stages, char *err, size_t errlen) {
+    const window v = {win, fn, user};
+    const dem_material m0 = w->mat;
+    double *wall_mu = malloc((size_t)(w->n_walls + 1) * sizeof *wall_mu);
+    if (!wall_mu) return snprintf(err, errlen, "out of memory"), -1;
+    for (int k = 0; k < w->n_walls; k++) wall_mu[k] = w->walls[k].mu;
+    *f = 1.0;
+    *stages = 0;
+    *e = read_void_ratio(w, &v);
+    int r = *e <= e_stop;
+    while (!r) {
+        *f = *f * MU_STEP < MU_FLOOR ? 0.0 : *f * MU_STEP;
+        set_friction(w, &m0, wall_mu, *f);
+        ++*stages;
+        r = run_stage(s, w, &v, rest_ke, t_min, t_cap, e_stop, e, err, errlen);
+        if (r < 0 || *f == 0.0) break; /* a blow-up or a stop; or no friction left to lower */
+    }
+    set_friction(w, &m0, wall_mu, 1.0); /* restored: the packing freezes */
+    free(wall_mu);
+    return r;
 }
 
 int scene_bed_compact(const scene *s, dem_world *w, double rest_ke, double t_min,
@@ -149,44 +184,28 @@ int scene_bed_compact(const scene *s, dem_world *w, double rest_ke, double t_min
                         "void_window",
                         s->path),
                -1;
-    const dem_material m0 = w->mat;
-    double *wall_mu = malloc((size_t)(w->n_walls + 1) * sizeof *wall_mu);
-    if (!wall_mu) return snprintf(err, errlen, "out of memory"), -1;
-    for (int k = 0; k < w->n_walls; k++) wall_mu[k] = w->walls[k].mu;
-    double e = scene_bed_void_ratio(w, out->window);
+    const double mu0 = w->mat.mu;
+    double e = scene_bed_void_ratio(w, out->window), f = 1.0;
     out->e_deposit = e;
-    out->mu_final = m0.mu;
+    out->mu_final = mu0;
     int rc = 0;
     if (e < e0 - VOID_TOLERANCE) {
         snprintf(err, errlen,
                  "%s: [bed] void_ratio = %.3f is looser than this bed deposits: with the "
                  "material's friction (mu = %.3g) its interior comes to rest at e = %.3f",
-                 s->path, e0, m0.mu, e);
+                 s->path, e0, mu0, e);
         rc = -1;
     }
-    double f = 1.0;
-    int reached = e <= e0 + VOID_LEAD;
-    while (rc == 0 && !reached) {
-        f = f * MU_STEP < MU_FLOOR ? 0.0 : f * MU_STEP;
-        set_friction(w, &m0, wall_mu, f);
-        out->stages++;
-        int r = run_stage(s, w, out->window, rest_ke, t_min, t_cap, e0 + VOID_LEAD, &e, err, errlen);
-        if (r < 0) {
-            rc = -1; /* a blow-up or a stop: no further stage on that world */
-            break;
-        }
-        reached = r == 1;
-        if (!reached && f == 0.0) break;
-    }
+    if (rc == 0 && scene_friction_decay(s, w, out->window, NULL, NULL, e0 + VOID_LEAD, rest_ke,
+                                        t_min, t_cap, &e, &f, &out->stages, err, errlen) < 0)
+        rc = -1;
     if (rc == 0) {
-        out->mu_final = m0.mu * f;
-        set_friction(w, &m0, wall_mu, 1.0); /* restored: the packing freezes */
-        if (run_stage(s, w, out->window, rest_ke, t_min, t_cap, -INFINITY, &e, err, errlen) < 0)
-            rc = -1;
+        out->mu_final = mu0 * f;
+        const window v = {out->window, NULL, NULL};
+        if (run_stage(s, w, &v, rest_ke, t_min, t_cap, -INFINITY, &e, err, errlen) < 0) rc = -1;
         e = scene_bed_void_ratio(w, out->window);
         out->e_final = e;
     }
-    free(wall_mu);
     out->steps = w->step - step0;
     if (rc) return -1;
     if (fabs(e - e0) > VOID_TOLERANCE)

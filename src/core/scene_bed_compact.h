@@ -44,6 +44,21 @@ void scene_bed_cut_void_ratio(const scene *env, const dem_world *w, double top, 
  * are left. 0, or -1 when the bed is under four diameters tall or wide. */
 int scene_bed_interior(const scene *s, const dem_world *w, double win[4]);
 
+/* Reads the window the void ratio is measured in again from the world (a moving lid). */
+typedef void (*scene_window_fn)(const dem_world *w, void *user, double win[4]);
+
+/* The friction-decay stages on any world: the method above, shared by scene_bed_compact and
+ * the shear box's sample (shear_box.c). Friction (grains, walls, rolling cap) is lowered by
+ * x 0.6 a stage, to 0 below 0.002 of the material's; each stage steps until the void ratio in
+ * win (read again by fn before each reading when fn is given) reaches e_stop, the grains are at
+ * rest (mean kinetic energy per grain below rest_ke after t_min) or t_cap has passed; then the
+ * material's friction is restored. 1 reached (at once, or at stage *stages with friction
+ * factor *f), 0 not even without friction, -1 a blow-up or a signal (err). *e: the last
+ * reading. */
+int scene_friction_decay(const scene *s, dem_world *w, double win[4], scene_window_fn fn,
+                         void *user, double e_stop, double rest_ke, double t_min, double t_cap,
+                         double *e, double *f, int *stages, char *err, size_t errlen);
+
 typedef struct {
     double e_deposit; /* the interior's void ratio as deposited */
     double e_final;   /* after compaction (or e_deposit without void_ratio) */

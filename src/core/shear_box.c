@@ -319,59 +319,36 @@ static int consolidate(dem_world *w, const scene *se, double smp_width, double s
 }
 
 /* The interior the void ratio is read in: two largest diameters from the box's sides and floor
- * and from the lid's lowest point. */
-static void box_interior(const dem_world *w, double L, double win[4]) {
+ * and from the lid's lowest point (user: the box's width L). A scene_window_fn. */
+static void box_interior(const dem_world *w, void *user, double win[4]) {
     dem_body_state lid;
     dem_world_body_state(w, B_LID, &lid);
-    const double d = 2.0 * w->r_max;
+    const double d = 2.0 * w->r_max, L = *(const double *)user;
     win[0] = 2 * d, win[1] = 2 * d, win[2] = L - 2 * d, win[3] = lid.lowest - 2 * d;
 }
 
-/* Friction of the grains (sliding and the rolling cap) at f times the material's. */
-static void box_friction(dem_world *w, const dem_material *m0, double f) {
-    w->mat.mu = m0->mu * f;
-    w->mat.zeta_r = m0->zeta_r * f;
-    dem_world_prepare(w);
-}
-
-/* A compacted bed's sample is compacted again in the box, to the bed's target void ratio, under the
- * lid at the test's stress. A block cut from a dense bed and set in the box has gaps of up to
- * a grain along its cut sides; under the lid it spreads into them and, being dense, dilates as
- * it shears (measured on the trench ramp's dense bed, D = 20 nm, the quick box: blocks cut at
- * e = 0.240, 0.263 and 0.240 read 0.237-0.253, 0.273 and 0.249-0.255 under the lid, the more
- * the higher the stress, against the bed's 0.233), and a block of a hundred grains reads the
- * bed's e only to +-0.015 as cut. The bed's own protocol (scene_bed_compact.c) brings it back:
- * friction lowered by stages (x 0.6 each, to 0 below 0.002 of the material's) until the
- * interior reaches the target + 0.003 (the lead the bed's compaction restores friction at),
- * each stage ending at rest or after t_cap, then the friction restored, and the lid keeps its
- * stress throughout. A sample already at or below the target is left as it is. */
+/* A compacted bed's sample is compacted again in the box, to the bed's target void ratio, under
+ * the lid at the test's stress. A block cut from a dense bed and set in the box has gaps of up
+ * to a grain along its cut sides; under the lid it spreads into them and, being dense, dilates
+ * as it shears (measured on the trench ramp's dense bed, D = 20 nm, the quick box: blocks cut
+ * at e = 0.240, 0.263 and 0.240 read 0.237-0.253, 0.273 and 0.249-0.255 under the lid, the
+ * more the higher the stress, against the bed's 0.233), and a block of a hundred grains reads
+ * the bed's e only to +-0.015 as cut. The bed's own protocol (scene_friction_decay) brings it
+ * back, stopping at the target + 0.003 (the lead the bed's compaction restores friction at),
+ * each stage at most T_CAP long, while the lid keeps its stress. A sample already at or below
+ * the target is left as it is. */
 static int compact_in_box(dem_world *w, const scene *se, double L, double e_target,
                           shear_box_result *r, char *err, size_t errlen) {
-    const double thr = rest_energy(w, se);
-    static const double LEAD = 0.003, STEP = 0.6, FLOOR = 0.002, T_MIN = 0.05, T_CAP = 1.0;
-    const dem_material m0 = w->mat;
-    double win[4], f = 1.0;
-    box_interior(w, L, win);
-    double e = scene_bed_void_ratio(w, win);
-    r->compacted_from = e;
-    int reached = e <= e_target + LEAD;
-    while (!reached) {
-        f = f * STEP < FLOOR ? 0.0 : f * STEP;
-        box_friction(w, &m0, f);
-        const double t0 = w->time;
-        while (!reached && w->time - t0 < T_CAP) {
-            if (step_or_fail(w, "compacting", err, errlen)) return -1;
-            if (w->step % 100) continue;
-            box_interior(w, L, win);
-            e = scene_bed_void_ratio(w, win);
-            reached = e <= e_target + LEAD;
-            if (w->time - t0 >= T_MIN && dem_world_kinetic_energy(w) / w->n < thr) break;
-        }
-        if (f == 0.0) break;
-    }
-    r->mu_final = f;
-    box_friction(w, &m0, 1.0);
-    if (!reached)
+    static const double LEAD = 0.003, T_MIN = 0.05, T_CAP = 1.0;
+    double win[4], e;
+    int stages;
+    box_interior(w, &L, win);
+    r->compacted_from = scene_bed_void_ratio(w, win);
+    const int rc = scene_friction_decay(se, w, win, box_interior, &L, e_target + LEAD,
+                                        rest_energy(w, se), T_MIN, T_CAP, &e, &r->mu_final,
+                                        &stages, err, errlen);
+    if (rc < 0) return -1;
+    if (rc == 0)
         return snprintf(err, errlen,
                         "shear box: the sample did not compact to the bed's void ratio %.3f "
                         "under the lid (it came to rest at %.3f even without friction)",
